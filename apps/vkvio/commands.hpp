@@ -1,0 +1,11 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Each subcommand lives in its own cmd_<name>.cpp and registers itself on the app here.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace vkvio::app {
+
+void register_info_command(CLI::App& app);
+
+}  // namespace vkvio::app

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <fmt/core.h>
+
+#include <CLI/CLI.hpp>
+#include <exception>
+
+#include "commands.hpp"
+#include "vkvio/core/error.hpp"
+#include "vkvio/core/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"VkVIO: visual-inertial odometry with a Vulkan compute frontend"};
+  app.set_version_flag("--version", std::string(vkvio::version()));
+  app.require_subcommand(1);
+  vkvio::app::register_info_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const vkvio::Error& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Every backend parameter with Basalt's EuRoC defaults (spec B.10); the JSON reader accepts
+// Basalt's `config.vio_*` names.
+#pragma once
+
+namespace vkvio::backend {
+
+struct BackendConfig {
+  int max_states = 3;                       ///< vio_max_states
+  int max_kfs = 7;                          ///< vio_max_kfs
+  int min_frames_after_kf = 5;              ///< strict ">"
+  double new_kf_keypoints_thresh = 0.7;     ///< connected ratio in cam0
+  int max_iterations = 7;                   ///< "≤"
+  double obs_std_dev_px = 0.5;
+  double obs_huber_thresh_px = 1.0;
+  double min_triangulation_dist_m = 0.05;
+  bool enforce_realtime = false;
+  double lm_lambda_initial = 1e-4;
+  double lm_lambda_min = 1e-6;
+  double lm_lambda_max = 1e2;
+  double init_pose_weight = 1e8;
+  double init_ba_weight = 1e1;              ///< placed on indices 9-11 (spec B.3 quirk)
+  double init_bg_weight = 1e2;              ///< placed on indices 12-14
+  bool marg_lost_landmarks = true;
+  double kf_marg_feature_ratio = 0.1;
+  bool triangulate_with_all_cams = true;    ///< host landmarks in every camera (Monado fork)
+  bool use_double = false;                  ///< float estimator by default, as Basalt
+  double gravity_m_s2 = 9.81;
+
+  /// Throws vkvio::Error naming the bad field.
+  void validate() const;
+};
+
+}  // namespace vkvio::backend

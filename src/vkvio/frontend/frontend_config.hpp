@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Every frontend parameter, with Basalt's EuRoC defaults (spec A.11, E.1). The JSON reader
+// accepts Basalt's `config.optical_flow_*` names.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace vkvio::frontend {
+
+/// Axis-aligned rectangle in level-0 pixels where nothing is detected or tracked: x ≤ px < x+w.
+struct MaskRect {
+  float x = 0, y = 0, w = 0, h = 0;
+  [[nodiscard]] bool contains(float px, float py) const { return px >= x && px < x + w && py >= y && py < y + h; }
+};
+
+enum class MatchingGuess { SamePixel, ReprojectFixedDepth, ReprojectAverageDepth };
+enum class VulkanVariant { Auto, Subgroup, Shared };
+
+struct FrontendConfig {
+  // Pyramid
+  int pyramid_levels = 3;                   ///< reduced levels (optical_flow_levels); 4 images in all
+  // Detection
+  int detection_grid_size_px = 50;          ///< optical_flow_detection_grid_size
+  int detection_num_points_cell = 1;        ///< k, the points kept per empty cell
+  int detection_max_threshold = 40;         ///< first FAST threshold (8-bit grey levels)
+  int detection_min_threshold = 5;          ///< thresholds halve until below this
+  int detection_border_px = 19;             ///< Basalt's EDGE_THRESHOLD
+  float image_safe_radius_px = 0;           ///< 0 = off; else reject points this far from the centre
+  bool detection_nonoverlap = true;         ///< detect in other cameras' cells cam0 does not see
+  // Tracking
+  int patch_pattern = 51;                   ///< 24, 50, 51 or 52 (spec A.5)
+  int max_iterations = 5;                   ///< Gauss-Newton iterations per level
+  float max_recovered_dist2_px2 = 0.04f;    ///< forward-backward check, level-0 px²
+  // Matching
+  float epipolar_error = 0.005f;            ///< |f0ᵀ E f1| threshold
+  MatchingGuess matching_guess = MatchingGuess::SamePixel;
+  double matching_default_depth_m = 2.0;
+  int skip_frames = 1;                      ///< output every n-th frame
+  // Per-camera masks (index = camera).
+  std::vector<std::vector<MaskRect>> masks;
+  // Execution
+  int num_threads = 0;                      ///< 0 = all cores (TBB), 1 = single thread
+  VulkanVariant vulkan_variant = VulkanVariant::Auto;
+
+  /// Throws vkvio::Error naming the bad field.
+  void validate() const;
+};
+
+}  // namespace vkvio::frontend
