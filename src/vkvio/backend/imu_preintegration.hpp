@@ -5,8 +5,11 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "vkvio/backend/imu_state.hpp"
+#include "vkvio/camera/calibration.hpp"
+#include "vkvio/core/imu_sample.hpp"
 #include "vkvio/core/so3.hpp"
 
 namespace vkvio::backend {
@@ -62,5 +65,31 @@ class ImuPreintegration {
   Mat93 d_delta_d_bg_ = Mat93::Zero();
   Mat93 d_delta_d_ba_ = Mat93::Zero();
 };
+
+/// Discrete-time white-noise variances of one IMU sample (spec B.4): σ_d² = (density·√rate)².
+struct ImuNoise {
+  Eigen::Vector3d accel_var_d = Eigen::Vector3d::Zero();  ///< (m/s²)²
+  Eigen::Vector3d gyro_var_d = Eigen::Vector3d::Zero();   ///< (rad/s)²
+
+  static ImuNoise from_calibration(const camera::ImuCalibration& calib);
+};
+
+/// Preintegrates `samples` (statically calibrated, in time order) from `t0_ns` to `t1_ns` with
+/// Basalt's sample selection (spec B.4): samples with t ≤ t0 are skipped, every sample with
+/// t0 < t ≤ t1 is one step, and if they end before t1 one more step runs to t1 with the values of
+/// the first sample after t1. Throws vkvio::Error when no sample reaches t1 (the IMU must cover
+/// the interval) or when t1 < t0.
+ImuPreintegration integrate_between(const std::vector<ImuSample>& samples, int64_t t0_ns, int64_t t1_ns,
+                                    const Eigen::Vector3d& bias_gyro_lin, const Eigen::Vector3d& bias_accel_lin,
+                                    const ImuNoise& noise);
+
+/// The same on raw samples: each one is corrected by the static calibration `calib` first, and
+/// the noise comes from `calib` too.
+ImuPreintegration integrate_raw_between(const std::vector<ImuSample>& raw_samples, int64_t t0_ns, int64_t t1_ns,
+                                        const Eigen::Vector3d& bias_gyro_lin, const Eigen::Vector3d& bias_accel_lin,
+                                        const camera::ImuCalibration& calib);
+
+/// A raw sample corrected by the static IMU calibration (spec C.4), time unchanged.
+ImuSample calibrate_sample(const camera::ImuCalibration& calib, const ImuSample& raw);
 
 }  // namespace vkvio::backend
