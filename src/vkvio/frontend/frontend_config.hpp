@@ -4,7 +4,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace vkvio::frontend {
@@ -37,7 +39,8 @@ struct FrontendConfig {
   float epipolar_error = 0.005f;            ///< |f0ᵀ E f1| threshold
   MatchingGuess matching_guess = MatchingGuess::SamePixel;
   double matching_default_depth_m = 2.0;
-  int skip_frames = 1;                      ///< output every n-th frame
+  int skip_frames = 1;                      ///< output every n-th frame (the odometry applies it)
+  bool predict_with_imu = true;             ///< optical_flow_predict_with_imu, for the odometry
   // Per-camera masks (index = camera).
   std::vector<std::vector<MaskRect>> masks;
   // Execution
@@ -47,5 +50,18 @@ struct FrontendConfig {
   /// Throws vkvio::Error naming the bad field.
   void validate() const;
 };
+
+/// Reads Basalt's config JSON (top-level "value0" with "config.optical_flow_*" keys; the
+/// Monado-fork keys of spec E.1 too). Keys it does not set keep their defaults; "config.vio_*",
+/// "config.mapper_*" and other sections are ignored. Unknown or unsupported optical_flow keys are
+/// appended to `warnings_out` as one line each, or printed to stderr when it is null. Throws
+/// vkvio::Error naming the file and key for unreadable JSON, wrong types or invalid values.
+FrontendConfig load_frontend_config(const std::filesystem::path& path, std::vector<std::string>* warnings_out = nullptr);
+
+/// The `lite` preset: fewer, stronger points for small devices (FAST min threshold 20, 82 px cells,
+/// 3 Gauss–Newton iterations per level).
+void apply_lite_preset(FrontendConfig& config);
+
+std::string_view matching_guess_name(MatchingGuess guess);  ///< Basalt's names, e.g. "SAME_PIXEL"
 
 }  // namespace vkvio::frontend

@@ -1,0 +1,178 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/frontend/frontend_config.hpp"
+
+#include <fmt/core.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string_view>
+
+#include "vkvio/core/error.hpp"
+#include "vkvio/frontend/patch_pattern.hpp"
+
+namespace vkvio::frontend {
+namespace {
+
+void require(bool ok, std::string_view field, const std::string& message) {
+  if (!ok) throw Error(fmt::format("frontend config: {} {}", field, message));
+}
+
+MatchingGuess matching_guess_from_name(const std::string& name, const std::string& where) {
+  if (name == "SAME_PIXEL") return MatchingGuess::SamePixel;
+  if (name == "REPROJ_FIX_DEPTH") return MatchingGuess::ReprojectFixedDepth;
+  if (name == "REPROJ_AVG_DEPTH") return MatchingGuess::ReprojectAverageDepth;
+  throw Error(fmt::format("{} = \"{}\" is not supported (expected SAME_PIXEL, REPROJ_FIX_DEPTH or REPROJ_AVG_DEPTH)",
+                          where, name));
+}
+
+}  // namespace
+
+std::string_view matching_guess_name(MatchingGuess guess) {
+  switch (guess) {
+    case MatchingGuess::SamePixel: return "SAME_PIXEL";
+    case MatchingGuess::ReprojectFixedDepth: return "REPROJ_FIX_DEPTH";
+    case MatchingGuess::ReprojectAverageDepth: return "REPROJ_AVG_DEPTH";
+  }
+  return "?";
+}
+
+void FrontendConfig::validate() const {
+  require(pyramid_levels >= 0 && pyramid_levels <= 8, "optical_flow_levels",
+          fmt::format("= {} is outside [0, 8]", pyramid_levels));
+  require(detection_grid_size_px >= 8, "optical_flow_detection_grid_size",
+          fmt::format("= {} must be at least 8 px (FAST needs a 3 px margin inside each cell)", detection_grid_size_px));
+  require(detection_num_points_cell >= 1 && detection_num_points_cell <= 1024, "optical_flow_detection_num_points_cell",
+          fmt::format("= {} is outside [1, 1024]", detection_num_points_cell));
+  require(detection_min_threshold >= 1 && detection_min_threshold <= 255, "optical_flow_detection_min_threshold",
+          fmt::format("= {} is outside [1, 255]", detection_min_threshold));
+  require(detection_max_threshold >= detection_min_threshold && detection_max_threshold <= 255,
+          "optical_flow_detection_max_threshold",
+          fmt::format("= {} must be in [min_threshold = {}, 255]", detection_max_threshold, detection_min_threshold));
+  require(detection_border_px >= 0, "detection_border_px", fmt::format("= {} must be >= 0", detection_border_px));
+  require(std::isfinite(image_safe_radius_px) && image_safe_radius_px >= 0, "optical_flow_image_safe_radius",
+          fmt::format("= {} must be >= 0 (0 = off)", image_safe_radius_px));
+  require(find_patch_pattern(patch_pattern) != nullptr, "optical_flow_pattern",
+          fmt::format("= {} is not supported (expected 24, 50, 51 or 52)", patch_pattern));
+  require(max_iterations >= 1 && max_iterations <= 100, "optical_flow_max_iterations",
+          fmt::format("= {} is outside [1, 100]", max_iterations));
+  require(std::isfinite(max_recovered_dist2_px2) && max_recovered_dist2_px2 > 0, "optical_flow_max_recovered_dist2",
+          fmt::format("= {} must be > 0", max_recovered_dist2_px2));
+  require(std::isfinite(epipolar_error) && epipolar_error > 0, "optical_flow_epipolar_error",
+          fmt::format("= {} must be > 0", epipolar_error));
+  require(std::isfinite(matching_default_depth_m) && matching_default_depth_m > 0, "optical_flow_matching_default_depth",
+          fmt::format("= {} m must be > 0", matching_default_depth_m));
+  require(skip_frames >= 1, "optical_flow_skip_frames", fmt::format("= {} must be >= 1", skip_frames));
+  require(num_threads >= 0, "num_threads", fmt::format("= {} must be >= 0 (0 = all cores)", num_threads));
+  for (std::size_t cam = 0; cam < masks.size(); ++cam) {
+    for (std::size_t i = 0; i < masks[cam].size(); ++i) {
+      const MaskRect& m = masks[cam][i];
+      require(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.w) && std::isfinite(m.h) && m.w >= 0 &&
+                  m.h >= 0,
+              fmt::format("masks[{}][{}]", cam, i), fmt::format("= ({}, {}, {}, {}) needs finite x, y and w, h >= 0",
+                                                                m.x, m.y, m.w, m.h));
+    }
+  }
+}
+
+FrontendConfig load_frontend_config(const std::filesystem::path& path, std::vector<std::string>* warnings_out) {
+  const std::string file = path.string();
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("{}: cannot open frontend config", file));
+  nlohmann::json root;
+  try {
+    root = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(fmt::format("{}: not valid JSON ({})", file, e.what()));
+  }
+  if (!root.is_object() || !root.contains("value0") || !root["value0"].is_object()) {
+    throw Error(fmt::format("{}: expected a top-level object \"value0\" holding the \"config.*\" keys (Basalt's layout)",
+                            file));
+  }
+  std::vector<std::string> warnings;
+  FrontendConfig config;
+  constexpr std::string_view kPrefix = "config.optical_flow_";
+  for (const auto& [key, value] : root["value0"].items()) {
+    if (key.rfind(kPrefix, 0) != 0) continue;  // vio_*, mapper_*, ...: not the frontend's
+    const std::string name = key.substr(std::string_view("config.").size());
+    const std::string where = fmt::format("{}: value0.\"{}\"", file, key);
+    auto as_int = [&]() -> int {
+      if (!value.is_number_integer()) throw Error(fmt::format("{} = {} must be an integer", where, value.dump()));
+      return value.get<int>();
+    };
+    auto as_float = [&]() -> double {
+      if (!value.is_number()) throw Error(fmt::format("{} = {} must be a number", where, value.dump()));
+      return value.get<double>();
+    };
+    auto as_bool = [&]() -> bool {
+      if (!value.is_boolean()) throw Error(fmt::format("{} = {} must be true or false", where, value.dump()));
+      return value.get<bool>();
+    };
+    auto as_string = [&]() -> std::string {
+      if (!value.is_string()) throw Error(fmt::format("{} = {} must be a string", where, value.dump()));
+      return value.get<std::string>();
+    };
+    if (name == "optical_flow_type") {
+      const std::string type = as_string();
+      if (type != "frame_to_frame") {
+        throw Error(fmt::format("{} = \"{}\" is not supported (only \"frame_to_frame\")", where, type));
+      }
+    } else if (name == "optical_flow_detection_grid_size") {
+      config.detection_grid_size_px = as_int();
+    } else if (name == "optical_flow_detection_num_points_cell") {
+      config.detection_num_points_cell = as_int();
+    } else if (name == "optical_flow_detection_min_threshold") {
+      config.detection_min_threshold = as_int();
+    } else if (name == "optical_flow_detection_max_threshold") {
+      config.detection_max_threshold = as_int();
+    } else if (name == "optical_flow_detection_nonoverlap") {
+      config.detection_nonoverlap = as_bool();
+    } else if (name == "optical_flow_image_safe_radius") {
+      config.image_safe_radius_px = static_cast<float>(as_float());
+    } else if (name == "optical_flow_max_recovered_dist2") {
+      config.max_recovered_dist2_px2 = static_cast<float>(as_float());
+    } else if (name == "optical_flow_pattern") {
+      config.patch_pattern = as_int();
+    } else if (name == "optical_flow_max_iterations") {
+      config.max_iterations = as_int();
+    } else if (name == "optical_flow_epipolar_error") {
+      config.epipolar_error = static_cast<float>(as_float());
+    } else if (name == "optical_flow_levels") {
+      config.pyramid_levels = as_int();
+    } else if (name == "optical_flow_skip_frames") {
+      config.skip_frames = as_int();
+    } else if (name == "optical_flow_matching_guess_type") {
+      config.matching_guess = matching_guess_from_name(as_string(), where);
+    } else if (name == "optical_flow_matching_default_depth") {
+      config.matching_default_depth_m = as_float();
+    } else if (name == "optical_flow_predict_with_imu") {
+      config.predict_with_imu = as_bool();
+    } else if (name == "optical_flow_recall_enable") {
+      if (as_bool()) warnings.push_back(fmt::format("{} = true: landmark recall is not implemented, ignored", where));
+    } else if (name.rfind("optical_flow_recall_", 0) == 0) {
+      // Parameters of the (unimplemented) recall; meaningless while recall is off.
+    } else {
+      warnings.push_back(fmt::format("{}: unknown optical_flow key, ignored", where));
+    }
+  }
+  try {
+    config.validate();
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", file, e.what()));
+  }
+  if (warnings_out != nullptr) {
+    warnings_out->insert(warnings_out->end(), warnings.begin(), warnings.end());
+  } else {
+    for (const std::string& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+  }
+  return config;
+}
+
+void apply_lite_preset(FrontendConfig& config) {
+  config.detection_min_threshold = 20;
+  config.detection_grid_size_px = 82;
+  config.max_iterations = 3;
+}
+
+}  // namespace vkvio::frontend
