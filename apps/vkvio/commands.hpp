@@ -7,5 +7,6 @@
 namespace vkvio::app {
 
 void register_info_command(CLI::App& app);
+void register_devices_command(CLI::App& app);
 
 }  // namespace vkvio::app

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(vkvio::version()));
   app.require_subcommand(1);
   vkvio::app::register_info_command(app);
+  vkvio::app::register_devices_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

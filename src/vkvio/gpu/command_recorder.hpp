@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <span>
+
+namespace vkvio::gpu {
+
+class Buffer;
+class ComputePipeline;
+class Context;
+class DescriptorSet;
+
+/// A command pool, one primary command buffer and one fence: everything one frame needs to record
+/// its work, submit it once and wait once.
+class CommandRecorder {
+ public:
+  explicit CommandRecorder(const Context& context);
+  CommandRecorder(CommandRecorder&& other) noexcept;
+  CommandRecorder& operator=(CommandRecorder&&) = delete;
+  CommandRecorder(const CommandRecorder&) = delete;
+  CommandRecorder& operator=(const CommandRecorder&) = delete;
+  ~CommandRecorder();
+
+  /// Resets the pool (the previous submission must be finished) and begins recording.
+  void begin();
+  void dispatch(const ComputePipeline& pipeline, const DescriptorSet& set, std::span<const std::byte> push_constants,
+                uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1);
+  template <typename Push>
+  void dispatch(const ComputePipeline& pipeline, const DescriptorSet& set, const Push& push, uint32_t groups_x,
+                uint32_t groups_y = 1, uint32_t groups_z = 1) {
+    dispatch(pipeline, set, std::as_bytes(std::span<const Push>(&push, 1)), groups_x, groups_y, groups_z);
+  }
+  /// Compute writes → later compute reads/writes.
+  void compute_barrier();
+  /// Transfer writes → compute reads (after uploads and fills).
+  void transfer_to_compute_barrier();
+  /// Compute writes → transfer reads (before copying results into a readback buffer).
+  void compute_to_transfer_barrier();
+  /// Transfer and compute writes → host reads (after the last copy into a readback buffer).
+  void to_host_barrier();
+  void copy(const Buffer& source, const Buffer& destination, VkDeviceSize size_bytes, VkDeviceSize source_offset = 0,
+            VkDeviceSize destination_offset = 0);
+  /// Fills `size_bytes` (a multiple of 4) from `offset` with the 32-bit `value`.
+  void fill(const Buffer& buffer, uint32_t value, VkDeviceSize offset = 0, VkDeviceSize size_bytes = VK_WHOLE_SIZE);
+  void end();
+  /// Submits the recorded buffer once; `wait()` blocks on the fence.
+  void submit();
+  void wait();
+  void submit_and_wait() {
+    submit();
+    wait();
+  }
+
+  [[nodiscard]] VkCommandBuffer command_buffer() const { return command_buffer_; }
+
+ private:
+  void memory_barrier(VkPipelineStageFlags source_stage, VkAccessFlags source_access, VkPipelineStageFlags destination_stage,
+                      VkAccessFlags destination_access);
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkCommandBuffer command_buffer_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  bool in_flight_ = false;
+};
+
+}  // namespace vkvio::gpu

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Test-only helpers for Vulkan tests (included by *_test.cpp only): every GPU test runs with the
+// validation layer and skips, with the reason, when the machine has no Vulkan device.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "vkvio/gpu/context.hpp"
+#include "vkvio/gpu/instance.hpp"
+
+namespace vkvio::gpu::test {
+
+/// Why no Vulkan test can run here, or "" when a device exists. Creates the process's instance with
+/// validation on (tests count validation messages), so call it before anything else touches Vulkan.
+inline std::string why_no_vulkan_device() {
+  try {
+    Instance::get(true);
+    if (enumerate_devices().empty()) return "no Vulkan device (is VK_DRIVER_FILES set to lavapipe's ICD?)";
+  } catch (const std::exception& e) {
+    return std::string("Vulkan unavailable: ") + e.what();
+  }
+  return "";
+}
+
+/// The device named by $VKVIO_TEST_DEVICE (index or name substring), else the default choice.
+inline std::unique_ptr<Context> make_test_context() {
+  ContextOptions options;
+  options.validation = true;
+  if (const char* env = std::getenv("VKVIO_TEST_DEVICE"); env != nullptr) options.device = env;
+  return std::make_unique<Context>(options);
+}
+
+}  // namespace vkvio::gpu::test
+
+/// Skips the current test when there is no Vulkan device.
+#define VKVIO_REQUIRE_VULKAN()                                                   \
+  do {                                                                           \
+    const std::string vkvio_why_ = ::vkvio::gpu::test::why_no_vulkan_device();  \
+    if (!vkvio_why_.empty()) GTEST_SKIP() << vkvio_why_;                         \
+  } while (false)
