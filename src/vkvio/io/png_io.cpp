@@ -1,0 +1,267 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/io/png_io.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "vkvio/core/error.hpp"
+
+namespace vkvio::io {
+namespace {
+
+// libpng reports errors by calling a callback that must not return; we longjmp back into the
+// function that called libpng. The functions holding a setjmp keep only trivially destructible
+// locals, so the jump never skips a destructor; buffers live in their callers.
+struct PngErrorState {
+  char message[256] = {};
+};
+
+void on_png_error(png_structp png, png_const_charp message) {
+  auto* state = static_cast<PngErrorState*>(png_get_error_ptr(png));
+  std::snprintf(state->message, sizeof(state->message), "%s", message != nullptr ? message : "unknown error");
+  png_longjmp(png, 1);
+}
+
+void on_png_warning(png_structp /*png*/, png_const_charp /*message*/) {
+  // Warnings (unknown chunks, odd iCCP profiles) do not affect the pixels we read.
+}
+
+struct FileCloser {
+  void operator()(std::FILE* file) const { std::fclose(file); }
+};
+using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
+
+FilePtr open_for_read(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw make_error("{}: image file not found", path.string());
+  if (std::filesystem::is_directory(path, ec)) throw make_error("{}: is a folder, expected a PNG file", path.string());
+  FilePtr file(std::fopen(path.c_str(), "rb"));
+  if (!file) throw make_error("{}: cannot open image file: {}", path.string(), std::strerror(errno));
+  png_byte signature[8] = {};
+  const std::size_t n = std::fread(signature, 1, sizeof(signature), file.get());
+  if (n != sizeof(signature) || png_sig_cmp(signature, 0, sizeof(signature)) != 0) {
+    throw make_error("{}: not a PNG file (bad signature)", path.string());
+  }
+  return file;
+}
+
+/// Owns the libpng read structs.
+class PngReader {
+ public:
+  PngReader() {
+    png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, &errors_, on_png_error, on_png_warning);
+    if (png_ != nullptr) info_ = png_create_info_struct(png_);
+    if (png_ == nullptr || info_ == nullptr) throw Error("libpng: out of memory creating a read struct");
+  }
+  ~PngReader() { png_destroy_read_struct(&png_, &info_, nullptr); }
+  PngReader(const PngReader&) = delete;
+  PngReader& operator=(const PngReader&) = delete;
+
+  png_structp png() const { return png_; }
+  png_infop info() const { return info_; }
+  const char* message() const { return errors_.message; }
+
+ private:
+  PngErrorState errors_;
+  png_structp png_ = nullptr;
+  png_infop info_ = nullptr;
+};
+
+struct DecodedLayout {
+  png_uint_32 width = 0;
+  png_uint_32 height = 0;
+  int channels = 0;
+  int bit_depth = 0;  ///< 8 or 16 after the transformations below
+  std::size_t row_bytes = 0;
+};
+
+/// Reads the header and sets up expansion so every row comes out as 8- or 16-bit samples
+/// (16-bit in host byte order). Returns false on a libpng error.
+bool read_header(png_structp png, png_infop info, std::FILE* file, bool header_only, DecodedLayout* layout) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  png_init_io(png, file);
+  png_set_sig_bytes(png, 8);
+  png_read_info(png, info);
+  layout->width = png_get_image_width(png, info);
+  layout->height = png_get_image_height(png, info);
+  if (header_only) return true;
+  const int color_type = png_get_color_type(png, info);
+  const int bit_depth = png_get_bit_depth(png, info);
+  if (color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (color_type == PNG_COLOR_TYPE_GRAY && bit_depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if ((color_type & PNG_COLOR_MASK_ALPHA) != 0) png_set_strip_alpha(png);
+  if (bit_depth == 16) png_set_swap(png);  // PNG stores 16-bit samples big-endian
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  layout->channels = png_get_channels(png, info);
+  layout->bit_depth = png_get_bit_depth(png, info);
+  layout->row_bytes = png_get_rowbytes(png, info);
+  return true;
+}
+
+bool read_rows(png_structp png, png_infop info, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  png_read_image(png, rows);
+  png_read_end(png, info);
+  return true;
+}
+
+/// Decoded samples of a whole PNG: `channels` interleaved samples of 8 or 16 bits per pixel.
+struct DecodedPng {
+  DecodedLayout layout;
+  std::vector<png_byte> bytes;
+};
+
+DecodedPng decode(const std::filesystem::path& path) {
+  FilePtr file = open_for_read(path);
+  PngReader reader;
+  DecodedPng decoded;
+  if (!read_header(reader.png(), reader.info(), file.get(), false, &decoded.layout)) {
+    throw make_error("{}: cannot decode PNG header: {}", path.string(), reader.message());
+  }
+  const DecodedLayout& layout = decoded.layout;
+  if (layout.bit_depth != 8 && layout.bit_depth != 16) {
+    throw make_error("{}: unsupported PNG bit depth {} (expected 8 or 16)", path.string(), layout.bit_depth);
+  }
+  if (layout.width == 0 || layout.height == 0 || layout.width > (1u << 16) || layout.height > (1u << 16)) {
+    throw make_error("{}: unsupported PNG size {}x{}", path.string(), layout.width, layout.height);
+  }
+  decoded.bytes.resize(layout.row_bytes * layout.height);
+  std::vector<png_bytep> rows(layout.height);
+  for (png_uint_32 y = 0; y < layout.height; ++y) rows[y] = decoded.bytes.data() + y * layout.row_bytes;
+  if (!read_rows(reader.png(), reader.info(), rows.data())) {
+    throw make_error("{}: cannot decode PNG (corrupt or truncated): {}", path.string(), reader.message());
+  }
+  return decoded;
+}
+
+/// Owns the libpng write structs.
+class PngWriter {
+ public:
+  PngWriter() {
+    png_ = png_create_write_struct(PNG_LIBPNG_VER_STRING, &errors_, on_png_error, on_png_warning);
+    if (png_ != nullptr) info_ = png_create_info_struct(png_);
+    if (png_ == nullptr || info_ == nullptr) throw Error("libpng: out of memory creating a write struct");
+  }
+  ~PngWriter() { png_destroy_write_struct(&png_, &info_); }
+  PngWriter(const PngWriter&) = delete;
+  PngWriter& operator=(const PngWriter&) = delete;
+
+  png_structp png() const { return png_; }
+  png_infop info() const { return info_; }
+  const char* message() const { return errors_.message; }
+
+ private:
+  PngErrorState errors_;
+  png_structp png_ = nullptr;
+  png_infop info_ = nullptr;
+};
+
+bool write_rows(png_structp png, png_infop info, std::FILE* file, png_uint_32 width, png_uint_32 height,
+                int bit_depth, int color_type, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  png_init_io(png, file);
+  png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  if (bit_depth == 16) png_set_swap(png);
+  png_write_image(png, rows);
+  png_write_end(png, info);
+  return true;
+}
+
+void write_any(const std::filesystem::path& path, int width, int height, int bit_depth, int color_type,
+               const uint8_t* pixels, std::size_t row_bytes) {
+  if (width <= 0 || height <= 0) throw make_error("{}: cannot write an empty {}x{} image", path.string(), width, height);
+  FilePtr file(std::fopen(path.c_str(), "wb"));
+  if (!file) throw make_error("{}: cannot open for writing: {}", path.string(), std::strerror(errno));
+  PngWriter writer;
+  std::vector<png_bytep> rows(static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    // libpng's row pointers are non-const but it does not modify rows when writing.
+    rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(pixels + static_cast<std::size_t>(y) * row_bytes);
+  }
+  if (!write_rows(writer.png(), writer.info(), file.get(), static_cast<png_uint_32>(width),
+                  static_cast<png_uint_32>(height), bit_depth, color_type, rows.data())) {
+    throw make_error("{}: cannot write PNG: {}", path.string(), writer.message());
+  }
+  if (std::fflush(file.get()) != 0) throw make_error("{}: cannot write PNG: {}", path.string(), std::strerror(errno));
+}
+
+}  // namespace
+
+Image16 read_png_as_u16(const std::filesystem::path& path) {
+  const DecodedPng decoded = decode(path);
+  const DecodedLayout& layout = decoded.layout;
+  Image16 image(static_cast<int>(layout.width), static_cast<int>(layout.height));
+  const auto channels = static_cast<std::size_t>(layout.channels);
+  for (png_uint_32 y = 0; y < layout.height; ++y) {
+    const png_byte* row = decoded.bytes.data() + y * layout.row_bytes;
+    uint16_t* out = image.data() + static_cast<std::size_t>(y) * layout.width;
+    if (layout.bit_depth == 8) {
+      for (png_uint_32 x = 0; x < layout.width; ++x) out[x] = static_cast<uint16_t>(row[x * channels] << 8);
+    } else {
+      for (png_uint_32 x = 0; x < layout.width; ++x) std::memcpy(&out[x], row + 2 * x * channels, 2);
+    }
+  }
+  return image;
+}
+
+Image8 read_png_u8(const std::filesystem::path& path) {
+  const DecodedPng decoded = decode(path);
+  const DecodedLayout& layout = decoded.layout;
+  Image8 image(static_cast<int>(layout.width), static_cast<int>(layout.height));
+  const auto channels = static_cast<std::size_t>(layout.channels);
+  for (png_uint_32 y = 0; y < layout.height; ++y) {
+    const png_byte* row = decoded.bytes.data() + y * layout.row_bytes;
+    uint8_t* out = image.data() + static_cast<std::size_t>(y) * layout.width;
+    if (layout.bit_depth == 8) {
+      for (png_uint_32 x = 0; x < layout.width; ++x) out[x] = row[x * channels];
+    } else {
+      for (png_uint_32 x = 0; x < layout.width; ++x) {
+        uint16_t value = 0;
+        std::memcpy(&value, row + 2 * x * channels, 2);
+        out[x] = static_cast<uint8_t>(value >> 8);
+      }
+    }
+  }
+  return image;
+}
+
+PngSize read_png_size(const std::filesystem::path& path) {
+  FilePtr file = open_for_read(path);
+  PngReader reader;
+  DecodedLayout layout;
+  if (!read_header(reader.png(), reader.info(), file.get(), true, &layout)) {
+    throw make_error("{}: cannot decode PNG header: {}", path.string(), reader.message());
+  }
+  return {static_cast<int>(layout.width), static_cast<int>(layout.height)};
+}
+
+void write_png(const std::filesystem::path& path, const Image8& image) {
+  write_any(path, image.width(), image.height(), 8, PNG_COLOR_TYPE_GRAY, image.data(),
+            static_cast<std::size_t>(image.width()));
+}
+
+void write_png_u16(const std::filesystem::path& path, const Image16& image) {
+  write_any(path, image.width(), image.height(), 16, PNG_COLOR_TYPE_GRAY,
+            reinterpret_cast<const uint8_t*>(image.data()), static_cast<std::size_t>(image.width()) * 2);
+}
+
+void write_png_rgb(const std::filesystem::path& path, int width, int height, const std::vector<uint8_t>& rgb) {
+  const std::size_t expected = static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0)) * 3;
+  if (rgb.size() != expected) {
+    throw make_error("{}: RGB buffer has {} bytes, expected 3 x {} x {} = {}", path.string(), rgb.size(), width,
+                     height, expected);
+  }
+  write_any(path, width, height, 8, PNG_COLOR_TYPE_RGB, rgb.data(), static_cast<std::size_t>(width) * 3);
+}
+
+}  // namespace vkvio::io
