@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/frontend/vulkan/pyramid_pass.hpp"
+
+#include <gtest/gtest.h>
+
+#include "vkvio/frontend/vulkan/vulkan_test_support.hpp"
+
+namespace vkvio::frontend::vulkan {
+namespace {
+
+// Independent spec-A.3 oracle (written from the formula, not from either implementation).
+int reflect(int i, int n) {
+  if (n <= 1) return 0;
+  while (i < 0 || i >= n) i = i < 0 ? -i : 2 * (n - 1) - i;
+  return i;
+}
+Image16 reduce_by_formula(const Image16& src) {
+  const int w[5] = {1, 4, 6, 4, 1};
+  Image16 dst(src.width() >> 1, src.height() >> 1);
+  for (int r = 0; r < dst.height(); ++r) {
+    for (int c = 0; c < dst.width(); ++c) {
+      uint32_t sum = 0;
+      for (int j = -2; j <= 2; ++j) {
+        for (int i = -2; i <= 2; ++i) {
+          sum += static_cast<uint32_t>(w[i + 2] * w[j + 2]) *
+                 src(reflect(2 * c + i, src.width()), reflect(2 * r + j, src.height()));
+        }
+      }
+      dst(c, r) = static_cast<uint16_t>((sum + 128) >> 8);
+    }
+  }
+  return dst;
+}
+
+void expect_bit_exact(const std::vector<Image16>& gpu, const Image16& level0, const char* what) {
+  Image16 expected = level0;
+  for (std::size_t l = 0; l < gpu.size(); ++l) {
+    if (l > 0) expected = reduce_by_formula(expected);
+    ASSERT_EQ(gpu[l].width(), expected.width()) << what << " level " << l;
+    ASSERT_EQ(gpu[l].height(), expected.height()) << what << " level " << l;
+    for (int y = 0; y < expected.height(); ++y) {
+      for (int x = 0; x < expected.width(); ++x) {
+        ASSERT_EQ(gpu[l](x, y), expected(x, y)) << what << " level " << l << " first bad pixel (" << x << ", " << y << ")";
+      }
+    }
+  }
+}
+
+struct TileShape {
+  uint32_t width;
+  uint32_t height;
+};
+
+class PyramidPassTest : public ::testing::TestWithParam<TileShape> {};
+
+TEST_P(PyramidPassTest, RandomImagesOfOddSizesAreBitExactOnAllLevels) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  const std::vector<Image16> images = {test::random_textured_image(751, 479, 1), test::random_textured_image(64, 40, 2),
+                                       test::random_textured_image(37, 23, 3), test::random_textured_image(9, 9, 4)};
+  const auto pyramids = test::gpu_pyramids(*context, images, 4, GetParam().width, GetParam().height);
+  for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], "random");
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(TileShapes, PyramidPassTest,
+                         ::testing::Values(TileShape{8, 8}, TileShape{4, 16}, TileShape{32, 8}, TileShape{16, 1}));
+
+TEST(PyramidPass, RealEurocAndKittiStereoFramesAreBitExact) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  const std::vector<Image16> images = {test::euroc_frame(0, 0), test::euroc_frame(1, 0), test::kitti_frame(0, 5),
+                                       test::kitti_frame(1, 5)};
+  const uint32_t s = context->info().subgroup_size;
+  const auto pyramids = test::gpu_pyramids(*context, images, 4, s, 8);
+  for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], c < 2 ? "euroc" : "kitti");
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
+}  // namespace
+}  // namespace vkvio::frontend::vulkan

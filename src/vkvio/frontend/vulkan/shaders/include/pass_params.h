@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Push-constant structs shared by the GLSL passes and their C++ recorders: defined once here, with
+// the C++ side checking the sizes (32-bit scalars and arrays only, so std430 and C++ agree).
+// A shader declares `layout(push_constant) uniform Push { XxxParams params; };`.
+#ifndef VKVIO_PASS_PARAMS_H
+#define VKVIO_PASS_PARAMS_H
+
+#ifdef __cplusplus
+#include <cstdint>
+namespace vkvio::frontend::vulkan {
+using uint = uint32_t;
+#endif
+
+/// One pyramid reduction step: level l+1 (dst) from level l (src), both in the same atlas buffer.
+struct PyramidParams {
+  uint src_offset;  ///< element offset of the source level in the atlas
+  uint src_width;
+  uint src_height;
+  uint dst_offset;
+  uint dst_width;
+  uint dst_height;
+};
+
+/// Grid FAST detection on level 0 of one camera.
+struct DetectParams {
+  uint image_offset;    ///< element offset of level 0 in the atlas
+  uint width;
+  uint height;
+  uint x_start;         ///< grid origin (Basalt: (w mod C) / 2)
+  uint y_start;
+  uint rows;            ///< cells per column; cell index = column * rows + row
+  uint num_cells;
+  uint min_threshold;   ///< the last FAST threshold of the sequence
+  uint border_px;
+  uint num_masks;
+  uint mask_offset;     ///< first mask rect of this camera in the mask buffer
+  uint occupancy_offset;  ///< first cell of this camera in the occupancy buffer
+  uint output_offset;   ///< first detection slot of this camera
+  float safe_radius_px;   ///< 0 = off
+};
+
+/// KLT tracking (temporal and cross-camera) of a list of points.
+struct TrackParams {
+  uint ref_offsets[4];  ///< element offsets of the reference pyramid levels 0..3 in the ref atlas
+  uint tgt_offsets[4];  ///< same for the target pyramid
+  uint width0;          ///< level-0 size (every level is (w0 >> l) × (h0 >> l))
+  uint height0;
+  uint tgt_width0;
+  uint tgt_height0;
+  uint num_points;
+  uint top_level;       ///< coarsest level used
+  uint max_iterations;
+  uint input_mode;      ///< 0: TrackInput list; 1: detection slots (ref = guess = detected pixel)
+  uint input_offset;    ///< first input element
+  uint output_offset;   ///< first output element
+  uint mark_occupancy;  ///< 1: accepted points mark their detection cell (camera 0 before detection)
+  uint occupancy_offset;
+  uint grid_x_start;
+  uint grid_y_start;
+  uint grid_cell_px;
+  uint grid_cols;
+  uint grid_rows;
+  float max_recovered_dist2;
+};
+
+#ifdef __cplusplus
+}  // namespace vkvio::frontend::vulkan
+#endif
+
+#endif

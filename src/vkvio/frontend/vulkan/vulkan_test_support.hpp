@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Test-only helpers of the Vulkan frontend's parity tests: test images (random textured and the real
+// frames in ../shared/data) and a GPU pyramid builder that reads every level back.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <vector>
+
+#include "test_data.hpp"
+#include "vkvio/core/image.hpp"
+#include "vkvio/frontend/vulkan/pyramid_atlas.hpp"
+#include "vkvio/frontend/vulkan/pyramid_pass.hpp"
+#include "vkvio/gpu/gpu_test_support.hpp"
+#include "vkvio/io/png_io.hpp"
+
+namespace vkvio::frontend::vulkan::test {
+
+/// A textured random image: smoothed noise plus bright and dark rectangles (FAST corners), full 16-bit
+/// range so the low byte matters for the pyramid and the high byte for FAST.
+inline Image16 random_textured_image(int width, int height, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> noise(0, 65535);
+  Image16 image(width, height);
+  std::vector<float> raw(static_cast<std::size_t>(width) * height);
+  for (auto& v : raw) v = static_cast<float>(noise(rng));
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      // 3-tap box along x keeps texture but makes gradients trackable.
+      const float a = raw[static_cast<std::size_t>(y) * width + std::max(0, x - 1)];
+      const float b = raw[static_cast<std::size_t>(y) * width + x];
+      const float c = raw[static_cast<std::size_t>(y) * width + std::min(width - 1, x + 1)];
+      image(x, y) = static_cast<uint16_t>((a + b + c) / 3.0f);
+    }
+  }
+  std::uniform_int_distribution<int> px(0, std::max(0, width - 1));
+  std::uniform_int_distribution<int> py(0, std::max(0, height - 1));
+  std::uniform_int_distribution<int> size(3, 25);
+  const int rects = width * height / 400;
+  for (int i = 0; i < rects; ++i) {
+    const int x0 = px(rng), y0 = py(rng), w = size(rng), h = size(rng);
+    const uint16_t value = static_cast<uint16_t>(noise(rng) < 32768 ? noise(rng) / 8 : 65535 - noise(rng) / 8);
+    for (int y = y0; y < std::min(height, y0 + h); ++y) {
+      for (int x = x0; x < std::min(width, x0 + w); ++x) image(x, y) = value;
+    }
+  }
+  return image;
+}
+
+/// The sorted PNG files of one camera folder.
+inline std::vector<std::filesystem::path> png_files(const std::filesystem::path& folder) {
+  std::vector<std::filesystem::path> files;
+  if (!std::filesystem::is_directory(folder)) return files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() == ".png") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+inline std::filesystem::path euroc_camera_dir(int camera) {
+  return vkvio::test::shared_data_dir() / "euroc_v101_first95" / "mav0" / (camera == 0 ? "cam0" : "cam1") / "data";
+}
+inline std::filesystem::path kitti_camera_dir(int camera) {
+  return vkvio::test::shared_data_dir() / "kitti_raw_0001" / (camera == 0 ? "image_00" : "image_01") / "data";
+}
+inline Image16 euroc_frame(int camera, int index) { return io::read_png_as_u16(png_files(euroc_camera_dir(camera)).at(static_cast<std::size_t>(index))); }
+inline Image16 kitti_frame(int camera, int index) { return io::read_png_as_u16(png_files(kitti_camera_dir(camera)).at(static_cast<std::size_t>(index))); }
+
+/// Builds pyramids of several images on the GPU (one atlas, one submit) and reads every level back.
+inline std::vector<std::vector<Image16>> gpu_pyramids(const gpu::Context& context, const std::vector<Image16>& images,
+                                                      int num_levels, uint32_t tile_width, uint32_t tile_height) {
+  std::vector<std::pair<int, int>> sizes;
+  for (const auto& image : images) sizes.emplace_back(image.width(), image.height());
+  const PyramidAtlas layout(sizes, num_levels);
+  gpu::Buffer atlas(context, layout.total_bytes(), gpu::MemoryDomain::DeviceLocal, "atlas");
+  gpu::Buffer upload(context, layout.level0_upload_bytes(), gpu::MemoryDomain::Upload, "upload");
+  gpu::Buffer readback(context, layout.total_bytes(), gpu::MemoryDomain::Readback, "readback");
+  PyramidPass pass(context, tile_width, tile_height);
+  const gpu::DescriptorSet set = pass.make_set(atlas);
+  gpu::CommandRecorder recorder(context);
+  recorder.begin();
+  recorder.fill(atlas, 0);
+  recorder.transfer_to_compute_barrier();
+  for (std::size_t c = 0; c < images.size(); ++c) {
+    const auto bytes = images[c].size() * sizeof(uint16_t);
+    std::memcpy(upload.mapped().data() + layout.level0_upload_offset_bytes(static_cast<int>(c)), images[c].data(), bytes);
+    recorder.copy(upload, atlas, bytes, layout.level0_upload_offset_bytes(static_cast<int>(c)),
+                  uint64_t{layout.level_offset(static_cast<int>(c), 0)} * 2);
+  }
+  recorder.transfer_to_compute_barrier();
+  pass.record(recorder, set, layout);
+  recorder.compute_to_transfer_barrier();
+  recorder.copy(atlas, readback, layout.total_bytes());
+  recorder.to_host_barrier();
+  recorder.end();
+  recorder.submit_and_wait();
+  readback.invalidate();
+  const auto* data = readback.mapped_as<const uint16_t>().data();
+  std::vector<std::vector<Image16>> out(images.size());
+  for (int c = 0; c < static_cast<int>(images.size()); ++c) {
+    for (int l = 0; l < num_levels; ++l) {
+      Image16 level(layout.width(c, l), layout.height(c, l));
+      std::memcpy(level.data(), data + layout.level_offset(c, l), level.size() * sizeof(uint16_t));
+      out[static_cast<std::size_t>(c)].push_back(std::move(level));
+    }
+  }
+  return out;
+}
+
+}  // namespace vkvio::frontend::vulkan::test
