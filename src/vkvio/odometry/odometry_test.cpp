@@ -1,0 +1,382 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The pipeline's plumbing with a scripted frontend and estimator: ordering, threads, bad input.
+#include "vkvio/odometry/odometry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "vkvio/core/error.hpp"
+
+namespace vkvio::odometry {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+constexpr int64_t kFramePeriodNs = 50'000'000;  // 20 Hz
+constexpr int64_t kImuPeriodNs = 5'000'000;     // 200 Hz
+
+/// One keypoint per camera, id = frame index; remembers what it was given.
+class ScriptedFrontend final : public frontend::Frontend {
+ public:
+  struct Shared {
+    std::mutex mutex;
+    std::vector<bool> got_prediction;
+    std::vector<std::size_t> featureless_frames;  ///< frames returned without keypoints
+    std::size_t throw_at_frame = SIZE_MAX;
+    int sleep_ms = 0;
+  };
+  explicit ScriptedFrontend(std::shared_ptr<Shared> shared) : shared_(std::move(shared)) {}
+
+  FrameObservations process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) override {
+    std::lock_guard lock(shared_->mutex);
+    if (shared_->sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(shared_->sleep_ms));
+    if (frames.frame_index == shared_->throw_at_frame) throw Error("frontend: image 3 has the wrong size");
+    shared_->got_prediction.push_back(predicted_px != nullptr);
+    FrameObservations obs;
+    obs.t_ns = frames.t_ns;
+    obs.frame_index = frames.frame_index;
+    obs.cams.resize(frames.images.size());
+    const bool featureless = std::find(shared_->featureless_frames.begin(), shared_->featureless_frames.end(),
+                                       frames.frame_index) != shared_->featureless_frames.end();
+    if (!featureless) {
+      for (auto& cam : obs.cams) cam.push_back({frames.frame_index, Eigen::Vector2f(1, 2), 0});
+    }
+    times_.total_ms = 1.0;
+    return obs;
+  }
+  [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
+  [[nodiscard]] std::string name() const override { return "scripted"; }
+
+ private:
+  std::shared_ptr<Shared> shared_;
+  FrontendStageTimes times_;
+};
+
+/// Integrates accel.x twice with the samples it got (a deterministic function of the IMU and its
+/// order) and insists on Basalt's input contract: IMU in time order and reaching each frame.
+class ScriptedEstimator final : public backend::VioEstimator {
+ public:
+  struct Shared {
+    std::atomic<int> instances{0};
+    std::atomic<int> frames{0};
+    std::vector<int64_t> fail_at_t_ns;
+    int sleep_ms = 0;
+  };
+  explicit ScriptedEstimator(std::shared_ptr<Shared> shared) : shared_(std::move(shared)) { ++shared_->instances; }
+
+  void add_imu(const ImuSample& raw) override {
+    if (raw.t_ns <= last_imu_t_ns_) throw Error("IMU out of order");
+    if (!raw.accel_m_s2.allFinite()) throw Error("non-finite IMU");
+    imu_.push_back(raw);
+    last_imu_t_ns_ = raw.t_ns;
+  }
+  std::optional<backend::PoseEstimate> add_frame(const FrameObservations& observations) override {
+    if (last_imu_t_ns_ < observations.t_ns) throw Error("IMU does not reach the frame");
+    for (int64_t t : shared_->fail_at_t_ns) {
+      if (t == observations.t_ns) throw Error("numerical failure");
+    }
+    ++shared_->frames;
+    if (shared_->sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(shared_->sleep_ms));
+    if (!initialised_) {  // like Basalt, the first frame only initialises
+      initialised_ = true;
+      return std::nullopt;
+    }
+    backend::PoseEstimate pose;
+    pose.t_ns = observations.t_ns;
+    // Uses the samples up to the frame only: the pipeline may already have delivered later ones.
+    double velocity = 0, position = 0;
+    for (std::size_t k = 1; k < imu_.size() && imu_[k].t_ns <= observations.t_ns; ++k) {
+      const double dt = (imu_[k].t_ns - imu_[k - 1].t_ns) * 1e-9;
+      velocity += imu_[k].accel_m_s2.x() * dt;
+      position += velocity * dt;
+    }
+    pose.T_world_imu.translation() = Vec3(position, static_cast<double>(observations.cams[0].size()), 0);
+    pose.num_landmarks = 7;
+    pose.is_keyframe = observations.frame_index % 5 == 0;
+    return pose;
+  }
+  [[nodiscard]] KeypointsPerCamera predict_keypoints(const FrameObservations& last, int64_t) const override {
+    KeypointsPerCamera kp(last.cams.size());
+    if (initialised_) {
+      for (std::size_t c = 0; c < last.cams.size(); ++c) kp[c] = last.cams[c];
+    }
+    return kp;
+  }
+  [[nodiscard]] double average_depth_m() const override { return 2.0; }
+
+ private:
+  std::shared_ptr<Shared> shared_;
+  int64_t last_imu_t_ns_ = INT64_MIN;
+  std::vector<ImuSample> imu_;
+  bool initialised_ = false;
+};
+
+FrameSet make_frames(std::size_t index, int num_cams = 2) {
+  FrameSet frames;
+  frames.frame_index = index;
+  frames.t_ns = 1'000'000'000 + static_cast<int64_t>(index) * kFramePeriodNs;
+  for (int c = 0; c < num_cams; ++c) frames.images.emplace_back(8, 8);
+  return frames;
+}
+
+ImuSample make_imu(int64_t t_ns) {
+  const double t = t_ns * 1e-9;
+  return {t_ns, Vec3(0.1, 0, 0), Vec3(std::sin(3 * t), 0.2, 9.81)};
+}
+
+struct Harness {
+  std::shared_ptr<ScriptedFrontend::Shared> fe = std::make_shared<ScriptedFrontend::Shared>();
+  std::shared_ptr<ScriptedEstimator::Shared> be = std::make_shared<ScriptedEstimator::Shared>();
+  std::shared_ptr<std::vector<std::string>> warnings = std::make_shared<std::vector<std::string>>();
+  std::shared_ptr<std::mutex> warnings_mutex = std::make_shared<std::mutex>();
+  OdometryConfig config;
+
+  Harness(bool synchronous) {
+    config.synchronous = synchronous;
+    config.on_warning = [w = warnings, m = warnings_mutex](const std::string& line) {
+      std::lock_guard lock(*m);
+      w->push_back(line);
+    };
+  }
+  std::unique_ptr<Odometry> make() {
+    return std::make_unique<Odometry>(config, std::make_unique<ScriptedFrontend>(fe),
+                                      [be = be] { return std::make_unique<ScriptedEstimator>(be); });
+  }
+  bool warned(const std::string& needle) const {
+    std::lock_guard lock(*warnings_mutex);
+    for (const auto& w : *warnings) {
+      if (w.find(needle) != std::string::npos) return true;
+    }
+    return false;
+  }
+};
+
+/// Plays `num_frames` frames with the IMU pushed up to the first sample at or after each frame
+/// (the contract) and returns every result.
+std::vector<FrameResult> play(Odometry& odo, std::size_t num_frames, std::vector<ImuSample> imu,
+                              const std::function<void(FrameSet&)>& edit = {}) {
+  std::size_t next_imu = 0;
+  for (std::size_t i = 0; i < num_frames; ++i) {
+    FrameSet frames = make_frames(i);
+    while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t_ns < frames.t_ns)) {
+      odo.push_imu(imu[next_imu++]);
+    }
+    if (edit) edit(frames);
+    odo.push_frame_set(std::move(frames));
+  }
+  odo.finish();
+  return odo.take_results();
+}
+
+std::vector<ImuSample> regular_imu(int64_t t0_ns, int64_t t1_ns, int64_t period_ns = kImuPeriodNs) {
+  std::vector<ImuSample> imu;
+  for (int64_t t = t0_ns; t <= t1_ns; t += period_ns) imu.push_back(make_imu(t));
+  return imu;
+}
+
+const int64_t kStart = 1'000'000'000 - 20'000'000;
+const int64_t kEnd = 1'000'000'000 + 40 * kFramePeriodNs;
+
+TEST(Odometry, ThreadedAndSynchronousGiveTheSameResultsInFrameOrder) {
+  std::vector<std::vector<FrameResult>> runs;
+  for (const bool sync : {true, false, true}) {
+    Harness h(sync);
+    auto odo = h.make();
+    runs.push_back(play(*odo, 30, regular_imu(kStart, kEnd)));
+    EXPECT_TRUE(h.warnings->empty()) << h.warnings->front();
+    EXPECT_EQ(odo->health().state, HealthState::Tracking);
+  }
+  for (const auto& results : runs) {
+    ASSERT_EQ(results.size(), 30u);
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      EXPECT_EQ(results[i].frame_index, i);
+      EXPECT_EQ(results[i].status, FrameStatus::Processed);
+      EXPECT_EQ(results[i].pose.has_value(), i > 0);
+      EXPECT_EQ(results[i].tracked_points, (std::vector<std::size_t>{1, 1}));
+      EXPECT_GE(results[i].end_to_end_ms, results[i].backend_ms);
+    }
+  }
+  // The scripted estimator's pose is a function of the IMU it received, in its order: equal bit
+  // for bit means every sample arrived, once, in order, before its frame, in both modes.
+  for (std::size_t i = 1; i < 30; ++i) {
+    EXPECT_EQ(runs[0][i].pose->T_world_imu.translation(), runs[1][i].pose->T_world_imu.translation());
+    EXPECT_EQ(runs[0][i].pose->T_world_imu.translation(), runs[2][i].pose->T_world_imu.translation());
+    EXPECT_EQ(runs[0][i].is_keyframe, i % 5 == 0);
+    EXPECT_EQ(runs[0][i].num_landmarks, 7);
+  }
+}
+
+TEST(Odometry, SynchronousModeHandsPredictionsToTheFrontendUnlessSwitchedOff) {
+  for (const bool predict : {true, false}) {
+    Harness h(true);
+    h.config.predict_keypoints = predict;
+    auto odo = h.make();
+    const auto results = play(*odo, 10, regular_imu(kStart, kEnd));
+    ASSERT_EQ(h.fe->got_prediction.size(), 10u);
+    // Frame 0 has no previous frame (and the estimator nothing to predict with).
+    for (std::size_t i = 0; i < 10; ++i) {
+      EXPECT_EQ(h.fe->got_prediction[i], predict && i >= 1) << i;
+      EXPECT_EQ(results[i].used_prediction, predict && i >= 1) << i;
+    }
+  }
+}
+
+TEST(Odometry, ThreadedModeUsesPredictionsWhenTheBackendKeepsUp) {
+  Harness h(false);
+  h.fe->sleep_ms = 5;  // a frontend slower than the scripted backend: predictions arrive in time
+  auto odo = h.make();
+  const auto results = play(*odo, 20, regular_imu(kStart, kEnd));
+  int used = 0;
+  for (const auto& r : results) used += r.used_prediction ? 1 : 0;
+  EXPECT_GT(used, 0);
+}
+
+TEST(Odometry, ImuFarAheadOfTheFramesDoesNotDeadlock) {
+  // 2 kHz IMU pushed one second ahead: 2000 samples > the IMU queue's 300, while the frontend is
+  // slow. The backend drains IMU while it waits for frames, so this finishes.
+  Harness h(false);
+  h.fe->sleep_ms = 2;
+  auto odo = h.make();
+  const auto imu = regular_imu(kStart, kEnd + 1'000'000'000, 500'000);
+  std::size_t next_imu = 0;
+  for (std::size_t i = 0; i < 20; ++i) {
+    FrameSet frames = make_frames(i);
+    while (next_imu < imu.size() && imu[next_imu].t_ns < frames.t_ns + 1'000'000'000) odo->push_imu(imu[next_imu++]);
+    odo->push_frame_set(std::move(frames));
+  }
+  odo->finish();
+  EXPECT_EQ(odo->take_results().size(), 20u);
+}
+
+TEST(Odometry, NonFiniteAndOutOfOrderImuSamplesAreRejectedWithTheirIndexAndTime) {
+  for (const bool sync : {true, false}) {
+    Harness h(sync);
+    auto odo = h.make();
+    auto imu = regular_imu(kStart, kEnd);
+    imu[17].accel_m_s2.y() = NAN;
+    const int64_t bad_t = imu[17].t_ns;
+    imu.insert(imu.begin() + 30, imu[25]);  // a repeated, older sample
+    const auto results = play(*odo, 20, imu);
+    EXPECT_TRUE(h.warned(fmt::format("IMU sample #17 (t_ns {}) is not finite", bad_t)));
+    EXPECT_TRUE(h.warned(fmt::format("IMU sample #30 (t_ns {}) is not after the previous sample", imu[30].t_ns)));
+    EXPECT_EQ(odo->num_rejected_imu_samples(), 2u);
+    for (std::size_t i = 1; i < results.size(); ++i) EXPECT_TRUE(results[i].pose.has_value());
+  }
+}
+
+TEST(Odometry, AnImuGapIsReportedAndBridged) {
+  Harness h(true);
+  auto odo = h.make();
+  // No IMU for 1 s between frames 5 and 25.
+  std::vector<ImuSample> imu;
+  for (const auto& s : regular_imu(kStart, kEnd)) {
+    if (s.t_ns <= make_frames(5).t_ns || s.t_ns >= make_frames(5).t_ns + 1'000'000'000) imu.push_back(s);
+  }
+  const auto results = play(*odo, 40, imu);
+  EXPECT_TRUE(h.warned("IMU gap of 1.000 s"));
+  ASSERT_EQ(results.size(), 40u);
+  for (std::size_t i = 1; i < results.size(); ++i) EXPECT_TRUE(results[i].pose.has_value()) << i;
+}
+
+TEST(Odometry, FramesWithoutFeaturesAndMissingImagesDoNotStopIt) {
+  for (const bool sync : {true, false}) {
+    Harness h(sync);
+    h.fe->featureless_frames = {3, 4};
+    auto odo = h.make();
+    const auto results = play(*odo, 12, regular_imu(kStart, kEnd), [](FrameSet& f) {
+      if (f.frame_index == 7) f.images[1] = Image16();  // a dropped camera-1 image
+    });
+    ASSERT_EQ(results.size(), 12u);
+    EXPECT_EQ(results[3].status, FrameStatus::Processed);
+    EXPECT_EQ(results[3].tracked_points, (std::vector<std::size_t>{0, 0}));
+    EXPECT_TRUE(results[3].pose.has_value());
+    EXPECT_EQ(results[7].status, FrameStatus::DroppedMissingImage);
+    EXPECT_FALSE(results[7].pose.has_value());
+    EXPECT_TRUE(h.warned("frame #7"));
+    EXPECT_TRUE(h.warned("camera 1 has no image"));
+    EXPECT_TRUE(results[8].pose.has_value());
+    EXPECT_EQ(h.be->frames.load(), 11);
+  }
+}
+
+TEST(Odometry, AFailingEstimatorIsResetAndStartsAgain) {
+  for (const bool sync : {true, false}) {
+    Harness h(sync);
+    h.be->fail_at_t_ns = {make_frames(6).t_ns};
+    auto odo = h.make();
+    const auto results = play(*odo, 15, regular_imu(kStart, kEnd));
+    EXPECT_EQ(h.be->instances.load(), 2);
+    EXPECT_EQ(results[6].status, FrameStatus::BackendFailed);
+    EXPECT_TRUE(h.warned("frame #6"));
+    EXPECT_FALSE(results[7].pose.has_value());  // the new estimator initialises on frame 7
+    EXPECT_TRUE(results[8].pose.has_value());
+    EXPECT_EQ(odo->health().state, HealthState::Tracking);
+  }
+}
+
+TEST(Odometry, FramesBeyondTheImuAreDropped) {
+  for (const bool sync : {true, false}) {
+    Harness h(sync);
+    auto odo = h.make();
+    const auto results = play(*odo, 10, regular_imu(kStart, make_frames(6).t_ns));
+    EXPECT_TRUE(results[6].pose.has_value());
+    EXPECT_EQ(results[7].status, FrameStatus::DroppedNoImu);
+    EXPECT_EQ(results[9].status, FrameStatus::DroppedNoImu);
+    EXPECT_TRUE(h.warned("the IMU ends before it"));
+  }
+}
+
+TEST(Odometry, FramesOutOfOrderAreDropped) {
+  Harness h(true);
+  auto odo = h.make();
+  const auto results = play(*odo, 6, regular_imu(kStart, kEnd), [](FrameSet& f) {
+    if (f.frame_index == 4) f.t_ns -= 2 * kFramePeriodNs;
+  });
+  EXPECT_EQ(results[4].status, FrameStatus::DroppedOutOfOrder);
+  EXPECT_EQ(results[5].status, FrameStatus::Processed);
+}
+
+TEST(Odometry, SkipFramesSendsEveryNthFrameToTheBackend) {
+  Harness h(true);
+  h.config.skip_frames = 3;
+  auto odo = h.make();
+  const auto results = play(*odo, 9, regular_imu(kStart, kEnd));
+  for (std::size_t i = 0; i < 9; ++i) {
+    EXPECT_EQ(results[i].status, i % 3 == 0 ? FrameStatus::Processed : FrameStatus::FrontendOnly) << i;
+  }
+  EXPECT_EQ(h.be->frames.load(), 3);
+}
+
+TEST(Odometry, AFrontendErrorStopsTheThreadsAndIsRethrown) {
+  Harness h(false);
+  h.fe->throw_at_frame = 3;
+  auto odo = h.make();
+  EXPECT_THROW(play(*odo, 30, regular_imu(kStart, kEnd)), Error);
+}
+
+TEST(Odometry, EnforceRealtimeDropsFramesTheBackendCannotKeepUpWith) {
+  Harness h(false);
+  h.config.backend.enforce_realtime = true;
+  h.be->sleep_ms = 20;  // a backend 20x slower than the frontend builds a backlog
+  auto odo = h.make();
+  const auto results = play(*odo, 40, regular_imu(kStart, kEnd));
+  ASSERT_EQ(results.size(), 40u);
+  int dropped = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    EXPECT_EQ(results[i].frame_index, i);
+    dropped += results[i].status == FrameStatus::DroppedRealtime ? 1 : 0;
+  }
+  EXPECT_GT(dropped, 10);
+  EXPECT_EQ(results.back().status, FrameStatus::Processed);  // the newest frame is never dropped
+}
+
+}  // namespace
+}  // namespace vkvio::odometry
