@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(vkvio::version()));
   app.require_subcommand(1);
   vkvio::app::register_info_command(app);
+  vkvio::app::register_eval_command(app);
+  vkvio::app::register_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
