@@ -31,7 +31,9 @@ class SE2 {
       one_minus_c_over_t = theta / Scalar(2) - theta * t2 / Scalar(24);
     } else {
       s_over_t = std::sin(theta) / theta;
-      one_minus_c_over_t = (Scalar(1) - std::cos(theta)) / theta;
+      // 1 − cos θ = 2 sin²(θ/2) avoids the cancellation that costs float all its digits near θ = 1e-3.
+      const Scalar s_half = std::sin(theta / Scalar(2));
+      one_minus_c_over_t = Scalar(2) * s_half * s_half / theta;
     }
     Mat2 V;
     V << s_over_t, -one_minus_c_over_t, one_minus_c_over_t, s_over_t;

@@ -81,24 +81,36 @@ class SO3 {
   static Mat3 left_jacobian(const Vec3& omega) {
     const Scalar theta_sq = omega.squaredNorm();
     const Mat3 W = hat(omega);
-    if (theta_sq < LieConstants<Scalar>::small_angle() * LieConstants<Scalar>::small_angle()) {
-      return Mat3::Identity() + Scalar(0.5) * W + W * W / Scalar(6);
+    // (1 − cos θ)/θ² and (θ − sin θ)/θ³ cancel catastrophically for small θ (in float already at
+    // θ ≈ 1e-3), so below θ = 0.1 both come from their Taylor series (truncation < 1e-15).
+    Scalar a;
+    Scalar b;
+    if (theta_sq < kSeriesAngleSq) {
+      a = Scalar(0.5) - theta_sq / Scalar(24) + theta_sq * theta_sq / Scalar(720) -
+          theta_sq * theta_sq * theta_sq / Scalar(40320);
+      b = Scalar(1) / Scalar(6) - theta_sq / Scalar(120) + theta_sq * theta_sq / Scalar(5040) -
+          theta_sq * theta_sq * theta_sq / Scalar(362880);
+    } else {
+      const Scalar theta = std::sqrt(theta_sq);
+      a = (Scalar(1) - std::cos(theta)) / theta_sq;
+      b = (theta - std::sin(theta)) / (theta_sq * theta);
     }
-    const Scalar theta = std::sqrt(theta_sq);
-    return Mat3::Identity() + (Scalar(1) - std::cos(theta)) / theta_sq * W +
-           (theta - std::sin(theta)) / (theta_sq * theta) * W * W;
+    return Mat3::Identity() + a * W + b * W * W;
   }
   static Mat3 left_jacobian_inverse(const Vec3& omega) {
     const Scalar theta_sq = omega.squaredNorm();
     const Mat3 W = hat(omega);
-    if (theta_sq < LieConstants<Scalar>::small_angle() * LieConstants<Scalar>::small_angle()) {
-      return Mat3::Identity() - Scalar(0.5) * W + W * W / Scalar(12);
+    // c = (1 − (θ/2) cot(θ/2))/θ², series below θ = 0.1 for the same cancellation reason.
+    Scalar c;
+    if (theta_sq < kSeriesAngleSq) {
+      c = Scalar(1) / Scalar(12) + theta_sq / Scalar(720) + theta_sq * theta_sq / Scalar(30240) +
+          theta_sq * theta_sq * theta_sq / Scalar(1209600);
+    } else {
+      const Scalar theta = std::sqrt(theta_sq);
+      const Scalar half = theta / Scalar(2);
+      c = (Scalar(1) - half * std::cos(half) / std::sin(half)) / theta_sq;
     }
-    const Scalar theta = std::sqrt(theta_sq);
-    const Scalar half = theta / Scalar(2);
-    const Scalar cot_half = std::cos(half) / std::sin(half);
-    return Mat3::Identity() - Scalar(0.5) * W +
-           (Scalar(1) - half * cot_half) / theta_sq * W * W;
+    return Mat3::Identity() - Scalar(0.5) * W + c * W * W;
   }
 
   [[nodiscard]] SO3 inverse() const {
@@ -125,6 +137,7 @@ class SO3 {
   }
 
  private:
+  static constexpr Scalar kSeriesAngleSq = Scalar(0.01);  // θ < 0.1 rad
   Quat q_;
 };
 
