@@ -9,6 +9,7 @@ namespace vkvio::app {
 void register_info_command(CLI::App& app);
 void register_eval_command(CLI::App& app);
 void register_report_command(CLI::App& app);
+void register_table_command(CLI::App& app);
 void register_devices_command(CLI::App& app);
 
 }  // namespace vkvio::app

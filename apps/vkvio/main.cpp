@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   vkvio::app::register_info_command(app);
   vkvio::app::register_eval_command(app);
   vkvio::app::register_report_command(app);
+  vkvio::app::register_table_command(app);
   vkvio::app::register_devices_command(app);
   try {
     app.parse(argc, argv);
