@@ -3,4 +3,5 @@ set(vkvio_vulkan_shader_dir ${CMAKE_CURRENT_LIST_DIR}/shaders)
 vkvio_add_shaders(TARGET vkvio_lib
   SOURCES
     ${vkvio_vulkan_shader_dir}/downsample_pyramid.comp
+    ${vkvio_vulkan_shader_dir}/detect_fast.comp
   VARIANTS)

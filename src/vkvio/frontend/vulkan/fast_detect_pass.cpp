@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/frontend/vulkan/fast_detect_pass.hpp"
+
+#include <algorithm>
+
+#include "vkvio/core/error.hpp"
+#include "vkvio/frontend/vulkan/shaders.hpp"
+
+namespace vkvio::frontend::vulkan {
+
+static_assert(sizeof(DetectParams) == 56, "must match DetectParams in pass_params.h as seen by GLSL");
+
+DetectionGrid make_detection_grid(int width, int height, int cell_px) {
+  VKVIO_ENSURE(cell_px > 0, "cell size {} must be positive", cell_px);
+  DetectionGrid grid;
+  grid.cell_px = cell_px;
+  grid.cols = std::max(width, 0) / cell_px;
+  grid.rows = std::max(height, 0) / cell_px;
+  if (grid.cols == 0 || grid.rows == 0) {
+    grid.cols = grid.rows = 0;
+    return grid;
+  }
+  grid.x_start = (width % cell_px) / 2;
+  grid.y_start = (height % cell_px) / 2;
+  return grid;
+}
+
+namespace {
+
+// Strict 3×3 maxima are never 8-neighbours, so an n×n interior holds at most ⌈n/2⌉² of them.
+uint32_t candidate_capacity(int cell_px) {
+  const int interior = std::max(cell_px - 6, 1);
+  const auto most = static_cast<uint32_t>(((interior + 1) / 2) * ((interior + 1) / 2));
+  uint32_t capacity = 1;
+  while (capacity < most) capacity <<= 1;
+  return capacity;
+}
+
+gpu::ComputePipeline make_pipeline(const gpu::Context& context, int cell_px, int points_per_cell,
+                                   uint32_t workgroup_size, bool force_bitonic) {
+  if (cell_px < 7 || cell_px > 255) {
+    throw Error(fmt::format("detection_grid_size_px {} is outside the Vulkan detector's range 7..255", cell_px));
+  }
+  VKVIO_ENSURE(points_per_cell >= 1, "points per cell {}", points_per_cell);
+  const uint32_t capacity = candidate_capacity(cell_px);
+  const uint64_t shared_bytes = uint64_t{8} * static_cast<uint64_t>(cell_px * cell_px) + 4 * capacity + 8;
+  const gpu::DeviceInfo& info = context.info();
+  if (shared_bytes > info.shared_memory_bytes) {
+    throw Error(fmt::format("GPU '{}' lacks shared memory for {} px detection cells ({} B needed, {} B available)",
+                            info.name, cell_px, shared_bytes, info.shared_memory_bytes));
+  }
+  workgroup_size = std::min(workgroup_size, info.max_workgroup_invocations);
+  return gpu::ComputePipeline(context, {shaders::detect_fast(), 4, sizeof(DetectParams),
+                                        {workgroup_size, static_cast<uint32_t>(cell_px),
+                                         static_cast<uint32_t>(points_per_cell), force_bitonic ? 1u : 0u, capacity}});
+}
+
+}  // namespace
+
+FastDetectPass::FastDetectPass(const gpu::Context& context, int cell_px, int points_per_cell, uint32_t workgroup_size,
+                               bool force_bitonic)
+    : context_(&context),
+      points_per_cell_(points_per_cell),
+      pipeline_(make_pipeline(context, cell_px, points_per_cell, workgroup_size, force_bitonic)) {}
+
+gpu::DescriptorSet FastDetectPass::make_set(const gpu::Buffer& atlas, const gpu::Buffer& occupancy,
+                                            const gpu::Buffer& masks, const gpu::Buffer& detections) const {
+  return gpu::DescriptorSet(*context_, pipeline_, {atlas, occupancy, masks, detections});
+}
+
+void FastDetectPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set,
+                            const DetectParams& params) const {
+  recorder.dispatch(pipeline_, set, params, params.num_cells);
+}
+
+}  // namespace vkvio::frontend::vulkan

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <cstdint>
+
+#include "vkvio/frontend/vulkan/shaders/include/pass_params.h"
+#include "vkvio/gpu/buffer.hpp"
+#include "vkvio/gpu/command_recorder.hpp"
+#include "vkvio/gpu/compute_pipeline.hpp"
+#include "vkvio/gpu/context.hpp"
+
+namespace vkvio::frontend::vulkan {
+
+/// Basalt's detection grid (spec A.9): ⌊w/C⌋ × ⌊h/C⌋ cells from ((w mod C)/2, (h mod C)/2),
+/// indexed column-major (cell = column · rows + row), the order new ids are given in.
+struct DetectionGrid {
+  int cell_px = 0;
+  int x_start = 0;
+  int y_start = 0;
+  int cols = 0;
+  int rows = 0;
+  [[nodiscard]] int num_cells() const { return cols * rows; }
+};
+DetectionGrid make_detection_grid(int width, int height, int cell_px);
+
+/// One detection slot as the shader writes it: position packed x | y << 16, score 0 = empty.
+struct DetectionSlot {
+  uint32_t packed_px;
+  uint32_t score;
+  [[nodiscard]] int x() const { return static_cast<int>(packed_px & 0xFFFFu); }
+  [[nodiscard]] int y() const { return static_cast<int>(packed_px >> 16); }
+};
+static_assert(sizeof(DetectionSlot) == 8, "matches uvec2 in detect_fast.comp");
+
+/// Grid FAST detection, one workgroup per cell (detect_fast.comp). k = 1 picks the best corner by
+/// an atomic max unless `force_bitonic`; k > 1 always sorts.
+class FastDetectPass {
+ public:
+  FastDetectPass(const gpu::Context& context, int cell_px, int points_per_cell, uint32_t workgroup_size,
+                 bool force_bitonic = false);
+
+  /// Bindings: atlas (uint16), occupancy (uint per cell), masks (vec4 x, y, w, h), detection slots.
+  [[nodiscard]] gpu::DescriptorSet make_set(const gpu::Buffer& atlas, const gpu::Buffer& occupancy,
+                                            const gpu::Buffer& masks, const gpu::Buffer& detections) const;
+  /// Dispatches one workgroup per cell of `params.num_cells`.
+  void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, const DetectParams& params) const;
+  [[nodiscard]] int points_per_cell() const { return points_per_cell_; }
+
+ private:
+  const gpu::Context* context_;
+  int points_per_cell_;
+  gpu::ComputePipeline pipeline_;
+};
+
+}  // namespace vkvio::frontend::vulkan

@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/frontend/vulkan/fast_detect_pass.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "vkvio/frontend/cpu/grid_detector.hpp"
+#include "vkvio/frontend/vulkan/vulkan_test_support.hpp"
+
+namespace vkvio::frontend::vulkan {
+namespace {
+
+struct DetectCase {
+  int points_per_cell = 1;
+  bool force_bitonic = false;
+  int cell_px = 50;
+};
+
+/// Runs the GPU detector on `image` with the given cells occupied and returns the keypoints in
+/// the CPU reference's order (cell order, then rank).
+std::vector<cpu::CellKeypoint> gpu_detect(const gpu::Context& context, const Image16& image,
+                                          const std::vector<uint8_t>& occupied, const FrontendConfig& config,
+                                          const std::vector<MaskRect>& masks, bool force_bitonic) {
+  const DetectionGrid grid = make_detection_grid(image.width(), image.height(), config.detection_grid_size_px);
+  const int k = config.detection_num_points_cell;
+  const auto num_cells = static_cast<uint32_t>(grid.num_cells());
+  gpu::Buffer atlas(context, image.size() * 2, gpu::MemoryDomain::Upload, "atlas");
+  std::memcpy(atlas.mapped().data(), image.data(), image.size() * 2);
+  gpu::Buffer occupancy(context, std::max<uint32_t>(num_cells, 1) * 4, gpu::MemoryDomain::Upload, "occupancy");
+  for (uint32_t c = 0; c < num_cells; ++c) occupancy.mapped_as<uint32_t>()[c] = occupied[c];
+  gpu::Buffer mask_buffer(context, std::max<std::size_t>(masks.size(), 1) * 16, gpu::MemoryDomain::Upload, "masks");
+  for (std::size_t m = 0; m < masks.size(); ++m) {
+    const float rect[4] = {masks[m].x, masks[m].y, masks[m].w, masks[m].h};
+    std::memcpy(mask_buffer.mapped().data() + m * 16, rect, 16);
+  }
+  gpu::Buffer detections(context, std::max<uint32_t>(num_cells * static_cast<uint32_t>(k), 1) * 8,
+                         gpu::MemoryDomain::Readback, "detections");
+  FastDetectPass pass(context, config.detection_grid_size_px, k, 64, force_bitonic);
+  const gpu::DescriptorSet set = pass.make_set(atlas, occupancy, mask_buffer, detections);
+  const std::vector<int> thresholds =
+      cpu::fast_threshold_sequence(config.detection_max_threshold, config.detection_min_threshold);
+  DetectParams params{};
+  params.image_offset = 0;
+  params.width = static_cast<uint32_t>(image.width());
+  params.height = static_cast<uint32_t>(image.height());
+  params.x_start = static_cast<uint32_t>(grid.x_start);
+  params.y_start = static_cast<uint32_t>(grid.y_start);
+  params.rows = static_cast<uint32_t>(grid.rows);
+  params.num_cells = num_cells;
+  params.min_threshold = static_cast<uint32_t>(thresholds.back());
+  params.border_px = static_cast<uint32_t>(config.detection_border_px);
+  params.num_masks = static_cast<uint32_t>(masks.size());
+  params.safe_radius_px = config.image_safe_radius_px;
+  gpu::CommandRecorder recorder(context);
+  recorder.begin();
+  pass.record(recorder, set, params);
+  recorder.to_host_barrier();
+  recorder.end();
+  recorder.submit_and_wait();
+  detections.invalidate();
+  std::vector<cpu::CellKeypoint> out;
+  const auto slots = detections.mapped_as<const DetectionSlot>();
+  for (uint32_t cell = 0; cell < num_cells; ++cell) {
+    for (int r = 0; r < k; ++r) {
+      const DetectionSlot& s = slots[cell * static_cast<uint32_t>(k) + static_cast<uint32_t>(r)];
+      if (s.score != 0) out.push_back({static_cast<int>(cell), s.x(), s.y(), static_cast<int>(s.score)});
+    }
+  }
+  return out;
+}
+
+void expect_same_detections(const gpu::Context& context, const Image16& image, const DetectCase& c,
+                            const std::vector<MaskRect>& masks, float safe_radius_px, uint32_t seed) {
+  FrontendConfig config;
+  config.detection_grid_size_px = c.cell_px;
+  config.detection_num_points_cell = c.points_per_cell;
+  config.image_safe_radius_px = safe_radius_px;
+  const DetectionGrid grid = make_detection_grid(image.width(), image.height(), c.cell_px);
+  // About a third of the cells hold a tracked point (given to the CPU as the cell centre).
+  std::mt19937 rng(seed);
+  std::vector<uint8_t> occupied(static_cast<std::size_t>(grid.num_cells()), 0);
+  std::vector<Eigen::Vector2f> existing;
+  for (int cell = 0; cell < grid.num_cells(); ++cell) {
+    if (rng() % 3 != 0) continue;
+    occupied[static_cast<std::size_t>(cell)] = 1;
+    existing.emplace_back(static_cast<float>(grid.x_start + (cell / grid.rows) * c.cell_px) + 0.5f * c.cell_px,
+                          static_cast<float>(grid.y_start + (cell % grid.rows) * c.cell_px) + 0.5f * c.cell_px);
+  }
+  const std::vector<cpu::CellKeypoint> expected = cpu::detect_grid(image, existing, config, masks);
+  const std::vector<cpu::CellKeypoint> actual = gpu_detect(context, image, occupied, config, masks, c.force_bitonic);
+  ASSERT_FALSE(expected.empty());
+  ASSERT_EQ(actual.size(), expected.size()) << "k=" << c.points_per_cell << " bitonic=" << c.force_bitonic;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(actual[i].cell, expected[i].cell) << "keypoint " << i;
+    EXPECT_EQ(actual[i].x, expected[i].x) << "keypoint " << i << " cell " << expected[i].cell;
+    EXPECT_EQ(actual[i].y, expected[i].y) << "keypoint " << i << " cell " << expected[i].cell;
+    EXPECT_EQ(actual[i].score, expected[i].score) << "keypoint " << i << " cell " << expected[i].cell;
+  }
+}
+
+class FastDetectPassTest : public ::testing::TestWithParam<DetectCase> {};
+
+TEST_P(FastDetectPassTest, RandomImagesGiveTheCpuKeypointsScoresAndOrder) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  expect_same_detections(*context, test::random_textured_image(752, 480, 11), GetParam(), {}, 0, 1);
+  expect_same_detections(*context, test::random_textured_image(643, 397, 12), GetParam(),
+                         {{100, 80, 150, 90}, {400.5f, 0, 60, 400}}, 300, 2);
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Selections, FastDetectPassTest,
+                         ::testing::Values(DetectCase{1, false, 50}, DetectCase{1, true, 50}, DetectCase{3, false, 50},
+                                           DetectCase{2, false, 30}, DetectCase{1, false, 40}));
+
+TEST(FastDetectPass, RealEurocAndKittiFramesGiveTheCpuKeypoints) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  for (int i : {0, 40}) expect_same_detections(*context, test::euroc_frame(0, i), DetectCase{1, false, 50}, {}, 0, 3);
+  expect_same_detections(*context, test::euroc_frame(1, 10), DetectCase{4, false, 50}, {}, 0, 4);
+  expect_same_detections(*context, test::kitti_frame(0, 3), DetectCase{1, false, 30}, {}, 0, 5);
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
+}  // namespace
+}  // namespace vkvio::frontend::vulkan
