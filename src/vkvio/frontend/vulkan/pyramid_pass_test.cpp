@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "vkvio/frontend/cpu/image_pyramid.hpp"
 #include "vkvio/frontend/vulkan/vulkan_test_support.hpp"
 
 namespace vkvio::frontend::vulkan {
@@ -32,10 +33,14 @@ Image16 reduce_by_formula(const Image16& src) {
   return dst;
 }
 
+// Compares against the formula oracle and the CPU frontend's pyramid, pixel by pixel.
 void expect_bit_exact(const std::vector<Image16>& gpu, const Image16& level0, const char* what) {
+  const cpu::ImagePyramid reference = cpu::build_pyramid(level0, static_cast<int>(gpu.size()) - 1);
+  ASSERT_EQ(reference.num_levels(), static_cast<int>(gpu.size()));
   Image16 expected = level0;
   for (std::size_t l = 0; l < gpu.size(); ++l) {
     if (l > 0) expected = reduce_by_formula(expected);
+    ASSERT_TRUE(reference.level(static_cast<int>(l)) == expected) << what << ": CPU pyramid differs from the formula at level " << l;
     ASSERT_EQ(gpu[l].width(), expected.width()) << what << " level " << l;
     ASSERT_EQ(gpu[l].height(), expected.height()) << what << " level " << l;
     for (int y = 0; y < expected.height(); ++y) {
