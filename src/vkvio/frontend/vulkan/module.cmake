@@ -3,4 +3,7 @@ set(vkvio_vulkan_shader_dir ${CMAKE_CURRENT_LIST_DIR}/shaders)
 vkvio_add_shaders(TARGET vkvio_lib
   SOURCES
     ${vkvio_vulkan_shader_dir}/downsample_pyramid.comp
-  VARIANTS)
+    ${vkvio_vulkan_shader_dir}/detect_fast.comp
+  VARIANTS
+    "track_patches_subgroup|${vkvio_vulkan_shader_dir}/track_patches.comp|-DKLT_USE_SUBGROUPS=1"
+    "track_patches_shared|${vkvio_vulkan_shader_dir}/track_patches.comp|-DKLT_USE_SUBGROUPS=0")
