@@ -26,6 +26,7 @@ struct BackendConfig {
   bool triangulate_with_all_cams = true;    ///< host landmarks in every camera (Monado fork)
   bool use_double = false;                  ///< float estimator by default, as Basalt
   double gravity_m_s2 = 9.81;
+  double default_depth_m = 2.0;            ///< average_depth_m() without landmarks (optical_flow_matching_default_depth)
 
   /// Throws vkvio::Error naming the bad field.
   void validate() const;

@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/backend/landmark_block.hpp"
+
+#include <Eigen/Householder>
+#include <cmath>
+#include <limits>
+
+namespace vkvio::backend {
+
+template <typename Scalar>
+void LandmarkBlock<Scalar>::reset(std::vector<int> pose_offsets, int num_rows) {
+  pose_offsets_ = std::move(pose_offsets);
+  storage_.setZero(num_rows, num_pose_cols() + kLandmarkSize + 1);
+}
+
+template <typename Scalar>
+void LandmarkBlock<Scalar>::set_observation_rows(int row, int host_slot, const Eigen::Matrix<Scalar, 2, 6>& d_r_d_host,
+                                                 int target_slot, const Eigen::Matrix<Scalar, 2, 6>& d_r_d_target,
+                                                 const Eigen::Matrix<Scalar, 2, 3>& d_r_d_landmark,
+                                                 const Eigen::Matrix<Scalar, 2, 1>& r) {
+  if (host_slot >= 0) storage_.template block<2, 6>(row, kPoseSize * host_slot) = d_r_d_host;
+  if (target_slot >= 0) storage_.template block<2, 6>(row, kPoseSize * target_slot) = d_r_d_target;
+  storage_.template block<2, 3>(row, landmark_col()) = d_r_d_landmark;
+  storage_.template block<2, 1>(row, residual_col()) = r;
+}
+
+template <typename Scalar>
+void LandmarkBlock<Scalar>::eliminate_landmark() {
+  const Eigen::Index rows = storage_.rows();
+  const Eigen::Index cols = storage_.cols();
+  VecX workspace(cols);
+  for (Eigen::Index j = 0; j < kLandmarkSize && j < rows; ++j) {
+    const Eigen::Index c = landmark_col() + j;
+    const Eigen::Index m = rows - j;
+    Scalar tau;
+    Scalar beta;
+    VecX essential(m - 1);
+    storage_.col(c).tail(m).makeHouseholder(essential, tau, beta);
+    if (c > 0) storage_.block(j, 0, m, c).applyHouseholderOnTheLeft(essential, tau, workspace.data());
+    storage_.block(j, c + 1, m, cols - c - 1).applyHouseholderOnTheLeft(essential, tau, workspace.data());
+    storage_(j, c) = beta;
+    storage_.col(c).tail(m - 1).setZero();
+  }
+}
+
+template <typename Scalar>
+typename LandmarkBlock<Scalar>::MatX LandmarkBlock<Scalar>::reduced_rows() const {
+  const int n = num_reduced_rows();
+  MatX out(n, num_pose_cols() + 1);
+  if (n == 0) return out;
+  out.leftCols(num_pose_cols()) = storage_.bottomLeftCorner(n, num_pose_cols());
+  out.col(num_pose_cols()) = storage_.col(residual_col()).tail(n);
+  return out;
+}
+
+template <typename Scalar>
+void LandmarkBlock<Scalar>::add_to_reduced_system(MatX& H, VecX& b) const {
+  const int n = num_reduced_rows();
+  const int pc = num_pose_cols();
+  if (n == 0 || pc == 0) return;
+  const auto A = storage_.bottomLeftCorner(n, pc);
+  const auto r = storage_.col(residual_col()).tail(n);
+  MatX H_local(pc, pc);
+  H_local.setZero();
+  H_local.template selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+  const VecX b_local = A.transpose() * r;
+  const int k = static_cast<int>(pose_offsets_.size());
+  for (int i = 0; i < k; ++i) {
+    const int oi = pose_offsets_[i];
+    b.template segment<6>(oi) += b_local.template segment<6>(kPoseSize * i);
+    for (int j = 0; j <= i; ++j) {
+      const int oj = pose_offsets_[j];
+      // Lower triangle of H_local holds the data; block (i, j) with i ≥ j.
+      Eigen::Matrix<Scalar, 6, 6> blk = H_local.template block<6, 6>(kPoseSize * i, kPoseSize * j);
+      if (i == j) blk = blk.template selfadjointView<Eigen::Lower>();
+      H.template block<6, 6>(oi, oj) += blk;
+      if (i != j) H.template block<6, 6>(oj, oi) += blk.transpose();
+    }
+  }
+}
+
+template <typename Scalar>
+typename LandmarkBlock<Scalar>::Vec3 LandmarkBlock<Scalar>::back_substitute(const VecX& delta,
+                                                                             Scalar* model_decrease_q1_out) const {
+  if (model_decrease_q1_out != nullptr) *model_decrease_q1_out = 0;
+  // Fewer than three rows cannot constrain the landmark: leave it where it is.
+  if (num_rows() < kLandmarkSize) return Vec3::Zero();
+  const Vec3 r_top = storage_.col(residual_col()).template head<3>();
+  Vec3 rhs = r_top;
+  for (std::size_t i = 0; i < pose_offsets_.size(); ++i) {
+    rhs += storage_.template block<3, 6>(0, kPoseSize * static_cast<int>(i)) *
+           delta.template segment<6>(pose_offsets_[i]);
+  }
+  // Solve R δl = −rhs; a zero pivot (direction the observations do not constrain) keeps δl = 0 there.
+  const Eigen::Matrix<Scalar, 3, 3> R = storage_.template block<3, 3>(0, landmark_col());
+  Vec3 dl = Vec3::Zero();
+  const Scalar tiny = std::numeric_limits<Scalar>::min();
+  for (int j = kLandmarkSize - 1; j >= 0; --j) {
+    if (std::abs(R(j, j)) <= tiny) continue;
+    Scalar acc = -rhs(j);
+    for (int c = j + 1; c < kLandmarkSize; ++c) acc -= R(j, c) * dl(c);
+    dl(j) = acc / R(j, j);
+  }
+  if (model_decrease_q1_out != nullptr) {
+    const Vec3 after = rhs + R.template triangularView<Eigen::Upper>() * dl;
+    *model_decrease_q1_out = Scalar(0.5) * (r_top.squaredNorm() - after.squaredNorm());
+  }
+  return dl;
+}
+
+template class LandmarkBlock<float>;
+template class LandmarkBlock<double>;
+
+}  // namespace vkvio::backend

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// One landmark's linearised observations as a dense block [J_pose | J_landmark | r], and its
+// elimination by Householder QR (spec B.8, "ABS_QR"): the rows orthogonal to the landmark Jacobian
+// (Q₂ᵀ) constrain the poses alone; the top three (R, Q₁ᵀ) back-substitute the landmark increment.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace vkvio::backend {
+
+template <typename Scalar>
+class LandmarkBlock {
+ public:
+  using MatX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using VecX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+
+  static constexpr int kPoseSize = 6;
+  static constexpr int kLandmarkSize = 3;
+
+  /// `pose_offsets`: where each local 6-column pose slot lives in the global system.
+  void reset(std::vector<int> pose_offsets, int num_rows);
+
+  /// Writes two whitened rows; a negative slot means "no pose Jacobian" (host = target frame).
+  void set_observation_rows(int row, int host_slot, const Eigen::Matrix<Scalar, 2, 6>& d_r_d_host, int target_slot,
+                            const Eigen::Matrix<Scalar, 2, 6>& d_r_d_target,
+                            const Eigen::Matrix<Scalar, 2, 3>& d_r_d_landmark, const Eigen::Matrix<Scalar, 2, 1>& r);
+
+  /// Householder QR on the landmark columns, applied to the whole block. Rows beyond the first
+  /// three are then the landmark-free (nullspace) rows.
+  void eliminate_landmark();
+
+  [[nodiscard]] int num_rows() const { return static_cast<int>(storage_.rows()); }
+  [[nodiscard]] int num_pose_cols() const { return kPoseSize * static_cast<int>(pose_offsets_.size()); }
+  [[nodiscard]] const std::vector<int>& pose_offsets() const { return pose_offsets_; }
+  /// Rows after elimination that hold pose information (0 when the block has < 4 rows).
+  [[nodiscard]] int num_reduced_rows() const { return num_rows() > kLandmarkSize ? num_rows() - kLandmarkSize : 0; }
+  /// Reduced (Q₂ᵀ) rows as [J_pose | r]: num_reduced_rows() × (num_pose_cols() + 1).
+  [[nodiscard]] MatX reduced_rows() const;
+
+  /// H += (Q₂ᵀJ)ᵀ(Q₂ᵀJ), b += (Q₂ᵀJ)ᵀ Q₂ᵀr at the global offsets (H is the full symmetric matrix).
+  void add_to_reduced_system(MatX& H, VecX& b) const;
+
+  /// Landmark increment −R⁻¹(Q₁ᵀr + Q₁ᵀJ Δ) for the global pose increment Δ; also returns the
+  /// decrease of this block's linear-model cost ½|J Δ_full + r|² beyond the reduced part.
+  Vec3 back_substitute(const VecX& delta, Scalar* model_decrease_q1_out) const;
+
+ private:
+  [[nodiscard]] int landmark_col() const { return num_pose_cols(); }
+  [[nodiscard]] int residual_col() const { return num_pose_cols() + kLandmarkSize; }
+
+  std::vector<int> pose_offsets_;
+  MatX storage_;
+};
+
+}  // namespace vkvio::backend

@@ -1,0 +1,327 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/backend/sqrt_vio_estimator.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "vkvio/backend/reprojection.hpp"
+#include "vkvio/backend/keyframe_policy.hpp"
+#include "vkvio/backend/stereographic.hpp"
+#include "vkvio/backend/triangulation.hpp"
+#include "vkvio/backend/window_marginalizer.hpp"
+#include "vkvio/core/error.hpp"
+
+namespace vkvio::backend {
+namespace {
+
+/// Optimisation starts once the window holds more than this many states (spec B.3).
+constexpr std::size_t kMinStatesToOptimize = 4;
+
+const Keypoint* find_keypoint(const std::vector<Keypoint>& kps, KeypointId id) {
+  const auto it = std::lower_bound(kps.begin(), kps.end(), id, [](const Keypoint& k, KeypointId v) { return k.id < v; });
+  return it != kps.end() && it->id == id ? &*it : nullptr;
+}
+
+}  // namespace
+
+template <typename Scalar>
+SqrtVioEstimator<Scalar>::SqrtVioEstimator(const BackendConfig& config, const camera::Calibration& calib)
+    : config_(config), calib_(calib), average_depth_m_(config.default_depth_m) {
+  config_.validate();
+  if (calib.cameras.empty()) throw Error("backend: the calibration has no cameras");
+  if (calib.T_imu_cam.size() != calib.cameras.size()) {
+    throw make_error("backend: the calibration has {} cameras but {} T_imu_cam entries", calib.cameras.size(),
+                     calib.T_imu_cam.size());
+  }
+  for (std::size_t i = 0; i < calib.cameras.size(); ++i) {
+    window_.cameras.push_back(calib.cameras[i].template cast<Scalar>());
+    window_.T_i_c.push_back(calib.T_imu_cam[i].template cast<Scalar>());
+  }
+  window_.gravity_world = Eigen::Vector3d(0, 0, -config.gravity_m_s2);
+  window_.bias_walk.gyro_bias_std = calib.imu.gyro_bias_std;
+  window_.bias_walk.accel_bias_std = calib.imu.accel_bias_std;
+  window_.obs_std_dev_px = static_cast<Scalar>(config.obs_std_dev_px);
+  window_.obs_huber_thresh_px = static_cast<Scalar>(config.obs_huber_thresh_px);
+  const double rate = calib.imu.imu_update_rate_hz;
+  accel_var_d_ = (calib.imu.accel_noise_std * std::sqrt(rate)).array().square();
+  gyro_var_d_ = (calib.imu.gyro_noise_std * std::sqrt(rate)).array().square();
+}
+
+template <typename Scalar>
+void SqrtVioEstimator<Scalar>::add_imu(const ImuSample& raw) {
+  if (!raw.gyro_rad_s.allFinite() || !raw.accel_m_s2.allFinite()) {
+    throw make_error("backend: IMU sample at t_ns {} is not finite", raw.t_ns);
+  }
+  if (raw.t_ns <= last_imu_t_ns_) {
+    throw make_error("backend: IMU sample t_ns {} is not after the previous one ({})", raw.t_ns, last_imu_t_ns_);
+  }
+  last_imu_t_ns_ = raw.t_ns;
+  ImuSample s;
+  s.t_ns = raw.t_ns;
+  s.gyro_rad_s = calib_.imu.calibrate_gyro(raw.gyro_rad_s);
+  s.accel_m_s2 = calib_.imu.calibrate_accel(raw.accel_m_s2);
+  imu_.push_back(s);
+}
+
+template <typename Scalar>
+std::optional<ImuPreintegration> SqrtVioEstimator<Scalar>::integrate_imu(int64_t t0_ns, int64_t t1_ns,
+                                                                         const Eigen::Vector3d& bias_gyro,
+                                                                         const Eigen::Vector3d& bias_accel) const {
+  ImuPreintegration preint(t0_ns, bias_gyro, bias_accel);
+  const ImuSample* next = nullptr;
+  for (const ImuSample& s : imu_) {
+    if (s.t_ns <= t0_ns) continue;
+    if (s.t_ns > t1_ns) {
+      next = &s;
+      break;
+    }
+    preint.integrate(s.t_ns, s.gyro_rad_s, s.accel_m_s2, accel_var_d_, gyro_var_d_);
+  }
+  if (t0_ns + preint.delta_t_ns() < t1_ns) {
+    // Basalt closes the interval with the next sample's values; without one, the newest holds.
+    if (next == nullptr && !imu_.empty()) next = &imu_.back();
+    if (next == nullptr) return std::nullopt;
+    preint.integrate(t1_ns, next->gyro_rad_s, next->accel_m_s2, accel_var_d_, gyro_var_d_);
+  }
+  return preint;
+}
+
+template <typename Scalar>
+bool SqrtVioEstimator<Scalar>::initialize(int64_t t_ns) {
+  const auto it = std::find_if(imu_.begin(), imu_.end(), [&](const ImuSample& s) { return s.t_ns >= t_ns; });
+  if (it == imu_.end()) return false;
+  // Gravity-aligned start: the minimal rotation taking the accelerometer onto world +Z; yaw is
+  // whatever that rotation gives (spec B.3).
+  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(it->accel_m_s2, Eigen::Vector3d::UnitZ());
+  ImuState<double> s0;
+  s0.t_ns = t_ns;
+  s0.T_world_imu = SE3d(q, Eigen::Vector3d::Zero());
+  StateVar<Scalar> state;
+  state.lin = from_double<Scalar>(s0);
+  state.linearized = true;
+  window_.frame_states[t_ns] = state;
+  while (!imu_.empty() && imu_.front().t_ns <= t_ns) imu_.pop_front();
+
+  // Initial square-root prior; the bias weights sit on the indices Basalt writes them to
+  // ("ba" on 9-11 = gyro bias, "bg" on 12-14 = accel bias; spec B.3 quirk).
+  using MatX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  window_.prior.J = MatX::Zero(15, 15);
+  window_.prior.r = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(15);
+  const auto pose_w = static_cast<Scalar>(std::sqrt(config_.init_pose_weight));
+  for (int i : {0, 1, 2, 5}) window_.prior.J(i, i) = pose_w;
+  for (int i = 9; i < 12; ++i) window_.prior.J(i, i) = static_cast<Scalar>(std::sqrt(config_.init_ba_weight));
+  for (int i = 12; i < 15; ++i) window_.prior.J(i, i) = static_cast<Scalar>(std::sqrt(config_.init_bg_weight));
+  initialized_ = true;
+  return true;
+}
+
+template <typename Scalar>
+std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObservations& observations) {
+  const int num_cams = static_cast<int>(window_.cameras.size());
+  const int64_t t_ns = observations.t_ns;
+  if (static_cast<int>(observations.cams.size()) != num_cams) {
+    throw make_error("backend: frame t_ns {} has {} cameras, the calibration has {}", t_ns, observations.cams.size(),
+                     num_cams);
+  }
+  if (!initialized_) {
+    if (!initialize(t_ns)) return std::nullopt;
+  } else {
+    const auto& [last_t_ns, last_state] = *window_.frame_states.rbegin();
+    if (t_ns <= last_t_ns) {
+      throw make_error("backend: frame t_ns {} is not after the previous frame ({})", t_ns, last_t_ns);
+    }
+    const ImuState<double> last = to_double(last_state.current());
+    std::optional<ImuPreintegration> preint = integrate_imu(last_t_ns, t_ns, last.bias_gyro, last.bias_accel);
+    if (!preint) throw make_error("backend: no IMU samples after t_ns {} for frame t_ns {}", last_t_ns, t_ns);
+    StateVar<Scalar> state;
+    state.lin = from_double<Scalar>(preint->predict(last, window_.gravity_world));
+    state.lin.t_ns = t_ns;
+    window_.imu_factors.emplace(last_t_ns, ImuFactor{*preint, preint->sqrt_information()});
+    window_.frame_states[t_ns] = state;
+    while (!imu_.empty() && imu_.front().t_ns <= t_ns) imu_.pop_front();
+  }
+
+  // Keep the frontend result with ids sorted, for the triangulation look-ups.
+  FrameObservations& frame = frames_[t_ns];
+  frame = observations;
+  for (auto& kps : frame.cams) {
+    std::sort(kps.begin(), kps.end(), [](const Keypoint& a, const Keypoint& b) { return a.id < b.id; });
+  }
+
+  // Connect observations of known landmarks.
+  num_points_connected_.clear();
+  int connected0 = 0;
+  int unconnected0 = 0;
+  for (int cam = 0; cam < num_cams; ++cam) {
+    for (const Keypoint& kp : frame.cams[cam]) {
+      if (window_.landmarks.contains(kp.id)) {
+        window_.landmarks.add_observation(kp.id, {t_ns, cam}, kp.px.template cast<Scalar>());
+        ++num_points_connected_[window_.landmarks.at(kp.id).host.t_ns];
+        if (cam == 0) ++connected0;
+      } else if (cam == 0) {
+        ++unconnected0;
+      }
+    }
+  }
+
+  const bool is_keyframe =
+      window_.kf_ids.empty() || should_take_keyframe(connected0, unconnected0, frames_after_kf_,
+                                                     config_.new_kf_keypoints_thresh, config_.min_frames_after_kf);
+  if (is_keyframe) {
+    window_.kf_ids.insert(t_ns);
+    frames_after_kf_ = 0;
+    int created = 0;
+    const int host_cams = config_.triangulate_with_all_cams ? num_cams : 1;
+    for (int cam = 0; cam < host_cams; ++cam) triangulate_new_landmarks(frame, cam, &created);
+    num_points_kf_[t_ns] = created;
+  } else {
+    ++frames_after_kf_;
+  }
+
+  MarginalizationInput marg_input;
+  for (const auto& [id, lm] : window_.landmarks.landmarks()) {
+    const auto it = lm.obs.lower_bound(FrameCamId{t_ns, 0});
+    if (it == lm.obs.end() || it->first.t_ns != t_ns) marg_input.lost_landmarks.insert(id);
+  }
+
+  if (window_.frame_states.size() > kMinStatesToOptimize) opt_started_ = true;
+  last_stats_ = OptimizeStats{};
+  if (opt_started_) {
+    last_stats_ = optimize_window(window_, config_);
+    marg_input.num_points_connected = num_points_connected_;
+    marg_input.num_points_kf = num_points_kf_;
+    const MarginalizationResult marg = marginalize_window(window_, config_, marg_input);
+    for (const int64_t t : marg.frames_removed) frames_.erase(t);
+    for (const int64_t t : marg.keyframes_removed) num_points_kf_.erase(t);
+  }
+  compute_average_depth(frames_.at(t_ns));
+  return make_estimate(is_keyframe);
+}
+
+template <typename Scalar>
+void SqrtVioEstimator<Scalar>::triangulate_new_landmarks(const FrameObservations& frame, int cam, int* created) {
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  const int num_cams = static_cast<int>(window_.cameras.size());
+  const int64_t t_ns = frame.t_ns;
+  SE3<Scalar> T_w_i_host;
+  window_.pose_of(t_ns, nullptr, &T_w_i_host);
+  const SE3<Scalar> T_c_w_host = (T_w_i_host * window_.T_i_c[cam]).inverse();
+
+  std::vector<std::pair<FrameCamId, Vec2>> gathered;
+  for (const Keypoint& kp : frame.cams[cam]) {
+    if (window_.landmarks.contains(kp.id)) continue;
+    Vec3 f0;
+    if (!window_.cameras[cam].unproject(kp.px.template cast<Scalar>(), f0)) continue;
+
+    // Every observation of this id in the window, ordered by (t_ns, camera).
+    gathered.clear();
+    for (const auto& [t_obs, obs_frame] : frames_) {
+      for (int c = 0; c < num_cams; ++c) {
+        if (const Keypoint* k = find_keypoint(obs_frame.cams[c], kp.id)) {
+          gathered.emplace_back(FrameCamId{t_obs, c}, k->px.template cast<Scalar>());
+        }
+      }
+    }
+
+    std::optional<TriangulatedPoint<Scalar>> accepted;
+    for (const auto& [where, px] : gathered) {
+      SE3<Scalar> T_w_i_obs;
+      if (!window_.pose_of(where.t_ns, nullptr, &T_w_i_obs)) continue;
+      const SE3<Scalar> T_0_1 = T_c_w_host * T_w_i_obs * window_.T_i_c[where.cam];
+      if (double(T_0_1.translation().norm()) < config_.min_triangulation_dist_m) continue;
+      Vec3 f1;
+      if (!window_.cameras[where.cam].unproject(px, f1)) continue;
+      const TriangulatedPoint<Scalar> p = triangulate_dlt(f0, f1, T_0_1);
+      if (p.bearing.allFinite() && std::isfinite(p.inverse_distance) && p.inverse_distance > 0 &&
+          p.inverse_distance < Scalar(3)) {
+        accepted = p;
+        break;
+      }
+    }
+    if (!accepted) continue;
+
+    Landmark<Scalar> lm;
+    lm.host = {t_ns, cam};
+    lm.u = stereographic_project(accepted->bearing);
+    lm.inverse_distance = accepted->inverse_distance;
+    for (const auto& [where, px] : gathered) lm.obs[where] = px;
+    window_.landmarks.add(kp.id, std::move(lm));
+    ++*created;
+  }
+}
+
+template <typename Scalar>
+void SqrtVioEstimator<Scalar>::compute_average_depth(const FrameObservations& frame) {
+  // Harmonic mean of the observing cameras' distances over every observation of this frame (E.1).
+  ObservationGeometry<Scalar> g;
+  window_.pose_of(frame.t_ns, nullptr, &g.T_w_i_target);
+  double sum_inverse = 0;
+  int count = 0;
+  for (std::size_t cam = 0; cam < frame.cams.size(); ++cam) {
+    g.T_i_c_target = window_.T_i_c[cam];
+    for (const Keypoint& kp : frame.cams[cam]) {
+      const Landmark<Scalar>* lm = window_.landmarks.find(kp.id);
+      if (lm == nullptr || !window_.pose_of(lm->host.t_ns, nullptr, &g.T_w_i_host)) continue;
+      g.T_i_c_host = window_.T_i_c[lm->host.cam];
+      const double norm = double(landmark_in_target(g, lm->u, lm->inverse_distance).norm());
+      if (norm <= 0) continue;
+      sum_inverse += double(lm->inverse_distance) / norm;
+      ++count;
+    }
+  }
+  average_depth_m_ = count > 0 && sum_inverse > 0 ? count / sum_inverse : config_.default_depth_m;
+}
+
+template <typename Scalar>
+KeypointsPerCamera SqrtVioEstimator<Scalar>::predict_keypoints(const FrameObservations& last, int64_t t_next_ns) const {
+  KeypointsPerCamera out(window_.cameras.size());
+  if (!initialized_) return out;
+  const ImuState<double> newest = to_double(window_.frame_states.rbegin()->second.current());
+  ImuState<double> predicted = newest;
+  if (t_next_ns > newest.t_ns) {
+    const std::optional<ImuPreintegration> preint =
+        integrate_imu(newest.t_ns, t_next_ns, newest.bias_gyro, newest.bias_accel);
+    if (!preint) return out;
+    predicted = preint->predict(newest, window_.gravity_world);
+  }
+  // Each landmark's own distance is used, not Basalt's single global depth guess.
+  ObservationGeometry<Scalar> g;
+  g.T_w_i_target = predicted.T_world_imu.template cast<Scalar>();
+  for (std::size_t cam = 0; cam < last.cams.size() && cam < out.size(); ++cam) {
+    g.T_i_c_target = window_.T_i_c[cam];
+    for (const Keypoint& kp : last.cams[cam]) {
+      const Landmark<Scalar>* lm = window_.landmarks.find(kp.id);
+      if (lm == nullptr || !window_.pose_of(lm->host.t_ns, nullptr, &g.T_w_i_host)) continue;
+      g.T_i_c_host = window_.T_i_c[lm->host.cam];
+      Eigen::Matrix<Scalar, 2, 1> px;
+      if (!window_.cameras[cam].project(landmark_in_target(g, lm->u, lm->inverse_distance), px) || !px.allFinite()) {
+        continue;
+      }
+      out[cam].push_back(Keypoint{kp.id, px.template cast<float>(), kp.score});
+    }
+  }
+  return out;
+}
+
+template <typename Scalar>
+PoseEstimate SqrtVioEstimator<Scalar>::make_estimate(bool is_keyframe) const {
+  const ImuState<double> s = to_double(window_.frame_states.rbegin()->second.current());
+  PoseEstimate e;
+  e.t_ns = s.t_ns;
+  e.T_world_imu = s.T_world_imu;
+  e.v_world_imu = s.v_world_imu;
+  e.bias_gyro = s.bias_gyro;
+  e.bias_accel = s.bias_accel;
+  e.is_keyframe = is_keyframe;
+  e.num_landmarks = static_cast<int>(window_.landmarks.size());
+  e.num_observations = static_cast<int>(window_.landmarks.num_observations());
+  e.num_iterations = last_stats_.iterations;
+  return e;
+}
+
+template class SqrtVioEstimator<float>;
+template class SqrtVioEstimator<double>;
+
+}  // namespace vkvio::backend

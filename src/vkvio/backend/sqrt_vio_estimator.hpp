@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Basalt's SqrtKeypointVioEstimator (spec B.3-B.9, E.2): per frame, IMU prediction, landmark
+// bookkeeping, keyframe decision and triangulation, then LM optimisation and marginalisation.
+#pragma once
+
+#include <deque>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "vkvio/backend/sliding_window.hpp"
+#include "vkvio/backend/vio_estimator.hpp"
+#include "vkvio/backend/window_optimizer.hpp"
+
+namespace vkvio::backend {
+
+template <typename Scalar>
+class SqrtVioEstimator final : public VioEstimator {
+ public:
+  SqrtVioEstimator(const BackendConfig& config, const camera::Calibration& calib);
+
+  void add_imu(const ImuSample& raw) override;
+  std::optional<PoseEstimate> add_frame(const FrameObservations& observations) override;
+  [[nodiscard]] KeypointsPerCamera predict_keypoints(const FrameObservations& last, int64_t t_next_ns) const override;
+  [[nodiscard]] double average_depth_m() const override { return average_depth_m_; }
+
+  /// Read-only view for tests and benchmarks.
+  [[nodiscard]] const SlidingWindow<Scalar>& window() const { return window_; }
+  [[nodiscard]] const OptimizeStats& last_optimize_stats() const { return last_stats_; }
+
+ private:
+  /// Preintegration over (t0, t1] from the buffered samples, or nothing when no sample is there.
+  [[nodiscard]] std::optional<ImuPreintegration> integrate_imu(int64_t t0_ns, int64_t t1_ns,
+                                                               const Eigen::Vector3d& bias_gyro,
+                                                               const Eigen::Vector3d& bias_accel) const;
+  bool initialize(int64_t t_ns);
+  void triangulate_new_landmarks(const FrameObservations& frame, int cam, int* created);
+  void compute_average_depth(const FrameObservations& frame);
+  [[nodiscard]] PoseEstimate make_estimate(bool is_keyframe) const;
+
+  BackendConfig config_;
+  camera::Calibration calib_;
+  Eigen::Vector3d accel_var_d_;
+  Eigen::Vector3d gyro_var_d_;
+
+  std::deque<ImuSample> imu_;  ///< statically calibrated samples newer than the newest state
+  int64_t last_imu_t_ns_ = INT64_MIN;
+
+  SlidingWindow<Scalar> window_;
+  std::map<int64_t, FrameObservations> frames_;  ///< frontend results of the window's frames
+  std::map<int64_t, int> num_points_kf_;
+  std::map<int64_t, int> num_points_connected_;
+  int frames_after_kf_ = 0;
+  bool initialized_ = false;
+  bool opt_started_ = false;
+  double average_depth_m_;
+  OptimizeStats last_stats_;
+};
+
+}  // namespace vkvio::backend

@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Linearises the landmarks of a window into QR-eliminated landmark blocks (spec B.7, B.8) and
+// evaluates the robust reprojection cost. Landmarks are independent, so both run in parallel
+// with results kept in landmark order (deterministic sums).
+#pragma once
+
+#include <vector>
+
+#include "vkvio/backend/landmark_block.hpp"
+#include "vkvio/backend/sliding_window.hpp"
+
+namespace vkvio::backend {
+
+/// Builds and eliminates one block per landmark id (blocks_out[i] for ids[i]). Observations in
+/// frames outside `order` are skipped; a landmark whose host is outside gets an empty block.
+/// Returns the robust cost Σ ½(2 − w) w |r|²/σ² at the current estimate.
+template <typename Scalar>
+double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOrder& order,
+                           const std::vector<KeypointId>& ids, std::vector<LandmarkBlock<Scalar>>& blocks_out);
+
+/// Robust reprojection cost of every landmark at the current estimate.
+template <typename Scalar>
+double vision_cost(const SlidingWindow<Scalar>& window);
+
+}  // namespace vkvio::backend

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Square-root marginalisation of the oldest states and surplus keyframes (spec B.9).
+#pragma once
+
+#include <map>
+#include <set>
+
+#include "vkvio/backend/backend_config.hpp"
+#include "vkvio/backend/sliding_window.hpp"
+
+namespace vkvio::backend {
+
+struct MarginalizationInput {
+  std::map<int64_t, int> num_points_connected;  ///< this frame's observations per host keyframe
+  std::map<int64_t, int> num_points_kf;         ///< landmarks created per keyframe
+  std::set<KeypointId> lost_landmarks;          ///< not observed in the newest frame
+};
+
+struct MarginalizationResult {
+  bool marginalized = false;
+  std::set<int64_t> frames_removed;      ///< frames no longer in the window at all
+  std::set<int64_t> keyframes_removed;   ///< keyframes whose pose was marginalised
+};
+
+/// Does nothing unless |frame_poses| > max_kfs or |frame_states| ≥ max_states.
+template <typename Scalar>
+MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const BackendConfig& config,
+                                         const MarginalizationInput& input);
+
+}  // namespace vkvio::backend

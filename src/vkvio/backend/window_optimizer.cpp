@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/backend/window_optimizer.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "vkvio/backend/vision_linearizer.hpp"
+#include "vkvio/core/error.hpp"
+
+namespace vkvio::backend {
+namespace {
+
+template <typename Scalar>
+using MatX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+template <typename Scalar>
+using VecX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+/// Accumulated increments of the prior's variables, in the prior's column order.
+template <typename Scalar>
+VecX<Scalar> prior_delta(const SlidingWindow<Scalar>& window) {
+  VecX<Scalar> delta(window.prior_dim());
+  int offset = 0;
+  for (const auto& [t_ns, pose] : window.frame_poses) {
+    delta.template segment<6>(offset) = pose.delta;
+    offset += 6;
+  }
+  delta.template segment<15>(offset) = window.frame_states.begin()->second.delta;
+  return delta;
+}
+
+template <typename Scalar>
+double imu_cost(const SlidingWindow<Scalar>& window) {
+  double cost = 0;
+  for (auto it = window.frame_states.begin(); it != window.frame_states.end(); ++it) {
+    const auto next = std::next(it);
+    if (next == window.frame_states.end()) break;
+    const ImuFactor& f = window.imu_factors.at(it->first);
+    cost += imu_block_cost(f.preint, f.sqrt_info, it->second, next->second, window.gravity_world, window.bias_walk);
+  }
+  return cost;
+}
+
+
+template <typename Scalar>
+struct WindowBackup {
+  std::map<int64_t, PoseVar<Scalar>> frame_poses;
+  std::map<int64_t, StateVar<Scalar>> frame_states;
+  std::vector<Eigen::Matrix<Scalar, 3, 1>> landmarks;  ///< (u, ρ) in database order
+
+  void save(const SlidingWindow<Scalar>& w) {
+    frame_poses = w.frame_poses;
+    frame_states = w.frame_states;
+    landmarks.clear();
+    landmarks.reserve(w.landmarks.size());
+    for (const auto& [id, lm] : w.landmarks.landmarks()) {
+      landmarks.emplace_back(lm.u.x(), lm.u.y(), lm.inverse_distance);
+    }
+  }
+  void restore(SlidingWindow<Scalar>& w) const {
+    w.frame_poses = frame_poses;
+    w.frame_states = frame_states;
+    std::size_t i = 0;
+    for (auto& [id, lm] : w.landmarks.landmarks()) {
+      lm.u = landmarks[i].template head<2>();
+      lm.inverse_distance = landmarks[i](2);
+      ++i;
+    }
+  }
+};
+
+}  // namespace
+
+template <typename Scalar>
+VecX<Scalar> prior_residual(const SlidingWindow<Scalar>& window) {
+  return window.prior.J * prior_delta(window) + window.prior.r;
+}
+
+template <typename Scalar>
+double window_cost(const SlidingWindow<Scalar>& window) {
+  return vision_cost(window) + imu_cost(window) + 0.5 * double(prior_residual(window).squaredNorm());
+}
+
+template <typename Scalar>
+OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig& config) {
+  OptimizeStats stats;
+  const VariableOrder order = make_variable_order(window);
+  const int n = order.total;
+  VKVIO_ENSURE(window.prior.J.cols() == window.prior_dim(), "prior has {} columns, window expects {}",
+               window.prior.J.cols(), window.prior_dim());
+
+  std::vector<KeypointId> ids;
+  ids.reserve(window.landmarks.size());
+  for (const auto& [id, lm] : window.landmarks.landmarks()) ids.push_back(id);
+  std::vector<LandmarkBlock<Scalar>> blocks;
+  WindowBackup<Scalar> backup;
+
+  double lambda = config.lm_lambda_initial;
+  double nu = 2.0;
+  int it = 0;
+  bool terminated = false;
+  bool first = true;
+
+  while (it <= config.max_iterations && !terminated) {
+    // Linearise at the current estimate.
+    MatX<Scalar> H = MatX<Scalar>::Zero(n, n);
+    VecX<Scalar> b = VecX<Scalar>::Zero(n);
+    double f_before = linearize_landmarks(window, order, ids, blocks);
+    for (const LandmarkBlock<Scalar>& block : blocks) block.add_to_reduced_system(H, b);
+
+    for (auto s = window.frame_states.begin(); s != window.frame_states.end(); ++s) {
+      const auto next = std::next(s);
+      if (next == window.frame_states.end()) break;
+      const ImuFactor& f = window.imu_factors.at(s->first);
+      const ImuBlockLinearization<Scalar> imu =
+          linearize_imu_block(f.preint, f.sqrt_info, s->second, next->second, window.gravity_world, window.bias_walk);
+      const int o0 = order.slots.at(s->first).offset;
+      const int o1 = order.slots.at(next->first).offset;
+      const Eigen::Matrix<Scalar, 30, 30> H_local = imu.J.transpose() * imu.J;
+      const Eigen::Matrix<Scalar, 30, 1> b_local = imu.J.transpose() * imu.r;
+      H.template block<15, 15>(o0, o0) += H_local.template block<15, 15>(0, 0);
+      H.template block<15, 15>(o0, o1) += H_local.template block<15, 15>(0, 15);
+      H.template block<15, 15>(o1, o0) += H_local.template block<15, 15>(15, 0);
+      H.template block<15, 15>(o1, o1) += H_local.template block<15, 15>(15, 15);
+      b.template segment<15>(o0) += b_local.template head<15>();
+      b.template segment<15>(o1) += b_local.template tail<15>();
+      f_before += 0.5 * double(imu.r.squaredNorm());
+    }
+    {
+      const int np = window.prior_dim();
+      const VecX<Scalar> r_prior = prior_residual(window);
+      H.topLeftCorner(np, np) += window.prior.J.transpose() * window.prior.J;
+      b.head(np) += window.prior.J.transpose() * r_prior;
+      f_before += 0.5 * double(r_prior.squaredNorm());
+    }
+    if (first) {
+      stats.initial_cost = f_before;
+      first = false;
+    }
+    stats.final_cost = f_before;
+
+    // Damped solves on this linearisation until a step is accepted.
+    while (it <= config.max_iterations && !terminated) {
+      VecX<Scalar> delta;
+      bool solved = false;
+      for (int attempt = 0; attempt < 3 && !solved; ++attempt) {
+        MatX<Scalar> H_damped = H;
+        for (int i = 0; i < n; ++i) {
+          H_damped(i, i) += static_cast<Scalar>(std::max(lambda * double(H(i, i)), config.lm_lambda_min));
+        }
+        delta = -H_damped.ldlt().solve(b);
+        solved = delta.allFinite();
+        if (!solved) {
+          lambda *= nu;
+          nu *= 2;
+        }
+      }
+      if (!solved) throw Error("backend: the reduced system has no finite solution (numerical failure)");
+
+      backup.save(window);
+      // Model decrease of the reduced (Gauss-Newton) model, undamped.
+      double l_diff = -double(delta.dot(b) + Scalar(0.5) * delta.dot(H * delta));
+      {
+        std::size_t i = 0;
+        for (auto& [id, lm] : window.landmarks.landmarks()) {
+          Scalar q1_decrease = 0;
+          const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease);
+          l_diff += double(q1_decrease);
+          lm.u += dl.template head<2>();
+          lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
+          ++i;
+        }
+      }
+      for (auto& [t_ns, pose] : window.frame_poses) {
+        pose.apply_increment(delta.template segment<6>(order.slots.at(t_ns).offset));
+      }
+      for (auto& [t_ns, state] : window.frame_states) {
+        state.apply_increment(delta.template segment<15>(order.slots.at(t_ns).offset));
+      }
+
+      const double f_after = window_cost(window);
+      const double f_diff = f_before - f_after;
+      const double step_quality = f_diff / l_diff;
+      ++it;
+      ++stats.iterations;
+
+      if (l_diff > 0 && step_quality > 0) {
+        lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * step_quality - 1.0, 3));
+        lambda = std::max(config.lm_lambda_min, lambda);
+        nu = 2.0;
+        stats.final_cost = f_after;
+        const double max_inc = delta.size() > 0 ? double(delta.cwiseAbs().maxCoeff()) : 0.0;
+        if ((f_diff > 0 && f_diff < 1e-6) || max_inc < 1e-4) terminated = true;
+        break;  // relinearise
+      }
+      backup.restore(window);
+      lambda *= nu;
+      nu *= 2;
+      if (lambda > config.lm_lambda_max) terminated = true;
+    }
+  }
+  return stats;
+}
+
+template double window_cost(const SlidingWindow<float>&);
+template double window_cost(const SlidingWindow<double>&);
+template VecX<float> prior_residual(const SlidingWindow<float>&);
+template VecX<double> prior_residual(const SlidingWindow<double>&);
+template OptimizeStats optimize_window(SlidingWindow<float>&, const BackendConfig&);
+template OptimizeStats optimize_window(SlidingWindow<double>&, const BackendConfig&);
+
+}  // namespace vkvio::backend
