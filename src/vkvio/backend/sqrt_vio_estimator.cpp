@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "vkvio/backend/reprojection.hpp"
+#include "vkvio/backend/static_init.hpp"
 #include "vkvio/backend/keyframe_policy.hpp"
 #include "vkvio/backend/stereographic.hpp"
 #include "vkvio/backend/triangulation.hpp"
@@ -43,9 +44,9 @@ SqrtVioEstimator<Scalar>::SqrtVioEstimator(const BackendConfig& config, const ca
   window_.bias_walk.accel_bias_std = calib.imu.accel_bias_std;
   window_.obs_std_dev_px = static_cast<Scalar>(config.obs_std_dev_px);
   window_.obs_huber_thresh_px = static_cast<Scalar>(config.obs_huber_thresh_px);
-  const double rate = calib.imu.imu_update_rate_hz;
-  accel_var_d_ = (calib.imu.accel_noise_std * std::sqrt(rate)).array().square();
-  gyro_var_d_ = (calib.imu.gyro_noise_std * std::sqrt(rate)).array().square();
+  const ImuNoise noise = ImuNoise::from_calibration(calib.imu);
+  accel_var_d_ = noise.accel_var_d;
+  gyro_var_d_ = noise.gyro_var_d;
 }
 
 template <typename Scalar>
@@ -57,11 +58,7 @@ void SqrtVioEstimator<Scalar>::add_imu(const ImuSample& raw) {
     throw make_error("backend: IMU sample t_ns {} is not after the previous one ({})", raw.t_ns, last_imu_t_ns_);
   }
   last_imu_t_ns_ = raw.t_ns;
-  ImuSample s;
-  s.t_ns = raw.t_ns;
-  s.gyro_rad_s = calib_.imu.calibrate_gyro(raw.gyro_rad_s);
-  s.accel_m_s2 = calib_.imu.calibrate_accel(raw.accel_m_s2);
-  imu_.push_back(s);
+  imu_.push_back(calibrate_sample(calib_.imu, raw));
 }
 
 template <typename Scalar>
@@ -91,12 +88,10 @@ template <typename Scalar>
 bool SqrtVioEstimator<Scalar>::initialize(int64_t t_ns) {
   const auto it = std::find_if(imu_.begin(), imu_.end(), [&](const ImuSample& s) { return s.t_ns >= t_ns; });
   if (it == imu_.end()) return false;
-  // Gravity-aligned start: the minimal rotation taking the accelerometer onto world +Z; yaw is
-  // whatever that rotation gives (spec B.3).
-  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(it->accel_m_s2, Eigen::Vector3d::UnitZ());
+  // Gravity-aligned start at rest at the origin, yaw whatever the minimal rotation gives (spec B.3).
   ImuState<double> s0;
   s0.t_ns = t_ns;
-  s0.T_world_imu = SE3d(q, Eigen::Vector3d::Zero());
+  s0.T_world_imu = SE3d(gravity_aligned_orientation(it->accel_m_s2), Eigen::Vector3d::Zero());
   StateVar<Scalar> state;
   state.lin = from_double<Scalar>(s0);
   state.linearized = true;

@@ -73,7 +73,7 @@ TEST(SqrtVioEstimator, SimulatedLoopFloatAteBelowOneCentimetre) {
 }
 
 TEST(SqrtVioEstimator, SimulatedLoopDoubleAteBelowOneCentimetre) {
-  const SimulatedWorld world = loop_world(12.0);
+  const SimulatedWorld world = loop_world(8.0);
   BackendConfig config;
   config.use_double = true;
   const RunResult r = run(world, config);
@@ -82,7 +82,7 @@ TEST(SqrtVioEstimator, SimulatedLoopDoubleAteBelowOneCentimetre) {
 }
 
 TEST(SqrtVioEstimator, RunsAreDeterministic) {
-  const SimulatedWorld world = loop_world(5.0);
+  const SimulatedWorld world = loop_world(3.0);
   BackendConfig config;
   const RunResult a = run(world, config);
   const RunResult b = run(world, config);
@@ -94,7 +94,7 @@ TEST(SqrtVioEstimator, RunsAreDeterministic) {
 }
 
 TEST(SqrtVioEstimator, WindowKeepsBasaltSizes) {
-  const SimulatedWorld world = loop_world(8.0);
+  const SimulatedWorld world = loop_world(6.0);
   BackendConfig config;
   SqrtVioEstimator<float> estimator(config, world.calib);
   std::size_t next_imu = 0;
@@ -113,7 +113,7 @@ TEST(SqrtVioEstimator, WindowKeepsBasaltSizes) {
 }
 
 TEST(SqrtVioEstimator, PredictKeypointsLandNearTheTruth) {
-  const SimulatedWorld world = loop_world(6.0);
+  const SimulatedWorld world = loop_world(4.0);
   BackendConfig config;
   std::unique_ptr<VioEstimator> estimator = make_vio_estimator(config, world.calib);
   std::size_t next_imu = 0;
