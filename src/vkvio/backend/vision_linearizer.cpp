@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "vkvio/backend/reprojection.hpp"
@@ -19,6 +20,47 @@ struct ObsRows {
   Eigen::Matrix<Scalar, 2, 1> r;
 };
 
+/// Every camera of every window frame at its linearisation point and current estimate, computed
+/// once per pass instead of once per observation.
+template <typename Scalar>
+class PoseCache {
+ public:
+  explicit PoseCache(const SlidingWindow<Scalar>& window) : num_cams_(static_cast<int>(window.cameras.size())) {
+    const auto add = [&](int64_t t_ns) {
+      SE3<Scalar> lin;
+      SE3<Scalar> cur;
+      bool linearized = false;
+      window.pose_of(t_ns, &lin, &cur, &linearized);
+      t_ns_.push_back(t_ns);
+      linearized_.push_back(linearized);
+      for (int c = 0; c < num_cams_; ++c) {
+        lin_.push_back(CameraPose<Scalar>::make(lin, window.T_i_c[c]));
+        current_.push_back(CameraPose<Scalar>::make(cur, window.T_i_c[c]));
+      }
+    };
+    std::vector<int64_t> times;
+    for (const auto& [t_ns, pose] : window.frame_poses) times.push_back(t_ns);
+    for (const auto& [t_ns, state] : window.frame_states) times.push_back(t_ns);
+    std::sort(times.begin(), times.end());
+    for (const int64_t t : times) add(t);
+  }
+  /// Index of the frame, or −1 when it is not in the window.
+  [[nodiscard]] int find(int64_t t_ns) const {
+    const auto it = std::lower_bound(t_ns_.begin(), t_ns_.end(), t_ns);
+    return it != t_ns_.end() && *it == t_ns ? static_cast<int>(it - t_ns_.begin()) : -1;
+  }
+  [[nodiscard]] const CameraPose<Scalar>& lin(int frame, int cam) const { return lin_[frame * num_cams_ + cam]; }
+  [[nodiscard]] const CameraPose<Scalar>& current(int frame, int cam) const { return current_[frame * num_cams_ + cam]; }
+  [[nodiscard]] bool linearized(int frame) const { return linearized_[frame]; }
+
+ private:
+  int num_cams_;
+  std::vector<int64_t> t_ns_;
+  std::vector<bool> linearized_;
+  std::vector<CameraPose<Scalar>> lin_;
+  std::vector<CameraPose<Scalar>> current_;
+};
+
 template <typename Scalar>
 double robust_cost(const SlidingWindow<Scalar>& window, const Eigen::Matrix<Scalar, 2, 1>& r, Scalar* weight_out) {
   const Scalar norm = r.norm();
@@ -29,41 +71,43 @@ double robust_cost(const SlidingWindow<Scalar>& window, const Eigen::Matrix<Scal
 }
 
 template <typename Scalar>
-double linearize_one(const SlidingWindow<Scalar>& window, const VariableOrder& order, const Landmark<Scalar>& lm,
-                     LandmarkBlock<Scalar>& block) {
-  std::vector<ObsRows<Scalar>> rows;
-  std::vector<int> pose_offsets;
-  std::map<int64_t, int> slot_of_frame;
-  const auto slot_for = [&](int64_t t_ns) {
-    const auto [it, inserted] = slot_of_frame.try_emplace(t_ns, static_cast<int>(pose_offsets.size()));
-    if (inserted) pose_offsets.push_back(order.find(t_ns)->offset);
-    return it->second;
-  };
-
-  ObservationGeometry<Scalar> g_lin;
-  ObservationGeometry<Scalar> g_cur;
-  bool host_linearized = false;
-  if (order.find(lm.host.t_ns) == nullptr ||
-      !window.pose_of(lm.host.t_ns, &g_lin.T_w_i_host, &g_cur.T_w_i_host, &host_linearized)) {
+double linearize_one(const SlidingWindow<Scalar>& window, const PoseCache<Scalar>& poses, const VariableOrder& order,
+                     const Landmark<Scalar>& lm, LandmarkBlock<Scalar>& block) {
+  const int host = poses.find(lm.host.t_ns);
+  if (host < 0 || order.find(lm.host.t_ns) == nullptr) {
     block.reset({}, 0);
     return 0;
   }
-  g_lin.T_i_c_host = g_cur.T_i_c_host = window.T_i_c[lm.host.cam];
+  std::vector<ObsRows<Scalar>> rows;
+  rows.reserve(lm.obs.size());
+  std::vector<int> pose_offsets;
+  std::vector<int64_t> slot_frames;
+  const auto slot_for = [&](int64_t t_ns) {
+    for (std::size_t i = 0; i < slot_frames.size(); ++i) {
+      if (slot_frames[i] == t_ns) return static_cast<int>(i);
+    }
+    slot_frames.push_back(t_ns);
+    pose_offsets.push_back(order.find(t_ns)->offset);
+    return static_cast<int>(slot_frames.size()) - 1;
+  };
+  const CameraPose<Scalar>& host_lin = poses.lin(host, lm.host.cam);
+  const CameraPose<Scalar>& host_cur = poses.current(host, lm.host.cam);
   const Scalar inv_sigma = Scalar(1) / window.obs_std_dev_px;
 
   double cost = 0;
   for (const auto& [where, z] : lm.obs) {
     if (order.find(where.t_ns) == nullptr) continue;
-    bool target_linearized = false;
-    window.pose_of(where.t_ns, &g_lin.T_w_i_target, &g_cur.T_w_i_target, &target_linearized);
-    g_lin.T_i_c_target = g_cur.T_i_c_target = window.T_i_c[where.cam];
+    const int target = poses.find(where.t_ns);
     const camera::CameraModel<Scalar>& cam = window.cameras[where.cam];
-
     ObsRows<Scalar> o;
     // First-estimate Jacobians; the residual moves with the current estimate (spec B.2).
-    if (!reprojection_residual(g_lin, cam, lm.u, lm.inverse_distance, z, o.r, &o.jac)) continue;
-    if (host_linearized || target_linearized) {
-      if (!reprojection_residual(g_cur, cam, lm.u, lm.inverse_distance, z, o.r)) continue;
+    if (!reprojection_residual(host_lin, poses.lin(target, where.cam), cam, lm.u, lm.inverse_distance, z, o.r, &o.jac)) {
+      continue;
+    }
+    if (poses.linearized(host) || poses.linearized(target)) {
+      if (!reprojection_residual(host_cur, poses.current(target, where.cam), cam, lm.u, lm.inverse_distance, z, o.r)) {
+        continue;
+      }
     }
     Scalar w;
     cost += robust_cost(window, o.r, &w);
@@ -89,16 +133,19 @@ double linearize_one(const SlidingWindow<Scalar>& window, const VariableOrder& o
 }
 
 template <typename Scalar>
-double cost_one(const SlidingWindow<Scalar>& window, const Landmark<Scalar>& lm) {
-  ObservationGeometry<Scalar> g;
-  if (!window.pose_of(lm.host.t_ns, nullptr, &g.T_w_i_host)) return 0;
-  g.T_i_c_host = window.T_i_c[lm.host.cam];
+double cost_one(const SlidingWindow<Scalar>& window, const PoseCache<Scalar>& poses, const Landmark<Scalar>& lm) {
+  const int host = poses.find(lm.host.t_ns);
+  if (host < 0) return 0;
+  const CameraPose<Scalar>& host_cur = poses.current(host, lm.host.cam);
   double cost = 0;
   for (const auto& [where, z] : lm.obs) {
-    if (!window.pose_of(where.t_ns, nullptr, &g.T_w_i_target)) continue;
-    g.T_i_c_target = window.T_i_c[where.cam];
+    const int target = poses.find(where.t_ns);
+    if (target < 0) continue;
     Eigen::Matrix<Scalar, 2, 1> r;
-    if (!reprojection_residual(g, window.cameras[where.cam], lm.u, lm.inverse_distance, z, r)) continue;
+    if (!reprojection_residual(host_cur, poses.current(target, where.cam), window.cameras[where.cam], lm.u,
+                               lm.inverse_distance, z, r)) {
+      continue;
+    }
     cost += robust_cost<Scalar>(window, r, nullptr);
   }
   return cost;
@@ -109,11 +156,12 @@ double cost_one(const SlidingWindow<Scalar>& window, const Landmark<Scalar>& lm)
 template <typename Scalar>
 double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOrder& order,
                            const std::vector<KeypointId>& ids, std::vector<LandmarkBlock<Scalar>>& blocks_out) {
+  const PoseCache<Scalar> poses(window);
   blocks_out.resize(ids.size());
   std::vector<double> costs(ids.size(), 0.0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      costs[i] = linearize_one(window, order, window.landmarks.at(ids[i]), blocks_out[i]);
+      costs[i] = linearize_one(window, poses, order, window.landmarks.at(ids[i]), blocks_out[i]);
     }
   });
   double total = 0;
@@ -123,12 +171,13 @@ double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOr
 
 template <typename Scalar>
 double vision_cost(const SlidingWindow<Scalar>& window) {
+  const PoseCache<Scalar> poses(window);
   std::vector<const Landmark<Scalar>*> lms;
   lms.reserve(window.landmarks.size());
   for (const auto& [id, lm] : window.landmarks.landmarks()) lms.push_back(&lm);
   std::vector<double> costs(lms.size(), 0.0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lms.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t i = range.begin(); i != range.end(); ++i) costs[i] = cost_one(window, *lms[i]);
+    for (std::size_t i = range.begin(); i != range.end(); ++i) costs[i] = cost_one(window, poses, *lms[i]);
   });
   double total = 0;
   for (const double c : costs) total += c;
