@@ -15,7 +15,7 @@
 
 #include "test_data.hpp"
 #include "vkvio/eval/python_tool.hpp"
-#include "vkvio/eval/run_files.hpp"
+#include "vkvio/eval/run_directory.hpp"
 #include "vkvio/eval/trajectory_metrics.hpp"
 #include "vkvio/io/trajectory_io.hpp"
 
@@ -90,20 +90,18 @@ std::vector<io::StampedPose> estimate_of(const std::vector<io::StampedPose>& gt,
 /// the CPU frontend slower and jittery in detection, the Vulkan one fast and flat.
 void write_run_dir(const std::filesystem::path& dir, const std::string& dataset, const std::string& frontend,
                    int64_t pixels_per_frame, std::size_t n, unsigned seed) {
-  std::filesystem::create_directories(dir);
   const auto gt = ground_truth(n);
-  const auto est = estimate_of(gt, seed);
-  io::write_trajectory(dir / "trajectory.csv", est, io::TrajectoryFormat::Euroc);
-  io::write_trajectory(dir / "groundtruth.csv", gt, io::TrajectoryFormat::Euroc);
+  RunData data;
+  data.ground_truth = gt;
+  data.trajectory = estimate_of(gt, seed);
 
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double mpix = static_cast<double>(pixels_per_frame) / 1e6;
   const bool cpu = frontend == "cpu";
-  std::vector<FrameRecord> frames;
-  for (std::size_t i = 0; i < est.size(); ++i) {
+  for (std::size_t i = 0; i < data.trajectory.size(); ++i) {
     FrameRecord f;
-    f.t_ns = est[i].t_ns;
+    f.t_ns = data.trajectory[i].t_ns;
     const double wave = std::sin(0.02 * static_cast<double>(i));
     f.pyramid_ms = (cpu ? 0.6 : 0.05) * mpix + 0.02 * u(rng);
     f.tracking_ms = (cpu ? 1.2 : 0.12) * mpix + 0.05 * u(rng);
@@ -115,23 +113,15 @@ void write_run_dir(const std::filesystem::path& dir, const std::string& dataset,
     f.tracked_points = 150 + static_cast<int64_t>(20 * u(rng));
     f.landmarks = 400;
     f.keyframe = i % 5 == 0;
-    frames.push_back(f);
+    data.frames.push_back(f);
+    data.wall_time_s += f.frontend_ms * 1e-3;  // frontend hidden behind the backend: roughly FE-bound
   }
-  write_frames_csv(dir / "frames.csv", frames);
-
-  RunSummary s;
-  s.dataset = dataset;
-  s.frontend = frontend;
-  s.device = cpu ? "test CPU" : "test GPU";
-  s.pixels_per_frame = pixels_per_frame;
-  double wall_s = 0.0;
-  for (const auto& f : frames) wall_s += f.frontend_ms * 1e-3;  // frontend hidden behind backend: roughly FE-bound
-  s.timing = summarize_timing(frames, wall_s);
-  const auto evaluation = evaluate_trajectory(io::Trajectory{est, {}}, io::Trajectory{gt, {}});
-  s.ate_rmse_m = evaluation.ate.rmse;
-  s.rte_rmse_m = evaluation.rte.rmse;
-  s.accuracy = to_json(evaluation);
-  write_run_summary(dir / "summary.json", s);
+  data.summary.dataset = dataset;
+  data.summary.frontend = frontend;
+  data.summary.device = cpu ? "test CPU" : "test GPU";
+  data.summary.pixels_per_frame = pixels_per_frame;
+  const RunSummary written = write_run_directory(dir, data);
+  ASSERT_TRUE(written.ate_rmse_m.has_value());
 }
 
 class Tools : public ::testing::Test {
