@@ -243,9 +243,8 @@ def plot_timing(runs, out_png):
             y = r.frames[col]
             idx = np.arange(len(y))
             ax.plot(idx, y, color=c, lw=0.6, alpha=0.25)
-            mean = np.nanmean(y) if np.isfinite(y).any() else float("nan")
-            ax.plot(idx, rolling_mean(y, ROLLING, centered=True), color=c, lw=1.6,
-                    label=f"{r.label} (mean {mean:.2f} ms)")
+            note = f"mean {np.nanmean(y):.2f} ms" if np.isfinite(y).any() else "not measured"
+            ax.plot(idx, rolling_mean(y, ROLLING, centered=True), color=c, lw=1.6, label=f"{r.label} ({note})")
         ax.set_ylabel(f"{name} [ms]")
         ax.set_ylim(bottom=0)
         ax.grid(alpha=0.3)

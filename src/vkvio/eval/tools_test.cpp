@@ -218,6 +218,17 @@ TEST_F(Tools, ReportWritesFiguresAndHtml) {
   EXPECT_NE(html.find("<td class='l'>MGO02</td><td class='l'>vulkan</td>"), std::string::npos);
   // The fixture's Vulkan frontend is ~9× faster than its CPU one: a speedup column is filled in.
   EXPECT_NE(html.find("×</td>"), std::string::npos);
+
+  // The same runs as a text table, and a run folder as both EST and GT of `vkvio eval`.
+  const CommandResult table = run_command(quoted(VKVIO_APP_PATH) + " table" + dirs + " --out " + quoted((dir_ / "table").string()));
+  ASSERT_EQ(table.status, 0) << table.output;
+  EXPECT_EQ(std::count(table.output.begin(), table.output.end(), '\n'), 5) << table.output;  // header + 4 runs
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "table" / "bench.json"));
+  const std::string run = quoted((dir_ / "runs" / "v101_vk").string());
+  const CommandResult eval = run_command(quoted(VKVIO_APP_PATH) + " eval " + run + " " + run + " --json");
+  ASSERT_EQ(eval.status, 0) << eval.output;
+  EXPECT_NEAR(nlohmann::json::parse(eval.output)["ate_rmse_m"].get<double>(),
+              read_run_summary(dir_ / "runs" / "v101_vk" / "summary.json").ate_rmse_m.value(), 1e-12);
 }
 
 TEST_F(Tools, ReportRejectsAFolderThatIsNotARun) {
