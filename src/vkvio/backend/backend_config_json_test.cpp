@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/backend/backend_config_json.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "test_data.hpp"
+#include "vkvio/core/error.hpp"
+
+namespace vkvio::backend {
+namespace {
+
+std::filesystem::path write_config(const std::string& name, const std::string& value0_body) {
+  const auto dir = test::make_temp_dir("backend_config");
+  const auto path = dir / name;
+  std::ofstream(path) << "{\"value0\": {" << value0_body << "}}";
+  return path;
+}
+
+std::string error_of(const std::filesystem::path& path) {
+  try {
+    load_backend_config(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BackendConfigJson, ReadsBasaltsEurocConfig) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  std::vector<std::string> warnings;
+  const BackendConfig c = load_backend_config(test::shared_data_dir() / "calib" / "basalt_euroc_config.json", &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_EQ(c.max_states, 3);
+  EXPECT_EQ(c.max_kfs, 7);
+  EXPECT_EQ(c.min_frames_after_kf, 5);
+  EXPECT_DOUBLE_EQ(c.new_kf_keypoints_thresh, 0.7);
+  EXPECT_EQ(c.max_iterations, 7);
+  EXPECT_DOUBLE_EQ(c.obs_std_dev_px, 0.5);
+  EXPECT_DOUBLE_EQ(c.lm_lambda_initial, 1e-4);
+  EXPECT_DOUBLE_EQ(c.init_bg_weight, 1e2);
+  EXPECT_TRUE(c.marg_lost_landmarks);
+}
+
+TEST(BackendConfigJson, ReadsTheTumViAndMonadoForkConfigs) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  std::vector<std::string> warnings;
+  const BackendConfig tum = load_backend_config(test::shared_data_dir() / "calib" / "basalt_tumvi_512_config.json", &warnings);
+  EXPECT_DOUBLE_EQ(tum.lm_lambda_initial, 1e-7);  // spec B.10: TUM-VI differs here
+  const BackendConfig msd = load_backend_config(test::shared_data_dir() / "calib" / "monadofork_msdmi_config.json", &warnings);
+  EXPECT_TRUE(msd.triangulate_with_all_cams);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+}
+
+TEST(BackendConfigJson, SetsWhatItReadsAndWarnsAboutUnknownKeys) {
+  std::vector<std::string> warnings;
+  const auto path = write_config("c.json",
+                                 "\"config.vio_max_kfs\": 5, \"config.vio_enforce_realtime\": true, "
+                                 "\"config.vio_obs_std_dev\": 1, \"config.vio_fancy\": 1, "
+                                 "\"config.optical_flow_levels\": 9");
+  const BackendConfig c = load_backend_config(path, &warnings);
+  EXPECT_EQ(c.max_kfs, 5);
+  EXPECT_TRUE(c.enforce_realtime);
+  EXPECT_DOUBLE_EQ(c.obs_std_dev_px, 1.0);
+  EXPECT_EQ(c.max_states, 3);  // default kept
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("config.vio_fancy"), std::string::npos);
+}
+
+TEST(BackendConfigJson, ErrorsNameTheFileAndTheKey) {
+  const auto wrong_type = write_config("t.json", "\"config.vio_max_kfs\": \"seven\"");
+  EXPECT_NE(error_of(wrong_type).find("t.json: value0.\"config.vio_max_kfs\" = \"seven\" must be an integer"),
+            std::string::npos)
+      << error_of(wrong_type);
+  const auto unsupported = write_config("u.json", "\"config.vio_linearization_type\": \"REL_SC\"");
+  EXPECT_NE(error_of(unsupported).find("vio_linearization_type"), std::string::npos);
+  const auto invalid = write_config("i.json", "\"config.vio_obs_std_dev\": -1");
+  EXPECT_NE(error_of(invalid).find("i.json"), std::string::npos);
+  EXPECT_NE(error_of(invalid).find("vio_obs_std_dev"), std::string::npos) << error_of(invalid);
+  const auto dir = test::make_temp_dir("backend_config_bad");
+  std::ofstream(dir / "bad.json") << "{ not json";
+  EXPECT_NE(error_of(dir / "bad.json").find("not valid JSON"), std::string::npos);
+  std::ofstream(dir / "flat.json") << "{\"config.vio_max_kfs\": 3}";
+  EXPECT_NE(error_of(dir / "flat.json").find("value0"), std::string::npos);
+  EXPECT_NE(error_of(dir / "missing.json").find("cannot open"), std::string::npos);
+}
+
+TEST(BackendConfigJson, LitePresetKeepsSixKeyframes) {
+  BackendConfig c;
+  apply_lite_preset(c);
+  EXPECT_EQ(c.max_kfs, 6);
+}
+
+}  // namespace
+}  // namespace vkvio::backend
