@@ -11,5 +11,6 @@ void register_eval_command(CLI::App& app);
 void register_report_command(CLI::App& app);
 void register_table_command(CLI::App& app);
 void register_devices_command(CLI::App& app);
+void register_calib_command(CLI::App& app);
 
 }  // namespace vkvio::app
