@@ -1,0 +1,304 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `vkvio run DATASET --calib C --out DIR`: the whole VIO on a recorded dataset, written as a run
+// directory (trajectory, per-frame timing, summary with ATE/RTE; docs/file_formats.md).
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "vkvio/backend/backend_config_json.hpp"
+#include "vkvio/core/error.hpp"
+#include "vkvio/core/version.hpp"
+#include "vkvio/eval/run_files.hpp"
+#include "vkvio/eval/trajectory_metrics.hpp"
+#include "vkvio/frontend/frontend_config.hpp"
+#include "vkvio/frontend/frontend_factory.hpp"
+#include "vkvio/io/calibration_io.hpp"
+#include "vkvio/io/dataset_reader.hpp"
+#include "vkvio/io/frame_stream.hpp"
+#include "vkvio/io/trajectory_io.hpp"
+#include "vkvio/odometry/odometry.hpp"
+#if VKVIO_WITH_VULKAN
+#include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
+#endif
+
+namespace vkvio::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunArgs {
+  std::string dataset;
+  std::string calib;
+  std::string config;
+  std::string preset = "default";
+  std::string frontend = "cpu";
+  std::string device;
+  bool sync = false;
+  std::size_t max_frames = std::numeric_limits<std::size_t>::max();
+  std::string out;
+  int threads = 0;
+};
+
+/// "V1_01_easy/mav0" → "V1_01_easy"; otherwise the folder's own name.
+std::string dataset_name(const fs::path& root) {
+  fs::path p = fs::absolute(root).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  if (p.filename() == "mav0") p = p.parent_path();
+  return p.filename().string();
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown CPU";
+}
+
+/// Writes one progress line in place on a terminal; nothing elsewhere (logs stay clean).
+class Progress {
+ public:
+  explicit Progress(std::size_t total) : total_(total), enabled_(isatty(STDERR_FILENO) != 0) {}
+  void update(std::size_t done, double fps, double fe_ms, double be_ms, int landmarks) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done != total_ && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    fmt::print(stderr, "\r\033[K[{}/{}] {:.1f} FPS  FE {:.2f} ms  BE {:.2f} ms  {} landmarks", done, total_, fps, fe_ms,
+               be_ms, landmarks);
+    shown_ = true;
+  }
+  /// Clears the line before other output.
+  void clear() {
+    if (enabled_ && shown_) fmt::print(stderr, "\r\033[K");
+    shown_ = false;
+  }
+  void done() {
+    if (enabled_ && shown_) fmt::print(stderr, "\n");
+    shown_ = false;
+  }
+
+ private:
+  std::size_t total_;
+  bool enabled_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+std::unique_ptr<frontend::Frontend> make_run_frontend(const RunArgs& args, const frontend::FrontendConfig& config,
+                                                      const camera::Calibration& calib, std::string& device_out) {
+  if (args.frontend == "vulkan") {
+#if VKVIO_WITH_VULKAN
+    gpu::ContextOptions options;
+    options.device = args.device;
+    auto fe = std::make_unique<frontend::vulkan::VulkanFrontend>(config, calib, options);
+    device_out = fe->device_info().name;
+    return fe;
+#else
+    throw Error("--frontend vulkan: this build has no Vulkan frontend (configured with VKVIO_WITH_VULKAN=OFF)");
+#endif
+  }
+  if (!args.device.empty()) throw make_error("--device {}: only the vulkan frontend runs on a device", args.device);
+  device_out = cpu_model();
+  return frontend::make_frontend(args.frontend, config, calib);
+}
+
+eval::FrameRecord to_record(const odometry::FrameResult& r) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  eval::FrameRecord rec;
+  rec.t_ns = r.t_ns;
+  rec.pyramid_ms = r.frontend_times.pyramid_ms;
+  rec.tracking_ms = r.frontend_times.tracking_ms;
+  rec.detection_ms = r.frontend_times.detection_ms;
+  rec.matching_ms = r.frontend_times.matching_ms;
+  rec.frontend_ms = r.frontend_times.total_ms;
+  const bool backend_ran = r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::BackendFailed;
+  rec.backend_ms = backend_ran ? r.backend_ms : kNaN;
+  rec.e2e_ms = r.end_to_end_ms;
+  rec.tracked_points = r.tracked_points.empty() ? 0 : static_cast<int64_t>(r.tracked_points[0]);
+  rec.landmarks = r.num_landmarks;
+  rec.keyframe = r.is_keyframe;
+  return rec;
+}
+
+void run(const RunArgs& args) {
+  if (args.preset != "default" && args.preset != "lite") {
+    throw make_error("--preset {}: expected default or lite", args.preset);
+  }
+  const camera::Calibration calib = io::load_calibration(args.calib);
+  frontend::FrontendConfig fe_config;
+  backend::BackendConfig be_config;
+  if (!args.config.empty()) {
+    fe_config = frontend::load_frontend_config(args.config);
+    be_config = backend::load_backend_config(args.config);
+  }
+  if (args.preset == "lite") {
+    frontend::apply_lite_preset(fe_config);
+    backend::apply_lite_preset(be_config);
+  }
+  if (args.threads > 0) fe_config.num_threads = args.threads;
+  fe_config.validate();
+  be_config.validate();
+
+  const auto dataset = io::open_dataset(args.dataset);
+  const io::DatasetInfo& info = dataset->info();
+  if (dataset->imu().empty()) {
+    throw make_error("{}: the dataset has no IMU, and visual-inertial odometry needs one", args.dataset);
+  }
+  if (info.num_cameras != calib.num_cameras()) {
+    throw make_error("{}: the dataset has {} cameras but the calibration {} has {}", args.dataset, info.num_cameras,
+                     args.calib, calib.num_cameras());
+  }
+
+  std::string device;
+  auto fe = make_run_frontend(args, fe_config, calib, device);
+  const std::string frontend_name = fe->name();
+
+  Progress progress(std::min(args.max_frames, info.num_frames));
+  std::mutex print_mutex;  // warnings come from the pipeline threads too
+  std::size_t num_warnings = 0;
+  odometry::OdometryConfig od_config = odometry::OdometryConfig::from(fe_config, be_config);
+  od_config.synchronous = args.sync;
+  od_config.on_warning = [&](const std::string& line) {
+    std::lock_guard lock(print_mutex);
+    progress.clear();
+    fmt::print(stderr, "warning: {}\n", line);
+    ++num_warnings;
+  };
+  odometry::Odometry odo(od_config, std::move(fe), calib);
+
+  const fs::path out = args.out;
+  fs::create_directories(out);
+
+  io::FrameStreamOptions stream_options;
+  stream_options.max_frames = args.max_frames;
+  io::FrameStream stream(*dataset, stream_options);
+  const std::vector<ImuSample>& imu = dataset->imu();
+  std::size_t next_imu = 0;
+  std::vector<odometry::FrameResult> results;
+  const auto collect = [&] {
+    for (auto& r : odo.take_results()) results.push_back(std::move(r));
+  };
+  const auto started = std::chrono::steady_clock::now();
+  double fe_sum = 0, be_sum = 0;
+  std::size_t be_count = 0;
+  while (auto frames = stream.next()) {
+    // IMU up to and including the first sample at or after the frame (Basalt's selection needs it).
+    while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t_ns < frames->t_ns)) {
+      odo.push_imu(imu[next_imu++]);
+    }
+    odo.push_frame_set(std::move(*frames));
+    const std::size_t before = results.size();
+    collect();
+    for (std::size_t i = before; i < results.size(); ++i) {
+      fe_sum += results[i].frontend_times.total_ms;
+      if (results[i].status == odometry::FrameStatus::Processed) {
+        be_sum += results[i].backend_ms;
+        ++be_count;
+      }
+    }
+    if (!results.empty()) {
+      std::lock_guard lock(print_mutex);
+      const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      progress.update(results.size(), results.size() / std::max(elapsed_s, 1e-9), fe_sum / results.size(),
+                      be_count > 0 ? be_sum / be_count : 0.0, results.back().num_landmarks);
+    }
+  }
+  odo.finish();
+  collect();
+  const double wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  progress.done();
+
+  std::vector<io::StampedPose> poses;
+  std::vector<eval::FrameRecord> records;
+  nlohmann::json status_counts = nlohmann::json::object();
+  for (const auto& r : results) {
+    status_counts[odometry::frame_status_name(r.status)] = status_counts.value(odometry::frame_status_name(r.status), 0) + 1;
+    if (r.pose) poses.push_back({r.t_ns, r.pose->T_world_imu});
+    const bool tracked = r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::FrontendOnly ||
+                         r.status == odometry::FrameStatus::BackendFailed;
+    if (tracked) records.push_back(to_record(r));
+  }
+  io::write_trajectory(out / "trajectory.txt", poses, io::TrajectoryFormat::Tum);
+  io::write_trajectory(out / "trajectory.csv", poses, io::TrajectoryFormat::Euroc);
+  eval::write_frames_csv(out / "frames.csv", records);
+
+  eval::RunSummary summary;
+  summary.dataset = dataset_name(args.dataset);
+  summary.frontend = frontend_name;
+  summary.preset = args.preset;
+  summary.device = device;
+  for (const auto& res : calib.resolution) summary.pixels_per_frame += static_cast<int64_t>(res.x()) * res.y();
+  summary.timing = eval::summarize_timing(records, wall_time_s);
+  if (!dataset->ground_truth().empty()) {
+    std::vector<io::StampedPose> gt;
+    for (const auto& g : dataset->ground_truth()) gt.push_back({g.t_ns, g.T_world_imu});
+    io::write_trajectory(out / "groundtruth.csv", gt, io::TrajectoryFormat::Euroc);
+    io::Trajectory estimate{poses, io::TrajectoryTimeBase::Nanoseconds};
+    io::Trajectory ground_truth{gt, io::TrajectoryTimeBase::Nanoseconds};
+    try {
+      const eval::TrajectoryEvaluation evaluation = eval::evaluate_trajectory(estimate, ground_truth);
+      summary.ate_rmse_m = evaluation.ate.rmse;
+      if (evaluation.rte.count > 0) summary.rte_rmse_m = evaluation.rte.rmse;
+      summary.accuracy = eval::to_json(evaluation);
+    } catch (const Error& e) {
+      fmt::print(stderr, "warning: no ATE/RTE: {}\n", e.what());
+      ++num_warnings;
+    }
+  }
+  summary.extra = {{"vkvio_version", std::string(version())},
+                   {"calibration", args.calib},
+                   {"config", args.config},
+                   {"synchronous", args.sync},
+                   {"frames_pushed", results.size()},
+                   {"poses", poses.size()},
+                   {"frame_status", status_counts},
+                   {"imu_samples_rejected", odo.num_rejected_imu_samples()},
+                   {"warnings", num_warnings}};
+  eval::write_run_summary(out / "summary.json", summary);
+
+  fmt::print("{}: {} frames, {} poses, {:.1f} FPS, FE {:.2f} ms, BE {:.2f} ms, E2E {:.2f} ms (means)\n", summary.dataset,
+             results.size(), poses.size(), summary.timing.fps, summary.timing.frontend_ms.mean,
+             summary.timing.backend_ms.mean, summary.timing.e2e_ms.mean);
+  if (summary.ate_rmse_m) {
+    fmt::print("ATE {:.4f} m (SE(3)-aligned RMSE){}\n", *summary.ate_rmse_m,
+               summary.rte_rmse_m ? fmt::format(", RTE {:.4f} m (delta 6 frames)", *summary.rte_rmse_m) : "");
+  }
+  fmt::print("wrote {}\n", out.string());
+}
+
+}  // namespace
+
+void register_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("run", "Run visual-inertial odometry on a dataset and write a run directory");
+  cmd->add_option("dataset", args->dataset, "dataset folder (EuRoC/ASL, TUM-VI or MSD layout)")->required();
+  cmd->add_option("--calib", args->calib, "calibration (Basalt JSON, EuRoC sensor.yaml, ...)")->required();
+  cmd->add_option("--config", args->config, "Basalt config JSON (config.optical_flow_* and config.vio_* keys)");
+  cmd->add_option("--preset", args->preset, "default or lite (FAST min threshold 20, 82 px cells, 3 iterations, 6 keyframes)")
+      ->capture_default_str();
+  cmd->add_option("--frontend", args->frontend, "cpu or vulkan")->capture_default_str();
+  cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
+  cmd->add_flag("--sync", args->sync, "frontend and backend on one thread: the same output bit for bit on every run");
+  cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
+  cmd->add_option("--threads", args->threads, "frontend threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--out", args->out, "run directory to write (trajectory.txt/.csv, frames.csv, summary.json)")->required();
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace vkvio::app
