@@ -21,6 +21,7 @@
 #include "vkvio/core/version.hpp"
 #include "vkvio/eval/run_files.hpp"
 #include "vkvio/eval/trajectory_metrics.hpp"
+#include "vkvio/frontend/cpu/cpu_frontend.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
@@ -28,8 +29,12 @@
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/io/trajectory_io.hpp"
 #include "vkvio/odometry/odometry.hpp"
-#if VKVIO_WITH_VULKAN
+// The Vulkan frontend arrives separately from the rest; without it `--frontend vulkan` says so.
+#if VKVIO_WITH_VULKAN && __has_include("vkvio/frontend/vulkan/vulkan_frontend.hpp")
 #include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
+#define VKVIO_RUN_HAS_VULKAN_FRONTEND 1
+#else
+#define VKVIO_RUN_HAS_VULKAN_FRONTEND 0
 #endif
 
 namespace vkvio::app {
@@ -103,14 +108,14 @@ class Progress {
 std::unique_ptr<frontend::Frontend> make_run_frontend(const RunArgs& args, const frontend::FrontendConfig& config,
                                                       const camera::Calibration& calib, std::string& device_out) {
   if (args.frontend == "vulkan") {
-#if VKVIO_WITH_VULKAN
+#if VKVIO_RUN_HAS_VULKAN_FRONTEND
     gpu::ContextOptions options;
     options.device = args.device;
     auto fe = std::make_unique<frontend::vulkan::VulkanFrontend>(config, calib, options);
     device_out = fe->device_info().name;
     return fe;
 #else
-    throw Error("--frontend vulkan: this build has no Vulkan frontend (configured with VKVIO_WITH_VULKAN=OFF)");
+    throw Error("--frontend vulkan: this build has no Vulkan frontend (VKVIO_WITH_VULKAN=OFF or not built yet)");
 #endif
   }
   if (!args.device.empty()) throw make_error("--device {}: only the vulkan frontend runs on a device", args.device);
@@ -179,6 +184,12 @@ void run(const RunArgs& args) {
     progress.clear();
     fmt::print(stderr, "warning: {}\n", line);
     ++num_warnings;
+  };
+  od_config.apply_depth_guess = [](frontend::Frontend& frontend, double depth_m) {
+    if (auto* cpu = dynamic_cast<frontend::cpu::CpuFrontend*>(&frontend)) cpu->set_depth_guess_m(depth_m);
+#if VKVIO_RUN_HAS_VULKAN_FRONTEND
+    if (auto* gpu = dynamic_cast<frontend::vulkan::VulkanFrontend*>(&frontend)) gpu->set_depth_guess_m(depth_m);
+#endif
   };
   odometry::Odometry odo(od_config, std::move(fe), calib);
 

@@ -22,8 +22,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Set from the first measured runs (see the test below for why it is meaningful).
-constexpr double kAteBoundM = 0.10;
+// Measured 0.0010 m (synchronous and threaded, CPU frontend, 301 frames). Basalt reaches 0.032 m
+// over the whole 143 s of V1_01 with the real IMU (shared/reference/basalt_results.md); 15 s with
+// an IMU that agrees exactly with the images should stay well below that, while a broken estimator
+// (wrong frame, sign, scale or time) drifts by decimetres to metres. 2 cm leaves room for other
+// machines' float rounding and thread timing without hiding a real regression.
+constexpr double kAteBoundM = 0.02;
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
@@ -140,7 +144,7 @@ TEST(EndToEnd, SynchronousCpuRunOnARenderedSequenceStaysWithinTheAteBound) {
   const RunOutput r = run_vkvio(seq, fs::path(VKVIO_TEST_WORK_DIR) / "e2e_sync", "--sync");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::size_t frames = frame_files(seq, 0).size();
-  // Every frame but the first (which only initialises) has a pose.
+  // Every frame has a pose (the first is the static initialisation).
   EXPECT_GE(count_data_lines(r.dir / "trajectory.txt"), frames - 1);
   EXPECT_EQ(count_data_lines(r.dir / "trajectory.csv"), count_data_lines(r.dir / "trajectory.txt"));
   EXPECT_EQ(count_data_lines(r.dir / "frames.csv"), frames + 1);  // + the header line
@@ -148,9 +152,6 @@ TEST(EndToEnd, SynchronousCpuRunOnARenderedSequenceStaysWithinTheAteBound) {
   ASSERT_TRUE(s["ate_rmse_m"].is_number()) << s.dump(2);
   std::printf("end-to-end ATE %.4f m, RTE %.4f m over %zu frames (synchronous, CPU frontend)\n",
               s["ate_rmse_m"].get<double>(), s["rte_rmse_m"].get<double>(), frames);
-  // Basalt reaches 0.032 m over the whole 143 s of V1_01 with the real IMU (reference/basalt_results.md);
-  // with a consistent synthetic IMU over 15 s a working VIO stays at a few centimetres, a broken
-  // one (wrong frame, sign or scale) drifts by metres.
   EXPECT_LT(s["ate_rmse_m"].get<double>(), kAteBoundM);
   EXPECT_GT(s["fps"].get<double>(), 0.0);
 }

@@ -123,8 +123,12 @@ void Odometry::push_imu(const ImuSample& sample) {
     return;
   }
   if (last_pushed_imu_t_ns_ != INT64_MIN && sample.t_ns - last_pushed_imu_t_ns_ > config_.imu_gap_warning_ns) {
-    warn(fmt::format("IMU gap of {:.3f} s before sample #{} (t_ns {} -> {}): integrated with that sample's values",
+    warn(fmt::format("IMU gap of {:.3f} s before sample #{} (t_ns {} -> {}): integrated with that sample's values, "
+                     "no IMU-predicted keypoints across it",
                      ns_to_s(sample.t_ns - last_pushed_imu_t_ns_), index, last_pushed_imu_t_ns_, sample.t_ns));
+    std::lock_guard lock(prediction_mutex_);
+    imu_gaps_ns_.emplace_back(last_pushed_imu_t_ns_, sample.t_ns);
+    if (imu_gaps_ns_.size() > 16) imu_gaps_ns_.pop_front();
   }
   last_pushed_imu_t_ns_ = sample.t_ns;
   if (config_.synchronous) {
@@ -153,7 +157,8 @@ void Odometry::push_frame_set(FrameSet frames) {
   if (config_.synchronous) {
     KeypointsPerCamera prediction;
     const bool predict = config_.predict_keypoints && last_frontend_output_.has_value() &&
-                         work.result.status == FrameStatus::Processed;
+                         work.result.status == FrameStatus::Processed &&
+                         !gap_between(last_frontend_output_->t_ns, work.result.t_ns);
     if (predict) prediction = estimator_->predict_keypoints(*last_frontend_output_, work.result.t_ns);
     run_frontend(work, predict && has_any(prediction) ? &prediction : nullptr);
     run_backend(std::move(work));
@@ -166,8 +171,22 @@ void Odometry::push_frame_set(FrameSet frames) {
   if (!frame_queue_->push(std::move(work))) finish();  // a thread failed: rethrows its error
 }
 
+bool Odometry::gap_between(int64_t from_t_ns, int64_t to_t_ns) {
+  // One held sample standing for a whole gap says little about the motion in it, and a wrong
+  // KLT start is worse than none (measured: 1 s gap, 1.8 m ATE with predictions, 1.3 cm without).
+  std::lock_guard lock(prediction_mutex_);
+  for (const auto& [before, after] : imu_gaps_ns_) {
+    if (before < to_t_ns && after > from_t_ns) return true;
+  }
+  return false;
+}
+
 void Odometry::run_frontend(Work& work, const KeypointsPerCamera* prediction) {
   if (work.result.status != FrameStatus::Processed) return;
+  if (config_.apply_depth_guess) {
+    const double depth_m = depth_guess_m_.load();
+    if (depth_m > 0) config_.apply_depth_guess(*frontend_, depth_m);
+  }
   FrameSet frames = std::move(work.frames);
   work.frames = FrameSet{};
   bool missing = frames.images.empty();
@@ -243,6 +262,7 @@ void Odometry::run_backend(Work&& work) {
     health_ = {HealthState::Tracking, ""};
   }
   if (work.result.status == FrameStatus::Processed) {
+    if (work.result.pose) depth_guess_m_.store(estimator_->average_depth_m());
     last_backend_observations_ = work.observations;
     if (!config_.synchronous && config_.predict_keypoints) publish_prediction(work.observations);
   }
@@ -256,6 +276,7 @@ void Odometry::publish_prediction(const FrameObservations& latest) {
     if (queued_frame_times_ns_.empty()) return;  // the frontend has nothing queued to predict for
     target_t_ns = queued_frame_times_ns_.front();
   }
+  if (gap_between(latest.t_ns, target_t_ns)) return;
   // The IMU up to that frame is usually queued already (it is pushed before the frame).
   while (estimator_imu_t_ns_ < target_t_ns) {
     const auto sample = inbox_->try_pop_imu();

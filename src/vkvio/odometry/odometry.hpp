@@ -43,6 +43,11 @@ struct OdometryConfig {
   std::size_t imu_queue_capacity = 300;         ///< IMU samples waiting for the backend
   /// IMU samples further apart than this are reported (the gap is still integrated, as Basalt).
   int64_t imu_gap_warning_ns = 100'000'000;
+  /// Hands the backend's average landmark depth (VioEstimator::average_depth_m(), spec E.1 item 3)
+  /// to the frontend before each frame: the depth of reprojection matching guesses and of the
+  /// non-overlap masks. The Frontend interface has no such call, so the caller supplies it (e.g. a
+  /// cast to its concrete frontend); empty = not used.
+  std::function<void(frontend::Frontend&, double)> apply_depth_guess;
   /// Receives every warning (one line, no prefix); stderr "warning: ..." when empty. Called from
   /// the thread that found the problem.
   std::function<void(const std::string&)> on_warning;
@@ -179,6 +184,10 @@ class Odometry {
   int64_t prediction_target_t_ns_ = -1;
   KeypointsPerCamera prediction_;
   std::deque<int64_t> queued_frame_times_ns_;
+  std::atomic<double> depth_guess_m_{0.0};  ///< 0 = none yet
+  /// IMU gaps seen (last sample before, first after), newest last: no predictions across them.
+  std::deque<std::pair<int64_t, int64_t>> imu_gaps_ns_;
+  [[nodiscard]] bool gap_between(int64_t from_t_ns, int64_t to_t_ns);
 
   mutable std::mutex results_mutex_;
   std::vector<FrameResult> results_;

@@ -229,6 +229,19 @@ TEST(Odometry, SynchronousModeHandsPredictionsToTheFrontendUnlessSwitchedOff) {
   }
 }
 
+TEST(Odometry, TheBackendsAverageDepthReachesTheFrontend) {
+  Harness h(true);
+  std::vector<double> depths;
+  h.config.apply_depth_guess = [&depths](frontend::Frontend& fe, double depth_m) {
+    EXPECT_EQ(fe.name(), "scripted");
+    depths.push_back(depth_m);
+  };
+  auto odo = h.make();
+  play(*odo, 6, regular_imu(kStart, kEnd));
+  // Frames 0 and 1 come before the first pose; the scripted estimator's depth is 2 m.
+  EXPECT_EQ(depths, std::vector<double>(4, 2.0));
+}
+
 TEST(Odometry, ThreadedModeUsesPredictionsWhenTheBackendKeepsUp) {
   Harness h(false);
   h.fe->sleep_ms = 5;  // a frontend slower than the scripted backend: predictions arrive in time
@@ -283,7 +296,11 @@ TEST(Odometry, AnImuGapIsReportedAndBridged) {
   const auto results = play(*odo, 40, imu);
   EXPECT_TRUE(h.warned("IMU gap of 1.000 s"));
   ASSERT_EQ(results.size(), 40u);
-  for (std::size_t i = 1; i < results.size(); ++i) EXPECT_TRUE(results[i].pose.has_value()) << i;
+  for (std::size_t i = 1; i < results.size(); ++i) {
+    EXPECT_TRUE(results[i].pose.has_value()) << i;
+    // No predictions for frames whose interval overlaps the gap (frames 6..25).
+    EXPECT_EQ(results[i].used_prediction, i < 6 || i > 25) << i;
+  }
 }
 
 TEST(Odometry, FramesWithoutFeaturesAndMissingImagesDoNotStopIt) {
