@@ -11,32 +11,6 @@
 
 namespace vkvio::frontend::cpu {
 
-int CellGrid::cell_of(const Eigen::Vector2f& px) const {
-  if (cell_px <= 0 || !(px.x() >= static_cast<float>(x_start)) || !(px.y() >= static_cast<float>(y_start))) return -1;
-  const int col = static_cast<int>((px.x() - static_cast<float>(x_start)) / static_cast<float>(cell_px));
-  const int row = static_cast<int>((px.y() - static_cast<float>(y_start)) / static_cast<float>(cell_px));
-  if (col >= cols || row >= rows) return -1;
-  return col * rows + row;
-}
-
-CellGrid make_cell_grid(int width, int height, int cell_px) {
-  VKVIO_ENSURE(cell_px > 0, "cell size {} must be positive", cell_px);
-  CellGrid grid;
-  grid.cell_px = cell_px;
-  grid.cols = std::max(width, 0) / cell_px;
-  grid.rows = std::max(height, 0) / cell_px;
-  grid.x_start = grid.cols > 0 ? (width % cell_px) / 2 : 0;
-  grid.y_start = grid.rows > 0 ? (height % cell_px) / 2 : 0;
-  if (grid.cols == 0 || grid.rows == 0) grid.cols = grid.rows = 0;
-  return grid;
-}
-
-std::vector<int> fast_threshold_sequence(int max_threshold, int min_threshold) {
-  std::vector<int> sequence;
-  for (int t = max_threshold; t >= min_threshold && t > 0; t /= 2) sequence.push_back(t);
-  return sequence;
-}
-
 bool DetectionFilter::accepts(float x, float y) const {
   const auto b = static_cast<float>(border_px);
   if (!(x >= b && y >= b && x < static_cast<float>(width) - b - 1.0f && y < static_cast<float>(height) - b - 1.0f)) {
@@ -97,7 +71,7 @@ void shift_to_u8(ImageView<const uint16_t> image, Image8& out) {
   }
 }
 
-std::vector<CellKeypoint> detect_grid(const Image16& level0, const std::vector<Eigen::Vector2f>& existing_px,
+std::vector<NewKeypoint> detect_grid(const Image16& level0, const std::vector<Eigen::Vector2f>& existing_px,
                                       const FrontendConfig& config, std::span<const MaskRect> masks,
                                       const std::vector<uint8_t>& skip_cell) {
   const CellGrid grid = make_cell_grid(level0.width(), level0.height(), config.detection_grid_size_px);
@@ -134,7 +108,7 @@ std::vector<CellKeypoint> detect_grid(const Image16& level0, const std::vector<E
       per_cell[i] = detect_cell_keypoints(level0_u8.view(), cx, cy, config, filter, scratch);
     }
   });
-  std::vector<CellKeypoint> keypoints;
+  std::vector<NewKeypoint> keypoints;
   for (std::size_t i = 0; i < todo.size(); ++i) {
     for (const FastCorner& c : per_cell[i]) keypoints.push_back({todo[i], c.x, c.y, c.score});
   }

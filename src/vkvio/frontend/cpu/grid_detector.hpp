@@ -9,32 +9,12 @@
 #include <vector>
 
 #include "vkvio/core/image.hpp"
+#include "vkvio/frontend/cell_grid.hpp"
 #include "vkvio/frontend/cpu/fast_detector.hpp"
+#include "vkvio/frontend/keypoint_ids.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 
 namespace vkvio::frontend::cpu {
-
-/// Basalt's grid geometry: ⌊w/C⌋ × ⌊h/C⌋ cells of C×C starting at ((w mod C)/2, (h mod C)/2);
-/// the margin strips around them are never searched. Cells are indexed column-major
-/// (index = column · rows + row), the order in which new ids are given.
-struct CellGrid {
-  int cell_px = 0;
-  int x_start = 0;
-  int y_start = 0;
-  int cols = 0;
-  int rows = 0;
-
-  [[nodiscard]] int num_cells() const { return cols * rows; }
-  /// Cell holding pixel `px`, or −1 outside the searched area.
-  [[nodiscard]] int cell_of(const Eigen::Vector2f& px) const;
-  [[nodiscard]] int cell_x(int cell) const { return x_start + (cell / rows) * cell_px; }
-  [[nodiscard]] int cell_y(int cell) const { return y_start + (cell % rows) * cell_px; }
-};
-
-CellGrid make_cell_grid(int width, int height, int cell_px);
-
-/// The FAST thresholds Basalt tries, max, max/2, … while ≥ min (40, 20, 10, 5 by default).
-std::vector<int> fast_threshold_sequence(int max_threshold, int min_threshold);
 
 /// Where a detection may land: inside the border (b ≤ x < w − b − 1), outside every mask, and,
 /// when safe_radius_px > 0, closer than that to the image centre.
@@ -46,14 +26,6 @@ struct DetectionFilter {
   std::span<const MaskRect> masks;
 
   [[nodiscard]] bool accepts(float x, float y) const;
-};
-
-/// A detected keypoint: level-0 pixel (integer, as FAST gives) and FAST score.
-struct CellKeypoint {
-  int cell = 0;
-  int x = 0;
-  int y = 0;
-  int score = 0;
 };
 
 /// Candidates of one cell before selection: the cell's 3×3 non-maximum survivors with score ≥ the
@@ -79,7 +51,7 @@ void shift_to_u8(ImageView<const uint16_t> image, Image8& out);
 /// gets up to k keypoints. Cells run in parallel (TBB, in the caller's arena); the output is in
 /// cell order (column-major), then descending score, ties by y then x, so ids assigned in this
 /// order are deterministic.
-std::vector<CellKeypoint> detect_grid(const Image16& level0, const std::vector<Eigen::Vector2f>& existing_px,
+std::vector<NewKeypoint> detect_grid(const Image16& level0, const std::vector<Eigen::Vector2f>& existing_px,
                                       const FrontendConfig& config, std::span<const MaskRect> masks = {},
                                       const std::vector<uint8_t>& skip_cell = {});
 

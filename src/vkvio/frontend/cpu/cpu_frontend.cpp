@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/frontend/cpu/cpu_frontend.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "vkvio/core/error.hpp"
+#include "vkvio/frontend/cpu/grid_detector.hpp"
+#include "vkvio/frontend/cpu/patch_tracker.hpp"
+
+namespace vkvio::frontend::cpu {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+int arena_concurrency(const FrontendConfig& config) {
+  config.validate();
+  return config.num_threads == 0 ? tbb::task_arena::automatic : config.num_threads;
+}
+
+const Keypoint* find_by_id(const std::vector<Keypoint>& sorted, KeypointId id) {
+  const auto it = std::lower_bound(sorted.begin(), sorted.end(), id, [](const Keypoint& k, KeypointId v) { return k.id < v; });
+  return it != sorted.end() && it->id == id ? &*it : nullptr;
+}
+
+}  // namespace
+
+CpuFrontend::CpuFrontend(FrontendConfig config, const camera::Calibration& calibration)
+    : config_(std::move(config)), rig_(calibration), arena_(arena_concurrency(config_)) {
+  keypoints_.resize(rig_.num_cameras());
+  pyramids_.resize(rig_.num_cameras());
+  previous_pyramids_.resize(rig_.num_cameras());
+}
+
+void CpuFrontend::set_depth_guess_m(double depth_m) {
+  if (std::isfinite(depth_m) && depth_m > 0) depth_guess_m_ = depth_m;
+}
+
+double CpuFrontend::matching_depth_m() const {
+  return depth_guess_m_ && config_.matching_guess == MatchingGuess::ReprojectAverageDepth ? *depth_guess_m_
+                                                                                          : config_.matching_default_depth_m;
+}
+
+bool CpuFrontend::masked(std::size_t cam, const Eigen::Vector2f& px) const {
+  if (cam >= config_.masks.size()) return false;
+  const auto& rects = config_.masks[cam];
+  return std::any_of(rects.begin(), rects.end(), [&](const MaskRect& m) { return m.contains(px.x(), px.y()); });
+}
+
+const std::vector<uint8_t>& CpuFrontend::nonoverlap_cells(std::size_t cam) {
+  const double depth_m = depth_guess_m_.value_or(config_.matching_default_depth_m);
+  if (depth_m != nonoverlap_depth_m_ || nonoverlap_cells_.size() != rig_.num_cameras()) {
+    nonoverlap_cells_.assign(rig_.num_cameras(), {});
+    for (std::size_t i = 1; i < rig_.num_cameras(); ++i) {
+      nonoverlap_cells_[i] = rig_.cells_seen_by_cam0(i, grids_[i], depth_m, image_sizes_[0].x(), image_sizes_[0].y());
+    }
+    nonoverlap_depth_m_ = depth_m;
+  }
+  return nonoverlap_cells_[cam];
+}
+
+FrameObservations CpuFrontend::process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
+  const auto frame_start = Clock::now();
+  const std::size_t num_cams = rig_.num_cameras();
+  if (frames.num_cameras() != num_cams) {
+    throw make_error("frame {} (t_ns {}): {} images for a calibration of {} cameras", frames.frame_index, frames.t_ns,
+                     frames.num_cameras(), num_cams);
+  }
+  FrameObservations out;
+  out.t_ns = frames.t_ns;
+  out.frame_index = frames.frame_index;
+  out.cams.resize(num_cams);
+  times_ = {};
+  if (std::any_of(frames.images.begin(), frames.images.end(), [](const Image16& im) { return im.empty(); })) {
+    times_.total_ms = ms_since(frame_start);
+    return out;  // Basalt skips incomplete frames; tracking resumes from the last complete one
+  }
+  if (image_sizes_.empty()) {
+    for (const Image16& image : frames.images) {
+      image_sizes_.emplace_back(image.width(), image.height());
+      grids_.push_back(make_cell_grid(image.width(), image.height(), config_.detection_grid_size_px));
+    }
+  }
+  for (std::size_t cam = 0; cam < num_cams; ++cam) {
+    if (frames.images[cam].width() != image_sizes_[cam].x() || frames.images[cam].height() != image_sizes_[cam].y()) {
+      throw make_error("frame {} (t_ns {}): camera {} image is {}x{}, the sequence started with {}x{}",
+                       frames.frame_index, frames.t_ns, cam, frames.images[cam].width(), frames.images[cam].height(),
+                       image_sizes_[cam].x(), image_sizes_[cam].y());
+    }
+  }
+
+  arena_.execute([&] {
+    auto start = Clock::now();
+    std::swap(pyramids_, previous_pyramids_);
+    tbb::parallel_for(std::size_t{0}, num_cams, [&](std::size_t cam) {
+      build_pyramid(frames.images[cam].view(), config_.pyramid_levels, pyramids_[cam]);
+    });
+    times_.pyramid_ms = ms_since(start);
+
+    start = Clock::now();
+    if (has_previous_) {
+      track_all(predicted_px);
+    } else {
+      for (auto& cam_points : keypoints_) cam_points.clear();
+    }
+    times_.tracking_ms = ms_since(start);
+
+    start = Clock::now();
+    const std::size_t first_new_cam0 = keypoints_[0].size();
+    detect(0, {});
+    times_.detection_ms = ms_since(start);
+
+    start = Clock::now();
+    match_new_points(first_new_cam0);
+    times_.matching_ms = ms_since(start);
+
+    start = Clock::now();
+    if (config_.detection_nonoverlap) {
+      for (std::size_t cam = 1; cam < num_cams; ++cam) detect(cam, nonoverlap_cells(cam));
+    }
+    times_.detection_ms += ms_since(start);
+
+    start = Clock::now();
+    filter_epipolar();
+    times_.matching_ms += ms_since(start);
+  });
+  has_previous_ = true;
+  out.cams = keypoints_;
+  times_.total_ms = ms_since(frame_start);
+  return out;
+}
+
+void CpuFrontend::track_all(const KeypointsPerCamera* predicted_px) {
+  struct Item {
+    std::size_t cam;
+    std::size_t index;
+  };
+  std::vector<Item> items;
+  for (std::size_t cam = 0; cam < keypoints_.size(); ++cam) {
+    for (std::size_t i = 0; i < keypoints_[cam].size(); ++i) items.push_back({cam, i});
+  }
+  std::vector<std::optional<Eigen::Vector2f>> results(items.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, items.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t n = r.begin(); n != r.end(); ++n) {
+      const Item& item = items[n];
+      const Keypoint& kp = keypoints_[item.cam][item.index];
+      Eigen::Vector2f guess = kp.px;
+      if (predicted_px != nullptr && item.cam < predicted_px->size()) {
+        if (const Keypoint* p = find_by_id((*predicted_px)[item.cam], kp.id)) guess = p->px;
+      }
+      if (masked(item.cam, kp.px)) continue;
+      std::optional<Eigen::Vector2f> tracked =
+          track_point(previous_pyramids_[item.cam], pyramids_[item.cam], kp.px, guess, config_);
+      if (tracked && !masked(item.cam, *tracked)) results[n] = tracked;
+    }
+  });
+  std::size_t n = 0;
+  for (auto& cam_points : keypoints_) {
+    std::vector<Keypoint> kept;
+    kept.reserve(cam_points.size());
+    for (const Keypoint& kp : cam_points) {
+      if (results[n]) kept.push_back({kp.id, *results[n], kp.score});
+      ++n;
+    }
+    cam_points = std::move(kept);
+  }
+}
+
+void CpuFrontend::detect(std::size_t cam, const std::vector<uint8_t>& skip_cell) {
+  std::vector<Eigen::Vector2f> existing;
+  existing.reserve(keypoints_[cam].size());
+  for (const Keypoint& kp : keypoints_[cam]) existing.push_back(kp.px);
+  const std::span<const MaskRect> masks =
+      cam < config_.masks.size() ? std::span<const MaskRect>(config_.masks[cam]) : std::span<const MaskRect>();
+  ids_.assign(detect_grid(pyramids_[cam].level(0), existing, config_, masks, skip_cell), keypoints_[cam]);
+}
+
+void CpuFrontend::match_new_points(std::size_t first_new_cam0) {
+  const std::size_t num_cams = keypoints_.size();
+  const std::size_t num_new = keypoints_[0].size() - first_new_cam0;
+  if (num_cams < 2 || num_new == 0) return;
+  const std::size_t num_items = num_new * (num_cams - 1);
+  std::vector<std::optional<Eigen::Vector2f>> results(num_items);
+  const double depth_m = matching_depth_m();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_items, 4), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t n = r.begin(); n != r.end(); ++n) {
+      const std::size_t cam = 1 + n / num_new;
+      const Keypoint& kp = keypoints_[0][first_new_cam0 + n % num_new];
+      std::optional<Eigen::Vector2f> guess = kp.px;
+      if (config_.matching_guess != MatchingGuess::SamePixel) guess = rig_.reproject(kp.px, 0, cam, depth_m);
+      if (!guess || masked(cam, *guess)) continue;
+      std::optional<Eigen::Vector2f> matched = track_point(pyramids_[0], pyramids_[cam], kp.px, *guess, config_);
+      if (matched && !masked(cam, *matched)) results[n] = matched;
+    }
+  });
+  for (std::size_t n = 0; n < num_items; ++n) {
+    if (!results[n]) continue;
+    const std::size_t cam = 1 + n / num_new;
+    const Keypoint& kp = keypoints_[0][first_new_cam0 + n % num_new];
+    keypoints_[cam].push_back({kp.id, *results[n], kp.score});
+  }
+}
+
+void CpuFrontend::filter_epipolar() {
+  const std::vector<Keypoint>& cam0 = keypoints_[0];
+  for (std::size_t cam = 1; cam < keypoints_.size(); ++cam) {
+    std::vector<Keypoint>& points = keypoints_[cam];
+    std::erase_if(points, [&](const Keypoint& kp) {
+      const Keypoint* in_cam0 = find_by_id(cam0, kp.id);
+      if (in_cam0 == nullptr) return false;  // a cam-i-only track: nothing to check against
+      const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, kp.px);
+      return !error || *error > config_.epipolar_error;
+    });
+  }
+}
+
+}  // namespace vkvio::frontend::cpu

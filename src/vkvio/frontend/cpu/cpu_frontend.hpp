@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The CPU reference frontend (spec A.2 with the N-camera and non-overlap changes of E.1):
+// per frame, build pyramids → track every camera's points from the previous frame → detect in
+// cam0's empty cells → match the new cam0 points into every other camera → detect in the cells of
+// other cameras that cam0 does not see → epipolar filter against cam0. TBB parallelises cameras,
+// points and cells; every result goes to a fixed slot, so the output does not depend on threads.
+#pragma once
+
+#include <tbb/task_arena.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkvio/camera/calibration.hpp"
+#include "vkvio/frontend/cell_grid.hpp"
+#include "vkvio/frontend/cpu/image_pyramid.hpp"
+#include "vkvio/frontend/frontend.hpp"
+#include "vkvio/frontend/keypoint_ids.hpp"
+#include "vkvio/frontend/rig_geometry.hpp"
+
+namespace vkvio::frontend::cpu {
+
+class CpuFrontend final : public Frontend {
+ public:
+  /// Validates `config` (vkvio::Error naming the field) and the calibration.
+  CpuFrontend(FrontendConfig config, const camera::Calibration& calibration);
+
+  /// A frame with a missing (empty) image is skipped as Basalt does: the result has no
+  /// keypoints and the state stays at the last complete frame. A wrong number of cameras or an
+  /// image size that changes within the sequence throws vkvio::Error.
+  FrameObservations process(const FrameSet& frames, const KeypointsPerCamera* predicted_px = nullptr) override;
+  [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
+  [[nodiscard]] std::string name() const override { return "cpu"; }
+
+  /// The backend's average scene depth: the reprojection depth of REPROJ_AVG_DEPTH matching and
+  /// of the non-overlap masks (until set, matching_default_depth_m).
+  void set_depth_guess_m(double depth_m);
+
+  [[nodiscard]] const FrontendConfig& config() const { return config_; }
+  /// Pyramids of the last processed frame, one per camera (for parity tests).
+  [[nodiscard]] const std::vector<ImagePyramid>& pyramids() const { return pyramids_; }
+
+ private:
+  void track_all(const KeypointsPerCamera* predicted_px);
+  void detect(std::size_t cam, const std::vector<uint8_t>& skip_cell);
+  void match_new_points(std::size_t first_new_cam0);
+  void filter_epipolar();
+  [[nodiscard]] bool masked(std::size_t cam, const Eigen::Vector2f& px) const;
+  [[nodiscard]] double matching_depth_m() const;
+  const std::vector<uint8_t>& nonoverlap_cells(std::size_t cam);
+
+  FrontendConfig config_;
+  RigGeometry rig_;
+  tbb::task_arena arena_;
+  std::vector<ImagePyramid> pyramids_;
+  std::vector<ImagePyramid> previous_pyramids_;
+  KeypointsPerCamera keypoints_;  ///< per camera, ascending id
+  KeypointIdAllocator ids_;
+  std::vector<CellGrid> grids_;
+  std::vector<Eigen::Vector2i> image_sizes_;
+  std::optional<double> depth_guess_m_;
+  std::vector<std::vector<uint8_t>> nonoverlap_cells_;  ///< per camera, for nonoverlap_depth_m_
+  double nonoverlap_depth_m_ = -1;
+  bool has_previous_ = false;
+  FrontendStageTimes times_;
+};
+
+}  // namespace vkvio::frontend::cpu
