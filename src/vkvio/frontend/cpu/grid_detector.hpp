@@ -16,6 +16,12 @@
 
 namespace vkvio::frontend::cpu {
 
+// Names this header had before the grid moved to frontend/ (kept for existing callers).
+using frontend::CellGrid;
+using frontend::fast_threshold_sequence;
+using frontend::make_cell_grid;
+using CellKeypoint = NewKeypoint;
+
 /// Where a detection may land: inside the border (b ≤ x < w − b − 1), outside every mask, and,
 /// when safe_radius_px > 0, closer than that to the image centre.
 struct DetectionFilter {
