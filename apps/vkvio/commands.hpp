@@ -7,6 +7,7 @@
 namespace vkvio::app {
 
 void register_info_command(CLI::App& app);
+void register_track_command(CLI::App& app);
 void register_eval_command(CLI::App& app);
 void register_report_command(CLI::App& app);
 void register_table_command(CLI::App& app);

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(vkvio::version()));
   app.require_subcommand(1);
   vkvio::app::register_info_command(app);
+  vkvio::app::register_track_command(app);
   vkvio::app::register_eval_command(app);
   vkvio::app::register_report_command(app);
   vkvio::app::register_table_command(app);
