@@ -35,6 +35,7 @@ const Keypoint* find_by_id(const std::vector<Keypoint>& sorted, KeypointId id) {
 CpuFrontend::CpuFrontend(FrontendConfig config, const camera::Calibration& calibration)
     : config_(std::move(config)), rig_(calibration), arena_(arena_concurrency(config_)) {
   keypoints_.resize(rig_.num_cameras());
+  templates_.resize(rig_.num_cameras());
   pyramids_.resize(rig_.num_cameras());
   previous_pyramids_.resize(rig_.num_cameras());
 }
@@ -109,6 +110,7 @@ FrameObservations CpuFrontend::process(const FrameSet& frames, const KeypointsPe
       track_all(predicted_px);
     } else {
       for (auto& cam_points : keypoints_) cam_points.clear();
+      for (auto& cam_templates : templates_) cam_templates.clear();
     }
     times_.tracking_ms = ms_since(start);
 
@@ -147,6 +149,7 @@ void CpuFrontend::track_all(const KeypointsPerCamera* predicted_px) {
     for (std::size_t i = 0; i < keypoints_[cam].size(); ++i) items.push_back({cam, i});
   }
   std::vector<std::optional<Eigen::Vector2f>> results(items.size());
+  std::vector<PointTemplates> new_templates(items.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, items.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t n = r.begin(); n != r.end(); ++n) {
       const Item& item = items[n];
@@ -157,19 +160,26 @@ void CpuFrontend::track_all(const KeypointsPerCamera* predicted_px) {
       }
       if (masked(item.cam, kp.px)) continue;
       std::optional<Eigen::Vector2f> tracked =
-          track_point(previous_pyramids_[item.cam], pyramids_[item.cam], kp.px, guess, config_);
+          track_point(previous_pyramids_[item.cam], pyramids_[item.cam], kp.px, guess, config_,
+                      &templates_[item.cam][item.index], &new_templates[n]);
       if (tracked && !masked(item.cam, *tracked)) results[n] = tracked;
     }
   });
   std::size_t n = 0;
-  for (auto& cam_points : keypoints_) {
+  for (std::size_t cam = 0; cam < keypoints_.size(); ++cam) {
     std::vector<Keypoint> kept;
-    kept.reserve(cam_points.size());
-    for (const Keypoint& kp : cam_points) {
-      if (results[n]) kept.push_back({kp.id, *results[n], kp.score});
+    std::vector<PointTemplates> kept_templates;
+    kept.reserve(keypoints_[cam].size());
+    kept_templates.reserve(keypoints_[cam].size());
+    for (const Keypoint& kp : keypoints_[cam]) {
+      if (results[n]) {
+        kept.push_back({kp.id, *results[n], kp.score});
+        kept_templates.push_back(std::move(new_templates[n]));
+      }
       ++n;
     }
-    cam_points = std::move(kept);
+    keypoints_[cam] = std::move(kept);
+    templates_[cam] = std::move(kept_templates);
   }
 }
 
@@ -180,6 +190,7 @@ void CpuFrontend::detect(std::size_t cam, const std::vector<uint8_t>& skip_cell)
   const std::span<const MaskRect> masks =
       cam < config_.masks.size() ? std::span<const MaskRect>(config_.masks[cam]) : std::span<const MaskRect>();
   ids_.assign(detect_grid(pyramids_[cam].level(0), existing, config_, masks, skip_cell), keypoints_[cam]);
+  templates_[cam].resize(keypoints_[cam].size());
 }
 
 void CpuFrontend::match_new_points(std::size_t first_new_cam0) {
@@ -188,6 +199,7 @@ void CpuFrontend::match_new_points(std::size_t first_new_cam0) {
   if (num_cams < 2 || num_new == 0) return;
   const std::size_t num_items = num_new * (num_cams - 1);
   std::vector<std::optional<Eigen::Vector2f>> results(num_items);
+  std::vector<PointTemplates> new_templates(num_items);
   const double depth_m = matching_depth_m();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_items, 4), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t n = r.begin(); n != r.end(); ++n) {
@@ -196,7 +208,8 @@ void CpuFrontend::match_new_points(std::size_t first_new_cam0) {
       std::optional<Eigen::Vector2f> guess = kp.px;
       if (config_.matching_guess != MatchingGuess::SamePixel) guess = rig_.reproject(kp.px, 0, cam, depth_m);
       if (!guess || masked(cam, *guess)) continue;
-      std::optional<Eigen::Vector2f> matched = track_point(pyramids_[0], pyramids_[cam], kp.px, *guess, config_);
+      std::optional<Eigen::Vector2f> matched =
+          track_point(pyramids_[0], pyramids_[cam], kp.px, *guess, config_, nullptr, &new_templates[n]);
       if (matched && !masked(cam, *matched)) results[n] = matched;
     }
   });
@@ -205,6 +218,7 @@ void CpuFrontend::match_new_points(std::size_t first_new_cam0) {
     const std::size_t cam = 1 + n / num_new;
     const Keypoint& kp = keypoints_[0][first_new_cam0 + n % num_new];
     keypoints_[cam].push_back({kp.id, *results[n], kp.score});
+    templates_[cam].push_back(std::move(new_templates[n]));
   }
 }
 
@@ -212,12 +226,25 @@ void CpuFrontend::filter_epipolar() {
   const std::vector<Keypoint>& cam0 = keypoints_[0];
   for (std::size_t cam = 1; cam < keypoints_.size(); ++cam) {
     std::vector<Keypoint>& points = keypoints_[cam];
-    std::erase_if(points, [&](const Keypoint& kp) {
+    std::vector<PointTemplates>& templates = templates_[cam];
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Keypoint& kp = points[i];
       const Keypoint* in_cam0 = find_by_id(cam0, kp.id);
-      if (in_cam0 == nullptr) return false;  // a cam-i-only track: nothing to check against
-      const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, kp.px);
-      return !error || *error > config_.epipolar_error;
-    });
+      bool keep = true;  // a cam-i-only track has nothing to be checked against
+      if (in_cam0 != nullptr) {
+        const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, kp.px);
+        keep = error && *error <= config_.epipolar_error;
+      }
+      if (!keep) continue;
+      if (kept != i) {
+        points[kept] = points[i];
+        templates[kept] = std::move(templates[i]);
+      }
+      ++kept;
+    }
+    points.resize(kept);
+    templates.resize(kept);
   }
 }
 

@@ -16,6 +16,7 @@
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/frontend/cell_grid.hpp"
 #include "vkvio/frontend/cpu/image_pyramid.hpp"
+#include "vkvio/frontend/cpu/patch_tracker.hpp"
 #include "vkvio/frontend/frontend.hpp"
 #include "vkvio/frontend/keypoint_ids.hpp"
 #include "vkvio/frontend/rig_geometry.hpp"
@@ -57,6 +58,9 @@ class CpuFrontend final : public Frontend {
   std::vector<ImagePyramid> pyramids_;
   std::vector<ImagePyramid> previous_pyramids_;
   KeypointsPerCamera keypoints_;  ///< per camera, ascending id
+  /// Per camera, beside keypoints_: the point's templates on the current pyramid (empty for new
+  /// detections), reused by the next frame's forward pass.
+  std::vector<std::vector<PointTemplates>> templates_;
   KeypointIdAllocator ids_;
   std::vector<CellGrid> grids_;
   std::vector<Eigen::Vector2i> image_sizes_;

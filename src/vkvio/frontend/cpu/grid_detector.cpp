@@ -51,13 +51,18 @@ std::vector<FastCorner> detect_cell_keypoints(ImageView<const uint8_t> level0_u8
   const std::vector<int> thresholds =
       fast_threshold_sequence(config.detection_max_threshold, config.detection_min_threshold);
   if (thresholds.empty() || config.detection_num_points_cell <= 0) return selected;
-  const std::vector<FastCorner> candidates =
-      cell_candidates(level0_u8, cell_x, cell_y, config.detection_grid_size_px, thresholds.back(), scratch);
-  // The threshold loop stops at the first threshold giving k points; taking the k best survivors
-  // of the lowest threshold is the same set, since candidates are sorted by score.
-  for (const FastCorner& c : candidates) {
+  // Basalt's threshold loop. The survivors at threshold t are the survivors of the lowest threshold
+  // with score ≥ t (see nonmax_survivors), so every pass is a superset of the one before and the
+  // k best accepted of the pass that first reaches k are the k best overall: no duplicates.
+  // Running the passes from the highest threshold keeps the cost down, as the early rejection at
+  // 40 discards nearly every pixel of a textured cell.
+  for (int threshold : thresholds) {
+    selected.clear();
+    for (const FastCorner& c : cell_candidates(level0_u8, cell_x, cell_y, config.detection_grid_size_px, threshold, scratch)) {
+      if (static_cast<int>(selected.size()) >= config.detection_num_points_cell) break;
+      if (filter.accepts(static_cast<float>(c.x), static_cast<float>(c.y))) selected.push_back(c);
+    }
     if (static_cast<int>(selected.size()) >= config.detection_num_points_cell) break;
-    if (filter.accepts(static_cast<float>(c.x), static_cast<float>(c.y))) selected.push_back(c);
   }
   return selected;
 }

@@ -165,19 +165,35 @@ bool refine_on_level(const Image16& target_level, const PatchTemplate& patch, co
 
 std::optional<Eigen::Vector2f> track_point_one_way(const ImagePyramid& ref, const ImagePyramid& target,
                                                    const Eigen::Vector2f& ref_px, const Eigen::Vector2f& guess_px,
-                                                   const FrontendConfig& config) {
+                                                   const FrontendConfig& config, const PointTemplates* ref_templates,
+                                                   PointTemplates* templates_out) {
   const PatchPattern& pattern = pattern_of(config);
   const int top = std::min({config.pyramid_levels, ref.num_levels() - 1, target.num_levels() - 1});
   if (top < 0) return std::nullopt;
   // The guess keeps only its translation (spec A.7 step 1); the rotation found on a coarse level
   // carries on to the finer ones. Between levels the translation is in level-0 pixels.
   SE2f warp(0.0f, guess_px);
-  PatchTemplate patch;
+  const bool use_cache = ref_templates != nullptr && ref_templates->center_px == ref_px &&
+                         static_cast<int>(ref_templates->levels.size()) == top + 1;
+  PatchTemplate local;
+  if (templates_out != nullptr) {
+    templates_out->center_px = ref_px;
+    templates_out->levels.resize(static_cast<std::size_t>(top) + 1);
+  }
   for (int level = top; level >= 0; --level) {
     const float scale = static_cast<float>(1 << level);
     warp.translation() /= scale;
-    if (!build_patch_template(ref.level(level), ref_px / scale, pattern, patch)) return std::nullopt;
-    if (!refine_on_level(target.level(level), patch, pattern, config.max_iterations, warp)) return std::nullopt;
+    const PatchTemplate* patch = nullptr;
+    if (use_cache) {
+      patch = &ref_templates->levels[static_cast<std::size_t>(level)];
+      if (!patch->valid) return std::nullopt;
+      if (templates_out != nullptr) templates_out->levels[static_cast<std::size_t>(level)] = *patch;
+    } else {
+      PatchTemplate& built = templates_out != nullptr ? templates_out->levels[static_cast<std::size_t>(level)] : local;
+      if (!build_patch_template(ref.level(level), ref_px / scale, pattern, built)) return std::nullopt;
+      patch = &built;
+    }
+    if (!refine_on_level(target.level(level), *patch, pattern, config.max_iterations, warp)) return std::nullopt;
     warp.translation() *= scale;
   }
   return warp.translation();
@@ -185,18 +201,19 @@ std::optional<Eigen::Vector2f> track_point_one_way(const ImagePyramid& ref, cons
 
 std::optional<Eigen::Vector2f> track_point(const ImagePyramid& ref, const ImagePyramid& target,
                                            const Eigen::Vector2f& ref_px, const Eigen::Vector2f& guess_px,
-                                           const FrontendConfig& config) {
+                                           const FrontendConfig& config, const PointTemplates* ref_templates,
+                                           PointTemplates* target_templates_out) {
   if (target.empty()) return std::nullopt;
   const Image16& target0 = target.level(0);
   if (!(guess_px.x() >= 0 && guess_px.y() >= 0 && guess_px.x() < static_cast<float>(target0.width()) &&
         guess_px.y() < static_cast<float>(target0.height()))) {
     return std::nullopt;
   }
-  const std::optional<Eigen::Vector2f> forward = track_point_one_way(ref, target, ref_px, guess_px, config);
+  const std::optional<Eigen::Vector2f> forward = track_point_one_way(ref, target, ref_px, guess_px, config, ref_templates);
   if (!forward) return std::nullopt;
   const Eigen::Vector2f offset = guess_px - ref_px;
   const std::optional<Eigen::Vector2f> backward =
-      track_point_one_way(target, ref, *forward, *forward - offset, config);
+      track_point_one_way(target, ref, *forward, *forward - offset, config, nullptr, target_templates_out);
   if (!backward) return std::nullopt;
   if (!((ref_px - *backward).squaredNorm() < config.max_recovered_dist2_px2)) return std::nullopt;
   return forward;

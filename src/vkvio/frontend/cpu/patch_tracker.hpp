@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <optional>
+#include <vector>
 
 #include "vkvio/core/image.hpp"
 #include "vkvio/core/se2.hpp"
@@ -42,6 +43,15 @@ struct PatchTemplate {
   bool valid = false;
 };
 
+/// The templates of one point on levels 0 … levels.size() − 1, built at level-0 position
+/// `center_px`. A successful track's backward pass builds exactly the templates the next frame's
+/// forward pass needs (same image, same position), so the frontend keeps them with the point and
+/// builds each template once instead of twice; results are bit-identical either way.
+struct PointTemplates {
+  Eigen::Vector2f center_px = Eigen::Vector2f::Zero();
+  std::vector<PatchTemplate> levels;
+};
+
 /// Builds the template at `center_px` (level pixels). Returns false (and leaves `out.valid` false)
 /// when the mean is ≤ float epsilon or anything is not finite.
 bool build_patch_template(const Image16& level, const Eigen::Vector2f& center_px, const PatchPattern& pattern,
@@ -55,15 +65,23 @@ bool refine_on_level(const Image16& target_level, const PatchTemplate& patch, co
 
 /// Coarse-to-fine tracking of `ref_px` (level 0) from `ref` into `target`, starting at `guess_px`,
 /// over levels min(config.pyramid_levels, num_levels − 1) … 0, without the backward check.
+/// `ref_templates`, when given and built at `ref_px` on `ref` for every level used, replaces
+/// building them; `templates_out`, when given, receives the templates used.
 std::optional<Eigen::Vector2f> track_point_one_way(const ImagePyramid& ref, const ImagePyramid& target,
                                                    const Eigen::Vector2f& ref_px, const Eigen::Vector2f& guess_px,
-                                                   const FrontendConfig& config);
+                                                   const FrontendConfig& config,
+                                                   const PointTemplates* ref_templates = nullptr,
+                                                   PointTemplates* templates_out = nullptr);
 
 /// Forward–backward tracking (spec A.8, E.1 item 4): forward from `guess_px`; backward from the
 /// forward result shifted back by (guess − ref); accepted if the recovered position is within
 /// max_recovered_dist2_px2 (strict) of `ref_px`. The guess must lie in [0, w) × [0, h).
+/// `ref_templates`: the point's templates on `ref` from the previous call (optional);
+/// `target_templates_out`: receives the backward pass's templates on `target` at the result.
 std::optional<Eigen::Vector2f> track_point(const ImagePyramid& ref, const ImagePyramid& target,
                                            const Eigen::Vector2f& ref_px, const Eigen::Vector2f& guess_px,
-                                           const FrontendConfig& config);
+                                           const FrontendConfig& config,
+                                           const PointTemplates* ref_templates = nullptr,
+                                           PointTemplates* target_templates_out = nullptr);
 
 }  // namespace vkvio::frontend::cpu

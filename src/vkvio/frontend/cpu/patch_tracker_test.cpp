@@ -215,6 +215,30 @@ TEST_F(PatchTrackerOnEuRoC, RejectsOccludedPoints) {
   EXPECT_GE(rejected, total * 9 / 10);
 }
 
+// The backward pass's templates are those the next forward pass needs: reusing them must give
+// bit-identical tracks.
+TEST_F(PatchTrackerOnEuRoC, ReusedTemplatesGiveIdenticalTracks) {
+  const ImagePyramid a = build_pyramid(image_, config_.pyramid_levels);
+  const ImagePyramid b = build_pyramid(warp_rigid(image_, 0, Eigen::Vector2d::Zero(), {1.3, 0.4}), config_.pyramid_levels);
+  const ImagePyramid c = build_pyramid(warp_rigid(image_, 0, Eigen::Vector2d::Zero(), {2.5, -0.7}), config_.pyramid_levels);
+  int compared = 0;
+  for (const Eigen::Vector2f& p : points_) {
+    PointTemplates on_b;
+    const auto in_b = track_point(a, b, p, p, config_, nullptr, &on_b);
+    if (!in_b) continue;
+    ASSERT_EQ(on_b.levels.size(), static_cast<std::size_t>(config_.pyramid_levels) + 1);
+    PointTemplates reused_out, fresh_out;
+    const auto reused = track_point(b, c, *in_b, *in_b, config_, &on_b, &reused_out);
+    const auto fresh = track_point(b, c, *in_b, *in_b, config_, nullptr, &fresh_out);
+    ASSERT_EQ(reused.has_value(), fresh.has_value());
+    if (reused) {
+      ASSERT_EQ(*reused, *fresh);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 50);
+}
+
 TEST(PatchTracker, IdenticalImagesGiveTheSamePosition) {
   Image16 image(64, 64);
   for (int y = 0; y < 64; ++y) {
