@@ -2,6 +2,7 @@
 #include "vkvio/backend/landmark_block.hpp"
 
 #include <Eigen/Householder>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +12,8 @@ template <typename Scalar>
 void LandmarkBlock<Scalar>::reset(std::vector<int> pose_offsets, int num_rows) {
   pose_offsets_ = std::move(pose_offsets);
   storage_.setZero(num_rows, num_pose_cols() + kLandmarkSize + 1);
+  H_pose_.setZero(num_pose_cols(), num_pose_cols());
+  b_pose_.setZero(num_pose_cols());
 }
 
 template <typename Scalar>
@@ -20,26 +23,54 @@ void LandmarkBlock<Scalar>::set_observation_rows(int row, int host_slot, const E
                                                  const Eigen::Matrix<Scalar, 2, 1>& r) {
   if (host_slot >= 0) storage_.template block<2, 6>(row, kPoseSize * host_slot) = d_r_d_host;
   if (target_slot >= 0) storage_.template block<2, 6>(row, kPoseSize * target_slot) = d_r_d_target;
+  if (host_slot >= 0 && target_slot >= 0) {
+    const int h = kPoseSize * host_slot;
+    const int t = kPoseSize * target_slot;
+    H_pose_.template block<6, 6>(h, h).noalias() += d_r_d_host.transpose() * d_r_d_host;
+    H_pose_.template block<6, 6>(t, t).noalias() += d_r_d_target.transpose() * d_r_d_target;
+    const Eigen::Matrix<Scalar, 6, 6> H_th = d_r_d_target.transpose() * d_r_d_host;
+    H_pose_.template block<6, 6>(t, h) += H_th;
+    H_pose_.template block<6, 6>(h, t) += H_th.transpose();
+    b_pose_.template segment<6>(h).noalias() += d_r_d_host.transpose() * r;
+    b_pose_.template segment<6>(t).noalias() += d_r_d_target.transpose() * r;
+  }
   storage_.template block<2, 3>(row, landmark_col()) = d_r_d_landmark;
   storage_.template block<2, 1>(row, residual_col()) = r;
 }
 
 template <typename Scalar>
 void LandmarkBlock<Scalar>::eliminate_landmark() {
+  // Column-by-column reflections: the blocks are small (≈ 20 × 50), where Eigen's blocked
+  // gemv/outer-product path costs more in set-up than in arithmetic.
   const Eigen::Index rows = storage_.rows();
   const Eigen::Index cols = storage_.cols();
-  VecX workspace(cols);
-  for (Eigen::Index j = 0; j < kLandmarkSize && j < rows; ++j) {
+  VecX v(rows);
+  for (Eigen::Index j = 0; j < kLandmarkSize && j + 1 < rows; ++j) {
     const Eigen::Index c = landmark_col() + j;
     const Eigen::Index m = rows - j;
     Scalar tau;
     Scalar beta;
     VecX essential(m - 1);
     storage_.col(c).tail(m).makeHouseholder(essential, tau, beta);
-    if (c > 0) storage_.block(j, 0, m, c).applyHouseholderOnTheLeft(essential, tau, workspace.data());
-    storage_.block(j, c + 1, m, cols - c - 1).applyHouseholderOnTheLeft(essential, tau, workspace.data());
+    if (tau == Scalar(0)) continue;  // already triangular in this column
+    v(0) = Scalar(1);
+    v.segment(1, m - 1) = essential;
+    const auto vm = v.head(m);
+    for (Eigen::Index k = 0; k < cols; ++k) {
+      if (k == c) continue;
+      auto col = storage_.col(k).tail(m);
+      const Scalar d = tau * vm.dot(col);
+      if (d != Scalar(0)) col -= d * vm;
+    }
     storage_(j, c) = beta;
     storage_.col(c).tail(m - 1).setZero();
+  }
+  const Eigen::Index top = std::min<Eigen::Index>(kLandmarkSize, rows);
+  const Eigen::Index pc = num_pose_cols();
+  if (pc > 0 && top > 0) {
+    const auto T = storage_.topLeftCorner(top, pc);
+    H_pose_.noalias() -= T.transpose() * T;
+    b_pose_.noalias() -= T.transpose() * storage_.col(residual_col()).head(top);
   }
 }
 
@@ -55,26 +86,13 @@ typename LandmarkBlock<Scalar>::MatX LandmarkBlock<Scalar>::reduced_rows() const
 
 template <typename Scalar>
 void LandmarkBlock<Scalar>::add_to_reduced_system(MatX& H, VecX& b) const {
-  const int n = num_reduced_rows();
-  const int pc = num_pose_cols();
-  if (n == 0 || pc == 0) return;
-  const auto A = storage_.bottomLeftCorner(n, pc);
-  const auto r = storage_.col(residual_col()).tail(n);
-  MatX H_local(pc, pc);
-  H_local.setZero();
-  H_local.template selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
-  const VecX b_local = A.transpose() * r;
+  if (num_reduced_rows() == 0 || pose_offsets_.empty()) return;
   const int k = static_cast<int>(pose_offsets_.size());
   for (int i = 0; i < k; ++i) {
     const int oi = pose_offsets_[i];
-    b.template segment<6>(oi) += b_local.template segment<6>(kPoseSize * i);
-    for (int j = 0; j <= i; ++j) {
-      const int oj = pose_offsets_[j];
-      // Lower triangle of H_local holds the data; block (i, j) with i ≥ j.
-      Eigen::Matrix<Scalar, 6, 6> blk = H_local.template block<6, 6>(kPoseSize * i, kPoseSize * j);
-      if (i == j) blk = blk.template selfadjointView<Eigen::Lower>();
-      H.template block<6, 6>(oi, oj) += blk;
-      if (i != j) H.template block<6, 6>(oj, oi) += blk.transpose();
+    b.template segment<6>(oi) += b_pose_.template segment<6>(kPoseSize * i);
+    for (int j = 0; j < k; ++j) {
+      H.template block<6, 6>(oi, pose_offsets_[j]) += H_pose_.template block<6, 6>(kPoseSize * i, kPoseSize * j);
     }
   }
 }

@@ -28,7 +28,7 @@ class LandmarkBlock {
                             const Eigen::Matrix<Scalar, 2, 3>& d_r_d_landmark, const Eigen::Matrix<Scalar, 2, 1>& r);
 
   /// Householder QR on the landmark columns, applied to the whole block. Rows beyond the first
-  /// three are then the landmark-free (nullspace) rows.
+  /// three are then the landmark-free (nullspace) rows; their normal equations are formed here.
   void eliminate_landmark();
 
   [[nodiscard]] int num_rows() const { return static_cast<int>(storage_.rows()); }
@@ -52,6 +52,10 @@ class LandmarkBlock {
 
   std::vector<int> pose_offsets_;
   MatX storage_;
+  // (Q₂ᵀJ)ᵀ(Q₂ᵀJ) = JᵀJ − (Q₁ᵀJ)ᵀ(Q₁ᵀJ) because QQᵀ = I: JᵀJ is block-sparse (each observation
+  // touches two poses), so this costs a third of multiplying out the dense Q₂ᵀ rows.
+  MatX H_pose_;
+  VecX b_pose_;
 };
 
 }  // namespace vkvio::backend
