@@ -75,6 +75,7 @@ SimulatedWorld make_simulated_world(const SimulatedWorldConfig& config) {
   SimulatedWorld world;
   std::mt19937 rng(config.seed);
   std::normal_distribution<double> normal(0, 1);
+  std::uniform_real_distribution<double> uniform01(0, 1);
 
   // Rig: camera z along IMU x, camera x along −IMU y, camera y along −IMU z.
   Eigen::Matrix3d R_i_c;
@@ -156,8 +157,11 @@ SimulatedWorld make_simulated_world(const SimulatedWorldConfig& config) {
         if (!visible[c]) continue;
         Keypoint kp;
         kp.id = track_id[p];
-        const Eigen::Vector2d noisy =
-            px[c] + config.pixel_noise_std_px * Eigen::Vector2d(normal(rng), normal(rng));
+        Eigen::Vector2d noisy = px[c] + config.pixel_noise_std_px * Eigen::Vector2d(normal(rng), normal(rng));
+        if (config.outlier_fraction > 0 && uniform01(rng) < config.outlier_fraction) {
+          const double angle = 2 * std::numbers::pi * uniform01(rng);
+          noisy += config.outlier_offset_px * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+        }
         kp.px = noisy.cast<float>();
         obs.cams[c].push_back(kp);
       }

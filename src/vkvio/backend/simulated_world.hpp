@@ -24,6 +24,8 @@ struct SimulatedWorldConfig {
   double ramp_s = 2.0;              ///< smooth start from rest (static initialisation needs it)
   int num_points = 1500;            ///< in a room around the loop
   double pixel_noise_std_px = 0.5;
+  double outlier_fraction = 0.0;    ///< observations moved by outlier_offset_px (bad tracks)
+  double outlier_offset_px = 15.0;
   bool imu_noise = true;            ///< white noise with the calibration's densities
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d(0.002, -0.001, 0.0015);
   Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d(0.03, -0.02, 0.04);

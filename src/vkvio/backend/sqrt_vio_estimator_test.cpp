@@ -81,6 +81,18 @@ TEST(SqrtVioEstimator, SimulatedLoopDoubleAteBelowOneCentimetre) {
   EXPECT_LT(r.ate_m, 0.01);
 }
 
+TEST(SqrtVioEstimator, HuberKeepsTheEstimateThroughOutlierObservations) {
+  // 2 % of the observations 15 px off (bad tracks the frontend let through; Basalt's VIO has no
+  // outlier rejection, only the Huber norm).
+  SimulatedWorldConfig cfg;
+  cfg.duration_s = 8.0;
+  cfg.outlier_fraction = 0.02;
+  const SimulatedWorld world = make_simulated_world(cfg);
+  const RunResult r = run(world, BackendConfig{});
+  std::printf("float with outliers: ATE %.4f m over %zu frames\n", r.ate_m, r.estimates.size());
+  EXPECT_LT(r.ate_m, 0.01);
+}
+
 TEST(SqrtVioEstimator, RunsAreDeterministic) {
   const SimulatedWorld world = loop_world(3.0);
   BackendConfig config;
