@@ -45,7 +45,8 @@ void run_info(const InfoOptions& options) {
 }  // namespace
 
 void register_info_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("info", "Describe a dataset: frames, cameras, resolution, rates, IMU and ground truth");
+  auto* cmd =
+      app.add_subcommand("info", "Describe a dataset: frames, cameras, resolution, rates, IMU and ground truth");
   auto options = std::make_shared<InfoOptions>();
   cmd->add_option("dataset", options->dataset, "Dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI raw or odometry)")
       ->required();

@@ -49,7 +49,8 @@ AslDatasetReader::AslDatasetReader(const fs::path& root, DatasetFormat format) {
   info_.format = format == DatasetFormat::Auto ? detect_asl_flavour(mav0_) : format;
   info_.root = root;
   info_.num_cameras = count_cameras(mav0_);
-  if (info_.num_cameras == 0) throw make_error("{}: folder cam0 not found (expected mav0/cam0/data.csv)", mav0_.string());
+  if (info_.num_cameras == 0)
+    throw make_error("{}: folder cam0 not found (expected mav0/cam0/data.csv)", mav0_.string());
   for (std::size_t cam = 0; cam < info_.num_cameras; ++cam) {
     info_.camera_names.push_back(fmt::format("cam{}", cam));
     const fs::path dir = mav0_ / info_.camera_names.back() / "data";
@@ -128,9 +129,10 @@ void AslDatasetReader::read_ground_truth() {
     for_each_line(path, ',', [&](const TextLine& line) {
       const std::size_t n = line.fields.size();
       if (n != 8 && n < 17) {
-        line.fail(fmt::format("has {} fields, expected 8 (timestamp, p xyz, q wxyz) or at least 17 (… v xyz, "
-                              "b_w xyz, b_a xyz)",
-                              n));
+        line.fail(
+            fmt::format("has {} fields, expected 8 (timestamp, p xyz, q wxyz) or at least 17 (… v xyz, "
+                        "b_w xyz, b_a xyz)",
+                        n));
       }
       if (info_.ground_truth_columns == 0) info_.ground_truth_columns = n;
       if (n != info_.ground_truth_columns) {
@@ -171,7 +173,8 @@ FrameSet AslDatasetReader::load_frame(std::size_t index) const {
   const auto decode = [&](std::size_t cam) {
     const fs::path path = image_path(index, cam);
     frame.images[cam] = read_png_as_u16(path);
-    check_frame_image_size({frame.images[cam].width(), frame.images[cam].height()}, path, info_.resolution[cam], info_.camera_names[cam]);
+    check_frame_image_size({frame.images[cam].width(), frame.images[cam].height()}, path, info_.resolution[cam],
+                           info_.camera_names[cam]);
   };
   // Cameras are decoded in parallel: PNG decoding is the cost of a multi-camera frame.
   if (info_.num_cameras == 1) {

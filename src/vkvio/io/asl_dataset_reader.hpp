@@ -34,7 +34,7 @@ class AslDatasetReader final : public DatasetReader {
   DatasetInfo info_;
   std::vector<std::filesystem::path> image_dirs_;  ///< mav0/camK/data per camera
   std::vector<int64_t> frame_t_ns_;
-  std::vector<std::string> filenames_;             ///< cam0's file name, used for every camera
+  std::vector<std::string> filenames_;  ///< cam0's file name, used for every camera
   std::vector<ImuSample> imu_;
   std::vector<GroundTruthPose> ground_truth_;
 };

@@ -69,8 +69,9 @@ TEST_F(AslReader, SkipsFramesWithAMissingImageAndCountsThem) {
 }
 
 TEST_F(AslReader, TumViSixteenBitImagesAreCopiedAndMocapIsGroundTruth) {
-  write_asl_dataset(root_, {.num_frames = 3, .num_cameras = 2, .width = 16, .height = 12, .imu = true,
-                            .ground_truth_folder = "mocap0"});
+  write_asl_dataset(
+      root_,
+      {.num_frames = 3, .num_cameras = 2, .width = 16, .height = 12, .imu = true, .ground_truth_folder = "mocap0"});
   Image16 deep(16, 12, 0);
   for (int x = 0; x < 16; ++x) deep(x, 5) = static_cast<uint16_t>(4097 * x + 3);
   write_png_u16(mav0_ / "cam0" / "data" / fmt::format("{}.png", frame_t_ns(1)), deep);
@@ -82,8 +83,8 @@ TEST_F(AslReader, TumViSixteenBitImagesAreCopiedAndMocapIsGroundTruth) {
 }
 
 TEST_F(AslReader, MonadoSlamLayoutWithFourCamerasAndGtFolder) {
-  write_asl_dataset(root_, {.num_frames = 3, .num_cameras = 4, .width = 16, .height = 12, .imu = true,
-                            .ground_truth_folder = "gt"});
+  write_asl_dataset(
+      root_, {.num_frames = 3, .num_cameras = 4, .width = 16, .height = 12, .imu = true, .ground_truth_folder = "gt"});
   const auto reader = open_dataset(root_);
   EXPECT_EQ(reader->info().format, DatasetFormat::Msd);
   EXPECT_EQ(reader->info().num_cameras, 4u);
@@ -165,13 +166,14 @@ TEST_F(AslReader, NonMonotonicFrameTimestampsAreRejected) {
 TEST_F(AslReader, DuplicateFrameTimestampsAreRejected) {
   write_asl_dataset(root_);
   write_text(mav0_ / "cam0" / "data.csv", fmt::format("{0},{0}.png\n{0},{0}.png\n", frame_t_ns(0)));
-  EXPECT_CONTAINS(open_error(), fmt::format("cam0/data.csv:2: duplicate frame timestamp {} (also on line 1)",
-                                            frame_t_ns(0)));
+  EXPECT_CONTAINS(open_error(),
+                  fmt::format("cam0/data.csv:2: duplicate frame timestamp {} (also on line 1)", frame_t_ns(0)));
 }
 
 TEST_F(AslReader, UnparsableImuFieldNamesItsColumn) {
   write_asl_dataset(root_);
-  write_text(mav0_ / "imu0" / "data.csv", "#timestamp [ns],w_x,w_y,w_z,a_x,a_y,a_z\n100,0,0,0,0,0,0\n200,0,nan?,0,0,0,0\n");
+  write_text(mav0_ / "imu0" / "data.csv",
+             "#timestamp [ns],w_x,w_y,w_z,a_x,a_y,a_z\n100,0,0,0,0,0,0\n200,0,nan?,0,0,0,0\n");
   const std::string text = open_error();
   EXPECT_CONTAINS(text, "imu0/data.csv:3: field 3 (w_y) = 'nan?' is not a finite number");
 }
@@ -276,7 +278,8 @@ TEST(AslReaderRealData, EurocV101First95) {
 
   const auto& imu = reader->imu();
   ASSERT_EQ(imu.size(), 29120u);
-  const double imu_rate_hz = static_cast<double>(imu.size() - 1) / (1e-9 * static_cast<double>(imu.back().t_ns - imu.front().t_ns));
+  const double imu_rate_hz =
+      static_cast<double>(imu.size() - 1) / (1e-9 * static_cast<double>(imu.back().t_ns - imu.front().t_ns));
   EXPECT_NEAR(imu_rate_hz, 200.0, 0.01);
   EXPECT_EQ(imu.front().t_ns, 1403715273262142976);
   EXPECT_DOUBLE_EQ(imu.front().accel_m_s2.x(), 9.0874956666666655);  // first data line of imu0/data.csv

@@ -18,9 +18,10 @@ bool is_file_noexcept(const std::filesystem::path& path) {
 void check_frame_image_size(const Eigen::Vector2i& size, const std::filesystem::path& path,
                             const Eigen::Vector2i& expected_size, const std::string& camera_name) {
   if (size != expected_size) {
-    throw make_error("{}: image is {}x{} but the first frame of {} is {}x{}; every frame of a camera must have the "
-                     "same size",
-                     path.string(), size.x(), size.y(), camera_name, expected_size.x(), expected_size.y());
+    throw make_error(
+        "{}: image is {}x{} but the first frame of {} is {}x{}; every frame of a camera must have the "
+        "same size",
+        path.string(), size.x(), size.y(), camera_name, expected_size.x(), expected_size.y());
   }
 }
 

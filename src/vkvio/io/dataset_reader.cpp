@@ -34,9 +34,10 @@ DatasetFormat dataset_format_from_name(std::string_view name) {
   for (const auto& [value, known] : kFormatNames) {
     if (known == name) return value;
   }
-  throw make_error("dataset format '{}' is not known (expected one of: auto, euroc, tumvi, msd, kitti-raw, "
-                   "kitti-odometry)",
-                   name);
+  throw make_error(
+      "dataset format '{}' is not known (expected one of: auto, euroc, tumvi, msd, kitti-raw, "
+      "kitti-odometry)",
+      name);
 }
 
 std::unique_ptr<DatasetReader> open_dataset(const std::filesystem::path& root, DatasetFormat format) {
@@ -55,13 +56,15 @@ std::unique_ptr<DatasetReader> open_dataset(const std::filesystem::path& root, D
       break;
   }
   if (!find_mav0(root).empty()) return std::make_unique<AslDatasetReader>(root, DatasetFormat::Auto);
-  if (is_directory_noexcept(root / "image_00")) return std::make_unique<KittiDatasetReader>(root, DatasetFormat::KittiRaw);
+  if (is_directory_noexcept(root / "image_00"))
+    return std::make_unique<KittiDatasetReader>(root, DatasetFormat::KittiRaw);
   if (is_directory_noexcept(root / "image_0")) {
     return std::make_unique<KittiDatasetReader>(root, DatasetFormat::KittiOdometry);
   }
-  throw make_error("{}: dataset layout not recognised (looked for mav0/ (EuRoC, TUM-VI, MSD), image_00/ (KITTI raw) "
-                   "and image_0/ (KITTI odometry))",
-                   root.string());
+  throw make_error(
+      "{}: dataset layout not recognised (looked for mav0/ (EuRoC, TUM-VI, MSD), image_00/ (KITTI raw) "
+      "and image_0/ (KITTI odometry))",
+      root.string());
 }
 
 }  // namespace vkvio::io

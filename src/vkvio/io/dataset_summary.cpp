@@ -81,15 +81,16 @@ std::string format_dataset_summary(const DatasetSummary& summary) {
          fmt::format("{}x{}", info.resolution.at(cam).x(), info.resolution.at(cam).y()));
   }
   line("frames", fmt::format("{} ({})", frames.count, info.frame_list_path.string()));
-  line("  rate", fmt::format("{:.3f} Hz (median interval {:.3f} ms)", frames.rate_hz, frames.median_interval_ns * 1e-6));
+  line("  rate",
+       fmt::format("{:.3f} Hz (median interval {:.3f} ms)", frames.rate_hz, frames.median_interval_ns * 1e-6));
   line("  span", fmt::format("{} .. {} ns", frames.first_t_ns, frames.last_t_ns));
   line("  duration", fmt::format("{:.3f} s", ns_to_s(frames.span_ns())));
   line("  gaps", gaps_line(frames, origin_ns));
-  line("  dropped", info.num_dropped_frames == 0
-                        ? std::string("0")
-                        : fmt::format("{} listed frame{} skipped: an image is missing (first: {})",
-                                      info.num_dropped_frames, info.num_dropped_frames == 1 ? "" : "s",
-                                      info.first_dropped_image.string()));
+  line("  dropped",
+       info.num_dropped_frames == 0
+           ? std::string("0")
+           : fmt::format("{} listed frame{} skipped: an image is missing (first: {})", info.num_dropped_frames,
+                         info.num_dropped_frames == 1 ? "" : "s", info.first_dropped_image.string()));
   const StreamStats& imu = summary.imu;
   if (imu.count == 0) {
     line("imu", "none");

@@ -16,7 +16,7 @@ struct StreamStats {
   std::size_t count = 0;
   int64_t first_t_ns = 0;
   int64_t last_t_ns = 0;
-  double rate_hz = 0.0;            ///< (count − 1) / span; 0 with fewer than 2 samples
+  double rate_hz = 0.0;  ///< (count − 1) / span; 0 with fewer than 2 samples
   int64_t median_interval_ns = 0;
   /// Intervals longer than kGapFactor × the median: their number, the longest and where it starts.
   std::size_t num_gaps = 0;

@@ -18,8 +18,8 @@
 namespace vkvio::io {
 
 struct FrameStreamOptions {
-  std::size_t capacity = 8;     ///< decoded frames waiting in the queue at most
-  std::size_t first_frame = 0;  ///< index of the first frame to yield
+  std::size_t capacity = 8;                                          ///< decoded frames waiting in the queue at most
+  std::size_t first_frame = 0;                                       ///< index of the first frame to yield
   std::size_t max_frames = std::numeric_limits<std::size_t>::max();  ///< stop after this many
 };
 

@@ -31,7 +31,8 @@ inline void write_text(const fs::path& path, const std::string& text) {
 inline Image8 fixture_image(int width, int height, std::size_t frame, std::size_t cam) {
   Image8 image(width, height);
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) image(x, y) = static_cast<uint8_t>(frame * 16 + cam * 4 + static_cast<std::size_t>(x + y) % 4);
+    for (int x = 0; x < width; ++x)
+      image(x, y) = static_cast<uint8_t>(frame * 16 + cam * 4 + static_cast<std::size_t>(x + y) % 4);
   return image;
 }
 
@@ -64,8 +65,9 @@ inline void write_asl_dataset(const fs::path& root, const AslSpec& spec = {}) {
   }
   const int64_t last_ns = frame_t_ns(spec.num_frames - 1);
   if (spec.imu) {
-    std::string imu = "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
-                      "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
+    std::string imu =
+        "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+        "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
     for (int64_t t = kFirstFrameNs; t <= last_ns; t += kImuPeriodNs) imu += fmt::format("{},0.1,0.2,0.3,0,0,9.81\n", t);
     write_text(mav0 / "imu0" / "data.csv", imu);
   }

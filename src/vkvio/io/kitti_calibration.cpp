@@ -97,9 +97,10 @@ camera::Calibration load_kitti_calibration(const fs::path& path) {
   const bool raw = kv.values.count("P_rect_00") > 0;
   const bool odometry = kv.values.count("P0") > 0;
   if (!raw && !odometry) {
-    throw make_error("{}: neither P_rect_00 (KITTI raw calib_cam_to_cam.txt) nor P0 (KITTI odometry calib.txt) "
-                     "found",
-                     path.string());
+    throw make_error(
+        "{}: neither P_rect_00 (KITTI raw calib_cam_to_cam.txt) nor P0 (KITTI odometry calib.txt) "
+        "found",
+        path.string());
   }
   const std::string key0 = raw ? "P_rect_00" : "P0";
   const std::string key1 = raw ? "P_rect_01" : "P1";
@@ -116,7 +117,8 @@ camera::Calibration load_kitti_calibration(const fs::path& path) {
   if (raw) {
     for (const char* key : {"S_rect_00", "S_rect_01"}) {
       const std::vector<double>& size = require(kv, path, key, 2);
-      calibration.resolution.emplace_back(static_cast<int>(std::lround(size[0])), static_cast<int>(std::lround(size[1])));
+      calibration.resolution.emplace_back(static_cast<int>(std::lround(size[0])),
+                                          static_cast<int>(std::lround(size[1])));
     }
   } else {
     const fs::path folder = path.parent_path();

@@ -29,7 +29,8 @@ std::vector<std::string> list_pngs(const fs::path& dir) {
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (entry.path().extension() == ".png" && entry.is_regular_file()) names.push_back(entry.path().filename().string());
+    if (entry.path().extension() == ".png" && entry.is_regular_file())
+      names.push_back(entry.path().filename().string());
   }
   if (ec) throw make_error("{}: cannot list folder: {}", dir.string(), ec.message());
   std::sort(names.begin(), names.end());
@@ -101,11 +102,12 @@ KittiDatasetReader::KittiDatasetReader(const fs::path& root, DatasetFormat forma
   info_.format = format;
   info_.root = root;
   const bool raw = format == DatasetFormat::KittiRaw;
-  const std::vector<std::string> cameras = raw ? std::vector<std::string>{"image_00", "image_01"}
-                                               : std::vector<std::string>{"image_0", "image_1"};
+  const std::vector<std::string> cameras =
+      raw ? std::vector<std::string>{"image_00", "image_01"} : std::vector<std::string>{"image_0", "image_1"};
   for (const std::string& camera : cameras) {
     const fs::path dir = root / camera;
-    if (!is_directory_noexcept(dir)) throw make_error("{}: camera folder not found (KITTI {} layout)", dir.string(), raw ? "raw" : "odometry");
+    if (!is_directory_noexcept(dir))
+      throw make_error("{}: camera folder not found (KITTI {} layout)", dir.string(), raw ? "raw" : "odometry");
     // Raw drives keep images in image_0X/data/; some copies put them directly in image_0X/.
     image_dirs_.push_back(raw && is_directory_noexcept(dir / "data") ? dir / "data" : dir);
     info_.camera_names.push_back(camera);
@@ -163,7 +165,8 @@ FrameSet KittiDatasetReader::load_frame(std::size_t index) const {
   tbb::parallel_for(std::size_t{0}, info_.num_cameras, [&](std::size_t cam) {
     const fs::path path = image_path(index, cam);
     frame.images[cam] = read_png_as_u16(path);
-    check_frame_image_size({frame.images[cam].width(), frame.images[cam].height()}, path, info_.resolution[cam], info_.camera_names[cam]);
+    check_frame_image_size({frame.images[cam].width(), frame.images[cam].height()}, path, info_.resolution[cam],
+                           info_.camera_names[cam]);
   });
   return frame;
 }

@@ -12,7 +12,9 @@ namespace {
 
 using namespace test_fixtures;
 
-std::string raw_time_line(int frame) { return fmt::format("2011-09-26 13:02:{:02}.{:09}\n", 25 + frame / 10, (frame % 10) * 100'000'000); }
+std::string raw_time_line(int frame) {
+  return fmt::format("2011-09-26 13:02:{:02}.{:09}\n", 25 + frame / 10, (frame % 10) * 100'000'000);
+}
 
 /// image_00/ and image_01/ with `frames` 8×6 PNGs, either in data/ (the raw layout) or directly.
 void write_kitti_raw(const fs::path& root, int frames, bool data_subfolder = true) {
@@ -35,7 +37,8 @@ void write_kitti_odometry(const fs::path& root, int frames) {
   for (const char* camera : {"image_0", "image_1"}) {
     fs::create_directories(root / camera);
     for (int frame = 0; frame < frames; ++frame) {
-      write_png(root / camera / fmt::format("{:06}.png", frame), fixture_image(10, 4, static_cast<std::size_t>(frame), 1));
+      write_png(root / camera / fmt::format("{:06}.png", frame),
+                fixture_image(10, 4, static_cast<std::size_t>(frame), 1));
     }
   }
 }

@@ -164,8 +164,8 @@ class PngWriter {
   png_infop info_ = nullptr;
 };
 
-bool write_rows(png_structp png, png_infop info, std::FILE* file, png_uint_32 width, png_uint_32 height,
-                int bit_depth, int color_type, png_bytepp rows) {
+bool write_rows(png_structp png, png_infop info, std::FILE* file, png_uint_32 width, png_uint_32 height, int bit_depth,
+                int color_type, png_bytepp rows) {
   if (setjmp(png_jmpbuf(png)) != 0) return false;
   png_init_io(png, file);
   png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
@@ -179,7 +179,8 @@ bool write_rows(png_structp png, png_infop info, std::FILE* file, png_uint_32 wi
 
 void write_any(const std::filesystem::path& path, int width, int height, int bit_depth, int color_type,
                const uint8_t* pixels, std::size_t row_bytes) {
-  if (width <= 0 || height <= 0) throw make_error("{}: cannot write an empty {}x{} image", path.string(), width, height);
+  if (width <= 0 || height <= 0)
+    throw make_error("{}: cannot write an empty {}x{} image", path.string(), width, height);
   FilePtr file(std::fopen(path.c_str(), "wb"));
   if (!file) throw make_error("{}: cannot open for writing: {}", path.string(), std::strerror(errno));
   PngWriter writer;
@@ -256,10 +257,11 @@ void write_png_u16(const std::filesystem::path& path, const Image16& image) {
 }
 
 void write_png_rgb(const std::filesystem::path& path, int width, int height, const std::vector<uint8_t>& rgb) {
-  const std::size_t expected = static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0)) * 3;
+  const std::size_t expected =
+      static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0)) * 3;
   if (rgb.size() != expected) {
-    throw make_error("{}: RGB buffer has {} bytes, expected 3 x {} x {} = {}", path.string(), rgb.size(), width,
-                     height, expected);
+    throw make_error("{}: RGB buffer has {} bytes, expected 3 x {} x {} = {}", path.string(), rgb.size(), width, height,
+                     expected);
   }
   write_any(path, width, height, 8, PNG_COLOR_TYPE_RGB, rgb.data(), static_cast<std::size_t>(width) * 3);
 }

@@ -42,7 +42,8 @@ void split(std::string_view text, char separator, std::vector<std::string_view>&
   std::size_t start = 0;
   while (true) {
     const std::size_t end = text.find(separator, start);
-    fields_out.push_back(trim(text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start)));
+    fields_out.push_back(
+        trim(text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start)));
     if (end == std::string_view::npos) break;
     start = end + 1;
   }
@@ -52,7 +53,9 @@ void split(std::string_view text, char separator, std::vector<std::string_view>&
 
 }  // namespace
 
-std::string TextLine::where() const { return fmt::format("{}:{}", path != nullptr ? path->string() : "?", line_number); }
+std::string TextLine::where() const {
+  return fmt::format("{}:{}", path != nullptr ? path->string() : "?", line_number);
+}
 
 std::string TextLine::column_name(std::size_t index) const {
   if (column_names != nullptr && index < column_names->size() && !(*column_names)[index].empty()) {
@@ -61,9 +64,7 @@ std::string TextLine::column_name(std::size_t index) const {
   return fmt::format("field {}", index + 1);
 }
 
-void TextLine::fail(std::string_view message) const {
-  throw make_error("{}: {}: {}", where(), message, quoted(text));
-}
+void TextLine::fail(std::string_view message) const { throw make_error("{}: {}: {}", where(), message, quoted(text)); }
 
 void TextLine::require_fields(std::size_t min_fields, std::string_view what) const {
   if (fields.size() < min_fields) {
@@ -154,8 +155,8 @@ void check_strictly_increasing(const TextLine& line, std::string_view what, int6
   if (t_ns == previous_t_ns) {
     line.fail(fmt::format("duplicate {} timestamp {} (also on line {})", what, t_ns, previous_line));
   }
-  line.fail(fmt::format("{} timestamp {} is before the previous one {} (line {}); timestamps must increase", what,
-                        t_ns, previous_t_ns, previous_line));
+  line.fail(fmt::format("{} timestamp {} is before the previous one {} (line {}); timestamps must increase", what, t_ns,
+                        previous_t_ns, previous_line));
 }
 
 }  // namespace vkvio::io

@@ -15,8 +15,8 @@ namespace vkvio::io {
 /// One data line of a text table, split into trimmed fields.
 struct TextLine {
   const std::filesystem::path* path = nullptr;
-  std::size_t line_number = 0;       ///< 1-based, counting comment and blank lines
-  std::string_view text;             ///< the whole line without its end-of-line characters
+  std::size_t line_number = 0;  ///< 1-based, counting comment and blank lines
+  std::string_view text;        ///< the whole line without its end-of-line characters
   std::vector<std::string_view> fields;
   const std::vector<std::string>* column_names = nullptr;  ///< from the '#' header, may be empty
 

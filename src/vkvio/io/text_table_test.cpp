@@ -49,17 +49,15 @@ TEST_F(TextTable, SpaceSeparatedFields) {
 
 TEST_F(TextTable, BadNumberNamesFileLineFieldAndText) {
   write_text(dir_ / "b.csv", "1,2\n3,4e\n");
-  const std::string text = error_text([&] {
-    for_each_line(dir_ / "b.csv", ',', [&](const TextLine& line) { (void)line.as_double(1); });
-  });
+  const std::string text =
+      error_text([&] { for_each_line(dir_ / "b.csv", ',', [&](const TextLine& line) { (void)line.as_double(1); }); });
   EXPECT_CONTAINS(text, "b.csv:2: field 2 = '4e' is not a finite number: '3,4e'");
 }
 
 TEST_F(TextTable, LongLinesAreShortenedInErrors) {
   write_text(dir_ / "long.csv", "x" + std::string(500, ',') + "\n");
-  const std::string text = error_text([&] {
-    for_each_line(dir_ / "long.csv", ',', [&](const TextLine& line) { (void)line.as_int64(0); });
-  });
+  const std::string text =
+      error_text([&] { for_each_line(dir_ / "long.csv", ',', [&](const TextLine& line) { (void)line.as_int64(0); }); });
   EXPECT_LT(text.size(), 300u);
   EXPECT_CONTAINS(text, "long.csv:1: field 1 = 'x' is not an integer");
 }
