@@ -10,6 +10,7 @@
 #include "vkvio/io/dataset_checks.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/dataset_summary.hpp"
+#include "vkvio/io/kitti_calibration.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -22,9 +23,10 @@ struct InfoOptions {
 };
 
 camera::Calibration load_any_calibration(const std::filesystem::path& path) {
-  // TODO(datasets): KITTI .txt via io::load_kitti_calibration and Basalt JSON via the camera
-  // module's load_calibration, once the camera models are on main (link-time dependency).
-  throw vkvio::make_error("{}: --calib is not available in this build yet (needs the camera module)", path.string());
+  // KITTI ships its own text format; Basalt's JSON calibrations need the camera module's reader.
+  if (path.extension() == ".txt") return io::load_kitti_calibration(path);
+  throw vkvio::make_error("{}: only KITTI calib_cam_to_cam.txt / calib.txt calibrations are supported yet",
+                          path.string());
 }
 
 void run_info(const InfoOptions& options) {
