@@ -11,11 +11,24 @@
 #include <cmath>
 #include <numeric>
 #include <thread>
+#include <ctime>
 #include <vector>
 
 #include "vkvio/backend/simulated_world.hpp"
 #include "vkvio/backend/vio_estimator.hpp"
 #include "vkvio/core/time.hpp"
+
+namespace {
+
+/// CPU time of the whole process (all threads), ms: on a loaded shared machine this moves much
+/// less than wall time.
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"vkvio backend benchmark on a simulated landmark world"};
@@ -37,6 +50,7 @@ int main(int argc, char** argv) {
   const auto estimator = vkvio::backend::make_vio_estimator(config, world.calib);
 
   std::vector<double> ms;
+  std::vector<double> cpu_ms;
   std::vector<double> landmarks;
   std::vector<double> observations;
   std::vector<double> iterations;
@@ -48,15 +62,18 @@ int main(int argc, char** argv) {
     const int64_t t_ns = world.frames[f].t_ns;
     while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= t_ns) estimator->add_imu(world.imu[next_imu++]);
     if (next_imu < world.imu.size()) estimator->add_imu(world.imu[next_imu++]);
+    const double cpu_start = process_cpu_ms();
     vkvio::Stopwatch watch;
     const auto e = estimator->add_frame(world.frames[f]);
     const double elapsed = watch.elapsed_ms();
+    const double cpu_elapsed = process_cpu_ms() - cpu_start;
     if (!e) continue;
     est.col(n) = e->T_world_imu.translation();
     gt.col(n) = world.T_world_imu_true[f].translation();
     ++n;
     if (static_cast<int>(f) < warmup_frames) continue;
     ms.push_back(elapsed);
+    cpu_ms.push_back(cpu_elapsed);
     landmarks.push_back(e->num_landmarks);
     observations.push_back(e->num_observations);
     iterations.push_back(e->num_iterations);
@@ -73,6 +90,7 @@ int main(int argc, char** argv) {
              use_double ? "double" : "float", threads, ms.size(), warmup_frames, std::thread::hardware_concurrency());
   fmt::print("  add_frame  mean {:.2f} ms  median {:.2f} ms  p99 {:.2f} ms  max {:.2f} ms\n", mean(ms), pct(0.5),
              pct(0.99), sorted.back());
+  fmt::print("  cpu time   mean {:.2f} ms per frame (process CPU clock, all threads)\n", mean(cpu_ms));
   fmt::print("  window     {:.0f} landmarks  {:.0f} observations  (means; max {:.0f} / {:.0f})  {:.1f} iterations/frame\n",
              mean(landmarks), mean(observations), *std::max_element(landmarks.begin(), landmarks.end()),
              *std::max_element(observations.begin(), observations.end()), mean(iterations));
