@@ -84,11 +84,18 @@ SimulatedWorld make_simulated_world(const SimulatedWorldConfig& config) {
   const SE3d T_c0_c1(SO3d(), Eigen::Vector3d(0.11, 0, 0));
   Eigen::VectorXd intrinsics(4);
   intrinsics << 458.0, 457.0, 367.0, 248.0;
-  for (int i = 0; i < 2; ++i) {
+  const int num_cams = config.side_camera ? 3 : 2;
+  for (int i = 0; i < num_cams; ++i) {
     world.calib.cameras.emplace_back(camera::CameraType::Pinhole, intrinsics);
     world.calib.resolution.emplace_back(752, 480);
   }
   world.calib.T_imu_cam = {T_i_c0, T_i_c0 * T_c0_c1};
+  if (config.side_camera) {
+    // Looking along IMU +y (left of the direction of travel), 90° away from the stereo pair.
+    Eigen::Matrix3d R_i_c2;
+    R_i_c2 << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+    world.calib.T_imu_cam.emplace_back(SO3d(R_i_c2), Eigen::Vector3d(0.0, 0.08, 0.0));
+  }
   world.calib.imu.imu_update_rate_hz = config.imu_rate_hz;
 
   const Trajectory traj{Warp{config.ramp_s}, config.loop_radius_m, 2 * std::numbers::pi / config.loop_period_s};
@@ -134,12 +141,12 @@ SimulatedWorld make_simulated_world(const SimulatedWorldConfig& config) {
     FrameObservations obs;
     obs.t_ns = kStartNs + static_cast<int64_t>(std::llround(t * 1e9));
     obs.frame_index = static_cast<std::size_t>(f);
-    obs.cams.resize(2);
+    obs.cams.resize(static_cast<std::size_t>(num_cams));
     for (std::size_t p = 0; p < world.points_world.size(); ++p) {
       bool visible_any = false;
-      Eigen::Vector2d px[2];
-      bool visible[2] = {false, false};
-      for (int c = 0; c < 2; ++c) {
+      Eigen::Vector2d px[3];
+      bool visible[3] = {false, false, false};
+      for (int c = 0; c < num_cams; ++c) {
         const Eigen::Vector3d p_c = (T_w_i * world.calib.T_imu_cam[c]).inverse() * world.points_world[p];
         if (p_c.z() < 0.2 || p_c.norm() > 9.0) continue;
         if (!world.calib.cameras[c].project(p_c, px[c])) continue;
@@ -153,7 +160,7 @@ SimulatedWorld make_simulated_world(const SimulatedWorldConfig& config) {
       }
       if (!was_visible[p]) track_id[p] = next_id++;
       was_visible[p] = true;
-      for (int c = 0; c < 2; ++c) {
+      for (int c = 0; c < num_cams; ++c) {
         if (!visible[c]) continue;
         Keypoint kp;
         kp.id = track_id[p];

@@ -24,6 +24,7 @@ struct SimulatedWorldConfig {
   double ramp_s = 2.0;              ///< smooth start from rest (static initialisation needs it)
   int num_points = 1500;            ///< in a room around the loop
   double pixel_noise_std_px = 0.5;
+  bool side_camera = false;         ///< a third camera looking sideways (no overlap with the pair)
   double outlier_fraction = 0.0;    ///< observations moved by outlier_offset_px (bad tracks)
   double outlier_offset_px = 15.0;
   bool imu_noise = true;            ///< white noise with the calibration's densities
@@ -33,7 +34,7 @@ struct SimulatedWorldConfig {
 };
 
 struct SimulatedWorld {
-  camera::Calibration calib;                 ///< 2 pinhole cameras 0.11 m apart, 752×480
+  camera::Calibration calib;                 ///< 2 pinhole cameras 0.11 m apart (+ side camera), 752×480
   std::vector<ImuSample> imu;                ///< raw samples (the static calibration is identity)
   std::vector<FrameObservations> frames;
   std::vector<SE3d> T_world_imu_true;        ///< per frame

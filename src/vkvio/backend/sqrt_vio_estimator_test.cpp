@@ -20,6 +20,20 @@ struct RunResult {
   double mean_observations = 0;
 };
 
+/// RMSE of positions after the SE(3) (no scale) Umeyama alignment.
+double ate(const std::vector<PoseEstimate>& estimates, const std::vector<Eigen::Vector3d>& truth) {
+  const auto n = static_cast<Eigen::Index>(estimates.size());
+  Eigen::Matrix3Xd est(3, n);
+  Eigen::Matrix3Xd gt(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    est.col(i) = estimates[i].T_world_imu.translation();
+    gt.col(i) = truth[i];
+  }
+  const Eigen::Matrix4d T = Eigen::umeyama(est, gt, false);
+  const Eigen::Matrix3Xd aligned = (T.topLeftCorner<3, 3>() * est).colwise() + T.topRightCorner<3, 1>();
+  return std::sqrt((aligned - gt).colwise().squaredNorm().mean());
+}
+
 /// Feeds IMU up to (and one sample past) each frame, as the odometry pipeline does.
 RunResult run(const SimulatedWorld& world, const BackendConfig& config) {
   std::unique_ptr<VioEstimator> estimator = make_vio_estimator(config, world.calib);
@@ -40,16 +54,7 @@ RunResult run(const SimulatedWorld& world, const BackendConfig& config) {
   const auto n = static_cast<Eigen::Index>(out.estimates.size());
   out.mean_landmarks /= static_cast<double>(n);
   out.mean_observations /= static_cast<double>(n);
-  // ATE: RMSE of positions after the SE(3) (no scale) Umeyama alignment.
-  Eigen::Matrix3Xd est(3, n);
-  Eigen::Matrix3Xd gt(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    est.col(i) = out.estimates[i].T_world_imu.translation();
-    gt.col(i) = out.true_positions[i];
-  }
-  const Eigen::Matrix4d T = Eigen::umeyama(est, gt, false);
-  const Eigen::Matrix3Xd aligned = (T.topLeftCorner<3, 3>() * est).colwise() + T.topRightCorner<3, 1>();
-  out.ate_m = std::sqrt((aligned - gt).colwise().squaredNorm().mean());
+  out.ate_m = ate(out.estimates, out.true_positions);
   return out;
 }
 
@@ -91,6 +96,34 @@ TEST(SqrtVioEstimator, HuberKeepsTheEstimateThroughOutlierObservations) {
   const RunResult r = run(world, BackendConfig{});
   std::printf("float with outliers: ATE %.4f m over %zu frames\n", r.ate_m, r.estimates.size());
   EXPECT_LT(r.ate_m, 0.01);
+}
+
+TEST(SqrtVioEstimator, ThreeCameraRigWithNonOverlappingCamera) {
+  // The side camera shares no view with the stereo pair: its landmarks are hosted in camera 2
+  // (vio_triangulate_with_all_cams) and triangulated over time.
+  SimulatedWorldConfig cfg;
+  cfg.duration_s = 6.0;
+  cfg.side_camera = true;
+  const SimulatedWorld world = make_simulated_world(cfg);
+  SqrtVioEstimator<float> estimator(BackendConfig{}, world.calib);
+  std::size_t next_imu = 0;
+  std::size_t hosted_in_side_camera = 0;
+  std::vector<PoseEstimate> estimates;
+  std::vector<Eigen::Vector3d> truth;
+  for (std::size_t f = 0; f < world.frames.size(); ++f) {
+    const FrameObservations& frame = world.frames[f];
+    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= frame.t_ns) estimator.add_imu(world.imu[next_imu++]);
+    if (next_imu < world.imu.size()) estimator.add_imu(world.imu[next_imu++]);
+    const std::optional<PoseEstimate> e = estimator.add_frame(frame);
+    ASSERT_TRUE(e.has_value());
+    estimates.push_back(*e);
+    truth.push_back(world.T_world_imu_true[f].translation());
+    for (const auto& [id, lm] : estimator.window().landmarks.landmarks()) hosted_in_side_camera += lm.host.cam == 2;
+  }
+  EXPECT_GT(hosted_in_side_camera, 0u);
+  const double ate_m = ate(estimates, truth);
+  std::printf("3 cameras: ATE %.4f m over %zu frames\n", ate_m, estimates.size());
+  EXPECT_LT(ate_m, 0.01);
 }
 
 TEST(SqrtVioEstimator, RunsAreDeterministic) {
