@@ -270,6 +270,25 @@ TEST_P(CameraModelTest, FloatJacobiansAgreeWithDouble) {
   }
 }
 
+TEST_P(CameraModelTest, FloatUnprojectAgreesWithDouble) {
+  const ModelCase& c = GetParam();
+  const CameraModel<double> cam = make_model(c);
+  const CameraModel<float> camf = cam.cast<float>();
+  for (const auto& px : image_grid(c.width, c.height, 31.0)) {
+    Eigen::Vector3d b;
+    Eigen::Matrix<double, 3, 2> J;
+    if (!cam.unproject(px, b, &J)) continue;
+    Eigen::Vector3f bf;
+    Eigen::Matrix<float, 3, 2> Jf;
+    // Pixels right at the edge of the valid domain may fall either side in float.
+    if (!camf.unproject(px.cast<float>(), bf, &Jf)) continue;
+    // ‖b‖ = 1: float keeps ~1e-7 per operation, amplified by 1/d'(θ) at fisheye corners (measured
+    // max 2.2e-6 rad ≈ 1e-3 px); |J| ≈ 1/f ≈ 2e-3, so 1e-6 absolute is ~5e-4 relative.
+    EXPECT_LT((bf.cast<double>() - b).norm(), 5e-6) << c.name << " px " << px.transpose();
+    EXPECT_LT(max_abs(Jf.cast<double>() - J), 1e-6) << c.name << " px " << px.transpose();
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(RealCalibrations, CameraModelTest, ::testing::ValuesIn(model_cases()),
                          [](const ::testing::TestParamInfo<ModelCase>& param_info) { return param_info.param.name; });
 
@@ -402,6 +421,39 @@ TEST(CameraModelDomain, Radtan8EstimatedRpmaxIsWhereTheRadialMapFolds) {
   EXPECT_GT(radius_px(1.005 * fold), radius_px(1.01 * fold));
   // EuRoC's radtan4 (k1 < 0, k2 > 0, 9k1² < 20k2) never folds: no limit.
   EXPECT_EQ(make_model(find_case("euroc_rt8_cam0")).rpmax(), 0.0);
+}
+
+// --- cross-model agreement on real data -------------------------------------------------------
+
+/// Max and mean pixel distance when pixels of `from` are unprojected and projected with `to`.
+std::pair<double, double> transfer_error_px(const ModelCase& from, const ModelCase& to) {
+  const auto a = make_model(from);
+  const auto b = make_model(to);
+  double max_px = 0, sum_px = 0;
+  int n = 0;
+  for (const auto& px : image_grid(from.width, from.height, 8.0)) {
+    Eigen::Vector3d bearing;
+    Eigen::Vector2d px2;
+    if (!a.unproject(px, bearing) || !b.project(bearing, px2)) continue;
+    const double e = (px2 - px).norm();
+    max_px = std::max(max_px, e);
+    sum_px += e;
+    ++n;
+  }
+  return {max_px, sum_px / n};
+}
+
+TEST(CameraModelCrossCheck, DoubleSphereAndEucmCalibrationsOfOneLensAgree) {
+  // Basalt calibrated the same EuRoC and TUM-VI lenses with DS and with EUCM; a formula error in
+  // either model would show up as pixels of disagreement. Measured: EuRoC max 0.057 px mean 0.006 px;
+  // TUM-VI mean 0.026 px, max 1.11 px in the corners, which lie outside its fisheye image circle
+  // (no calibration data there, so the two models extrapolate differently).
+  const auto [euroc_max, euroc_mean] = transfer_error_px(find_case("euroc_ds_cam0"), find_case("euroc_eucm_cam0"));
+  EXPECT_LT(euroc_max, 0.1);
+  EXPECT_LT(euroc_mean, 0.01);
+  const auto [tumvi_max, tumvi_mean] = transfer_error_px(find_case("tumvi_ds_cam0"), find_case("tumvi_eucm_cam0"));
+  EXPECT_LT(tumvi_max, 2.0) << "mean " << tumvi_mean;
+  EXPECT_LT(tumvi_mean, 0.05);
 }
 
 // --- names and construction -----------------------------------------------------------------
