@@ -34,9 +34,9 @@ fs::path find_mav0(const fs::path& root) {
 
 DatasetFormat detect_asl_flavour(const fs::path& mav0) {
   const bool has_state_gt = is_directory_noexcept(mav0 / "state_groundtruth_estimate0");
-  if (!has_state_gt && is_directory_noexcept(mav0 / "gt")) return DatasetFormat::Msd;
-  if (count_cameras(mav0) > 2) return DatasetFormat::Msd;
-  if (!has_state_gt && is_directory_noexcept(mav0 / "mocap0")) return DatasetFormat::TumVi;
+  if (has_state_gt) return DatasetFormat::Euroc;  // also multi-camera EuRoC-layout data (semisynth)
+  if (is_directory_noexcept(mav0 / "gt") || count_cameras(mav0) > 2) return DatasetFormat::Msd;
+  if (is_directory_noexcept(mav0 / "mocap0")) return DatasetFormat::TumVi;
   return DatasetFormat::Euroc;
 }
 

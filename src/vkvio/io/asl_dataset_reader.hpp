@@ -42,8 +42,8 @@ class AslDatasetReader final : public DatasetReader {
 /// The mav0 folder of an ASL sequence (`root/mav0` or `root` itself), or empty when `root` is not one.
 std::filesystem::path find_mav0(const std::filesystem::path& root);
 
-/// Tells EuRoC, TUM-VI and MSD apart by layout: gt/ or more than two cameras → Msd; mocap0/ without
-/// state_groundtruth_estimate0/ → TumVi; otherwise Euroc.
+/// Tells EuRoC, TUM-VI and MSD apart by layout: state_groundtruth_estimate0/ → Euroc (whatever the
+/// camera count); else gt/ or more than two cameras → Msd; else mocap0/ → TumVi; else Euroc.
 DatasetFormat detect_asl_flavour(const std::filesystem::path& mav0);
 
 }  // namespace vkvio::io

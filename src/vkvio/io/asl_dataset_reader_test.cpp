@@ -93,6 +93,13 @@ TEST_F(AslReader, MonadoSlamLayoutWithFourCamerasAndGtFolder) {
   EXPECT_EQ(open_dataset(root_, DatasetFormat::Msd)->info().format, DatasetFormat::Msd);
 }
 
+TEST_F(AslReader, MultiCameraEurocLayoutIsEurocAndWithoutGroundTruthMsd) {
+  write_asl_dataset(root_, {.num_frames = 2, .num_cameras = 3});  // semisynth writes this layout
+  EXPECT_EQ(open_dataset(root_)->info().format, DatasetFormat::Euroc);
+  fs::remove_all(mav0_ / "state_groundtruth_estimate0");
+  EXPECT_EQ(open_dataset(root_)->info().format, DatasetFormat::Msd);
+}
+
 TEST_F(AslReader, GroundTruthPreferenceFollowsBasalt) {
   write_asl_dataset(root_, {.ground_truth_folder = "mocap0"});
   write_text(mav0_ / "state_groundtruth_estimate0" / "data.csv", fmt::format("{},1,2,3,1,0,0,0\n", frame_t_ns(0)));

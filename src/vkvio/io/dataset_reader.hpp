@@ -68,8 +68,8 @@ class DatasetReader {
 };
 
 /// Opens a dataset, detecting the layout when `format` is Auto: `mav0/` (or the mav0 folder itself)
-/// → EuRoC/ASL (TUM-VI when it has mocap0 but no state_groundtruth_estimate0, MSD when it has gt/
-/// or more than 2 cameras; all three use the same reader), `image_00/` → KITTI raw, `image_0/` +
+/// → EuRoC/ASL (without state_groundtruth_estimate0: MSD when it has gt/ or more than 2 cameras,
+/// TUM-VI when it has mocap0; all three use the same reader), `image_00/` → KITTI raw, `image_0/` +
 /// `times.txt` → KITTI odometry. Throws vkvio::Error naming the folder and what was looked for.
 std::unique_ptr<DatasetReader> open_dataset(const std::filesystem::path& root,
                                             DatasetFormat format = DatasetFormat::Auto);
