@@ -34,7 +34,7 @@ class AslDatasetReader final : public DatasetReader {
   DatasetInfo info_;
   std::vector<std::filesystem::path> image_dirs_;  ///< mav0/camK/data per camera
   std::vector<int64_t> frame_t_ns_;
-  std::vector<std::string> filenames_;             ///< cam0's file name, used for every camera
+  std::vector<std::string> filenames_;  ///< cam0's file name, used for every camera
   std::vector<ImuSample> imu_;
   std::vector<GroundTruthPose> ground_truth_;
 };
@@ -42,8 +42,8 @@ class AslDatasetReader final : public DatasetReader {
 /// The mav0 folder of an ASL sequence (`root/mav0` or `root` itself), or empty when `root` is not one.
 std::filesystem::path find_mav0(const std::filesystem::path& root);
 
-/// Tells EuRoC, TUM-VI and MSD apart by layout: gt/ or more than two cameras → Msd; mocap0/ without
-/// state_groundtruth_estimate0/ → TumVi; otherwise Euroc.
+/// Tells EuRoC, TUM-VI and MSD apart by layout: state_groundtruth_estimate0/ → Euroc (whatever the
+/// camera count); else gt/ or more than two cameras → Msd; else mocap0/ → TumVi; else Euroc.
 DatasetFormat detect_asl_flavour(const std::filesystem::path& mav0);
 
 }  // namespace vkvio::io
