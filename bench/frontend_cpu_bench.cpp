@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -47,6 +48,20 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
 
+/// CPU time of the whole process (all threads), ms: less sensitive than wall time to other load.
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+double load_average_1min() {
+  std::ifstream in("/proc/loadavg");
+  double load = -1;
+  in >> load;
+  return load;
+}
+
 std::string cpu_name() {
   std::ifstream in("/proc/cpuinfo");
   std::string line;
@@ -81,8 +96,8 @@ int main(int argc, char** argv) {
   try {
     fmt::print("frontend_cpu_bench  cpu=\"{}\" hardware_threads={} tbb_default_concurrency={} repeats={}\n", cpu_name(),
                std::thread::hardware_concurrency(), tbb::info::default_concurrency(), repeats);
-    fmt::print("| sequence | threads | frames | pyramid | tracking | detection | matching | total mean | total median | total p99 | cam0 pts |\n");
-    fmt::print("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    fmt::print("| sequence | threads | frames | pyramid | tracking | detection | matching | total mean | total median | total p99 | CPU time | cam0 pts | load avg |\n");
+    fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const Sequence& seq : sequences) {
       if (!only.empty() && std::find(only.begin(), only.end(), seq.name) == only.end()) continue;
       const auto reader = io::open_dataset(seq.dataset);
@@ -94,7 +109,9 @@ int main(int argc, char** argv) {
         config.num_threads = t;
         StageSamples s;
         double cam0_points = 0;
+        double cpu_ms = 0;
         for (int r = -1; r < repeats; ++r) {  // r = −1: warm-up pass, not recorded
+          const double cpu_start = process_cpu_ms();
           const auto fe = frontend::make_frontend("cpu", config, calib);
           for (const FrameSet& frame : frames) {
             const FrameObservations obs = fe->process(frame);
@@ -107,12 +124,15 @@ int main(int argc, char** argv) {
             s.total.push_back(st.total_ms);
             cam0_points += static_cast<double>(obs.cams[0].size());
           }
+          if (r >= 0) cpu_ms += process_cpu_ms() - cpu_start;
         }
-        fmt::print("| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} |\n", seq.name,
+        fmt::print("| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} | {:.1f} |\n",
+                   seq.name,
                    t == 0 ? fmt::format("all ({})", tbb::info::default_concurrency()) : std::to_string(t), frames.size(),
                    mean(s.pyramid), mean(s.tracking), mean(s.detection), mean(s.matching), mean(s.total),
                    percentile(s.total, 0.5), percentile(s.total, 0.99),
-                   cam0_points / static_cast<double>(std::max<std::size_t>(1, s.total.size())));
+                   cpu_ms / static_cast<double>(std::max<std::size_t>(1, s.total.size())),
+                   cam0_points / static_cast<double>(std::max<std::size_t>(1, s.total.size())), load_average_1min());
       }
     }
   } catch (const Error& e) {
