@@ -127,6 +127,29 @@ TEST_P(CameraModelTest, UnprojectThenProjectIsIdentityOverTheImage) {
   EXPECT_GE(static_cast<double>(valid) / total, c.min_valid_fraction) << c.name << ": " << valid << "/" << total;
 }
 
+TEST_P(CameraModelTest, ValidMeansFiniteAndExactFarBeyondTheImage) {
+  // Pixels up to 4 image sizes outside the image: wherever unproject says valid, the bearing is a
+  // finite unit vector that projects back to the pixel; elsewhere it must say invalid.
+  const ModelCase& c = GetParam();
+  const CameraModel<double> cam = make_model(c);
+  int valid = 0;
+  for (double v = -4.0 * c.height; v <= 5.0 * c.height; v += c.height / 16.0) {
+    for (double u = -4.0 * c.width; u <= 5.0 * c.width; u += c.width / 16.0) {
+      const Eigen::Vector2d px(u, v);
+      Eigen::Vector3d b;
+      Eigen::Matrix<double, 3, 2> J;
+      if (!cam.unproject(px, b, &J)) continue;
+      ++valid;
+      ASSERT_TRUE(b.allFinite() && J.allFinite()) << c.name << " px " << px.transpose();
+      Eigen::Vector2d px2;
+      ASSERT_TRUE(cam.project(b, px2)) << c.name << " px " << px.transpose();
+      EXPECT_LT((px2 - px).norm(), 1e-6 * std::max(1.0, (px - Eigen::Vector2d(c.params[2], c.params[3])).norm() / 100))
+          << c.name << " px " << px.transpose();
+    }
+  }
+  EXPECT_GT(valid, 0);
+}
+
 TEST_P(CameraModelTest, FloatRoundTripWithinFloatPrecision) {
   const ModelCase& c = GetParam();
   const CameraModel<float> cam = make_model(c).cast<float>();

@@ -4,6 +4,16 @@
 #include "vkvio/camera/camera_model_detail.hpp"
 
 namespace vkvio::camera::detail {
+namespace {
+
+/// Projection is valid iff z > −w₂‖p‖ (spec C.1): beyond, the image folds back on itself.
+template <typename Scalar>
+Scalar projection_limit_w2(Scalar xi, Scalar alpha) {
+  const Scalar w1 = alpha > Scalar(0.5) ? (Scalar(1) - alpha) / alpha : alpha / (Scalar(1) - alpha);
+  return (w1 + xi) / std::sqrt(Scalar(2) * w1 * xi + xi * xi + Scalar(1));
+}
+
+}  // namespace
 
 template <typename Scalar>
 bool project_ds(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpmax*/,
@@ -17,9 +27,7 @@ bool project_ds(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpmax*
   const Scalar k = xi * d1 + z;
   const Scalar d2 = std::sqrt(x * x + y * y + k * k);
   const Scalar eta = alpha * d2 + (Scalar(1) - alpha) * k;
-  const Scalar w1 = alpha > Scalar(0.5) ? (Scalar(1) - alpha) / alpha : alpha / (Scalar(1) - alpha);
-  const Scalar w2 = (w1 + xi) / std::sqrt(Scalar(2) * w1 * xi + xi * xi + Scalar(1));
-  const bool valid = z > -w2 * d1;
+  const bool valid = z > -projection_limit_w2(xi, alpha) * d1;
   px_out << fx * x / eta + cx, fy * y / eta + cy;
   const Scalar inv_eta2 = Scalar(1) / (eta * eta);
   if (d_px_d_p != nullptr) {
@@ -55,7 +63,7 @@ bool unproject_ds(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpma
   const Scalar my = (px.y() - cy) / fy;
   const Scalar r2 = mx * mx + my * my;
   const Scalar gamma = Scalar(2) * alpha - Scalar(1);
-  const bool valid = !(alpha > Scalar(0.5) && r2 >= Scalar(1) / gamma);
+  bool valid = !(alpha > Scalar(0.5) && r2 >= Scalar(1) / gamma);
   const Scalar s = std::sqrt(Scalar(1) - gamma * r2);
   const Scalar mz_num = Scalar(1) - alpha * alpha * r2;
   const Scalar mz_den = alpha * s + Scalar(1) - alpha;
@@ -64,6 +72,10 @@ bool unproject_ds(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpma
   const Scalar a = mz * mz + r2;
   const Scalar k = (mz * xi + q) / a;
   b_out << k * mx, k * my, k * mz - xi;
+  // Spec C.1's unprojection bound is the square root's domain; pixels just inside it (far outside
+  // any real image: EuRoC y < −600 px) give rays beyond the projection's fold, which project to a
+  // different pixel. Such a ray is not this pixel's: invalid, so a valid unprojection round-trips.
+  valid = valid && b_out.z() > -projection_limit_w2(xi, alpha) * b_out.norm();
   if (d_b_d_px != nullptr) {
     // Everything depends on m only through r², except the leading mx, my factors.
     const Scalar d_mz = (-alpha * alpha * mz_den - mz_num * (-alpha * gamma / (Scalar(2) * s))) / (mz_den * mz_den);

@@ -41,10 +41,15 @@ bool unproject_ucm(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpm
                    typename ModelTypes<Scalar>::Mat32* d_b_d_px) {
   const Scalar fx = params[0], fy = params[1], cx = params[2], cy = params[3], alpha = params[4];
   const Scalar one_minus_alpha = Scalar(1) - alpha;
-  const Scalar mx = one_minus_alpha * (px.x() - cx) / fx;
-  const Scalar my = one_minus_alpha * (px.y() - cy) / fy;
+  const Scalar nx = (px.x() - cx) / fx;
+  const Scalar ny = (px.y() - cy) / fy;
+  // The image circle bound applies to the unscaled n = ((u−cx)/fx, (v−cy)/fy): it is exactly where
+  // 1 + (1−ξ²)‖m‖² below turns negative (m = (1−α)n). Bounding ‖m‖² instead would let a band of
+  // pixels through whose bearing is NaN.
+  const bool valid = !(alpha > Scalar(0.5) && nx * nx + ny * ny >= Scalar(1) / (Scalar(2) * alpha - Scalar(1)));
+  const Scalar mx = one_minus_alpha * nx;
+  const Scalar my = one_minus_alpha * ny;
   const Scalar r2 = mx * mx + my * my;
-  const bool valid = !(alpha > Scalar(0.5) && r2 >= Scalar(1) / (Scalar(2) * alpha - Scalar(1)));
   const Scalar xi = alpha / one_minus_alpha;
   const Scalar s = std::sqrt(Scalar(1) + (Scalar(1) - xi * xi) * r2);
   const Scalar k = (xi + s) / (Scalar(1) + r2);
