@@ -11,6 +11,7 @@ void register_track_command(CLI::App& app);
 void register_eval_command(CLI::App& app);
 void register_report_command(CLI::App& app);
 void register_table_command(CLI::App& app);
+void register_bench_command(CLI::App& app);
 void register_devices_command(CLI::App& app);
 void register_calib_command(CLI::App& app);
 

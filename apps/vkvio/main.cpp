@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   vkvio::app::register_eval_command(app);
   vkvio::app::register_report_command(app);
   vkvio::app::register_table_command(app);
+  vkvio::app::register_bench_command(app);
   vkvio::app::register_devices_command(app);
   vkvio::app::register_calib_command(app);
   try {

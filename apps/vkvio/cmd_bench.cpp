@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `vkvio bench DATASET... --calib C...`: each dataset with the CPU and then the Vulkan frontend (and
+// optionally Vulkan with the lite preset) in one process, one after the other; prints the paper's
+// runtime table and writes a run directory per run plus bench.json.
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "vkvio/backend/backend_config_json.hpp"
+#include "vkvio/core/error.hpp"
+#include "vkvio/core/time.hpp"
+#include "vkvio/eval/bench_table.hpp"
+#include "vkvio/eval/run_directory.hpp"
+#include "vkvio/frontend/frontend_config.hpp"
+#include "vkvio/frontend/frontend_factory.hpp"
+#include "vkvio/io/calibration_io.hpp"
+#include "vkvio/io/dataset_reader.hpp"
+#include "vkvio/io/frame_stream.hpp"
+#include "vkvio/odometry/odometry.hpp"
+
+namespace vkvio::app {
+namespace {
+
+struct BenchArgs {
+  std::vector<std::string> datasets;
+  std::vector<std::string> calibs;
+  std::string config;
+  bool lite = false;
+  std::string out;
+  std::vector<std::string> frontends{"cpu", "vulkan"};
+  std::size_t max_frames = 0;
+  bool threaded = false;
+};
+
+struct BenchCase {
+  std::string frontend;
+  bool lite = false;
+};
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "CPU";
+}
+
+eval::FrameRecord to_record(const odometry::FrameResult& r) {
+  eval::FrameRecord f;
+  f.t_ns = r.t_ns;
+  f.pyramid_ms = r.frontend_times.pyramid_ms;
+  f.tracking_ms = r.frontend_times.tracking_ms;
+  f.detection_ms = r.frontend_times.detection_ms;
+  f.matching_ms = r.frontend_times.matching_ms;
+  f.frontend_ms = r.frontend_times.total_ms;
+  f.backend_ms = r.backend_ms;
+  f.e2e_ms = r.end_to_end_ms;
+  f.tracked_points = r.tracked_points.empty() ? 0 : static_cast<int64_t>(r.tracked_points.front());
+  f.landmarks = r.num_landmarks;
+  f.keyframe = r.is_keyframe;
+  return f;
+}
+
+/// One dataset through the whole pipeline, frames decoded ahead on a background thread.
+eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& dataset, const camera::Calibration& calib,
+                          const std::string& dataset_name, const BenchCase& c, const std::filesystem::path& run_dir) {
+  frontend::FrontendConfig fe_config = args.config.empty() ? frontend::FrontendConfig{}
+                                                           : frontend::load_frontend_config(args.config);
+  backend::BackendConfig be_config = args.config.empty() ? backend::BackendConfig{}
+                                                         : backend::load_backend_config(args.config);
+  if (c.lite) {
+    frontend::apply_lite_preset(fe_config);
+    backend::apply_lite_preset(be_config);
+  }
+  auto fe = frontend::make_frontend(c.frontend, fe_config, calib);
+  const std::string device = c.frontend == "cpu" ? cpu_model() : fe->name();
+  odometry::OdometryConfig odometry_config = odometry::OdometryConfig::from(fe_config, be_config);
+  // Synchronous by default: the paper's Table III has E2E = FE + BE and FPS = 1000 / E2E, i.e.
+  // per-frame processing time. Threaded, with frames pushed as fast as they decode, E2E is the
+  // latency including the wait in the full queues, a different quantity.
+  odometry_config.synchronous = !args.threaded;
+  odometry::Odometry pipeline(odometry_config, std::move(fe), calib);
+
+  io::FrameStreamOptions stream_options;
+  if (args.max_frames > 0) stream_options.max_frames = args.max_frames;
+  io::FrameStream stream(dataset, stream_options);
+  const auto& imu = dataset.imu();
+  std::size_t next_imu = 0;
+  std::vector<odometry::FrameResult> results;
+  Stopwatch wall;
+  std::size_t pushed = 0;
+  while (auto frames = stream.next()) {
+    // IMU up to the frame's time goes in first, as a live sensor would deliver it.
+    while (next_imu < imu.size() && imu[next_imu].t_ns <= frames->t_ns) pipeline.push_imu(imu[next_imu++]);
+    pipeline.push_frame_set(std::move(*frames));
+    if (++pushed % 200 == 0) {
+      fmt::print(stderr, "\r  {} {}{}: {}/{} frames", dataset_name, c.frontend, c.lite ? " lite" : "", pushed,
+                 stream.size());
+    }
+  }
+  while (next_imu < imu.size()) pipeline.push_imu(imu[next_imu++]);
+  pipeline.finish();
+  const double wall_s = wall.elapsed_ms() * 1e-3;
+  if (pushed >= 200) fmt::print(stderr, "\n");
+
+  eval::RunData data;
+  for (const auto& r : pipeline.take_results()) {
+    data.frames.push_back(to_record(r));
+    if (r.pose) data.trajectory.push_back({r.t_ns, r.pose->T_world_imu});
+  }
+  for (const auto& g : dataset.ground_truth()) data.ground_truth.push_back({g.t_ns, g.T_world_imu});
+  data.wall_time_s = wall_s;
+  data.summary.dataset = dataset_name;
+  data.summary.frontend = c.frontend;
+  data.summary.preset = c.lite ? "lite" : "default";
+  data.summary.device = device;
+  for (const auto& res : dataset.info().resolution) data.summary.pixels_per_frame += int64_t{res.x()} * res.y();
+  data.summary.extra = {{"dataset_path", dataset.info().root.string()}, {"config", args.config},
+                        {"threaded", args.threaded}};
+  return eval::write_run_directory(run_dir, data);
+}
+
+void run_bench(const BenchArgs& args) {
+  if (args.calibs.size() != 1 && args.calibs.size() != args.datasets.size()) {
+    throw make_error("--calib: give one calibration for all datasets or one per dataset ({} datasets, {} calibrations)",
+                     args.datasets.size(), args.calibs.size());
+  }
+  const auto available = frontend::frontend_kinds();
+  std::vector<BenchCase> cases;
+  for (const std::string& kind : args.frontends) {
+    if (std::find(available.begin(), available.end(), kind) == available.end()) {
+      fmt::print(stderr, "warning: frontend '{}' is not in this build; its runs are skipped\n", kind);
+      continue;
+    }
+    cases.push_back({kind, false});
+  }
+  if (args.lite) {
+    for (const std::string& kind : args.frontends) {
+      if (kind != "cpu" && std::find(available.begin(), available.end(), kind) != available.end()) {
+        cases.push_back({kind, true});
+      }
+    }
+  }
+  if (cases.empty()) throw make_error("no frontend to run (asked for {}; this build has none of them)", args.frontends.size());
+
+  std::vector<eval::RunSummary> summaries;
+  for (std::size_t d = 0; d < args.datasets.size(); ++d) {
+    const auto dataset = io::open_dataset(args.datasets[d]);
+    const camera::Calibration calib = io::load_calibration(args.calibs.size() == 1 ? args.calibs[0] : args.calibs[d]);
+    std::string name = std::filesystem::path(args.datasets[d]).lexically_normal().filename().string();
+    if (name.empty()) name = std::filesystem::path(args.datasets[d]).lexically_normal().parent_path().filename().string();
+    for (const BenchCase& c : cases) {
+      const std::string run_name = fmt::format("{}_{}{}", name, c.frontend, c.lite ? "_lite" : "");
+      fmt::print(stderr, "running {} ...\n", run_name);
+      summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name));
+    }
+  }
+  const auto rows = eval::make_bench_rows(summaries);
+  fmt::print("{}", eval::format_bench_table(rows));
+  eval::write_bench_outputs(args.out, rows);
+  fmt::print("wrote {} runs, bench.json and table.txt to {}\n", summaries.size(), args.out);
+}
+
+}  // namespace
+
+void register_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  auto* cmd = app.add_subcommand("bench", "Each dataset with the CPU then the Vulkan frontend; the paper's runtime table");
+  cmd->add_option("DATASET", args->datasets, "dataset folders (EuRoC/ASL, TUM-VI, MSD, KITTI)")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--calib", args->calibs, "calibration (one for all datasets, or one per dataset)")->required()->check(CLI::ExistingPath);
+  cmd->add_option("--config", args->config, "Basalt-style config JSON (optical_flow_* and vio_* keys)")->check(CLI::ExistingFile);
+  cmd->add_flag("--lite", args->lite, "also run the GPU frontend with the lite preset");
+  cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")->delimiter(',')->capture_default_str();
+  cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
+  cmd->add_flag("--threaded", args->threaded,
+                "frontend and backend on their own threads (E2E then includes queueing); default: one after the other per frame");
+  cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();
+  cmd->callback([args] { run_bench(*args); });
+}
+
+}  // namespace vkvio::app
