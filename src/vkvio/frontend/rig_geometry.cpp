@@ -29,6 +29,14 @@ std::optional<float> RigGeometry::epipolar_error(const Eigen::Vector2f& px0, std
                                                  const Eigen::Vector2f& px_cam) const {
   Eigen::Vector3f f0, f1;
   if (!cameras_[0].unproject(px0, f0) || !cameras_[cam].unproject(px_cam, f1)) return std::nullopt;
+  if (essential_[cam].isZero(0)) {
+    // Same optical centre: no epipolar plane, the rays themselves must agree; the sine of their
+    // angle plays the role of the epipolar error, and opposite rays fail outright.
+    const Eigen::Vector3d r1 = T_c0_ci_[cam].so3() * f1.cast<double>();
+    const Eigen::Vector3d r0 = f0.cast<double>();
+    if (r0.dot(r1) <= 0) return 1.0f;
+    return static_cast<float>(r0.cross(r1).norm() / (r0.norm() * r1.norm()));
+  }
   return static_cast<float>(std::abs(f0.cast<double>().dot(essential_[cam] * f1.cast<double>())));
 }
 

@@ -26,8 +26,8 @@ class RigGeometry {
   [[nodiscard]] const SE3d& T_c0_ci(std::size_t cam) const { return T_c0_ci_[cam]; }
 
   /// |f0ᵀ E f_i| with E = [t̂]× R from T_c0_ci (t normalised), f the unit bearings; std::nullopt
-  /// when either pixel does not unproject. Cameras at the same centre (no baseline) give 0: the
-  /// constraint does not exist there.
+  /// when either pixel does not unproject. For a camera at cam0's optical centre (no baseline, no
+  /// epipolar plane) the error is the sine of the angle between the two rays (1 if opposite).
   [[nodiscard]] std::optional<float> epipolar_error(const Eigen::Vector2f& px0, std::size_t cam,
                                                     const Eigen::Vector2f& px_cam) const;
 

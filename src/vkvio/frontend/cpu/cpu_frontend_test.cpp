@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <set>
 
@@ -196,6 +197,73 @@ TEST_F(CpuFrontendOnEuRoC, MasksAndSafeRadiusKeepDetectionsOut) {
       EXPECT_GE(k.px.x(), 376.0f);
       EXPECT_LT((k.px - Eigen::Vector2f(376, 240)).norm(), 200.0f + 2.0f);  // tracks may drift a little
     }
+  }
+}
+
+// An opposite-facing rig (E.1 item 8): cam1 looks backwards, so cam0 sees none of its cells and it
+// must detect and track on its own; without non-overlap detection it gets (almost) nothing.
+TEST_F(CpuFrontendOnEuRoC, OppositeFacingCameraDetectsAndTracksItsOwnPoints) {
+  camera::Calibration calib = test::euroc_ds_calibration();
+  calib.T_imu_cam[1] = calib.T_imu_cam[0] * SE3d(SO3d::exp(Eigen::Vector3d(0, M_PI, 0)), Eigen::Vector3d(0.1, 0, 0));
+  const RigGeometry rig(calib);
+  const CellGrid grid = make_cell_grid(752, 480, 50);
+  const std::vector<uint8_t> seen = rig.cells_seen_by_cam0(1, grid, 2.0, 752, 480);
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), 0);
+  // The real stereo rig, by contrast, shares nearly every cell with cam0.
+  const RigGeometry stereo(test::euroc_ds_calibration());
+  const std::vector<uint8_t> stereo_seen = stereo.cells_seen_by_cam0(1, grid, 2.0, 752, 480);
+  EXPECT_GE(std::count(stereo_seen.begin(), stereo_seen.end(), 1), grid.num_cells() * 8 / 10);
+
+  const std::vector<FrameSet> first(frames_->begin(), frames_->begin() + 20);
+  FrontendConfig config;
+  const RunResult on = run(config, calib, first);
+  int own = 0;
+  for (const Keypoint& k : on.observations.back().cams[1]) {
+    own += std::none_of(on.observations.back().cams[0].begin(), on.observations.back().cams[0].end(),
+                        [&](const Keypoint& k0) { return k0.id == k.id; });
+  }
+  const double survival1 = median(on.stats.survival(1));
+  std::printf("backward cam1: %d points of its own, survival median %.3f\n", own, survival1);
+  EXPECT_GE(own, 60);
+  EXPECT_GE(survival1, 0.95);
+  config.detection_nonoverlap = false;
+  const RunResult off = run(config, calib, first);
+  // Same-pixel matches into a camera looking the other way fail the epipolar check.
+  EXPECT_LT(mean_of(off.stats.points_per_frame(1)), 20);
+}
+
+TEST(RigGeometry, CamerasAtTheSameCentreCompareRays) {
+  camera::Calibration calib = test::kitti_calibration();
+  calib.T_imu_cam[1] = SE3d();
+  const RigGeometry rig(calib);
+  EXPECT_NEAR(*rig.epipolar_error({600, 170}, 1, {600, 170}), 0.0f, 1e-6f);
+  EXPECT_GT(*rig.epipolar_error({600, 170}, 1, {640, 170}), 0.04f);  // 40 px at f = 721: 3.2°
+}
+
+// Three cameras: cam2 is a copy of cam1 (same calibration and images), so every match cam0 → cam2
+// must equal the match cam0 → cam1 bit for bit; ids stay unique across cameras.
+TEST_F(CpuFrontendOnEuRoC, ThreeCamerasMatchCam0IntoEveryOtherCamera) {
+  camera::Calibration calib = test::euroc_ds_calibration();
+  calib.T_imu_cam.push_back(calib.T_imu_cam[1]);
+  calib.cameras.push_back(calib.cameras[1]);
+  calib.resolution.push_back(calib.resolution[1]);
+  std::vector<FrameSet> frames(frames_->begin(), frames_->begin() + 10);
+  for (FrameSet& f : frames) f.images.push_back(f.images[1]);
+  FrontendConfig config;
+  const RunResult r = run(config, calib, frames);
+  for (const FrameObservations& obs : r.observations) {
+    ASSERT_EQ(obs.cams.size(), 3u);
+    std::map<KeypointId, Eigen::Vector2f> cam1;
+    for (const Keypoint& k : obs.cams[1]) cam1[k.id] = k.px;
+    int shared_with_cam0 = 0;
+    for (const Keypoint& k : obs.cams[2]) {
+      const bool in_cam0 = std::any_of(obs.cams[0].begin(), obs.cams[0].end(), [&](const Keypoint& k0) { return k0.id == k.id; });
+      if (!in_cam0) continue;
+      ++shared_with_cam0;
+      ASSERT_TRUE(cam1.count(k.id)) << "id " << k.id;
+      EXPECT_EQ(cam1[k.id], k.px);
+    }
+    EXPECT_GT(shared_with_cam0, 40);
   }
 }
 
