@@ -117,6 +117,10 @@ def plot_trajectory(run, out_png):
             s, r, t = eval_check.umeyama(p_e[keep], pg, False)
             aligned = p_e @ r.T + t
             note = "SE(3)-aligned to ground truth"
+        # Ground truth often spans the whole sequence; draw only the part the run covers.
+        span = (t_g >= t_e[0] - 100_000_000) & (t_g <= t_e[-1] + 100_000_000)
+        if span.sum() >= 2:
+            t_g, p_g = t_g[span], p_g[span]
     t0 = min(t_e[0], t_g[0]) if have_gt else t_e[0]
 
     fig = plt.figure(figsize=(13, 6.5))
