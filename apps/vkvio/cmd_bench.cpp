@@ -144,11 +144,14 @@ void run_bench(const BenchArgs& args) {
     cases.push_back({kind, false});
   }
   if (args.lite) {
+    const std::size_t before = cases.size();
     for (const std::string& kind : args.frontends) {
       if (kind != "cpu" && std::find(available.begin(), available.end(), kind) != available.end()) {
         cases.push_back({kind, true});
       }
     }
+    // The lite preset is the GPU configuration of the paper (VkVIO-lite); the CPU baseline keeps its own.
+    if (cases.size() == before) fmt::print(stderr, "warning: --lite applies to GPU frontends only, and none is in this run\n");
   }
   if (cases.empty()) throw make_error("no frontend to run (asked for {}; this build has none of them)", args.frontends.size());
 
