@@ -7,9 +7,11 @@
 namespace vkvio::app {
 
 void register_info_command(CLI::App& app);
+void register_track_command(CLI::App& app);
 void register_eval_command(CLI::App& app);
 void register_report_command(CLI::App& app);
 void register_table_command(CLI::App& app);
+void register_bench_command(CLI::App& app);
 void register_devices_command(CLI::App& app);
 void register_run_command(CLI::App& app);
 void register_calib_command(CLI::App& app);

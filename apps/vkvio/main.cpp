@@ -13,9 +13,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(vkvio::version()));
   app.require_subcommand(1);
   vkvio::app::register_info_command(app);
+  vkvio::app::register_track_command(app);
   vkvio::app::register_eval_command(app);
   vkvio::app::register_report_command(app);
   vkvio::app::register_table_command(app);
+  vkvio::app::register_bench_command(app);
   vkvio::app::register_devices_command(app);
   vkvio::app::register_run_command(app);
   vkvio::app::register_calib_command(app);
