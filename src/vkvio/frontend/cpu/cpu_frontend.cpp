@@ -38,6 +38,8 @@ CpuFrontend::CpuFrontend(FrontendConfig config, const camera::Calibration& calib
   templates_.resize(rig_.num_cameras());
   pyramids_.resize(rig_.num_cameras());
   previous_pyramids_.resize(rig_.num_cameras());
+  calibrated_sizes_ = calibration.resolution;
+  calibrated_sizes_.resize(rig_.num_cameras(), Eigen::Vector2i::Zero());
 }
 
 void CpuFrontend::set_depth_guess_m(double depth_m) {
@@ -84,6 +86,14 @@ FrameObservations CpuFrontend::process(const FrameSet& frames, const KeypointsPe
     return out;  // Basalt skips incomplete frames; tracking resumes from the last complete one
   }
   if (image_sizes_.empty()) {
+    for (std::size_t cam = 0; cam < num_cams; ++cam) {
+      const Eigen::Vector2i& calibrated = calibrated_sizes_[cam];
+      const Image16& image = frames.images[cam];
+      if (calibrated != Eigen::Vector2i::Zero() && (calibrated.x() != image.width() || calibrated.y() != image.height())) {
+        throw make_error("frame {}: camera {} image is {}x{} but the calibration's resolution is {}x{} (wrong calibration?)",
+                         frames.frame_index, cam, image.width(), image.height(), calibrated.x(), calibrated.y());
+      }
+    }
     for (const Image16& image : frames.images) {
       image_sizes_.emplace_back(image.width(), image.height());
       grids_.push_back(make_cell_grid(image.width(), image.height(), config_.detection_grid_size_px));

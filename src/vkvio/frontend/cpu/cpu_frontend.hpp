@@ -30,7 +30,8 @@ class CpuFrontend final : public Frontend {
 
   /// A frame with a missing (empty) image is skipped as Basalt does: the result has no
   /// keypoints and the state stays at the last complete frame. A wrong number of cameras or an
-  /// image size that changes within the sequence throws vkvio::Error.
+  /// image size that changes within the sequence or differs from the calibration's resolution
+  /// throws vkvio::Error.
   FrameObservations process(const FrameSet& frames, const KeypointsPerCamera* predicted_px = nullptr) override;
   [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
   [[nodiscard]] std::string name() const override { return "cpu"; }
@@ -64,6 +65,7 @@ class CpuFrontend final : public Frontend {
   KeypointIdAllocator ids_;
   std::vector<CellGrid> grids_;
   std::vector<Eigen::Vector2i> image_sizes_;
+  std::vector<Eigen::Vector2i> calibrated_sizes_;  ///< from the calibration; 0×0 = not given
   std::optional<double> depth_guess_m_;
   std::vector<std::vector<uint8_t>> nonoverlap_cells_;  ///< per camera, for nonoverlap_depth_m_
   double nonoverlap_depth_m_ = -1;

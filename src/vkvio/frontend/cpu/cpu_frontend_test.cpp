@@ -312,6 +312,7 @@ TEST(CpuFrontend, ConstantSaturatedAndTinyImagesGiveNoPointsAndNoError) {
                         Case{5, 5, 1000}, Case{40, 30, 20000}, Case{60, 60, 65535}}) {
     FrontendConfig config;
     camera::Calibration calib = test::euroc_ds_calibration();
+    calib.resolution.clear();  // these sizes are not the rig's
     CpuFrontend frontend(config, calib);
     for (int f = 0; f < 3; ++f) {
       FrameSet frame;
@@ -326,7 +327,9 @@ TEST(CpuFrontend, ConstantSaturatedAndTinyImagesGiveNoPointsAndNoError) {
 
 TEST(CpuFrontend, TinyTexturedImagesDoNotFail) {
   FrontendConfig config;
-  CpuFrontend frontend(config, test::euroc_ds_calibration());
+  camera::Calibration calib = test::euroc_ds_calibration();
+  calib.resolution.clear();
+  CpuFrontend frontend(config, calib);
   for (int f = 0; f < 3; ++f) {
     FrameSet frame;
     Image16 image(9, 7);
@@ -344,6 +347,15 @@ TEST(CpuFrontend, MissingImageSkipsTheFrameAndWrongCameraCountThrows) {
   EXPECT_TRUE(frontend.process(frame).cams[0].empty());
   frame.images = {Image16(752, 480, 100)};
   EXPECT_THROW(frontend.process(frame), Error);
+  // Images that do not match the calibration's resolution (e.g. the wrong rig's file).
+  CpuFrontend other(config, test::kitti_calibration());
+  frame.images = {Image16(752, 480, 100), Image16(752, 480, 100)};
+  try {
+    other.process(frame);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("1242x375"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
