@@ -267,6 +267,47 @@ TEST_F(CpuFrontendOnEuRoC, ThreeCamerasMatchCam0IntoEveryOtherCamera) {
   }
 }
 
+// The caller's predicted positions (E.1 item 4): a 70 px jump is beyond the pyramid's reach from
+// the same pixel, but tracks from the prediction; the backward check starts from the result minus
+// the predicted offset.
+TEST_F(CpuFrontendOnEuRoC, PredictedPositionsCarryTracksAcrossLargeMotion) {
+  constexpr int kShift = 70;
+  auto shifted = [](const Image16& image) {
+    Image16 out(image.width(), image.height(), 0);
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = kShift; x < image.width(); ++x) out(x, y) = image(x - kShift, y);
+    }
+    return out;
+  };
+  const FrameSet& first = (*frames_)[0];
+  FrameSet second = first;
+  second.frame_index = 1;
+  for (Image16& image : second.images) image = shifted(image);
+  FrontendConfig config;
+  auto tracked_with = [&](bool predict) {
+    CpuFrontend frontend(config, test::euroc_ds_calibration());
+    const FrameObservations obs0 = frontend.process(first);
+    KeypointsPerCamera predicted = obs0.cams;
+    for (auto& cam : predicted) {
+      for (Keypoint& k : cam) k.px.x() += kShift;
+    }
+    const FrameObservations obs1 = frontend.process(second, predict ? &predicted : nullptr);
+    int ok = 0, candidates = 0;
+    for (const Keypoint& k : obs0.cams[0]) {
+      if (k.px.x() + kShift >= 730) continue;  // pushed out of the image
+      ++candidates;
+      const auto it = std::find_if(obs1.cams[0].begin(), obs1.cams[0].end(), [&](const Keypoint& k1) { return k1.id == k.id; });
+      ok += it != obs1.cams[0].end() && (it->px - k.px - Eigen::Vector2f(kShift, 0)).norm() < 0.05f;
+    }
+    return static_cast<double>(ok) / std::max(candidates, 1);
+  };
+  const double with_prediction = tracked_with(true);
+  const double without = tracked_with(false);
+  std::printf("70 px jump: %.2f tracked with the prediction, %.2f without\n", with_prediction, without);
+  EXPECT_GE(with_prediction, 0.9);
+  EXPECT_LE(without, 0.3);
+}
+
 class CpuFrontendOnKitti : public ::testing::Test {
  protected:
   void SetUp() override { VKVIO_REQUIRE_SHARED_DATA(); }
