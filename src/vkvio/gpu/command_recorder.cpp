@@ -110,6 +110,13 @@ void CommandRecorder::copy(const Buffer& source, const Buffer& destination, VkDe
   vkCmdCopyBuffer(command_buffer_, source.handle(), destination.handle(), 1, &region);
 }
 
+void CommandRecorder::copy_regions(const Buffer& source, const Buffer& destination,
+                                   std::span<const VkBufferCopy> regions) {
+  if (regions.empty()) return;
+  vkCmdCopyBuffer(command_buffer_, source.handle(), destination.handle(), static_cast<uint32_t>(regions.size()),
+                  regions.data());
+}
+
 void CommandRecorder::fill(const Buffer& buffer, uint32_t value, VkDeviceSize offset, VkDeviceSize size_bytes) {
   vkCmdFillBuffer(command_buffer_, buffer.handle(), offset, size_bytes, value);
 }

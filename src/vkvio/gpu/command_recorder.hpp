@@ -43,6 +43,8 @@ class CommandRecorder {
   void to_host_barrier();
   void copy(const Buffer& source, const Buffer& destination, VkDeviceSize size_bytes, VkDeviceSize source_offset = 0,
             VkDeviceSize destination_offset = 0);
+  /// Several regions in one copy command.
+  void copy_regions(const Buffer& source, const Buffer& destination, std::span<const VkBufferCopy> regions);
   /// Fills `size_bytes` (a multiple of 4) from `offset` with the 32-bit `value`.
   void fill(const Buffer& buffer, uint32_t value, VkDeviceSize offset = 0, VkDeviceSize size_bytes = VK_WHOLE_SIZE);
   void end();

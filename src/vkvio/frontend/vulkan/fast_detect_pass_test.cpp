@@ -5,7 +5,9 @@
 
 #include <random>
 
+#include "vkvio/frontend/cell_grid.hpp"
 #include "vkvio/frontend/cpu/grid_detector.hpp"
+#include "vkvio/frontend/keypoint_ids.hpp"
 #include "vkvio/frontend/vulkan/vulkan_test_support.hpp"
 
 namespace vkvio::frontend::vulkan {
@@ -19,7 +21,7 @@ struct DetectCase {
 
 /// Runs the GPU detector on `image` with the given cells occupied and returns the keypoints in
 /// the CPU reference's order (cell order, then rank).
-std::vector<cpu::CellKeypoint> gpu_detect(const gpu::Context& context, const Image16& image,
+std::vector<NewKeypoint> gpu_detect(const gpu::Context& context, const Image16& image,
                                           const std::vector<uint8_t>& occupied, const FrontendConfig& config,
                                           const std::vector<MaskRect>& masks, bool force_bitonic) {
   const DetectionGrid grid = make_detection_grid(image.width(), image.height(), config.detection_grid_size_px);
@@ -39,7 +41,7 @@ std::vector<cpu::CellKeypoint> gpu_detect(const gpu::Context& context, const Ima
   FastDetectPass pass(context, config.detection_grid_size_px, k, 64, force_bitonic);
   const gpu::DescriptorSet set = pass.make_set(atlas, occupancy, mask_buffer, detections);
   const std::vector<int> thresholds =
-      cpu::fast_threshold_sequence(config.detection_max_threshold, config.detection_min_threshold);
+      fast_threshold_sequence(config.detection_max_threshold, config.detection_min_threshold);
   DetectParams params{};
   params.image_offset = 0;
   params.width = static_cast<uint32_t>(image.width());
@@ -59,7 +61,7 @@ std::vector<cpu::CellKeypoint> gpu_detect(const gpu::Context& context, const Ima
   recorder.end();
   recorder.submit_and_wait();
   detections.invalidate();
-  std::vector<cpu::CellKeypoint> out;
+  std::vector<NewKeypoint> out;
   const auto slots = detections.mapped_as<const DetectionSlot>();
   for (uint32_t cell = 0; cell < num_cells; ++cell) {
     for (int r = 0; r < k; ++r) {
@@ -87,8 +89,8 @@ void expect_same_detections(const gpu::Context& context, const Image16& image, c
     existing.emplace_back(static_cast<float>(grid.x_start + (cell / grid.rows) * c.cell_px) + 0.5f * c.cell_px,
                           static_cast<float>(grid.y_start + (cell % grid.rows) * c.cell_px) + 0.5f * c.cell_px);
   }
-  const std::vector<cpu::CellKeypoint> expected = cpu::detect_grid(image, existing, config, masks);
-  const std::vector<cpu::CellKeypoint> actual = gpu_detect(context, image, occupied, config, masks, c.force_bitonic);
+  const std::vector<NewKeypoint> expected = cpu::detect_grid(image, existing, config, masks);
+  const std::vector<NewKeypoint> actual = gpu_detect(context, image, occupied, config, masks, c.force_bitonic);
   ASSERT_FALSE(expected.empty());
   ASSERT_EQ(actual.size(), expected.size()) << "k=" << c.points_per_cell << " bitonic=" << c.force_bitonic;
   for (std::size_t i = 0; i < expected.size(); ++i) {

@@ -8,7 +8,7 @@
 
 namespace vkvio::frontend::vulkan {
 
-static_assert(sizeof(TrackParams) == 104, "must match TrackParams in pass_params.h as seen by GLSL");
+static_assert(sizeof(TrackParams) == 88, "must match TrackParams in pass_params.h as seen by GLSL");
 
 TrackReduction choose_track_reduction(const gpu::DeviceInfo& info, VulkanVariant requested) {
   switch (requested) {
@@ -62,13 +62,13 @@ KltTrackPass::KltTrackPass(const gpu::Context& context, const PatchPattern& patt
   const auto points = static_cast<uint32_t>(pattern.num_points);
   pipeline_ = gpu::ComputePipeline(
       context, {reduction == TrackReduction::Subgroup ? shaders::track_patches_subgroup() : shaders::track_patches_shared(),
-                6, sizeof(TrackParams), {lanes_, points, (points + lanes_ - 1) / lanes_}});
+                7, sizeof(TrackParams), {lanes_, points, (points + lanes_ - 1) / lanes_}});
 }
 
 gpu::DescriptorSet KltTrackPass::make_set(const gpu::Buffer& atlas, const gpu::Buffer& inputs,
                                           const gpu::Buffer& detections, const gpu::Buffer& outputs,
-                                          const gpu::Buffer& occupancy) const {
-  return gpu::DescriptorSet(*context_, pipeline_, {atlas, pattern_, inputs, detections, outputs, occupancy});
+                                          const gpu::Buffer& occupancy, const gpu::Buffer& masks) const {
+  return gpu::DescriptorSet(*context_, pipeline_, {atlas, pattern_, inputs, detections, outputs, occupancy, masks});
 }
 
 void KltTrackPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set,

@@ -36,10 +36,11 @@ class KltTrackPass {
  public:
   KltTrackPass(const gpu::Context& context, const PatchPattern& pattern, TrackReduction reduction);
 
-  /// Bindings: atlas, inputs (TrackInput), detection slots, outputs (TrackOutput), occupancy.
+  /// Bindings: atlas, inputs (TrackInput), detection slots, outputs (TrackOutput), occupancy,
+  /// mask rects (vec4 x, y, w, h).
   [[nodiscard]] gpu::DescriptorSet make_set(const gpu::Buffer& atlas, const gpu::Buffer& inputs,
                                             const gpu::Buffer& detections, const gpu::Buffer& outputs,
-                                            const gpu::Buffer& occupancy) const;
+                                            const gpu::Buffer& occupancy, const gpu::Buffer& masks) const;
   void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, const TrackParams& params) const;
   [[nodiscard]] TrackReduction reduction() const { return reduction_; }
   [[nodiscard]] uint32_t lanes() const { return lanes_; }

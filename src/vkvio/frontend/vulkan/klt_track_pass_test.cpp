@@ -34,12 +34,13 @@ void compare_tracks(const gpu::Context& context, TrackReduction reduction, const
   gpu::Buffer detections(context, 8, gpu::MemoryDomain::DeviceLocal, "detections");
   gpu::Buffer outputs(context, points.size() * sizeof(TrackOutput), gpu::MemoryDomain::Readback, "outputs");
   gpu::Buffer occupancy(context, 4, gpu::MemoryDomain::DeviceLocal, "occupancy");
+  gpu::Buffer masks(context, 16, gpu::MemoryDomain::DeviceLocal, "masks");
   std::memcpy(inputs.mapped().data(), points.data(), points.size() * sizeof(TrackInput));
   const Image16* images[2] = {&ref, &target};
   PyramidPass pyramid(context, context.info().subgroup_size, 8);
   const gpu::DescriptorSet pyramid_set = pyramid.make_set(atlas);
   KltTrackPass pass(context, *find_patch_pattern(config.patch_pattern), reduction);
-  const gpu::DescriptorSet set = pass.make_set(atlas, inputs, detections, outputs, occupancy);
+  const gpu::DescriptorSet set = pass.make_set(atlas, inputs, detections, outputs, occupancy, masks);
 
   gpu::CommandRecorder recorder(context);
   recorder.begin();
@@ -51,10 +52,8 @@ void compare_tracks(const gpu::Context& context, TrackReduction reduction, const
   recorder.transfer_to_compute_barrier();
   pyramid.record(recorder, pyramid_set, layout);
   TrackParams params{};
-  for (int l = 0; l < num_levels; ++l) {
-    params.ref_offsets[l] = layout.level_offset(0, l);
-    params.tgt_offsets[l] = layout.level_offset(1, l);
-  }
+  params.ref_offset = layout.level_offset(0, 0);
+  params.tgt_offset = layout.level_offset(1, 0);
   params.width0 = static_cast<uint32_t>(ref.width());
   params.height0 = static_cast<uint32_t>(ref.height());
   params.tgt_width0 = static_cast<uint32_t>(target.width());

@@ -9,10 +9,11 @@
 namespace vkvio::frontend::vulkan {
 
 /// Where each pyramid level of each camera lives in one uint16 atlas buffer: level l of camera c
-/// is a tightly packed (w_c >> l) × (h_c >> l) image starting at element level_offset(c, l).
+/// is a tightly packed (w_c >> l) × (h_c >> l) image starting at element level_offset(c, l); a
+/// camera's levels are consecutive, each 64-element aligned (track_patches.comp relies on it).
 class PyramidAtlas {
  public:
-  static constexpr int kMaxLevels = 4;  ///< level 0 + up to 3 reductions (TrackParams holds 4 offsets)
+  static constexpr int kMaxLevels = 8;  ///< level 0 + up to 7 reductions
 
   PyramidAtlas() = default;
   /// `sizes` = per camera (width, height) of level 0; `num_levels` counts level 0.

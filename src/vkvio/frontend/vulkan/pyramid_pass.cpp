@@ -28,14 +28,14 @@ gpu::DescriptorSet PyramidPass::make_set(const gpu::Buffer& atlas) const {
 }
 
 void PyramidPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& atlas_set,
-                         const PyramidAtlas& layout) const {
+                         const PyramidAtlas& layout, uint32_t base_offset) const {
   for (int level = 1; level < layout.num_levels(); ++level) {
     for (int camera = 0; camera < layout.num_cameras(); ++camera) {
       PyramidParams params{};
-      params.src_offset = layout.level_offset(camera, level - 1);
+      params.src_offset = base_offset + layout.level_offset(camera, level - 1);
       params.src_width = static_cast<uint32_t>(layout.width(camera, level - 1));
       params.src_height = static_cast<uint32_t>(layout.height(camera, level - 1));
-      params.dst_offset = layout.level_offset(camera, level);
+      params.dst_offset = base_offset + layout.level_offset(camera, level);
       params.dst_width = static_cast<uint32_t>(layout.width(camera, level));
       params.dst_height = static_cast<uint32_t>(layout.height(camera, level));
       recorder.dispatch(pipeline_, atlas_set, params, (params.dst_width + tile_width_ - 1) / tile_width_,

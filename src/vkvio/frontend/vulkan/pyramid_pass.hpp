@@ -17,8 +17,10 @@ class PyramidPass {
 
   /// The descriptor set binding `atlas` for record(); make one per atlas at start-up.
   [[nodiscard]] gpu::DescriptorSet make_set(const gpu::Buffer& atlas) const;
-  /// Records the level dispatches (assumes level 0 is visible to compute) ending with a compute barrier.
-  void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& atlas_set, const PyramidAtlas& layout) const;
+  /// Records the level dispatches (assumes level 0 is visible to compute) ending with a compute
+  /// barrier. `base_offset` (elements) is added to every layout offset: where this atlas starts.
+  void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& atlas_set, const PyramidAtlas& layout,
+              uint32_t base_offset = 0) const;
 
  private:
   const gpu::Context* context_;

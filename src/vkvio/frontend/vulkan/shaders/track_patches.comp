@@ -27,6 +27,7 @@ layout(std430, set = 0, binding = 2) readonly buffer Inputs { vec4 inputs[]; }; 
 layout(std430, set = 0, binding = 3) readonly buffer Detections { uvec2 detections[]; };
 layout(std430, set = 0, binding = 4) writeonly buffer Outputs { vec4 outputs[]; };  // xy, accepted
 layout(std430, set = 0, binding = 5) buffer Occupancy { uint occupancy[]; };
+layout(std430, set = 0, binding = 6) readonly buffer Masks { vec4 masks[]; };  // x, y, w, h
 
 const float kEpsilon = 1.1920928955078125e-7;  // FLT_EPSILON
 const float kMaxIncrement = 1e6;
@@ -156,6 +157,21 @@ mat3 ldlt_inverse(mat3 a) {
   return inverse;
 }
 
+// Level offsets as PyramidAtlas lays them out: consecutive, 64-element aligned.
+uint level_offset(uint base, int w0, int h0, int level) {
+  uint offset = base;
+  for (int l = 0; l < level; ++l) offset += (uint((w0 >> l) * (h0 >> l)) + 63u) / 64u * 64u;
+  return offset;
+}
+
+bool masked(vec2 p) {
+  for (uint m = 0; m < params.tgt_num_masks; ++m) {
+    const vec4 r = masks[params.tgt_mask_offset + m];
+    if (p.x >= r.x && p.x < r.x + r.z && p.y >= r.y && p.y < r.y + r.w) return true;
+  }
+  return false;
+}
+
 bool all_finite(float v) { return !isnan(v) && !isinf(v); }
 
 // One-way coarse-to-fine tracking of ref_px (level 0, in the `ref` pyramid) into `tgt`, from guess_px.
@@ -169,8 +185,10 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
   vec2 t = guess_px;
   for (int level = int(params.top_level); level >= 0; --level) {
     const float scale = float(1 << level);
-    const Level ref = Level(backward ? params.tgt_offsets[level] : params.ref_offsets[level], ref_w0 >> level, ref_h0 >> level);
-    const Level tgt = Level(backward ? params.ref_offsets[level] : params.tgt_offsets[level], tgt_w0 >> level, tgt_h0 >> level);
+    const uint ref_base = backward ? params.tgt_offset : params.ref_offset;
+    const uint tgt_base = backward ? params.ref_offset : params.tgt_offset;
+    const Level ref = Level(level_offset(ref_base, ref_w0, ref_h0, level), ref_w0 >> level, ref_h0 >> level);
+    const Level tgt = Level(level_offset(tgt_base, tgt_w0, tgt_h0, level), tgt_w0 >> level, tgt_h0 >> level);
     t /= scale;
     const vec2 center = ref_px / scale;
 
@@ -318,11 +336,12 @@ void main() {
   vec2 forward_px = vec2(0.0), backward_px = vec2(0.0);
   bool accepted = guess_px.x >= 0.0 && guess_px.y >= 0.0 && guess_px.x < float(params.tgt_width0) &&
                   guess_px.y < float(params.tgt_height0);
+  if (accepted && params.input_mode == 1) accepted = !masked(guess_px);  // the host pre-checks list inputs
   if (accepted) accepted = track_one_way(false, ref_px, guess_px, forward_px);
   if (accepted) accepted = track_one_way(true, forward_px, forward_px - (guess_px - ref_px), backward_px);
   if (accepted) {
     const vec2 d = ref_px - backward_px;
-    accepted = d.x * d.x + d.y * d.y < params.max_recovered_dist2;
+    accepted = d.x * d.x + d.y * d.y < params.max_recovered_dist2 && !masked(forward_px);
   }
   if (lane != 0) return;
   outputs[params.output_offset + point] = vec4(forward_px, accepted ? 1.0 : 0.0, 0.0);

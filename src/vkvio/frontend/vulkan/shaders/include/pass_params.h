@@ -39,11 +39,12 @@ struct DetectParams {
   float safe_radius_px;   ///< 0 = off
 };
 
-/// KLT tracking (temporal and cross-camera) of a list of points.
+/// KLT tracking (temporal and cross-camera) of a list of points. A pyramid's levels follow its
+/// level 0 in the atlas, each starting at a multiple of 64 elements (PyramidAtlas).
 struct TrackParams {
-  uint ref_offsets[4];  ///< element offsets of the reference pyramid levels 0..3 in the ref atlas
-  uint tgt_offsets[4];  ///< same for the target pyramid
-  uint width0;          ///< level-0 size (every level is (w0 >> l) × (h0 >> l))
+  uint ref_offset;      ///< element offset of level 0 of the reference pyramid in the atlas
+  uint tgt_offset;      ///< same for the target pyramid
+  uint width0;          ///< reference level-0 size (every level is (w0 >> l) × (h0 >> l))
   uint height0;
   uint tgt_width0;
   uint tgt_height0;
@@ -53,13 +54,15 @@ struct TrackParams {
   uint input_mode;      ///< 0: TrackInput list; 1: detection slots (ref = guess = detected pixel)
   uint input_offset;    ///< first input element
   uint output_offset;   ///< first output element
-  uint mark_occupancy;  ///< 1: accepted points mark their detection cell (camera 0 before detection)
+  uint mark_occupancy;  ///< 1: accepted points mark their cell of the target camera's grid
   uint occupancy_offset;
   uint grid_x_start;
   uint grid_y_start;
   uint grid_cell_px;
   uint grid_cols;
   uint grid_rows;
+  uint tgt_mask_offset;  ///< results (and, in input mode 1, guesses) inside these rects are rejected
+  uint tgt_num_masks;
   float max_recovered_dist2;
 };
 

@@ -1,0 +1,485 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+
+#include "vkvio/core/error.hpp"
+#include "vkvio/frontend/patch_pattern.hpp"
+#include "vkvio/gpu/buffer.hpp"
+#include "vkvio/gpu/command_recorder.hpp"
+
+namespace vkvio::frontend::vulkan {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+uint64_t align_up(uint64_t value, uint64_t alignment) { return (value + alignment - 1) / alignment * alignment; }
+
+const Keypoint* find_by_id(const std::vector<Keypoint>& sorted, KeypointId id) {
+  const auto it =
+      std::lower_bound(sorted.begin(), sorted.end(), id, [](const Keypoint& k, KeypointId v) { return k.id < v; });
+  return it != sorted.end() && it->id == id ? &*it : nullptr;
+}
+
+const FrontendConfig& validated(const FrontendConfig& config) {
+  config.validate();
+  if (config.pyramid_levels + 1 > PyramidAtlas::kMaxLevels) {
+    throw make_error("optical_flow_levels = {}: the Vulkan frontend supports at most {}", config.pyramid_levels,
+                     PyramidAtlas::kMaxLevels - 1);
+  }
+  if (config.matching_guess == MatchingGuess::ReprojectAverageDepth ||
+      config.matching_guess == MatchingGuess::ReprojectFixedDepth) {
+    throw Error("optical_flow_matching_guess_type: only SAME_PIXEL is implemented in the Vulkan frontend "
+                "(reprojection guesses need the camera models on the GPU); use --frontend cpu");
+  }
+  return config;
+}
+
+// Timestamp slots of one frame.
+enum Stamp : uint32_t { kStart, kUploaded, kPyramids, kTracked, kDetected, kMatched, kDetectedOthers, kEnd, kStamps };
+
+}  // namespace
+
+/// Every buffer and descriptor set of the frontend, allocated once for the sequence's image sizes.
+struct VulkanFrontend::Resources {
+  PyramidAtlas layout;
+  uint32_t atlas_half_elements = 0;  ///< where the second frame's pyramids start
+  std::vector<uint32_t> cell_offset;  ///< per camera, first cell in the occupancy buffer
+  uint32_t total_cells = 0;
+  uint32_t points_capacity = 0;       ///< tracked points per camera
+  uint32_t k = 1;
+  // Byte offsets inside `upload`.
+  uint64_t upload_inputs = 0, upload_occupancy = 0;
+  // Byte offsets inside `results` (and `readback`).
+  uint64_t results_tracks = 0, results_detections = 0, results_matches = 0;
+  std::vector<uint32_t> num_inputs;   ///< per camera this frame
+  std::vector<uint32_t> mask_offset, num_masks;
+
+  gpu::Buffer atlas, upload, occupancy, masks, results, readback;
+  std::unique_ptr<PyramidPass> pyramid;
+  std::unique_ptr<FastDetectPass> detect;
+  std::unique_ptr<KltTrackPass> track;
+  gpu::DescriptorSet pyramid_set, detect_set, track_set;
+  std::unique_ptr<gpu::CommandRecorder> recorder;
+  std::unique_ptr<gpu::TimestampQueries> timestamps;
+};
+
+VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration& calibration,
+                               const gpu::ContextOptions& device_options)
+    : config_(validated(config)),
+      rig_(calibration),
+      context_(std::make_unique<gpu::Context>(device_options)),
+      reduction_(choose_track_reduction(context_->info(), config_.vulkan_variant)) {
+  if (find_patch_pattern(config_.patch_pattern) == nullptr) {
+    throw make_error("optical_flow_pattern = {} is not one of 24, 50, 51, 52", config_.patch_pattern);
+  }
+  keypoints_.resize(rig_.num_cameras());
+}
+
+VulkanFrontend::~VulkanFrontend() = default;
+
+void VulkanFrontend::set_depth_guess_m(double depth_m) {
+  if (std::isfinite(depth_m) && depth_m > 0) depth_guess_m_ = depth_m;
+}
+
+bool VulkanFrontend::masked(std::size_t cam, const Eigen::Vector2f& px) const {
+  if (cam >= config_.masks.size()) return false;
+  const auto& rects = config_.masks[cam];
+  return std::any_of(rects.begin(), rects.end(), [&](const MaskRect& m) { return m.contains(px.x(), px.y()); });
+}
+
+const std::vector<uint8_t>& VulkanFrontend::nonoverlap_cells(std::size_t cam) {
+  const double depth_m = depth_guess_m_.value_or(config_.matching_default_depth_m);
+  if (depth_m != nonoverlap_depth_m_ || nonoverlap_cells_.size() != rig_.num_cameras()) {
+    nonoverlap_cells_.assign(rig_.num_cameras(), {});
+    for (std::size_t i = 1; i < rig_.num_cameras(); ++i) {
+      nonoverlap_cells_[i] = rig_.cells_seen_by_cam0(i, grids_[i], depth_m, image_sizes_[0].x(), image_sizes_[0].y());
+    }
+    nonoverlap_depth_m_ = depth_m;
+  }
+  return nonoverlap_cells_[cam];
+}
+
+void VulkanFrontend::allocate(const FrameSet& frames) {
+  const gpu::Context& context = *context_;
+  auto r = std::make_unique<Resources>();
+  const std::size_t num_cams = frames.num_cameras();
+  std::vector<std::pair<int, int>> sizes;
+  for (const Image16& image : frames.images) {
+    sizes.emplace_back(image.width(), image.height());
+    image_sizes_.emplace_back(image.width(), image.height());
+    grids_.push_back(make_cell_grid(image.width(), image.height(), config_.detection_grid_size_px));
+  }
+  r->layout = PyramidAtlas(sizes, config_.pyramid_levels + 1);
+  r->atlas_half_elements = static_cast<uint32_t>(r->layout.total_elements());
+  r->k = static_cast<uint32_t>(config_.detection_num_points_cell);
+  for (std::size_t cam = 0; cam < num_cams; ++cam) {
+    r->cell_offset.push_back(r->total_cells);
+    r->total_cells += static_cast<uint32_t>(grids_[cam].num_cells());
+  }
+  // Tracks only ever come from detections (≤ k per cell per frame and camera); eight frames' worth
+  // of detections is far more than survive, and an overflow is reported, not truncated.
+  r->points_capacity = std::max<uint32_t>(4096, 8 * r->total_cells * r->k);
+  const uint32_t cells0 = static_cast<uint32_t>(grids_[0].num_cells());
+
+  r->upload_inputs = align_up(r->layout.level0_upload_bytes(), 256);
+  r->upload_occupancy = align_up(r->upload_inputs + uint64_t{num_cams} * r->points_capacity * sizeof(TrackInput), 256);
+  const uint64_t upload_bytes = r->upload_occupancy + std::max<uint64_t>(4, uint64_t{r->total_cells} * 4);
+  r->results_tracks = 0;
+  r->results_detections = align_up(uint64_t{num_cams} * r->points_capacity * sizeof(TrackOutput), 256);
+  r->results_matches = align_up(r->results_detections + uint64_t{r->total_cells} * r->k * sizeof(DetectionSlot), 256);
+  const uint64_t results_bytes =
+      r->results_matches + std::max<uint64_t>(16, uint64_t{num_cams} * cells0 * r->k * sizeof(TrackOutput));
+
+  r->atlas = gpu::Buffer(context, 2 * r->layout.total_bytes(), gpu::MemoryDomain::DeviceLocal, "pyramid atlas");
+  r->upload = gpu::Buffer(context, upload_bytes, gpu::MemoryDomain::Upload, "frame upload");
+  r->occupancy = gpu::Buffer(context, std::max<uint64_t>(4, uint64_t{r->total_cells} * 4),
+                             gpu::MemoryDomain::DeviceLocal, "cell occupancy");
+  r->results = gpu::Buffer(context, results_bytes, gpu::MemoryDomain::DeviceLocal, "frame results");
+  r->readback = gpu::Buffer(context, results_bytes, gpu::MemoryDomain::Readback, "frame readback");
+
+  std::vector<float> rects;
+  for (std::size_t cam = 0; cam < num_cams; ++cam) {
+    r->mask_offset.push_back(static_cast<uint32_t>(rects.size() / 4));
+    const std::size_t n = cam < config_.masks.size() ? config_.masks[cam].size() : 0;
+    r->num_masks.push_back(static_cast<uint32_t>(n));
+    for (std::size_t m = 0; m < n; ++m) {
+      const MaskRect& rect = config_.masks[cam][m];
+      rects.insert(rects.end(), {rect.x, rect.y, rect.w, rect.h});
+    }
+  }
+  // Constant for the whole run and a few dozen bytes: read by the GPU straight from host memory.
+  r->masks = gpu::Buffer(context, std::max<std::size_t>(16, rects.size() * sizeof(float)), gpu::MemoryDomain::Upload,
+                         "mask rects");
+  if (!rects.empty()) std::memcpy(r->masks.mapped().data(), rects.data(), rects.size() * sizeof(float));
+
+  const uint32_t subgroup = std::max<uint32_t>(1, context.info().subgroup_size);
+  const bool cpu_device = context.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  r->pyramid = std::make_unique<PyramidPass>(context, subgroup, 8);
+  r->detect = std::make_unique<FastDetectPass>(context, config_.detection_grid_size_px, config_.detection_num_points_cell,
+                                               cpu_device ? 64u : 256u);
+  r->track = std::make_unique<KltTrackPass>(context, *find_patch_pattern(config_.patch_pattern), reduction_);
+  r->pyramid_set = r->pyramid->make_set(r->atlas);
+  r->detect_set = r->detect->make_set(r->atlas, r->occupancy, r->masks, r->results);
+  r->track_set = r->track->make_set(r->atlas, r->upload, r->results, r->results, r->occupancy, r->masks);
+  r->recorder = std::make_unique<gpu::CommandRecorder>(context);
+  r->timestamps = std::make_unique<gpu::TimestampQueries>(context, kStamps);
+  r->num_inputs.assign(num_cams, 0);
+  track_sources_.assign(num_cams, {});
+  resources_ = std::move(r);
+}
+
+void VulkanFrontend::write_inputs(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
+  Resources& r = *resources_;
+  const std::size_t num_cams = frames.num_cameras();
+  // Images: the one large host copy of the frame, split over cores (memcpy is bandwidth-bound).
+  std::byte* upload = r.upload.mapped().data();
+  constexpr std::size_t kChunk = 256 * 1024;
+  for (std::size_t cam = 0; cam < num_cams; ++cam) {
+    const auto* source = reinterpret_cast<const std::byte*>(frames.images[cam].data());
+    std::byte* destination = upload + r.layout.level0_upload_offset_bytes(static_cast<int>(cam));
+    const std::size_t bytes = frames.images[cam].size() * sizeof(uint16_t);
+    const std::size_t chunks = (bytes + kChunk - 1) / kChunk;
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+      const std::size_t begin = c * kChunk;
+      std::memcpy(destination + begin, source + begin, std::min(kChunk, bytes - begin));
+    });
+  }
+  // Previous keypoints (with the backend's guesses); points whose previous position is masked are
+  // not tracked, as on the CPU.
+  for (std::size_t cam = 0; cam < num_cams; ++cam) {
+    auto* inputs = reinterpret_cast<TrackInput*>(upload + r.upload_inputs) + cam * r.points_capacity;
+    std::vector<uint32_t>& sources = track_sources_[cam];
+    sources.clear();
+    if (!has_previous_) {
+      keypoints_[cam].clear();
+      r.num_inputs[cam] = 0;
+      continue;
+    }
+    const std::vector<Keypoint>& points = keypoints_[cam];
+    if (points.size() > r.points_capacity) {
+      throw make_error("vulkan frontend: camera {} has {} tracked points, more than the {} allocated", cam,
+                       points.size(), r.points_capacity);
+    }
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Keypoint& kp = points[i];
+      if (masked(cam, kp.px)) continue;
+      Eigen::Vector2f guess = kp.px;
+      if (predicted_px != nullptr && cam < predicted_px->size()) {
+        if (const Keypoint* p = find_by_id((*predicted_px)[cam], kp.id)) guess = p->px;
+      }
+      inputs[sources.size()] = {kp.px.x(), kp.px.y(), guess.x(), guess.y()};
+      sources.push_back(static_cast<uint32_t>(i));
+    }
+    r.num_inputs[cam] = static_cast<uint32_t>(sources.size());
+  }
+  // Occupancy seeds: cam0 starts empty; other cameras start with the cells cam0 covers (non-overlap
+  // detection skips them), or all cells when that detection is off.
+  auto* occupancy = reinterpret_cast<uint32_t*>(upload + r.upload_occupancy);
+  for (std::size_t cam = 0; cam < num_cams; ++cam) {
+    const auto cells = static_cast<std::size_t>(grids_[cam].num_cells());
+    uint32_t* cam_cells = occupancy + r.cell_offset[cam];
+    if (cam == 0) {
+      std::fill(cam_cells, cam_cells + cells, 0u);
+    } else if (config_.detection_nonoverlap) {
+      const std::vector<uint8_t>& seen = nonoverlap_cells(cam);
+      for (std::size_t c = 0; c < cells; ++c) cam_cells[c] = seen.empty() ? 0u : seen[c];
+    } else {
+      std::fill(cam_cells, cam_cells + cells, 1u);
+    }
+  }
+}
+
+void VulkanFrontend::record_frame() {
+  Resources& r = *resources_;
+  gpu::CommandRecorder& rec = *r.recorder;
+  gpu::TimestampQueries& ts = *r.timestamps;
+  const int num_cams = r.layout.num_cameras();
+  const uint32_t current = parity_ == 0 ? 0 : r.atlas_half_elements;
+  const uint32_t previous = parity_ == 0 ? r.atlas_half_elements : 0;
+  const uint32_t cells0 = static_cast<uint32_t>(grids_[0].num_cells());
+  const uint32_t thresholds_min = static_cast<uint32_t>(
+      fast_threshold_sequence(config_.detection_max_threshold, config_.detection_min_threshold).back());
+
+  rec.begin();
+  ts.reset(rec);
+  ts.write(rec, kStart);
+  std::vector<VkBufferCopy> image_copies;
+  for (int cam = 0; cam < num_cams; ++cam) {
+    image_copies.push_back({r.layout.level0_upload_offset_bytes(cam), uint64_t{current + r.layout.level_offset(cam, 0)} * 2,
+                            uint64_t(r.layout.width(cam)) * uint64_t(r.layout.height(cam)) * 2});
+  }
+  rec.copy_regions(r.upload, r.atlas, image_copies);
+  rec.copy(r.upload, r.occupancy, uint64_t{r.total_cells} * 4, r.upload_occupancy, 0);
+  rec.transfer_to_compute_barrier();
+  ts.write(rec, kUploaded);
+
+  r.pyramid->record(rec, r.pyramid_set, r.layout, current);  // ends with a barrier
+  ts.write(rec, kPyramids);
+
+  auto track_params = [&](int ref_cam, int tgt_cam, uint32_t ref_base, uint32_t tgt_base) {
+    TrackParams p{};
+    p.ref_offset = ref_base + r.layout.level_offset(ref_cam, 0);
+    p.tgt_offset = tgt_base + r.layout.level_offset(tgt_cam, 0);
+    p.width0 = static_cast<uint32_t>(r.layout.width(ref_cam));
+    p.height0 = static_cast<uint32_t>(r.layout.height(ref_cam));
+    p.tgt_width0 = static_cast<uint32_t>(r.layout.width(tgt_cam));
+    p.tgt_height0 = static_cast<uint32_t>(r.layout.height(tgt_cam));
+    p.top_level = static_cast<uint32_t>(config_.pyramid_levels);
+    p.max_iterations = static_cast<uint32_t>(config_.max_iterations);
+    p.max_recovered_dist2 = config_.max_recovered_dist2_px2;
+    const CellGrid& grid = grids_[static_cast<std::size_t>(tgt_cam)];
+    // Camera 0's occupancy feeds its detection; the others' only the non-overlap detection.
+    p.mark_occupancy = (tgt_cam == 0 || config_.detection_nonoverlap) && grid.num_cells() > 0 ? 1u : 0u;
+    p.occupancy_offset = r.cell_offset[static_cast<std::size_t>(tgt_cam)];
+    p.grid_x_start = static_cast<uint32_t>(grid.x_start);
+    p.grid_y_start = static_cast<uint32_t>(grid.y_start);
+    p.grid_cell_px = static_cast<uint32_t>(std::max(grid.cell_px, 1));
+    p.grid_cols = static_cast<uint32_t>(grid.cols);
+    p.grid_rows = static_cast<uint32_t>(grid.rows);
+    p.tgt_mask_offset = r.mask_offset[static_cast<std::size_t>(tgt_cam)];
+    p.tgt_num_masks = r.num_masks[static_cast<std::size_t>(tgt_cam)];
+    return p;
+  };
+
+  if (has_previous_) {
+    for (int cam = 0; cam < num_cams; ++cam) {
+      TrackParams p = track_params(cam, cam, previous, current);
+      p.num_points = r.num_inputs[static_cast<std::size_t>(cam)];
+      p.input_mode = 0;
+      p.input_offset = static_cast<uint32_t>(r.upload_inputs / sizeof(TrackInput)) + static_cast<uint32_t>(cam) * r.points_capacity;
+      p.output_offset = static_cast<uint32_t>(r.results_tracks / sizeof(TrackOutput)) + static_cast<uint32_t>(cam) * r.points_capacity;
+      r.track->record(rec, r.track_set, p);
+    }
+    rec.compute_barrier();
+  }
+  ts.write(rec, kTracked);
+
+  auto detect_params = [&](int cam) {
+    const CellGrid& grid = grids_[static_cast<std::size_t>(cam)];
+    DetectParams p{};
+    p.image_offset = current + r.layout.level_offset(cam, 0);
+    p.width = static_cast<uint32_t>(r.layout.width(cam));
+    p.height = static_cast<uint32_t>(r.layout.height(cam));
+    p.x_start = static_cast<uint32_t>(grid.x_start);
+    p.y_start = static_cast<uint32_t>(grid.y_start);
+    p.rows = static_cast<uint32_t>(grid.rows);
+    p.num_cells = static_cast<uint32_t>(grid.num_cells());
+    p.min_threshold = thresholds_min;
+    p.border_px = static_cast<uint32_t>(config_.detection_border_px);
+    p.num_masks = r.num_masks[static_cast<std::size_t>(cam)];
+    p.mask_offset = r.mask_offset[static_cast<std::size_t>(cam)];
+    p.occupancy_offset = r.cell_offset[static_cast<std::size_t>(cam)];
+    p.output_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot)) + r.cell_offset[static_cast<std::size_t>(cam)] * r.k;
+    p.safe_radius_px = config_.image_safe_radius_px;
+    return p;
+  };
+  r.detect->record(rec, r.detect_set, detect_params(0));
+  rec.compute_barrier();
+  ts.write(rec, kDetected);
+
+  if (num_cams > 1 && cells0 > 0) {
+    for (int cam = 1; cam < num_cams; ++cam) {
+      TrackParams p = track_params(0, cam, current, current);
+      p.num_points = cells0 * r.k;
+      p.input_mode = 1;
+      p.input_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot));  // cam0's slots
+      p.output_offset = static_cast<uint32_t>(r.results_matches / sizeof(TrackOutput)) + static_cast<uint32_t>(cam) * cells0 * r.k;
+      r.track->record(rec, r.track_set, p);
+    }
+    rec.compute_barrier();
+  }
+  ts.write(rec, kMatched);
+
+  if (config_.detection_nonoverlap) {
+    for (int cam = 1; cam < num_cams; ++cam) r.detect->record(rec, r.detect_set, detect_params(cam));
+  }
+  rec.compute_to_transfer_barrier();
+  ts.write(rec, kDetectedOthers);
+
+  // Only what the host reads comes back: this frame's tracks, every detection slot, the matches.
+  std::vector<VkBufferCopy> result_copies;
+  for (int cam = 0; cam < num_cams; ++cam) {
+    const uint64_t offset = r.results_tracks + uint64_t{static_cast<uint32_t>(cam)} * r.points_capacity * sizeof(TrackOutput);
+    const uint64_t bytes = uint64_t{r.num_inputs[static_cast<std::size_t>(cam)]} * sizeof(TrackOutput);
+    if (has_previous_ && bytes > 0) result_copies.push_back({offset, offset, bytes});
+  }
+  if (r.total_cells > 0) {
+    result_copies.push_back(
+        {r.results_detections, r.results_detections, uint64_t{r.total_cells} * r.k * sizeof(DetectionSlot)});
+  }
+  if (num_cams > 1 && cells0 > 0) {
+    const uint64_t offset = r.results_matches + uint64_t{cells0} * r.k * sizeof(TrackOutput);
+    result_copies.push_back({offset, offset, uint64_t(num_cams - 1) * cells0 * r.k * sizeof(TrackOutput)});
+  }
+  rec.copy_regions(r.results, r.readback, result_copies);
+  rec.to_host_barrier();
+  ts.write(rec, kEnd);
+  rec.end();
+}
+
+void VulkanFrontend::read_results() {
+  Resources& r = *resources_;
+  r.readback.invalidate();
+  const std::byte* base = r.readback.mapped().data();
+  const std::size_t num_cams = keypoints_.size();
+  const uint32_t cells0 = static_cast<uint32_t>(grids_[0].num_cells());
+
+  if (has_previous_) {
+    for (std::size_t cam = 0; cam < num_cams; ++cam) {
+      const auto* outputs = reinterpret_cast<const TrackOutput*>(base + r.results_tracks) + cam * r.points_capacity;
+      std::vector<Keypoint> kept;
+      kept.reserve(track_sources_[cam].size());
+      for (std::size_t i = 0; i < track_sources_[cam].size(); ++i) {
+        if (outputs[i].accepted == 0) continue;
+        const Keypoint& kp = keypoints_[cam][track_sources_[cam][i]];
+        kept.push_back({kp.id, Eigen::Vector2f(outputs[i].x, outputs[i].y), kp.score});
+      }
+      keypoints_[cam] = std::move(kept);
+    }
+  }
+
+  auto fresh_of = [&](std::size_t cam) {
+    std::vector<NewKeypoint> fresh;
+    const auto* slots = reinterpret_cast<const DetectionSlot*>(base + r.results_detections) + r.cell_offset[cam] * r.k;
+    const auto cells = static_cast<uint32_t>(grids_[cam].num_cells());
+    for (uint32_t s = 0; s < cells * r.k; ++s) {
+      if (slots[s].score != 0) {
+        fresh.push_back({static_cast<int>(s / r.k), slots[s].x(), slots[s].y(), static_cast<int>(slots[s].score)});
+      }
+    }
+    return fresh;
+  };
+
+  // cam0's detections get ids in slot order (cell, then rank = the id order), then their matches.
+  const std::size_t first_new = keypoints_[0].size();
+  ids_.assign(fresh_of(0), keypoints_[0]);
+  if (num_cams > 1 && cells0 > 0) {
+    const auto* slots = reinterpret_cast<const DetectionSlot*>(base + r.results_detections);
+    for (std::size_t cam = 1; cam < num_cams; ++cam) {
+      const auto* matches = reinterpret_cast<const TrackOutput*>(base + r.results_matches) + cam * cells0 * r.k;
+      std::size_t n = first_new;
+      for (uint32_t s = 0; s < cells0 * r.k; ++s) {
+        if (slots[s].score == 0) continue;
+        const Keypoint& kp = keypoints_[0][n++];
+        if (matches[s].accepted != 0) keypoints_[cam].push_back({kp.id, Eigen::Vector2f(matches[s].x, matches[s].y), kp.score});
+      }
+    }
+  }
+  if (config_.detection_nonoverlap) {
+    for (std::size_t cam = 1; cam < num_cams; ++cam) ids_.assign(fresh_of(cam), keypoints_[cam]);
+  }
+
+  // Epipolar check against cam0 (spec A.10), on the host.
+  const std::vector<Keypoint>& cam0 = keypoints_[0];
+  for (std::size_t cam = 1; cam < num_cams; ++cam) {
+    std::erase_if(keypoints_[cam], [&](const Keypoint& kp) {
+      const Keypoint* in_cam0 = find_by_id(cam0, kp.id);
+      if (in_cam0 == nullptr) return false;
+      const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, kp.px);
+      return !error || *error > config_.epipolar_error;
+    });
+  }
+}
+
+FrameObservations VulkanFrontend::process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
+  const auto frame_start = Clock::now();
+  const std::size_t num_cams = rig_.num_cameras();
+  if (frames.num_cameras() != num_cams) {
+    throw make_error("frame {} (t_ns {}): {} images for a calibration of {} cameras", frames.frame_index, frames.t_ns,
+                     frames.num_cameras(), num_cams);
+  }
+  FrameObservations out;
+  out.t_ns = frames.t_ns;
+  out.frame_index = frames.frame_index;
+  out.cams.resize(num_cams);
+  times_ = {};
+  gpu_times_ = {};
+  if (std::any_of(frames.images.begin(), frames.images.end(), [](const Image16& im) { return im.empty(); })) {
+    times_.total_ms = ms_since(frame_start);
+    return out;  // Basalt skips incomplete frames; tracking resumes from the last complete one
+  }
+  if (!resources_) allocate(frames);
+  for (std::size_t cam = 0; cam < num_cams; ++cam) {
+    if (frames.images[cam].width() != image_sizes_[cam].x() || frames.images[cam].height() != image_sizes_[cam].y()) {
+      throw make_error("frame {} (t_ns {}): camera {} image is {}x{}, the sequence started with {}x{}",
+                       frames.frame_index, frames.t_ns, cam, frames.images[cam].width(), frames.images[cam].height(),
+                       image_sizes_[cam].x(), image_sizes_[cam].y());
+    }
+  }
+
+  write_inputs(frames, predicted_px);
+  record_frame();
+  resources_->recorder->submit_and_wait();
+  read_results();
+
+  gpu::TimestampQueries& ts = *resources_->timestamps;
+  ts.fetch();
+  gpu_times_.upload_ms = ts.elapsed_ms(kStart, kUploaded);
+  gpu_times_.pyramid_ms = ts.elapsed_ms(kUploaded, kPyramids);
+  gpu_times_.tracking_ms = ts.elapsed_ms(kPyramids, kTracked);
+  gpu_times_.detection_ms = ts.elapsed_ms(kTracked, kDetected) + ts.elapsed_ms(kMatched, kDetectedOthers);
+  gpu_times_.matching_ms = ts.elapsed_ms(kDetected, kMatched);
+  gpu_times_.readback_ms = ts.elapsed_ms(kDetectedOthers, kEnd);
+  gpu_times_.total_ms = ts.elapsed_ms(kStart, kEnd);
+  times_.pyramid_ms = gpu_times_.upload_ms + gpu_times_.pyramid_ms;
+  times_.tracking_ms = gpu_times_.tracking_ms;
+  times_.detection_ms = gpu_times_.detection_ms;
+  times_.matching_ms = gpu_times_.matching_ms + gpu_times_.readback_ms;
+
+  has_previous_ = true;
+  parity_ ^= 1;
+  out.cams = keypoints_;
+  times_.total_ms = ms_since(frame_start);
+  return out;
+}
+
+}  // namespace vkvio::frontend::vulkan

@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The Vulkan compute frontend: the CPU reference's semantics (cpu_frontend.hpp) with every stage
+// on the GPU. Per frame the host copies the images and the previous keypoints into one upload
+// buffer, records ONE command buffer (upload copies → pyramids → temporal tracking of every camera
+// → cam0 detection → matching of the new cam0 points into every other camera → non-overlap
+// detection in the other cameras → copy of the results into host-cached readback memory), separated
+// by pipeline barriers, submits it once and waits on one fence. Ids are then given on the host in
+// the CPU frontend's order, and the epipolar check runs on the host (a few hundred 3-vector dot
+// products: a GPU pass would cost more in barriers than it saves).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkvio/camera/calibration.hpp"
+#include "vkvio/frontend/cell_grid.hpp"
+#include "vkvio/frontend/frontend.hpp"
+#include "vkvio/frontend/keypoint_ids.hpp"
+#include "vkvio/frontend/rig_geometry.hpp"
+#include "vkvio/frontend/vulkan/fast_detect_pass.hpp"
+#include "vkvio/frontend/vulkan/klt_track_pass.hpp"
+#include "vkvio/frontend/vulkan/pyramid_atlas.hpp"
+#include "vkvio/frontend/vulkan/pyramid_pass.hpp"
+#include "vkvio/gpu/context.hpp"
+#include "vkvio/gpu/timestamp_queries.hpp"
+
+namespace vkvio::frontend::vulkan {
+
+/// GPU stage times of the last frame (timestamps), milliseconds.
+struct GpuStageTimes {
+  double upload_ms = 0;     ///< image and occupancy copies
+  double pyramid_ms = 0;
+  double tracking_ms = 0;
+  double detection_ms = 0;  ///< cam0 plus non-overlap detection
+  double matching_ms = 0;
+  double readback_ms = 0;   ///< result copy into host memory
+  double total_ms = 0;      ///< first to last timestamp
+};
+
+class VulkanFrontend final : public Frontend {
+ public:
+  /// Picks the device per `device_options` (index or name substring, "" = best). Throws
+  /// vkvio::Error for a bad config field, an unusable calibration or a GPU lacking a feature.
+  VulkanFrontend(FrontendConfig config, const camera::Calibration& calibration,
+                 const gpu::ContextOptions& device_options = {});
+  ~VulkanFrontend() override;
+
+  FrameObservations process(const FrameSet& frames, const KeypointsPerCamera* predicted_px = nullptr) override;
+  [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
+  [[nodiscard]] std::string name() const override { return "vulkan"; }
+
+  /// As CpuFrontend::set_depth_guess_m (non-overlap cells; REPROJ_AVG_DEPTH is not supported on GPU).
+  void set_depth_guess_m(double depth_m);
+  [[nodiscard]] const GpuStageTimes& last_gpu_times() const { return gpu_times_; }
+  [[nodiscard]] const gpu::DeviceInfo& device_info() const { return context_->info(); }
+  [[nodiscard]] TrackReduction reduction() const { return reduction_; }
+  [[nodiscard]] int validation_message_count() const { return context_->validation_message_count(); }
+  [[nodiscard]] const FrontendConfig& config() const { return config_; }
+
+ private:
+  struct Resources;
+  void allocate(const FrameSet& frames);
+  void write_inputs(const FrameSet& frames, const KeypointsPerCamera* predicted_px);
+  void record_frame();
+  void read_results();
+  [[nodiscard]] bool masked(std::size_t cam, const Eigen::Vector2f& px) const;
+  const std::vector<uint8_t>& nonoverlap_cells(std::size_t cam);
+
+  FrontendConfig config_;
+  RigGeometry rig_;
+  std::unique_ptr<gpu::Context> context_;
+  TrackReduction reduction_;
+  std::unique_ptr<Resources> resources_;
+  KeypointsPerCamera keypoints_;  ///< per camera, ascending id
+  KeypointIdAllocator ids_;
+  std::vector<CellGrid> grids_;
+  std::vector<Eigen::Vector2i> image_sizes_;
+  std::optional<double> depth_guess_m_;
+  std::vector<std::vector<uint8_t>> nonoverlap_cells_;
+  double nonoverlap_depth_m_ = -1;
+  bool has_previous_ = false;
+  int parity_ = 0;  ///< which half of the atlas holds the current frame's pyramids
+  /// Per camera, for each uploaded track input, the index of its keypoint in keypoints_[cam].
+  std::vector<std::vector<uint32_t>> track_sources_;
+  FrontendStageTimes times_;
+  GpuStageTimes gpu_times_;
+};
+
+}  // namespace vkvio::frontend::vulkan

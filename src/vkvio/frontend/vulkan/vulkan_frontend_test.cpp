@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The whole frontend against the CPU reference: same ids, same detections, tracks within float
+// tolerance, frame after frame (so occupancy, id assignment, matching and the epipolar check agree).
+#include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <map>
+
+#include "vkvio/frontend/cpu/cpu_frontend.hpp"
+#include "vkvio/frontend/vulkan/vulkan_test_support.hpp"
+
+namespace vkvio::frontend::vulkan {
+namespace {
+
+struct Comparison {
+  int ids_both = 0;
+  int ids_only_one = 0;
+  float max_error_px = 0;
+  int first_frame_differences = 0;
+};
+
+void compare_runs(const FrontendConfig& config, const camera::Calibration& calib, const std::vector<FrameSet>& frames,
+                  Comparison& c) {
+  cpu::CpuFrontend cpu_frontend(config, calib);
+  gpu::ContextOptions options;
+  options.validation = true;
+  if (const char* env = std::getenv("VKVIO_TEST_DEVICE"); env != nullptr) options.device = env;
+  VulkanFrontend gpu_frontend(config, calib, options);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const FrameObservations expected = cpu_frontend.process(frames[f]);
+    const FrameObservations actual = gpu_frontend.process(frames[f]);
+    ASSERT_EQ(actual.cams.size(), expected.cams.size());
+    for (std::size_t cam = 0; cam < expected.cams.size(); ++cam) {
+      std::map<KeypointId, Eigen::Vector2f> cpu_points;
+      for (const Keypoint& kp : expected.cams[cam]) cpu_points[kp.id] = kp.px;
+      for (std::size_t i = 1; i < actual.cams[cam].size(); ++i) {
+        ASSERT_LT(actual.cams[cam][i - 1].id, actual.cams[cam][i].id) << "ids must ascend";
+      }
+      for (const Keypoint& kp : actual.cams[cam]) {
+        const auto it = cpu_points.find(kp.id);
+        if (it == cpu_points.end()) {
+          ++c.ids_only_one;
+          if (f == 0) ++c.first_frame_differences;
+          continue;
+        }
+        ++c.ids_both;
+        c.max_error_px = std::max(c.max_error_px, (kp.px - it->second).norm());
+        cpu_points.erase(it);
+      }
+      c.ids_only_one += static_cast<int>(cpu_points.size());
+      if (f == 0) c.first_frame_differences += static_cast<int>(cpu_points.size());
+    }
+  }
+  EXPECT_EQ(gpu_frontend.validation_message_count(), 0);
+}
+
+void expect_parity(const Comparison& c, const char* what) {
+  std::cout << what << ": " << c.ids_both << " keypoints in both, " << c.ids_only_one << " in one only, max position "
+            << "difference " << c.max_error_px << " px\n";
+  ASSERT_GT(c.ids_both, 100) << what;
+  EXPECT_EQ(c.first_frame_differences, 0) << what << ": the first frame is integer detection + matching";
+  // ≥ 99.5 % of the keypoints with the same id (a flipped track decision changes later cells).
+  EXPECT_LE(c.ids_only_one, static_cast<int>(0.005 * (c.ids_both + c.ids_only_one))) << what;
+  EXPECT_LT(c.max_error_px, 0.01f) << what;
+}
+
+class VulkanFrontendTest : public ::testing::TestWithParam<VulkanVariant> {
+ protected:
+  void SetUp() override {
+    VKVIO_REQUIRE_VULKAN();
+    config_.vulkan_variant = GetParam();
+  }
+  FrontendConfig config_;
+};
+
+TEST_P(VulkanFrontendTest, SyntheticStereoSequenceMatchesTheCpuFrontend) {
+  Comparison c;
+  compare_runs(config_, test::pinhole_rig(2, 640, 480), test::synthetic_frames(2, 640, 480, 4), c);
+  expect_parity(c, "synthetic stereo");
+}
+
+TEST_P(VulkanFrontendTest, FourCamerasWithMasksAndTwoPointsPerCellMatchTheCpuFrontend) {
+  config_.detection_num_points_cell = 2;
+  config_.detection_grid_size_px = 40;
+  config_.masks = {{{0, 400, 640, 80}}, {}, {{300, 0, 40, 480}}, {}};
+  Comparison c;
+  compare_runs(config_, test::pinhole_rig(4, 512, 480), test::synthetic_frames(4, 512, 480, 3), c);
+  expect_parity(c, "4 cameras, masks, k=2");
+}
+
+TEST_P(VulkanFrontendTest, RealEurocStereoFramesMatchTheCpuFrontend) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  Comparison c;
+  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 10, 20, 30, 40}), c);
+  expect_parity(c, "EuRoC");
+}
+
+TEST_P(VulkanFrontendTest, RealKittiStereoFramesMatchTheCpuFrontend) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  config_.detection_grid_size_px = 30;
+  config_.epipolar_error = 0.001f;
+  Comparison c;
+  compare_runs(config_, test::kitti_calibration(), test::real_stereo_frames(true, {0, 1, 2, 3}), c);
+  expect_parity(c, "KITTI");
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, VulkanFrontendTest, ::testing::Values(VulkanVariant::Subgroup, VulkanVariant::Shared),
+                         [](const auto& test_info) {
+                           return test_info.param == VulkanVariant::Subgroup ? "subgroup" : "shared";
+                         });
+
+TEST(VulkanFrontend, IncompleteFrameIsSkippedAndTrackingResumesAsOnTheCpu) {
+  VKVIO_REQUIRE_VULKAN();
+  FrontendConfig config;
+  const auto calib = test::pinhole_rig(2, 320, 240);
+  auto frames = test::synthetic_frames(2, 320, 240, 3);
+  frames[1].images[1] = Image16();  // camera 1 missing: Basalt skips the whole frame
+  gpu::ContextOptions options;
+  options.validation = true;
+  VulkanFrontend gpu_frontend(config, calib, options);
+  cpu::CpuFrontend cpu_frontend(config, calib);
+  for (const FrameSet& frame : frames) {
+    const FrameObservations actual = gpu_frontend.process(frame);
+    const FrameObservations expected = cpu_frontend.process(frame);
+    for (std::size_t cam = 0; cam < 2; ++cam) {
+      ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << frame.frame_index;
+      for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
+        EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id);
+        EXPECT_LT((actual.cams[cam][i].px - expected.cams[cam][i].px).norm(), 0.01f);
+      }
+    }
+    if (frame.frame_index == 1) {
+      EXPECT_TRUE(actual.cams[0].empty() && actual.cams[1].empty());
+    }
+  }
+  EXPECT_EQ(gpu_frontend.validation_message_count(), 0);
+}
+
+TEST(VulkanFrontend, WrongCameraCountIsAClearError) {
+  VKVIO_REQUIRE_VULKAN();
+  FrontendConfig config;
+  gpu::ContextOptions options;
+  options.validation = true;
+  VulkanFrontend frontend(config, test::pinhole_rig(2, 320, 240), options);
+  const auto frames = test::synthetic_frames(3, 320, 240, 1);
+  EXPECT_THROW(frontend.process(frames[0]), Error);
+}
+
+}  // namespace
+}  // namespace vkvio::frontend::vulkan
