@@ -54,8 +54,7 @@ TEST(Buffer, MovedFromBufferOwnsNothing) {
 
 TEST(Context, UnknownDeviceNameIsAClearError) {
   VKVIO_REQUIRE_VULKAN();
-  ContextOptions options;
-  options.validation = true;
+  ContextOptions options = test::test_context_options();
   options.device = "no-such-gpu-xyz";
   try {
     Context context(options);
@@ -85,7 +84,7 @@ namespace {
 TEST(Context, CountsValidationMessages) {
   VKVIO_REQUIRE_VULKAN();
   auto context = test::make_test_context();
-  ASSERT_TRUE(context->validation_enabled());
+  if (!context->validation_enabled()) GTEST_SKIP() << "validation disabled by VKVIO_TEST_NO_VALIDATION";
   VkBufferCreateInfo info{};
   info.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
   info.size = 0;  // invalid: VUID-VkBufferCreateInfo-size-00912

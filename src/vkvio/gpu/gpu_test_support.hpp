@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -13,11 +14,24 @@
 
 namespace vkvio::gpu::test {
 
+/// Validation on (unless $VKVIO_TEST_NO_VALIDATION is set, for machines without the layer, where
+/// the zero-message checks then pass trivially) and the device named by $VKVIO_TEST_DEVICE (index
+/// or name substring), else the default choice.
+inline ContextOptions test_context_options() {
+  ContextOptions options;
+  const char* no_validation = std::getenv("VKVIO_TEST_NO_VALIDATION");
+  options.validation = no_validation == nullptr || *no_validation == '\0' || std::string(no_validation) == "0";
+  if (const char* env = std::getenv("VKVIO_TEST_DEVICE"); env != nullptr) options.device = env;
+  return options;
+}
+
+inline std::unique_ptr<Context> make_test_context() { return std::make_unique<Context>(test_context_options()); }
+
 /// Why no Vulkan test can run here, or "" when a device exists. Creates the process's instance with
 /// validation on (tests count validation messages), so call it before anything else touches Vulkan.
 inline std::string why_no_vulkan_device() {
   try {
-    Instance::get(true);
+    Instance::get(test_context_options().validation);
     if (enumerate_devices().empty()) return "no Vulkan device (is VK_DRIVER_FILES set to lavapipe's ICD?)";
   } catch (const std::exception& e) {
     return std::string("Vulkan unavailable: ") + e.what();
@@ -25,13 +39,6 @@ inline std::string why_no_vulkan_device() {
   return "";
 }
 
-/// The device named by $VKVIO_TEST_DEVICE (index or name substring), else the default choice.
-inline std::unique_ptr<Context> make_test_context() {
-  ContextOptions options;
-  options.validation = true;
-  if (const char* env = std::getenv("VKVIO_TEST_DEVICE"); env != nullptr) options.device = env;
-  return std::make_unique<Context>(options);
-}
 
 }  // namespace vkvio::gpu::test
 

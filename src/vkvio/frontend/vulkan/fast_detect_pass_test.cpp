@@ -120,7 +120,7 @@ TEST(FastDetectPass, RealEurocAndKittiFramesGiveTheCpuKeypoints) {
   VKVIO_REQUIRE_SHARED_DATA();
   VKVIO_REQUIRE_VULKAN();
   auto context = gpu::test::make_test_context();
-  for (int i : {0, 40}) expect_same_detections(*context, test::euroc_frame(0, i), DetectCase{1, false, 50}, {}, 0, 3);
+  for (int i : {0, 20}) expect_same_detections(*context, test::euroc_frame(0, i), DetectCase{1, false, 50}, {}, 0, 3);
   expect_same_detections(*context, test::euroc_frame(1, 10), DetectCase{4, false, 50}, {}, 0, 4);
   expect_same_detections(*context, test::kitti_frame(0, 3), DetectCase{1, false, 30}, {}, 0, 5);
   EXPECT_EQ(context->validation_message_count(), 0);

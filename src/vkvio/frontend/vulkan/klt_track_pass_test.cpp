@@ -146,7 +146,7 @@ TEST_P(KltTrackPassTest, RealEurocTemporalAndStereoAndKittiMatchTheCpuTracker) {
   FrontendConfig euroc;
   Agreement agreement;
   const Image16 e0 = test::euroc_frame(0, 0);
-  compare_tracks(*context, GetParam(), e0, test::euroc_frame(0, 30), corners_of(e0, 50, {0, 0}), euroc, agreement);
+  compare_tracks(*context, GetParam(), e0, test::euroc_frame(0, 20), corners_of(e0, 50, {0, 0}), euroc, agreement);
   compare_tracks(*context, GetParam(), e0, test::euroc_frame(1, 0), corners_of(e0, 50, {0, 0}), euroc, agreement);
   FrontendConfig kitti;
   kitti.pyramid_levels = 3;

@@ -24,10 +24,7 @@ struct Comparison {
 void compare_runs(const FrontendConfig& config, const camera::Calibration& calib, const std::vector<FrameSet>& frames,
                   Comparison& c) {
   cpu::CpuFrontend cpu_frontend(config, calib);
-  gpu::ContextOptions options;
-  options.validation = true;
-  if (const char* env = std::getenv("VKVIO_TEST_DEVICE"); env != nullptr) options.device = env;
-  VulkanFrontend gpu_frontend(config, calib, options);
+  VulkanFrontend gpu_frontend(config, calib, gpu::test::test_context_options());
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const FrameObservations expected = cpu_frontend.process(frames[f]);
     const FrameObservations actual = gpu_frontend.process(frames[f]);
@@ -93,7 +90,7 @@ TEST_P(VulkanFrontendTest, FourCamerasWithMasksAndTwoPointsPerCellMatchTheCpuFro
 TEST_P(VulkanFrontendTest, RealEurocStereoFramesMatchTheCpuFrontend) {
   VKVIO_REQUIRE_SHARED_DATA();
   Comparison c;
-  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 10, 20, 30, 40}), c);
+  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 5, 10, 15, 20}), c);
   expect_parity(c, "EuRoC");
 }
 
@@ -117,9 +114,7 @@ TEST(VulkanFrontend, IncompleteFrameIsSkippedAndTrackingResumesAsOnTheCpu) {
   const auto calib = test::pinhole_rig(2, 320, 240);
   auto frames = test::synthetic_frames(2, 320, 240, 3);
   frames[1].images[1] = Image16();  // camera 1 missing: Basalt skips the whole frame
-  gpu::ContextOptions options;
-  options.validation = true;
-  VulkanFrontend gpu_frontend(config, calib, options);
+  VulkanFrontend gpu_frontend(config, calib, gpu::test::test_context_options());
   cpu::CpuFrontend cpu_frontend(config, calib);
   for (const FrameSet& frame : frames) {
     const FrameObservations actual = gpu_frontend.process(frame);
@@ -141,9 +136,7 @@ TEST(VulkanFrontend, IncompleteFrameIsSkippedAndTrackingResumesAsOnTheCpu) {
 TEST(VulkanFrontend, WrongCameraCountIsAClearError) {
   VKVIO_REQUIRE_VULKAN();
   FrontendConfig config;
-  gpu::ContextOptions options;
-  options.validation = true;
-  VulkanFrontend frontend(config, test::pinhole_rig(2, 320, 240), options);
+  VulkanFrontend frontend(config, test::pinhole_rig(2, 320, 240), gpu::test::test_context_options());
   const auto frames = test::synthetic_frames(3, 320, 240, 1);
   EXPECT_THROW(frontend.process(frames[0]), Error);
 }

@@ -1,0 +1,332 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// CPU frontend (all cores) against the Vulkan frontend in the same run, on real EuRoC stereo frames
+// and on textured synthetic rigs of other sizes (tiles of the real photos in ../shared/data/textures,
+// moving by a few pixels per frame so that tracking does real work). Reports per frame the host
+// wall time (mean, std, p50, p99) and the GPU stage times from timestamps; prints a table and writes
+// JSON. Reports only: nothing is asserted.
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "vkvio/camera/calibration.hpp"
+#include "vkvio/core/error.hpp"
+#include "vkvio/core/frame_set.hpp"
+#include "vkvio/frontend/cpu/cpu_frontend.hpp"
+#include "vkvio/io/png_io.hpp"
+
+#if VKVIO_WITH_VULKAN
+#include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
+#endif
+
+namespace fs = std::filesystem;
+using namespace vkvio;
+
+namespace {
+
+struct Stats {
+  double mean = 0, std = 0, p50 = 0, p99 = 0, min = 0, max = 0;
+};
+
+Stats stats_of(std::vector<double> v) {
+  Stats s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  double sq = 0;
+  for (double x : v) sq += (x - s.mean) * (x - s.mean);
+  s.std = std::sqrt(sq / static_cast<double>(v.size()));
+  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))]; };
+  s.p50 = at(0.5);
+  s.p99 = at(0.99);
+  s.min = v.front();
+  s.max = v.back();
+  return s;
+}
+
+nlohmann::json to_json(const Stats& s) {
+  return {{"mean_ms", s.mean}, {"std_ms", s.std}, {"p50_ms", s.p50}, {"p99_ms", s.p99}, {"min_ms", s.min}, {"max_ms", s.max}};
+}
+
+struct Case {
+  std::string name;
+  int cameras = 2;
+  int width = 0;
+  int height = 0;
+  bool real_euroc = false;
+};
+
+std::vector<fs::path> sorted_pngs(const fs::path& dir) {
+  std::vector<fs::path> files;
+  if (fs::is_directory(dir)) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() == ".png") files.push_back(e.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+camera::Calibration pinhole_rig(int cameras, int width, int height) {
+  camera::Calibration calib;
+  Eigen::VectorXd p(4);
+  p << 0.8 * width, 0.8 * width, 0.5 * width, 0.5 * height;
+  for (int c = 0; c < cameras; ++c) {
+    calib.T_imu_cam.emplace_back(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.1 * c, 0, 0));
+    calib.cameras.emplace_back(camera::CameraType::Pinhole, p);
+    calib.resolution.emplace_back(width, height);
+  }
+  return calib;
+}
+
+// Basalt's EuRoC double-sphere rig (../shared/data/calib/basalt_euroc_ds_calib.json).
+camera::Calibration euroc_rig() {
+  camera::Calibration calib;
+  calib.T_imu_cam.emplace_back(Eigen::Quaterniond(0.7123125505904486, -0.007239825785317818, 0.007541278561558601,
+                                                  0.7017845426564943),
+                               Eigen::Vector3d(-0.016774788924641534, -0.068938940687127, 0.005139123188382424));
+  calib.T_imu_cam.emplace_back(Eigen::Quaterniond(0.7115930283929829, -0.0023360576185881625, 0.013000769689092388,
+                                                  0.7024677108343111),
+                               Eigen::Vector3d(-0.01507436282032619, 0.0412627204046637, 0.00316287258752953));
+  Eigen::VectorXd p0(6), p1(6);
+  p0 << 349.7560023050409, 348.72454229977037, 365.89440762590149, 249.32995565708704, -0.2409573942178872,
+      0.566996899163044;
+  p1 << 361.6713883800533, 360.5856493689301, 379.40818394080869, 255.9772968522045, -0.21300835384809328,
+      0.5767008625037023;
+  calib.cameras.emplace_back(camera::CameraType::DoubleSphere, p0);
+  calib.cameras.emplace_back(camera::CameraType::DoubleSphere, p1);
+  calib.resolution = {Eigen::Vector2i(752, 480), Eigen::Vector2i(752, 480)};
+  return calib;
+}
+
+/// A large mosaic of the real texture photos (each tile nearest-resized to 512 px high).
+Image16 texture_mosaic(const fs::path& shared_dir, int min_width, int min_height) {
+  std::vector<Image16> photos;
+  for (const fs::path& p : sorted_pngs(shared_dir / "data" / "textures")) photos.push_back(io::read_png_as_u16(p));
+  for (const fs::path& p : sorted_pngs(shared_dir / "data" / "euroc_v101_first95" / "mav0" / "cam0" / "data")) {
+    if (photos.size() >= 12) break;
+    photos.push_back(io::read_png_as_u16(p));
+  }
+  if (photos.empty()) throw Error(fmt::format("{}: no texture PNGs found (pass --shared-dir)", (shared_dir / "data" / "textures").string()));
+  Image16 mosaic(min_width, min_height);
+  const int tile_h = 512;
+  int x0 = 0, y0 = 0, index = 0;
+  while (y0 < min_height) {
+    const Image16& photo = photos[static_cast<std::size_t>(index++) % photos.size()];
+    const int tile_w = std::max(64, photo.width() * tile_h / std::max(1, photo.height()));
+    for (int y = y0; y < std::min(min_height, y0 + tile_h); ++y) {
+      for (int x = x0; x < std::min(min_width, x0 + tile_w); ++x) {
+        const int sx = std::min(photo.width() - 1, (x - x0) * photo.height() / tile_h);
+        const int sy = std::min(photo.height() - 1, (y - y0) * photo.height() / tile_h);
+        mosaic(x, y) = photo(sx, sy);
+      }
+    }
+    x0 += tile_w;
+    if (x0 >= min_width) {
+      x0 = 0;
+      y0 += tile_h;
+    }
+  }
+  return mosaic;
+}
+
+std::vector<FrameSet> make_frames(const Case& c, const fs::path& shared_dir, int count) {
+  std::vector<FrameSet> frames;
+  if (c.real_euroc) {
+    const auto left = sorted_pngs(shared_dir / "data" / "euroc_v101_first95" / "mav0" / "cam0" / "data");
+    const auto right = sorted_pngs(shared_dir / "data" / "euroc_v101_first95" / "mav0" / "cam1" / "data");
+    const std::size_t n = std::min(left.size(), right.size());
+    if (n == 0) throw Error(fmt::format("{}: EuRoC frames not found (pass --shared-dir)", shared_dir.string()));
+    std::vector<Image16> l, r;
+    for (std::size_t i = 0; i < n; ++i) {
+      l.push_back(io::read_png_as_u16(left[i]));
+      r.push_back(io::read_png_as_u16(right[i]));
+    }
+    for (int f = 0; f < count; ++f) {
+      // Forth and back through the 95 real frames, so consecutive frames stay consecutive.
+      const std::size_t period = 2 * n - 2;
+      std::size_t i = static_cast<std::size_t>(f) % period;
+      if (i >= n) i = period - i;
+      FrameSet set;
+      set.t_ns = int64_t{f} * 50'000'000;
+      set.frame_index = static_cast<std::size_t>(f);
+      set.images = {l[i], r[i]};
+      frames.push_back(std::move(set));
+    }
+    return frames;
+  }
+  const int margin = 160;
+  const Image16 mosaic = texture_mosaic(shared_dir, c.width + 2 * margin + 8 * c.cameras, c.height + 2 * margin);
+  for (int f = 0; f < count; ++f) {
+    // A smooth back-and-forth motion of up to ±60 px (≈1.5 px per frame).
+    const double phase = 2.0 * M_PI * f / 160.0;
+    const int dx = static_cast<int>(std::lround(60 * std::sin(phase)));
+    const int dy = static_cast<int>(std::lround(30 * std::sin(0.5 * phase)));
+    FrameSet set;
+    set.t_ns = int64_t{f} * 50'000'000;
+    set.frame_index = static_cast<std::size_t>(f);
+    for (int cam = 0; cam < c.cameras; ++cam) {
+      Image16 image(c.width, c.height);
+      for (int y = 0; y < c.height; ++y) {
+        const uint16_t* src = &mosaic(margin + dx + 8 * cam, margin + dy + y);
+        std::copy(src, src + c.width, &image(0, y));
+      }
+      set.images.push_back(std::move(image));
+    }
+    frames.push_back(std::move(set));
+  }
+  return frames;
+}
+
+struct Timings {
+  std::vector<double> wall, pyramid, tracking, detection, matching, gpu_total, upload, readback;
+  double points_per_frame = 0;
+};
+
+Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int warmup, bool gpu) {
+  Timings t;
+  double points = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const FrameObservations obs = fe.process(frames[f]);
+    if (static_cast<int>(f) < warmup) continue;
+    const FrontendStageTimes& s = fe.last_times();
+    t.wall.push_back(s.total_ms);
+    t.pyramid.push_back(s.pyramid_ms);
+    t.tracking.push_back(s.tracking_ms);
+    t.detection.push_back(s.detection_ms);
+    t.matching.push_back(s.matching_ms);
+    for (const auto& cam : obs.cams) points += static_cast<double>(cam.size());
+#if VKVIO_WITH_VULKAN
+    if (gpu) {
+      const auto& g = static_cast<frontend::vulkan::VulkanFrontend&>(fe).last_gpu_times();
+      t.gpu_total.push_back(g.total_ms);
+      t.upload.push_back(g.upload_ms);
+      t.readback.push_back(g.readback_ms);
+    }
+#else
+    (void)gpu;
+#endif
+  }
+  t.points_per_frame = t.wall.empty() ? 0 : points / static_cast<double>(t.wall.size());
+  return t;
+}
+
+nlohmann::json timings_json(const Timings& t) {
+  nlohmann::json j = {{"frames", t.wall.size()},
+                      {"points_per_frame", t.points_per_frame},
+                      {"host_wall", to_json(stats_of(t.wall))},
+                      {"pyramid", to_json(stats_of(t.pyramid))},
+                      {"tracking", to_json(stats_of(t.tracking))},
+                      {"detection", to_json(stats_of(t.detection))},
+                      {"matching", to_json(stats_of(t.matching))}};
+  if (!t.gpu_total.empty()) {
+    j["gpu_total"] = to_json(stats_of(t.gpu_total));
+    j["gpu_upload_copy"] = to_json(stats_of(t.upload));
+    j["gpu_readback_copy"] = to_json(stats_of(t.readback));
+  }
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"CPU vs Vulkan frontend benchmark"};
+  int frames = 400, warmup = 50, cpu_frames = 120, cpu_threads = 0;
+  std::string device, variant = "auto", json_path = "frontend_vulkan_bench.json";
+  // $VKVIO_SHARED_DIR, else ./shared or ../shared from the working directory.
+  std::string shared_dir = "../shared";
+  if (const char* env = std::getenv("VKVIO_SHARED_DIR"); env != nullptr && *env != '\0') {
+    shared_dir = env;
+  } else if (fs::is_directory("shared/data")) {
+    shared_dir = "shared";
+  }
+  std::vector<std::string> only;
+  bool skip_cpu = false;
+  app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
+  app.add_option("--warmup", warmup, "warm-up frames, not measured");
+  app.add_option("--cpu-frames", cpu_frames, "frames per case for the CPU frontend (same warm-up)");
+  app.add_option("--cpu-threads", cpu_threads, "CPU frontend threads (0 = all cores)");
+  app.add_option("--device", device, "Vulkan device index or name substring");
+  app.add_option("--vulkan-variant", variant, "subgroup | shared | auto")->check(CLI::IsMember({"subgroup", "shared", "auto"}));
+  app.add_option("--json", json_path, "output JSON file");
+  app.add_option("--shared-dir", shared_dir, "folder holding data/ (EuRoC frames, textures)");
+  app.add_option("--only", only, "run only these cases (names as printed)");
+  app.add_flag("--skip-cpu", skip_cpu, "do not run the CPU frontend");
+  CLI11_PARSE(app, argc, argv);
+
+  const std::vector<Case> cases = {{"euroc_2x752x480", 2, 752, 480, true}, {"synthetic_2x512x512", 2, 512, 512, false},
+                                   {"synthetic_2x640x480", 2, 640, 480, false}, {"synthetic_4x640x480", 4, 640, 480, false},
+                                   {"synthetic_2x960x960", 2, 960, 960, false}, {"synthetic_2x1440x1080", 2, 1440, 1080, false}};
+  try {
+    nlohmann::json out;
+    out["frames"] = frames;
+    out["warmup"] = warmup;
+    out["cpu_threads"] = cpu_threads;
+    fmt::print("{:<24} {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8}\n", "case / frontend", "points",
+               "wall mean", "wall std", "wall p99", "gpu total", "pyramid", "tracking", "detect", "speedup");
+    for (const Case& c : cases) {
+      if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;
+      const std::vector<FrameSet> sequence = make_frames(c, shared_dir, std::max(frames, cpu_frames));
+      const camera::Calibration calib = c.real_euroc ? euroc_rig() : pinhole_rig(c.cameras, c.width, c.height);
+      frontend::FrontendConfig config;
+      config.num_threads = cpu_threads;
+      nlohmann::json jc = {{"cameras", c.cameras}, {"width", c.width}, {"height", c.height}, {"real", c.real_euroc}};
+      double cpu_mean = 0;
+      if (!skip_cpu) {
+        frontend::cpu::CpuFrontend cpu(config, calib);
+        const std::vector<FrameSet> part(sequence.begin(), sequence.begin() + std::min<std::size_t>(sequence.size(), static_cast<std::size_t>(cpu_frames)));
+        const Timings t = run(cpu, part, std::min(warmup, cpu_frames / 2), false);
+        const Stats wall = stats_of(t.wall);
+        cpu_mean = wall.mean;
+        jc["cpu"] = timings_json(t);
+        fmt::print("{:<24} {:>8.0f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10} {:>10.3f} {:>10.3f} {:>10.3f} {:>8}\n",
+                   c.name + " cpu", t.points_per_frame, wall.mean, wall.std, wall.p99, "-", stats_of(t.pyramid).mean,
+                   stats_of(t.tracking).mean, stats_of(t.detection).mean, "1.0");
+      }
+#if VKVIO_WITH_VULKAN
+      config.vulkan_variant = variant == "subgroup" ? frontend::VulkanVariant::Subgroup
+                              : variant == "shared" ? frontend::VulkanVariant::Shared
+                                                    : frontend::VulkanVariant::Auto;
+      gpu::ContextOptions options;
+      options.device = device;
+      frontend::vulkan::VulkanFrontend vk(config, calib, options);
+      if (!out.contains("device")) {
+        const gpu::DeviceInfo& info = vk.device_info();
+        out["device"] = {{"name", info.name}, {"driver", info.driver_name}, {"driver_version", info.driver_version_string()},
+                         {"driver_info", info.driver_info}, {"api_version", info.api_version_string()},
+                         {"subgroup_size", info.subgroup_size}};
+        fmt::print("device: {} | driver {} {} ({}) | Vulkan {} | subgroup {} | tracking variant {}\n", info.name,
+                   info.driver_name, info.driver_version_string(), info.driver_info, info.api_version_string(),
+                   info.subgroup_size, vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
+      }
+      const std::vector<FrameSet> part(sequence.begin(), sequence.begin() + frames);
+      const Timings t = run(vk, part, warmup, true);
+      const Stats wall = stats_of(t.wall);
+      jc["vulkan"] = timings_json(t);
+      jc["vulkan"]["variant"] = vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared";
+      if (cpu_mean > 0) jc["speedup_wall_mean"] = cpu_mean / wall.mean;
+      fmt::print("{:<24} {:>8.0f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>8.1f}\n",
+                 c.name + " vulkan", t.points_per_frame, wall.mean, wall.std, wall.p99, stats_of(t.gpu_total).mean,
+                 stats_of(t.pyramid).mean, stats_of(t.tracking).mean, stats_of(t.detection).mean,
+                 cpu_mean > 0 ? cpu_mean / wall.mean : 0.0);
+#endif
+      out["cases"][c.name] = jc;
+    }
+    std::ofstream(json_path) << out.dump(2) << "\n";
+    fmt::print("wrote {}\n", json_path);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}
