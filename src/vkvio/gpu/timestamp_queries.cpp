@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/gpu/timestamp_queries.hpp"
 
+#include <algorithm>
 #include <utility>
 
 #include "vkvio/gpu/command_recorder.hpp"
@@ -50,6 +51,11 @@ void TimestampQueries::write(CommandRecorder& recorder, uint32_t index) {
 
 void TimestampQueries::fetch() {
   if (pool_ == VK_NULL_HANDLE) return;
+  if (std::all_of(written_.begin(), written_.end(), [](bool w) { return w; })) {  // the usual case: one call
+    VKVIO_VK_CHECK(vkGetQueryPoolResults(device_, pool_, 0, count_, count_ * sizeof(uint64_t), ticks_.data(),
+                                         sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    return;
+  }
   for (uint32_t i = 0; i < count_; ++i) {
     if (!written_[i]) {
       ticks_[i] = 0;

@@ -35,11 +35,6 @@ const FrontendConfig& validated(const FrontendConfig& config) {
     throw make_error("optical_flow_levels = {}: the Vulkan frontend supports at most {}", config.pyramid_levels,
                      PyramidAtlas::kMaxLevels - 1);
   }
-  if (config.matching_guess == MatchingGuess::ReprojectAverageDepth ||
-      config.matching_guess == MatchingGuess::ReprojectFixedDepth) {
-    throw Error("optical_flow_matching_guess_type: only SAME_PIXEL is implemented in the Vulkan frontend "
-                "(reprojection guesses need the camera models on the GPU); use --frontend cpu");
-  }
   return config;
 }
 
@@ -238,7 +233,7 @@ void VulkanFrontend::write_inputs(const FrameSet& frames, const KeypointsPerCame
   }
 }
 
-void VulkanFrontend::record_frame() {
+void VulkanFrontend::record_frame(RecordPart part) {
   Resources& r = *resources_;
   gpu::CommandRecorder& rec = *r.recorder;
   gpu::TimestampQueries& ts = *r.timestamps;
@@ -250,21 +245,6 @@ void VulkanFrontend::record_frame() {
       fast_threshold_sequence(config_.detection_max_threshold, config_.detection_min_threshold).back());
 
   rec.begin();
-  ts.reset(rec);
-  ts.write(rec, kStart);
-  std::vector<VkBufferCopy> image_copies;
-  for (int cam = 0; cam < num_cams; ++cam) {
-    image_copies.push_back({r.layout.level0_upload_offset_bytes(cam), uint64_t{current + r.layout.level_offset(cam, 0)} * 2,
-                            uint64_t(r.layout.width(cam)) * uint64_t(r.layout.height(cam)) * 2});
-  }
-  rec.copy_regions(r.upload, r.atlas, image_copies);
-  rec.copy(r.upload, r.occupancy, uint64_t{r.total_cells} * 4, r.upload_occupancy, 0);
-  rec.transfer_to_compute_barrier();
-  ts.write(rec, kUploaded);
-
-  r.pyramid->record(rec, r.pyramid_set, r.layout, current);  // ends with a barrier
-  ts.write(rec, kPyramids);
-
   auto track_params = [&](int ref_cam, int tgt_cam, uint32_t ref_base, uint32_t tgt_base) {
     TrackParams p{};
     p.ref_offset = ref_base + r.layout.level_offset(ref_cam, 0);
@@ -289,20 +269,6 @@ void VulkanFrontend::record_frame() {
     p.tgt_num_masks = r.num_masks[static_cast<std::size_t>(tgt_cam)];
     return p;
   };
-
-  if (has_previous_) {
-    for (int cam = 0; cam < num_cams; ++cam) {
-      TrackParams p = track_params(cam, cam, previous, current);
-      p.num_points = r.num_inputs[static_cast<std::size_t>(cam)];
-      p.input_mode = 0;
-      p.input_offset = static_cast<uint32_t>(r.upload_inputs / sizeof(TrackInput)) + static_cast<uint32_t>(cam) * r.points_capacity;
-      p.output_offset = static_cast<uint32_t>(r.results_tracks / sizeof(TrackOutput)) + static_cast<uint32_t>(cam) * r.points_capacity;
-      r.track->record(rec, r.track_set, p);
-    }
-    rec.compute_barrier();
-  }
-  ts.write(rec, kTracked);
-
   auto detect_params = [&](int cam) {
     const CellGrid& grid = grids_[static_cast<std::size_t>(cam)];
     DetectParams p{};
@@ -322,17 +288,64 @@ void VulkanFrontend::record_frame() {
     p.safe_radius_px = config_.image_safe_radius_px;
     return p;
   };
+
+  if (part != RecordPart::FromMatching) {
+  ts.reset(rec);
+  ts.write(rec, kStart);
+  std::vector<VkBufferCopy> image_copies;
+  for (int cam = 0; cam < num_cams; ++cam) {
+    image_copies.push_back({r.layout.level0_upload_offset_bytes(cam), uint64_t{current + r.layout.level_offset(cam, 0)} * 2,
+                            uint64_t(r.layout.width(cam)) * uint64_t(r.layout.height(cam)) * 2});
+  }
+  rec.copy_regions(r.upload, r.atlas, image_copies);
+  rec.copy(r.upload, r.occupancy, uint64_t{r.total_cells} * 4, r.upload_occupancy, 0);
+  rec.transfer_to_compute_barrier();
+  ts.write(rec, kUploaded);
+
+  r.pyramid->record(rec, r.pyramid_set, r.layout, current);  // ends with a barrier
+  ts.write(rec, kPyramids);
+
+  if (has_previous_) {
+    for (int cam = 0; cam < num_cams; ++cam) {
+      TrackParams p = track_params(cam, cam, previous, current);
+      p.num_points = r.num_inputs[static_cast<std::size_t>(cam)];
+      p.input_mode = 0;
+      p.input_offset = static_cast<uint32_t>(r.upload_inputs / sizeof(TrackInput)) + static_cast<uint32_t>(cam) * r.points_capacity;
+      p.output_offset = static_cast<uint32_t>(r.results_tracks / sizeof(TrackOutput)) + static_cast<uint32_t>(cam) * r.points_capacity;
+      r.track->record(rec, r.track_set, p);
+    }
+    rec.compute_barrier();
+  }
+  ts.write(rec, kTracked);
+
   r.detect->record(rec, r.detect_set, detect_params(0));
   rec.compute_barrier();
   ts.write(rec, kDetected);
+  }  // part != FromMatching
+
+  if (part == RecordPart::UntilDetection) {
+    // The host needs cam0's detections to compute reprojection guesses: read them back, stop here.
+    rec.compute_to_transfer_barrier();
+    rec.copy(r.results, r.readback, uint64_t{cells0} * r.k * sizeof(DetectionSlot), r.results_detections,
+             r.results_detections);
+    rec.to_host_barrier();
+    rec.end();
+    return;
+  }
 
   if (num_cams > 1 && cells0 > 0) {
     for (int cam = 1; cam < num_cams; ++cam) {
       TrackParams p = track_params(0, cam, current, current);
-      p.num_points = cells0 * r.k;
-      p.input_mode = 1;
-      p.input_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot));  // cam0's slots
       p.output_offset = static_cast<uint32_t>(r.results_matches / sizeof(TrackOutput)) + static_cast<uint32_t>(cam) * cells0 * r.k;
+      if (part == RecordPart::Whole) {  // same-pixel guesses: straight from the detection slots
+        p.num_points = cells0 * r.k;
+        p.input_mode = 1;
+        p.input_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot));  // cam0's slots
+      } else {  // host-computed guesses in the upload buffer
+        p.num_points = static_cast<uint32_t>(match_sources_[static_cast<std::size_t>(cam)].size());
+        p.input_mode = 0;
+        p.input_offset = static_cast<uint32_t>(r.upload_inputs / sizeof(TrackInput)) + static_cast<uint32_t>(cam) * r.points_capacity;
+      }
       r.track->record(rec, r.track_set, p);
     }
     rec.compute_barrier();
@@ -404,13 +417,25 @@ void VulkanFrontend::read_results() {
   ids_.assign(fresh_of(0), keypoints_[0]);
   if (num_cams > 1 && cells0 > 0) {
     const auto* slots = reinterpret_cast<const DetectionSlot*>(base + r.results_detections);
+    std::vector<uint32_t> new_index(cells0 * r.k, 0);  // slot → index among this frame's cam0 detections
+    for (uint32_t s = 0, n = 0; s < cells0 * r.k; ++s) {
+      if (slots[s].score != 0) new_index[s] = n++;
+    }
     for (std::size_t cam = 1; cam < num_cams; ++cam) {
       const auto* matches = reinterpret_cast<const TrackOutput*>(base + r.results_matches) + cam * cells0 * r.k;
-      std::size_t n = first_new;
-      for (uint32_t s = 0; s < cells0 * r.k; ++s) {
-        if (slots[s].score == 0) continue;
-        const Keypoint& kp = keypoints_[0][n++];
-        if (matches[s].accepted != 0) keypoints_[cam].push_back({kp.id, Eigen::Vector2f(matches[s].x, matches[s].y), kp.score});
+      if (matching_from_slots()) {
+        for (uint32_t s = 0; s < cells0 * r.k; ++s) {
+          if (slots[s].score == 0 || matches[s].accepted == 0) continue;
+          const Keypoint& kp = keypoints_[0][first_new + new_index[s]];
+          keypoints_[cam].push_back({kp.id, Eigen::Vector2f(matches[s].x, matches[s].y), kp.score});
+        }
+      } else {
+        const std::vector<uint32_t>& sources = match_sources_[cam];
+        for (std::size_t i = 0; i < sources.size(); ++i) {
+          if (matches[i].accepted == 0) continue;
+          const Keypoint& kp = keypoints_[0][first_new + new_index[sources[i]]];
+          keypoints_[cam].push_back({kp.id, Eigen::Vector2f(matches[i].x, matches[i].y), kp.score});
+        }
       }
     }
   }
@@ -427,6 +452,28 @@ void VulkanFrontend::read_results() {
       const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, kp.px);
       return !error || *error > config_.epipolar_error;
     });
+  }
+}
+
+void VulkanFrontend::write_match_inputs() {
+  Resources& r = *resources_;
+  r.readback.invalidate();
+  const auto* slots = reinterpret_cast<const DetectionSlot*>(r.readback.mapped().data() + r.results_detections);
+  const uint32_t cells0 = static_cast<uint32_t>(grids_[0].num_cells());
+  const double depth_m = depth_guess_m_ && config_.matching_guess == MatchingGuess::ReprojectAverageDepth
+                             ? *depth_guess_m_
+                             : config_.matching_default_depth_m;
+  match_sources_.assign(keypoints_.size(), {});
+  for (std::size_t cam = 1; cam < keypoints_.size(); ++cam) {
+    auto* inputs = reinterpret_cast<TrackInput*>(r.upload.mapped().data() + r.upload_inputs) + cam * r.points_capacity;
+    for (uint32_t s = 0; s < cells0 * r.k; ++s) {
+      if (slots[s].score == 0) continue;
+      const Eigen::Vector2f px(static_cast<float>(slots[s].x()), static_cast<float>(slots[s].y()));
+      const std::optional<Eigen::Vector2f> guess = rig_.reproject(px, 0, cam, depth_m);
+      if (!guess || masked(cam, *guess)) continue;  // as the CPU frontend: no guess, no match
+      inputs[match_sources_[cam].size()] = {px.x(), px.y(), guess->x(), guess->y()};
+      match_sources_[cam].push_back(s);
+    }
   }
 }
 
@@ -457,8 +504,17 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
   }
 
   write_inputs(frames, predicted_px);
-  record_frame();
-  resources_->recorder->submit_and_wait();
+  if (matching_from_slots()) {
+    record_frame(RecordPart::Whole);  // the one submit of the frame
+    resources_->recorder->submit_and_wait();
+  } else {
+    // Reprojection guesses need the camera models: a second submit after the host computed them.
+    record_frame(RecordPart::UntilDetection);
+    resources_->recorder->submit_and_wait();
+    write_match_inputs();
+    record_frame(RecordPart::FromMatching);
+    resources_->recorder->submit_and_wait();
+  }
   read_results();
 
   gpu::TimestampQueries& ts = *resources_->timestamps;

@@ -6,7 +6,9 @@
 // detection in the other cameras → copy of the results into host-cached readback memory), separated
 // by pipeline barriers, submits it once and waits on one fence. Ids are then given on the host in
 // the CPU frontend's order, and the epipolar check runs on the host (a few hundred 3-vector dot
-// products: a GPU pass would cost more in barriers than it saves).
+// products: a GPU pass would cost more in barriers than it saves). Exception: with reprojection
+// matching guesses (REPROJ_FIXED_DEPTH / REPROJ_AVG_DEPTH) the host computes the guesses with the
+// camera models between two submits, after cam0's detection.
 #pragma once
 
 #include <memory>
@@ -51,7 +53,7 @@ class VulkanFrontend final : public Frontend {
   [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
   [[nodiscard]] std::string name() const override { return "vulkan"; }
 
-  /// As CpuFrontend::set_depth_guess_m (non-overlap cells; REPROJ_AVG_DEPTH is not supported on GPU).
+  /// As CpuFrontend::set_depth_guess_m: the depth of REPROJ_AVG_DEPTH matching and non-overlap cells.
   void set_depth_guess_m(double depth_m);
   [[nodiscard]] const GpuStageTimes& last_gpu_times() const { return gpu_times_; }
   [[nodiscard]] const gpu::DeviceInfo& device_info() const { return context_->info(); }
@@ -63,7 +65,12 @@ class VulkanFrontend final : public Frontend {
   struct Resources;
   void allocate(const FrameSet& frames);
   void write_inputs(const FrameSet& frames, const KeypointsPerCamera* predicted_px);
-  void record_frame();
+  /// Whole: the frame in one command buffer. With reprojection guesses the frame is split after
+  /// cam0's detection (UntilDetection, then FromMatching) so that the host can compute them.
+  enum class RecordPart { Whole, UntilDetection, FromMatching };
+  void record_frame(RecordPart part);
+  void write_match_inputs();
+  [[nodiscard]] bool matching_from_slots() const { return config_.matching_guess == MatchingGuess::SamePixel; }
   void read_results();
   [[nodiscard]] bool masked(std::size_t cam, const Eigen::Vector2f& px) const;
   const std::vector<uint8_t>& nonoverlap_cells(std::size_t cam);
@@ -84,6 +91,8 @@ class VulkanFrontend final : public Frontend {
   int parity_ = 0;  ///< which half of the atlas holds the current frame's pyramids
   /// Per camera, for each uploaded track input, the index of its keypoint in keypoints_[cam].
   std::vector<std::vector<uint32_t>> track_sources_;
+  /// Per camera ≥ 1, for each uploaded match input (reprojection guesses), its cam0 detection slot.
+  std::vector<std::vector<uint32_t>> match_sources_;
   FrontendStageTimes times_;
   GpuStageTimes gpu_times_;
 };

@@ -103,6 +103,15 @@ TEST_P(VulkanFrontendTest, RealKittiStereoFramesMatchTheCpuFrontend) {
   expect_parity(c, "KITTI");
 }
 
+TEST_P(VulkanFrontendTest, ReprojectionMatchingGuessesMatchTheCpuFrontend) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  config_.matching_guess = MatchingGuess::ReprojectFixedDepth;
+  config_.matching_default_depth_m = 3.0;
+  Comparison c;
+  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 10, 20}), c);
+  expect_parity(c, "EuRoC, reprojection guesses");
+}
+
 INSTANTIATE_TEST_SUITE_P(Variants, VulkanFrontendTest, ::testing::Values(VulkanVariant::Subgroup, VulkanVariant::Shared),
                          [](const auto& test_info) {
                            return test_info.param == VulkanVariant::Subgroup ? "subgroup" : "shared";
