@@ -190,6 +190,7 @@ std::vector<FrameSet> make_frames(const Case& c, const fs::path& shared_dir, int
 
 struct Timings {
   std::vector<double> wall, pyramid, tracking, detection, matching, gpu_total, upload, readback;
+  std::vector<double> host_inputs, host_record, host_submit_wait, host_results;
   double points_per_frame = 0;
 };
 
@@ -212,6 +213,10 @@ Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int war
       t.gpu_total.push_back(g.total_ms);
       t.upload.push_back(g.upload_ms);
       t.readback.push_back(g.readback_ms);
+      t.host_inputs.push_back(g.host_inputs_ms);
+      t.host_record.push_back(g.host_record_ms);
+      t.host_submit_wait.push_back(g.host_submit_wait_ms);
+      t.host_results.push_back(g.host_results_ms);
     }
 #else
     (void)gpu;
@@ -233,6 +238,10 @@ nlohmann::json timings_json(const Timings& t) {
     j["gpu_total"] = to_json(stats_of(t.gpu_total));
     j["gpu_upload_copy"] = to_json(stats_of(t.upload));
     j["gpu_readback_copy"] = to_json(stats_of(t.readback));
+    j["host_inputs"] = to_json(stats_of(t.host_inputs));
+    j["host_record"] = to_json(stats_of(t.host_record));
+    j["host_submit_wait"] = to_json(stats_of(t.host_submit_wait));
+    j["host_results"] = to_json(stats_of(t.host_results));
   }
   return j;
 }
@@ -315,6 +324,9 @@ int main(int argc, char** argv) {
       jc["vulkan"] = timings_json(t);
       jc["vulkan"]["variant"] = vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared";
       if (cpu_mean > 0) jc["speedup_wall_mean"] = cpu_mean / wall.mean;
+      fmt::print("{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f} ms (means)\n", "",
+                 stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
+                 stats_of(t.host_results).mean);
       fmt::print("{:<24} {:>8.0f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>8.1f}\n",
                  c.name + " vulkan", t.points_per_frame, wall.mean, wall.std, wall.p99, stats_of(t.gpu_total).mean,
                  stats_of(t.pyramid).mean, stats_of(t.tracking).mean, stats_of(t.detection).mean,

@@ -177,17 +177,19 @@ void VulkanFrontend::write_inputs(const FrameSet& frames, const KeypointsPerCame
   const std::size_t num_cams = frames.num_cameras();
   // Images: the one large host copy of the frame, split over cores (memcpy is bandwidth-bound).
   std::byte* upload = r.upload.mapped().data();
-  constexpr std::size_t kChunk = 256 * 1024;
+  constexpr std::size_t kChunk = 64 * 1024;
+  std::vector<UploadPiece>& pieces = upload_pieces_;
+  pieces.clear();
   for (std::size_t cam = 0; cam < num_cams; ++cam) {
     const auto* source = reinterpret_cast<const std::byte*>(frames.images[cam].data());
     std::byte* destination = upload + r.layout.level0_upload_offset_bytes(static_cast<int>(cam));
     const std::size_t bytes = frames.images[cam].size() * sizeof(uint16_t);
-    const std::size_t chunks = (bytes + kChunk - 1) / kChunk;
-    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
-      const std::size_t begin = c * kChunk;
-      std::memcpy(destination + begin, source + begin, std::min(kChunk, bytes - begin));
-    });
+    for (std::size_t begin = 0; begin < bytes; begin += kChunk) {
+      pieces.push_back({source + begin, destination + begin, std::min(kChunk, bytes - begin)});
+    }
   }
+  tbb::parallel_for(std::size_t{0}, pieces.size(),
+                    [&](std::size_t i) { std::memcpy(pieces[i].destination, pieces[i].source, pieces[i].bytes); });
   // Previous keypoints (with the backend's guesses); points whose previous position is masked are
   // not tracked, as on the CPU.
   for (std::size_t cam = 0; cam < num_cams; ++cam) {
@@ -503,19 +505,29 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
     }
   }
 
+  auto mark = Clock::now();
   write_inputs(frames, predicted_px);
+  gpu_times_.host_inputs_ms = ms_since(mark);
   if (matching_from_slots()) {
+    mark = Clock::now();
     record_frame(RecordPart::Whole);  // the one submit of the frame
+    gpu_times_.host_record_ms = ms_since(mark);
+    mark = Clock::now();
     resources_->recorder->submit_and_wait();
+    gpu_times_.host_submit_wait_ms = ms_since(mark);
   } else {
     // Reprojection guesses need the camera models: a second submit after the host computed them.
+    mark = Clock::now();
     record_frame(RecordPart::UntilDetection);
     resources_->recorder->submit_and_wait();
     write_match_inputs();
     record_frame(RecordPart::FromMatching);
     resources_->recorder->submit_and_wait();
+    gpu_times_.host_submit_wait_ms = ms_since(mark);
   }
+  mark = Clock::now();
   read_results();
+  gpu_times_.host_results_ms = ms_since(mark);
 
   gpu::TimestampQueries& ts = *resources_->timestamps;
   ts.fetch();

@@ -11,6 +11,7 @@
 // camera models between two submits, after cam0's detection.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,6 +40,11 @@ struct GpuStageTimes {
   double matching_ms = 0;
   double readback_ms = 0;   ///< result copy into host memory
   double total_ms = 0;      ///< first to last timestamp
+  // Host side of the same frame (steady clock), to see where the wall time goes.
+  double host_inputs_ms = 0;   ///< image memcpy + track inputs + occupancy seeds
+  double host_record_ms = 0;   ///< command buffer recording
+  double host_submit_wait_ms = 0;  ///< submit + fence wait (includes the GPU time)
+  double host_results_ms = 0;  ///< reading results, ids, epipolar check
 };
 
 class VulkanFrontend final : public Frontend {
@@ -93,6 +99,13 @@ class VulkanFrontend final : public Frontend {
   std::vector<std::vector<uint32_t>> track_sources_;
   /// Per camera ≥ 1, for each uploaded match input (reprojection guesses), its cam0 detection slot.
   std::vector<std::vector<uint32_t>> match_sources_;
+  /// The frame's image memcpy, cut into 64 KiB pieces copied in parallel (kept to avoid reallocating).
+  struct UploadPiece {
+    const std::byte* source;
+    std::byte* destination;
+    std::size_t bytes;
+  };
+  std::vector<UploadPiece> upload_pieces_;
   FrontendStageTimes times_;
   GpuStageTimes gpu_times_;
 };
