@@ -46,6 +46,7 @@ struct FrontendConfig {
   // Execution
   int num_threads = 0;                      ///< 0 = all cores (TBB), 1 = single thread
   VulkanVariant vulkan_variant = VulkanVariant::Auto;
+  std::string vulkan_device;                ///< Vulkan frontend: device index or name substring, "" = best
 
   /// Throws vkvio::Error naming the bad field.
   void validate() const;

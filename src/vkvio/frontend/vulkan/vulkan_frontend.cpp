@@ -38,6 +38,12 @@ const FrontendConfig& validated(const FrontendConfig& config) {
   return config;
 }
 
+// The device of the options, else the config's vulkan_device.
+gpu::ContextOptions with_config_device(gpu::ContextOptions options, const FrontendConfig& config) {
+  if (options.device.empty()) options.device = config.vulkan_device;
+  return options;
+}
+
 // Timestamp slots of one frame.
 enum Stamp : uint32_t { kStart, kUploaded, kPyramids, kTracked, kDetected, kMatched, kDetectedOthers, kEnd, kStamps };
 
@@ -71,7 +77,7 @@ VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration&
                                const gpu::ContextOptions& device_options)
     : config_(validated(config)),
       rig_(calibration),
-      context_(std::make_unique<gpu::Context>(device_options)),
+      context_(std::make_unique<gpu::Context>(with_config_device(device_options, config_))),
       reduction_(choose_track_reduction(context_->info(), config_.vulkan_variant)) {
   if (find_patch_pattern(config_.patch_pattern) == nullptr) {
     throw make_error("optical_flow_pattern = {} is not one of 24, 50, 51, 52", config_.patch_pattern);

@@ -49,7 +49,8 @@ struct GpuStageTimes {
 
 class VulkanFrontend final : public Frontend {
  public:
-  /// Picks the device per `device_options` (index or name substring, "" = best). Throws
+  /// Picks the device per `device_options` (index or name substring; when empty, the config's
+  /// vulkan_device; "" = best). Throws
   /// vkvio::Error for a bad config field, an unusable calibration or a GPU lacking a feature.
   VulkanFrontend(FrontendConfig config, const camera::Calibration& calibration,
                  const gpu::ContextOptions& device_options = {});
