@@ -31,6 +31,8 @@ struct TrackOptions {
   std::string config;
   std::string preset;
   std::string frontend = "cpu";
+  std::string device;          // Vulkan device index or name substring
+  std::string vulkan_variant;  // subgroup | shared | auto; "" keeps the config's
   std::string out;
   int threads = -1;  // -1: keep the config's num_threads
   std::size_t max_frames = 0;
@@ -67,6 +69,10 @@ void run_track(const TrackOptions& opt) {
     throw make_error("--preset {}: unknown preset (expected: lite)", opt.preset);
   }
   if (opt.threads >= 0) config.num_threads = opt.threads;
+  if (!opt.device.empty()) config.vulkan_device = opt.device;
+  if (opt.vulkan_variant == "subgroup") config.vulkan_variant = frontend::VulkanVariant::Subgroup;
+  if (opt.vulkan_variant == "shared") config.vulkan_variant = frontend::VulkanVariant::Shared;
+  if (opt.vulkan_variant == "auto") config.vulkan_variant = frontend::VulkanVariant::Auto;
   config.validate();
   const auto frontend = frontend::make_frontend(opt.frontend, config, calib);
 
@@ -175,7 +181,11 @@ void register_track_command(CLI::App& app) {
   cmd->add_option("--calib", opt->calib, "Calibration: Basalt JSON, EuRoC folder, Kalibr YAML or KITTI calib_cam_to_cam.txt")->required();
   cmd->add_option("--config", opt->config, "Basalt config JSON (config.optical_flow_* keys)");
   cmd->add_option("--preset", opt->preset, "Preset applied after the config: lite");
-  cmd->add_option("--frontend", opt->frontend, "Frontend implementation")->capture_default_str();
+  cmd->add_option("--frontend", opt->frontend, "Frontend implementation: cpu or vulkan (when built with Vulkan)")
+      ->capture_default_str();
+  cmd->add_option("--device", opt->device, "Vulkan frontend: device index or name substring (see `vkvio devices`)");
+  cmd->add_option("--vulkan-variant", opt->vulkan_variant, "Vulkan tracking reduction: subgroup, shared or auto")
+      ->check(CLI::IsMember({"subgroup", "shared", "auto"}));
   cmd->add_option("--threads", opt->threads, "Worker threads (0 = all cores, 1 = single thread)");
   cmd->add_option("--max-frames", opt->max_frames, "Process at most this many frames");
   cmd->add_option("--out", opt->out, "Output folder")->required();

@@ -6,14 +6,27 @@
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/cpu/cpu_frontend.hpp"
+#if VKVIO_WITH_VULKAN
+#include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
+#endif
 
 namespace vkvio::frontend {
 
-std::vector<std::string_view> frontend_kinds() { return {"cpu"}; }
+std::vector<std::string_view> frontend_kinds() {
+#if VKVIO_WITH_VULKAN
+  return {"cpu", "vulkan"};
+#else
+  return {"cpu"};
+#endif
+}
 
 std::unique_ptr<Frontend> make_frontend(std::string_view kind, const FrontendConfig& config,
                                         const camera::Calibration& calibration) {
   if (kind == "cpu") return std::make_unique<cpu::CpuFrontend>(config, calibration);
+#if VKVIO_WITH_VULKAN
+  // The device comes from config.vulkan_device; validation from VKVIO_VALIDATION.
+  if (kind == "vulkan") return std::make_unique<vulkan::VulkanFrontend>(config, calibration);
+#endif
   throw make_error("frontend '{}' is not available (expected one of: {})", kind, fmt::join(frontend_kinds(), ", "));
 }
 
