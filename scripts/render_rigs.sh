@@ -3,11 +3,13 @@
 # recipes (c) of shared/tools/semisynth/README.md (synthesised IMU, real EuRoC trajectories,
 # textured box scenes), using the calibrations in data/calib/. See docs/rigs.md.
 #
-#   scripts/render_rigs.sh OUT_DIR [--short] [--rig NAME]... [--max-frames N] [--ss N] [--threads N]
+#   scripts/render_rigs.sh OUT_DIR [--short] [--rig NAME]... [--window S,E] [--max-frames N] [--ss N]
+#                          [--threads N]
 #
 #   --short         render only an 8 s window of each sequence (for tests and quick checks)
 #   --rig NAME      only this rig (repeatable): euroc tumvi_512 odysseyplus reverbg2 index hilti5
 #                   hilti_opposite (default: all)
+#   --window S,E    render this window (seconds after the first GT sample) instead of the recipe's
 #   --max-frames N  passed to semisynth: only the first N frames of the window
 #   --ss N          semisynth supersampling (default: semisynth's, 2)
 #   --threads N     semisynth render threads (default 2)
@@ -20,18 +22,19 @@
 # Finds ../shared through $VKVIO_SHARED_DIR, default ../shared beside the repository.
 set -euo pipefail
 
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 shared="${VKVIO_SHARED_DIR:-$repo/../shared}"
 
 [[ $# -ge 1 && "$1" != -* ]] || usage
 out_dir="$1"; shift
-short=0; max_frames=""; ss=""; threads=2; rigs=()
+short=0; window=""; max_frames=""; ss=""; threads=2; rigs=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --short) short=1 ;;
     --rig) [[ $# -ge 2 ]] || usage; rigs+=("$2"); shift ;;
+    --window) [[ $# -ge 2 && "$2" =~ ^[0-9.]+,[0-9.]+$ ]] || usage; window="$2"; shift ;;
     --max-frames) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || usage; max_frames="$2"; shift ;;
     --ss) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || usage; ss="$2"; shift ;;
     --threads) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || usage; threads="$2"; shift ;;
@@ -89,6 +92,11 @@ for r in "${rigs[@]}"; do
   IFS='|' read -r _ name gt calib scene full_args short_args < <(grep "^$r|" <<<"$rig_table")
   window_args="$full_args"; suffix=""
   if [[ $short -eq 1 ]]; then window_args="$short_args"; suffix="_short"; fi
+  if [[ -n "$window" ]]; then
+    # keep the recipe's other arguments (--cams), replace its window
+    window_args="$(sed -E 's/--t-(start|end) [0-9.]+//g' <<<"$short_args") --t-start ${window%,*} --t-end ${window#*,}"
+    suffix="_w${window/,/-}"
+  fi
   extra=""
   if [[ -n "$max_frames" ]]; then extra+=" --max-frames $max_frames"; suffix+="_f$max_frames"; fi
   if [[ -n "$ss" ]]; then extra+=" --ss $ss"; suffix+="_ss$ss"; fi

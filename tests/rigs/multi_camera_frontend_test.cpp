@@ -51,8 +51,9 @@ fs::path render_cache_dir() {
   return (ec ? fs::temp_directory_path() : exe.parent_path()) / "rig_renders";
 }
 
-/// Renders (or reuses) the short 12-frame sequence of `rig`. Empty path and `why` on failure.
-fs::path render(const std::string& rig, std::string& why) {
+/// Renders (or reuses) 12 frames of `rig` from `window` ("S,E" seconds: a moving part of the
+/// trajectory). Empty path and `why` on failure.
+fs::path render(const std::string& rig, const std::string& window, std::string& why) {
   static std::map<std::string, std::pair<fs::path, std::string>> cache;
   auto it = cache.find(rig);
   if (it == cache.end()) {
@@ -60,9 +61,9 @@ fs::path render(const std::string& rig, std::string& why) {
     fs::create_directories(out);
     const fs::path listing = out / (rig + ".out");
     const std::string command = fmt::format(
-        "VKVIO_SHARED_DIR='{}' bash '{}' '{}' --short --rig {} --max-frames {} --ss 1 > '{}' 2>&1",
+        "VKVIO_SHARED_DIR='{}' bash '{}' '{}' --rig {} --window {} --max-frames {} --ss 1 > '{}' 2>&1",
         test::shared_dir().string(), (fs::path(VKVIO_SOURCE_DIR) / "scripts" / "render_rigs.sh").string(),
-        out.string(), rig, kFrames, listing.string());
+        out.string(), rig, window, kFrames, listing.string());
     fs::path dir;
     std::string error;
     if (std::system(command.c_str()) != 0) {
@@ -142,6 +143,7 @@ std::vector<std::pair<float, float>> positions(const FrameObservations& o, std::
 
 struct RigCase {
   std::string rig;           ///< render_rigs.sh and data/config name
+  std::string window;        ///< render_rigs.sh --window
   std::size_t num_cameras;
   int min_points_per_frame;  ///< every camera, every frame
   double min_median_survival;
@@ -155,7 +157,7 @@ class MultiCameraFrontendTest : public ::testing::TestWithParam<RigCase> {
   void SetUp() override {
     VKVIO_REQUIRE_SHARED_DATA();
     std::string why;
-    sequence_ = render(GetParam().rig, why);
+    sequence_ = render(GetParam().rig, GetParam().window, why);
     ASSERT_FALSE(sequence_.empty()) << why;
     run_ = load_rig(sequence_, GetParam().rig);
     ASSERT_EQ(run_.calib.num_cameras(), GetParam().num_cameras);
@@ -216,12 +218,12 @@ TEST_P(MultiCameraFrontendTest, BlackCameraGivesNoPointsAndDoesNotDisturbTheOthe
   }
 }
 
-// Bounds at about half of what was measured (docs/rigs.md): Reverb G2 79-108 points per camera
-// per frame, 77-105 full-length tracks; Hilti 3,4: 140 points, 129-132 full-length tracks;
-// median survival 0.94-1.0.
+// Bounds at about half of what was measured (docs/rigs.md): Reverb G2 (V201 9-10 s) 79-108 points
+// per camera per frame at least, 73-89 full-length tracks; Hilti 3,4 (V101 8-9 s): 140 points at
+// least, 99-105 full-length tracks; median survival 0.96-0.99.
 INSTANTIATE_TEST_SUITE_P(Rigs, MultiCameraFrontendTest,
-                         ::testing::Values(RigCase{"reverbg2", 4, 40, 0.8, 40},
-                                           RigCase{"hilti_opposite", 2, 60, 0.8, 60}),
+                         ::testing::Values(RigCase{"reverbg2", "9,10", 4, 40, 0.8, 40},
+                                           RigCase{"hilti_opposite", "8,9", 2, 60, 0.8, 60}),
                          [](const ::testing::TestParamInfo<RigCase>& param_info) { return param_info.param.rig; });
 
 }  // namespace
