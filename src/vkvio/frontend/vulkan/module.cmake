@@ -6,4 +6,9 @@ vkvio_add_shaders(TARGET vkvio_lib
     ${vkvio_vulkan_shader_dir}/detect_fast.comp
   VARIANTS
     "track_patches_subgroup|${vkvio_vulkan_shader_dir}/track_patches.comp|-DKLT_USE_SUBGROUPS=1"
-    "track_patches_shared|${vkvio_vulkan_shader_dir}/track_patches.comp|-DKLT_USE_SUBGROUPS=0")
+    "track_patches_shared|${vkvio_vulkan_shader_dir}/track_patches.comp|-DKLT_USE_SUBGROUPS=0"
+    # FastDetectDiagnostics only: the detector dumping its tile and score map, in the shipped
+    # shared-memory layout and in the original one (separate specialization-sized arrays).
+    "detect_fast_debug|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DDETECT_DEBUG_DUMP=1"
+    "detect_fast_debug_separate|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DDETECT_DEBUG_DUMP=1 -DDETECT_SEPARATE_SHARED_ARRAYS=1"
+    "detect_fast_debug_fixed5512|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DDETECT_DEBUG_DUMP=1 -DDETECT_FIXED_SHARED_WORDS=5512")

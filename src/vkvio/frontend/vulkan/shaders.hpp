@@ -7,6 +7,9 @@
 namespace vkvio::shaders {
 gpu::SpirvBlob downsample_pyramid();
 gpu::SpirvBlob detect_fast();
+gpu::SpirvBlob detect_fast_debug();           // tests only (FastDetectDiagnostics)
+gpu::SpirvBlob detect_fast_debug_separate();  // tests only: the original shared layout
+gpu::SpirvBlob detect_fast_debug_fixed5512();  // tests only: a literal-length shared array (50 px cells)
 gpu::SpirvBlob track_patches_subgroup();
 gpu::SpirvBlob track_patches_shared();
 }  // namespace vkvio::shaders

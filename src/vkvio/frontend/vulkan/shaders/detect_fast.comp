@@ -26,11 +26,42 @@ layout(std430, set = 0, binding = 1) readonly buffer Occupancy { uint occupancy[
 layout(std430, set = 0, binding = 2) readonly buffer Masks { vec4 masks[]; };  // x, y, w, h
 layout(std430, set = 0, binding = 3) writeonly buffer Detections { uvec2 detections[]; };  // (x | y << 16, score)
 
+#ifndef DETECT_SEPARATE_SHARED_ARRAYS
+#define DETECT_SEPARATE_SHARED_ARRAYS 0
+#endif
+#ifndef DETECT_DEBUG_DUMP
+#define DETECT_DEBUG_DUMP 0
+#endif
+
+#if DETECT_DEBUG_DUMP
+// Diagnostics only (FastDetectDiagnostics): per cell, 3 × kCellPx² words: the tile after loading,
+// the score map after scoring, and the tile again after scoring (catches shared-memory overwrites).
+layout(std430, set = 0, binding = 4) writeonly buffer DebugDump { uint debug_dump[]; };
+#endif
+
+#if DETECT_SEPARATE_SHARED_ARRAYS
+// The original layout: three shared arrays whose lengths are specialization-constant expressions.
 shared uint tile[kCellPx * kCellPx];
 shared uint scores[kCellPx * kCellPx];
+shared uint candidates[kCandidateCapacity];
+#define TILE(i) tile[i]
+#define SCORES(i) scores[i]
+#define CANDIDATES(i) candidates[i]
+#else
+// One shared array for tile, scores and candidates, as the pyramid pass (which is bit-exact on
+// NVIDIA) has: the detector was the only kernel with several specialization-constant-sized shared
+// arrays, and on the H100 its tile/score reads behaved as if those arrays overlapped.
+#ifdef DETECT_FIXED_SHARED_WORDS
+shared uint cell_data[DETECT_FIXED_SHARED_WORDS];  // diagnostics only: a literal length (one cell size)
+#else
+shared uint cell_data[2 * kCellPx * kCellPx + kCandidateCapacity];
+#endif
+#define TILE(i) cell_data[i]
+#define SCORES(i) cell_data[kCellPx * kCellPx + (i)]
+#define CANDIDATES(i) cell_data[2 * kCellPx * kCellPx + (i)]
+#endif
 shared uint best_key;
 shared uint candidate_count;
-shared uint candidates[kCandidateCapacity];
 
 // The 16-pixel Bresenham circle, OpenCV's order (index 0 straight below the centre).
 const ivec2 kCircle[16] = ivec2[16](ivec2(0, 3), ivec2(1, 3), ivec2(2, 2), ivec2(3, 1), ivec2(3, 0), ivec2(3, -1),
@@ -38,10 +69,10 @@ const ivec2 kCircle[16] = ivec2[16](ivec2(0, 3), ivec2(1, 3), ivec2(2, 2), ivec2
                                     ivec2(-3, -1), ivec2(-3, 0), ivec2(-3, 1), ivec2(-2, 2), ivec2(-1, 3));
 
 uint fast_score(int x, int y) {
-  const int center = int(tile[uint(y) * kCellPx + uint(x)]);
+  const int center = int(TILE(uint(y) * kCellPx + uint(x)));
   int d[16];
   for (int k = 0; k < 16; ++k) {
-    d[k] = int(tile[uint(y + kCircle[k].y) * kCellPx + uint(x + kCircle[k].x)]) - center;
+    d[k] = int(TILE(uint(y + kCircle[k].y) * kCellPx + uint(x + kCircle[k].x))) - center;
   }
   const int t = int(params.min_threshold);
   // A 9-arc contains one of each opposite pair, so a corner needs (0 or 8) and (4 or 12) beyond t.
@@ -92,29 +123,38 @@ void main() {
   const uint n = kCellPx * kCellPx;
   for (uint i = lid; i < n; i += kWorkgroupSize) {
     const uint x = i % kCellPx, y = i / kCellPx;
-    tile[i] = uint(atlas[params.image_offset + uint(cell_y + int(y)) * params.width + uint(cell_x + int(x))]) >> 8;
+    TILE(i) = uint(atlas[params.image_offset + uint(cell_y + int(y)) * params.width + uint(cell_x + int(x))]) >> 8;
   }
   if (lid == 0) {
     best_key = 0;
     candidate_count = 0;
   }
   barrier();
+#if DETECT_DEBUG_DUMP
+  for (uint i = lid; i < n; i += kWorkgroupSize) debug_dump[cell * 3u * n + i] = TILE(i);
+#endif
 
   for (uint i = lid; i < n; i += kWorkgroupSize) {
     const int x = int(i % kCellPx), y = int(i / kCellPx);
     const bool interior = x >= 3 && y >= 3 && x < int(kCellPx) - 3 && y < int(kCellPx) - 3;
-    scores[i] = interior ? fast_score(x, y) : 0u;
+    SCORES(i) = interior ? fast_score(x, y) : 0u;
   }
   barrier();
+#if DETECT_DEBUG_DUMP
+  for (uint i = lid; i < n; i += kWorkgroupSize) {
+    debug_dump[cell * 3u * n + n + i] = SCORES(i);
+    debug_dump[cell * 3u * n + 2u * n + i] = TILE(i);
+  }
+#endif
 
   for (uint i = lid; i < n; i += kWorkgroupSize) {
-    const uint s = scores[i];
+    const uint s = SCORES(i);
     if (s == 0) continue;
     const int x = int(i % kCellPx), y = int(i / kCellPx);
     bool is_max = true;
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
-        if ((dx != 0 || dy != 0) && scores[uint(y + dy) * kCellPx + uint(x + dx)] >= s) is_max = false;
+        if ((dx != 0 || dy != 0) && SCORES(uint(y + dy) * kCellPx + uint(x + dx)) >= s) is_max = false;
       }
     }
     if (!is_max || !accepted(cell_x + x, cell_y + y)) continue;
@@ -124,7 +164,7 @@ void main() {
       atomicMax(best_key, key);
     } else {
       const uint slot = atomicAdd(candidate_count, 1u);
-      if (slot < kCandidateCapacity) candidates[slot] = key;
+      if (slot < kCandidateCapacity) CANDIDATES(slot) = key;
     }
   }
   barrier();
@@ -143,18 +183,18 @@ void main() {
   const uint count = min(candidate_count, kCandidateCapacity);
   uint size = 1;
   while (size < count) size <<= 1;
-  for (uint i = count + lid; i < size; i += kWorkgroupSize) candidates[i] = 0;
+  for (uint i = count + lid; i < size; i += kWorkgroupSize) CANDIDATES(i) = 0;
   barrier();
   for (uint block = 2; block <= size; block <<= 1) {
     for (uint stride = block >> 1; stride > 0; stride >>= 1) {
       for (uint i = lid; i < size; i += kWorkgroupSize) {
         const uint partner = i ^ stride;
         if (partner > i) {
-          const uint a = candidates[i], b = candidates[partner];
+          const uint a = CANDIDATES(i), b = CANDIDATES(partner);
           const bool descending = (i & block) == 0;
           if (descending ? a < b : a > b) {
-            candidates[i] = b;
-            candidates[partner] = a;
+            CANDIDATES(i) = b;
+            CANDIDATES(partner) = a;
           }
         }
       }
@@ -162,7 +202,7 @@ void main() {
     }
   }
   for (uint r = lid; r < kPointsPerCell; r += kWorkgroupSize) {
-    const uint key = r < count ? candidates[r] : 0u;
+    const uint key = r < count ? CANDIDATES(r) : 0u;
     const uint i = 0xFFFFu - (key & 0xFFFFu);
     detections[out_base + r] =
         key == 0 ? uvec2(0) : uvec2(uint(cell_x) + i % kCellPx | (uint(cell_y) + i / kCellPx) << 16, key >> 16);
