@@ -51,22 +51,10 @@ double CpuFrontend::matching_depth_m() const {
                                                                                           : config_.matching_default_depth_m;
 }
 
-bool CpuFrontend::masked(std::size_t cam, const Eigen::Vector2f& px) const {
-  if (cam >= config_.masks.size()) return false;
-  const auto& rects = config_.masks[cam];
-  return std::any_of(rects.begin(), rects.end(), [&](const MaskRect& m) { return m.contains(px.x(), px.y()); });
-}
+bool CpuFrontend::masked(std::size_t cam, const Eigen::Vector2f& px) const { return is_masked(config_, cam, px); }
 
 const std::vector<uint8_t>& CpuFrontend::nonoverlap_cells(std::size_t cam) {
-  const double depth_m = depth_guess_m_.value_or(config_.matching_default_depth_m);
-  if (depth_m != nonoverlap_depth_m_ || nonoverlap_cells_.size() != rig_.num_cameras()) {
-    nonoverlap_cells_.assign(rig_.num_cameras(), {});
-    for (std::size_t i = 1; i < rig_.num_cameras(); ++i) {
-      nonoverlap_cells_[i] = rig_.cells_seen_by_cam0(i, grids_[i], depth_m, image_sizes_[0].x(), image_sizes_[0].y());
-    }
-    nonoverlap_depth_m_ = depth_m;
-  }
-  return nonoverlap_cells_[cam];
+  return nonoverlap_.cells(cam, depth_guess_m_.value_or(config_.matching_default_depth_m), rig_, grids_, image_sizes_[0]);
 }
 
 FrameObservations CpuFrontend::process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {

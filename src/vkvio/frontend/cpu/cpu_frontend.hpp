@@ -19,6 +19,7 @@
 #include "vkvio/frontend/cpu/patch_tracker.hpp"
 #include "vkvio/frontend/frontend.hpp"
 #include "vkvio/frontend/keypoint_ids.hpp"
+#include "vkvio/frontend/nonoverlap_cells.hpp"
 #include "vkvio/frontend/rig_geometry.hpp"
 
 namespace vkvio::frontend::cpu {
@@ -67,8 +68,7 @@ class CpuFrontend final : public Frontend {
   std::vector<Eigen::Vector2i> image_sizes_;
   std::vector<Eigen::Vector2i> calibrated_sizes_;  ///< from the calibration; 0×0 = not given
   std::optional<double> depth_guess_m_;
-  std::vector<std::vector<uint8_t>> nonoverlap_cells_;  ///< per camera, for nonoverlap_depth_m_
-  double nonoverlap_depth_m_ = -1;
+  NonOverlapCells nonoverlap_;
   bool has_previous_ = false;
   FrontendStageTimes times_;
 };

@@ -21,6 +21,7 @@
 #include "vkvio/frontend/cell_grid.hpp"
 #include "vkvio/frontend/frontend.hpp"
 #include "vkvio/frontend/keypoint_ids.hpp"
+#include "vkvio/frontend/nonoverlap_cells.hpp"
 #include "vkvio/frontend/rig_geometry.hpp"
 #include "vkvio/frontend/vulkan/fast_detect_pass.hpp"
 #include "vkvio/frontend/vulkan/klt_track_pass.hpp"
@@ -92,8 +93,7 @@ class VulkanFrontend final : public Frontend {
   std::vector<CellGrid> grids_;
   std::vector<Eigen::Vector2i> image_sizes_;
   std::optional<double> depth_guess_m_;
-  std::vector<std::vector<uint8_t>> nonoverlap_cells_;
-  double nonoverlap_depth_m_ = -1;
+  NonOverlapCells nonoverlap_;
   bool has_previous_ = false;
   int parity_ = 0;  ///< which half of the atlas holds the current frame's pyramids
   /// Per camera, for each uploaded track input, the index of its keypoint in keypoints_[cam].
