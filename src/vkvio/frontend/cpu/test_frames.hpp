@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "test_data.hpp"
+#include "test_rigs.hpp"
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/core/frame_set.hpp"
 #include "vkvio/core/image.hpp"
@@ -58,39 +59,8 @@ inline ImageView<const uint8_t> view_of(const cv::Mat& grey8) {
   return {grey8.ptr<uint8_t>(0), grey8.cols, grey8.rows, static_cast<std::ptrdiff_t>(grey8.step1())};
 }
 
-/// The real rigs of ../shared/data/calib/basalt_euroc_ds_calib.json and
-/// ../shared/data/kitti_raw_0001/basalt_calib.json, typed in so that these tests do not depend
-/// on the calibration reader.
-inline camera::Calibration euroc_ds_calibration() {
-  camera::Calibration calib;
-  calib.T_imu_cam.emplace_back(Eigen::Quaterniond(0.7123125505904486, -0.007239825785317818, 0.007541278561558601,
-                                                  0.7017845426564943),
-                               Eigen::Vector3d(-0.016774788924641534, -0.068938940687127, 0.005139123188382424));
-  calib.T_imu_cam.emplace_back(Eigen::Quaterniond(0.7115930283929829, -0.0023360576185881625, 0.013000769689092388,
-                                                  0.7024677108343111),
-                               Eigen::Vector3d(-0.01507436282032619, 0.0412627204046637, 0.00316287258752953));
-  Eigen::VectorXd p0(6), p1(6);
-  p0 << 349.7560023050409, 348.72454229977037, 365.89440762590149, 249.32995565708704, -0.2409573942178872,
-      0.566996899163044;
-  p1 << 361.6713883800533, 360.5856493689301, 379.40818394080869, 255.9772968522045, -0.21300835384809328,
-      0.5767008625037023;
-  calib.cameras.emplace_back(camera::CameraType::DoubleSphere, p0);
-  calib.cameras.emplace_back(camera::CameraType::DoubleSphere, p1);
-  calib.resolution = {Eigen::Vector2i(752, 480), Eigen::Vector2i(752, 480)};
-  return calib;
-}
-
-inline camera::Calibration kitti_calibration() {
-  camera::Calibration calib;
-  calib.T_imu_cam.emplace_back(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
-  calib.T_imu_cam.emplace_back(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.5371505882506209, 0, 0));
-  Eigen::VectorXd p(4);
-  p << 721.5377, 721.5377, 609.5593, 172.854;
-  calib.cameras.emplace_back(camera::CameraType::Pinhole, p);
-  calib.cameras.emplace_back(camera::CameraType::Pinhole, p);
-  calib.resolution = {Eigen::Vector2i(1242, 375), Eigen::Vector2i(1242, 375)};
-  return calib;
-}
+using vkvio::test::euroc_ds_calibration;
+using vkvio::test::kitti_calibration;
 
 /// Frames [0, max_frames) of a two-camera folder pair, as FrameSets.
 inline std::vector<FrameSet> load_stereo(const std::filesystem::path& cam0_dir, const std::filesystem::path& cam1_dir,
