@@ -21,7 +21,9 @@
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
+#include "vkvio/odometry/frame_records.hpp"
 #include "vkvio/odometry/odometry.hpp"
+#include "vkvio/odometry/playback.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -54,22 +56,6 @@ std::string cpu_model() {
   return "CPU";
 }
 
-eval::FrameRecord to_record(const odometry::FrameResult& r) {
-  eval::FrameRecord f;
-  f.t_ns = r.t_ns;
-  f.pyramid_ms = r.frontend_times.pyramid_ms;
-  f.tracking_ms = r.frontend_times.tracking_ms;
-  f.detection_ms = r.frontend_times.detection_ms;
-  f.matching_ms = r.frontend_times.matching_ms;
-  f.frontend_ms = r.frontend_times.total_ms;
-  f.backend_ms = r.backend_ms;
-  f.e2e_ms = r.end_to_end_ms;
-  f.tracked_points = r.tracked_points.empty() ? 0 : static_cast<int64_t>(r.tracked_points.front());
-  f.landmarks = r.num_landmarks;
-  f.keyframe = r.is_keyframe;
-  return f;
-}
-
 /// One dataset through the whole pipeline, frames decoded ahead on a background thread.
 eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& dataset, const camera::Calibration& calib,
                           const std::string& dataset_name, const BenchCase& c, const std::filesystem::path& run_dir) {
@@ -85,9 +71,11 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   const std::string device = c.frontend == "cpu" ? cpu_model() : fe->name();
   odometry::OdometryConfig odometry_config = odometry::OdometryConfig::from(fe_config, be_config);
   // Synchronous by default: the paper's Table III has E2E = FE + BE and FPS = 1000 / E2E, i.e.
-  // per-frame processing time. Threaded, with frames pushed as fast as they decode, E2E is the
-  // latency including the wait in the full queues, a different quantity.
+  // per-frame processing time. Threaded, E2E is the latency from entering the pipeline with at
+  // most 2 frames in it (odometry/playback.hpp), a different quantity.
   odometry_config.synchronous = !args.threaded;
+  const odometry::PlaybackOptions playback;  // as fast as possible; threaded: 2 frames in flight
+  odometry::configure_for_playback(odometry_config, playback);
   odometry::Odometry pipeline(odometry_config, std::move(fe), calib);
 
   io::FrameStreamOptions stream_options;
@@ -113,8 +101,9 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   if (pushed >= 200) fmt::print(stderr, "\n");
 
   eval::RunData data;
-  for (const auto& r : pipeline.take_results()) {
-    data.frames.push_back(to_record(r));
+  results = pipeline.take_results();
+  data.frames = odometry::timed_records(results);
+  for (const auto& r : results) {
     if (r.pose) data.trajectory.push_back({r.t_ns, r.pose->T_world_imu});
   }
   for (const auto& g : dataset.ground_truth()) data.ground_truth.push_back({g.t_ns, g.T_world_imu});
@@ -125,7 +114,8 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   data.summary.device = device;
   for (const auto& res : dataset.info().resolution) data.summary.pixels_per_frame += int64_t{res.x()} * res.y();
   data.summary.extra = {{"dataset_path", dataset.info().root.string()}, {"config", args.config},
-                        {"threaded", args.threaded}};
+                        {"threaded", args.threaded},
+                        {"timing_definition", odometry::timing_definition(odometry_config, playback)}};
   return eval::write_run_directory(run_dir, data);
 }
 
@@ -185,7 +175,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")->delimiter(',')->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
   cmd->add_flag("--threaded", args->threaded,
-                "frontend and backend on their own threads (E2E then includes queueing); default: one after the other per frame");
+                "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the other frame); default: one after the other per frame");
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();
   cmd->callback([args] { run_bench(*args); });
 }

@@ -28,7 +28,10 @@
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/io/trajectory_io.hpp"
+#include "vkvio/odometry/frame_records.hpp"
 #include "vkvio/odometry/odometry.hpp"
+#include "vkvio/odometry/playback.hpp"
+#include "vkvio/odometry/run_progress.hpp"
 // The Vulkan frontend arrives separately from the rest; without it `--frontend vulkan` says so.
 #if VKVIO_WITH_VULKAN && __has_include("vkvio/frontend/vulkan/vulkan_frontend.hpp")
 #include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
@@ -53,6 +56,7 @@ struct RunArgs {
   std::size_t max_frames = std::numeric_limits<std::size_t>::max();
   std::string out;
   int threads = 0;
+  odometry::PlaybackOptions playback;
 };
 
 /// "V1_01_easy/mav0" → "V1_01_easy"; otherwise the folder's own name.
@@ -75,36 +79,6 @@ std::string cpu_model() {
   return "unknown CPU";
 }
 
-/// Writes one progress line in place on a terminal; nothing elsewhere (logs stay clean).
-class Progress {
- public:
-  explicit Progress(std::size_t total) : total_(total), enabled_(isatty(STDERR_FILENO) != 0) {}
-  void update(std::size_t done, double fps, double fe_ms, double be_ms, int landmarks) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (done != total_ && now - last_ < std::chrono::milliseconds(200)) return;
-    last_ = now;
-    fmt::print(stderr, "\r\033[K[{}/{}] {:.1f} FPS  FE {:.2f} ms  BE {:.2f} ms  {} landmarks", done, total_, fps, fe_ms,
-               be_ms, landmarks);
-    shown_ = true;
-  }
-  /// Clears the line before other output.
-  void clear() {
-    if (enabled_ && shown_) fmt::print(stderr, "\r\033[K");
-    shown_ = false;
-  }
-  void done() {
-    if (enabled_ && shown_) fmt::print(stderr, "\n");
-    shown_ = false;
-  }
-
- private:
-  std::size_t total_;
-  bool enabled_;
-  bool shown_ = false;
-  std::chrono::steady_clock::time_point last_{};
-};
-
 std::unique_ptr<frontend::Frontend> make_run_frontend(const RunArgs& args, const frontend::FrontendConfig& config,
                                                       const camera::Calibration& calib, std::string& device_out) {
   if (args.frontend == "vulkan") {
@@ -121,24 +95,6 @@ std::unique_ptr<frontend::Frontend> make_run_frontend(const RunArgs& args, const
   if (!args.device.empty()) throw make_error("--device {}: only the vulkan frontend runs on a device", args.device);
   device_out = cpu_model();
   return frontend::make_frontend(args.frontend, config, calib);
-}
-
-eval::FrameRecord to_record(const odometry::FrameResult& r) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  eval::FrameRecord rec;
-  rec.t_ns = r.t_ns;
-  rec.pyramid_ms = r.frontend_times.pyramid_ms;
-  rec.tracking_ms = r.frontend_times.tracking_ms;
-  rec.detection_ms = r.frontend_times.detection_ms;
-  rec.matching_ms = r.frontend_times.matching_ms;
-  rec.frontend_ms = r.frontend_times.total_ms;
-  const bool backend_ran = r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::BackendFailed;
-  rec.backend_ms = backend_ran ? r.backend_ms : kNaN;
-  rec.e2e_ms = r.end_to_end_ms;
-  rec.tracked_points = r.tracked_points.empty() ? 0 : static_cast<int64_t>(r.tracked_points[0]);
-  rec.landmarks = r.num_landmarks;
-  rec.keyframe = r.is_keyframe;
-  return rec;
 }
 
 void run(const RunArgs& args) {
@@ -174,11 +130,13 @@ void run(const RunArgs& args) {
   auto fe = make_run_frontend(args, fe_config, calib, device);
   const std::string frontend_name = fe->name();
 
-  Progress progress(std::min(args.max_frames, info.num_frames));
+  odometry::RunProgress progress(std::min(args.max_frames, info.num_frames), stderr, isatty(STDERR_FILENO) != 0);
   std::mutex print_mutex;  // warnings come from the pipeline threads too
   std::size_t num_warnings = 0;
   odometry::OdometryConfig od_config = odometry::OdometryConfig::from(fe_config, be_config);
   od_config.synchronous = args.sync;
+  od_config.imu_source = info.imu_path.string();
+  odometry::configure_for_playback(od_config, args.playback);
   od_config.on_warning = [&](const std::string& line) {
     std::lock_guard lock(print_mutex);
     progress.clear();
@@ -205,45 +163,35 @@ void run(const RunArgs& args) {
   const auto collect = [&] {
     for (auto& r : odo.take_results()) results.push_back(std::move(r));
   };
+  odometry::PlaybackClock clock(args.playback.realtime_speed);
   const auto started = std::chrono::steady_clock::now();
-  double fe_sum = 0, be_sum = 0;
-  std::size_t be_count = 0;
   while (auto frames = stream.next()) {
+    const auto available_at = clock.wait_until_due(frames->t_ns);
     // IMU up to and including the first sample at or after the frame (Basalt's selection needs it).
     while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t_ns < frames->t_ns)) {
       odo.push_imu(imu[next_imu++]);
     }
-    odo.push_frame_set(std::move(*frames));
+    odo.push_frame_set(std::move(*frames), available_at);
     const std::size_t before = results.size();
     collect();
-    for (std::size_t i = before; i < results.size(); ++i) {
-      fe_sum += results[i].frontend_times.total_ms;
-      if (results[i].status == odometry::FrameStatus::Processed) {
-        be_sum += results[i].backend_ms;
-        ++be_count;
-      }
-    }
-    if (!results.empty()) {
-      std::lock_guard lock(print_mutex);
-      const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      progress.update(results.size(), results.size() / std::max(elapsed_s, 1e-9), fe_sum / results.size(),
-                      be_count > 0 ? be_sum / be_count : 0.0, results.back().num_landmarks);
-    }
+    std::lock_guard lock(print_mutex);
+    for (std::size_t i = before; i < results.size(); ++i) progress.record(results[i]);
+    progress.show();
   }
   odo.finish();
+  const std::size_t before_finish = results.size();
   collect();
+  for (std::size_t i = before_finish; i < results.size(); ++i) progress.record(results[i]);
+  progress.show();
   const double wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   progress.done();
 
   std::vector<io::StampedPose> poses;
-  std::vector<eval::FrameRecord> records;
+  const std::vector<eval::FrameRecord> records = odometry::timed_records(results);
   nlohmann::json status_counts = nlohmann::json::object();
   for (const auto& r : results) {
     status_counts[odometry::frame_status_name(r.status)] = status_counts.value(odometry::frame_status_name(r.status), 0) + 1;
     if (r.pose) poses.push_back({r.t_ns, r.pose->T_world_imu});
-    const bool tracked = r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::FrontendOnly ||
-                         r.status == odometry::FrameStatus::BackendFailed;
-    if (tracked) records.push_back(to_record(r));
   }
   io::write_trajectory(out / "trajectory.txt", poses, io::TrajectoryFormat::Tum);
   io::write_trajectory(out / "trajectory.csv", poses, io::TrajectoryFormat::Euroc);
@@ -280,12 +228,13 @@ void run(const RunArgs& args) {
                    {"poses", poses.size()},
                    {"frame_status", status_counts},
                    {"imu_samples_rejected", odo.num_rejected_imu_samples()},
-                   {"warnings", num_warnings}};
+                   {"warnings", num_warnings},
+                   {"timing_definition", odometry::timing_definition(od_config, args.playback)},
+                   {"frames_released_late", clock.late_frames()}};
   eval::write_run_summary(out / "summary.json", summary);
 
-  fmt::print("{}: {} frames, {} poses, {:.1f} FPS, FE {:.2f} ms, BE {:.2f} ms, E2E {:.2f} ms (means)\n", summary.dataset,
-             results.size(), poses.size(), summary.timing.fps, summary.timing.frontend_ms.mean,
-             summary.timing.backend_ms.mean, summary.timing.e2e_ms.mean);
+  fmt::print("{}", odometry::format_timing_summary(summary.dataset, results.size(), poses.size(), summary.timing,
+                                                  od_config, args.playback));
   if (summary.ate_rmse_m) {
     fmt::print("ATE {:.4f} m (SE(3)-aligned RMSE){}\n", *summary.ate_rmse_m,
                summary.rte_rmse_m ? fmt::format(", RTE {:.4f} m (delta 6 frames)", *summary.rte_rmse_m) : "");
@@ -307,6 +256,9 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
   cmd->add_flag("--sync", args->sync, "frontend and backend on one thread: the same output bit for bit on every run");
   cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
+  cmd->add_option("--realtime", args->playback.realtime_speed,
+                  "release frames at their timestamps, SPEED times the recorded rate (E2E = live latency); 0 = as fast as possible")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "frontend threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--out", args->out, "run directory to write (trajectory.txt/.csv, frames.csv, summary.json)")->required();
   cmd->callback([args] { run(*args); });

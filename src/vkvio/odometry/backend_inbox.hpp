@@ -7,6 +7,7 @@
 
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <mutex>
 #include <optional>
@@ -17,11 +18,16 @@
 
 namespace vkvio::odometry {
 
+/// The frontend is about to track the frame at `t_ns` and has no IMU-predicted keypoints for it.
+struct PredictionRequest {
+  int64_t t_ns = 0;
+};
+
 /// `Frame` is what the frontend hands over per frame (observations plus bookkeeping).
 template <typename Frame>
 class BackendInbox {
  public:
-  using Item = std::variant<ImuSample, Frame>;
+  using Item = std::variant<ImuSample, PredictionRequest, Frame>;
 
   BackendInbox(std::size_t imu_capacity, std::size_t observation_capacity)
       : imu_capacity_(imu_capacity), observation_capacity_(observation_capacity) {
@@ -49,15 +55,37 @@ class BackendInbox {
     return true;
   }
 
-  /// The next input: IMU before observations; observations only if `accept_observations`.
-  /// Nothing when the inbox is closed and holds nothing that may be returned.
+  /// Posts a prediction request only if the backend is waiting for input right now, so that the
+  /// answer comes at once (it takes the IMU queued before it first); true when posted. A busy
+  /// backend is not asked: the frontend would wait for a whole frame of it.
+  bool request_prediction_if_idle(int64_t t_ns) {
+    std::lock_guard lock(mutex_);
+    if (closed_ || waiting_ == 0) return false;
+    request_ = PredictionRequest{t_ns};
+    ready_.notify_all();
+    return true;
+  }
+
+  /// The next input: IMU, then a prediction request, then observations (only if
+  /// `accept_observations`). Nothing when the inbox is closed and holds nothing that may be returned.
   std::optional<Item> pop(bool accept_observations) {
     std::unique_lock lock(mutex_);
-    ready_.wait(lock, [&] { return closed_ || !imu_.empty() || (accept_observations && !observations_.empty()); });
+    const auto has_input = [&] {
+      return !imu_.empty() || request_.has_value() || (accept_observations && !observations_.empty());
+    };
+    if (!has_input() && !closed_) {
+      ++waiting_;
+      ready_.wait(lock, [&] { return closed_ || has_input(); });
+      --waiting_;
+    }
     std::optional<Item> item;
     if (!imu_.empty()) {
       item.emplace(imu_.front());
       imu_.pop_front();
+    } else if (request_) {
+      item.emplace(*request_);
+      request_.reset();
+      return item;
     } else if (accept_observations && !observations_.empty()) {
       item.emplace(std::move(observations_.front()));
       observations_.pop_front();
@@ -104,6 +132,8 @@ class BackendInbox {
   std::condition_variable space_;
   std::deque<ImuSample> imu_;
   std::deque<Frame> observations_;
+  std::optional<PredictionRequest> request_;
+  int waiting_ = 0;  ///< consumers blocked in pop() for lack of input
   bool closed_ = false;
 };
 

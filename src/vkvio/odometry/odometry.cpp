@@ -17,6 +17,9 @@ double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
+/// " in <file>" when the IMU source is known.
+std::string source_suffix(const std::string& source) { return source.empty() ? std::string() : " in " + source; }
+
 bool has_any(const KeypointsPerCamera& keypoints) {
   for (const auto& cam : keypoints) {
     if (!cam.empty()) return true;
@@ -103,6 +106,19 @@ void Odometry::fail_thread(std::exception_ptr error) {
   }
   if (frame_queue_) frame_queue_->close();
   if (inbox_) inbox_->close();
+  {
+    std::lock_guard lock(flight_mutex_);
+    threads_failed_ = true;
+  }
+  flight_cv_.notify_all();
+}
+
+bool Odometry::wait_for_room_in_flight() {
+  std::unique_lock lock(flight_mutex_);
+  flight_cv_.wait(lock, [&] { return threads_failed_ || frames_in_flight_ < config_.max_frames_in_flight; });
+  if (threads_failed_) return false;
+  ++frames_in_flight_;
+  return true;
 }
 
 void Odometry::push_imu(const ImuSample& sample) {
@@ -111,21 +127,22 @@ void Odometry::push_imu(const ImuSample& sample) {
   const std::size_t index = imu_count_++;
   if (!sample.gyro_rad_s.allFinite() || !sample.accel_m_s2.allFinite()) {
     ++rejected_imu_;
-    warn(fmt::format("IMU sample #{} (t_ns {}) is not finite (gyro {} {} {}, accel {} {} {}): rejected", index,
-                     sample.t_ns, sample.gyro_rad_s.x(), sample.gyro_rad_s.y(), sample.gyro_rad_s.z(),
+    warn(fmt::format("IMU sample #{}{} (t_ns {}) is not finite (gyro {} {} {}, accel {} {} {}): rejected", index,
+                     source_suffix(config_.imu_source), sample.t_ns, sample.gyro_rad_s.x(), sample.gyro_rad_s.y(), sample.gyro_rad_s.z(),
                      sample.accel_m_s2.x(), sample.accel_m_s2.y(), sample.accel_m_s2.z()));
     return;
   }
   if (last_pushed_imu_t_ns_ != INT64_MIN && sample.t_ns <= last_pushed_imu_t_ns_) {
     ++rejected_imu_;
-    warn(fmt::format("IMU sample #{} (t_ns {}) is not after the previous sample (t_ns {}): rejected", index,
-                     sample.t_ns, last_pushed_imu_t_ns_));
+    warn(fmt::format("IMU sample #{}{} (t_ns {}) is not after the previous sample (t_ns {}): rejected", index,
+                     source_suffix(config_.imu_source), sample.t_ns, last_pushed_imu_t_ns_));
     return;
   }
   if (last_pushed_imu_t_ns_ != INT64_MIN && sample.t_ns - last_pushed_imu_t_ns_ > config_.imu_gap_warning_ns) {
-    warn(fmt::format("IMU gap of {:.3f} s before sample #{} (t_ns {} -> {}): integrated with that sample's values, "
+    warn(fmt::format("IMU gap of {:.3f} s{}: no samples from t_ns {} to {} (before sample #{}): integrated across it, "
                      "no IMU-predicted keypoints across it",
-                     ns_to_s(sample.t_ns - last_pushed_imu_t_ns_), index, last_pushed_imu_t_ns_, sample.t_ns));
+                     ns_to_s(sample.t_ns - last_pushed_imu_t_ns_), source_suffix(config_.imu_source),
+                     last_pushed_imu_t_ns_, sample.t_ns, index));
     std::lock_guard lock(prediction_mutex_);
     imu_gaps_ns_.emplace_back(last_pushed_imu_t_ns_, sample.t_ns);
     if (imu_gaps_ns_.size() > 16) imu_gaps_ns_.pop_front();
@@ -138,11 +155,22 @@ void Odometry::push_imu(const ImuSample& sample) {
   }
 }
 
-void Odometry::push_frame_set(FrameSet frames) {
+void Odometry::push_frame_set(FrameSet frames) { push_frame_set(std::move(frames), std::nullopt); }
+
+void Odometry::push_frame_set(FrameSet frames, std::chrono::steady_clock::time_point available_at) {
+  push_frame_set(std::move(frames), std::optional(available_at));
+}
+
+void Odometry::push_frame_set(FrameSet frames, std::optional<std::chrono::steady_clock::time_point> available_at) {
   VKVIO_ENSURE(!finished_, "push_frame_set after finish{}", "");
   start();
+  const bool limited = !config_.synchronous && config_.max_frames_in_flight > 0;
+  if (limited && !wait_for_room_in_flight()) {
+    finish();  // a thread failed: rethrows its error
+    return;
+  }
   Work work;
-  work.pushed_at = std::chrono::steady_clock::now();
+  work.pushed_at = available_at.value_or(std::chrono::steady_clock::now());
   work.result.frame_index = frames.frame_index;
   work.result.t_ns = frames.t_ns;
   if (last_pushed_frame_t_ns_ != INT64_MIN && frames.t_ns <= last_pushed_frame_t_ns_) {
@@ -289,27 +317,64 @@ void Odometry::publish_prediction(const FrameObservations& latest) {
   prediction_ = std::move(keypoints);
 }
 
+void Odometry::answer_prediction_request(int64_t t_ns) {
+  KeypointsPerCamera keypoints;
+  const auto& latest = last_backend_observations_;
+  if (latest && latest->t_ns < t_ns && !gap_between(latest->t_ns, t_ns)) {
+    keypoints = estimator_->predict_keypoints(*latest, t_ns);
+  }
+  {
+    std::lock_guard lock(prediction_mutex_);
+    prediction_answered_t_ns_ = t_ns;
+    if (has_any(keypoints)) {
+      prediction_target_t_ns_ = t_ns;
+      prediction_ = std::move(keypoints);
+    }
+  }
+  prediction_cv_.notify_all();
+}
+
+std::optional<KeypointsPerCamera> Odometry::take_prediction(int64_t t_ns, bool wanted) {
+  std::unique_lock lock(prediction_mutex_);
+  if (!queued_frame_times_ns_.empty()) queued_frame_times_ns_.pop_front();
+  if (!config_.predict_keypoints || !wanted) return std::nullopt;
+  if (prediction_target_t_ns_ != t_ns) {
+    lock.unlock();
+    if (!inbox_->request_prediction_if_idle(t_ns)) return std::nullopt;
+    lock.lock();
+    // The idle backend answers within a prediction's time (well under a millisecond); the limit
+    // only guards against a backend that took a frame just before the request.
+    prediction_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return prediction_answered_t_ns_ >= t_ns; });
+    if (prediction_target_t_ns_ != t_ns) return std::nullopt;
+  }
+  prediction_target_t_ns_ = -1;
+  KeypointsPerCamera keypoints = std::move(prediction_);
+  prediction_ = {};
+  if (!has_any(keypoints)) return std::nullopt;
+  return keypoints;
+}
+
 void Odometry::publish(Work&& work) {
   work.result.end_to_end_ms = ms_since(work.pushed_at);
-  std::lock_guard lock(results_mutex_);
-  results_.push_back(std::move(work.result));
+  {
+    std::lock_guard lock(results_mutex_);
+    results_.push_back(std::move(work.result));
+  }
+  if (!config_.synchronous && config_.max_frames_in_flight > 0) {
+    {
+      std::lock_guard lock(flight_mutex_);
+      --frames_in_flight_;
+    }
+    flight_cv_.notify_all();
+  }
 }
 
 void Odometry::frontend_loop() {
   try {
     while (auto work = frame_queue_->pop()) {
-      KeypointsPerCamera prediction;
-      bool have_prediction = false;
-      {
-        std::lock_guard lock(prediction_mutex_);
-        if (!queued_frame_times_ns_.empty()) queued_frame_times_ns_.pop_front();
-        if (config_.predict_keypoints && prediction_target_t_ns_ == work->result.t_ns) {
-          prediction = std::move(prediction_);
-          prediction_target_t_ns_ = -1;
-          have_prediction = has_any(prediction);
-        }
-      }
-      run_frontend(*work, have_prediction ? &prediction : nullptr);
+      const std::optional<KeypointsPerCamera> prediction =
+          take_prediction(work->result.t_ns, work->result.status == FrameStatus::Processed);
+      run_frontend(*work, prediction ? &*prediction : nullptr);
       if (!inbox_->push_frame(std::move(*work))) break;
     }
   } catch (...) {
@@ -330,6 +395,8 @@ void Odometry::backend_loop() {
       }
       if (auto* sample = std::get_if<ImuSample>(&*item)) {
         feed_estimator(*sample);
+      } else if (auto* request = std::get_if<PredictionRequest>(&*item)) {
+        answer_prediction_request(request->t_ns);
       } else {
         pending.emplace(std::move(std::get<Work>(*item)));
         if (config_.backend.enforce_realtime) {

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <deque>
 #include <exception>
 #include <cstddef>
@@ -41,8 +42,16 @@ struct OdometryConfig {
   std::size_t frame_queue_capacity = 10;        ///< frames waiting for the frontend
   std::size_t observation_queue_capacity = 10;  ///< frontend results waiting for the backend
   std::size_t imu_queue_capacity = 300;         ///< IMU samples waiting for the backend
+  /// Threaded: push_frame_set() first waits until fewer than this many frames are between push
+  /// and result; 0 = no limit but the queue capacities. A producer faster than the pipeline (a
+  /// recording played as fast as possible) otherwise fills every queue, and E2E then measures how
+  /// long frames sat in them (≈ 20 frame times with the capacities above). 2 keeps the frontend
+  /// and the backend busy at once with nothing queued in front of either.
+  std::size_t max_frames_in_flight = 0;
   /// IMU samples further apart than this are reported (the gap is still integrated, as Basalt).
   int64_t imu_gap_warning_ns = 100'000'000;
+  /// Where the IMU samples come from (e.g. the dataset's imu0/data.csv), named in IMU warnings.
+  std::string imu_source;
   /// Hands the backend's average landmark depth (VioEstimator::average_depth_m(), spec E.1 item 3)
   /// to the frontend before each frame: the depth of reprojection matching guesses and of the
   /// non-overlap masks. The Frontend interface has no such call, so the caller supplies it (e.g. a
@@ -78,7 +87,10 @@ struct FrameResult {
   std::optional<backend::PoseEstimate> pose;
   FrontendStageTimes frontend_times;
   double backend_ms = 0;
-  double end_to_end_ms = 0;         ///< push_frame_set() entry to the result being ready
+  /// From the frame being available (push_frame_set()'s `available_at`, else the moment the frame
+  /// entered the pipeline, after any max_frames_in_flight wait) to the result being ready; NaN-free,
+  /// also for frames that only the frontend saw.
+  double end_to_end_ms = 0;
   std::vector<std::size_t> tracked_points;  ///< per camera
   int num_landmarks = 0;
   bool is_keyframe = false;
@@ -122,6 +134,9 @@ class Odometry {
   /// A frame. Waits while the frontend queue is full (threaded) or processes it (synchronous).
   /// A frame with a missing (empty) image or not after the previous frame is dropped with a warning.
   void push_frame_set(FrameSet frames);
+  /// As above, with the time the frame became available (a live camera's delivery, a paced
+  /// playback's release time): E2E counts from there, including any wait to enter the pipeline.
+  void push_frame_set(FrameSet frames, std::chrono::steady_clock::time_point available_at);
   /// No more input: processes what is queued and joins the threads. Idempotent. Rethrows an
   /// error that stopped a thread (e.g. the frontend rejecting an image size).
   void finish();
@@ -145,8 +160,18 @@ class Odometry {
   void feed_estimator(const ImuSample& sample);
   /// Threaded: prediction for the next frame the frontend will start.
   void publish_prediction(const FrameObservations& latest);
+  /// Threaded, backend thread: answers the frontend's request for the frame at `t_ns` (an empty
+  /// prediction when there is none to make).
+  void answer_prediction_request(int64_t t_ns);
+  /// Threaded, frontend thread: the prediction the backend published for `t_ns`, asking an idle
+  /// backend for one when none is there (realtime playback: nothing is queued ahead to predict for).
+  /// Also takes the frame off the queued times; `wanted` false: only that (a dropped frame).
+  std::optional<KeypointsPerCamera> take_prediction(int64_t t_ns, bool wanted);
   void publish(Work&& work);
   void fail_thread(std::exception_ptr error);
+  void push_frame_set(FrameSet frames, std::optional<std::chrono::steady_clock::time_point> available_at);
+  /// Threaded with max_frames_in_flight: waits for room; false when a thread failed.
+  bool wait_for_room_in_flight();
 
   OdometryConfig config_;
   std::unique_ptr<frontend::Frontend> frontend_;
@@ -175,6 +200,10 @@ class Odometry {
   std::thread frontend_thread_;
   std::thread backend_thread_;
   bool started_ = false;
+  std::mutex flight_mutex_;
+  std::condition_variable flight_cv_;
+  std::size_t frames_in_flight_ = 0;  ///< pushed (threaded), result not published yet
+  bool threads_failed_ = false;       ///< under flight_mutex_: wakes a producer waiting for room
   bool finished_ = false;
   std::mutex error_mutex_;
   std::exception_ptr thread_error_;
@@ -183,6 +212,8 @@ class Odometry {
   std::mutex prediction_mutex_;
   int64_t prediction_target_t_ns_ = -1;
   KeypointsPerCamera prediction_;
+  std::condition_variable prediction_cv_;
+  int64_t prediction_answered_t_ns_ = -1;  ///< newest request the backend answered
   std::deque<int64_t> queued_frame_times_ns_;
   std::atomic<double> depth_guess_m_{0.0};  ///< 0 = none yet
   /// IMU gaps seen (last sample before, first after), newest last: no predictions across them.

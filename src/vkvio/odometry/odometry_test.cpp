@@ -13,6 +13,8 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/core.h>
+
 #include "vkvio/core/error.hpp"
 
 namespace vkvio::odometry {
@@ -287,6 +289,7 @@ TEST(Odometry, NonFiniteAndOutOfOrderImuSamplesAreRejectedWithTheirIndexAndTime)
 
 TEST(Odometry, AnImuGapIsReportedAndBridged) {
   Harness h(true);
+  h.config.imu_source = "seq/mav0/imu0/data.csv";
   auto odo = h.make();
   // No IMU for 1 s between frames 5 and 25.
   std::vector<ImuSample> imu;
@@ -294,7 +297,10 @@ TEST(Odometry, AnImuGapIsReportedAndBridged) {
     if (s.t_ns <= make_frames(5).t_ns || s.t_ns >= make_frames(5).t_ns + 1'000'000'000) imu.push_back(s);
   }
   const auto results = play(*odo, 40, imu);
-  EXPECT_TRUE(h.warned("IMU gap of 1.000 s"));
+  const int64_t last_before = make_frames(5).t_ns;
+  EXPECT_TRUE(h.warned(fmt::format("IMU gap of 1.000 s in seq/mav0/imu0/data.csv: no samples from t_ns {} to {}",
+                                   last_before, last_before + 1'000'000'000)));
+  EXPECT_EQ(h.warnings->size(), 1u);
   ASSERT_EQ(results.size(), 40u);
   for (std::size_t i = 1; i < results.size(); ++i) {
     EXPECT_TRUE(results[i].pose.has_value()) << i;
@@ -393,6 +399,76 @@ TEST(Odometry, EnforceRealtimeDropsFramesTheBackendCannotKeepUpWith) {
   }
   EXPECT_GT(dropped, 10);
   EXPECT_EQ(results.back().status, FrameStatus::Processed);  // the newest frame is never dropped
+}
+
+TEST(Odometry, TheInFlightLimitKeepsTheProducerFromFillingTheQueues) {
+  for (const std::size_t limit : {std::size_t{0}, std::size_t{2}}) {
+    Harness h(false);
+    h.config.max_frames_in_flight = limit;
+    h.be->sleep_ms = 3;  // a backend slower than the producer: without a limit the queues fill
+    auto odo = h.make();
+    const auto imu = regular_imu(kStart, kEnd);
+    std::size_t next_imu = 0, published = 0, most_in_flight = 0;
+    for (std::size_t i = 0; i < 30; ++i) {
+      FrameSet frames = make_frames(i);
+      while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t_ns < frames.t_ns)) {
+        odo->push_imu(imu[next_imu++]);
+      }
+      odo->push_frame_set(std::move(frames));
+      published += odo->take_results().size();
+      most_in_flight = std::max(most_in_flight, i + 1 - published);
+    }
+    odo->finish();
+    EXPECT_EQ(published + odo->take_results().size(), 30u);
+    if (limit > 0) {
+      EXPECT_LE(most_in_flight, limit);
+    } else {
+      EXPECT_GT(most_in_flight, 10u);  // what the limit is for: frames waiting in the queues
+    }
+  }
+}
+
+TEST(Odometry, EndToEndCountsFromWhenTheFrameBecameAvailable) {
+  for (const bool sync : {true, false}) {
+    Harness h(sync);
+    auto odo = h.make();
+    const auto imu = regular_imu(kStart, kEnd);
+    for (const auto& s : imu) {
+      if (s.t_ns <= make_frames(1).t_ns + kImuPeriodNs) odo->push_imu(s);
+    }
+    odo->push_frame_set(make_frames(0), std::chrono::steady_clock::now() - std::chrono::milliseconds(200));
+    odo->push_frame_set(make_frames(1));
+    odo->finish();
+    const auto results = odo->take_results();
+    ASSERT_EQ(results.size(), 2u);
+    EXPECT_GE(results[0].end_to_end_ms, 200.0);  // released 200 ms ago (a late live frame)
+    EXPECT_LT(results[1].end_to_end_ms, 200.0);
+  }
+}
+
+TEST(Odometry, PacedThreadedPlaybackStillGetsPredictions) {
+  // Frames released at their time (realtime playback): nothing is queued when the backend
+  // finishes, so the frontend asks the idle backend for each frame's prediction.
+  Harness h(false);
+  auto odo = h.make();
+  const auto imu = regular_imu(kStart, kEnd);
+  std::size_t next_imu = 0;
+  for (std::size_t i = 0; i < 15; ++i) {
+    FrameSet frames = make_frames(i);
+    while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t_ns < frames.t_ns)) {
+      odo->push_imu(imu[next_imu++]);
+    }
+    odo->push_frame_set(std::move(frames));
+    std::this_thread::sleep_for(std::chrono::milliseconds(15));
+  }
+  odo->finish();
+  const auto results = odo->take_results();
+  ASSERT_EQ(results.size(), 15u);
+  int used = 0;
+  for (const auto& r : results) used += r.used_prediction ? 1 : 0;
+  // Frame 0 has nothing to predict from; a loaded machine may delay the odd frame past the
+  // backend. Without the request there are none at all.
+  EXPECT_GE(used, 10);
 }
 
 }  // namespace
