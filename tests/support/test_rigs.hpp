@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Real rigs typed in for tests, so frontend tests do not depend on the calibration reader.
+// Real rigs typed in for tests and benchmarks, so they do not depend on the calibration reader,
+// and a synthetic pinhole rig.
 #pragma once
 
 #include <Eigen/Core>
@@ -39,6 +40,19 @@ inline camera::Calibration kitti_calibration() {
   calib.cameras.emplace_back(camera::CameraType::Pinhole, p);
   calib.cameras.emplace_back(camera::CameraType::Pinhole, p);
   calib.resolution = {Eigen::Vector2i(1242, 375), Eigen::Vector2i(1242, 375)};
+  return calib;
+}
+
+/// A pinhole rig of `num_cameras` identical cameras side by side (baseline 0.1 m along x).
+inline camera::Calibration pinhole_rig(int num_cameras, int width, int height) {
+  camera::Calibration calib;
+  Eigen::VectorXd p(4);
+  p << 0.8 * width, 0.8 * width, 0.5 * width, 0.5 * height;
+  for (int c = 0; c < num_cameras; ++c) {
+    calib.T_imu_cam.emplace_back(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.1 * c, 0, 0));
+    calib.cameras.emplace_back(camera::CameraType::Pinhole, p);
+    calib.resolution.emplace_back(width, height);
+  }
   return calib;
 }
 

@@ -91,23 +91,24 @@ void Buffer::release() noexcept {
   mapped_ = {};
 }
 
-void Buffer::invalidate() const {
-  if (coherent_ || mapped_.empty()) return;
+VkMappedMemoryRange Buffer::whole_range() const {
   VkMappedMemoryRange range{};
   range.sType = VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE;
   range.memory = memory_;
   range.offset = 0;
   range.size = VK_WHOLE_SIZE;
+  return range;
+}
+
+void Buffer::invalidate() const {
+  if (coherent_ || mapped_.empty()) return;
+  const VkMappedMemoryRange range = whole_range();
   VKVIO_VK_CHECK(vkInvalidateMappedMemoryRanges(device_, 1, &range));
 }
 
 void Buffer::flush() const {
   if (coherent_ || mapped_.empty()) return;
-  VkMappedMemoryRange range{};
-  range.sType = VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE;
-  range.memory = memory_;
-  range.offset = 0;
-  range.size = VK_WHOLE_SIZE;
+  const VkMappedMemoryRange range = whole_range();
   VKVIO_VK_CHECK(vkFlushMappedMemoryRanges(device_, 1, &range));
 }
 

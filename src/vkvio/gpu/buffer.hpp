@@ -52,6 +52,7 @@ class Buffer {
 
  private:
   void release() noexcept;
+  [[nodiscard]] VkMappedMemoryRange whole_range() const;
   VkDevice device_ = VK_NULL_HANDLE;
   VkBuffer buffer_ = VK_NULL_HANDLE;
   VkDeviceMemory memory_ = VK_NULL_HANDLE;

@@ -6,10 +6,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/cpu/grid_detector.hpp"
 #include "vkvio/frontend/cpu/patch_tracker.hpp"
+#include "vkvio/frontend/frame_start.hpp"
 
 namespace vkvio::frontend::cpu {
 namespace {
@@ -60,18 +62,12 @@ const std::vector<uint8_t>& CpuFrontend::nonoverlap_cells(std::size_t cam) {
 FrameObservations CpuFrontend::process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
   const auto frame_start = Clock::now();
   const std::size_t num_cams = rig_.num_cameras();
-  if (frames.num_cameras() != num_cams) {
-    throw make_error("frame {} (t_ns {}): {} images for a calibration of {} cameras", frames.frame_index, frames.t_ns,
-                     frames.num_cameras(), num_cams);
-  }
-  FrameObservations out;
-  out.t_ns = frames.t_ns;
-  out.frame_index = frames.frame_index;
-  out.cams.resize(num_cams);
+  FrameStart frame = start_frame(frames, num_cams);
+  FrameObservations out = std::move(frame.observations);
   times_ = {};
-  if (std::any_of(frames.images.begin(), frames.images.end(), [](const Image16& im) { return im.empty(); })) {
+  if (!frame.complete) {
     times_.total_ms = ms_since(frame_start);
-    return out;  // Basalt skips incomplete frames; tracking resumes from the last complete one
+    return out;
   }
   if (image_sizes_.empty()) {
     for (std::size_t cam = 0; cam < num_cams; ++cam) {

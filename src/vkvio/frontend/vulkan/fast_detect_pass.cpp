@@ -10,21 +10,6 @@ namespace vkvio::frontend::vulkan {
 
 static_assert(sizeof(DetectParams) == 56, "must match DetectParams in pass_params.h as seen by GLSL");
 
-DetectionGrid make_detection_grid(int width, int height, int cell_px) {
-  VKVIO_ENSURE(cell_px > 0, "cell size {} must be positive", cell_px);
-  DetectionGrid grid;
-  grid.cell_px = cell_px;
-  grid.cols = std::max(width, 0) / cell_px;
-  grid.rows = std::max(height, 0) / cell_px;
-  if (grid.cols == 0 || grid.rows == 0) {
-    grid.cols = grid.rows = 0;
-    return grid;
-  }
-  grid.x_start = (width % cell_px) / 2;
-  grid.y_start = (height % cell_px) / 2;
-  return grid;
-}
-
 namespace {
 
 // Strict 3×3 maxima are never 8-neighbours, so an n×n interior holds at most ⌈n/2⌉² of them.

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "vkvio/frontend/cell_grid.hpp"
 #include "vkvio/frontend/vulkan/shaders/include/pass_params.h"
 #include "vkvio/gpu/buffer.hpp"
 #include "vkvio/gpu/command_recorder.hpp"
@@ -11,17 +12,11 @@
 
 namespace vkvio::frontend::vulkan {
 
-/// Basalt's detection grid (spec A.9): ⌊w/C⌋ × ⌊h/C⌋ cells from ((w mod C)/2, (h mod C)/2),
-/// indexed column-major (cell = column · rows + row), the order new ids are given in.
-struct DetectionGrid {
-  int cell_px = 0;
-  int x_start = 0;
-  int y_start = 0;
-  int cols = 0;
-  int rows = 0;
-  [[nodiscard]] int num_cells() const { return cols * rows; }
-};
-DetectionGrid make_detection_grid(int width, int height, int cell_px);
+/// The detection grid is the frontends' shared one (cell_grid.hpp); these names stay for the tests.
+using DetectionGrid = CellGrid;
+inline DetectionGrid make_detection_grid(int width, int height, int cell_px) {
+  return make_cell_grid(width, height, cell_px);
+}
 
 /// One detection slot as the shader writes it: position packed x | y << 16, score 0 = empty.
 struct DetectionSlot {

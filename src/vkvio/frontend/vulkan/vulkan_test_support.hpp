@@ -74,19 +74,7 @@ inline Image16 kitti_frame(int camera, int index) { return io::read_png_as_u16(p
 
 using vkvio::test::euroc_ds_calibration;
 using vkvio::test::kitti_calibration;
-
-/// A pinhole rig of `num_cameras` identical cameras side by side (baseline 0.1 m along x).
-inline camera::Calibration pinhole_rig(int num_cameras, int width, int height) {
-  camera::Calibration calib;
-  Eigen::VectorXd p(4);
-  p << 0.8 * width, 0.8 * width, 0.5 * width, 0.5 * height;
-  for (int c = 0; c < num_cameras; ++c) {
-    calib.T_imu_cam.emplace_back(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.1 * c, 0, 0));
-    calib.cameras.emplace_back(camera::CameraType::Pinhole, p);
-    calib.resolution.emplace_back(width, height);
-  }
-  return calib;
-}
+using vkvio::test::pinhole_rig;
 
 /// Frames `indices` of the EuRoC or KITTI stereo pair as FrameSets.
 inline std::vector<FrameSet> real_stereo_frames(bool kitti, const std::vector<int>& indices) {
