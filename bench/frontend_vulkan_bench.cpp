@@ -24,6 +24,8 @@
 #include "vkvio/core/frame_set.hpp"
 #include "vkvio/frontend/cpu/cpu_frontend.hpp"
 #include "vkvio/io/png_io.hpp"
+// The typed-in EuRoC rig and the pinhole rig, shared with the tests.
+#include "../tests/support/test_rigs.hpp"
 
 #if VKVIO_WITH_VULKAN
 #include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
@@ -75,38 +77,6 @@ std::vector<fs::path> sorted_pngs(const fs::path& dir) {
   }
   std::sort(files.begin(), files.end());
   return files;
-}
-
-camera::Calibration pinhole_rig(int cameras, int width, int height) {
-  camera::Calibration calib;
-  Eigen::VectorXd p(4);
-  p << 0.8 * width, 0.8 * width, 0.5 * width, 0.5 * height;
-  for (int c = 0; c < cameras; ++c) {
-    calib.T_imu_cam.emplace_back(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.1 * c, 0, 0));
-    calib.cameras.emplace_back(camera::CameraType::Pinhole, p);
-    calib.resolution.emplace_back(width, height);
-  }
-  return calib;
-}
-
-// Basalt's EuRoC double-sphere rig (../shared/data/calib/basalt_euroc_ds_calib.json).
-camera::Calibration euroc_rig() {
-  camera::Calibration calib;
-  calib.T_imu_cam.emplace_back(Eigen::Quaterniond(0.7123125505904486, -0.007239825785317818, 0.007541278561558601,
-                                                  0.7017845426564943),
-                               Eigen::Vector3d(-0.016774788924641534, -0.068938940687127, 0.005139123188382424));
-  calib.T_imu_cam.emplace_back(Eigen::Quaterniond(0.7115930283929829, -0.0023360576185881625, 0.013000769689092388,
-                                                  0.7024677108343111),
-                               Eigen::Vector3d(-0.01507436282032619, 0.0412627204046637, 0.00316287258752953));
-  Eigen::VectorXd p0(6), p1(6);
-  p0 << 349.7560023050409, 348.72454229977037, 365.89440762590149, 249.32995565708704, -0.2409573942178872,
-      0.566996899163044;
-  p1 << 361.6713883800533, 360.5856493689301, 379.40818394080869, 255.9772968522045, -0.21300835384809328,
-      0.5767008625037023;
-  calib.cameras.emplace_back(camera::CameraType::DoubleSphere, p0);
-  calib.cameras.emplace_back(camera::CameraType::DoubleSphere, p1);
-  calib.resolution = {Eigen::Vector2i(752, 480), Eigen::Vector2i(752, 480)};
-  return calib;
 }
 
 /// A large mosaic of the real texture photos (each tile nearest-resized to 512 px high).
@@ -261,6 +231,10 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> only;
   bool skip_cpu = false;
+#if VKVIO_WITH_VULKAN
+  frontend::vulkan::VulkanTuning tuning;
+  bool no_spin_wait = false;
+#endif
   app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
   app.add_option("--warmup", warmup, "warm-up frames, not measured");
   app.add_option("--cpu-frames", cpu_frames, "frames per case for the CPU frontend (same warm-up)");
@@ -271,7 +245,15 @@ int main(int argc, char** argv) {
   app.add_option("--shared-dir", shared_dir, "folder holding data/ (EuRoC frames, textures)");
   app.add_option("--only", only, "run only these cases (names as printed)");
   app.add_flag("--skip-cpu", skip_cpu, "do not run the CPU frontend");
+#if VKVIO_WITH_VULKAN
+  // Each speed switch of the Vulkan frontend can be turned off, to measure what it contributes.
+  app.add_option("--spin-wait-ms", tuning.spin_wait_ms, "poll the frame's fence this long before blocking");
+  app.add_flag("--no-spin-wait", no_spin_wait, "block on the fence at once (= --spin-wait-ms 0)");
+#endif
   CLI11_PARSE(app, argc, argv);
+#if VKVIO_WITH_VULKAN
+  if (no_spin_wait) tuning.spin_wait_ms = 0;
+#endif
 
   const std::vector<Case> cases = {{"euroc_2x752x480", 2, 752, 480, true}, {"synthetic_2x512x512", 2, 512, 512, false},
                                    {"synthetic_2x640x480", 2, 640, 480, false}, {"synthetic_4x640x480", 4, 640, 480, false},
@@ -286,7 +268,7 @@ int main(int argc, char** argv) {
     for (const Case& c : cases) {
       if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;
       const std::vector<FrameSet> sequence = make_frames(c, shared_dir, std::max(frames, cpu_frames));
-      const camera::Calibration calib = c.real_euroc ? euroc_rig() : pinhole_rig(c.cameras, c.width, c.height);
+      const camera::Calibration calib = c.real_euroc ? vkvio::test::euroc_ds_calibration() : vkvio::test::pinhole_rig(c.cameras, c.width, c.height);
       frontend::FrontendConfig config;
       config.num_threads = cpu_threads;
       nlohmann::json jc = {{"cameras", c.cameras}, {"width", c.width}, {"height", c.height}, {"real", c.real_euroc}};
@@ -308,7 +290,7 @@ int main(int argc, char** argv) {
                                                     : frontend::VulkanVariant::Auto;
       gpu::ContextOptions options;
       options.device = device;
-      frontend::vulkan::VulkanFrontend vk(config, calib, options);
+      frontend::vulkan::VulkanFrontend vk(config, calib, options, tuning);
       if (!out.contains("device")) {
         const gpu::DeviceInfo& info = vk.device_info();
         out["device"] = {{"name", info.name}, {"driver", info.driver_name}, {"driver_version", info.driver_version_string()},

@@ -136,6 +136,17 @@ void CommandRecorder::submit() {
 
 void CommandRecorder::wait() {
   if (!in_flight_) return;
+  if (spin_limit_.count() > 0) {
+    const auto deadline = std::chrono::steady_clock::now() + spin_limit_;
+    do {
+      const VkResult status = vkGetFenceStatus(device_, fence_);
+      if (status == VK_SUCCESS) {
+        in_flight_ = false;
+        return;
+      }
+      if (status != VK_NOT_READY) VKVIO_VK_CHECK(status);  // device lost and the like
+    } while (std::chrono::steady_clock::now() < deadline);
+  }
   VKVIO_VK_CHECK(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX));
   in_flight_ = false;
 }

@@ -3,6 +3,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <chrono>
 #include <cstdint>
 #include <span>
 
@@ -48,9 +49,13 @@ class CommandRecorder {
   /// Fills `size_bytes` (a multiple of 4) from `offset` with the 32-bit `value`.
   void fill(const Buffer& buffer, uint32_t value, VkDeviceSize offset = 0, VkDeviceSize size_bytes = VK_WHOLE_SIZE);
   void end();
-  /// Submits the recorded buffer once; `wait()` blocks on the fence.
+  /// Submits the recorded buffer once; `wait()` waits on the fence: it first polls the fence for up
+  /// to the spin limit (set_spin_wait), then blocks. Polling costs a core but avoids the wake-up
+  /// latency of a blocking wait, which dominated short frames (and their spread) on an H100.
   void submit();
   void wait();
+  /// How long wait() polls before blocking; 0 (the default) blocks at once.
+  void set_spin_wait(std::chrono::nanoseconds limit) { spin_limit_ = limit; }
   void submit_and_wait() {
     submit();
     wait();
@@ -67,6 +72,7 @@ class CommandRecorder {
   VkCommandBuffer command_buffer_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
   bool in_flight_ = false;
+  std::chrono::nanoseconds spin_limit_{0};
 };
 
 }  // namespace vkvio::gpu

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <utility>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/frontend/frame_start.hpp"
 #include "vkvio/frontend/patch_pattern.hpp"
 #include "vkvio/gpu/buffer.hpp"
 #include "vkvio/gpu/command_recorder.hpp"
@@ -44,6 +46,10 @@ gpu::ContextOptions with_config_device(gpu::ContextOptions options, const Fronte
   return options;
 }
 
+std::chrono::nanoseconds spin_limit(const VulkanTuning& tuning) {
+  return std::chrono::nanoseconds(static_cast<int64_t>(std::max(0.0, tuning.spin_wait_ms) * 1e6));
+}
+
 // Timestamp slots of one frame.
 enum Stamp : uint32_t { kStart, kUploaded, kPyramids, kTracked, kDetected, kMatched, kDetectedOthers, kEnd, kStamps };
 
@@ -74,8 +80,9 @@ struct VulkanFrontend::Resources {
 };
 
 VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration& calibration,
-                               const gpu::ContextOptions& device_options)
+                               const gpu::ContextOptions& device_options, const VulkanTuning& tuning)
     : config_(validated(config)),
+      tuning_(tuning),
       rig_(calibration),
       context_(std::make_unique<gpu::Context>(with_config_device(device_options, config_))),
       reduction_(choose_track_reduction(context_->info(), config_.vulkan_variant)) {
@@ -160,6 +167,7 @@ void VulkanFrontend::allocate(const FrameSet& frames) {
   r->detect_set = r->detect->make_set(r->atlas, r->occupancy, r->masks, r->results);
   r->track_set = r->track->make_set(r->atlas, r->upload, r->results, r->results, r->occupancy, r->masks);
   r->recorder = std::make_unique<gpu::CommandRecorder>(context);
+  r->recorder->set_spin_wait(spin_limit(tuning_));
   r->timestamps = std::make_unique<gpu::TimestampQueries>(context, kStamps);
   r->num_inputs.assign(num_cams, 0);
   track_sources_.assign(num_cams, {});
@@ -476,19 +484,13 @@ void VulkanFrontend::write_match_inputs() {
 FrameObservations VulkanFrontend::process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
   const auto frame_start = Clock::now();
   const std::size_t num_cams = rig_.num_cameras();
-  if (frames.num_cameras() != num_cams) {
-    throw make_error("frame {} (t_ns {}): {} images for a calibration of {} cameras", frames.frame_index, frames.t_ns,
-                     frames.num_cameras(), num_cams);
-  }
-  FrameObservations out;
-  out.t_ns = frames.t_ns;
-  out.frame_index = frames.frame_index;
-  out.cams.resize(num_cams);
+  FrameStart frame = start_frame(frames, num_cams);
+  FrameObservations out = std::move(frame.observations);
   times_ = {};
   gpu_times_ = {};
-  if (std::any_of(frames.images.begin(), frames.images.end(), [](const Image16& im) { return im.empty(); })) {
+  if (!frame.complete) {
     times_.total_ms = ms_since(frame_start);
-    return out;  // Basalt skips incomplete frames; tracking resumes from the last complete one
+    return out;
   }
   if (!resources_) allocate(frames);
   for (std::size_t cam = 0; cam < num_cams; ++cam) {

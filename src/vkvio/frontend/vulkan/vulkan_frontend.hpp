@@ -48,13 +48,21 @@ struct GpuStageTimes {
   double host_results_ms = 0;  ///< reading results, ids, epipolar check
 };
 
+/// Speed switches of the Vulkan frontend, none of which changes a result: all on by default; the
+/// benchmark turns each off (--no-…) so that one run measures what each contributes.
+struct VulkanTuning {
+  /// Poll the frame's fence this long before blocking on it (0 = block at once): a blocking wait
+  /// pays the driver's wake-up latency, most of a short frame's time and spread.
+  double spin_wait_ms = 2.0;
+};
+
 class VulkanFrontend final : public Frontend {
  public:
   /// Picks the device per `device_options` (index or name substring; when empty, the config's
   /// vulkan_device; "" = best). Throws
   /// vkvio::Error for a bad config field, an unusable calibration or a GPU lacking a feature.
   VulkanFrontend(FrontendConfig config, const camera::Calibration& calibration,
-                 const gpu::ContextOptions& device_options = {});
+                 const gpu::ContextOptions& device_options = {}, const VulkanTuning& tuning = {});
   ~VulkanFrontend() override;
 
   FrameObservations process(const FrameSet& frames, const KeypointsPerCamera* predicted_px = nullptr) override;
@@ -68,6 +76,7 @@ class VulkanFrontend final : public Frontend {
   [[nodiscard]] TrackReduction reduction() const { return reduction_; }
   [[nodiscard]] int validation_message_count() const { return context_->validation_message_count(); }
   [[nodiscard]] const FrontendConfig& config() const { return config_; }
+  [[nodiscard]] const VulkanTuning& tuning() const { return tuning_; }
 
  private:
   struct Resources;
@@ -84,6 +93,7 @@ class VulkanFrontend final : public Frontend {
   const std::vector<uint8_t>& nonoverlap_cells(std::size_t cam);
 
   FrontendConfig config_;
+  VulkanTuning tuning_;
   RigGeometry rig_;
   std::unique_ptr<gpu::Context> context_;
   TrackReduction reduction_;
