@@ -182,22 +182,9 @@ void expect_unprojection_covers_detection(const RigFiles& r) {
   }
 }
 
-TEST_P(RigFilesTest, UnprojectionCoversTheDetectableImage) {
-  if (GetParam().rig == "odysseyplus") {
-    GTEST_SKIP() << "known camera-module bug, see DISABLED_OdysseyPlusUnprojectionCoversTheDetectableImage";
-  }
-  expect_unprojection_covers_detection(GetParam());
-}
-
-// Known bug (camera/kannala_brandt4.cpp, unproject_kb4): Newton starts at θ = θ_d, which for the
-// Odyssey+ lens (θ_d >= 1.25 rad, i.e. >= 335 px from the principal point) lies at or beyond the
-// polynomial's fold (θ_max = 1.259 rad), where d'(θ) ≈ 0, so it fails to converge and the pixel
-// is refused although the lens covers it up to θ_d = 1.41 (379 px). Enable once fixed.
-TEST(RigFiles, DISABLED_OdysseyPlusUnprojectionCoversTheDetectableImage) {
-  for (const RigFiles& r : rigs()) {
-    if (r.rig == "odysseyplus") expect_unprojection_covers_detection(r);
-  }
-}
+// Odyssey+ covers its ring 335-379 px from the principal point, at the KB4 polynomial's fold
+// (θ_max = 1.259 rad), since unproject_kb4 falls back to a bracketed solve there.
+TEST_P(RigFilesTest, UnprojectionCoversTheDetectableImage) { expect_unprojection_covers_detection(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(Rigs, RigFilesTest, ::testing::ValuesIn(rigs()),
                          [](const ::testing::TestParamInfo<RigFiles>& param_info) { return param_info.param.rig; });

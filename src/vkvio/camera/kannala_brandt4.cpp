@@ -2,9 +2,12 @@
 // Kannala-Brandt 4 (spec C.1): d(θ) = θ(1 + k1θ² + k2θ⁴ + k3θ⁶ + k4θ⁸) with θ = atan2(r, z).
 // Off the axis it is valid everywhere (points behind the camera included); on the axis it is the
 // pinhole. Unprojection inverts d(θ) by Newton from θ = θ_d: Basalt's 3 iterations, then more only
-// where those 3 have not converged (see unproject_kb4).
+// where those 3 have not converged, and a bracketed solve on [0, θ_max] where Newton from θ_d fails
+// near the polynomial's fold θ_max (see unproject_kb4).
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <optional>
 
 #include "vkvio/camera/camera_model_detail.hpp"
 
@@ -25,6 +28,53 @@ struct Kb4Poly {
     return Scalar(1) + t2 * (Scalar(3) * k1 + t2 * (Scalar(5) * k2 + t2 * (Scalar(7) * k3 + t2 * Scalar(9) * k4)));
   }
 };
+
+/// θ_max: the first zero of d'(θ) in (0, π] (where the lens image stops growing outwards), or π
+/// when d' stays positive. d' is a polynomial in θ², so a coarse scan finds its first sign change
+/// and bisection narrows it to the Scalar's precision.
+template <typename Scalar>
+Scalar fold_angle(const Kb4Poly<Scalar>& poly) {
+  constexpr int kScanSteps = 128;
+  const Scalar pi = Scalar(M_PI);
+  Scalar lo = Scalar(0);
+  for (int i = 1; i <= kScanSteps; ++i) {
+    Scalar hi = pi * Scalar(i) / Scalar(kScanSteps);
+    if (poly.derivative(hi) <= Scalar(0)) {
+      for (int j = 0; j < 60 && hi - lo > std::numeric_limits<Scalar>::epsilon() * hi; ++j) {
+        const Scalar mid = Scalar(0.5) * (lo + hi);
+        (poly.derivative(mid) > Scalar(0) ? lo : hi) = mid;
+      }
+      return lo;
+    }
+    lo = hi;
+  }
+  return pi;
+}
+
+/// The θ in [0, θ_max] with d(θ) = θ_d, where d increases monotonically: Newton steps that stay
+/// inside the bracket [lo, hi] around the root, bisection otherwise. Nothing when θ_d ≥ d(θ_max)
+/// (the pixel lies beyond the lens image).
+template <typename Scalar>
+std::optional<Scalar> solve_theta_bracketed(const Kb4Poly<Scalar>& poly, Scalar theta_d, Scalar tolerance) {
+  Scalar lo = Scalar(0);
+  Scalar hi = fold_angle(poly);
+  if (poly.value(hi) - theta_d < Scalar(0)) return std::nullopt;
+  Scalar theta = std::min(theta_d, Scalar(0.5) * (lo + hi));
+  for (int i = 0; i < 200; ++i) {
+    const Scalar residual = poly.value(theta) - theta_d;
+    if (std::abs(residual) < tolerance) return theta;
+    (residual < Scalar(0) ? lo : hi) = theta;
+    const Scalar slope = poly.derivative(theta);
+    Scalar next = Scalar(0.5) * (lo + hi);  // bisection, unless the Newton step stays inside the bracket
+    if (slope > Scalar(0)) {
+      const Scalar newton = theta - residual / slope;
+      if (newton > lo && newton < hi) next = newton;
+    }
+    if (next == theta) return theta;  // the bracket cannot shrink further at this precision
+    theta = next;
+  }
+  return theta;
+}
 
 }  // namespace
 
@@ -101,19 +151,30 @@ bool unproject_kb4(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpm
   }
   // Basalt stops after 3 iterations. Where they converge (msdmi: θ < 62°, Odyssey+: θ < 57°) the
   // result is Basalt's to 1e-9 px; beyond, Basalt's bearing reprojects up to 7 px away (msdmi
-  // corners), so we keep iterating there (at most 20 in all). A pixel whose θ still does not solve
-  // d(θ) = θ_d, or where d'(θ) ≤ 0 (the polynomial folds back: no unique ray), is invalid.
+  // corners), so we keep iterating there (at most 20 in all).
   const Scalar tolerance = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * std::max(Scalar(1), theta_d);
+  const auto solved = [&](Scalar t) {
+    return std::isfinite(t) && std::abs(poly.value(t) - theta_d) < Scalar(1e3) * tolerance &&
+           poly.derivative(t) > Scalar(0) && t >= Scalar(0) && t <= Scalar(M_PI);
+  };
   Scalar theta = theta_d;
-  Scalar residual = Scalar(0);
   for (int i = 0; i < 20; ++i) {
-    residual = poly.value(theta) - theta_d;
+    const Scalar residual = poly.value(theta) - theta_d;
     if (i >= 3 && std::abs(residual) < tolerance) break;
     theta -= residual / poly.derivative(theta);
   }
-  residual = poly.value(theta) - theta_d;
-  const bool valid = std::isfinite(theta) && std::abs(residual) < Scalar(1e3) * tolerance &&
-                     poly.derivative(theta) > Scalar(0) && theta >= Scalar(0);
+  bool valid = solved(theta);
+  if (!valid) {
+    // Newton from θ_d fails close to the fold θ_max, where d'(θ) → 0: there θ_d lies near or past
+    // θ_max (Odyssey+: θ_d ≥ 1.25 rad against θ_max = 1.259 rad, the ring 335-379 px from the
+    // principal point), and the steps leave for the folded branch or diverge. The bracketed solve
+    // finds the ray wherever one exists; pixels with θ_d ≥ d(θ_max) have none (no unique ray) and
+    // stay invalid.
+    if (const auto bracketed = solve_theta_bracketed(poly, theta_d, tolerance)) {
+      theta = *bracketed;
+      valid = solved(theta);
+    }
+  }
   const Scalar sin_t = std::sin(theta);
   const Scalar cos_t = std::cos(theta);
   const Scalar g = sin_t / theta_d;
