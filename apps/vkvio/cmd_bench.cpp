@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "pipeline_run.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/time.hpp"
@@ -35,40 +36,13 @@ struct BenchArgs {
   std::vector<std::string> frontends{"cpu", "vulkan"};
   std::size_t max_frames = 0;
   bool threaded = false;
+  std::string device;
 };
 
 struct BenchCase {
   std::string frontend;
   bool lite = false;
 };
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
-    }
-  }
-  return "CPU";
-}
-
-eval::FrameRecord to_record(const odometry::FrameResult& r) {
-  eval::FrameRecord f;
-  f.t_ns = r.t_ns;
-  f.pyramid_ms = r.frontend_times.pyramid_ms;
-  f.tracking_ms = r.frontend_times.tracking_ms;
-  f.detection_ms = r.frontend_times.detection_ms;
-  f.matching_ms = r.frontend_times.matching_ms;
-  f.frontend_ms = r.frontend_times.total_ms;
-  f.backend_ms = r.backend_ms;
-  f.e2e_ms = r.end_to_end_ms;
-  f.tracked_points = r.tracked_points.empty() ? 0 : static_cast<int64_t>(r.tracked_points.front());
-  f.landmarks = r.num_landmarks;
-  f.keyframe = r.is_keyframe;
-  return f;
-}
 
 /// One dataset through the whole pipeline, frames decoded ahead on a background thread.
 eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& dataset, const camera::Calibration& calib,
@@ -81,40 +55,34 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
     frontend::apply_lite_preset(fe_config);
     backend::apply_lite_preset(be_config);
   }
-  auto fe = frontend::make_frontend(c.frontend, fe_config, calib);
-  const std::string device = c.frontend == "cpu" ? cpu_model() : fe->name();
+  std::string device;
+  auto fe = make_app_frontend(c.frontend, args.device, fe_config, calib, device);
   odometry::OdometryConfig odometry_config = odometry::OdometryConfig::from(fe_config, be_config);
   // Synchronous by default: the paper's Table III has E2E = FE + BE and FPS = 1000 / E2E, i.e.
   // per-frame processing time. Threaded, with frames pushed as fast as they decode, E2E is the
   // latency including the wait in the full queues, a different quantity.
   odometry_config.synchronous = !args.threaded;
+  use_backend_depth_guess(odometry_config);
   odometry::Odometry pipeline(odometry_config, std::move(fe), calib);
 
   io::FrameStreamOptions stream_options;
   if (args.max_frames > 0) stream_options.max_frames = args.max_frames;
   io::FrameStream stream(dataset, stream_options);
-  const auto& imu = dataset.imu();
-  std::size_t next_imu = 0;
-  std::vector<odometry::FrameResult> results;
   Stopwatch wall;
   std::size_t pushed = 0;
-  while (auto frames = stream.next()) {
-    // IMU up to the frame's time goes in first, as a live sensor would deliver it.
-    while (next_imu < imu.size() && imu[next_imu].t_ns <= frames->t_ns) pipeline.push_imu(imu[next_imu++]);
-    pipeline.push_frame_set(std::move(*frames));
+  feed_dataset(dataset, stream, pipeline, [&] {
     if (++pushed % 200 == 0) {
       fmt::print(stderr, "\r  {} {}{}: {}/{} frames", dataset_name, c.frontend, c.lite ? " lite" : "", pushed,
                  stream.size());
     }
-  }
-  while (next_imu < imu.size()) pipeline.push_imu(imu[next_imu++]);
-  pipeline.finish();
+  });
   const double wall_s = wall.elapsed_ms() * 1e-3;
   if (pushed >= 200) fmt::print(stderr, "\n");
 
   eval::RunData data;
-  for (const auto& r : pipeline.take_results()) {
-    data.frames.push_back(to_record(r));
+  const std::vector<odometry::FrameResult> results = pipeline.take_results();
+  for (const auto& r : results) {
+    if (was_tracked(r)) data.frames.push_back(to_record(r));
     if (r.pose) data.trajectory.push_back({r.t_ns, r.pose->T_world_imu});
   }
   for (const auto& g : dataset.ground_truth()) data.ground_truth.push_back({g.t_ns, g.T_world_imu});
@@ -124,8 +92,12 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   data.summary.preset = c.lite ? "lite" : "default";
   data.summary.device = device;
   for (const auto& res : dataset.info().resolution) data.summary.pixels_per_frame += int64_t{res.x()} * res.y();
-  data.summary.extra = {{"dataset_path", dataset.info().root.string()}, {"config", args.config},
-                        {"threaded", args.threaded}};
+  data.summary.extra = {{"dataset_path", dataset.info().root.string()},
+                        {"config", args.config},
+                        {"threaded", args.threaded},
+                        {"frames_pushed", results.size()},
+                        {"poses", data.trajectory.size()},
+                        {"cameras", per_camera_counts(results, calib.num_cameras())}};
   return eval::write_run_directory(run_dir, data);
 }
 
@@ -167,10 +139,14 @@ void run_bench(const BenchArgs& args) {
       summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name));
     }
   }
+  sort_by_pixels_per_frame(summaries);
   const auto rows = eval::make_bench_rows(summaries);
   fmt::print("{}", eval::format_bench_table(rows));
+  const std::string cameras = format_camera_table(summaries);
+  fmt::print("{}", cameras);
   eval::write_bench_outputs(args.out, rows);
-  fmt::print("wrote {} runs, bench.json and table.txt to {}\n", summaries.size(), args.out);
+  write_text_file(std::filesystem::path(args.out) / "cameras.txt", cameras);
+  fmt::print("wrote {} runs, bench.json, table.txt and cameras.txt to {}\n", summaries.size(), args.out);
 }
 
 }  // namespace
@@ -184,6 +160,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_flag("--lite", args->lite, "also run the GPU frontend with the lite preset");
   cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")->delimiter(',')->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
+  cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads (E2E then includes queueing); default: one after the other per frame");
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();

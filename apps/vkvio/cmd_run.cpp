@@ -16,26 +16,18 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "pipeline_run.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/version.hpp"
 #include "vkvio/eval/run_files.hpp"
 #include "vkvio/eval/trajectory_metrics.hpp"
-#include "vkvio/frontend/cpu/cpu_frontend.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
-#include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/io/trajectory_io.hpp"
 #include "vkvio/odometry/odometry.hpp"
-// The Vulkan frontend arrives separately from the rest; without it `--frontend vulkan` says so.
-#if VKVIO_WITH_VULKAN && __has_include("vkvio/frontend/vulkan/vulkan_frontend.hpp")
-#include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
-#define VKVIO_RUN_HAS_VULKAN_FRONTEND 1
-#else
-#define VKVIO_RUN_HAS_VULKAN_FRONTEND 0
-#endif
 
 namespace vkvio::app {
 namespace {
@@ -61,18 +53,6 @@ std::string dataset_name(const fs::path& root) {
   if (p.filename().empty()) p = p.parent_path();
   if (p.filename() == "mav0") p = p.parent_path();
   return p.filename().string();
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
-    }
-  }
-  return "unknown CPU";
 }
 
 /// Writes one progress line in place on a terminal; nothing elsewhere (logs stay clean).
@@ -105,42 +85,6 @@ class Progress {
   std::chrono::steady_clock::time_point last_{};
 };
 
-std::unique_ptr<frontend::Frontend> make_run_frontend(const RunArgs& args, const frontend::FrontendConfig& config,
-                                                      const camera::Calibration& calib, std::string& device_out) {
-  if (args.frontend == "vulkan") {
-#if VKVIO_RUN_HAS_VULKAN_FRONTEND
-    gpu::ContextOptions options;
-    options.device = args.device;
-    auto fe = std::make_unique<frontend::vulkan::VulkanFrontend>(config, calib, options);
-    device_out = fe->device_info().name;
-    return fe;
-#else
-    throw Error("--frontend vulkan: this build has no Vulkan frontend (VKVIO_WITH_VULKAN=OFF or not built yet)");
-#endif
-  }
-  if (!args.device.empty()) throw make_error("--device {}: only the vulkan frontend runs on a device", args.device);
-  device_out = cpu_model();
-  return frontend::make_frontend(args.frontend, config, calib);
-}
-
-eval::FrameRecord to_record(const odometry::FrameResult& r) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  eval::FrameRecord rec;
-  rec.t_ns = r.t_ns;
-  rec.pyramid_ms = r.frontend_times.pyramid_ms;
-  rec.tracking_ms = r.frontend_times.tracking_ms;
-  rec.detection_ms = r.frontend_times.detection_ms;
-  rec.matching_ms = r.frontend_times.matching_ms;
-  rec.frontend_ms = r.frontend_times.total_ms;
-  const bool backend_ran = r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::BackendFailed;
-  rec.backend_ms = backend_ran ? r.backend_ms : kNaN;
-  rec.e2e_ms = r.end_to_end_ms;
-  rec.tracked_points = r.tracked_points.empty() ? 0 : static_cast<int64_t>(r.tracked_points[0]);
-  rec.landmarks = r.num_landmarks;
-  rec.keyframe = r.is_keyframe;
-  return rec;
-}
-
 void run(const RunArgs& args) {
   if (args.preset != "default" && args.preset != "lite") {
     throw make_error("--preset {}: expected default or lite", args.preset);
@@ -171,7 +115,7 @@ void run(const RunArgs& args) {
   }
 
   std::string device;
-  auto fe = make_run_frontend(args, fe_config, calib, device);
+  auto fe = make_app_frontend(args.frontend, args.device, fe_config, calib, device);
   const std::string frontend_name = fe->name();
 
   Progress progress(std::min(args.max_frames, info.num_frames));
@@ -185,12 +129,7 @@ void run(const RunArgs& args) {
     fmt::print(stderr, "warning: {}\n", line);
     ++num_warnings;
   };
-  od_config.apply_depth_guess = [](frontend::Frontend& frontend, double depth_m) {
-    if (auto* cpu = dynamic_cast<frontend::cpu::CpuFrontend*>(&frontend)) cpu->set_depth_guess_m(depth_m);
-#if VKVIO_RUN_HAS_VULKAN_FRONTEND
-    if (auto* gpu = dynamic_cast<frontend::vulkan::VulkanFrontend*>(&frontend)) gpu->set_depth_guess_m(depth_m);
-#endif
-  };
+  use_backend_depth_guess(od_config);
   odometry::Odometry odo(od_config, std::move(fe), calib);
 
   const fs::path out = args.out;
@@ -199,23 +138,13 @@ void run(const RunArgs& args) {
   io::FrameStreamOptions stream_options;
   stream_options.max_frames = args.max_frames;
   io::FrameStream stream(*dataset, stream_options);
-  const std::vector<ImuSample>& imu = dataset->imu();
-  std::size_t next_imu = 0;
   std::vector<odometry::FrameResult> results;
-  const auto collect = [&] {
-    for (auto& r : odo.take_results()) results.push_back(std::move(r));
-  };
   const auto started = std::chrono::steady_clock::now();
   double fe_sum = 0, be_sum = 0;
   std::size_t be_count = 0;
-  while (auto frames = stream.next()) {
-    // IMU up to and including the first sample at or after the frame (Basalt's selection needs it).
-    while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t_ns < frames->t_ns)) {
-      odo.push_imu(imu[next_imu++]);
-    }
-    odo.push_frame_set(std::move(*frames));
+  feed_dataset(*dataset, stream, odo, [&] {
     const std::size_t before = results.size();
-    collect();
+    for (auto& r : odo.take_results()) results.push_back(std::move(r));
     for (std::size_t i = before; i < results.size(); ++i) {
       fe_sum += results[i].frontend_times.total_ms;
       if (results[i].status == odometry::FrameStatus::Processed) {
@@ -229,9 +158,8 @@ void run(const RunArgs& args) {
       progress.update(results.size(), results.size() / std::max(elapsed_s, 1e-9), fe_sum / results.size(),
                       be_count > 0 ? be_sum / be_count : 0.0, results.back().num_landmarks);
     }
-  }
-  odo.finish();
-  collect();
+  });
+  for (auto& r : odo.take_results()) results.push_back(std::move(r));
   const double wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   progress.done();
 
@@ -241,9 +169,7 @@ void run(const RunArgs& args) {
   for (const auto& r : results) {
     status_counts[odometry::frame_status_name(r.status)] = status_counts.value(odometry::frame_status_name(r.status), 0) + 1;
     if (r.pose) poses.push_back({r.t_ns, r.pose->T_world_imu});
-    const bool tracked = r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::FrontendOnly ||
-                         r.status == odometry::FrameStatus::BackendFailed;
-    if (tracked) records.push_back(to_record(r));
+    if (was_tracked(r)) records.push_back(to_record(r));
   }
   io::write_trajectory(out / "trajectory.txt", poses, io::TrajectoryFormat::Tum);
   io::write_trajectory(out / "trajectory.csv", poses, io::TrajectoryFormat::Euroc);
@@ -280,6 +206,7 @@ void run(const RunArgs& args) {
                    {"poses", poses.size()},
                    {"frame_status", status_counts},
                    {"imu_samples_rejected", odo.num_rejected_imu_samples()},
+                   {"cameras", per_camera_counts(results, calib.num_cameras())},
                    {"warnings", num_warnings}};
   eval::write_run_summary(out / "summary.json", summary);
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `vkvio table RUN_DIR...`: the paper's runtime table (Table III columns) from finished runs.
+// `vkvio table RUN_DIR...`: the paper's runtime table (Table III columns) from finished runs, rows
+// ordered by pixels per frame, and the per-camera counts of each run.
 #include <fmt/core.h>
 
 #include <memory>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "pipeline_run.hpp"
 #include "vkvio/eval/bench_table.hpp"
 #include "vkvio/eval/run_files.hpp"
 
@@ -22,9 +24,15 @@ struct TableArgs {
 void run_table(const TableArgs& args) {
   std::vector<eval::RunSummary> runs;
   for (const std::string& dir : args.run_dirs) runs.push_back(eval::read_run_summary(std::filesystem::path(dir) / "summary.json"));
+  sort_by_pixels_per_frame(runs);
   const auto rows = eval::make_bench_rows(runs);
   fmt::print("{}", eval::format_bench_table(rows, args.markdown ? eval::TableStyle::Markdown : eval::TableStyle::Text));
-  if (!args.out.empty()) eval::write_bench_outputs(args.out, rows);
+  const std::string cameras = format_camera_table(runs);
+  fmt::print("{}", cameras);
+  if (!args.out.empty()) {
+    eval::write_bench_outputs(args.out, rows);
+    write_text_file(std::filesystem::path(args.out) / "cameras.txt", cameras);
+  }
 }
 
 }  // namespace

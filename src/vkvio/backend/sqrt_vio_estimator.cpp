@@ -312,6 +312,12 @@ PoseEstimate SqrtVioEstimator<Scalar>::make_estimate(bool is_keyframe) const {
   e.is_keyframe = is_keyframe;
   e.num_landmarks = static_cast<int>(window_.landmarks.size());
   e.num_observations = static_cast<int>(window_.landmarks.num_observations());
+  e.observations_per_camera.assign(window_.cameras.size(), 0);
+  e.landmarks_hosted_per_camera.assign(window_.cameras.size(), 0);
+  for (const auto& [id, lm] : window_.landmarks.landmarks()) {
+    ++e.landmarks_hosted_per_camera[static_cast<std::size_t>(lm.host.cam)];
+    for (const auto& [where, px] : lm.obs) ++e.observations_per_camera[static_cast<std::size_t>(where.cam)];
+  }
   e.num_iterations = last_stats_.iterations;
   return e;
 }

@@ -118,7 +118,20 @@ TEST(SqrtVioEstimator, ThreeCameraRigWithNonOverlappingCamera) {
     ASSERT_TRUE(e.has_value());
     estimates.push_back(*e);
     truth.push_back(world.T_world_imu_true[f].translation());
-    for (const auto& [id, lm] : estimator.window().landmarks.landmarks()) hosted_in_side_camera += lm.host.cam == 2;
+    std::size_t hosted_now = 0;
+    for (const auto& [id, lm] : estimator.window().landmarks.landmarks()) hosted_now += lm.host.cam == 2;
+    hosted_in_side_camera += hosted_now;
+    // The per-camera counts of the estimate add up to its totals and agree with the window.
+    ASSERT_EQ(e->observations_per_camera.size(), 3u);
+    ASSERT_EQ(e->landmarks_hosted_per_camera.size(), 3u);
+    EXPECT_EQ(e->observations_per_camera[0] + e->observations_per_camera[1] + e->observations_per_camera[2],
+              e->num_observations);
+    EXPECT_EQ(e->landmarks_hosted_per_camera[0] + e->landmarks_hosted_per_camera[1] + e->landmarks_hosted_per_camera[2],
+              e->num_landmarks);
+    EXPECT_EQ(static_cast<std::size_t>(e->landmarks_hosted_per_camera[2]), hosted_now);
+    if (f + 1 == world.frames.size()) {
+      EXPECT_GT(e->observations_per_camera[2], 0);
+    }
   }
   EXPECT_GT(hosted_in_side_camera, 0u);
   const double ate_m = ate(estimates, truth);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "vkvio/backend/backend_config.hpp"
 #include "vkvio/camera/calibration.hpp"
@@ -25,6 +26,10 @@ struct PoseEstimate {
   bool is_keyframe = false;
   int num_landmarks = 0;       ///< landmarks in the window
   int num_observations = 0;    ///< observations in the window
+  /// Per camera: observations in the window made by it, and landmarks it hosts (a rig whose camera
+  /// contributes nothing shows 0 there).
+  std::vector<int> observations_per_camera;
+  std::vector<int> landmarks_hosted_per_camera;
   int num_iterations = 0;      ///< optimiser iterations of this frame
 };
 
