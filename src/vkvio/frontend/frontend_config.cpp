@@ -5,10 +5,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string_view>
 
+#include "vkvio/core/config_json.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/patch_pattern.hpp"
 
@@ -78,94 +78,60 @@ void FrontendConfig::validate() const {
 
 FrontendConfig load_frontend_config(const std::filesystem::path& path, std::vector<std::string>* warnings_out) {
   const std::string file = path.string();
-  std::ifstream in(path);
-  if (!in) throw Error(fmt::format("{}: cannot open frontend config", file));
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(fmt::format("{}: not valid JSON ({})", file, e.what()));
-  }
-  if (!root.is_object() || !root.contains("value0") || !root["value0"].is_object()) {
-    throw Error(fmt::format("{}: expected a top-level object \"value0\" holding the \"config.*\" keys (Basalt's layout)",
-                            file));
-  }
+  const nlohmann::json values = read_basalt_config_values(path, "frontend config");
   std::vector<std::string> warnings;
   FrontendConfig config;
   constexpr std::string_view kPrefix = "config.optical_flow_";
-  for (const auto& [key, value] : root["value0"].items()) {
+  for (const auto& [key, value] : values.items()) {
     if (key.rfind(kPrefix, 0) != 0) continue;  // vio_*, mapper_*, ...: not the frontend's
     const std::string name = key.substr(std::string_view("config.").size());
-    const std::string where = fmt::format("{}: value0.\"{}\"", file, key);
-    auto as_int = [&]() -> int {
-      if (!value.is_number_integer()) throw Error(fmt::format("{} = {} must be an integer", where, value.dump()));
-      return value.get<int>();
-    };
-    auto as_float = [&]() -> double {
-      if (!value.is_number()) throw Error(fmt::format("{} = {} must be a number", where, value.dump()));
-      return value.get<double>();
-    };
-    auto as_bool = [&]() -> bool {
-      if (!value.is_boolean()) throw Error(fmt::format("{} = {} must be true or false", where, value.dump()));
-      return value.get<bool>();
-    };
-    auto as_string = [&]() -> std::string {
-      if (!value.is_string()) throw Error(fmt::format("{} = {} must be a string", where, value.dump()));
-      return value.get<std::string>();
-    };
+    const ConfigField field(file, key, value);
+    const std::string& where = field.where();
     if (name == "optical_flow_type") {
-      const std::string type = as_string();
+      const std::string type = field.as_string();
       if (type != "frame_to_frame") {
         throw Error(fmt::format("{} = \"{}\" is not supported (only \"frame_to_frame\")", where, type));
       }
     } else if (name == "optical_flow_detection_grid_size") {
-      config.detection_grid_size_px = as_int();
+      config.detection_grid_size_px = field.as_int();
     } else if (name == "optical_flow_detection_num_points_cell") {
-      config.detection_num_points_cell = as_int();
+      config.detection_num_points_cell = field.as_int();
     } else if (name == "optical_flow_detection_min_threshold") {
-      config.detection_min_threshold = as_int();
+      config.detection_min_threshold = field.as_int();
     } else if (name == "optical_flow_detection_max_threshold") {
-      config.detection_max_threshold = as_int();
+      config.detection_max_threshold = field.as_int();
     } else if (name == "optical_flow_detection_nonoverlap") {
-      config.detection_nonoverlap = as_bool();
+      config.detection_nonoverlap = field.as_bool();
     } else if (name == "optical_flow_image_safe_radius") {
-      config.image_safe_radius_px = static_cast<float>(as_float());
+      config.image_safe_radius_px = static_cast<float>(field.as_number());
     } else if (name == "optical_flow_max_recovered_dist2") {
-      config.max_recovered_dist2_px2 = static_cast<float>(as_float());
+      config.max_recovered_dist2_px2 = static_cast<float>(field.as_number());
     } else if (name == "optical_flow_pattern") {
-      config.patch_pattern = as_int();
+      config.patch_pattern = field.as_int();
     } else if (name == "optical_flow_max_iterations") {
-      config.max_iterations = as_int();
+      config.max_iterations = field.as_int();
     } else if (name == "optical_flow_epipolar_error") {
-      config.epipolar_error = static_cast<float>(as_float());
+      config.epipolar_error = static_cast<float>(field.as_number());
     } else if (name == "optical_flow_levels") {
-      config.pyramid_levels = as_int();
+      config.pyramid_levels = field.as_int();
     } else if (name == "optical_flow_skip_frames") {
-      config.skip_frames = as_int();
+      config.skip_frames = field.as_int();
     } else if (name == "optical_flow_matching_guess_type") {
-      config.matching_guess = matching_guess_from_name(as_string(), where);
+      config.matching_guess = matching_guess_from_name(field.as_string(), where);
     } else if (name == "optical_flow_matching_default_depth") {
-      config.matching_default_depth_m = as_float();
+      config.matching_default_depth_m = field.as_number();
     } else if (name == "optical_flow_predict_with_imu") {
-      config.predict_with_imu = as_bool();
+      config.predict_with_imu = field.as_bool();
     } else if (name == "optical_flow_recall_enable") {
-      if (as_bool()) warnings.push_back(fmt::format("{} = true: landmark recall is not implemented, ignored", where));
+      if (field.as_bool()) warnings.push_back(fmt::format("{} = true: landmark recall is not implemented, ignored", where));
     } else if (name.rfind("optical_flow_recall_", 0) == 0) {
       // Parameters of the (unimplemented) recall; meaningless while recall is off.
     } else {
       warnings.push_back(fmt::format("{}: unknown optical_flow key, ignored", where));
     }
   }
-  try {
-    config.validate();
-  } catch (const Error& e) {
-    throw Error(fmt::format("{}: {}", file, e.what()));
-  }
-  if (warnings_out != nullptr) {
-    warnings_out->insert(warnings_out->end(), warnings.begin(), warnings.end());
-  } else {
-    for (const std::string& w : warnings) fmt::print(stderr, "warning: {}\n", w);
-  }
+  validate_config_file(file, [&] { config.validate(); });
+  report_config_warnings(warnings, warnings_out);
   return config;
 }
 
