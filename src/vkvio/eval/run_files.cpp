@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/core/text_lines.hpp"
 
 namespace vkvio::eval {
 namespace {
@@ -17,23 +18,6 @@ namespace {
 constexpr std::size_t kFrameColumns = 11;
 
 std::string format_ms(double ms) { return std::isfinite(ms) ? fmt::format("{:.6f}", ms) : std::string(); }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_commas(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) return out;
-    start = comma + 1;
-  }
-}
 
 template <typename T>
 T parse_cell(const std::filesystem::path& path, std::size_t line_number, std::string_view cell, std::size_t column) {
@@ -86,15 +70,10 @@ void write_frames_csv(const std::filesystem::path& path, const std::vector<Frame
 }
 
 std::vector<FrameRecord> read_frames_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw make_error("{}: cannot open frames file", path.string());
   std::vector<FrameRecord> frames;
-  std::string line;
-  std::size_t number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const std::string_view t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
+  for (const NumberedLine& content : read_content_lines(path, "frames file")) {
+    const std::string_view t = content.text;
+    const std::size_t number = content.number;
     if (t.substr(0, 4) == "t_ns") continue;  // the header
     const auto cells = split_commas(t);
     if (cells.size() != kFrameColumns) {

@@ -5,12 +5,14 @@
 #include <fmt/os.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <string>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/core/text_lines.hpp"
 
 namespace vkvio::io {
 namespace {
@@ -18,24 +20,6 @@ namespace {
 // Quaternions in files carry 6–10 digits; anything this far from unit norm is garbage, not rounding.
 constexpr double kMaxQuaternionNormError = 1e-2;
 constexpr double kMaxRotationOrthoError = 1e-2;
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_commas(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
 
 std::vector<std::string_view> split_whitespace(std::string_view line) {
   std::vector<std::string_view> out;
@@ -65,32 +49,17 @@ std::optional<int64_t> parse_int64(std::string_view text) {
   return value;
 }
 
-/// A line of the file with its 1-based number, for messages.
-struct DataLine {
-  std::string text;
-  std::size_t number = 0;
-};
+using DataLine = NumberedLine;
 
 /// The lines that carry data: no blank lines, no '#' comments, no leading header of non-numbers.
 std::vector<DataLine> read_data_lines(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw make_error("{}: cannot open trajectory file", path.string());
-  std::vector<DataLine> lines;
-  std::string line;
-  std::size_t number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const std::string_view t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
-    if (lines.empty()) {
-      // A header without '#' ("timestamp,p_x,...") starts with a letter; a data line with a number.
-      const char c = t.front();
-      const bool numeric_start = (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.';
-      if (!numeric_start) continue;
-    }
-    lines.push_back({std::string(t), number});
-  }
-  if (in.bad()) throw make_error("{}: read error", path.string());
+  std::vector<DataLine> lines = read_content_lines(path, "trajectory file");
+  // A header without '#' ("timestamp,p_x,...") starts with a letter; a data line with a number.
+  const auto numeric_start = [](const DataLine& line) {
+    const char c = line.text.front();
+    return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.';
+  };
+  lines.erase(lines.begin(), std::find_if(lines.begin(), lines.end(), numeric_start));
   return lines;
 }
 
@@ -218,7 +187,7 @@ TrajectoryFormat parse_trajectory_format(std::string_view name) {
 }
 
 std::optional<int64_t> parse_seconds_to_ns(std::string_view text) {
-  text = trim(text);
+  text = trim_blanks(text);
   if (text.empty()) return std::nullopt;
   if (text.find_first_of("eEnN") != std::string_view::npos) {
     // Exponent (or inf/nan): go through double; ns resolution may be lost for epoch times.
