@@ -52,17 +52,30 @@ FilePtr open_for_read(const std::filesystem::path& path) {
   return file;
 }
 
-/// Owns the libpng read structs.
-class PngReader {
+/// Owns libpng's read (kWrite false) or write structs; the two differ only in create/destroy.
+template <bool kWrite>
+class PngStructs {
  public:
-  PngReader() {
-    png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, &errors_, on_png_error, on_png_warning);
+  PngStructs() {
+    if constexpr (kWrite) {
+      png_ = png_create_write_struct(PNG_LIBPNG_VER_STRING, &errors_, on_png_error, on_png_warning);
+    } else {
+      png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, &errors_, on_png_error, on_png_warning);
+    }
     if (png_ != nullptr) info_ = png_create_info_struct(png_);
-    if (png_ == nullptr || info_ == nullptr) throw Error("libpng: out of memory creating a read struct");
+    if (png_ == nullptr || info_ == nullptr) {
+      throw make_error("libpng: out of memory creating a {} struct", kWrite ? "write" : "read");
+    }
   }
-  ~PngReader() { png_destroy_read_struct(&png_, &info_, nullptr); }
-  PngReader(const PngReader&) = delete;
-  PngReader& operator=(const PngReader&) = delete;
+  ~PngStructs() {
+    if constexpr (kWrite) {
+      png_destroy_write_struct(&png_, &info_);
+    } else {
+      png_destroy_read_struct(&png_, &info_, nullptr);
+    }
+  }
+  PngStructs(const PngStructs&) = delete;
+  PngStructs& operator=(const PngStructs&) = delete;
 
   png_structp png() const { return png_; }
   png_infop info() const { return info_; }
@@ -73,6 +86,8 @@ class PngReader {
   png_structp png_ = nullptr;
   png_infop info_ = nullptr;
 };
+using PngReader = PngStructs<false>;
+using PngWriter = PngStructs<true>;
 
 struct DecodedLayout {
   png_uint_32 width = 0;
@@ -142,28 +157,6 @@ DecodedPng decode(const std::filesystem::path& path) {
   return decoded;
 }
 
-/// Owns the libpng write structs.
-class PngWriter {
- public:
-  PngWriter() {
-    png_ = png_create_write_struct(PNG_LIBPNG_VER_STRING, &errors_, on_png_error, on_png_warning);
-    if (png_ != nullptr) info_ = png_create_info_struct(png_);
-    if (png_ == nullptr || info_ == nullptr) throw Error("libpng: out of memory creating a write struct");
-  }
-  ~PngWriter() { png_destroy_write_struct(&png_, &info_); }
-  PngWriter(const PngWriter&) = delete;
-  PngWriter& operator=(const PngWriter&) = delete;
-
-  png_structp png() const { return png_; }
-  png_infop info() const { return info_; }
-  const char* message() const { return errors_.message; }
-
- private:
-  PngErrorState errors_;
-  png_structp png_ = nullptr;
-  png_infop info_ = nullptr;
-};
-
 bool write_rows(png_structp png, png_infop info, std::FILE* file, png_uint_32 width, png_uint_32 height, int bit_depth,
                 int color_type, png_bytepp rows) {
   if (setjmp(png_jmpbuf(png)) != 0) return false;
@@ -196,44 +189,39 @@ void write_any(const std::filesystem::path& path, int width, int height, int bit
   if (std::fflush(file.get()) != 0) throw make_error("{}: cannot write PNG: {}", path.string(), std::strerror(errno));
 }
 
-}  // namespace
-
-Image16 read_png_as_u16(const std::filesystem::path& path) {
-  const DecodedPng decoded = decode(path);
+/// The first channel of every pixel as an Image<T>: 8-bit samples through `from_u8`, 16-bit ones
+/// (host order after decode) through `from_u16`.
+template <typename T, typename From8, typename From16>
+Image<T> first_channel(const DecodedPng& decoded, From8 from_u8, From16 from_u16) {
   const DecodedLayout& layout = decoded.layout;
-  Image16 image(static_cast<int>(layout.width), static_cast<int>(layout.height));
+  Image<T> image(static_cast<int>(layout.width), static_cast<int>(layout.height));
   const auto channels = static_cast<std::size_t>(layout.channels);
   for (png_uint_32 y = 0; y < layout.height; ++y) {
     const png_byte* row = decoded.bytes.data() + y * layout.row_bytes;
-    uint16_t* out = image.data() + static_cast<std::size_t>(y) * layout.width;
-    if (layout.bit_depth == 8) {
-      for (png_uint_32 x = 0; x < layout.width; ++x) out[x] = static_cast<uint16_t>(row[x * channels] << 8);
-    } else {
-      for (png_uint_32 x = 0; x < layout.width; ++x) std::memcpy(&out[x], row + 2 * x * channels, 2);
+    T* out = image.data() + static_cast<std::size_t>(y) * layout.width;
+    for (png_uint_32 x = 0; x < layout.width; ++x) {
+      if (layout.bit_depth == 8) {
+        out[x] = from_u8(row[x * channels]);
+      } else {
+        uint16_t value = 0;
+        std::memcpy(&value, row + 2 * x * channels, 2);
+        out[x] = from_u16(value);
+      }
     }
   }
   return image;
 }
 
+}  // namespace
+
+Image16 read_png_as_u16(const std::filesystem::path& path) {
+  return first_channel<uint16_t>(
+      decode(path), [](uint8_t v) { return static_cast<uint16_t>(v << 8); }, [](uint16_t v) { return v; });
+}
+
 Image8 read_png_u8(const std::filesystem::path& path) {
-  const DecodedPng decoded = decode(path);
-  const DecodedLayout& layout = decoded.layout;
-  Image8 image(static_cast<int>(layout.width), static_cast<int>(layout.height));
-  const auto channels = static_cast<std::size_t>(layout.channels);
-  for (png_uint_32 y = 0; y < layout.height; ++y) {
-    const png_byte* row = decoded.bytes.data() + y * layout.row_bytes;
-    uint8_t* out = image.data() + static_cast<std::size_t>(y) * layout.width;
-    if (layout.bit_depth == 8) {
-      for (png_uint_32 x = 0; x < layout.width; ++x) out[x] = row[x * channels];
-    } else {
-      for (png_uint_32 x = 0; x < layout.width; ++x) {
-        uint16_t value = 0;
-        std::memcpy(&value, row + 2 * x * channels, 2);
-        out[x] = static_cast<uint8_t>(value >> 8);
-      }
-    }
-  }
-  return image;
+  return first_channel<uint8_t>(
+      decode(path), [](uint8_t v) { return v; }, [](uint16_t v) { return static_cast<uint8_t>(v >> 8); });
 }
 
 PngSize read_png_size(const std::filesystem::path& path) {
