@@ -5,7 +5,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 namespace vkvio::camera::detail {
 
@@ -37,6 +39,47 @@ inline Eigen::Matrix<Scalar, 3, 3> d_normalized_d_v(const Eigen::Matrix<Scalar, 
   const Scalar n = v.norm();
   const Eigen::Matrix<Scalar, 3, 1> b = v / n;
   return (Eigen::Matrix<Scalar, 3, 3>::Identity() - b * b.transpose()) / n;
+}
+
+/// The α-form fold limit of UCM, EUCM and double sphere (spec C.1): a point projects validly iff
+/// z > −w·ρ, with w = (1−α)/α for α > 0.5 and α/(1−α) otherwise (ρ is the model's radius term).
+template <typename Scalar>
+inline Scalar alpha_fold_limit(Scalar alpha) {
+  return alpha > Scalar(0.5) ? (Scalar(1) - alpha) / alpha : alpha / (Scalar(1) - alpha);
+}
+
+/// The projections u = fx·x/η + cx, v = fy·y/η + cy that UCM, EUCM and double sphere share (they
+/// differ only in η): the pixel, and its Jacobian by the chain rule through η given ∂η/∂p.
+template <typename Scalar>
+inline void project_over_eta(const typename ModelTypes<Scalar>::VecX& params, const typename ModelTypes<Scalar>::Vec3& p,
+                             Scalar eta, const typename ModelTypes<Scalar>::Vec3& d_eta_d_p,
+                             typename ModelTypes<Scalar>::Vec2& px_out, typename ModelTypes<Scalar>::Mat23* d_px_d_p) {
+  using Vec3 = typename ModelTypes<Scalar>::Vec3;
+  const Scalar fx = params[0], fy = params[1], cx = params[2], cy = params[3];
+  px_out << fx * p.x() / eta + cx, fy * p.y() / eta + cy;
+  if (d_px_d_p != nullptr) {
+    const Scalar inv_eta2 = Scalar(1) / (eta * eta);
+    d_px_d_p->row(0) = fx * (Vec3::UnitX() / eta - p.x() * inv_eta2 * d_eta_d_p).transpose();
+    d_px_d_p->row(1) = fy * (Vec3::UnitY() / eta - p.y() * inv_eta2 * d_eta_d_p).transpose();
+  }
+}
+
+/// The intrinsics Jacobian of project_over_eta: columns fx, fy, cx, cy, then column 4 + i for the
+/// model parameter whose ∂η/∂param is d_eta_d_model[i].
+template <typename Scalar, std::size_t N>
+inline void d_px_d_params_over_eta(const typename ModelTypes<Scalar>::VecX& params,
+                                   const typename ModelTypes<Scalar>::Vec3& p, Scalar eta,
+                                   const std::array<Scalar, N>& d_eta_d_model, typename ModelTypes<Scalar>::Mat2X& J) {
+  const Scalar fx = params[0], fy = params[1];
+  const Scalar inv_eta2 = Scalar(1) / (eta * eta);
+  J(0, 0) = p.x() / eta;
+  J(1, 1) = p.y() / eta;
+  J(0, 2) = Scalar(1);
+  J(1, 3) = Scalar(1);
+  for (std::size_t i = 0; i < N; ++i) {
+    J(0, static_cast<Eigen::Index>(4 + i)) = -fx * p.x() * inv_eta2 * d_eta_d_model[i];
+    J(1, static_cast<Eigen::Index>(4 + i)) = -fy * p.y() * inv_eta2 * d_eta_d_model[i];
+  }
 }
 
 #define VKVIO_DECLARE_CAMERA_MODEL(name)                                                                     \

@@ -9,7 +9,7 @@ namespace {
 /// Projection is valid iff z > −w₂‖p‖ (spec C.1): beyond, the image folds back on itself.
 template <typename Scalar>
 Scalar projection_limit_w2(Scalar xi, Scalar alpha) {
-  const Scalar w1 = alpha > Scalar(0.5) ? (Scalar(1) - alpha) / alpha : alpha / (Scalar(1) - alpha);
+  const Scalar w1 = alpha_fold_limit(alpha);
   return (w1 + xi) / std::sqrt(Scalar(2) * w1 * xi + xi * xi + Scalar(1));
 }
 
@@ -20,7 +20,6 @@ bool project_ds(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpmax*
                 const typename ModelTypes<Scalar>::Vec3& p, typename ModelTypes<Scalar>::Vec2& px_out,
                 typename ModelTypes<Scalar>::Mat23* d_px_d_p, typename ModelTypes<Scalar>::Mat2X* d_px_d_params) {
   using Vec3 = typename ModelTypes<Scalar>::Vec3;
-  const Scalar fx = params[0], fy = params[1], cx = params[2], cy = params[3];
   const Scalar xi = params[4], alpha = params[5];
   const Scalar x = p.x(), y = p.y(), z = p.z();
   const Scalar d1 = p.norm();
@@ -28,27 +27,17 @@ bool project_ds(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpmax*
   const Scalar d2 = std::sqrt(x * x + y * y + k * k);
   const Scalar eta = alpha * d2 + (Scalar(1) - alpha) * k;
   const bool valid = z > -projection_limit_w2(xi, alpha) * d1;
-  px_out << fx * x / eta + cx, fy * y / eta + cy;
-  const Scalar inv_eta2 = Scalar(1) / (eta * eta);
+  Vec3 d_eta_d_p = Vec3::Zero();
   if (d_px_d_p != nullptr) {
     const Vec3 d_k_d_p = xi * p / d1 + Vec3::UnitZ();
     const Vec3 d_d2_d_p = (Vec3(x, y, Scalar(0)) + k * d_k_d_p) / d2;
-    const Vec3 d_eta_d_p = alpha * d_d2_d_p + (Scalar(1) - alpha) * d_k_d_p;
-    d_px_d_p->row(0) = fx * (Vec3::UnitX() / eta - x * inv_eta2 * d_eta_d_p).transpose();
-    d_px_d_p->row(1) = fy * (Vec3::UnitY() / eta - y * inv_eta2 * d_eta_d_p).transpose();
+    d_eta_d_p = alpha * d_d2_d_p + (Scalar(1) - alpha) * d_k_d_p;
   }
+  project_over_eta<Scalar>(params, p, eta, d_eta_d_p, px_out, d_px_d_p);
   if (d_px_d_params != nullptr) {
-    auto& J = *d_px_d_params;
-    J(0, 0) = x / eta;
-    J(1, 1) = y / eta;
-    J(0, 2) = Scalar(1);
-    J(1, 3) = Scalar(1);
     const Scalar d_eta_d_xi = alpha * k * d1 / d2 + (Scalar(1) - alpha) * d1;
     const Scalar d_eta_d_alpha = d2 - k;
-    J(0, 4) = -fx * x * inv_eta2 * d_eta_d_xi;
-    J(1, 4) = -fy * y * inv_eta2 * d_eta_d_xi;
-    J(0, 5) = -fx * x * inv_eta2 * d_eta_d_alpha;
-    J(1, 5) = -fy * y * inv_eta2 * d_eta_d_alpha;
+    d_px_d_params_over_eta<Scalar, 2>(params, p, eta, {d_eta_d_xi, d_eta_d_alpha}, *d_px_d_params);
   }
   return valid;
 }

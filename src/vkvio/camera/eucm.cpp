@@ -9,34 +9,18 @@ bool project_eucm(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpma
                   const typename ModelTypes<Scalar>::Vec3& p, typename ModelTypes<Scalar>::Vec2& px_out,
                   typename ModelTypes<Scalar>::Mat23* d_px_d_p, typename ModelTypes<Scalar>::Mat2X* d_px_d_params) {
   using Vec3 = typename ModelTypes<Scalar>::Vec3;
-  const Scalar fx = params[0], fy = params[1], cx = params[2], cy = params[3];
   const Scalar alpha = params[4], beta = params[5];
   const Scalar x = p.x(), y = p.y(), z = p.z();
   const Scalar r2 = x * x + y * y;
   const Scalar rho = std::sqrt(beta * r2 + z * z);
   const Scalar eta = alpha * rho + (Scalar(1) - alpha) * z;
-  const Scalar w = alpha > Scalar(0.5) ? (Scalar(1) - alpha) / alpha : alpha / (Scalar(1) - alpha);
-  const bool valid = z > -w * rho;
-  px_out << fx * x / eta + cx, fy * y / eta + cy;
-  const Scalar inv_eta2 = Scalar(1) / (eta * eta);
-  if (d_px_d_p != nullptr) {
-    const Vec3 d_rho_d_p = Vec3(beta * x, beta * y, z) / rho;
-    const Vec3 d_eta_d_p = alpha * d_rho_d_p + Vec3(Scalar(0), Scalar(0), Scalar(1) - alpha);
-    d_px_d_p->row(0) = fx * (Vec3::UnitX() / eta - x * inv_eta2 * d_eta_d_p).transpose();
-    d_px_d_p->row(1) = fy * (Vec3::UnitY() / eta - y * inv_eta2 * d_eta_d_p).transpose();
-  }
+  const bool valid = z > -alpha_fold_limit(alpha) * rho;
+  const Vec3 d_eta_d_p = alpha * Vec3(beta * x, beta * y, z) / rho + Vec3(Scalar(0), Scalar(0), Scalar(1) - alpha);
+  project_over_eta<Scalar>(params, p, eta, d_eta_d_p, px_out, d_px_d_p);
   if (d_px_d_params != nullptr) {
-    auto& J = *d_px_d_params;
-    J(0, 0) = x / eta;
-    J(1, 1) = y / eta;
-    J(0, 2) = Scalar(1);
-    J(1, 3) = Scalar(1);
     const Scalar d_eta_d_alpha = rho - z;
     const Scalar d_eta_d_beta = alpha * r2 / (Scalar(2) * rho);
-    J(0, 4) = -fx * x * inv_eta2 * d_eta_d_alpha;
-    J(1, 4) = -fy * y * inv_eta2 * d_eta_d_alpha;
-    J(0, 5) = -fx * x * inv_eta2 * d_eta_d_beta;
-    J(1, 5) = -fy * y * inv_eta2 * d_eta_d_beta;
+    d_px_d_params_over_eta<Scalar, 2>(params, p, eta, {d_eta_d_alpha, d_eta_d_beta}, *d_px_d_params);
   }
   return valid;
 }

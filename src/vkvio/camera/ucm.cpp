@@ -9,29 +9,14 @@ bool project_ucm(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpmax
                  const typename ModelTypes<Scalar>::Vec3& p, typename ModelTypes<Scalar>::Vec2& px_out,
                  typename ModelTypes<Scalar>::Mat23* d_px_d_p, typename ModelTypes<Scalar>::Mat2X* d_px_d_params) {
   using Vec3 = typename ModelTypes<Scalar>::Vec3;
-  const Scalar fx = params[0], fy = params[1], cx = params[2], cy = params[3], alpha = params[4];
-  const Scalar x = p.x(), y = p.y(), z = p.z();
+  const Scalar alpha = params[4];
+  const Scalar z = p.z();
   const Scalar rho = p.norm();
   const Scalar eta = alpha * rho + (Scalar(1) - alpha) * z;
-  const Scalar w = alpha > Scalar(0.5) ? (Scalar(1) - alpha) / alpha : alpha / (Scalar(1) - alpha);
-  const bool valid = z > -w * rho;
-  px_out << fx * x / eta + cx, fy * y / eta + cy;
-  if (d_px_d_p != nullptr) {
-    const Vec3 d_eta_d_p = alpha * p / rho + Vec3(Scalar(0), Scalar(0), Scalar(1) - alpha);
-    const Scalar inv_eta2 = Scalar(1) / (eta * eta);
-    d_px_d_p->row(0) = fx * (Vec3::UnitX() / eta - x * inv_eta2 * d_eta_d_p).transpose();
-    d_px_d_p->row(1) = fy * (Vec3::UnitY() / eta - y * inv_eta2 * d_eta_d_p).transpose();
-  }
-  if (d_px_d_params != nullptr) {
-    auto& J = *d_px_d_params;
-    J(0, 0) = x / eta;
-    J(1, 1) = y / eta;
-    J(0, 2) = Scalar(1);
-    J(1, 3) = Scalar(1);
-    const Scalar d_eta_d_alpha = rho - z;
-    J(0, 4) = -fx * x / (eta * eta) * d_eta_d_alpha;
-    J(1, 4) = -fy * y / (eta * eta) * d_eta_d_alpha;
-  }
+  const bool valid = z > -alpha_fold_limit(alpha) * rho;
+  const Vec3 d_eta_d_p = alpha * p / rho + Vec3(Scalar(0), Scalar(0), Scalar(1) - alpha);
+  project_over_eta<Scalar>(params, p, eta, d_eta_d_p, px_out, d_px_d_p);
+  if (d_px_d_params != nullptr) d_px_d_params_over_eta<Scalar, 1>(params, p, eta, {rho - z}, *d_px_d_params);
   return valid;
 }
 
