@@ -158,5 +158,25 @@ TEST(FastDetectDiagnostics, LiteralLengthSharedArrayMatchesTheCpuStageByStage) {
   run_diagnostics(shaders::detect_fast_debug_fixed5512(), "one literal-length shared array (5512 words)");
 }
 
+TEST(FastDetectDiagnostics, UnoptimisedSpirvMatchesTheCpuStageByStage) {
+  VKVIO_REQUIRE_VULKAN();
+  run_diagnostics(shaders::detect_fast_debug_unoptimised(), "shipped, SPIR-V not optimised (glslc -O0)");
+}
+
+TEST(FastDetectDiagnostics, UnrolledScoreMatchesTheCpuStageByStage) {
+  VKVIO_REQUIRE_VULKAN();
+  run_diagnostics(shaders::detect_fast_debug_score1(), "score variant 1 (loops unrolled)");
+}
+
+TEST(FastDetectDiagnostics, ScoreWithoutLocalArrayMatchesTheCpuStageByStage) {
+  VKVIO_REQUIRE_VULKAN();
+  run_diagnostics(shaders::detect_fast_debug_score2(), "score variant 2 (no local array)");
+}
+
+TEST(FastDetectDiagnostics, ScoreWithoutMinMaxBuiltinsMatchesTheCpuStageByStage) {
+  VKVIO_REQUIRE_VULKAN();
+  run_diagnostics(shaders::detect_fast_debug_score3(), "score variant 3 (no min/max built-ins)");
+}
+
 }  // namespace
 }  // namespace vkvio::frontend::vulkan

@@ -68,27 +68,66 @@ const ivec2 kCircle[16] = ivec2[16](ivec2(0, 3), ivec2(1, 3), ivec2(2, 2), ivec2
                                     ivec2(2, -2), ivec2(1, -3), ivec2(0, -3), ivec2(-1, -3), ivec2(-2, -2),
                                     ivec2(-3, -1), ivec2(-3, 0), ivec2(-3, 1), ivec2(-2, 2), ivec2(-1, 3));
 
+#ifndef FAST_SCORE_VARIANT
+#define FAST_SCORE_VARIANT 0
+#endif
+#if FAST_SCORE_VARIANT == 1
+#extension GL_EXT_control_flow_attributes : require
+#define FAST_UNROLL [[unroll]]
+#else
+#define FAST_UNROLL
+#endif
+
+int imin(int a, int b) { return a < b ? a : b; }
+int imax(int a, int b) { return a > b ? a : b; }
+
+// The ring pixel k minus the centre, read from the tile.
+int ring_difference(int x, int y, int k, int center) {
+  return int(TILE(uint(y + kCircle[k].y) * kCellPx + uint(x + kCircle[k].x))) - center;
+}
+
+// FAST_SCORE_VARIANT (the score is the same in all; they differ only in how the compiler sees it):
+// 0 a local array of the 16 differences indexed in loops; 1 the same with every loop unrolled (all
+// indices constant); 2 no local array: every difference read again from the shared tile;
+// 3 as 0 with comparisons instead of the min/max built-ins.
 uint fast_score(int x, int y) {
   const int center = int(TILE(uint(y) * kCellPx + uint(x)));
-  int d[16];
-  for (int k = 0; k < 16; ++k) {
-    d[k] = int(TILE(uint(y + kCircle[k].y) * kCellPx + uint(x + kCircle[k].x))) - center;
-  }
   const int t = int(params.min_threshold);
+#if FAST_SCORE_VARIANT == 2
+  const int d0 = ring_difference(x, y, 0, center), d4 = ring_difference(x, y, 4, center);
+  const int d8 = ring_difference(x, y, 8, center), d12 = ring_difference(x, y, 12, center);
+#else
+  int d[16];
+  FAST_UNROLL for (int k = 0; k < 16; ++k) d[k] = ring_difference(x, y, k, center);
+  const int d0 = d[0], d4 = d[4], d8 = d[8], d12 = d[12];
+#endif
   // A 9-arc contains one of each opposite pair, so a corner needs (0 or 8) and (4 or 12) beyond t.
-  const bool maybe_bright = (d[0] > t || d[8] > t) && (d[4] > t || d[12] > t);
-  const bool maybe_dark = (d[0] < -t || d[8] < -t) && (d[4] < -t || d[12] < -t);
+  const bool maybe_bright = (d0 > t || d8 > t) && (d4 > t || d12 > t);
+  const bool maybe_dark = (d0 < -t || d8 < -t) && (d4 < -t || d12 < -t);
   if (!maybe_bright && !maybe_dark) return 0;
   int best = 0;
-  for (int start = 0; start < 16; ++start) {
+  FAST_UNROLL for (int start = 0; start < 16; ++start) {
     int lowest_bright = 1 << 20;
     int lowest_dark = 1 << 20;
-    for (int j = 0; j < 9; ++j) {
+    FAST_UNROLL for (int j = 0; j < 9; ++j) {
+#if FAST_SCORE_VARIANT == 2
+      const int v = ring_difference(x, y, (start + j) & 15, center);
+#else
       const int v = d[(start + j) & 15];
+#endif
+#if FAST_SCORE_VARIANT == 3 || FAST_SCORE_VARIANT == 2
+      lowest_bright = imin(lowest_bright, v);
+      lowest_dark = imin(lowest_dark, -v);
+#else
       lowest_bright = min(lowest_bright, v);
       lowest_dark = min(lowest_dark, -v);
+#endif
     }
+#if FAST_SCORE_VARIANT == 3 || FAST_SCORE_VARIANT == 2
+    best = imax(best, imax(lowest_bright, lowest_dark));
+#else
     best = max(best, max(lowest_bright, lowest_dark));
+#endif
   }
   const int score = best - 1;  // largest t with every arc pixel strictly beyond t
   return score >= t ? uint(score) : 0u;
