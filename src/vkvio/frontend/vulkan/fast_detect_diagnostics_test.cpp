@@ -28,9 +28,12 @@ struct StageReport {
   int compared = 0;
   int mismatches = 0;
   int gpu_equals_cpu_score = 0;  ///< tile stages: mismatching GPU tile values equal to the score at that pixel
+  int gpu_zero = 0, gpu_lower = 0;  ///< mismatches where the GPU value is 0 / below the CPU's
   void check(int cell, int x, int y, uint32_t gpu, int cpu, int cpu_score = -1) {
     ++compared;
     if (static_cast<int64_t>(gpu) == cpu) return;
+    if (gpu == 0) ++gpu_zero;
+    if (static_cast<int64_t>(gpu) < cpu) ++gpu_lower;
     if (cpu_score >= 0 && static_cast<int>(gpu) == cpu_score) ++gpu_equals_cpu_score;
     if (mismatches++ < 12) {
       std::printf("  [%s] cell %d (x %d, y %d in cell): gpu %u cpu %d\n", name.c_str(), cell, x, y, gpu, cpu);
@@ -125,7 +128,8 @@ void run_diagnostics(const gpu::SpirvBlob& shader, const char* layout) {
     }
   }
   for (const StageReport* r : {&tile_loaded, &scores, &tile_scored, &result}) {
-    std::printf("stage %-20s: %d of %d differ", r->name.c_str(), r->mismatches, r->compared);
+    std::printf("stage %-20s: %d of %d differ (GPU 0 in %d, GPU lower in %d)", r->name.c_str(), r->mismatches,
+                r->compared, r->gpu_zero, r->gpu_lower);
     if (r == &tile_loaded || r == &tile_scored) {
       std::printf(" (%d of them hold the CPU score of that pixel)", r->gpu_equals_cpu_score);
     }
@@ -176,6 +180,11 @@ TEST(FastDetectDiagnostics, ScoreWithoutLocalArrayMatchesTheCpuStageByStage) {
 TEST(FastDetectDiagnostics, ScoreWithoutMinMaxBuiltinsMatchesTheCpuStageByStage) {
   VKVIO_REQUIRE_VULKAN();
   run_diagnostics(shaders::detect_fast_debug_score3(), "score variant 3 (no min/max built-ins)");
+}
+
+TEST(FastDetectDiagnostics, ScoreWithoutEarlyRejectionMatchesTheCpuStageByStage) {
+  VKVIO_REQUIRE_VULKAN();
+  run_diagnostics(shaders::detect_fast_debug_score4(), "score variant 4 (no ring-pair early rejection)");
 }
 
 }  // namespace

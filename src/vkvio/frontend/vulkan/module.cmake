@@ -18,6 +18,7 @@ vkvio_add_shaders(TARGET vkvio_lib
     "detect_fast_debug_score1|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DDETECT_DEBUG_DUMP=1 -DFAST_SCORE_VARIANT=1"
     "detect_fast_debug_score2|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DDETECT_DEBUG_DUMP=1 -DFAST_SCORE_VARIANT=2"
     "detect_fast_debug_score3|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DDETECT_DEBUG_DUMP=1 -DFAST_SCORE_VARIANT=3"
+    "detect_fast_debug_score4|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DDETECT_DEBUG_DUMP=1 -DFAST_SCORE_VARIANT=4"
     "detect_fast_score1|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DFAST_SCORE_VARIANT=1"
     "detect_fast_score2|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DFAST_SCORE_VARIANT=2"
     "detect_fast_score3|${vkvio_vulkan_shader_dir}/detect_fast.comp|-DFAST_SCORE_VARIANT=3")

@@ -14,6 +14,7 @@ gpu::SpirvBlob detect_fast_debug_unoptimised();  // tests only: glslc -O0
 gpu::SpirvBlob detect_fast_debug_score1();  // tests only: FAST_SCORE_VARIANT 1..3 of detect_fast.comp
 gpu::SpirvBlob detect_fast_debug_score2();
 gpu::SpirvBlob detect_fast_debug_score3();
+gpu::SpirvBlob detect_fast_debug_score4();
 gpu::SpirvBlob detect_fast_score1();
 gpu::SpirvBlob detect_fast_score2();
 gpu::SpirvBlob detect_fast_score3();

@@ -89,7 +89,7 @@ int ring_difference(int x, int y, int k, int center) {
 // FAST_SCORE_VARIANT (the score is the same in all; they differ only in how the compiler sees it):
 // 0 a local array of the 16 differences indexed in loops; 1 the same with every loop unrolled (all
 // indices constant); 2 no local array: every difference read again from the shared tile;
-// 3 as 0 with comparisons instead of the min/max built-ins.
+// 3 as 0 with comparisons instead of the min/max built-ins; 4 as 0 without the early rejection.
 uint fast_score(int x, int y) {
   const int center = int(TILE(uint(y) * kCellPx + uint(x)));
   const int t = int(params.min_threshold);
@@ -104,7 +104,9 @@ uint fast_score(int x, int y) {
   // A 9-arc contains one of each opposite pair, so a corner needs (0 or 8) and (4 or 12) beyond t.
   const bool maybe_bright = (d0 > t || d8 > t) && (d4 > t || d12 > t);
   const bool maybe_dark = (d0 < -t || d8 < -t) && (d4 < -t || d12 < -t);
+#if FAST_SCORE_VARIANT != 4
   if (!maybe_bright && !maybe_dark) return 0;
+#endif
   int best = 0;
   FAST_UNROLL for (int start = 0; start < 16; ++start) {
     int lowest_bright = 1 << 20;
