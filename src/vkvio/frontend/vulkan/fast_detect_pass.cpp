@@ -2,7 +2,6 @@
 #include "vkvio/frontend/vulkan/fast_detect_pass.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/vulkan/shaders.hpp"
@@ -37,20 +36,6 @@ uint32_t candidate_capacity(int cell_px) {
   return capacity;
 }
 
-// VKVIO_FAST_SCORE_VARIANT=0..3 picks how detect_fast.comp writes the FAST score (driver workaround
-// and diagnostics; all four compute the same score). Unset: the default build.
-gpu::SpirvBlob detect_shader() {
-  const char* variant = std::getenv("VKVIO_FAST_SCORE_VARIANT");
-  if (variant == nullptr || *variant == '\0') return shaders::detect_fast();
-  switch (variant[0]) {
-    case '0': return shaders::detect_fast();
-    case '1': return shaders::detect_fast_score1();
-    case '2': return shaders::detect_fast_score2();
-    case '3': return shaders::detect_fast_score3();
-    default: throw Error(fmt::format("VKVIO_FAST_SCORE_VARIANT = '{}' is not one of 0, 1, 2, 3", variant));
-  }
-}
-
 gpu::ComputePipeline make_pipeline(const gpu::Context& context, int cell_px, int points_per_cell,
                                    uint32_t workgroup_size, bool force_bitonic) {
   if (cell_px < 7 || cell_px > 255) {
@@ -65,7 +50,7 @@ gpu::ComputePipeline make_pipeline(const gpu::Context& context, int cell_px, int
                             info.name, cell_px, shared_bytes, info.shared_memory_bytes));
   }
   workgroup_size = std::min(workgroup_size, info.max_workgroup_invocations);
-  return gpu::ComputePipeline(context, {detect_shader(), 4, sizeof(DetectParams),
+  return gpu::ComputePipeline(context, {shaders::detect_fast(), 4, sizeof(DetectParams),
                                         {workgroup_size, static_cast<uint32_t>(cell_px),
                                          static_cast<uint32_t>(points_per_cell), force_bitonic ? 1u : 0u, capacity}});
 }

@@ -8,16 +8,7 @@ namespace vkvio::shaders {
 gpu::SpirvBlob downsample_pyramid();
 gpu::SpirvBlob detect_fast();
 gpu::SpirvBlob detect_fast_debug();           // tests only (FastDetectDiagnostics)
-gpu::SpirvBlob detect_fast_debug_separate();  // tests only: the original shared layout
-gpu::SpirvBlob detect_fast_debug_fixed5512();  // tests only: a literal-length shared array (50 px cells)
-gpu::SpirvBlob detect_fast_debug_unoptimised();  // tests only: glslc -O0
-gpu::SpirvBlob detect_fast_debug_score1();  // tests only: FAST_SCORE_VARIANT 1..3 of detect_fast.comp
-gpu::SpirvBlob detect_fast_debug_score2();
-gpu::SpirvBlob detect_fast_debug_score3();
-gpu::SpirvBlob detect_fast_debug_score4();
-gpu::SpirvBlob detect_fast_score1();
-gpu::SpirvBlob detect_fast_score2();
-gpu::SpirvBlob detect_fast_score3();
+gpu::SpirvBlob detect_fast_debug_builtins();  // tests only: the score with GLSL min/max
 gpu::SpirvBlob track_patches_subgroup();
 gpu::SpirvBlob track_patches_shared();
 }  // namespace vkvio::shaders
