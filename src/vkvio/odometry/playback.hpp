@@ -44,6 +44,7 @@ class PlaybackClock {
   /// once) and returns its due time, also when it is already late (the time it would have been
   /// delivered live). As fast as possible: returns now.
   std::chrono::steady_clock::time_point wait_until_due(int64_t t_ns);
+  [[nodiscard]] bool realtime() const { return speed_ > 0.0; }
   /// Frames found more than 1 ms past their due time (the reader or the producer fell behind).
   [[nodiscard]] std::size_t late_frames() const { return late_frames_; }
 
