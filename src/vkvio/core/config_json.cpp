@@ -21,7 +21,8 @@ nlohmann::json read_basalt_config_values(const std::filesystem::path& path, std:
     throw make_error("{}: not valid JSON ({})", file, e.what());
   }
   if (!root.is_object() || !root.contains("value0") || !root["value0"].is_object()) {
-    throw make_error("{}: expected a top-level object \"value0\" holding the \"config.*\" keys (Basalt's layout)", file);
+    throw make_error("{}: expected a top-level object \"value0\" holding the \"config.*\" keys (Basalt's layout)",
+                     file);
   }
   return std::move(root["value0"]);
 }

@@ -4,52 +4,22 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
+#include <cstdio>
 
 #include "vkvio/frontend/cpu/grid_detector.hpp"
+#include "vkvio/frontend/cpu/subpixel_synthesis.hpp"
 #include "vkvio/frontend/cpu/test_frames.hpp"
 
 namespace vkvio::frontend::cpu {
 namespace {
 
-// Keys' cubic convolution (a = −0.5) in double, evaluated exactly at the warped position: OpenCV's
-// warpAffine/remap quantise the sub-pixel position to 1/32 px, too coarse for a 0.02 px check.
-double cubic_weight(double t) {
-  t = std::abs(t);
-  if (t < 1) return (1.5 * t - 2.5) * t * t + 1;
-  if (t < 2) return ((-0.5 * t + 2.5) * t - 4) * t + 2;
-  return 0;
-}
 
-double sample_cubic(const Image16& image, double x, double y) {
-  const int ix = static_cast<int>(std::floor(x));
-  const int iy = static_cast<int>(std::floor(y));
-  double acc = 0;
-  for (int j = -1; j <= 2; ++j) {
-    const int yy = std::clamp(iy + j, 0, image.height() - 1);
-    const double wy = cubic_weight(y - (iy + j));
-    for (int i = -1; i <= 2; ++i) {
-      const int xx = std::clamp(ix + i, 0, image.width() - 1);
-      acc += wy * cubic_weight(x - (ix + i)) * image(xx, yy);
-    }
-  }
-  return acc;
-}
-
-/// target(p') = source(p) with p' = R(θ)(p − c) + c + t, i.e. content moved by the rigid motion.
+/// target(p') = source(p) with p' = R(θ)(p − c) + c + t, i.e. content moved by the rigid motion
+/// (band-limited, see subpixel_synthesis.hpp: integer shifts are exact copies inside the image).
 Image16 warp_rigid(const Image16& source, double theta, const Eigen::Vector2d& center, const Eigen::Vector2d& t) {
-  Image16 target(source.width(), source.height());
-  const double c = std::cos(theta), s = std::sin(theta);
-  for (int y = 0; y < target.height(); ++y) {
-    for (int x = 0; x < target.width(); ++x) {
-      const double qx = x - center.x() - t.x(), qy = y - center.y() - t.y();
-      const double sx = c * qx + s * qy + center.x();  // Rᵀ q + c
-      const double sy = -s * qx + c * qy + center.y();
-      target(x, y) = static_cast<uint16_t>(std::clamp(std::lround(sample_cubic(source, sx, sy)), 0L, 65535L));
-    }
-  }
-  return target;
+  return test::round_to_image16(test::move_scene(test::to_mat(source), theta, center.x(), center.y(), t.x(), t.y()));
 }
 
 Eigen::Vector2f moved(const Eigen::Vector2f& p, double theta, const Eigen::Vector2d& center, const Eigen::Vector2d& t) {
@@ -58,27 +28,28 @@ Eigen::Vector2f moved(const Eigen::Vector2f& p, double theta, const Eigen::Vecto
   return (r + center + t).cast<float>();
 }
 
+/// FAST corners of the grid detector, at least `border_px` from the image border.
+std::vector<Eigen::Vector2f> detect_corners(const Image16& image, const FrontendConfig& config, int border_px) {
+  Image8 u8;
+  shift_to_u8(image.view(), u8);
+  const CellGrid grid = make_cell_grid(image.width(), image.height(), config.detection_grid_size_px);
+  Image<int16_t> scratch;
+  const DetectionFilter filter{image.width(), image.height(), border_px, 0, {}};
+  std::vector<Eigen::Vector2f> corners;
+  for (int cell = 0; cell < grid.num_cells(); ++cell) {
+    for (const FastCorner& c : detect_cell_keypoints(u8.view(), grid.cell_x(cell), grid.cell_y(cell), config, filter, scratch)) {
+      corners.emplace_back(static_cast<float>(c.x), static_cast<float>(c.y));
+    }
+  }
+  return corners;
+}
+
 class PatchTrackerOnEuRoC : public ::testing::Test {
  protected:
-  virtual double blur_sigma_px() const { return 0; }
-
   void SetUp() override {
     VKVIO_REQUIRE_SHARED_DATA();
     image_ = test::read_image16(test::list_pngs(test::euroc_cam_dir(0)).at(0));
-    if (blur_sigma_px() > 0) {
-      cv::Mat m(image_.height(), image_.width(), CV_16UC1, image_.data());
-      cv::GaussianBlur(m, m, cv::Size(0, 0), blur_sigma_px());
-    }
-    Image8 u8;
-    shift_to_u8(image_.view(), u8);
-    const CellGrid grid = make_cell_grid(image_.width(), image_.height(), 50);
-    Image<int16_t> scratch;
-    DetectionFilter filter{image_.width(), image_.height(), 40, 0, {}};  // away from the border
-    for (int cell = 0; cell < grid.num_cells(); ++cell) {
-      for (const FastCorner& c : detect_cell_keypoints(u8.view(), grid.cell_x(cell), grid.cell_y(cell), config_, filter, scratch)) {
-        points_.emplace_back(static_cast<float>(c.x), static_cast<float>(c.y));
-      }
-    }
+    points_ = detect_corners(image_, config_, 40);  // away from the border
     ASSERT_GE(points_.size(), 20u);
   }
 
@@ -114,21 +85,14 @@ class PatchTrackerOnEuRoC : public ::testing::Test {
       stats.median = errors[errors.size() / 2];
       stats.p90 = errors[errors.size() * 9 / 10];
     }
-    std::printf("blur %.1f, rotation %.1f deg, translation (%.2f, %.2f): %d tracked, %d failed, median %.4f px, "
-                "p90 %.4f px\n",
-                blur_sigma_px(), theta * 180 / M_PI, t.x(), t.y(), stats.tracked, stats.failed, stats.median, stats.p90);
+    std::printf("rotation %.1f deg, translation (%.2f, %.2f): %d tracked, %d failed, median %.4f px, p90 %.4f px\n",
+                theta * 180 / M_PI, t.x(), t.y(), stats.tracked, stats.failed, stats.median, stats.p90);
     return stats;
   }
 
   FrontendConfig config_;
   Image16 image_;
   std::vector<Eigen::Vector2f> points_;
-};
-
-/// The same real image smoothed (σ = 2 px) so that bilinear interpolation describes it well.
-class PatchTrackerOnSmoothedEuRoC : public PatchTrackerOnEuRoC {
- protected:
-  double blur_sigma_px() const override { return 2.0; }
 };
 
 // Integer shifts make the target exactly the shifted image, so the cost has an exact zero: the
@@ -142,32 +106,153 @@ TEST_F(PatchTrackerOnEuRoC, RecoversIntegerTranslations) {
   }
 }
 
-// Sub-pixel motion of the raw real image. The bound is not 0.02 px: the template samples sit at
-// half-pixel positions (Pattern51 around integer FAST corners) where bilinear interpolation
-// smooths most, while the target samples sit at other fractions; on sharp real texture this biases
-// the optimum by ~0.05 px (the same model and bias as Basalt's). The smoothed test below shows
-// the bias shrinking as the texture gets smoother, i.e. it is the image model, not the solver.
-TEST_F(PatchTrackerOnEuRoC, RecoversSubPixelTranslationsAndRotations) {
-  const Eigen::Vector2d center(376, 240);
-  const std::vector<std::pair<double, Eigen::Vector2d>> motions = {
-      {0, {0.3, -0.2}}, {0, {2.37, 1.61}}, {0, {-6.45, 4.18}}, {1.0 * M_PI / 180, {0.7, -0.4}}, {-3.0 * M_PI / 180, {0.7, -0.4}}};
-  for (const auto& [theta, t] : motions) {
-    const Stats s = run(theta, center, t);
-    EXPECT_LE(s.failed, static_cast<int>(points_.size()) / 8);
-    EXPECT_LE(s.median, 0.065f);
-    EXPECT_LE(s.p90, 0.11f);
+// ---- Sub-pixel accuracy on real texture (issue 3, item 7c) ----
+//
+// The moved image is rendered from the same continuous scene as the reference
+// (subpixel_synthesis.hpp): the real image's band-limited interpolant, moved exactly, then
+// exposed by the same sensor model (pixel-area integration, plus an optional Gaussian lens blur).
+// Point-sampling a cubic interpolant of the real image instead (this test's earlier synthesis)
+// blurs the moved image by an amount that depends on the sub-pixel fraction while the reference
+// stays sharp: that alone added ~60 % to the median error (0.040 vs 0.025 px on EuRoC).
+//
+// What remains is the tracker's own model, Basalt's as specified (spec A.4–A.7), not a defect:
+// templates and residuals are bilinear samples, and bilinear interpolation smooths and shifts
+// texture near the Nyquist frequency by amounts that depend on the sub-pixel fraction. So the
+// error is periodic in the shift: ~0.01 px at fractions 0.1/0.9, 0.02–0.033 px at 0.3–0.7, biased
+// towards the nearest whole-pixel shift (mean signed error −0.02 px at 0.3, +0.02 at 0.7, 0 at
+// 0.5: "pixel locking"), and it shrinks as the texture gets smoother (0.024 → 0.019 → 0.016 px
+// median for lens σ = 0, 0.5, 0.7 px). Neither more iterations (5 → 50: −5 %) nor one
+// level instead of four (−15 %, small shifts only) nor Pattern52 (2× worse) nor moving the
+// template off the integer corner (1.4× worse) removes it. Hence two tiers:
+//  * the cameras' own sharpness (EuRoC, KITTI): median over all motions ≤ 0.03 px;
+//  * the same texture behind an extra Gaussian lens blur of σ = 0.5 px (an optic slightly softer
+//    than these cameras'): median ≤ 0.02 px, the issue's bound.
+// Crops are 720×480 (EuRoC) and 1200×360 (KITTI): mirror-extended lengths with small prime
+// factors keep the DFTs fast.
+struct SubPixelMotion {
+  double theta_rad = 0;
+  Eigen::Vector2d t_px = Eigen::Vector2d::Zero();
+};
+
+std::vector<SubPixelMotion> subpixel_motions() {
+  std::vector<SubPixelMotion> motions;
+  for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) {
+    motions.push_back({0, {f, 0}});
+    motions.push_back({0, {0, f}});
   }
+  motions.push_back({0, {2.37, 1.61}});
+  motions.push_back({0, {-6.45, 4.18}});
+  for (double deg : {-5.0, -3.0, -1.0, 1.0, 3.0, 5.0}) motions.push_back({deg * M_PI / 180, {0.7, -0.4}});
+  return motions;
 }
 
-TEST_F(PatchTrackerOnSmoothedEuRoC, RecoversSubPixelTranslationsAndRotations) {
-  const Eigen::Vector2d center(376, 240);
-  const std::vector<std::pair<double, Eigen::Vector2d>> motions = {
-      {0, {0.3, -0.2}}, {0, {2.37, 1.61}}, {0, {-6.45, 4.18}}, {1.0 * M_PI / 180, {0.7, -0.4}}, {-3.0 * M_PI / 180, {0.7, -0.4}}};
-  for (const auto& [theta, t] : motions) {
-    const Stats s = run(theta, center, t);
-    EXPECT_LE(s.failed, static_cast<int>(points_.size()) / 20);
-    EXPECT_LE(s.median, 0.025f);
-    EXPECT_LE(s.p90, 0.07f);
+struct ErrorStats {
+  std::vector<float> errors;
+  int failed = 0;
+  double signed_sum_px = 0;  ///< along the motion's axis (axis-aligned shifts only): the bias
+  [[nodiscard]] float quantile(double q) const {
+    std::vector<float> sorted = errors;
+    std::sort(sorted.begin(), sorted.end());
+    return sorted.empty() ? 0.0f : sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
+  }
+};
+
+struct RealTexture {
+  Image16 raw;
+  std::vector<Image16> references;  ///< one per lens
+  std::vector<std::vector<Eigen::Vector2f>> corners;
+};
+
+class PatchTrackerSubPixel : public ::testing::Test {
+ protected:
+  static constexpr std::array<double, 2> kLensSigmaPx = {0.0, 0.5};
+
+  void SetUp() override {
+    VKVIO_REQUIRE_SHARED_DATA();
+    add_texture(test::list_pngs(test::euroc_cam_dir(0)).at(0), cv::Rect(16, 0, 720, 480));
+    add_texture(test::list_pngs(test::kitti_cam_dir(0)).at(0), cv::Rect(20, 8, 1200, 360));
+  }
+
+  void add_texture(const std::filesystem::path& png, const cv::Rect& crop) {
+    RealTexture texture;
+    texture.raw = test::to_image16(test::read_grey8(png)(crop).clone());
+    for (double sigma : kLensSigmaPx) {
+      const cv::Mat reference = test::render_moved(test::to_mat(texture.raw), 0, 0, 0, 0, 0, sigma);
+      texture.references.push_back(test::round_to_image16(reference));
+      texture.corners.push_back(detect_corners(texture.references.back(), config_, 40));
+      ASSERT_GE(texture.corners.back().size(), 50u) << png;
+    }
+    textures_.push_back(std::move(texture));
+  }
+
+  /// Per lens: per motion stats over all corners of all textures.
+  std::vector<std::vector<ErrorStats>> measure(const std::vector<SubPixelMotion>& motions) const {
+    std::vector<std::vector<ErrorStats>> stats(kLensSigmaPx.size(), std::vector<ErrorStats>(motions.size()));
+    for (const RealTexture& texture : textures_) {
+      const Eigen::Vector2d center(texture.raw.width() / 2.0, texture.raw.height() / 2.0);
+      const cv::Mat raw = test::to_mat(texture.raw);
+      for (std::size_t m = 0; m < motions.size(); ++m) {
+        const SubPixelMotion& motion = motions[m];
+        for (std::size_t lens = 0; lens < kLensSigmaPx.size(); ++lens) {
+          const cv::Mat exposed = test::render_moved(raw, motion.theta_rad, center.x(), center.y(), motion.t_px.x(),
+                                                     motion.t_px.y(), kLensSigmaPx[lens]);
+          const ImagePyramid ref = build_pyramid(texture.references[lens], config_.pyramid_levels);
+          const ImagePyramid target = build_pyramid(test::round_to_image16(exposed), config_.pyramid_levels);
+          ErrorStats& s = stats[lens][m];
+          for (const Eigen::Vector2f& p : texture.corners[lens]) {
+            const Eigen::Vector2f truth = moved(p, motion.theta_rad, center, motion.t_px);
+            // Rotations about the image centre move far corners by up to 33 px; the guess is the
+            // true position rounded to whole pixels (as a motion prior would give), so that
+            // capture range does not mix into a sub-pixel measurement.
+            const Eigen::Vector2f guess = motion.theta_rad == 0 ? p : Eigen::Vector2f(truth.array().round());
+            const auto result = track_point(ref, target, p, guess, config_);
+            if (!result) {
+              ++s.failed;
+              continue;
+            }
+            const Eigen::Vector2f error = *result - truth;
+            s.errors.push_back(error.norm());
+            if (motion.theta_rad == 0 && motion.t_px.y() == 0) s.signed_sum_px += error.x();
+            if (motion.theta_rad == 0 && motion.t_px.x() == 0) s.signed_sum_px += error.y();
+          }
+        }
+      }
+    }
+    return stats;
+  }
+
+  FrontendConfig config_;
+  std::vector<RealTexture> textures_;
+};
+
+TEST_F(PatchTrackerSubPixel, RecoversSubPixelTranslationsAndRotationsOfRealTexture) {
+  const std::vector<SubPixelMotion> motions = subpixel_motions();
+  const std::vector<std::vector<ErrorStats>> stats = measure(motions);
+  for (std::size_t lens = 0; lens < kLensSigmaPx.size(); ++lens) {
+    ErrorStats pooled;
+    float worst_median = 0;
+    for (std::size_t m = 0; m < motions.size(); ++m) {
+      const ErrorStats& s = stats[lens][m];
+      const int n = static_cast<int>(s.errors.size());
+      std::printf("lens %.1f px  rotation %+.0f deg  t (%5.2f, %5.2f): %3d tracked %2d failed  median %.4f  p90 %.4f  "
+                  "mean signed %+.4f px\n",
+                  kLensSigmaPx[lens], motions[m].theta_rad * 180 / M_PI, motions[m].t_px.x(), motions[m].t_px.y(), n,
+                  s.failed, s.quantile(0.5), s.quantile(0.9), n > 0 ? s.signed_sum_px / n : 0.0);
+      // Failures: tracks the forward-backward check drops under a ±5° turn (up to 10 %).
+      EXPECT_LE(s.failed, (n + s.failed) / 8) << "lens " << kLensSigmaPx[lens] << " motion " << m;
+      worst_median = std::max(worst_median, s.quantile(0.5));
+      pooled.errors.insert(pooled.errors.end(), s.errors.begin(), s.errors.end());
+    }
+    std::printf("lens %.1f px, all motions: %zu tracks, median %.4f px, p90 %.4f px, worst motion median %.4f px\n",
+                kLensSigmaPx[lens], pooled.errors.size(), pooled.quantile(0.5), pooled.quantile(0.9), worst_median);
+    // Measured (this data, 2026-12-13): native median 0.0236, p90 0.0664, worst motion 0.0411 px;
+    // lens 0.5 px median 0.0188, p90 0.0561, worst motion 0.0356 px. A tracker off by 0.03 px in x
+    // (checked by perturbing track_point's result) gives pooled medians 0.0371 and 0.0348 px:
+    // both pooled median bounds fail.
+    const bool native = kLensSigmaPx[lens] == 0;
+    EXPECT_LE(pooled.quantile(0.5), native ? 0.03f : 0.02f) << "lens " << kLensSigmaPx[lens];
+    EXPECT_LE(pooled.quantile(0.9), native ? 0.08f : 0.065f) << "lens " << kLensSigmaPx[lens];
+    EXPECT_LE(worst_median, native ? 0.05f : 0.045f) << "lens " << kLensSigmaPx[lens];
   }
 }
 
