@@ -161,14 +161,38 @@ std::vector<FrameSet> make_frames(const Case& c, const fs::path& shared_dir, int
 struct Timings {
   std::vector<double> wall, pyramid, tracking, detection, matching, gpu_total, upload, readback;
   std::vector<double> host_inputs, host_record, host_submit_wait, host_results;
+  std::vector<double> in_place_write;  ///< in-place mode: the untimed image write into upload memory
   double points_per_frame = 0;
 };
 
-Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int warmup, bool gpu) {
+// `in_place` (Vulkan only): each frame's images are first written into the frontend's upload memory
+// (input_images(), what a decoder writing there would do; that write is timed apart, in
+// `in_place_write`, and is NOT in the frame's wall time), then process_in_place() runs the frame.
+Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int warmup, bool gpu, bool in_place = false) {
   Timings t;
   double points = 0;
   for (std::size_t f = 0; f < frames.size(); ++f) {
-    const FrameObservations obs = fe.process(frames[f]);
+    FrameObservations obs;
+#if VKVIO_WITH_VULKAN
+    if (in_place) {
+      auto& vk = static_cast<frontend::vulkan::VulkanFrontend&>(fe);
+      const auto write_start = std::chrono::steady_clock::now();
+      const std::vector<ImageView<uint16_t>> views = vk.input_images();
+      for (std::size_t cam = 0; cam < views.size(); ++cam) {
+        const Image16& image = frames[f].images[cam];
+        std::copy(image.data(), image.data() + image.size(), views[cam].data);  // stride = width
+      }
+      const double write_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - write_start).count();
+      if (static_cast<int>(f) >= warmup) t.in_place_write.push_back(write_ms);
+      obs = vk.process_in_place(frames[f].t_ns, frames[f].frame_index);
+    } else {
+      obs = fe.process(frames[f]);
+    }
+#else
+    (void)in_place;
+    obs = fe.process(frames[f]);
+#endif
     if (static_cast<int>(f) < warmup) continue;
     const FrontendStageTimes& s = fe.last_times();
     t.wall.push_back(s.total_ms);
@@ -213,6 +237,7 @@ nlohmann::json timings_json(const Timings& t) {
     j["host_submit_wait"] = to_json(stats_of(t.host_submit_wait));
     j["host_results"] = to_json(stats_of(t.host_results));
   }
+  if (!t.in_place_write.empty()) j["in_place_image_write_not_in_wall"] = to_json(stats_of(t.in_place_write));
   return j;
 }
 
@@ -233,7 +258,8 @@ int main(int argc, char** argv) {
   bool skip_cpu = false;
 #if VKVIO_WITH_VULKAN
   frontend::vulkan::VulkanTuning tuning;
-  bool no_spin_wait = false;
+  bool no_spin_wait = false, no_batch = false, no_direct_level0 = false, no_prerecord = false, no_results_to_host = false;
+  bool no_in_place = false;
 #endif
   app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
   app.add_option("--warmup", warmup, "warm-up frames, not measured");
@@ -249,10 +275,21 @@ int main(int argc, char** argv) {
   // Each speed switch of the Vulkan frontend can be turned off, to measure what it contributes.
   app.add_option("--spin-wait-ms", tuning.spin_wait_ms, "poll the frame's fence this long before blocking");
   app.add_flag("--no-spin-wait", no_spin_wait, "block on the fence at once (= --spin-wait-ms 0)");
+  app.add_flag("--no-batch", no_batch, "one dispatch per camera per stage (not one for all cameras)");
+  app.add_flag("--no-direct-level0", no_direct_level0,
+               "copy level 0 from the upload buffer into the atlas (+ barrier) instead of reading it in level 1");
+  app.add_flag("--no-prerecord", no_prerecord, "record every frame's command buffer anew");
+  app.add_flag("--no-in-place", no_in_place, "skip the second Vulkan run with images decoded in place (zero copy)");
+  app.add_flag("--no-results-to-host", no_results_to_host,
+               "tracking writes device memory and the final copy carries tracks and matches too");
 #endif
   CLI11_PARSE(app, argc, argv);
 #if VKVIO_WITH_VULKAN
   if (no_spin_wait) tuning.spin_wait_ms = 0;
+  if (no_batch) tuning.batch_cameras = false;
+  if (no_direct_level0) tuning.level0_from_upload = false;
+  if (no_prerecord) tuning.prerecord = false;
+  if (no_results_to_host) tuning.results_to_host = false;
 #endif
 
   const std::vector<Case> cases = {{"euroc_2x752x480", 2, 752, 480, true}, {"synthetic_2x512x512", 2, 512, 512, false},
@@ -263,6 +300,16 @@ int main(int argc, char** argv) {
     out["frames"] = frames;
     out["warmup"] = warmup;
     out["cpu_threads"] = cpu_threads;
+#if VKVIO_WITH_VULKAN
+    out["tuning"] = {{"spin_wait_ms", tuning.spin_wait_ms}, {"batch_cameras", tuning.batch_cameras},
+                     {"level0_from_upload", tuning.level0_from_upload}, {"prerecord", tuning.prerecord},
+                     {"results_to_host", tuning.results_to_host}};
+    fmt::print("vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} | prerecord {} | results to host {}\n",
+               tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.prerecord,
+               tuning.results_to_host);
+    fmt::print("rows: 'vk copy' = process(), images memcpy'd into upload memory inside the timed frame; 'vk in-place' =\n"
+               "      images already in upload memory (written before the frame, as a decoder would; not timed)\n");
+#endif
     fmt::print("{:<24} {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8}\n", "case / frontend", "points",
                "wall mean", "wall std", "wall p99", "gpu total", "pyramid", "tracking", "detect", "speedup");
     for (const Case& c : cases) {
@@ -290,29 +337,38 @@ int main(int argc, char** argv) {
                                                     : frontend::VulkanVariant::Auto;
       gpu::ContextOptions options;
       options.device = device;
-      frontend::vulkan::VulkanFrontend vk(config, calib, options, tuning);
-      if (!out.contains("device")) {
-        const gpu::DeviceInfo& info = vk.device_info();
-        out["device"] = {{"name", info.name}, {"driver", info.driver_name}, {"driver_version", info.driver_version_string()},
-                         {"driver_info", info.driver_info}, {"api_version", info.api_version_string()},
-                         {"subgroup_size", info.subgroup_size}};
-        fmt::print("device: {} | driver {} {} ({}) | Vulkan {} | subgroup {} | tracking variant {}\n", info.name,
-                   info.driver_name, info.driver_version_string(), info.driver_info, info.api_version_string(),
-                   info.subgroup_size, vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
-      }
       const std::vector<FrameSet> part(sequence.begin(), sequence.begin() + frames);
-      const Timings t = run(vk, part, warmup, true);
-      const Stats wall = stats_of(t.wall);
-      jc["vulkan"] = timings_json(t);
-      jc["vulkan"]["variant"] = vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared";
-      if (cpu_mean > 0) jc["speedup_wall_mean"] = cpu_mean / wall.mean;
-      fmt::print("{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f} ms (means)\n", "",
-                 stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
-                 stats_of(t.host_results).mean);
-      fmt::print("{:<24} {:>8.0f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>8.1f}\n",
-                 c.name + " vulkan", t.points_per_frame, wall.mean, wall.std, wall.p99, stats_of(t.gpu_total).mean,
-                 stats_of(t.pyramid).mean, stats_of(t.tracking).mean, stats_of(t.detection).mean,
-                 cpu_mean > 0 ? cpu_mean / wall.mean : 0.0);
+      // Two input modes, each with a fresh frontend: "copy" (process(): the images are copied into
+      // upload memory inside the timed frame) and "in-place" (the images are already in upload
+      // memory, written there before the frame as a decoder would: that write is not timed).
+      for (const bool in_place : {false, true}) {
+        if (in_place && no_in_place) continue;
+        frontend::vulkan::VulkanFrontend vk(config, calib, options, tuning);
+        if (!out.contains("device")) {
+          const gpu::DeviceInfo& info = vk.device_info();
+          out["device"] = {{"name", info.name}, {"driver", info.driver_name}, {"driver_version", info.driver_version_string()},
+                           {"driver_info", info.driver_info}, {"api_version", info.api_version_string()},
+                           {"subgroup_size", info.subgroup_size}};
+          fmt::print("device: {} | driver {} {} ({}) | Vulkan {} | subgroup {} | tracking variant {}\n", info.name,
+                     info.driver_name, info.driver_version_string(), info.driver_info, info.api_version_string(),
+                     info.subgroup_size, vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
+        }
+        const Timings t = run(vk, part, warmup, true, in_place);
+        const Stats wall = stats_of(t.wall);
+        const std::string key = in_place ? "vulkan_in_place" : "vulkan";
+        jc[key] = timings_json(t);
+        jc[key]["variant"] = vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared";
+        jc[key]["input_mode"] = in_place ? "in-place (image write into upload memory not timed)" : "copy (memcpy timed)";
+        if (cpu_mean > 0) jc[in_place ? "speedup_wall_mean_in_place" : "speedup_wall_mean"] = cpu_mean / wall.mean;
+        fmt::print("{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f} ms (means){}\n", "",
+                   stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
+                   stats_of(t.host_results).mean,
+                   in_place ? fmt::format("; untimed in-place image write {:.3f}", stats_of(t.in_place_write).mean) : "");
+        fmt::print("{:<24} {:>8.0f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>8.1f}\n",
+                   c.name + (in_place ? " vk in-place" : " vk copy"), t.points_per_frame, wall.mean, wall.std, wall.p99,
+                   stats_of(t.gpu_total).mean, stats_of(t.pyramid).mean, stats_of(t.tracking).mean,
+                   stats_of(t.detection).mean, cpu_mean > 0 ? cpu_mean / wall.mean : 0.0);
+      }
 #endif
       out["cases"][c.name] = jc;
     }

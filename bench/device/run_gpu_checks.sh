@@ -5,9 +5,11 @@
 #   bench/device/run_gpu_checks.sh
 # Writes everything under $OUT (default out/gpu_checks): devices.txt, the gtest logs and JSON of
 # the gpu/ and frontend/vulkan/ test binaries run against the GPU, and the benchmark (table +
-# JSON, both tracking variants). Exit status: 0 when every test binary passed. Knobs: OUT,
-# VK_DRIVER_FILES (default: the NVIDIA ICD), VKVIO_SHARED_DIR, VKVIO_BENCH_FRAMES (1000),
-# VKVIO_BENCH_WARMUP (100), VKVIO_BENCH_CPU_FRAMES (200).
+# JSON, both tracking variants), then the A/B runs of the Vulkan frontend's speed switches on the
+# EuRoC and 2x1440x1080 cases (each switch off alone, and all off), in bench_ab_*.{txt,json} and
+# the summary. Exit status: 0 when every test binary passed. Knobs: OUT, VK_DRIVER_FILES (default:
+# the NVIDIA ICD), VKVIO_SHARED_DIR, VKVIO_BENCH_FRAMES (1000), VKVIO_BENCH_WARMUP (100),
+# VKVIO_BENCH_CPU_FRAMES (200), VKVIO_AB_FRAMES (600), VKVIO_SKIP_AB (1 = no A/B runs).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 dev="$root/.device"
@@ -62,5 +64,23 @@ echo "bench (auto variant, with CPU): rc=$?" >> "$summary"
   --json "$OUT/bench_shared.json" > "$OUT/bench_shared.txt" 2>&1
 echo "bench (shared variant): rc=$?" >> "$summary"
 cat "$OUT/bench_auto.txt" "$OUT/bench_shared.txt" >> "$summary"
+
+# A/B: what each speed switch contributes (all on = bench_ab_all_on; each row set turns one off).
+if [[ "${VKVIO_SKIP_AB:-0}" != 1 ]]; then
+  ab_frames="${VKVIO_AB_FRAMES:-600}"
+  echo "== A/B of the speed switches (euroc_2x752x480, synthetic_2x1440x1080; $ab_frames frames) ==" >> "$summary"
+  for variant in all_on no-spin-wait no-batch no-direct-level0 no-prerecord no-results-to-host all_off; do
+    case "$variant" in
+      all_on) flags=() ;;
+      all_off) flags=(--no-spin-wait --no-batch --no-direct-level0 --no-prerecord --no-results-to-host) ;;
+      *) flags=("--$variant") ;;
+    esac
+    "$dev/bin/frontend_vulkan_bench" --frames "$ab_frames" --warmup "$warmup" --skip-cpu \
+      --only euroc_2x752x480 synthetic_2x1440x1080 "${flags[@]}" \
+      --json "$OUT/bench_ab_$variant.json" > "$OUT/bench_ab_$variant.txt" 2>&1
+    echo "-- $variant (${flags[*]:-defaults}): rc=$?" >> "$summary"
+    grep -E "vk copy|vk in-place|host:" "$OUT/bench_ab_$variant.txt" >> "$summary"
+  done
+fi
 cat "$summary"
 exit $status

@@ -3,6 +3,7 @@
 
 #include <utility>
 
+#include "vkvio/gpu/command_recorder.hpp"
 #include "vkvio/gpu/context.hpp"
 #include "vkvio/gpu/vk_check.hpp"
 
@@ -110,6 +111,21 @@ void Buffer::flush() const {
   if (coherent_ || mapped_.empty()) return;
   const VkMappedMemoryRange range = whole_range();
   VKVIO_VK_CHECK(vkFlushMappedMemoryRanges(device_, 1, &range));
+}
+
+Buffer make_device_buffer(const Context& context, std::span<const std::byte> bytes, std::string name) {
+  VKVIO_ENSURE(!bytes.empty(), "device buffer '{}' has no contents", name);
+  Buffer staging(context, bytes.size(), MemoryDomain::Upload, name + " staging");
+  std::memcpy(staging.mapped().data(), bytes.data(), bytes.size());
+  staging.flush();
+  Buffer device(context, bytes.size(), MemoryDomain::DeviceLocal, std::move(name));
+  CommandRecorder recorder(context);
+  recorder.begin();
+  recorder.copy(staging, device, bytes.size());
+  recorder.transfer_to_compute_barrier();
+  recorder.end();
+  recorder.submit_and_wait();
+  return device;
 }
 
 }  // namespace vkvio::gpu

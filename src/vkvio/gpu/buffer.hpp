@@ -63,4 +63,8 @@ class Buffer {
   std::string name_;
 };
 
+/// A device-local buffer holding `bytes`, uploaded through a staging buffer with one submit and
+/// wait (for constant tables read by every workgroup: set up once, never per frame).
+Buffer make_device_buffer(const Context& context, std::span<const std::byte> bytes, std::string name);
+
 }  // namespace vkvio::gpu

@@ -48,21 +48,19 @@ CommandRecorder::~CommandRecorder() {
   vkDestroyCommandPool(device_, pool_, nullptr);  // frees the command buffer
 }
 
-void CommandRecorder::begin() {
+void CommandRecorder::begin(Usage usage) {
   VKVIO_ENSURE(!in_flight_, "begin() while the previous submission is still in flight");
   VKVIO_VK_CHECK(vkResetCommandPool(device_, pool_, 0));
   VkCommandBufferBeginInfo info{};
   info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-  info.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  info.flags = usage == Usage::OneTime ? VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT : 0;
   VKVIO_VK_CHECK(vkBeginCommandBuffer(command_buffer_, &info));
 }
 
-void CommandRecorder::dispatch(const ComputePipeline& pipeline, const DescriptorSet& set,
-                               std::span<const std::byte> push_constants, uint32_t groups_x, uint32_t groups_y,
-                               uint32_t groups_z) {
+void CommandRecorder::bind(const ComputePipeline& pipeline, const DescriptorSet& set,
+                           std::span<const std::byte> push_constants) {
   VKVIO_ENSURE(push_constants.size() == pipeline.push_constant_bytes(), "pipeline '{}' takes {} push bytes, {} given",
                pipeline.name(), pipeline.push_constant_bytes(), push_constants.size());
-  if (groups_x == 0 || groups_y == 0 || groups_z == 0) return;
   vkCmdBindPipeline(command_buffer_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
   VkDescriptorSet handle = set.handle();
   vkCmdBindDescriptorSets(command_buffer_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0, 1, &handle, 0, nullptr);
@@ -70,7 +68,21 @@ void CommandRecorder::dispatch(const ComputePipeline& pipeline, const Descriptor
     vkCmdPushConstants(command_buffer_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
                        static_cast<uint32_t>(push_constants.size()), push_constants.data());
   }
+}
+
+void CommandRecorder::dispatch(const ComputePipeline& pipeline, const DescriptorSet& set,
+                               std::span<const std::byte> push_constants, uint32_t groups_x, uint32_t groups_y,
+                               uint32_t groups_z) {
+  if (groups_x == 0 || groups_y == 0 || groups_z == 0) return;
+  bind(pipeline, set, push_constants);
   vkCmdDispatch(command_buffer_, groups_x, groups_y, groups_z);
+}
+
+void CommandRecorder::dispatch_indirect(const ComputePipeline& pipeline, const DescriptorSet& set,
+                                        std::span<const std::byte> push_constants, const Buffer& arguments,
+                                        VkDeviceSize offset) {
+  bind(pipeline, set, push_constants);
+  vkCmdDispatchIndirect(command_buffer_, arguments.handle(), offset);
 }
 
 void CommandRecorder::memory_barrier(VkPipelineStageFlags source_stage, VkAccessFlags source_access,
@@ -90,6 +102,11 @@ void CommandRecorder::compute_barrier() {
 void CommandRecorder::transfer_to_compute_barrier() {
   memory_barrier(VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+}
+
+void CommandRecorder::transfer_barrier() {
+  memory_barrier(VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                 VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT);
 }
 
 void CommandRecorder::compute_to_transfer_barrier() {

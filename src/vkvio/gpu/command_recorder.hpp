@@ -25,8 +25,10 @@ class CommandRecorder {
   CommandRecorder& operator=(const CommandRecorder&) = delete;
   ~CommandRecorder();
 
-  /// Resets the pool (the previous submission must be finished) and begins recording.
-  void begin();
+  /// Resets the pool (the previous submission must be finished) and begins recording. A reusable
+  /// recording may be submitted any number of times (one at a time); a one-time one once.
+  enum class Usage { OneTime, Reusable };
+  void begin(Usage usage = Usage::OneTime);
   void dispatch(const ComputePipeline& pipeline, const DescriptorSet& set, std::span<const std::byte> push_constants,
                 uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1);
   template <typename Push>
@@ -34,10 +36,21 @@ class CommandRecorder {
                 uint32_t groups_y = 1, uint32_t groups_z = 1) {
     dispatch(pipeline, set, std::as_bytes(std::span<const Push>(&push, 1)), groups_x, groups_y, groups_z);
   }
+  /// The workgroup counts read at execution from `arguments` at `offset` (a VkDispatchIndirectCommand
+  /// in a buffer with VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT; a zero count dispatches nothing).
+  void dispatch_indirect(const ComputePipeline& pipeline, const DescriptorSet& set,
+                         std::span<const std::byte> push_constants, const Buffer& arguments, VkDeviceSize offset);
+  template <typename Push>
+  void dispatch_indirect(const ComputePipeline& pipeline, const DescriptorSet& set, const Push& push,
+                         const Buffer& arguments, VkDeviceSize offset) {
+    dispatch_indirect(pipeline, set, std::as_bytes(std::span<const Push>(&push, 1)), arguments, offset);
+  }
   /// Compute writes → later compute reads/writes.
   void compute_barrier();
   /// Transfer writes → compute reads (after uploads and fills).
   void transfer_to_compute_barrier();
+  /// Transfer writes → later transfer reads/writes (a copy over a fill).
+  void transfer_barrier();
   /// Compute writes → transfer reads (before copying results into a readback buffer).
   void compute_to_transfer_barrier();
   /// Transfer and compute writes → host reads (after the last copy into a readback buffer).
@@ -64,6 +77,7 @@ class CommandRecorder {
   [[nodiscard]] VkCommandBuffer command_buffer() const { return command_buffer_; }
 
  private:
+  void bind(const ComputePipeline& pipeline, const DescriptorSet& set, std::span<const std::byte> push_constants);
   void memory_barrier(VkPipelineStageFlags source_stage, VkAccessFlags source_access, VkPipelineStageFlags destination_stage,
                       VkAccessFlags destination_access);
   VkDevice device_ = VK_NULL_HANDLE;

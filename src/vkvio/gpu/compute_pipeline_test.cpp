@@ -75,5 +75,38 @@ TEST(ComputePipeline, WrongPushConstantSizeIsAnInvariantError) {
   recorder.end();
 }
 
+// A reusable recording submitted several times, its workgroup count read from a host-written
+// indirect buffer at each execution (what the Vulkan frontend's pre-recorded frames rely on).
+TEST(ComputePipeline, ReusableIndirectDispatchReadsTheCountAtEachSubmit) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = test::make_test_context();
+  constexpr uint32_t kWords = 1024;
+  constexpr uint32_t kWidth = 64;
+  ComputePipeline pipeline(*context, {shaders::add_one(), 1, sizeof(AddParams), {kWidth}});
+  Buffer data(*context, kWords * 4, MemoryDomain::DeviceLocal, "data");
+  Buffer readback(*context, kWords * 4, MemoryDomain::Readback, "readback");
+  Buffer arguments(*context, sizeof(VkDispatchIndirectCommand), MemoryDomain::Upload, "indirect",
+                   Buffer::kDefaultUsage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
+  DescriptorSet set(*context, pipeline, {data});
+  CommandRecorder recorder(*context);
+  recorder.begin(CommandRecorder::Usage::Reusable);
+  recorder.fill(data, 0);
+  recorder.transfer_to_compute_barrier();
+  recorder.dispatch_indirect(pipeline, set, AddParams{kWords, 1}, arguments, 0);
+  recorder.compute_to_transfer_barrier();
+  recorder.copy(data, readback, kWords * 4);
+  recorder.to_host_barrier();
+  recorder.end();
+  for (const uint32_t groups : {3u, 0u, 16u, 1u}) {
+    *arguments.mapped_as<VkDispatchIndirectCommand>().data() = {groups, 1, 1};
+    arguments.flush();
+    recorder.submit_and_wait();
+    readback.invalidate();
+    const auto out = readback.mapped_as<uint32_t>();
+    for (uint32_t i = 0; i < kWords; ++i) ASSERT_EQ(out[i], i < groups * kWidth ? 1u : 0u) << groups << " groups, word " << i;
+  }
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
 }  // namespace
 }  // namespace vkvio::gpu

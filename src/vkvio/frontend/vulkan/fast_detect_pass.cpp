@@ -8,7 +8,7 @@
 
 namespace vkvio::frontend::vulkan {
 
-static_assert(sizeof(DetectParams) == 56, "must match DetectParams in pass_params.h as seen by GLSL");
+static_assert(sizeof(DetectParams) == 72, "must match DetectParams in pass_params.h as seen by GLSL");
 
 namespace {
 
@@ -54,8 +54,8 @@ gpu::DescriptorSet FastDetectPass::make_set(const gpu::Buffer& atlas, const gpu:
 }
 
 void FastDetectPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set,
-                            const DetectParams& params) const {
-  recorder.dispatch(pipeline_, set, params, params.num_cells);
+                            const DetectParams& params, uint32_t num_cameras) const {
+  recorder.dispatch(pipeline_, set, params, params.num_cells, num_cameras);
 }
 
 }  // namespace vkvio::frontend::vulkan

@@ -37,8 +37,10 @@ class FastDetectPass {
   /// Bindings: atlas (uint16), occupancy (uint per cell), masks (vec4 x, y, w, h), detection slots.
   [[nodiscard]] gpu::DescriptorSet make_set(const gpu::Buffer& atlas, const gpu::Buffer& occupancy,
                                             const gpu::Buffer& masks, const gpu::Buffer& detections) const;
-  /// Dispatches one workgroup per cell of `params.num_cells`.
-  void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, const DetectParams& params) const;
+  /// Dispatches one workgroup per cell of `params.num_cells` and camera: `num_cameras` cameras of
+  /// equal size whose offsets step by params.camera_*_step.
+  void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, const DetectParams& params,
+              uint32_t num_cameras = 1) const;
   [[nodiscard]] int points_per_cell() const { return points_per_cell_; }
 
  private:

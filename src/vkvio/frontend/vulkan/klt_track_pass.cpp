@@ -2,13 +2,15 @@
 #include "vkvio/frontend/vulkan/klt_track_pass.hpp"
 
 #include <cstring>
+#include <span>
+#include <vector>
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/vulkan/shaders.hpp"
 
 namespace vkvio::frontend::vulkan {
 
-static_assert(sizeof(TrackParams) == 88, "must match TrackParams in pass_params.h as seen by GLSL");
+static_assert(sizeof(TrackParams) == 96 && sizeof(TrackPush) == 8, "must match TrackParams in pass_params.h as seen by GLSL");
 
 TrackReduction choose_track_reduction(const gpu::DeviceInfo& info, VulkanVariant requested) {
   switch (requested) {
@@ -31,21 +33,12 @@ namespace {
 
 gpu::Buffer upload_pattern(const gpu::Context& context, const PatchPattern& pattern) {
   // The pattern is read by every workgroup: it lives in device-local memory, uploaded once here.
-  const std::size_t bytes = static_cast<std::size_t>(pattern.num_points) * 2 * sizeof(float);
-  gpu::Buffer staging(context, bytes, gpu::MemoryDomain::Upload, "pattern staging");
-  auto* out = staging.mapped_as<float>().data();
+  std::vector<float> offsets;
   for (int i = 0; i < pattern.num_points; ++i) {
-    out[2 * i] = pattern.offsets_px[static_cast<std::size_t>(i)].x;
-    out[2 * i + 1] = pattern.offsets_px[static_cast<std::size_t>(i)].y;
+    offsets.push_back(pattern.offsets_px[static_cast<std::size_t>(i)].x);
+    offsets.push_back(pattern.offsets_px[static_cast<std::size_t>(i)].y);
   }
-  gpu::Buffer device(context, bytes, gpu::MemoryDomain::DeviceLocal, "pattern");
-  gpu::CommandRecorder recorder(context);
-  recorder.begin();
-  recorder.copy(staging, device, bytes);
-  recorder.transfer_to_compute_barrier();
-  recorder.end();
-  recorder.submit_and_wait();
-  return device;
+  return gpu::make_device_buffer(context, std::as_bytes(std::span<const float>(offsets)), "pattern");
 }
 
 }  // namespace
@@ -62,18 +55,24 @@ KltTrackPass::KltTrackPass(const gpu::Context& context, const PatchPattern& patt
   const auto points = static_cast<uint32_t>(pattern.num_points);
   pipeline_ = gpu::ComputePipeline(
       context, {reduction == TrackReduction::Subgroup ? shaders::track_patches_subgroup() : shaders::track_patches_shared(),
-                7, sizeof(TrackParams), {lanes_, points, (points + lanes_ - 1) / lanes_}});
+                8, sizeof(TrackPush), {lanes_, points, (points + lanes_ - 1) / lanes_}});
 }
 
 gpu::DescriptorSet KltTrackPass::make_set(const gpu::Buffer& atlas, const gpu::Buffer& inputs,
                                           const gpu::Buffer& detections, const gpu::Buffer& outputs,
-                                          const gpu::Buffer& occupancy, const gpu::Buffer& masks) const {
-  return gpu::DescriptorSet(*context_, pipeline_, {atlas, pattern_, inputs, detections, outputs, occupancy, masks});
+                                          const gpu::Buffer& occupancy, const gpu::Buffer& masks,
+                                          gpu::BufferBinding jobs) const {
+  return gpu::DescriptorSet(*context_, pipeline_, {atlas, pattern_, inputs, detections, outputs, occupancy, masks, jobs});
 }
 
-void KltTrackPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set,
-                          const TrackParams& params) const {
-  recorder.dispatch(pipeline_, set, params, params.num_points);
+void KltTrackPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, uint32_t first_job,
+                          uint32_t num_jobs, uint32_t num_groups) const {
+  recorder.dispatch(pipeline_, set, TrackPush{first_job, num_jobs}, num_groups);
+}
+
+void KltTrackPass::record_indirect(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, uint32_t first_job,
+                                   uint32_t num_jobs, const gpu::Buffer& arguments, uint64_t arguments_offset) const {
+  recorder.dispatch_indirect(pipeline_, set, TrackPush{first_job, num_jobs}, arguments, arguments_offset);
 }
 
 }  // namespace vkvio::frontend::vulkan

@@ -37,11 +37,19 @@ class KltTrackPass {
   KltTrackPass(const gpu::Context& context, const PatchPattern& pattern, TrackReduction reduction);
 
   /// Bindings: atlas, inputs (TrackInput), detection slots, outputs (TrackOutput), occupancy,
-  /// mask rects (vec4 x, y, w, h).
+  /// mask rects (vec4 x, y, w, h), jobs (TrackParams).
   [[nodiscard]] gpu::DescriptorSet make_set(const gpu::Buffer& atlas, const gpu::Buffer& inputs,
                                             const gpu::Buffer& detections, const gpu::Buffer& outputs,
-                                            const gpu::Buffer& occupancy, const gpu::Buffer& masks) const;
-  void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, const TrackParams& params) const;
+                                            const gpu::Buffer& occupancy, const gpu::Buffer& masks,
+                                            gpu::BufferBinding jobs) const;
+  /// One dispatch of `num_groups` workgroups running jobs [first_job, first_job + num_jobs) (each
+  /// job's first_group and num_points say which workgroups are its points).
+  void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, uint32_t first_job, uint32_t num_jobs,
+              uint32_t num_groups) const;
+  /// The same with the workgroup count read at execution from `arguments` (VkDispatchIndirectCommand),
+  /// so that a pre-recorded command buffer serves frames with any number of points.
+  void record_indirect(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, uint32_t first_job,
+                       uint32_t num_jobs, const gpu::Buffer& arguments, uint64_t arguments_offset) const;
   [[nodiscard]] TrackReduction reduction() const { return reduction_; }
   [[nodiscard]] uint32_t lanes() const { return lanes_; }
 

@@ -38,9 +38,10 @@ void compare_tracks(const gpu::Context& context, TrackReduction reduction, const
   std::memcpy(inputs.mapped().data(), points.data(), points.size() * sizeof(TrackInput));
   const Image16* images[2] = {&ref, &target};
   PyramidPass pyramid(context, context.info().subgroup_size, 8);
-  const gpu::DescriptorSet pyramid_set = pyramid.make_set(atlas);
+  const PyramidPass::Bindings pyramid_bindings = pyramid.make_bindings(atlas, layout);
   KltTrackPass pass(context, *find_patch_pattern(config.patch_pattern), reduction);
-  const gpu::DescriptorSet set = pass.make_set(atlas, inputs, detections, outputs, occupancy, masks);
+  gpu::Buffer jobs(context, sizeof(TrackParams), gpu::MemoryDomain::Upload, "jobs");
+  const gpu::DescriptorSet set = pass.make_set(atlas, inputs, detections, outputs, occupancy, masks, jobs);
 
   gpu::CommandRecorder recorder(context);
   recorder.begin();
@@ -50,7 +51,7 @@ void compare_tracks(const gpu::Context& context, TrackReduction reduction, const
     recorder.copy(upload, atlas, bytes, layout.level0_upload_offset_bytes(c), uint64_t{layout.level_offset(c, 0)} * 2);
   }
   recorder.transfer_to_compute_barrier();
-  pyramid.record(recorder, pyramid_set, layout);
+  pyramid.record(recorder, pyramid_bindings);
   TrackParams params{};
   params.ref_offset = layout.level_offset(0, 0);
   params.tgt_offset = layout.level_offset(1, 0);
@@ -62,7 +63,8 @@ void compare_tracks(const gpu::Context& context, TrackReduction reduction, const
   params.top_level = static_cast<uint32_t>(config.pyramid_levels);
   params.max_iterations = static_cast<uint32_t>(config.max_iterations);
   params.max_recovered_dist2 = config.max_recovered_dist2_px2;
-  pass.record(recorder, set, params);
+  std::memcpy(jobs.mapped().data(), &params, sizeof(params));
+  pass.record(recorder, set, 0, 1, params.num_points);
   recorder.to_host_barrier();
   recorder.end();
   recorder.submit_and_wait();

@@ -1,20 +1,24 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/frontend/vulkan/pyramid_pass.hpp"
 
+#include <algorithm>
+#include <span>
+
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/vulkan/shaders.hpp"
 #include "vkvio/frontend/vulkan/shaders/include/pass_params.h"
 
 namespace vkvio::frontend::vulkan {
 
-static_assert(sizeof(PyramidParams) == 24, "must match PyramidParams in pass_params.h as seen by GLSL");
+static_assert(sizeof(PyramidParams) == 32 && sizeof(PyramidPush) == 16,
+              "must match PyramidParams / PyramidPush in pass_params.h as seen by GLSL");
 
 PyramidPass::PyramidPass(const gpu::Context& context, uint32_t tile_width, uint32_t tile_height)
     : context_(&context),
       tile_width_(tile_width),
       tile_height_(tile_height),
-      pipeline_(context, {shaders::downsample_pyramid(), 1, sizeof(PyramidParams), {tile_width, tile_height}}) {
-  const uint64_t shared_bytes = uint64_t{4} * (2 * tile_height + 3) * tile_width;
+      pipeline_(context, {shaders::downsample_pyramid(), 4, sizeof(PyramidPush), {tile_width, tile_height}}) {
+  const uint64_t shared_bytes = uint64_t{4} * (2 * tile_height + 3) * (tile_width + 2 * tile_width + 3);
   if (tile_width * tile_height > context.info().max_workgroup_invocations ||
       shared_bytes > context.info().shared_memory_bytes) {
     throw Error(fmt::format("GPU '{}' lacks room for a {}x{} pyramid tile ({} invocations, {} B shared memory)",
@@ -23,23 +27,86 @@ PyramidPass::PyramidPass(const gpu::Context& context, uint32_t tile_width, uint3
   }
 }
 
-gpu::DescriptorSet PyramidPass::make_set(const gpu::Buffer& atlas) const {
-  return gpu::DescriptorSet(*context_, pipeline_, {atlas});
+PyramidPass::Bindings PyramidPass::make_bindings(const gpu::Buffer& atlas, const PyramidAtlas& layout,
+                                                 const std::vector<uint32_t>& bases, const gpu::Buffer* upload,
+                                                 const gpu::Buffer* occupancy) const {
+  VKVIO_ENSURE(!bases.empty(), "pyramid bindings need at least one atlas base");
+  std::vector<PyramidParams> table;
+  for (const uint32_t base : bases) {
+    for (int level = 1; level < layout.num_levels(); ++level) {
+      for (int camera = 0; camera < layout.num_cameras(); ++camera) {
+        PyramidParams p{};
+        p.src_offset = base + layout.level_offset(camera, level - 1);
+        p.src_width = static_cast<uint32_t>(layout.width(camera, level - 1));
+        p.src_height = static_cast<uint32_t>(layout.height(camera, level - 1));
+        p.dst_offset = base + layout.level_offset(camera, level);
+        p.dst_width = static_cast<uint32_t>(layout.width(camera, level));
+        p.dst_height = static_cast<uint32_t>(layout.height(camera, level));
+        p.upload_offset = static_cast<uint32_t>(layout.level0_upload_offset_bytes(camera) / sizeof(uint16_t));
+        table.push_back(p);
+      }
+    }
+  }
+  if (table.empty()) table.push_back({});  // one level only: nothing to dispatch, but a valid buffer
+  Bindings b;
+  b.layout = layout;
+  b.num_bases = bases.size();
+  b.table = gpu::make_device_buffer(*context_, std::as_bytes(std::span<const PyramidParams>(table)), "pyramid table");
+  b.set = gpu::DescriptorSet(*context_, pipeline_,
+                             {atlas, b.table, upload != nullptr ? *upload : atlas, occupancy != nullptr ? *occupancy : atlas});
+  return b;
 }
 
-void PyramidPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& atlas_set,
-                         const PyramidAtlas& layout, uint32_t base_offset) const {
+bool PyramidPass::can_read_level0_from_upload(const PyramidAtlas& layout) {
+  if (layout.num_levels() < 2) return false;
+  for (int camera = 0; camera < layout.num_cameras(); ++camera) {
+    if (layout.width(camera, 1) < 1 || layout.height(camera, 1) < 1) return false;
+  }
+  return true;
+}
+
+void PyramidPass::record(gpu::CommandRecorder& recorder, const Bindings& bindings) const {
+  record(recorder, bindings, RecordOptions{});
+}
+
+void PyramidPass::record(gpu::CommandRecorder& recorder, const Bindings& bindings, const RecordOptions& options) const {
+  const PyramidAtlas& layout = bindings.layout;
+  VKVIO_ENSURE(options.base < bindings.num_bases, "pyramid base {} of {}", options.base, bindings.num_bases);
+  VKVIO_ENSURE(!options.level0_from_upload || can_read_level0_from_upload(layout),
+               "level 0 from the upload buffer needs a level 1 of every camera");
+  const auto num_cameras = static_cast<uint32_t>(layout.num_cameras());
+  const auto tiles = [&](int camera, int level) {
+    return std::pair<uint32_t, uint32_t>((static_cast<uint32_t>(layout.width(camera, level)) + tile_width_ - 1) / tile_width_,
+                                         (static_cast<uint32_t>(layout.height(camera, level)) + tile_height_ - 1) / tile_height_);
+  };
   for (int level = 1; level < layout.num_levels(); ++level) {
-    for (int camera = 0; camera < layout.num_cameras(); ++camera) {
-      PyramidParams params{};
-      params.src_offset = base_offset + layout.level_offset(camera, level - 1);
-      params.src_width = static_cast<uint32_t>(layout.width(camera, level - 1));
-      params.src_height = static_cast<uint32_t>(layout.height(camera, level - 1));
-      params.dst_offset = base_offset + layout.level_offset(camera, level);
-      params.dst_width = static_cast<uint32_t>(layout.width(camera, level));
-      params.dst_height = static_cast<uint32_t>(layout.height(camera, level));
-      recorder.dispatch(pipeline_, atlas_set, params, (params.dst_width + tile_width_ - 1) / tile_width_,
-                        (params.dst_height + tile_height_ - 1) / tile_height_);
+    const uint32_t first_entry =
+        static_cast<uint32_t>((options.base * static_cast<std::size_t>(layout.num_levels() - 1) + static_cast<std::size_t>(level - 1)) *
+                              num_cameras);
+    PyramidPush push{};
+    if (level == 1) {
+      push.level0_from_upload = options.level0_from_upload ? 1u : 0u;
+      push.seed_words = options.seed_words;
+      push.seed_first_word = options.seed_first_word;
+    }
+    if (options.batch_cameras) {
+      uint32_t groups_x = 0, groups_y = 0;
+      for (int camera = 0; camera < layout.num_cameras(); ++camera) {
+        groups_x = std::max(groups_x, tiles(camera, level).first);
+        groups_y = std::max(groups_y, tiles(camera, level).second);
+      }
+      push.first_entry = first_entry;
+      // A level of 0 pixels everywhere still copies the seeds (one workgroup; its tile exits).
+      if (push.seed_words != 0) groups_x = std::max(groups_x, 1u), groups_y = std::max(groups_y, 1u);
+      recorder.dispatch(pipeline_, bindings.set, push, groups_x, groups_y, num_cameras);
+    } else {
+      for (uint32_t camera = 0; camera < num_cameras; ++camera) {
+        push.first_entry = first_entry + camera;
+        auto [groups_x, groups_y] = tiles(static_cast<int>(camera), level);
+        if (push.seed_words != 0) groups_x = std::max(groups_x, 1u), groups_y = std::max(groups_y, 1u);
+        recorder.dispatch(pipeline_, bindings.set, push, groups_x, groups_y);
+        push.seed_words = 0;  // copied once, by the first camera's dispatch
+      }
     }
     recorder.compute_barrier();
   }

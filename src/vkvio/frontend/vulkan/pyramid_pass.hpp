@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include <vector>
+
 #include "vkvio/frontend/vulkan/pyramid_atlas.hpp"
 #include "vkvio/gpu/buffer.hpp"
 #include "vkvio/gpu/command_recorder.hpp"
@@ -9,18 +11,46 @@
 
 namespace vkvio::frontend::vulkan {
 
-/// Builds levels 1.. of every camera's pyramid in an atlas whose level 0 is already written: one
-/// dispatch per level and camera, a barrier between levels (each level reads the previous one).
+/// Builds levels 1.. of every camera's pyramid in an atlas: one dispatch per level covering every
+/// camera (or, unbatched, one per level and camera), a barrier between levels (each level reads the
+/// previous one). Level 0 is either already in the atlas or read by the level-1 dispatch straight
+/// from the upload buffer, which then also writes it into the atlas.
 class PyramidPass {
  public:
   PyramidPass(const gpu::Context& context, uint32_t tile_width, uint32_t tile_height);
 
-  /// The descriptor set binding `atlas` for record(); make one per atlas at start-up.
-  [[nodiscard]] gpu::DescriptorSet make_set(const gpu::Buffer& atlas) const;
-  /// Records the level dispatches (assumes level 0 is visible to compute) ending with a compute
-  /// barrier. `base_offset` (elements) is added to every layout offset: where this atlas starts.
-  void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& atlas_set, const PyramidAtlas& layout,
-              uint32_t base_offset = 0) const;
+  /// What record() reads for one atlas layout: the per (base, level, camera) table, in device memory
+  /// (written once here), and the descriptor set. Make them at start-up.
+  struct Bindings {
+    PyramidAtlas layout;
+    std::size_t num_bases = 0;
+    gpu::Buffer table;
+    gpu::DescriptorSet set;
+  };
+  /// `bases`: element offsets in `atlas` where a copy of `layout` starts (e.g. two frames' pyramids).
+  /// `upload` holds level 0 of every camera packed as PyramidAtlas::level0_upload_offset_bytes says
+  /// (and the occupancy seeds); `upload` and `occupancy` are needed only for level0_from_upload and
+  /// seed copies (without them the atlas stands in and those options must stay off).
+  [[nodiscard]] Bindings make_bindings(const gpu::Buffer& atlas, const PyramidAtlas& layout,
+                                       const std::vector<uint32_t>& bases = {0}, const gpu::Buffer* upload = nullptr,
+                                       const gpu::Buffer* occupancy = nullptr) const;
+
+  struct RecordOptions {
+    std::size_t base = 0;             ///< which of the bindings' bases
+    bool batch_cameras = true;        ///< one dispatch per level for every camera (else one per camera)
+    bool level0_from_upload = false;  ///< see can_read_level0_from_upload
+    uint32_t seed_words = 0;          ///< words the level-1 dispatch copies from upload to occupancy
+    uint32_t seed_first_word = 0;     ///< where they start in the upload buffer (32-bit words)
+  };
+  /// Records the level dispatches (level 0 must be visible to compute unless read from the upload
+  /// buffer) ending with a compute barrier.
+  void record(gpu::CommandRecorder& recorder, const Bindings& bindings, const RecordOptions& options) const;
+  /// Level 0 already in the atlas, base 0, batched.
+  void record(gpu::CommandRecorder& recorder, const Bindings& bindings) const;
+
+  /// Whether the level-1 dispatch can write level 0: every camera has a level 1 of at least one
+  /// pixel (a camera with none would never get its level 0 written).
+  [[nodiscard]] static bool can_read_level0_from_upload(const PyramidAtlas& layout);
 
  private:
   const gpu::Context* context_;

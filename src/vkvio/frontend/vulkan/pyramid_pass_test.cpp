@@ -63,13 +63,43 @@ TEST_P(PyramidPassTest, RandomImagesOfOddSizesAreBitExactOnAllLevels) {
   auto context = gpu::test::make_test_context();
   const std::vector<Image16> images = {test::random_textured_image(751, 479, 1), test::random_textured_image(64, 40, 2),
                                        test::random_textured_image(37, 23, 3), test::random_textured_image(9, 9, 4)};
-  const auto pyramids = test::gpu_pyramids(*context, images, 4, GetParam().width, GetParam().height);
-  for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], "random");
+  // Batched and per camera, with level 0 copied in or read from the upload buffer by level 1
+  // (which must then write every level-0 pixel: the atlas starts with 0xABCD everywhere).
+  for (const bool batch : {true, false}) {
+    for (const bool from_upload : {false, true}) {
+      test::PyramidBuild how;
+      how.batch_cameras = batch;
+      how.level0_from_upload = from_upload;
+      const auto pyramids = test::gpu_pyramids(*context, images, 4, GetParam().width, GetParam().height, how);
+      for (std::size_t c = 0; c < images.size(); ++c) {
+        expect_bit_exact(pyramids[c], images[c], batch ? (from_upload ? "batched, level 0 from upload" : "batched")
+                                                       : (from_upload ? "per camera, level 0 from upload" : "per camera"));
+      }
+    }
+  }
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(TileShapes, PyramidPassTest,
                          ::testing::Values(TileShape{8, 8}, TileShape{4, 16}, TileShape{32, 8}, TileShape{16, 1}));
+
+TEST(PyramidPass, LevelOneDispatchCopiesTheOccupancySeeds) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  const std::vector<Image16> images = {test::random_textured_image(40, 30, 5), test::random_textured_image(20, 12, 6)};
+  for (const bool batch : {true, false}) {
+    test::PyramidBuild how;
+    how.batch_cameras = batch;
+    how.level0_from_upload = true;
+    for (uint32_t i = 0; i < 5000; ++i) how.seeds.push_back(i * 2654435761u);  // more words than invocations
+    std::vector<uint32_t> arrived;
+    how.seeds_out = &arrived;
+    const auto pyramids = test::gpu_pyramids(*context, images, 3, 8, 8, how);
+    EXPECT_EQ(arrived, how.seeds);
+    for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], "with seeds");
+  }
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
 
 TEST(PyramidPass, RealEurocAndKittiStereoFramesAreBitExact) {
   VKVIO_REQUIRE_SHARED_DATA();
@@ -78,8 +108,12 @@ TEST(PyramidPass, RealEurocAndKittiStereoFramesAreBitExact) {
   const std::vector<Image16> images = {test::euroc_frame(0, 0), test::euroc_frame(1, 0), test::kitti_frame(0, 5),
                                        test::kitti_frame(1, 5)};
   const uint32_t s = context->info().subgroup_size;
-  const auto pyramids = test::gpu_pyramids(*context, images, 4, s, 8);
-  for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], c < 2 ? "euroc" : "kitti");
+  for (const bool from_upload : {false, true}) {
+    test::PyramidBuild how;
+    how.level0_from_upload = from_upload;
+    const auto pyramids = test::gpu_pyramids(*context, images, 4, s, 8, how);
+    for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], c < 2 ? "euroc" : "kitti");
+  }
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <utility>
@@ -64,19 +65,32 @@ struct VulkanFrontend::Resources {
   uint32_t points_capacity = 0;       ///< tracked points per camera
   uint32_t k = 1;
   // Byte offsets inside `upload`.
-  uint64_t upload_inputs = 0, upload_occupancy = 0;
+  uint64_t upload_inputs = 0, upload_occupancy = 0, upload_jobs = 0;
+  uint64_t upload_indirect = 0;  ///< VkDispatchIndirectCommand: every camera's tracking, then each camera's
   // Byte offsets inside `results` (and `readback`).
   uint64_t results_tracks = 0, results_detections = 0, results_matches = 0;
   std::vector<uint32_t> num_inputs;   ///< per camera this frame
   std::vector<uint32_t> mask_offset, num_masks;
+  uint32_t mask_stride = 0;            ///< rects per camera in the mask buffer (lists padded to one length)
+  bool batch_nonoverlap = false;       ///< cameras ≥ 1 have one size: their detection is one dispatch
+  // Groups of the tracking dispatches of this frame (the jobs' points; see write_track_jobs).
+  uint32_t temporal_groups = 0, matching_groups = 0;
 
   gpu::Buffer atlas, upload, occupancy, masks, results, readback;
   std::unique_ptr<PyramidPass> pyramid;
   std::unique_ptr<FastDetectPass> detect;
   std::unique_ptr<KltTrackPass> track;
-  gpu::DescriptorSet pyramid_set, detect_set, track_set;
-  std::unique_ptr<gpu::CommandRecorder> recorder;
+  PyramidPass::Bindings pyramid_bindings;
+  gpu::DescriptorSet detect_set, track_set;
+  std::unique_ptr<gpu::CommandRecorder> recorder;  ///< frames recorded anew (and the split frames)
   std::unique_ptr<gpu::TimestampQueries> timestamps;
+  /// Frames recorded once and reused: [has previous frame · 2 + parity].
+  struct Prerecorded {
+    std::unique_ptr<gpu::CommandRecorder> recorder;
+    std::unique_ptr<gpu::TimestampQueries> timestamps;
+  };
+  std::array<Prerecorded, 4> prerecorded;
+  gpu::TimestampQueries* frame_timestamps = nullptr;  ///< those of the frame just run
 };
 
 VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration& calibration,
@@ -85,6 +99,7 @@ VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration&
       tuning_(tuning),
       rig_(calibration),
       context_(std::make_unique<gpu::Context>(with_config_device(device_options, config_))),
+      calibrated_sizes_(calibration.resolution),
       reduction_(choose_track_reduction(context_->info(), config_.vulkan_variant)) {
   if (find_patch_pattern(config_.patch_pattern) == nullptr) {
     throw make_error("optical_flow_pattern = {} is not one of 24, 50, 51, 52", config_.patch_pattern);
@@ -93,6 +108,8 @@ VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration&
 }
 
 VulkanFrontend::~VulkanFrontend() = default;
+
+const PyramidAtlas& VulkanFrontend::resources_layout() const { return resources_->layout; }
 
 void VulkanFrontend::set_depth_guess_m(double depth_m) {
   if (std::isfinite(depth_m) && depth_m > 0) depth_guess_m_ = depth_m;
@@ -104,15 +121,15 @@ const std::vector<uint8_t>& VulkanFrontend::nonoverlap_cells(std::size_t cam) {
   return nonoverlap_.cells(cam, depth_guess_m_.value_or(config_.matching_default_depth_m), rig_, grids_, image_sizes_[0]);
 }
 
-void VulkanFrontend::allocate(const FrameSet& frames) {
+void VulkanFrontend::allocate(const std::vector<Eigen::Vector2i>& image_sizes) {
   const gpu::Context& context = *context_;
   auto r = std::make_unique<Resources>();
-  const std::size_t num_cams = frames.num_cameras();
+  const std::size_t num_cams = image_sizes.size();
   std::vector<std::pair<int, int>> sizes;
-  for (const Image16& image : frames.images) {
-    sizes.emplace_back(image.width(), image.height());
-    image_sizes_.emplace_back(image.width(), image.height());
-    grids_.push_back(make_cell_grid(image.width(), image.height(), config_.detection_grid_size_px));
+  for (const Eigen::Vector2i& size : image_sizes) {
+    sizes.emplace_back(size.x(), size.y());
+    image_sizes_.push_back(size);
+    grids_.push_back(make_cell_grid(size.x(), size.y(), config_.detection_grid_size_px));
   }
   r->layout = PyramidAtlas(sizes, config_.pyramid_levels + 1);
   r->atlas_half_elements = static_cast<uint32_t>(r->layout.total_elements());
@@ -128,7 +145,10 @@ void VulkanFrontend::allocate(const FrameSet& frames) {
 
   r->upload_inputs = align_up(r->layout.level0_upload_bytes(), 256);
   r->upload_occupancy = align_up(r->upload_inputs + uint64_t{num_cams} * r->points_capacity * sizeof(TrackInput), 256);
-  const uint64_t upload_bytes = r->upload_occupancy + std::max<uint64_t>(4, uint64_t{r->total_cells} * 4);
+  // Tracking jobs: every camera's temporal tracking, then the matching of cam0 into each other camera.
+  r->upload_jobs = align_up(r->upload_occupancy + std::max<uint64_t>(4, uint64_t{r->total_cells} * 4), 256);
+  r->upload_indirect = align_up(r->upload_jobs + uint64_t{2 * num_cams} * sizeof(TrackParams), 256);
+  const uint64_t upload_bytes = r->upload_indirect + uint64_t{num_cams + 1} * sizeof(VkDispatchIndirectCommand);
   r->results_tracks = 0;
   r->results_detections = align_up(uint64_t{num_cams} * r->points_capacity * sizeof(TrackOutput), 256);
   r->results_matches = align_up(r->results_detections + uint64_t{r->total_cells} * r->k * sizeof(DetectionSlot), 256);
@@ -136,21 +156,35 @@ void VulkanFrontend::allocate(const FrameSet& frames) {
       r->results_matches + std::max<uint64_t>(16, uint64_t{num_cams} * cells0 * r->k * sizeof(TrackOutput));
 
   r->atlas = gpu::Buffer(context, 2 * r->layout.total_bytes(), gpu::MemoryDomain::DeviceLocal, "pyramid atlas");
-  r->upload = gpu::Buffer(context, upload_bytes, gpu::MemoryDomain::Upload, "frame upload");
+  // Also the source of the tracking dispatches' workgroup counts (written by the host each frame).
+  r->upload = gpu::Buffer(context, upload_bytes, gpu::MemoryDomain::Upload, "frame upload",
+                          gpu::Buffer::kDefaultUsage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
   r->occupancy = gpu::Buffer(context, std::max<uint64_t>(4, uint64_t{r->total_cells} * 4),
                              gpu::MemoryDomain::DeviceLocal, "cell occupancy");
   r->results = gpu::Buffer(context, results_bytes, gpu::MemoryDomain::DeviceLocal, "frame results");
   r->readback = gpu::Buffer(context, results_bytes, gpu::MemoryDomain::Readback, "frame readback");
 
-  std::vector<float> rects;
+  // Every camera's mask list padded (with empty rects, which contain nothing) to one length, so that
+  // cameras of one size can share a detection dispatch.
   for (std::size_t cam = 0; cam < num_cams; ++cam) {
-    r->mask_offset.push_back(static_cast<uint32_t>(rects.size() / 4));
-    const std::size_t n = cam < config_.masks.size() ? config_.masks[cam].size() : 0;
-    r->num_masks.push_back(static_cast<uint32_t>(n));
-    for (std::size_t m = 0; m < n; ++m) {
+    r->num_masks.push_back(static_cast<uint32_t>(cam < config_.masks.size() ? config_.masks[cam].size() : 0));
+    r->mask_stride = std::max(r->mask_stride, r->num_masks.back());
+  }
+  std::vector<float> rects(num_cams * r->mask_stride * 4, 0.0f);
+  for (std::size_t cam = 0; cam < num_cams; ++cam) {
+    r->mask_offset.push_back(static_cast<uint32_t>(cam) * r->mask_stride);
+    for (uint32_t m = 0; m < r->num_masks[cam]; ++m) {
       const MaskRect& rect = config_.masks[cam][m];
-      rects.insert(rects.end(), {rect.x, rect.y, rect.w, rect.h});
+      const std::size_t at = (cam * r->mask_stride + m) * 4;
+      rects[at] = rect.x;
+      rects[at + 1] = rect.y;
+      rects[at + 2] = rect.w;
+      rects[at + 3] = rect.h;
     }
+  }
+  r->batch_nonoverlap = true;
+  for (std::size_t cam = 2; cam < num_cams; ++cam) {
+    r->batch_nonoverlap = r->batch_nonoverlap && image_sizes_[cam] == image_sizes_[1];
   }
   // Constant for the whole run and a few dozen bytes: read by the GPU straight from host memory.
   r->masks = gpu::Buffer(context, std::max<std::size_t>(16, rects.size() * sizeof(float)), gpu::MemoryDomain::Upload,
@@ -163,9 +197,12 @@ void VulkanFrontend::allocate(const FrameSet& frames) {
   r->detect = std::make_unique<FastDetectPass>(context, config_.detection_grid_size_px, config_.detection_num_points_cell,
                                                cpu_device ? 64u : 256u);
   r->track = std::make_unique<KltTrackPass>(context, *find_patch_pattern(config_.patch_pattern), reduction_);
-  r->pyramid_set = r->pyramid->make_set(r->atlas);
+  r->pyramid_bindings = r->pyramid->make_bindings(r->atlas, r->layout, {0, r->atlas_half_elements}, &r->upload, &r->occupancy);
   r->detect_set = r->detect->make_set(r->atlas, r->occupancy, r->masks, r->results);
-  r->track_set = r->track->make_set(r->atlas, r->upload, r->results, r->results, r->occupancy, r->masks);
+  // Tracks and matches are read by no later pass: written straight into host memory (no copy).
+  r->track_set = r->track->make_set(r->atlas, r->upload, r->results, tuning_.results_to_host ? r->readback : r->results,
+                                    r->occupancy, r->masks,
+                                    gpu::BufferBinding(r->upload, r->upload_jobs, uint64_t{2 * num_cams} * sizeof(TrackParams)));
   r->recorder = std::make_unique<gpu::CommandRecorder>(context);
   r->recorder->set_spin_wait(spin_limit(tuning_));
   r->timestamps = std::make_unique<gpu::TimestampQueries>(context, kStamps);
@@ -174,24 +211,26 @@ void VulkanFrontend::allocate(const FrameSet& frames) {
   resources_ = std::move(r);
 }
 
-void VulkanFrontend::write_inputs(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
+void VulkanFrontend::write_inputs(const FrameSet* frames, const KeypointsPerCamera* predicted_px) {
   Resources& r = *resources_;
-  const std::size_t num_cams = frames.num_cameras();
-  // Images: the one large host copy of the frame, split over cores (memcpy is bandwidth-bound).
+  const std::size_t num_cams = rig_.num_cameras();
   std::byte* upload = r.upload.mapped().data();
-  constexpr std::size_t kChunk = 64 * 1024;
-  std::vector<UploadPiece>& pieces = upload_pieces_;
-  pieces.clear();
-  for (std::size_t cam = 0; cam < num_cams; ++cam) {
-    const auto* source = reinterpret_cast<const std::byte*>(frames.images[cam].data());
-    std::byte* destination = upload + r.layout.level0_upload_offset_bytes(static_cast<int>(cam));
-    const std::size_t bytes = frames.images[cam].size() * sizeof(uint16_t);
-    for (std::size_t begin = 0; begin < bytes; begin += kChunk) {
-      pieces.push_back({source + begin, destination + begin, std::min(kChunk, bytes - begin)});
+  if (frames != nullptr) {  // else the caller wrote the images in place (input_images())
+    // Images: the one large host copy of the frame, split over cores (memcpy is bandwidth-bound).
+    constexpr std::size_t kChunk = 64 * 1024;
+    std::vector<UploadPiece>& pieces = upload_pieces_;
+    pieces.clear();
+    for (std::size_t cam = 0; cam < num_cams; ++cam) {
+      const auto* source = reinterpret_cast<const std::byte*>(frames->images[cam].data());
+      std::byte* destination = upload + r.layout.level0_upload_offset_bytes(static_cast<int>(cam));
+      const std::size_t bytes = frames->images[cam].size() * sizeof(uint16_t);
+      for (std::size_t begin = 0; begin < bytes; begin += kChunk) {
+        pieces.push_back({source + begin, destination + begin, std::min(kChunk, bytes - begin)});
+      }
     }
+    tbb::parallel_for(std::size_t{0}, pieces.size(),
+                      [&](std::size_t i) { std::memcpy(pieces[i].destination, pieces[i].source, pieces[i].bytes); });
   }
-  tbb::parallel_for(std::size_t{0}, pieces.size(),
-                    [&](std::size_t i) { std::memcpy(pieces[i].destination, pieces[i].source, pieces[i].bytes); });
   // Previous keypoints (with the backend's guesses); points whose previous position is masked are
   // not tracked, as on the CPU.
   for (std::size_t cam = 0; cam < num_cams; ++cam) {
@@ -237,95 +276,167 @@ void VulkanFrontend::write_inputs(const FrameSet& frames, const KeypointsPerCame
   }
 }
 
-void VulkanFrontend::record_frame(RecordPart part) {
+TrackParams VulkanFrontend::track_job(int ref_cam, int tgt_cam, uint32_t ref_base, uint32_t tgt_base) const {
+  const Resources& r = *resources_;
+  TrackParams p{};
+  p.ref_offset = ref_base + r.layout.level_offset(ref_cam, 0);
+  p.tgt_offset = tgt_base + r.layout.level_offset(tgt_cam, 0);
+  p.width0 = static_cast<uint32_t>(r.layout.width(ref_cam));
+  p.height0 = static_cast<uint32_t>(r.layout.height(ref_cam));
+  p.tgt_width0 = static_cast<uint32_t>(r.layout.width(tgt_cam));
+  p.tgt_height0 = static_cast<uint32_t>(r.layout.height(tgt_cam));
+  p.top_level = static_cast<uint32_t>(config_.pyramid_levels);
+  p.max_iterations = static_cast<uint32_t>(config_.max_iterations);
+  p.max_recovered_dist2 = config_.max_recovered_dist2_px2;
+  const CellGrid& grid = grids_[static_cast<std::size_t>(tgt_cam)];
+  // Camera 0's occupancy feeds its detection; the others' only the non-overlap detection.
+  p.mark_occupancy = (tgt_cam == 0 || config_.detection_nonoverlap) && grid.num_cells() > 0 ? 1u : 0u;
+  p.occupancy_offset = r.cell_offset[static_cast<std::size_t>(tgt_cam)];
+  p.grid_x_start = static_cast<uint32_t>(grid.x_start);
+  p.grid_y_start = static_cast<uint32_t>(grid.y_start);
+  p.grid_cell_px = static_cast<uint32_t>(std::max(grid.cell_px, 1));
+  p.grid_cols = static_cast<uint32_t>(grid.cols);
+  p.grid_rows = static_cast<uint32_t>(grid.rows);
+  p.tgt_mask_offset = r.mask_offset[static_cast<std::size_t>(tgt_cam)];
+  p.tgt_num_masks = r.num_masks[static_cast<std::size_t>(tgt_cam)];
+  return p;
+}
+
+void VulkanFrontend::write_track_jobs(RecordPart part) {
   Resources& r = *resources_;
-  gpu::CommandRecorder& rec = *r.recorder;
-  gpu::TimestampQueries& ts = *r.timestamps;
   const int num_cams = r.layout.num_cameras();
   const uint32_t current = parity_ == 0 ? 0 : r.atlas_half_elements;
   const uint32_t previous = parity_ == 0 ? r.atlas_half_elements : 0;
   const uint32_t cells0 = static_cast<uint32_t>(grids_[0].num_cells());
-  const uint32_t thresholds_min = static_cast<uint32_t>(
-      fast_threshold_sequence(config_.detection_max_threshold, config_.detection_min_threshold).back());
-
-  rec.begin();
-  auto track_params = [&](int ref_cam, int tgt_cam, uint32_t ref_base, uint32_t tgt_base) {
-    TrackParams p{};
-    p.ref_offset = ref_base + r.layout.level_offset(ref_cam, 0);
-    p.tgt_offset = tgt_base + r.layout.level_offset(tgt_cam, 0);
-    p.width0 = static_cast<uint32_t>(r.layout.width(ref_cam));
-    p.height0 = static_cast<uint32_t>(r.layout.height(ref_cam));
-    p.tgt_width0 = static_cast<uint32_t>(r.layout.width(tgt_cam));
-    p.tgt_height0 = static_cast<uint32_t>(r.layout.height(tgt_cam));
-    p.top_level = static_cast<uint32_t>(config_.pyramid_levels);
-    p.max_iterations = static_cast<uint32_t>(config_.max_iterations);
-    p.max_recovered_dist2 = config_.max_recovered_dist2_px2;
-    const CellGrid& grid = grids_[static_cast<std::size_t>(tgt_cam)];
-    // Camera 0's occupancy feeds its detection; the others' only the non-overlap detection.
-    p.mark_occupancy = (tgt_cam == 0 || config_.detection_nonoverlap) && grid.num_cells() > 0 ? 1u : 0u;
-    p.occupancy_offset = r.cell_offset[static_cast<std::size_t>(tgt_cam)];
-    p.grid_x_start = static_cast<uint32_t>(grid.x_start);
-    p.grid_y_start = static_cast<uint32_t>(grid.y_start);
-    p.grid_cell_px = static_cast<uint32_t>(std::max(grid.cell_px, 1));
-    p.grid_cols = static_cast<uint32_t>(grid.cols);
-    p.grid_rows = static_cast<uint32_t>(grid.rows);
-    p.tgt_mask_offset = r.mask_offset[static_cast<std::size_t>(tgt_cam)];
-    p.tgt_num_masks = r.num_masks[static_cast<std::size_t>(tgt_cam)];
-    return p;
-  };
-  auto detect_params = [&](int cam) {
-    const CellGrid& grid = grids_[static_cast<std::size_t>(cam)];
-    DetectParams p{};
-    p.image_offset = current + r.layout.level_offset(cam, 0);
-    p.width = static_cast<uint32_t>(r.layout.width(cam));
-    p.height = static_cast<uint32_t>(r.layout.height(cam));
-    p.x_start = static_cast<uint32_t>(grid.x_start);
-    p.y_start = static_cast<uint32_t>(grid.y_start);
-    p.rows = static_cast<uint32_t>(grid.rows);
-    p.num_cells = static_cast<uint32_t>(grid.num_cells());
-    p.min_threshold = thresholds_min;
-    p.border_px = static_cast<uint32_t>(config_.detection_border_px);
-    p.num_masks = r.num_masks[static_cast<std::size_t>(cam)];
-    p.mask_offset = r.mask_offset[static_cast<std::size_t>(cam)];
-    p.occupancy_offset = r.cell_offset[static_cast<std::size_t>(cam)];
-    p.output_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot)) + r.cell_offset[static_cast<std::size_t>(cam)] * r.k;
-    p.safe_radius_px = config_.image_safe_radius_px;
-    return p;
-  };
-
+  auto* jobs = reinterpret_cast<TrackParams*>(r.upload.mapped().data() + r.upload_jobs);
+  // Batched, a job's workgroups follow the previous job's in one dispatch; else each job starts at 0.
+  const bool batch = tuning_.batch_cameras;
   if (part != RecordPart::FromMatching) {
-  ts.reset(rec);
-  ts.write(rec, kStart);
-  std::vector<VkBufferCopy> image_copies;
-  for (int cam = 0; cam < num_cams; ++cam) {
-    image_copies.push_back({r.layout.level0_upload_offset_bytes(cam), uint64_t{current + r.layout.level_offset(cam, 0)} * 2,
-                            uint64_t(r.layout.width(cam)) * uint64_t(r.layout.height(cam)) * 2});
-  }
-  rec.copy_regions(r.upload, r.atlas, image_copies);
-  rec.copy(r.upload, r.occupancy, uint64_t{r.total_cells} * 4, r.upload_occupancy, 0);
-  rec.transfer_to_compute_barrier();
-  ts.write(rec, kUploaded);
-
-  r.pyramid->record(rec, r.pyramid_set, r.layout, current);  // ends with a barrier
-  ts.write(rec, kPyramids);
-
-  if (has_previous_) {
+    r.temporal_groups = 0;
     for (int cam = 0; cam < num_cams; ++cam) {
-      TrackParams p = track_params(cam, cam, previous, current);
-      p.num_points = r.num_inputs[static_cast<std::size_t>(cam)];
+      TrackParams p = track_job(cam, cam, previous, current);
+      p.num_points = has_previous_ ? r.num_inputs[static_cast<std::size_t>(cam)] : 0;
       p.input_mode = 0;
       p.input_offset = static_cast<uint32_t>(r.upload_inputs / sizeof(TrackInput)) + static_cast<uint32_t>(cam) * r.points_capacity;
       p.output_offset = static_cast<uint32_t>(r.results_tracks / sizeof(TrackOutput)) + static_cast<uint32_t>(cam) * r.points_capacity;
-      r.track->record(rec, r.track_set, p);
+      p.first_group = batch ? r.temporal_groups : 0;
+      r.temporal_groups += p.num_points;
+      jobs[cam] = p;
     }
-    rec.compute_barrier();
+    // The workgroup counts of pre-recorded frames: all cameras batched, then each camera alone.
+    auto* counts = reinterpret_cast<VkDispatchIndirectCommand*>(r.upload.mapped().data() + r.upload_indirect);
+    counts[0] = {r.temporal_groups, 1, 1};
+    for (int cam = 0; cam < num_cams; ++cam) counts[1 + cam] = {jobs[cam].num_points, 1, 1};
   }
-  ts.write(rec, kTracked);
+  if (part == RecordPart::UntilDetection) return;
+  r.matching_groups = 0;
+  for (int cam = 1; cam < num_cams; ++cam) {
+    TrackParams p = track_job(0, cam, current, current);
+    p.output_offset = static_cast<uint32_t>(r.results_matches / sizeof(TrackOutput)) + static_cast<uint32_t>(cam) * cells0 * r.k;
+    if (part == RecordPart::Whole) {  // same-pixel guesses: straight from the detection slots
+      p.num_points = cells0 * r.k;
+      p.input_mode = 1;
+      p.input_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot));  // cam0's slots
+    } else {  // host-computed guesses in the upload buffer
+      p.num_points = static_cast<uint32_t>(match_sources_[static_cast<std::size_t>(cam)].size());
+      p.input_mode = 0;
+      p.input_offset = static_cast<uint32_t>(r.upload_inputs / sizeof(TrackInput)) + static_cast<uint32_t>(cam) * r.points_capacity;
+    }
+    p.first_group = batch ? r.matching_groups : 0;
+    r.matching_groups += p.num_points;
+    jobs[num_cams + cam - 1] = p;
+  }
+}
 
-  r.detect->record(rec, r.detect_set, detect_params(0));
-  rec.compute_barrier();
-  ts.write(rec, kDetected);
-  }  // part != FromMatching
+DetectParams VulkanFrontend::detect_job(int cam) const {
+  const Resources& r = *resources_;
+  const uint32_t current = parity_ == 0 ? 0 : r.atlas_half_elements;
+  const CellGrid& grid = grids_[static_cast<std::size_t>(cam)];
+  DetectParams p{};
+  p.image_offset = current + r.layout.level_offset(cam, 0);
+  p.width = static_cast<uint32_t>(r.layout.width(cam));
+  p.height = static_cast<uint32_t>(r.layout.height(cam));
+  p.x_start = static_cast<uint32_t>(grid.x_start);
+  p.y_start = static_cast<uint32_t>(grid.y_start);
+  p.rows = static_cast<uint32_t>(grid.rows);
+  p.num_cells = static_cast<uint32_t>(grid.num_cells());
+  p.min_threshold = static_cast<uint32_t>(
+      fast_threshold_sequence(config_.detection_max_threshold, config_.detection_min_threshold).back());
+  p.border_px = static_cast<uint32_t>(config_.detection_border_px);
+  p.num_masks = r.num_masks[static_cast<std::size_t>(cam)];
+  p.mask_offset = r.mask_offset[static_cast<std::size_t>(cam)];
+  p.occupancy_offset = r.cell_offset[static_cast<std::size_t>(cam)];
+  p.output_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot)) + r.cell_offset[static_cast<std::size_t>(cam)] * r.k;
+  p.safe_radius_px = config_.image_safe_radius_px;
+  return p;
+}
+
+void VulkanFrontend::record_tracking(gpu::CommandRecorder& rec, uint32_t first_job, uint32_t num_jobs,
+                                     uint32_t total_groups, const std::vector<uint32_t>& groups_per_job) {
+  Resources& r = *resources_;
+  if (tuning_.batch_cameras) {
+    r.track->record(rec, r.track_set, first_job, num_jobs, total_groups);
+  } else {
+    for (uint32_t j = 0; j < num_jobs; ++j) r.track->record(rec, r.track_set, first_job + j, 1, groups_per_job[j]);
+  }
+}
+
+void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gpu::TimestampQueries& ts,
+                                  gpu::CommandRecorder::Usage usage) {
+  Resources& r = *resources_;
+  // A reusable recording must serve every frame: point counts come from the indirect buffer.
+  const bool indirect = usage == gpu::CommandRecorder::Usage::Reusable;
+  const int num_cams = r.layout.num_cameras();
+  const uint32_t current = parity_ == 0 ? 0 : r.atlas_half_elements;
+  const uint32_t cells0 = static_cast<uint32_t>(grids_[0].num_cells());
+
+  rec.begin(usage);
+  if (part != RecordPart::FromMatching) {
+    ts.reset(rec);
+    ts.write(rec, kStart);
+    PyramidPass::RecordOptions pyramid;
+    pyramid.base = static_cast<std::size_t>(parity_);
+    pyramid.batch_cameras = tuning_.batch_cameras;
+    if (level0_from_upload()) {
+      // No copy and no barrier: level 1 reads level 0 from the upload buffer, writes it into the
+      // atlas and copies the occupancy seeds.
+      pyramid.level0_from_upload = true;
+      pyramid.seed_words = r.total_cells;
+      pyramid.seed_first_word = static_cast<uint32_t>(r.upload_occupancy / 4);
+    } else {
+      std::vector<VkBufferCopy> image_copies;
+      for (int cam = 0; cam < num_cams; ++cam) {
+        image_copies.push_back({r.layout.level0_upload_offset_bytes(cam), uint64_t{current + r.layout.level_offset(cam, 0)} * 2,
+                                uint64_t(r.layout.width(cam)) * uint64_t(r.layout.height(cam)) * 2});
+      }
+      rec.copy_regions(r.upload, r.atlas, image_copies);
+      rec.copy(r.upload, r.occupancy, uint64_t{r.total_cells} * 4, r.upload_occupancy, 0);
+      rec.transfer_to_compute_barrier();
+    }
+    ts.write(rec, kUploaded);
+
+    r.pyramid->record(rec, r.pyramid_bindings, pyramid);  // ends with a barrier
+    ts.write(rec, kPyramids);
+
+    if (has_previous_) {
+      if (!indirect) {
+        record_tracking(rec, 0, static_cast<uint32_t>(num_cams), r.temporal_groups, r.num_inputs);
+      } else if (tuning_.batch_cameras) {
+        r.track->record_indirect(rec, r.track_set, 0, static_cast<uint32_t>(num_cams), r.upload, r.upload_indirect);
+      } else {
+        for (int cam = 0; cam < num_cams; ++cam) {
+          r.track->record_indirect(rec, r.track_set, static_cast<uint32_t>(cam), 1, r.upload,
+                                   r.upload_indirect + uint64_t(1 + cam) * sizeof(VkDispatchIndirectCommand));
+        }
+      }
+      rec.compute_barrier();
+    }
+    ts.write(rec, kTracked);
+
+    r.detect->record(rec, r.detect_set, detect_job(0));
+    rec.compute_barrier();
+    ts.write(rec, kDetected);
+  }
 
   if (part == RecordPart::UntilDetection) {
     // The host needs cam0's detections to compute reprojection guesses: read them back, stop here.
@@ -338,44 +449,51 @@ void VulkanFrontend::record_frame(RecordPart part) {
   }
 
   if (num_cams > 1 && cells0 > 0) {
+    std::vector<uint32_t> groups;
     for (int cam = 1; cam < num_cams; ++cam) {
-      TrackParams p = track_params(0, cam, current, current);
-      p.output_offset = static_cast<uint32_t>(r.results_matches / sizeof(TrackOutput)) + static_cast<uint32_t>(cam) * cells0 * r.k;
-      if (part == RecordPart::Whole) {  // same-pixel guesses: straight from the detection slots
-        p.num_points = cells0 * r.k;
-        p.input_mode = 1;
-        p.input_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot));  // cam0's slots
-      } else {  // host-computed guesses in the upload buffer
-        p.num_points = static_cast<uint32_t>(match_sources_[static_cast<std::size_t>(cam)].size());
-        p.input_mode = 0;
-        p.input_offset = static_cast<uint32_t>(r.upload_inputs / sizeof(TrackInput)) + static_cast<uint32_t>(cam) * r.points_capacity;
-      }
-      r.track->record(rec, r.track_set, p);
+      groups.push_back(part == RecordPart::Whole ? cells0 * r.k
+                                                 : static_cast<uint32_t>(match_sources_[static_cast<std::size_t>(cam)].size()));
     }
+    record_tracking(rec, static_cast<uint32_t>(num_cams), static_cast<uint32_t>(num_cams - 1), r.matching_groups, groups);
     rec.compute_barrier();
   }
   ts.write(rec, kMatched);
 
-  if (config_.detection_nonoverlap) {
-    for (int cam = 1; cam < num_cams; ++cam) r.detect->record(rec, r.detect_set, detect_params(cam));
+  if (config_.detection_nonoverlap && num_cams > 1) {
+    if (tuning_.batch_cameras && r.batch_nonoverlap) {
+      DetectParams p = detect_job(1);
+      if (num_cams > 2) {
+        p.camera_image_step = r.layout.level_offset(2, 0) - r.layout.level_offset(1, 0);
+        p.camera_cell_step = r.cell_offset[2] - r.cell_offset[1];
+        p.camera_output_step = p.camera_cell_step * r.k;
+        p.camera_mask_step = r.mask_stride;
+        p.num_masks = r.mask_stride;  // padded lists: the empty rects contain nothing
+      }
+      r.detect->record(rec, r.detect_set, p, static_cast<uint32_t>(num_cams - 1));
+    } else {
+      for (int cam = 1; cam < num_cams; ++cam) r.detect->record(rec, r.detect_set, detect_job(cam));
+    }
   }
   rec.compute_to_transfer_barrier();
   ts.write(rec, kDetectedOthers);
 
-  // Only what the host reads comes back: this frame's tracks, every detection slot, the matches.
+  // Only what the host reads comes back: every detection slot, and unless the tracking pass wrote
+  // them into host memory itself, this frame's tracks (all a reusable recording may see) and the matches.
   std::vector<VkBufferCopy> result_copies;
-  for (int cam = 0; cam < num_cams; ++cam) {
-    const uint64_t offset = r.results_tracks + uint64_t{static_cast<uint32_t>(cam)} * r.points_capacity * sizeof(TrackOutput);
-    const uint64_t bytes = uint64_t{r.num_inputs[static_cast<std::size_t>(cam)]} * sizeof(TrackOutput);
-    if (has_previous_ && bytes > 0) result_copies.push_back({offset, offset, bytes});
-  }
   if (r.total_cells > 0) {
     result_copies.push_back(
         {r.results_detections, r.results_detections, uint64_t{r.total_cells} * r.k * sizeof(DetectionSlot)});
   }
-  if (num_cams > 1 && cells0 > 0) {
-    const uint64_t offset = r.results_matches + uint64_t{cells0} * r.k * sizeof(TrackOutput);
-    result_copies.push_back({offset, offset, uint64_t(num_cams - 1) * cells0 * r.k * sizeof(TrackOutput)});
+  if (!tuning_.results_to_host) {
+    for (int cam = 0; cam < num_cams; ++cam) {
+      const uint64_t offset = r.results_tracks + uint64_t{static_cast<uint32_t>(cam)} * r.points_capacity * sizeof(TrackOutput);
+      const uint64_t bytes = uint64_t{indirect ? r.points_capacity : r.num_inputs[static_cast<std::size_t>(cam)]} * sizeof(TrackOutput);
+      if (has_previous_ && bytes > 0) result_copies.push_back({offset, offset, bytes});
+    }
+    if (num_cams > 1 && cells0 > 0) {
+      const uint64_t offset = r.results_matches + uint64_t{cells0} * r.k * sizeof(TrackOutput);
+      result_copies.push_back({offset, offset, uint64_t(num_cams - 1) * cells0 * r.k * sizeof(TrackOutput)});
+    }
   }
   rec.copy_regions(r.results, r.readback, result_copies);
   rec.to_host_barrier();
@@ -492,7 +610,11 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
     times_.total_ms = ms_since(frame_start);
     return out;
   }
-  if (!resources_) allocate(frames);
+  if (!resources_) {
+    std::vector<Eigen::Vector2i> sizes;
+    for (const Image16& image : frames.images) sizes.emplace_back(image.width(), image.height());
+    allocate(sizes);
+  }
   for (std::size_t cam = 0; cam < num_cams; ++cam) {
     if (frames.images[cam].width() != image_sizes_[cam].x() || frames.images[cam].height() != image_sizes_[cam].y()) {
       throw make_error("frame {} (t_ns {}): camera {} image is {}x{}, the sequence started with {}x{}",
@@ -500,32 +622,93 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
                        image_sizes_[cam].x(), image_sizes_[cam].y());
     }
   }
+  run_frame(&frames, predicted_px);
+  out.cams = keypoints_;
+  times_.total_ms = ms_since(frame_start);
+  return out;
+}
 
+std::vector<ImageView<uint16_t>> VulkanFrontend::input_images() {
+  if (!resources_) {
+    const bool sized = calibrated_sizes_.size() == rig_.num_cameras() &&
+                       std::all_of(calibrated_sizes_.begin(), calibrated_sizes_.end(),
+                                   [](const Eigen::Vector2i& size) { return size.x() > 0 && size.y() > 0; });
+    if (!sized) {
+      throw make_error("vulkan frontend: input_images() needs the calibration's resolution of every camera "
+                       "(or one frame processed first)");
+    }
+    allocate(calibrated_sizes_);
+  }
+  std::vector<ImageView<uint16_t>> views;
+  for (std::size_t cam = 0; cam < image_sizes_.size(); ++cam) {
+    auto* data = reinterpret_cast<uint16_t*>(resources_->upload.mapped().data() +
+                                             resources_->layout.level0_upload_offset_bytes(static_cast<int>(cam)));
+    views.push_back({data, image_sizes_[cam].x(), image_sizes_[cam].y(), image_sizes_[cam].x()});
+  }
+  return views;
+}
+
+FrameObservations VulkanFrontend::process_in_place(int64_t t_ns, std::size_t frame_index,
+                                                   const KeypointsPerCamera* predicted_px) {
+  const auto frame_start = Clock::now();
+  VKVIO_ENSURE(resources_ != nullptr, "process_in_place() before input_images(): nowhere to read frame {} from",
+               frame_index);
+  FrameObservations out;
+  out.t_ns = t_ns;
+  out.frame_index = frame_index;
+  times_ = {};
+  gpu_times_ = {};
+  run_frame(nullptr, predicted_px);
+  out.cams = keypoints_;
+  times_.total_ms = ms_since(frame_start);
+  return out;
+}
+
+void VulkanFrontend::run_frame(const FrameSet* frames, const KeypointsPerCamera* predicted_px) {
   auto mark = Clock::now();
   write_inputs(frames, predicted_px);
   gpu_times_.host_inputs_ms = ms_since(mark);
+  Resources& r = *resources_;
   if (matching_from_slots()) {
     mark = Clock::now();
-    record_frame(RecordPart::Whole);  // the one submit of the frame
+    write_track_jobs(RecordPart::Whole);
+    gpu::CommandRecorder* recorder = r.recorder.get();
+    r.frame_timestamps = r.timestamps.get();
+    if (tuning_.prerecord) {  // recorded on first use, then reused (the frame's data is all in buffers)
+      Resources::Prerecorded& slot = r.prerecorded[static_cast<std::size_t>((has_previous_ ? 2 : 0) + parity_)];
+      if (!slot.recorder) {
+        slot.recorder = std::make_unique<gpu::CommandRecorder>(*context_);
+        slot.recorder->set_spin_wait(spin_limit(tuning_));
+        slot.timestamps = std::make_unique<gpu::TimestampQueries>(*context_, kStamps);
+        record_frame(RecordPart::Whole, *slot.recorder, *slot.timestamps, gpu::CommandRecorder::Usage::Reusable);
+      }
+      recorder = slot.recorder.get();
+      r.frame_timestamps = slot.timestamps.get();
+    } else {
+      record_frame(RecordPart::Whole, *recorder, *r.timestamps, gpu::CommandRecorder::Usage::OneTime);
+    }
     gpu_times_.host_record_ms = ms_since(mark);
     mark = Clock::now();
-    resources_->recorder->submit_and_wait();
+    recorder->submit_and_wait();  // the one submit of the frame
     gpu_times_.host_submit_wait_ms = ms_since(mark);
   } else {
     // Reprojection guesses need the camera models: a second submit after the host computed them.
     mark = Clock::now();
-    record_frame(RecordPart::UntilDetection);
-    resources_->recorder->submit_and_wait();
+    r.frame_timestamps = r.timestamps.get();
+    write_track_jobs(RecordPart::UntilDetection);
+    record_frame(RecordPart::UntilDetection, *r.recorder, *r.timestamps, gpu::CommandRecorder::Usage::OneTime);
+    r.recorder->submit_and_wait();
     write_match_inputs();
-    record_frame(RecordPart::FromMatching);
-    resources_->recorder->submit_and_wait();
+    write_track_jobs(RecordPart::FromMatching);
+    record_frame(RecordPart::FromMatching, *r.recorder, *r.timestamps, gpu::CommandRecorder::Usage::OneTime);
+    r.recorder->submit_and_wait();
     gpu_times_.host_submit_wait_ms = ms_since(mark);
   }
   mark = Clock::now();
   read_results();
   gpu_times_.host_results_ms = ms_since(mark);
 
-  gpu::TimestampQueries& ts = *resources_->timestamps;
+  gpu::TimestampQueries& ts = *r.frame_timestamps;
   ts.fetch();
   gpu_times_.upload_ms = ts.elapsed_ms(kStart, kUploaded);
   gpu_times_.pyramid_ms = ts.elapsed_ms(kUploaded, kPyramids);
@@ -541,9 +724,6 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
 
   has_previous_ = true;
   parity_ ^= 1;
-  out.cams = keypoints_;
-  times_.total_ms = ms_since(frame_start);
-  return out;
 }
 
 }  // namespace vkvio::frontend::vulkan

@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The Vulkan compute frontend: the CPU reference's semantics (cpu_frontend.hpp) with every stage
-// on the GPU. Per frame the host copies the images and the previous keypoints into one upload
-// buffer, records ONE command buffer (upload copies → pyramids → temporal tracking of every camera
-// → cam0 detection → matching of the new cam0 points into every other camera → non-overlap
-// detection in the other cameras → copy of the results into host-cached readback memory), separated
-// by pipeline barriers, submits it once and waits on one fence. Ids are then given on the host in
-// the CPU frontend's order, and the epipolar check runs on the host (a few hundred 3-vector dot
-// products: a GPU pass would cost more in barriers than it saves). Exception: with reprojection
-// matching guesses (REPROJ_FIXED_DEPTH / REPROJ_AVG_DEPTH) the host computes the guesses with the
-// camera models between two submits, after cam0's detection.
+// on the GPU. Per frame the host writes the images (or the caller decoded them there in place), the
+// previous keypoints, the tracking jobs and their workgroup counts into one upload buffer, and
+// submits ONE command buffer, recorded once per frame kind and reused (pyramids, level 1 reading
+// level 0 straight from the upload buffer → temporal tracking of every camera → cam0 detection →
+// matching of the new cam0 points into every other camera → non-overlap detection in the other
+// cameras → copy of the detection slots into host-cached readback memory; tracks and matches are
+// written there directly), one dispatch per stage for all cameras, separated by pipeline barriers,
+// and polls one fence. Ids are then given on the host in the CPU frontend's order, and the
+// epipolar check runs on the host (a few hundred 3-vector dot products: a GPU pass would cost more
+// in barriers than it saves). Exception: with reprojection matching guesses (REPROJ_FIXED_DEPTH /
+// REPROJ_AVG_DEPTH) the host computes the guesses with the camera models between two submits,
+// after cam0's detection (recorded anew each frame). VulkanTuning switches each speed-up off.
 #pragma once
 
 #include <cstddef>
@@ -27,6 +30,7 @@
 #include "vkvio/frontend/vulkan/klt_track_pass.hpp"
 #include "vkvio/frontend/vulkan/pyramid_atlas.hpp"
 #include "vkvio/frontend/vulkan/pyramid_pass.hpp"
+#include "vkvio/gpu/command_recorder.hpp"
 #include "vkvio/gpu/context.hpp"
 #include "vkvio/gpu/timestamp_queries.hpp"
 
@@ -54,6 +58,20 @@ struct VulkanTuning {
   /// Poll the frame's fence this long before blocking on it (0 = block at once): a blocking wait
   /// pays the driver's wake-up latency, most of a short frame's time and spread.
   double spin_wait_ms = 2.0;
+  /// One dispatch per pyramid level, one for every camera's temporal tracking, one for the matching
+  /// into every other camera and one for the non-overlap detection of cameras ≥ 1 (of one size);
+  /// else one dispatch per camera each.
+  bool batch_cameras = true;
+  /// The level-1 pyramid dispatch reads level 0 straight from the host-written upload buffer and
+  /// writes it into the atlas (and copies the occupancy seeds): no upload copy and no barrier for it.
+  bool level0_from_upload = true;
+  /// Record each frame kind's command buffer once (per atlas parity, first frame or not) and reuse
+  /// it: the tracking dispatches read their workgroup counts from a host-written indirect buffer.
+  /// (Frames with reprojection matching guesses are split in two submits and recorded anew.)
+  bool prerecord = true;
+  /// The tracking pass writes tracks and matches straight into the host-cached readback memory
+  /// (no later pass reads them), so the final copy only carries the detection slots.
+  bool results_to_host = true;
 };
 
 class VulkanFrontend final : public Frontend {
@@ -65,7 +83,18 @@ class VulkanFrontend final : public Frontend {
                  const gpu::ContextOptions& device_options = {}, const VulkanTuning& tuning = {});
   ~VulkanFrontend() override;
 
+  /// Copies the frame's images into the frontend's upload memory, then runs the frame.
   FrameObservations process(const FrameSet& frames, const KeypointsPerCamera* predicted_px = nullptr) override;
+
+  /// Zero-copy input: where the next frame's level-0 images are read from (the frontend's upload
+  /// memory), one view per camera of the sequence's size (row-major, stride = width). Write (e.g.
+  /// decode) the images there, then call process_in_place(), which copies nothing. The first call
+  /// allocates the GPU resources from the calibration's resolutions (or those of a frame processed
+  /// before). The views stay valid for the frontend's life; the memory is read during the call.
+  [[nodiscard]] std::vector<ImageView<uint16_t>> input_images();
+  /// process() for images already written into input_images() (every camera's: no "missing image").
+  FrameObservations process_in_place(int64_t t_ns, std::size_t frame_index,
+                                     const KeypointsPerCamera* predicted_px = nullptr);
   [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
   [[nodiscard]] std::string name() const override { return "vulkan"; }
 
@@ -80,13 +109,26 @@ class VulkanFrontend final : public Frontend {
 
  private:
   struct Resources;
-  void allocate(const FrameSet& frames);
-  void write_inputs(const FrameSet& frames, const KeypointsPerCamera* predicted_px);
+  void allocate(const std::vector<Eigen::Vector2i>& image_sizes);
+  /// Everything of a frame after its checks; `frames` = nullptr: the images are already in place.
+  void run_frame(const FrameSet* frames, const KeypointsPerCamera* predicted_px);
+  void write_inputs(const FrameSet* frames, const KeypointsPerCamera* predicted_px);
   /// Whole: the frame in one command buffer. With reprojection guesses the frame is split after
   /// cam0's detection (UntilDetection, then FromMatching) so that the host can compute them.
   enum class RecordPart { Whole, UntilDetection, FromMatching };
-  void record_frame(RecordPart part);
+  void record_frame(RecordPart part, gpu::CommandRecorder& recorder, gpu::TimestampQueries& timestamps,
+                    gpu::CommandRecorder::Usage usage);
+  /// The tracking jobs of the frame (temporal, then matching) into the upload buffer.
+  void write_track_jobs(RecordPart part);
+  void record_tracking(gpu::CommandRecorder& recorder, uint32_t first_job, uint32_t num_jobs, uint32_t total_groups,
+                       const std::vector<uint32_t>& groups_per_job);
+  [[nodiscard]] TrackParams track_job(int ref_cam, int tgt_cam, uint32_t ref_base, uint32_t tgt_base) const;
+  [[nodiscard]] DetectParams detect_job(int cam) const;
   void write_match_inputs();
+  [[nodiscard]] bool level0_from_upload() const {
+    return tuning_.level0_from_upload && PyramidPass::can_read_level0_from_upload(resources_layout());
+  }
+  [[nodiscard]] const PyramidAtlas& resources_layout() const;
   [[nodiscard]] bool matching_from_slots() const { return config_.matching_guess == MatchingGuess::SamePixel; }
   void read_results();
   [[nodiscard]] bool masked(std::size_t cam, const Eigen::Vector2f& px) const;
@@ -96,6 +138,7 @@ class VulkanFrontend final : public Frontend {
   VulkanTuning tuning_;
   RigGeometry rig_;
   std::unique_ptr<gpu::Context> context_;
+  std::vector<Eigen::Vector2i> calibrated_sizes_;
   TrackReduction reduction_;
   std::unique_ptr<Resources> resources_;
   KeypointsPerCamera keypoints_;  ///< per camera, ascending id

@@ -22,9 +22,9 @@ struct Comparison {
 };
 
 void compare_runs(const FrontendConfig& config, const camera::Calibration& calib, const std::vector<FrameSet>& frames,
-                  Comparison& c) {
+                  Comparison& c, const VulkanTuning& tuning = {}) {
   cpu::CpuFrontend cpu_frontend(config, calib);
-  VulkanFrontend gpu_frontend(config, calib, gpu::test::test_context_options());
+  VulkanFrontend gpu_frontend(config, calib, gpu::test::test_context_options(), tuning);
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const FrameObservations expected = cpu_frontend.process(frames[f]);
     const FrameObservations actual = gpu_frontend.process(frames[f]);
@@ -112,6 +112,32 @@ TEST_P(VulkanFrontendTest, ReprojectionMatchingGuessesMatchTheCpuFrontend) {
   expect_parity(c, "EuRoC, reprojection guesses");
 }
 
+// The speed switches change no result: every one off (the way the frontend ran before them).
+TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
+  config_.detection_num_points_cell = 2;
+  config_.detection_grid_size_px = 40;
+  config_.masks = {{{0, 400, 640, 80}}, {}, {{300, 0, 40, 480}}, {}};
+  VulkanTuning off;
+  off.spin_wait_ms = 0;
+  off.batch_cameras = false;
+  off.level0_from_upload = false;
+  off.prerecord = false;
+  off.results_to_host = false;
+  Comparison c;
+  compare_runs(config_, test::pinhole_rig(4, 512, 480), test::synthetic_frames(4, 512, 480, 3), c, off);
+  expect_parity(c, "4 cameras, masks, k=2, speed switches off");
+}
+
+// Pre-recorded frames that copy their results and dispatch per camera (each count indirect).
+TEST_P(VulkanFrontendTest, PrerecordedPerCameraFramesWithCopiedResultsMatchTheCpuFrontend) {
+  VulkanTuning tuning;
+  tuning.batch_cameras = false;
+  tuning.results_to_host = false;
+  Comparison c;
+  compare_runs(config_, test::pinhole_rig(2, 640, 480), test::synthetic_frames(2, 640, 480, 4), c, tuning);
+  expect_parity(c, "synthetic stereo, pre-recorded per camera, copied results");
+}
+
 INSTANTIATE_TEST_SUITE_P(Variants, VulkanFrontendTest, ::testing::Values(VulkanVariant::Subgroup, VulkanVariant::Shared),
                          [](const auto& test_info) {
                            return test_info.param == VulkanVariant::Subgroup ? "subgroup" : "shared";
@@ -140,6 +166,43 @@ TEST(VulkanFrontend, IncompleteFrameIsSkippedAndTrackingResumesAsOnTheCpu) {
     }
   }
   EXPECT_EQ(gpu_frontend.validation_message_count(), 0);
+}
+
+// Images written in place (input_images + process_in_place) give exactly what process() gives.
+TEST(VulkanFrontend, ImagesWrittenInPlaceGiveTheSameResultAsCopiedOnes) {
+  VKVIO_REQUIRE_VULKAN();
+  FrontendConfig config;
+  const auto calib = test::pinhole_rig(2, 320, 240);
+  const auto frames = test::synthetic_frames(2, 320, 240, 4);
+  VulkanFrontend copying(config, calib, gpu::test::test_context_options());
+  VulkanFrontend in_place(config, calib, gpu::test::test_context_options());
+  int points = 0;
+  for (const FrameSet& frame : frames) {
+    const std::vector<ImageView<uint16_t>> views = in_place.input_images();
+    ASSERT_EQ(views.size(), 2u);
+    for (std::size_t cam = 0; cam < 2; ++cam) {
+      ASSERT_EQ(views[cam].width, 320);
+      ASSERT_EQ(views[cam].height, 240);
+      for (int y = 0; y < 240; ++y) {
+        std::copy_n(&frame.images[cam](0, y), 320, views[cam].row(y));
+      }
+    }
+    const FrameObservations expected = copying.process(frame);
+    const FrameObservations actual = in_place.process_in_place(frame.t_ns, frame.frame_index);
+    EXPECT_EQ(actual.t_ns, expected.t_ns);
+    ASSERT_EQ(actual.cams.size(), expected.cams.size());
+    for (std::size_t cam = 0; cam < 2; ++cam) {
+      ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << frame.frame_index;
+      for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
+        EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id);
+        EXPECT_EQ(actual.cams[cam][i].px, expected.cams[cam][i].px);
+      }
+      points += static_cast<int>(actual.cams[cam].size());
+    }
+  }
+  EXPECT_GT(points, 100);
+  EXPECT_EQ(copying.validation_message_count(), 0);
+  EXPECT_EQ(in_place.validation_message_count(), 0);
 }
 
 TEST(VulkanFrontend, WrongCameraCountIsAClearError) {

@@ -110,31 +110,57 @@ inline std::vector<FrameSet> synthetic_frames(int num_cameras, int width, int he
   return frames;
 }
 
+/// How gpu_pyramids drives the pass (the frontend's two ways, batched or per camera).
+struct PyramidBuild {
+  bool batch_cameras = true;
+  bool level0_from_upload = false;  ///< level 1 reads level 0 from the upload buffer and writes it
+  /// Words the level-1 dispatch copies from the upload buffer into an occupancy buffer; what arrived
+  /// is returned in `seeds_out`.
+  std::vector<uint32_t> seeds;
+  std::vector<uint32_t>* seeds_out = nullptr;
+};
+
 /// Builds pyramids of several images on the GPU (one atlas, one submit) and reads every level back.
+/// The atlas starts filled with 0xABCD, so that a level-0 pixel the pass never wrote shows.
 inline std::vector<std::vector<Image16>> gpu_pyramids(const gpu::Context& context, const std::vector<Image16>& images,
-                                                      int num_levels, uint32_t tile_width, uint32_t tile_height) {
+                                                      int num_levels, uint32_t tile_width, uint32_t tile_height,
+                                                      const PyramidBuild& how = {}) {
   std::vector<std::pair<int, int>> sizes;
   for (const auto& image : images) sizes.emplace_back(image.width(), image.height());
   const PyramidAtlas layout(sizes, num_levels);
+  const uint64_t seeds_offset = (layout.level0_upload_bytes() + 3) / 4 * 4;
+  const uint64_t seeds_bytes = std::max<uint64_t>(4, how.seeds.size() * 4);
   gpu::Buffer atlas(context, layout.total_bytes(), gpu::MemoryDomain::DeviceLocal, "atlas");
-  gpu::Buffer upload(context, layout.level0_upload_bytes(), gpu::MemoryDomain::Upload, "upload");
-  gpu::Buffer readback(context, layout.total_bytes(), gpu::MemoryDomain::Readback, "readback");
+  gpu::Buffer upload(context, seeds_offset + seeds_bytes, gpu::MemoryDomain::Upload, "upload");
+  gpu::Buffer occupancy(context, seeds_bytes, gpu::MemoryDomain::DeviceLocal, "occupancy");
+  gpu::Buffer readback(context, layout.total_bytes() + seeds_bytes, gpu::MemoryDomain::Readback, "readback");
   PyramidPass pass(context, tile_width, tile_height);
-  const gpu::DescriptorSet set = pass.make_set(atlas);
+  const PyramidPass::Bindings bindings = pass.make_bindings(atlas, layout, {0}, &upload, &occupancy);
   gpu::CommandRecorder recorder(context);
   recorder.begin();
-  recorder.fill(atlas, 0);
+  recorder.fill(atlas, 0xABCDABCDu);
+  recorder.fill(occupancy, 0);
+  recorder.transfer_barrier();  // the level-0 copies land on the fill
   recorder.transfer_to_compute_barrier();
   for (std::size_t c = 0; c < images.size(); ++c) {
     const auto bytes = images[c].size() * sizeof(uint16_t);
     std::memcpy(upload.mapped().data() + layout.level0_upload_offset_bytes(static_cast<int>(c)), images[c].data(), bytes);
-    recorder.copy(upload, atlas, bytes, layout.level0_upload_offset_bytes(static_cast<int>(c)),
-                  uint64_t{layout.level_offset(static_cast<int>(c), 0)} * 2);
+    if (!how.level0_from_upload) {
+      recorder.copy(upload, atlas, bytes, layout.level0_upload_offset_bytes(static_cast<int>(c)),
+                    uint64_t{layout.level_offset(static_cast<int>(c), 0)} * 2);
+    }
   }
+  if (!how.seeds.empty()) std::memcpy(upload.mapped().data() + seeds_offset, how.seeds.data(), how.seeds.size() * 4);
   recorder.transfer_to_compute_barrier();
-  pass.record(recorder, set, layout);
+  PyramidPass::RecordOptions options;
+  options.batch_cameras = how.batch_cameras;
+  options.level0_from_upload = how.level0_from_upload;
+  options.seed_words = static_cast<uint32_t>(how.seeds.size());
+  options.seed_first_word = static_cast<uint32_t>(seeds_offset / 4);
+  pass.record(recorder, bindings, options);
   recorder.compute_to_transfer_barrier();
   recorder.copy(atlas, readback, layout.total_bytes());
+  recorder.copy(occupancy, readback, seeds_bytes, 0, layout.total_bytes());
   recorder.to_host_barrier();
   recorder.end();
   recorder.submit_and_wait();
@@ -147,6 +173,10 @@ inline std::vector<std::vector<Image16>> gpu_pyramids(const gpu::Context& contex
       std::memcpy(level.data(), data + layout.level_offset(c, l), level.size() * sizeof(uint16_t));
       out[static_cast<std::size_t>(c)].push_back(std::move(level));
     }
+  }
+  if (how.seeds_out != nullptr) {
+    how.seeds_out->resize(how.seeds.size());
+    std::memcpy(how.seeds_out->data(), readback.mapped().data() + layout.total_bytes(), how.seeds.size() * 4);
   }
   return out;
 }

@@ -103,7 +103,7 @@ bool accepted(int x, int y) {
     if (sqrt(dx * dx + dy * dy) >= params.safe_radius_px) return false;
   }
   for (uint m = 0; m < params.num_masks; ++m) {
-    const vec4 r = masks[params.mask_offset + m];
+    const vec4 r = masks[params.mask_offset + gl_WorkGroupID.y * params.camera_mask_step + m];
     if (fx >= r.x && fx < r.x + r.z && fy >= r.y && fy < r.y + r.w) return false;
   }
   return true;
@@ -111,10 +111,11 @@ bool accepted(int x, int y) {
 
 void main() {
   const uint cell = gl_WorkGroupID.x;
+  const uint camera = gl_WorkGroupID.y;  // cameras batched in one dispatch (DetectParams camera_*_step)
   const uint lid = gl_LocalInvocationID.x;
-  const uint out_base = params.output_offset + cell * kPointsPerCell;
+  const uint out_base = params.output_offset + camera * params.camera_output_step + cell * kPointsPerCell;
   if (cell >= params.num_cells) return;
-  if (occupancy[params.occupancy_offset + cell] != 0) {  // uniform: the whole workgroup leaves
+  if (occupancy[params.occupancy_offset + camera * params.camera_cell_step + cell] != 0) {  // uniform: the whole workgroup leaves
     for (uint i = lid; i < kPointsPerCell; i += kWorkgroupSize) detections[out_base + i] = uvec2(0);
     return;
   }
@@ -123,7 +124,8 @@ void main() {
   const uint n = kCellPx * kCellPx;
   for (uint i = lid; i < n; i += kWorkgroupSize) {
     const uint x = i % kCellPx, y = i / kCellPx;
-    TILE(i) = uint(atlas[params.image_offset + uint(cell_y + int(y)) * params.width + uint(cell_x + int(x))]) >> 8;
+    TILE(i) = uint(atlas[params.image_offset + camera * params.camera_image_step + uint(cell_y + int(y)) * params.width +
+                         uint(cell_x + int(x))]) >> 8;
   }
   if (lid == 0) {
     best_key = 0;

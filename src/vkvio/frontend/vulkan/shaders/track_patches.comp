@@ -7,7 +7,8 @@
 // (KLT_USE_SUBGROUPS=1) or through shared memory (KLT_USE_SUBGROUPS=0, for devices without subgroup
 // arithmetic). After each reduction every invocation holds the same totals, so all control flow
 // is uniform. Used for temporal tracking (previous → current pyramid of one camera) and for
-// cross-camera matching (camera 0 → camera c of the same frame, input = the detection slots).
+// cross-camera matching (camera 0 → camera c of the same frame, input = the detection slots). One
+// dispatch runs several jobs (TrackParams in a job buffer, e.g. every camera's temporal tracking).
 #version 450
 #extension GL_EXT_shader_16bit_storage : require
 #if KLT_USE_SUBGROUPS
@@ -20,7 +21,7 @@ layout(constant_id = 0) const uint kLanes = 8;            // = subgroup size
 layout(constant_id = 1) const uint kPatternPoints = 52;
 layout(constant_id = 2) const uint kPointsPerLane = 7;    // ceil(kPatternPoints / kLanes)
 
-layout(push_constant) uniform Push { TrackParams params; };
+layout(push_constant) uniform Push { TrackPush push; };
 layout(std430, set = 0, binding = 0) readonly buffer Atlas { uint16_t atlas[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Pattern { vec2 pattern[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Inputs { vec4 inputs[]; };  // ref xy, guess xy
@@ -28,6 +29,9 @@ layout(std430, set = 0, binding = 3) readonly buffer Detections { uvec2 detectio
 layout(std430, set = 0, binding = 4) writeonly buffer Outputs { vec4 outputs[]; };  // xy, accepted
 layout(std430, set = 0, binding = 5) buffer Occupancy { uint occupancy[]; };
 layout(std430, set = 0, binding = 6) readonly buffer Masks { vec4 masks[]; };  // x, y, w, h
+layout(std430, set = 0, binding = 7) readonly buffer Jobs { TrackParams jobs[]; };
+
+TrackParams params;  // this workgroup's job
 
 const float kEpsilon = 1.1920928955078125e-7;  // FLT_EPSILON
 const float kMaxIncrement = 1e6;
@@ -315,7 +319,14 @@ int grid_index(float p, uint start, uint cell_px) {
 }
 
 void main() {
-  const uint point = gl_WorkGroupID.x;
+  // The job holding this workgroup: the last one starting at or before it (a few jobs at most).
+  uint job = push.first_job;
+  for (uint j = 1; j < push.num_jobs; ++j) {
+    if (gl_WorkGroupID.x >= jobs[push.first_job + j].first_group) job = push.first_job + j;
+  }
+  params = jobs[job];
+  if (gl_WorkGroupID.x < params.first_group) return;
+  const uint point = gl_WorkGroupID.x - params.first_group;
   if (point >= params.num_points) return;
   const uint lane = gl_LocalInvocationID.x;
   vec2 ref_px, guess_px;

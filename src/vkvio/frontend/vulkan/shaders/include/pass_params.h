@@ -11,14 +11,25 @@ namespace vkvio::frontend::vulkan {
 using uint = uint32_t;
 #endif
 
-/// One pyramid reduction step: level l+1 (dst) from level l (src), both in the same atlas buffer.
+/// One pyramid reduction step of one camera: level l+1 (dst) from level l (src), both in the atlas.
+/// PyramidPass keeps a table of these (per atlas base, level and camera) in device memory.
 struct PyramidParams {
-  uint src_offset;  ///< element offset of the source level in the atlas
+  uint src_offset;     ///< element offset of the source level in the atlas
   uint src_width;
   uint src_height;
   uint dst_offset;
   uint dst_width;
   uint dst_height;
+  uint upload_offset;  ///< level 1 only: element offset of this camera's level 0 in the upload buffer
+  uint unused;
+};
+
+/// The push constants of one pyramid dispatch (all cameras of one level: camera = gl_WorkGroupID.z).
+struct PyramidPush {
+  uint first_entry;         ///< table entry of camera 0 (or of the one camera dispatched)
+  uint level0_from_upload;  ///< 1: read level 0 from the upload buffer and write it into the atlas
+  uint seed_words;          ///< words copied from the upload buffer into the occupancy buffer (0 = none)
+  uint seed_first_word;     ///< first of them, in upload words
 };
 
 /// Grid FAST detection on level 0 of one camera.
@@ -37,10 +48,18 @@ struct DetectParams {
   uint occupancy_offset;  ///< first cell of this camera in the occupancy buffer
   uint output_offset;   ///< first detection slot of this camera
   float safe_radius_px;   ///< 0 = off
+  // Several cameras of equal size in one dispatch: camera j = gl_WorkGroupID.y adds j times these
+  // to the offsets above (all 0 for one camera).
+  uint camera_image_step;   ///< atlas elements between the cameras' level 0
+  uint camera_cell_step;    ///< occupancy cells between the cameras
+  uint camera_output_step;  ///< detection slots between the cameras
+  uint camera_mask_step;    ///< mask rects between the cameras (each camera's list padded to the same length)
 };
 
-/// KLT tracking (temporal and cross-camera) of a list of points. A pyramid's levels follow its
-/// level 0 in the atlas, each starting at a multiple of 64 elements (PyramidAtlas).
+/// KLT tracking (temporal and cross-camera) of a list of points: one job. A dispatch runs several
+/// jobs (e.g. every camera's temporal tracking) read from a job buffer, job i taking workgroups
+/// [first_group, first_group + num_points) of it. A pyramid's levels follow its level 0 in the
+/// atlas, each starting at a multiple of 64 elements (PyramidAtlas).
 struct TrackParams {
   uint ref_offset;      ///< element offset of level 0 of the reference pyramid in the atlas
   uint tgt_offset;      ///< same for the target pyramid
@@ -64,6 +83,14 @@ struct TrackParams {
   uint tgt_mask_offset;  ///< results (and, in input mode 1, guesses) inside these rects are rejected
   uint tgt_num_masks;
   float max_recovered_dist2;
+  uint first_group;     ///< first workgroup of this job in its dispatch
+  uint unused0;
+};
+
+/// The push constants of one tracking dispatch: jobs [first_job, first_job + num_jobs) of the job buffer.
+struct TrackPush {
+  uint first_job;
+  uint num_jobs;
 };
 
 #ifdef __cplusplus
