@@ -123,7 +123,10 @@ TEST_F(PatchTrackerOnEuRoC, RecoversIntegerTranslations) {
 // 0.5: "pixel locking"), and it shrinks as the texture gets smoother (0.024 → 0.019 → 0.016 px
 // median for lens σ = 0, 0.5, 0.7 px). Neither more iterations (5 → 50: −5 %) nor one
 // level instead of four (−15 %, small shifts only) nor Pattern52 (2× worse) nor moving the
-// template off the integer corner (1.4× worse) removes it. Hence two tiers:
+// template off the integer corner (1.4× worse) removes it, and Keys cubic samples instead of
+// bilinear ones help only at 0.5 px; the same update with exact band-limited samples recovers the
+// same moves to 0.0005 px (subpixel_synthesis_test.cpp), so the mean normalisation, the
+// central-difference Jacobian and the synthesis are not the cause. Hence two tiers:
 //  * the cameras' own sharpness (EuRoC, KITTI): median over all motions ≤ 0.03 px;
 //  * the same texture behind an extra Gaussian lens blur of σ = 0.5 px (an optic slightly softer
 //    than these cameras'): median ≤ 0.02 px, the bound.
