@@ -3,6 +3,8 @@
 // Basalt's `config.vio_*` names.
 #pragma once
 
+#include <cstdint>
+
 namespace vkvio::backend {
 
 struct BackendConfig {
@@ -27,6 +29,14 @@ struct BackendConfig {
   bool use_double = false;                  ///< float estimator by default, as Basalt
   double gravity_m_s2 = 9.81;
   double default_depth_m = 2.0;            ///< average_depth_m() without landmarks (optical_flow_matching_default_depth)
+  /// An IMU gap: real samples further apart than this. A preintegration step inside one has no
+  /// measurement (it holds the sample after the gap), so its noise is the platform's motion, below,
+  /// not the sensor's: the IMU factor then bridges the gap loosely and vision carries the pose.
+  /// Basalt has no such case (it keeps the sensor noise, and a held sample across 1 s of motion
+  /// then pulls the trajectory off by decimetres).
+  int64_t imu_gap_ns = 50'000'000;
+  double imu_gap_accel_std_m_s2 = 10.0;    ///< std of the unmeasured acceleration in a gap
+  double imu_gap_gyro_std_rad_s = 3.0;     ///< std of the unmeasured rotation rate in a gap
 
   /// Throws vkvio::Error naming the bad field.
   void validate() const;

@@ -66,22 +66,46 @@ std::optional<ImuPreintegration> SqrtVioEstimator<Scalar>::integrate_imu(int64_t
                                                                          const Eigen::Vector3d& bias_gyro,
                                                                          const Eigen::Vector3d& bias_accel) const {
   ImuPreintegration preint(t0_ns, bias_gyro, bias_accel);
+  // A step ending on sample s holds s over (previous sample, s]: measured only if the two real
+  // samples are close; inside a gap the variance is the unmeasured motion's (BackendConfig::imu_gap_ns).
+  const Eigen::Vector3d gap_accel_var = Eigen::Vector3d::Constant(config_.imu_gap_accel_std_m_s2 *
+                                                                  config_.imu_gap_accel_std_m_s2);
+  const Eigen::Vector3d gap_gyro_var = Eigen::Vector3d::Constant(config_.imu_gap_gyro_std_rad_s *
+                                                                 config_.imu_gap_gyro_std_rad_s);
+  int64_t previous_t_ns = consumed_imu_t_ns_;
+  const auto step = [&](int64_t end_t_ns, const ImuSample& s) {
+    const bool gap = previous_t_ns != INT64_MIN && s.t_ns - previous_t_ns > config_.imu_gap_ns;
+    preint.integrate(end_t_ns, s.gyro_rad_s, s.accel_m_s2, gap ? gap_accel_var.cwiseMax(accel_var_d_) : accel_var_d_,
+                     gap ? gap_gyro_var.cwiseMax(gyro_var_d_) : gyro_var_d_);
+  };
   const ImuSample* next = nullptr;
   for (const ImuSample& s : imu_) {
-    if (s.t_ns <= t0_ns) continue;
+    if (s.t_ns <= t0_ns) {
+      previous_t_ns = s.t_ns;
+      continue;
+    }
     if (s.t_ns > t1_ns) {
       next = &s;
       break;
     }
-    preint.integrate(s.t_ns, s.gyro_rad_s, s.accel_m_s2, accel_var_d_, gyro_var_d_);
+    step(s.t_ns, s);
+    previous_t_ns = s.t_ns;
   }
   if (t0_ns + preint.delta_t_ns() < t1_ns) {
     // Basalt closes the interval with the next sample's values; without one, the newest holds.
     if (next == nullptr && !imu_.empty()) next = &imu_.back();
     if (next == nullptr) return std::nullopt;
-    preint.integrate(t1_ns, next->gyro_rad_s, next->accel_m_s2, accel_var_d_, gyro_var_d_);
+    step(t1_ns, *next);
   }
   return preint;
+}
+
+template <typename Scalar>
+void SqrtVioEstimator<Scalar>::drop_imu_up_to(int64_t t_ns) {
+  while (!imu_.empty() && imu_.front().t_ns <= t_ns) {
+    consumed_imu_t_ns_ = imu_.front().t_ns;
+    imu_.pop_front();
+  }
 }
 
 template <typename Scalar>
@@ -96,7 +120,7 @@ bool SqrtVioEstimator<Scalar>::initialize(int64_t t_ns) {
   state.lin = from_double<Scalar>(s0);
   state.linearized = true;
   window_.frame_states[t_ns] = state;
-  while (!imu_.empty() && imu_.front().t_ns <= t_ns) imu_.pop_front();
+  drop_imu_up_to(t_ns);
 
   // Initial square-root prior; the bias weights sit on the indices Basalt writes them to
   // ("ba" on 9-11 = gyro bias, "bg" on 12-14 = accel bias; spec B.3 quirk).
@@ -134,7 +158,7 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
     state.lin.t_ns = t_ns;
     window_.imu_factors.emplace(last_t_ns, ImuFactor{*preint, preint->sqrt_information()});
     window_.frame_states[t_ns] = state;
-    while (!imu_.empty() && imu_.front().t_ns <= t_ns) imu_.pop_front();
+    drop_imu_up_to(t_ns);
   }
 
   // Keep the frontend result with ids sorted, for the triangulation look-ups.

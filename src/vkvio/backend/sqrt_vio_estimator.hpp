@@ -46,6 +46,8 @@ class SqrtVioEstimator final : public VioEstimator {
 
   std::deque<ImuSample> imu_;  ///< statically calibrated samples newer than the newest state
   int64_t last_imu_t_ns_ = INT64_MIN;
+  int64_t consumed_imu_t_ns_ = INT64_MIN;  ///< newest sample dropped from imu_ (at or before the newest state)
+  void drop_imu_up_to(int64_t t_ns);
 
   SlidingWindow<Scalar> window_;
   std::map<int64_t, FrameObservations> frames_;  ///< frontend results of the window's frames
