@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "rig_render.hpp"
 #include "test_data.hpp"
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/core/frame_set.hpp"
@@ -36,51 +37,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kFrames = 12;  // rendered with --max-frames 12 --ss 1: a few seconds of CPU per rig
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// Where renders are cached: beside the test binary, in the build tree.
-fs::path render_cache_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return (ec ? fs::temp_directory_path() : exe.parent_path()) / "rig_renders";
-}
-
-/// Renders (or reuses) 12 frames of `rig` from `window` ("S,E" seconds: a moving part of the
-/// trajectory). Empty path and `why` on failure.
-fs::path render(const std::string& rig, const std::string& window, std::string& why) {
-  static std::map<std::string, std::pair<fs::path, std::string>> cache;
-  auto it = cache.find(rig);
-  if (it == cache.end()) {
-    const fs::path out = render_cache_dir();
-    fs::create_directories(out);
-    const fs::path listing = out / (rig + ".out");
-    const std::string command = fmt::format(
-        "VKVIO_SHARED_DIR='{}' bash '{}' '{}' --rig {} --window {} --max-frames {} --ss 1 > '{}' 2>&1",
-        test::shared_dir().string(), (fs::path(VKVIO_SOURCE_DIR) / "scripts" / "render_rigs.sh").string(),
-        out.string(), rig, window, kFrames, listing.string());
-    fs::path dir;
-    std::string error;
-    if (std::system(command.c_str()) != 0) {
-      error = "render_rigs.sh failed: " + read_text(listing);
-    } else {
-      std::istringstream lines(read_text(listing));
-      const std::string prefix = "RIG " + rig + " ";
-      for (std::string line; std::getline(lines, line);) {
-        if (line.rfind(prefix, 0) == 0) dir = line.substr(prefix.size());
-      }
-      if (dir.empty()) error = "render_rigs.sh printed no folder: " + read_text(listing);
-    }
-    it = cache.emplace(rig, std::make_pair(dir, error)).first;
-  }
-  why = it->second.second;
-  return it->second.first;
-}
 
 struct RigRun {
   camera::Calibration calib;
@@ -157,7 +113,7 @@ class MultiCameraFrontendTest : public ::testing::TestWithParam<RigCase> {
   void SetUp() override {
     VKVIO_REQUIRE_SHARED_DATA();
     std::string why;
-    sequence_ = render(GetParam().rig, GetParam().window, why);
+    sequence_ = test::render_rig(GetParam().rig, GetParam().window, kFrames, why);
     ASSERT_FALSE(sequence_.empty()) << why;
     run_ = load_rig(sequence_, GetParam().rig);
     ASSERT_EQ(run_.calib.num_cameras(), GetParam().num_cameras);

@@ -146,23 +146,30 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
 
   // Connect observations of known landmarks.
   num_points_connected_.clear();
-  int connected0 = 0;
-  int unconnected0 = 0;
+  int connected0 = 0, unconnected0 = 0;
+  int connected_all = 0, unconnected_all = 0;
   for (int cam = 0; cam < num_cams; ++cam) {
     for (const Keypoint& kp : frame.cams[cam]) {
       if (window_.landmarks.contains(kp.id)) {
         window_.landmarks.add_observation(kp.id, {t_ns, cam}, kp.px.template cast<Scalar>());
         ++num_points_connected_[window_.landmarks.at(kp.id).host.t_ns];
+        ++connected_all;
         if (cam == 0) ++connected0;
-      } else if (cam == 0) {
-        ++unconnected0;
+      } else {
+        ++unconnected_all;
+        if (cam == 0) ++unconnected0;
       }
     }
   }
-
+  // Basalt decides on camera 0 alone (spec B.5 step 4, E.2). When camera 0 sees nothing (covered,
+  // blinded, black frames) that rule takes no keyframe at all, so the other cameras' new points
+  // never become landmarks and the window starves; then the same ratio over all cameras decides.
+  // With camera 0 seeing anything the decision is Basalt's.
+  const bool cam0_blind = connected0 + unconnected0 == 0;
   const bool is_keyframe =
-      window_.kf_ids.empty() || should_take_keyframe(connected0, unconnected0, frames_after_kf_,
-                                                     config_.new_kf_keypoints_thresh, config_.min_frames_after_kf);
+      window_.kf_ids.empty() ||
+      should_take_keyframe(cam0_blind ? connected_all : connected0, cam0_blind ? unconnected_all : unconnected0,
+                           frames_after_kf_, config_.new_kf_keypoints_thresh, config_.min_frames_after_kf);
   if (is_keyframe) {
     window_.kf_ids.insert(t_ns);
     frames_after_kf_ = 0;

@@ -139,6 +139,28 @@ TEST(SqrtVioEstimator, ThreeCameraRigWithNonOverlappingCamera) {
   EXPECT_LT(ate_m, 0.01);
 }
 
+TEST(SqrtVioEstimator, WhenCameraZeroSeesNothingTheOtherCamerasStillMakeKeyframes) {
+  // Camera 0 blind (black frames, a covered lens) from 2 s on: Basalt's keyframe rule looks at
+  // camera 0 only and would take no keyframe, so the other cameras' new points would never become
+  // landmarks. The rule then counts all cameras.
+  SimulatedWorldConfig cfg;
+  cfg.duration_s = 8.0;
+  cfg.side_camera = true;
+  SimulatedWorld world = make_simulated_world(cfg);
+  const std::size_t blind_from = 40;
+  for (std::size_t f = blind_from; f < world.frames.size(); ++f) world.frames[f].cams[0].clear();
+  const RunResult r = run(world, BackendConfig{});
+  ASSERT_EQ(r.estimates.size(), world.frames.size());
+  int keyframes_while_blind = 0;
+  for (std::size_t f = blind_from; f < r.estimates.size(); ++f) keyframes_while_blind += r.estimates[f].is_keyframe;
+  std::printf("camera 0 blind from frame %zu: %d keyframes after, ATE %.4f m\n", blind_from, keyframes_while_blind,
+              r.ate_m);
+  EXPECT_GE(keyframes_while_blind, 3);
+  EXPECT_EQ(r.estimates.back().observations_per_camera[0], 0);
+  EXPECT_GT(r.estimates.back().observations_per_camera[1], 0);
+  EXPECT_LT(r.ate_m, 0.01);
+}
+
 TEST(SqrtVioEstimator, RunsAreDeterministic) {
   const SimulatedWorld world = loop_world(3.0);
   BackendConfig config;
