@@ -3,16 +3,19 @@
 # recipes (c) of shared/tools/semisynth/README.md (synthesised IMU, real EuRoC trajectories,
 # textured box scenes), using the calibrations in data/calib/. See docs/rigs.md.
 #
-#   scripts/render_rigs.sh OUT_DIR [--short] [--rig NAME]... [--window S,E] [--max-frames N] [--ss N]
-#                          [--threads N]
+#   scripts/render_rigs.sh OUT_DIR [--short | --length S | --window S,E] [--rig NAME]... [--max-frames N]
+#                          [--ss N] [--threads N]
 #
 #   --short         render only an 8 s window of each sequence (for tests and quick checks)
+#   --length S      like --short (the same start, in a still phase), but S seconds long (≤ 14 keeps
+#                   the V201 window before 16 s, where it passes the scene checks)
 #   --rig NAME      only this rig (repeatable): euroc tumvi_512 odysseyplus reverbg2 index hilti5
 #                   hilti_opposite (default: all)
 #   --window S,E    render this window (seconds after the first GT sample) instead of the recipe's
 #   --max-frames N  passed to semisynth: only the first N frames of the window
 #   --ss N          semisynth supersampling (default: semisynth's, 2)
 #   --threads N     semisynth render threads (default 2)
+#   --tex-dirs D    semisynth's texture folder(s) (default: semisynth's, shared/data/textures)
 #
 # semisynth is built out of tree into OUT_DIR/semisynth_build. Each sequence goes to
 # OUT_DIR/<sequence>[_short][_fN][_ssN]/ (an EuRoC ASL folder with calib.json and sequence.json).
@@ -22,22 +25,24 @@
 # Finds ../shared through $VKVIO_SHARED_DIR, default ../shared beside the repository.
 set -euo pipefail
 
-usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 shared="${VKVIO_SHARED_DIR:-$repo/../shared}"
 
 [[ $# -ge 1 && "$1" != -* ]] || usage
 out_dir="$1"; shift
-short=0; window=""; max_frames=""; ss=""; threads=2; rigs=()
+short=0; length=""; window=""; max_frames=""; tex_dirs=""; ss=""; threads=2; rigs=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --short) short=1 ;;
+    --length) [[ $# -ge 2 && "$2" =~ ^[0-9.]+$ ]] || usage; length="$2"; shift ;;
     --rig) [[ $# -ge 2 ]] || usage; rigs+=("$2"); shift ;;
     --window) [[ $# -ge 2 && "$2" =~ ^[0-9.]+,[0-9.]+$ ]] || usage; window="$2"; shift ;;
     --max-frames) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || usage; max_frames="$2"; shift ;;
     --ss) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || usage; ss="$2"; shift ;;
     --threads) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || usage; threads="$2"; shift ;;
+    --tex-dirs) [[ $# -ge 2 ]] || usage; tex_dirs="$2"; shift ;;
     -h|--help) usage ;;
     *) echo "render_rigs.sh: unknown argument '$1'" >&2; usage ;;
   esac
@@ -92,6 +97,12 @@ for r in "${rigs[@]}"; do
   IFS='|' read -r _ name gt calib scene full_args short_args < <(grep "^$r|" <<<"$rig_table")
   window_args="$full_args"; suffix=""
   if [[ $short -eq 1 ]]; then window_args="$short_args"; suffix="_short"; fi
+  if [[ -n "$length" ]]; then
+    start=$(sed -E 's/.*--t-start ([0-9.]+).*/\1/' <<<"$short_args")
+    end=$(awk -v s="$start" -v l="$length" 'BEGIN { print s + l }')
+    window_args="$(sed -E 's/--t-(start|end) [0-9.]+//g' <<<"$short_args") --t-start $start --t-end $end"
+    suffix="_l$length"
+  fi
   if [[ -n "$window" ]]; then
     # keep the recipe's other arguments (--cams), replace its window
     window_args="$(sed -E 's/--t-(start|end) [0-9.]+//g' <<<"$short_args") --t-start ${window%,*} --t-end ${window#*,}"
@@ -100,6 +111,7 @@ for r in "${rigs[@]}"; do
   extra=""
   if [[ -n "$max_frames" ]]; then extra+=" --max-frames $max_frames"; suffix+="_f$max_frames"; fi
   if [[ -n "$ss" ]]; then extra+=" --ss $ss"; suffix+="_ss$ss"; fi
+  if [[ -n "$tex_dirs" ]]; then extra+=" --tex-dirs $tex_dirs"; fi
   seq_dir="$out_dir/$name$suffix"
   args="render --gt $gt_dir/$gt --calib $calib_dir/$calib --scene $tool/scenes/$scene $window_args$extra --seed 1"
   (

@@ -101,30 +101,29 @@ void expect_all_cameras_contribute(const RunOutput& r, std::size_t num_cameras) 
   }
 }
 
-TEST(RigEndToEnd, ReverbG2FourCamerasRunWithEveryCameraContributing) {
-  VKVIO_REQUIRE_RIG_RENDER(seq, "reverbg2", kReverbWindow);
-  const RunOutput r = run_vkvio(seq, "reverbg2", "reverbg2_cpu");
+/// The Reverb G2 window with one frontend; skips when the build or the machine has no Vulkan.
+void expect_reverb_g2_runs(const fs::path& seq, const std::string& frontend) {
+  const RunOutput r = run_vkvio(seq, "reverbg2", "reverbg2_" + frontend, "--frontend " + frontend);
+  if (frontend != "cpu" && r.exit_code != 0 &&
+      (r.output.find("no Vulkan frontend") != std::string::npos ||
+       (r.output.find("Vulkan") != std::string::npos && r.output.find("device") != std::string::npos))) {
+    GTEST_SKIP() << "no Vulkan frontend or device here: " << r.output;
+  }
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const double ate = ate_of(r);
-  std::printf("Reverb G2 (4 cameras), CPU frontend: ATE %.4f m over %d frames\n", ate, kFrames);
+  std::printf("Reverb G2 (4 cameras), %s frontend: ATE %.4f m over %d frames\n", frontend.c_str(), ate, kFrames);
   expect_all_cameras_contribute(r, 4);
   EXPECT_LT(ate, kReverbAteBoundM);
 }
 
+TEST(RigEndToEnd, ReverbG2FourCamerasRunWithEveryCameraContributing) {
+  VKVIO_REQUIRE_RIG_RENDER(seq, "reverbg2", kReverbWindow);
+  expect_reverb_g2_runs(seq, "cpu");
+}
+
 TEST(RigEndToEnd, ReverbG2WithTheVulkanFrontendOnLavapipe) {
   VKVIO_REQUIRE_RIG_RENDER(seq, "reverbg2", kReverbWindow);
-  const RunOutput r = run_vkvio(seq, "reverbg2", "reverbg2_vulkan", "--frontend vulkan");
-  if (r.exit_code != 0 && r.output.find("no Vulkan frontend") != std::string::npos) {
-    GTEST_SKIP() << "this build has no Vulkan frontend";
-  }
-  if (r.exit_code != 0 && r.output.find("Vulkan") != std::string::npos && r.output.find("device") != std::string::npos) {
-    GTEST_SKIP() << "no usable Vulkan device: " << r.output;
-  }
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const double ate = ate_of(r);
-  std::printf("Reverb G2 (4 cameras), Vulkan frontend: ATE %.4f m over %d frames\n", ate, kFrames);
-  expect_all_cameras_contribute(r, 4);
-  EXPECT_LT(ate, kReverbAteBoundM);
+  expect_reverb_g2_runs(seq, "vulkan");
 }
 
 TEST(RigEndToEnd, HiltiOppositePairInitialisesAndTracksWithBothCameras) {
