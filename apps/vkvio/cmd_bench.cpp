@@ -23,6 +23,7 @@
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/odometry/odometry.hpp"
+#include "vkvio/odometry/playback.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -59,9 +60,11 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   auto fe = make_app_frontend(c.frontend, args.device, fe_config, calib, device);
   odometry::OdometryConfig odometry_config = odometry::OdometryConfig::from(fe_config, be_config);
   // Synchronous by default: the paper's Table III has E2E = FE + BE and FPS = 1000 / E2E, i.e.
-  // per-frame processing time. Threaded, with frames pushed as fast as they decode, E2E is the
-  // latency including the wait in the full queues, a different quantity.
+  // per-frame processing time. Threaded, E2E is the latency from entering the pipeline with at
+  // most 2 frames in it (odometry/playback.hpp), a different quantity.
   odometry_config.synchronous = !args.threaded;
+  const odometry::PlaybackOptions playback;  // as fast as possible; threaded: 2 frames in flight
+  odometry::configure_for_playback(odometry_config, playback);
   use_backend_depth_guess(odometry_config);
   odometry::Odometry pipeline(odometry_config, std::move(fe), calib);
 
@@ -95,6 +98,7 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   data.summary.extra = {{"dataset_path", dataset.info().root.string()},
                         {"config", args.config},
                         {"threaded", args.threaded},
+                        {"timing_definition", odometry::timing_definition(odometry_config, playback)},
                         {"frames_pushed", results.size()},
                         {"poses", data.trajectory.size()},
                         {"cameras", per_camera_counts(results, calib.num_cameras())}};
@@ -162,7 +166,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
   cmd->add_flag("--threaded", args->threaded,
-                "frontend and backend on their own threads (E2E then includes queueing); default: one after the other per frame");
+                "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the other frame); default: one after the other per frame");
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();
   cmd->callback([args] { run_bench(*args); });
 }

@@ -19,6 +19,7 @@
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/odometry/odometry.hpp"
+#include "vkvio/odometry/playback.hpp"
 
 namespace vkvio::app {
 
@@ -41,13 +42,14 @@ void use_backend_depth_guess(odometry::OdometryConfig& config);
 /// Pushes every frame of `stream` into `odometry` with the IMU before it up to and including the
 /// first sample at or after the frame (the backend integrates up to the frame's time and Basalt's
 /// selection needs the sample past it), then the rest of the IMU, and finishes the pipeline.
-/// `after_push` runs after each frame (progress, collecting results).
+/// `after_push` runs after each frame (progress, collecting results). With a realtime `clock`, each
+/// frame (and the IMU before it) is released at its timestamp and E2E counts from then.
 void feed_dataset(const io::DatasetReader& dataset, io::FrameStream& stream, odometry::Odometry& odometry,
-                  const std::function<void()>& after_push = {});
+                  const std::function<void()>& after_push = {}, odometry::PlaybackClock* clock = nullptr);
 
 /// The frontend tracked the frame (it gets a line in frames.csv).
 [[nodiscard]] bool was_tracked(const odometry::FrameResult& r);
-/// frames.csv record; backend_ms is NaN where the backend did not run.
+/// frames.csv record; backend_ms and e2e_ms are NaN where the backend did not run (odometry/frame_records.hpp).
 [[nodiscard]] eval::FrameRecord to_record(const odometry::FrameResult& r);
 
 /// summary.json's "cameras" (extra): per camera, the mean over tracked frames of the points the
