@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/frontend/cpu/patch_tracker.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -237,10 +238,11 @@ TEST_F(PatchTrackerSubPixel, RecoversSubPixelTranslationsAndRotationsOfRealTextu
     for (std::size_t m = 0; m < motions.size(); ++m) {
       const ErrorStats& s = stats[lens][m];
       const int n = static_cast<int>(s.errors.size());
-      std::printf("lens %.1f px  rotation %+.0f deg  t (%5.2f, %5.2f): %3d tracked %2d failed  median %.4f  p90 %.4f  "
-                  "mean signed %+.4f px\n",
+      const bool axis_shift = motions[m].theta_rad == 0 && (motions[m].t_px.x() == 0 || motions[m].t_px.y() == 0);
+      std::printf("lens %.1f px  rotation %+.0f deg  t (%5.2f, %5.2f): %3d tracked %2d failed  median %.4f  p90 %.4f%s\n",
                   kLensSigmaPx[lens], motions[m].theta_rad * 180 / M_PI, motions[m].t_px.x(), motions[m].t_px.y(), n,
-                  s.failed, s.quantile(0.5), s.quantile(0.9), n > 0 ? s.signed_sum_px / n : 0.0);
+                  s.failed, s.quantile(0.5), s.quantile(0.9),
+                  axis_shift && n > 0 ? fmt::format("  mean signed {:+.4f} px", s.signed_sum_px / n).c_str() : "");
       // Failures: tracks the forward-backward check drops under a ±5° turn (up to 10 %).
       EXPECT_LE(s.failed, (n + s.failed) / 8) << "lens " << kLensSigmaPx[lens] << " motion " << m;
       worst_median = std::max(worst_median, s.quantile(0.5));
