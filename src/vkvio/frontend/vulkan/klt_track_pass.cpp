@@ -55,14 +55,15 @@ KltTrackPass::KltTrackPass(const gpu::Context& context, const PatchPattern& patt
   const auto points = static_cast<uint32_t>(pattern.num_points);
   pipeline_ = gpu::ComputePipeline(
       context, {reduction == TrackReduction::Subgroup ? shaders::track_patches_subgroup() : shaders::track_patches_shared(),
-                8, sizeof(TrackPush), {lanes_, points, (points + lanes_ - 1) / lanes_}});
+                9, sizeof(TrackPush), {lanes_, points, (points + lanes_ - 1) / lanes_}});
 }
 
 gpu::DescriptorSet KltTrackPass::make_set(const gpu::Buffer& atlas, const gpu::Buffer& inputs,
                                           const gpu::Buffer& detections, const gpu::Buffer& outputs,
                                           const gpu::Buffer& occupancy, const gpu::Buffer& masks,
-                                          gpu::BufferBinding jobs) const {
-  return gpu::DescriptorSet(*context_, pipeline_, {atlas, pattern_, inputs, detections, outputs, occupancy, masks, jobs});
+                                          gpu::BufferBinding jobs, const gpu::Buffer& slot_copy) const {
+  return gpu::DescriptorSet(*context_, pipeline_,
+                            {atlas, pattern_, inputs, detections, outputs, occupancy, masks, jobs, slot_copy});
 }
 
 void KltTrackPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, uint32_t first_job,

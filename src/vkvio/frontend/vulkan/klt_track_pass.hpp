@@ -37,11 +37,12 @@ class KltTrackPass {
   KltTrackPass(const gpu::Context& context, const PatchPattern& pattern, TrackReduction reduction);
 
   /// Bindings: atlas, inputs (TrackInput), detection slots, outputs (TrackOutput), occupancy,
-  /// mask rects (vec4 x, y, w, h), jobs (TrackParams).
+  /// mask rects (vec4 x, y, w, h), jobs (TrackParams), where jobs with copy_slots copy the
+  /// detection slots they read (uvec2, same index as in `detections`).
   [[nodiscard]] gpu::DescriptorSet make_set(const gpu::Buffer& atlas, const gpu::Buffer& inputs,
                                             const gpu::Buffer& detections, const gpu::Buffer& outputs,
                                             const gpu::Buffer& occupancy, const gpu::Buffer& masks,
-                                            gpu::BufferBinding jobs) const;
+                                            gpu::BufferBinding jobs, const gpu::Buffer& slot_copy) const;
   /// One dispatch of `num_groups` workgroups running jobs [first_job, first_job + num_jobs) (each
   /// job's first_group and num_points say which workgroups are its points).
   void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, uint32_t first_job, uint32_t num_jobs,

@@ -41,7 +41,7 @@ void compare_tracks(const gpu::Context& context, TrackReduction reduction, const
   const PyramidPass::Bindings pyramid_bindings = pyramid.make_bindings(atlas, layout);
   KltTrackPass pass(context, *find_patch_pattern(config.patch_pattern), reduction);
   gpu::Buffer jobs(context, sizeof(TrackParams), gpu::MemoryDomain::Upload, "jobs");
-  const gpu::DescriptorSet set = pass.make_set(atlas, inputs, detections, outputs, occupancy, masks, jobs);
+  const gpu::DescriptorSet set = pass.make_set(atlas, inputs, detections, outputs, occupancy, masks, jobs, outputs);
 
   gpu::CommandRecorder recorder(context);
   recorder.begin();

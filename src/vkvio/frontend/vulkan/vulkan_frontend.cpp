@@ -81,7 +81,7 @@ struct VulkanFrontend::Resources {
   std::unique_ptr<FastDetectPass> detect;
   std::unique_ptr<KltTrackPass> track;
   PyramidPass::Bindings pyramid_bindings;
-  gpu::DescriptorSet detect_set, track_set;
+  gpu::DescriptorSet detect_set, detect_host_set, track_set;  ///< detect_host_set: slots → readback
   std::unique_ptr<gpu::CommandRecorder> recorder;  ///< frames recorded anew (and the split frames)
   std::unique_ptr<gpu::TimestampQueries> timestamps;
   /// Frames recorded once and reused: [has previous frame · 2 + parity].
@@ -110,6 +110,14 @@ VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration&
 VulkanFrontend::~VulkanFrontend() = default;
 
 const PyramidAtlas& VulkanFrontend::resources_layout() const { return resources_->layout; }
+
+bool VulkanFrontend::cam0_slots_to_host(RecordPart part) const {
+  // Straight into readback memory unless the matching pass reads them from device memory (and,
+  // with results_to_host, copies them into readback memory itself).
+  const bool matched_from_slots =
+      part == RecordPart::Whole && rig_.num_cameras() > 1 && grids_[0].num_cells() > 0;
+  return tuning_.results_to_host && !matched_from_slots;
+}
 
 void VulkanFrontend::set_depth_guess_m(double depth_m) {
   if (std::isfinite(depth_m) && depth_m > 0) depth_guess_m_ = depth_m;
@@ -199,10 +207,12 @@ void VulkanFrontend::allocate(const std::vector<Eigen::Vector2i>& image_sizes) {
   r->track = std::make_unique<KltTrackPass>(context, *find_patch_pattern(config_.patch_pattern), reduction_);
   r->pyramid_bindings = r->pyramid->make_bindings(r->atlas, r->layout, {0, r->atlas_half_elements}, &r->upload, &r->occupancy);
   r->detect_set = r->detect->make_set(r->atlas, r->occupancy, r->masks, r->results);
+  r->detect_host_set = r->detect->make_set(r->atlas, r->occupancy, r->masks, r->readback);
   // Tracks and matches are read by no later pass: written straight into host memory (no copy).
   r->track_set = r->track->make_set(r->atlas, r->upload, r->results, tuning_.results_to_host ? r->readback : r->results,
                                     r->occupancy, r->masks,
-                                    gpu::BufferBinding(r->upload, r->upload_jobs, uint64_t{2 * num_cams} * sizeof(TrackParams)));
+                                    gpu::BufferBinding(r->upload, r->upload_jobs, uint64_t{2 * num_cams} * sizeof(TrackParams)),
+                                    r->readback);
   r->recorder = std::make_unique<gpu::CommandRecorder>(context);
   r->recorder->set_spin_wait(spin_limit(tuning_));
   r->timestamps = std::make_unique<gpu::TimestampQueries>(context, kStamps);
@@ -337,6 +347,7 @@ void VulkanFrontend::write_track_jobs(RecordPart part) {
       p.num_points = cells0 * r.k;
       p.input_mode = 1;
       p.input_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot));  // cam0's slots
+      p.copy_slots = cam == 1 && tuning_.results_to_host ? 1u : 0u;  // the host reads them from there
     } else {  // host-computed guesses in the upload buffer
       p.num_points = static_cast<uint32_t>(match_sources_[static_cast<std::size_t>(cam)].size());
       p.input_mode = 0;
@@ -433,16 +444,18 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
     }
     ts.write(rec, kTracked);
 
-    r.detect->record(rec, r.detect_set, detect_job(0));
+    r.detect->record(rec, cam0_slots_to_host(part) ? r.detect_host_set : r.detect_set, detect_job(0));
     rec.compute_barrier();
     ts.write(rec, kDetected);
   }
 
   if (part == RecordPart::UntilDetection) {
     // The host needs cam0's detections to compute reprojection guesses: read them back, stop here.
-    rec.compute_to_transfer_barrier();
-    rec.copy(r.results, r.readback, uint64_t{cells0} * r.k * sizeof(DetectionSlot), r.results_detections,
-             r.results_detections);
+    if (!cam0_slots_to_host(part)) {
+      rec.compute_to_transfer_barrier();
+      rec.copy(r.results, r.readback, uint64_t{cells0} * r.k * sizeof(DetectionSlot), r.results_detections,
+               r.results_detections);
+    }
     rec.to_host_barrier();
     rec.end();
     return;
@@ -459,6 +472,8 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
   }
   ts.write(rec, kMatched);
 
+  // No GPU pass reads the other cameras' slots: with results_to_host they go straight to readback.
+  const gpu::DescriptorSet& others_set = tuning_.results_to_host ? r.detect_host_set : r.detect_set;
   if (config_.detection_nonoverlap && num_cams > 1) {
     if (tuning_.batch_cameras && r.batch_nonoverlap) {
       DetectParams p = detect_job(1);
@@ -469,31 +484,35 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
         p.camera_mask_step = r.mask_stride;
         p.num_masks = r.mask_stride;  // padded lists: the empty rects contain nothing
       }
-      r.detect->record(rec, r.detect_set, p, static_cast<uint32_t>(num_cams - 1));
+      r.detect->record(rec, others_set, p, static_cast<uint32_t>(num_cams - 1));
     } else {
-      for (int cam = 1; cam < num_cams; ++cam) r.detect->record(rec, r.detect_set, detect_job(cam));
+      for (int cam = 1; cam < num_cams; ++cam) r.detect->record(rec, others_set, detect_job(cam));
     }
   }
-  rec.compute_to_transfer_barrier();
   ts.write(rec, kDetectedOthers);
+  if (tuning_.results_to_host) {  // everything the host reads is already in readback memory
+    rec.to_host_barrier();
+    ts.write(rec, kEnd);
+    rec.end();
+    return;
+  }
+  rec.compute_to_transfer_barrier();
 
-  // Only what the host reads comes back: every detection slot, and unless the tracking pass wrote
-  // them into host memory itself, this frame's tracks (all a reusable recording may see) and the matches.
+  // Only what the host reads comes back: every detection slot, this frame's tracks (all a reusable
+  // recording may see) and the matches.
   std::vector<VkBufferCopy> result_copies;
   if (r.total_cells > 0) {
     result_copies.push_back(
         {r.results_detections, r.results_detections, uint64_t{r.total_cells} * r.k * sizeof(DetectionSlot)});
   }
-  if (!tuning_.results_to_host) {
-    for (int cam = 0; cam < num_cams; ++cam) {
-      const uint64_t offset = r.results_tracks + uint64_t{static_cast<uint32_t>(cam)} * r.points_capacity * sizeof(TrackOutput);
-      const uint64_t bytes = uint64_t{indirect ? r.points_capacity : r.num_inputs[static_cast<std::size_t>(cam)]} * sizeof(TrackOutput);
-      if (has_previous_ && bytes > 0) result_copies.push_back({offset, offset, bytes});
-    }
-    if (num_cams > 1 && cells0 > 0) {
-      const uint64_t offset = r.results_matches + uint64_t{cells0} * r.k * sizeof(TrackOutput);
-      result_copies.push_back({offset, offset, uint64_t(num_cams - 1) * cells0 * r.k * sizeof(TrackOutput)});
-    }
+  for (int cam = 0; cam < num_cams; ++cam) {
+    const uint64_t offset = r.results_tracks + uint64_t{static_cast<uint32_t>(cam)} * r.points_capacity * sizeof(TrackOutput);
+    const uint64_t bytes = uint64_t{indirect ? r.points_capacity : r.num_inputs[static_cast<std::size_t>(cam)]} * sizeof(TrackOutput);
+    if (has_previous_ && bytes > 0) result_copies.push_back({offset, offset, bytes});
+  }
+  if (num_cams > 1 && cells0 > 0) {
+    const uint64_t offset = r.results_matches + uint64_t{cells0} * r.k * sizeof(TrackOutput);
+    result_copies.push_back({offset, offset, uint64_t(num_cams - 1) * cells0 * r.k * sizeof(TrackOutput)});
   }
   rec.copy_regions(r.results, r.readback, result_copies);
   rec.to_host_barrier();

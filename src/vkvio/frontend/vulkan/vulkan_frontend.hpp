@@ -5,8 +5,8 @@
 // submits ONE command buffer, recorded once per frame kind and reused (pyramids, level 1 reading
 // level 0 straight from the upload buffer → temporal tracking of every camera → cam0 detection →
 // matching of the new cam0 points into every other camera → non-overlap detection in the other
-// cameras → copy of the detection slots into host-cached readback memory; tracks and matches are
-// written there directly), one dispatch per stage for all cameras, separated by pipeline barriers,
+// cameras; every result is written straight into host-cached readback memory, with no copy at the
+// end), one dispatch per stage for all cameras, separated by pipeline barriers,
 // and polls one fence. Ids are then given on the host in the CPU frontend's order, and the
 // epipolar check runs on the host (a few hundred 3-vector dot products: a GPU pass would cost more
 // in barriers than it saves). Exception: with reprojection matching guesses (REPROJ_FIXED_DEPTH /
@@ -69,8 +69,10 @@ struct VulkanTuning {
   /// it: the tracking dispatches read their workgroup counts from a host-written indirect buffer.
   /// (Frames with reprojection matching guesses are split in two submits and recorded anew.)
   bool prerecord = true;
-  /// The tracking pass writes tracks and matches straight into the host-cached readback memory
-  /// (no later pass reads them), so the final copy only carries the detection slots.
+  /// Results are written straight into the host-cached readback memory, with no copy command (and
+  /// no barrier for one) at the end of the frame: tracks, matches and the other cameras' detection
+  /// slots by the passes that make them (no later pass reads them), cam0's slots by the matching
+  /// pass that reads them anyway.
   bool results_to_host = true;
 };
 
@@ -129,6 +131,8 @@ class VulkanFrontend final : public Frontend {
     return tuning_.level0_from_upload && PyramidPass::can_read_level0_from_upload(resources_layout());
   }
   [[nodiscard]] const PyramidAtlas& resources_layout() const;
+  /// Whether cam0's detection writes its slots straight into readback memory (results_to_host).
+  [[nodiscard]] bool cam0_slots_to_host(RecordPart part) const;
   [[nodiscard]] bool matching_from_slots() const { return config_.matching_guess == MatchingGuess::SamePixel; }
   void read_results();
   [[nodiscard]] bool masked(std::size_t cam, const Eigen::Vector2f& px) const;

@@ -78,6 +78,13 @@ TEST_P(VulkanFrontendTest, SyntheticStereoSequenceMatchesTheCpuFrontend) {
   expect_parity(c, "synthetic stereo");
 }
 
+// One camera: no matching pass, so cam0's detection writes its slots straight to host memory.
+TEST_P(VulkanFrontendTest, MonocularSequenceMatchesTheCpuFrontend) {
+  Comparison c;
+  compare_runs(config_, test::pinhole_rig(1, 640, 480), test::synthetic_frames(1, 640, 480, 4), c);
+  expect_parity(c, "monocular");
+}
+
 TEST_P(VulkanFrontendTest, FourCamerasWithMasksAndTwoPointsPerCellMatchTheCpuFrontend) {
   config_.detection_num_points_cell = 2;
   config_.detection_grid_size_px = 40;

@@ -30,6 +30,9 @@ layout(std430, set = 0, binding = 4) writeonly buffer Outputs { vec4 outputs[]; 
 layout(std430, set = 0, binding = 5) buffer Occupancy { uint occupancy[]; };
 layout(std430, set = 0, binding = 6) readonly buffer Masks { vec4 masks[]; };  // x, y, w, h
 layout(std430, set = 0, binding = 7) readonly buffer Jobs { TrackParams jobs[]; };
+// Where the host reads detection slots: the matching pass, which reads cam0's slots anyway, copies
+// them there, so that no copy command (and its barrier) is needed at the end of the frame.
+layout(std430, set = 0, binding = 8) writeonly buffer SlotCopy { uvec2 slot_copy[]; };
 
 TrackParams params;  // this workgroup's job
 
@@ -185,6 +188,12 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
   const int ref_h0 = int(backward ? params.tgt_height0 : params.height0);
   const int tgt_w0 = int(backward ? params.width0 : params.tgt_width0);
   const int tgt_h0 = int(backward ? params.height0 : params.tgt_height0);
+  // This invocation's pattern offsets, read once here instead of at every level and iteration.
+  vec2 offsets[kPointsPerLane];
+  for (uint m = 0; m < kPointsPerLane; ++m) {
+    const uint i = lane + m * kLanes;
+    offsets[m] = i < kPatternPoints ? pattern[i] : vec2(0.0);
+  }
   float rot_c = 1.0, rot_s = 0.0;
   vec2 t = guess_px;
   for (int level = int(params.top_level); level >= 0; --level) {
@@ -206,7 +215,7 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
       value[m] = -1.0;
       j_raw[m] = vec3(0.0);
       if (i >= kPatternPoints) continue;
-      const vec2 o = pattern[i];
+      const vec2 o = offsets[m];
       const float px = center.x + o.x, py = center.y + o.y;
       if (!in_bounds(ref, px, py)) continue;
       const vec3 vg = interpolate_with_gradient(ref, px, py);
@@ -257,7 +266,7 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
         const uint i = lane + m * kLanes;
         samples[m] = -1.0;
         if (i >= kPatternPoints) continue;
-        const vec2 o = pattern[i];
+        const vec2 o = offsets[m];
         const float qx = rot_c * o.x + (-rot_s) * o.y + t.x;
         const float qy = rot_s * o.x + rot_c * o.y + t.y;
         if (!in_bounds(tgt, qx, qy)) continue;
@@ -332,6 +341,7 @@ void main() {
   vec2 ref_px, guess_px;
   if (params.input_mode == 1) {
     const uvec2 slot = detections[params.input_offset + point];
+    if (params.copy_slots != 0 && lane == 0) slot_copy[params.input_offset + point] = slot;
     if (slot.y == 0) {  // empty detection slot
       if (lane == 0) outputs[params.output_offset + point] = vec4(0.0);
       return;

@@ -84,7 +84,7 @@ struct TrackParams {
   uint tgt_num_masks;
   float max_recovered_dist2;
   uint first_group;     ///< first workgroup of this job in its dispatch
-  uint unused0;
+  uint copy_slots;      ///< input mode 1: also copy each slot read into the slot copy buffer (same index)
 };
 
 /// The push constants of one tracking dispatch: jobs [first_job, first_job + num_jobs) of the job buffer.
