@@ -5,11 +5,12 @@
 
 #include <algorithm>
 #include <fstream>
-#include <limits>
+#include <optional>
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/cpu/cpu_frontend.hpp"
 #include "vkvio/frontend/frontend_factory.hpp"
+#include "vkvio/odometry/frame_records.hpp"
 // The Vulkan frontend arrives separately from the rest; without it `--frontend vulkan` says so.
 #if VKVIO_WITH_VULKAN && __has_include("vkvio/frontend/vulkan/vulkan_frontend.hpp")
 #include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
@@ -61,42 +62,28 @@ void use_backend_depth_guess(odometry::OdometryConfig& config) {
 }
 
 void feed_dataset(const io::DatasetReader& dataset, io::FrameStream& stream, odometry::Odometry& odometry,
-                  const std::function<void()>& after_push) {
+                  const std::function<void()>& after_push, odometry::PlaybackClock* clock) {
   const std::vector<ImuSample>& imu = dataset.imu();
   std::size_t next_imu = 0;
   while (auto frames = stream.next()) {
+    const auto available_at = clock ? std::optional(clock->wait_until_due(frames->t_ns)) : std::nullopt;
     while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t_ns < frames->t_ns)) {
       odometry.push_imu(imu[next_imu++]);
     }
-    odometry.push_frame_set(std::move(*frames));
+    if (available_at && clock->realtime()) {
+      odometry.push_frame_set(std::move(*frames), *available_at);
+    } else {
+      odometry.push_frame_set(std::move(*frames));
+    }
     if (after_push) after_push();
   }
   while (next_imu < imu.size()) odometry.push_imu(imu[next_imu++]);
   odometry.finish();
 }
 
-bool was_tracked(const odometry::FrameResult& r) {
-  return r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::FrontendOnly ||
-         r.status == odometry::FrameStatus::BackendFailed;
-}
+bool was_tracked(const odometry::FrameResult& r) { return odometry::frontend_ran(r); }
 
-eval::FrameRecord to_record(const odometry::FrameResult& r) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  eval::FrameRecord rec;
-  rec.t_ns = r.t_ns;
-  rec.pyramid_ms = r.frontend_times.pyramid_ms;
-  rec.tracking_ms = r.frontend_times.tracking_ms;
-  rec.detection_ms = r.frontend_times.detection_ms;
-  rec.matching_ms = r.frontend_times.matching_ms;
-  rec.frontend_ms = r.frontend_times.total_ms;
-  const bool backend_ran = r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::BackendFailed;
-  rec.backend_ms = backend_ran ? r.backend_ms : kNaN;
-  rec.e2e_ms = r.end_to_end_ms;
-  rec.tracked_points = r.tracked_points.empty() ? 0 : static_cast<int64_t>(r.tracked_points[0]);
-  rec.landmarks = r.num_landmarks;
-  rec.keyframe = r.is_keyframe;
-  return rec;
-}
+eval::FrameRecord to_record(const odometry::FrameResult& r) { return odometry::to_frame_record(r); }
 
 nlohmann::json per_camera_counts(const std::vector<odometry::FrameResult>& results, std::size_t num_cameras) {
   std::vector<double> points(num_cameras, 0.0), observations(num_cameras, 0.0), hosted(num_cameras, 0.0);
