@@ -28,6 +28,8 @@
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/io/trajectory_io.hpp"
 #include "vkvio/odometry/odometry.hpp"
+#include "vkvio/odometry/playback.hpp"
+#include "vkvio/odometry/run_progress.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -45,6 +47,7 @@ struct RunArgs {
   std::size_t max_frames = std::numeric_limits<std::size_t>::max();
   std::string out;
   int threads = 0;
+  odometry::PlaybackOptions playback;
 };
 
 /// "V1_01_easy/mav0" → "V1_01_easy"; otherwise the folder's own name.
@@ -54,36 +57,6 @@ std::string dataset_name(const fs::path& root) {
   if (p.filename() == "mav0") p = p.parent_path();
   return p.filename().string();
 }
-
-/// Writes one progress line in place on a terminal; nothing elsewhere (logs stay clean).
-class Progress {
- public:
-  explicit Progress(std::size_t total) : total_(total), enabled_(isatty(STDERR_FILENO) != 0) {}
-  void update(std::size_t done, double fps, double fe_ms, double be_ms, int landmarks) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (done != total_ && now - last_ < std::chrono::milliseconds(200)) return;
-    last_ = now;
-    fmt::print(stderr, "\r\033[K[{}/{}] {:.1f} FPS  FE {:.2f} ms  BE {:.2f} ms  {} landmarks", done, total_, fps, fe_ms,
-               be_ms, landmarks);
-    shown_ = true;
-  }
-  /// Clears the line before other output.
-  void clear() {
-    if (enabled_ && shown_) fmt::print(stderr, "\r\033[K");
-    shown_ = false;
-  }
-  void done() {
-    if (enabled_ && shown_) fmt::print(stderr, "\n");
-    shown_ = false;
-  }
-
- private:
-  std::size_t total_;
-  bool enabled_;
-  bool shown_ = false;
-  std::chrono::steady_clock::time_point last_{};
-};
 
 void run(const RunArgs& args) {
   if (args.preset != "default" && args.preset != "lite") {
@@ -118,11 +91,13 @@ void run(const RunArgs& args) {
   auto fe = make_app_frontend(args.frontend, args.device, fe_config, calib, device);
   const std::string frontend_name = fe->name();
 
-  Progress progress(std::min(args.max_frames, info.num_frames));
+  odometry::RunProgress progress(std::min(args.max_frames, info.num_frames), stderr, isatty(STDERR_FILENO) != 0);
   std::mutex print_mutex;  // warnings come from the pipeline threads too
   std::size_t num_warnings = 0;
   odometry::OdometryConfig od_config = odometry::OdometryConfig::from(fe_config, be_config);
   od_config.synchronous = args.sync;
+  od_config.imu_source = info.imu_path.string();
+  odometry::configure_for_playback(od_config, args.playback);
   od_config.on_warning = [&](const std::string& line) {
     std::lock_guard lock(print_mutex);
     progress.clear();
@@ -139,27 +114,17 @@ void run(const RunArgs& args) {
   stream_options.max_frames = args.max_frames;
   io::FrameStream stream(*dataset, stream_options);
   std::vector<odometry::FrameResult> results;
+  odometry::PlaybackClock clock(args.playback.realtime_speed);
   const auto started = std::chrono::steady_clock::now();
-  double fe_sum = 0, be_sum = 0;
-  std::size_t be_count = 0;
-  feed_dataset(*dataset, stream, odo, [&] {
+  const auto collect = [&] {
     const std::size_t before = results.size();
     for (auto& r : odo.take_results()) results.push_back(std::move(r));
-    for (std::size_t i = before; i < results.size(); ++i) {
-      fe_sum += results[i].frontend_times.total_ms;
-      if (results[i].status == odometry::FrameStatus::Processed) {
-        be_sum += results[i].backend_ms;
-        ++be_count;
-      }
-    }
-    if (!results.empty()) {
-      std::lock_guard lock(print_mutex);
-      const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      progress.update(results.size(), results.size() / std::max(elapsed_s, 1e-9), fe_sum / results.size(),
-                      be_count > 0 ? be_sum / be_count : 0.0, results.back().num_landmarks);
-    }
-  });
-  for (auto& r : odo.take_results()) results.push_back(std::move(r));
+    std::lock_guard lock(print_mutex);
+    for (std::size_t i = before; i < results.size(); ++i) progress.record(results[i]);
+    progress.show();
+  };
+  feed_dataset(*dataset, stream, odo, collect, &clock);
+  collect();
   const double wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   progress.done();
 
@@ -207,12 +172,13 @@ void run(const RunArgs& args) {
                    {"frame_status", status_counts},
                    {"imu_samples_rejected", odo.num_rejected_imu_samples()},
                    {"cameras", per_camera_counts(results, calib.num_cameras())},
-                   {"warnings", num_warnings}};
+                   {"warnings", num_warnings},
+                   {"timing_definition", odometry::timing_definition(od_config, args.playback)},
+                   {"frames_released_late", clock.late_frames()}};
   eval::write_run_summary(out / "summary.json", summary);
 
-  fmt::print("{}: {} frames, {} poses, {:.1f} FPS, FE {:.2f} ms, BE {:.2f} ms, E2E {:.2f} ms (means)\n", summary.dataset,
-             results.size(), poses.size(), summary.timing.fps, summary.timing.frontend_ms.mean,
-             summary.timing.backend_ms.mean, summary.timing.e2e_ms.mean);
+  fmt::print("{}", odometry::format_timing_summary(summary.dataset, results.size(), poses.size(), summary.timing,
+                                                  od_config, args.playback));
   if (summary.ate_rmse_m) {
     fmt::print("ATE {:.4f} m (SE(3)-aligned RMSE){}\n", *summary.ate_rmse_m,
                summary.rte_rmse_m ? fmt::format(", RTE {:.4f} m (delta 6 frames)", *summary.rte_rmse_m) : "");
@@ -234,6 +200,9 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
   cmd->add_flag("--sync", args->sync, "frontend and backend on one thread: the same output bit for bit on every run");
   cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
+  cmd->add_option("--realtime", args->playback.realtime_speed,
+                  "release frames at their timestamps, SPEED times the recorded rate (E2E = live latency); 0 = as fast as possible")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "frontend threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--out", args->out, "run directory to write (trajectory.txt/.csv, frames.csv, summary.json)")->required();
   cmd->callback([args] { run(*args); });
