@@ -34,10 +34,11 @@ namespace fs = std::filesystem;
 // tests/end_to_end) leaves room for other machines' rounding.
 constexpr const char* kReverbWindow = "1,6";
 constexpr double kReverbAteBoundM = 0.02;
-// Hilti cameras 3 and 4 on V101 3-8 s: 1 s still, then 4 s of motion. Measured ATE 0.012 m. No
+// Hilti cameras 3 and 4 on V101 3-8 s: 1 s still, then 4 s of motion. Measured ATE 0.010 m. No
 // camera overlaps another, so nothing can be triangulated while the rig stands still and the
-// estimate drifts on the IMU alone until motion gives parallax (the 8 s window that starts with 3 s
-// still ends at ATE 0.08 m, docs/rigs.md); bound 5 cm = 4× the measurement.
+// estimate rests on the IMU alone until motion gives parallax (with Basalt's one-sample initial
+// attitude the 8 s window that starts with 3 s still drifted to ATE 0.084 m, docs/rigs.md); bound
+// 5 cm = 5× the measurement.
 constexpr const char* kHiltiWindow = "3,8";
 constexpr double kHiltiAteBoundM = 0.05;
 constexpr int kFrames = 100;

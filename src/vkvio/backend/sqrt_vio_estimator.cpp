@@ -89,9 +89,23 @@ bool SqrtVioEstimator<Scalar>::initialize(int64_t t_ns) {
   const auto it = std::find_if(imu_.begin(), imu_.end(), [&](const ImuSample& s) { return s.t_ns >= t_ns; });
   if (it == imu_.end()) return false;
   // Gravity-aligned start at rest at the origin, yaw whatever the minimal rotation gives (spec B.3).
+  // Basalt takes roll and pitch from the one sample at the frame; we average the samples of the
+  // last kInitAccelWindowNs up to it (21 at 200 Hz), which cuts the accelerometer noise's tilt
+  // error by √21 (ADIS16448: 2.9 → 0.6 mrad). Vision corrects that tilt only once landmarks exist;
+  // a rig without overlapping cameras standing still has none (no baseline), and the single-sample
+  // tilt made the Hilti opposite pair drift 0.11 m in 2 s and then triangulate on that false
+  // baseline (ATE 0.084 m on its short window; 0.007 m with the average).
+  constexpr int64_t kInitAccelWindowNs = 100'000'000;
+  Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero();
+  int accel_count = 0;
+  for (auto s = imu_.begin(); s != std::next(it); ++s) {
+    if (s->t_ns + kInitAccelWindowNs < it->t_ns) continue;
+    accel_sum += s->accel_m_s2;
+    ++accel_count;
+  }
   ImuState<double> s0;
   s0.t_ns = t_ns;
-  s0.T_world_imu = SE3d(gravity_aligned_orientation(it->accel_m_s2), Eigen::Vector3d::Zero());
+  s0.T_world_imu = SE3d(gravity_aligned_orientation(accel_sum / accel_count), Eigen::Vector3d::Zero());
   StateVar<Scalar> state;
   state.lin = from_double<Scalar>(s0);
   state.linearized = true;

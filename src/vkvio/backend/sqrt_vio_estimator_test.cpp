@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "vkvio/backend/simulated_world.hpp"
@@ -159,6 +160,33 @@ TEST(SqrtVioEstimator, WhenCameraZeroSeesNothingTheOtherCamerasStillMakeKeyframe
   EXPECT_EQ(r.estimates.back().observations_per_camera[0], 0);
   EXPECT_GT(r.estimates.back().observations_per_camera[1], 0);
   EXPECT_LT(r.ate_m, 0.01);
+}
+
+TEST(SqrtVioEstimator, InitialAttitudeAveragesTheAccelerometerBeforeTheFirstFrame) {
+  // At rest, level, with accelerometer noise of ±0.05 m/s² along x alternating per sample, and
+  // the sample at the frame +0.05: from that one sample (Basalt) the tilt would be 5.1 mrad; the
+  // average of the 21 samples of the last 0.1 s leaves 0.24 mrad.
+  camera::Calibration calib = loop_world(1.0).calib;
+  calib.imu.calib_accel_bias.setZero();
+  calib.imu.calib_gyro_bias.setZero();
+  SqrtVioEstimator<double> estimator(BackendConfig{}, calib);
+  constexpr int64_t kStepNs = 5'000'000;
+  constexpr int kFrameSample = 40;  // the frame at 0.2 s
+  for (int k = 0; k <= kFrameSample + 2; ++k) {
+    ImuSample s;
+    s.t_ns = k * kStepNs;
+    s.gyro_rad_s.setZero();
+    s.accel_m_s2 = Eigen::Vector3d((k % 2 == 0 ? 0.05 : -0.05), 0.0, 9.81);
+    estimator.add_imu(s);
+  }
+  FrameObservations frame;
+  frame.t_ns = kFrameSample * kStepNs;
+  frame.cams.resize(calib.num_cameras());
+  const std::optional<PoseEstimate> e = estimator.add_frame(frame);
+  ASSERT_TRUE(e.has_value());
+  const Eigen::Vector3d up_in_world = e->T_world_imu.rotation_matrix() * Eigen::Vector3d::UnitZ();
+  const double tilt_rad = std::acos(std::min(1.0, up_in_world.z()));
+  EXPECT_LT(tilt_rad, 0.5e-3);
 }
 
 TEST(SqrtVioEstimator, RunsAreDeterministic) {
