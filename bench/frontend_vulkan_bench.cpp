@@ -168,7 +168,10 @@ struct Timings {
 // `in_place` (Vulkan only): each frame's images are first written into the frontend's upload memory
 // (input_images(), what a decoder writing there would do; that write is timed apart, in
 // `in_place_write`, and is NOT in the frame's wall time), then process_in_place() runs the frame.
-Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int warmup, bool gpu, bool in_place = false) {
+// `eight_bit` (with in_place): the images are written as 8-bit pixels (input_images8), as an 8-bit
+// decoder would; only for sequences whose 16-bit pixels all have a zero low byte.
+Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int warmup, bool gpu, bool in_place = false,
+            bool eight_bit = false) {
   Timings t;
   double points = 0;
   for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -177,20 +180,31 @@ Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int war
     if (in_place) {
       auto& vk = static_cast<frontend::vulkan::VulkanFrontend&>(fe);
       const auto write_start = std::chrono::steady_clock::now();
-      const std::vector<ImageView<uint16_t>> views = vk.input_images();
-      for (std::size_t cam = 0; cam < views.size(); ++cam) {
-        const Image16& image = frames[f].images[cam];
-        std::copy(image.data(), image.data() + image.size(), views[cam].data);  // stride = width
+      if (eight_bit) {
+        const std::vector<ImageView<uint8_t>> views = vk.input_images8();
+        for (std::size_t cam = 0; cam < views.size(); ++cam) {
+          const Image16& image = frames[f].images[cam];
+          std::transform(image.data(), image.data() + image.size(), views[cam].data,  // stride = width
+                         [](uint16_t v) { return static_cast<uint8_t>(v >> 8); });
+        }
+      } else {
+        const std::vector<ImageView<uint16_t>> views = vk.input_images();
+        for (std::size_t cam = 0; cam < views.size(); ++cam) {
+          const Image16& image = frames[f].images[cam];
+          std::copy(image.data(), image.data() + image.size(), views[cam].data);  // stride = width
+        }
       }
       const double write_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - write_start).count();
       if (static_cast<int>(f) >= warmup) t.in_place_write.push_back(write_ms);
-      obs = vk.process_in_place(frames[f].t_ns, frames[f].frame_index);
+      obs = vk.process_in_place(frames[f].t_ns, frames[f].frame_index, nullptr,
+                                eight_bit ? frontend::vulkan::InputFormat::Gray8 : frontend::vulkan::InputFormat::Gray16);
     } else {
       obs = fe.process(frames[f]);
     }
 #else
     (void)in_place;
+    (void)eight_bit;
     obs = fe.process(frames[f]);
 #endif
     if (static_cast<int>(f) < warmup) continue;
@@ -308,7 +322,8 @@ int main(int argc, char** argv) {
                tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.prerecord,
                tuning.results_to_host);
     fmt::print("rows: 'vk copy' = process(), images memcpy'd into upload memory inside the timed frame; 'vk in-place' =\n"
-               "      images already in upload memory (written before the frame, as a decoder would; not timed)\n");
+               "      images already in upload memory (written before the frame, as a decoder would; not timed);\n"
+               "      'vk in-place8' = the same with 8-bit pixels (only for 8-bit content; GPU reads half the bytes)\n");
 #endif
     fmt::print("{:<24} {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8}\n", "case / frontend", "points",
                "wall mean", "wall std", "wall p99", "gpu total", "pyramid", "tracking", "detect", "speedup");
@@ -341,8 +356,17 @@ int main(int argc, char** argv) {
       // Two input modes, each with a fresh frontend: "copy" (process(): the images are copied into
       // upload memory inside the timed frame) and "in-place" (the images are already in upload
       // memory, written there before the frame as a decoder would: that write is not timed).
-      for (const bool in_place : {false, true}) {
+      // 8-bit content (EuRoC and the texture mosaics come from 8-bit PNGs): also a third mode, written
+      // in place as 8-bit pixels (half the bytes for the GPU to read).
+      const bool eight_bit_content = std::all_of(part.begin(), part.end(), [](const FrameSet& set) {
+        return std::all_of(set.images.begin(), set.images.end(), [](const Image16& image) {
+          return std::all_of(image.data(), image.data() + image.size(), [](uint16_t v) { return (v & 0xFFu) == 0; });
+        });
+      });
+      for (const int mode : {0, 1, 2}) {
+        const bool in_place = mode >= 1, eight_bit = mode == 2;
         if (in_place && no_in_place) continue;
+        if (eight_bit && !eight_bit_content) continue;
         frontend::vulkan::VulkanFrontend vk(config, calib, options, tuning);
         if (!out.contains("device")) {
           const gpu::DeviceInfo& info = vk.device_info();
@@ -353,19 +377,22 @@ int main(int argc, char** argv) {
                      info.driver_name, info.driver_version_string(), info.driver_info, info.api_version_string(),
                      info.subgroup_size, vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
         }
-        const Timings t = run(vk, part, warmup, true, in_place);
+        const Timings t = run(vk, part, warmup, true, in_place, eight_bit);
         const Stats wall = stats_of(t.wall);
-        const std::string key = in_place ? "vulkan_in_place" : "vulkan";
+        const std::string key = eight_bit ? "vulkan_in_place_8bit" : in_place ? "vulkan_in_place" : "vulkan";
         jc[key] = timings_json(t);
         jc[key]["variant"] = vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared";
-        jc[key]["input_mode"] = in_place ? "in-place (image write into upload memory not timed)" : "copy (memcpy timed)";
-        if (cpu_mean > 0) jc[in_place ? "speedup_wall_mean_in_place" : "speedup_wall_mean"] = cpu_mean / wall.mean;
+        jc[key]["input_mode"] = eight_bit  ? "in-place 8-bit (image write into upload memory not timed)"
+                                : in_place ? "in-place (image write into upload memory not timed)"
+                                           : "copy (memcpy timed)";
+        if (cpu_mean > 0) jc["speedup_wall_mean" + key.substr(6)] = cpu_mean / wall.mean;
         fmt::print("{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f} ms (means){}\n", "",
                    stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
                    stats_of(t.host_results).mean,
                    in_place ? fmt::format("; untimed in-place image write {:.3f}", stats_of(t.in_place_write).mean) : "");
         fmt::print("{:<24} {:>8.0f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>8.1f}\n",
-                   c.name + (in_place ? " vk in-place" : " vk copy"), t.points_per_frame, wall.mean, wall.std, wall.p99,
+                   c.name + (eight_bit ? " vk in-place8" : in_place ? " vk in-place" : " vk copy"), t.points_per_frame,
+                   wall.mean, wall.std, wall.p99,
                    stats_of(t.gpu_total).mean, stats_of(t.pyramid).mean, stats_of(t.tracking).mean,
                    stats_of(t.detection).mean, cpu_mean > 0 ? cpu_mean / wall.mean : 0.0);
       }

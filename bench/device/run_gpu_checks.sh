@@ -9,7 +9,7 @@
 # EuRoC and 2x1440x1080 cases (each switch off alone, and all off), in bench_ab_*.{txt,json} and
 # the summary. Exit status: 0 when every test binary passed. Knobs: OUT, VK_DRIVER_FILES (default:
 # the NVIDIA ICD), VKVIO_SHARED_DIR, VKVIO_BENCH_FRAMES (1000), VKVIO_BENCH_WARMUP (100),
-# VKVIO_BENCH_CPU_FRAMES (200), VKVIO_AB_FRAMES (600), VKVIO_SKIP_AB (1 = no A/B runs).
+# VKVIO_BENCH_CPU_FRAMES (200), VKVIO_AB_FRAMES (400), VKVIO_SKIP_AB (1 = no A/B runs).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 dev="$root/.device"
@@ -67,7 +67,7 @@ cat "$OUT/bench_auto.txt" "$OUT/bench_shared.txt" >> "$summary"
 
 # A/B: what each speed switch contributes (all on = bench_ab_all_on; each row set turns one off).
 if [[ "${VKVIO_SKIP_AB:-0}" != 1 ]]; then
-  ab_frames="${VKVIO_AB_FRAMES:-600}"
+  ab_frames="${VKVIO_AB_FRAMES:-400}"
   echo "== A/B of the speed switches (euroc_2x752x480, synthetic_2x1440x1080; $ab_frames frames) ==" >> "$summary"
   for variant in all_on no-spin-wait no-batch no-direct-level0 no-prerecord no-results-to-host all_off; do
     case "$variant" in

@@ -74,6 +74,7 @@ void PyramidPass::record(gpu::CommandRecorder& recorder, const Bindings& binding
   VKVIO_ENSURE(options.base < bindings.num_bases, "pyramid base {} of {}", options.base, bindings.num_bases);
   VKVIO_ENSURE(!options.level0_from_upload || can_read_level0_from_upload(layout),
                "level 0 from the upload buffer needs a level 1 of every camera");
+  VKVIO_ENSURE(!options.level0_8bit || options.level0_from_upload, "8-bit level 0 is read only from the upload buffer");
   const auto num_cameras = static_cast<uint32_t>(layout.num_cameras());
   const auto tiles = [&](int camera, int level) {
     return std::pair<uint32_t, uint32_t>((static_cast<uint32_t>(layout.width(camera, level)) + tile_width_ - 1) / tile_width_,
@@ -85,7 +86,7 @@ void PyramidPass::record(gpu::CommandRecorder& recorder, const Bindings& binding
                               num_cameras);
     PyramidPush push{};
     if (level == 1) {
-      push.level0_from_upload = options.level0_from_upload ? 1u : 0u;
+      push.level0_from_upload = options.level0_from_upload ? (options.level0_8bit ? 2u : 1u) : 0u;
       push.seed_words = options.seed_words;
       push.seed_first_word = options.seed_first_word;
     }

@@ -39,6 +39,8 @@ class PyramidPass {
     std::size_t base = 0;             ///< which of the bindings' bases
     bool batch_cameras = true;        ///< one dispatch per level for every camera (else one per camera)
     bool level0_from_upload = false;  ///< see can_read_level0_from_upload
+    bool level0_8bit = false;         ///< with level0_from_upload: 8-bit pixels (each camera's at the
+                                      ///< byte where its 16-bit image would start), widened as v << 8
     uint32_t seed_words = 0;          ///< words the level-1 dispatch copies from upload to occupancy
     uint32_t seed_first_word = 0;     ///< where they start in the upload buffer (32-bit words)
   };

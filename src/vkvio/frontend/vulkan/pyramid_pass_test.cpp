@@ -83,6 +83,26 @@ TEST_P(PyramidPassTest, RandomImagesOfOddSizesAreBitExactOnAllLevels) {
 INSTANTIATE_TEST_SUITE_P(TileShapes, PyramidPassTest,
                          ::testing::Values(TileShape{8, 8}, TileShape{4, 16}, TileShape{32, 8}, TileShape{16, 1}));
 
+// 8-bit level 0 in the upload buffer (as an 8-bit decoder writes it) is the 16-bit image v << 8.
+TEST(PyramidPass, EightBitLevelZeroFromTheUploadBufferIsBitExact) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  std::vector<Image16> images = {test::random_textured_image(751, 479, 7), test::random_textured_image(37, 23, 8),
+                                 test::random_textured_image(64, 41, 9)};
+  for (Image16& image : images) {
+    for (uint16_t& v : image.pixels()) v = static_cast<uint16_t>(v & 0xFF00u);
+  }
+  for (const bool batch : {true, false}) {
+    test::PyramidBuild how;
+    how.batch_cameras = batch;
+    how.level0_from_upload = true;
+    how.level0_8bit = true;
+    const auto pyramids = test::gpu_pyramids(*context, images, 4, context->info().subgroup_size, 8, how);
+    for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], "8-bit level 0");
+  }
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
 TEST(PyramidPass, LevelOneDispatchCopiesTheOccupancySeeds) {
   VKVIO_REQUIRE_VULKAN();
   auto context = gpu::test::make_test_context();

@@ -84,12 +84,12 @@ struct VulkanFrontend::Resources {
   gpu::DescriptorSet detect_set, detect_host_set, track_set;  ///< detect_host_set: slots → readback
   std::unique_ptr<gpu::CommandRecorder> recorder;  ///< frames recorded anew (and the split frames)
   std::unique_ptr<gpu::TimestampQueries> timestamps;
-  /// Frames recorded once and reused: [has previous frame · 2 + parity].
+  /// Frames recorded once and reused: [8-bit input · 4 + has previous frame · 2 + parity].
   struct Prerecorded {
     std::unique_ptr<gpu::CommandRecorder> recorder;
     std::unique_ptr<gpu::TimestampQueries> timestamps;
   };
-  std::array<Prerecorded, 4> prerecorded;
+  std::array<Prerecorded, 8> prerecorded;
   gpu::TimestampQueries* frame_timestamps = nullptr;  ///< those of the frame just run
 };
 
@@ -412,6 +412,7 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
       // No copy and no barrier: level 1 reads level 0 from the upload buffer, writes it into the
       // atlas and copies the occupancy seeds.
       pyramid.level0_from_upload = true;
+      pyramid.level0_8bit = frame_format_ == InputFormat::Gray8;
       pyramid.seed_words = r.total_cells;
       pyramid.seed_first_word = static_cast<uint32_t>(r.upload_occupancy / 4);
     } else {
@@ -641,23 +642,27 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
                        image_sizes_[cam].x(), image_sizes_[cam].y());
     }
   }
+  frame_format_ = InputFormat::Gray16;
   run_frame(&frames, predicted_px);
   out.cams = keypoints_;
   times_.total_ms = ms_since(frame_start);
   return out;
 }
 
-std::vector<ImageView<uint16_t>> VulkanFrontend::input_images() {
-  if (!resources_) {
-    const bool sized = calibrated_sizes_.size() == rig_.num_cameras() &&
-                       std::all_of(calibrated_sizes_.begin(), calibrated_sizes_.end(),
-                                   [](const Eigen::Vector2i& size) { return size.x() > 0 && size.y() > 0; });
-    if (!sized) {
-      throw make_error("vulkan frontend: input_images() needs the calibration's resolution of every camera "
-                       "(or one frame processed first)");
-    }
-    allocate(calibrated_sizes_);
+void VulkanFrontend::allocate_for_in_place() {
+  if (resources_) return;
+  const bool sized = calibrated_sizes_.size() == rig_.num_cameras() &&
+                     std::all_of(calibrated_sizes_.begin(), calibrated_sizes_.end(),
+                                 [](const Eigen::Vector2i& size) { return size.x() > 0 && size.y() > 0; });
+  if (!sized) {
+    throw make_error("vulkan frontend: input_images() needs the calibration's resolution of every camera "
+                     "(or one frame processed first)");
   }
+  allocate(calibrated_sizes_);
+}
+
+std::vector<ImageView<uint16_t>> VulkanFrontend::input_images() {
+  allocate_for_in_place();
   std::vector<ImageView<uint16_t>> views;
   for (std::size_t cam = 0; cam < image_sizes_.size(); ++cam) {
     auto* data = reinterpret_cast<uint16_t*>(resources_->upload.mapped().data() +
@@ -667,8 +672,20 @@ std::vector<ImageView<uint16_t>> VulkanFrontend::input_images() {
   return views;
 }
 
+std::vector<ImageView<uint8_t>> VulkanFrontend::input_images8() {
+  allocate_for_in_place();
+  std::vector<ImageView<uint8_t>> views;
+  for (std::size_t cam = 0; cam < image_sizes_.size(); ++cam) {
+    // Each camera's 8-bit image starts where its 16-bit one would (the shader knows that offset).
+    auto* data = reinterpret_cast<uint8_t*>(resources_->upload.mapped().data() +
+                                            resources_->layout.level0_upload_offset_bytes(static_cast<int>(cam)));
+    views.push_back({data, image_sizes_[cam].x(), image_sizes_[cam].y(), image_sizes_[cam].x()});
+  }
+  return views;
+}
+
 FrameObservations VulkanFrontend::process_in_place(int64_t t_ns, std::size_t frame_index,
-                                                   const KeypointsPerCamera* predicted_px) {
+                                                   const KeypointsPerCamera* predicted_px, InputFormat format) {
   const auto frame_start = Clock::now();
   VKVIO_ENSURE(resources_ != nullptr, "process_in_place() before input_images(): nowhere to read frame {} from",
                frame_index);
@@ -677,6 +694,20 @@ FrameObservations VulkanFrontend::process_in_place(int64_t t_ns, std::size_t fra
   out.frame_index = frame_index;
   times_ = {};
   gpu_times_ = {};
+  frame_format_ = format;
+  if (format == InputFormat::Gray8 && !level0_from_upload()) {
+    // The copy path moves 16-bit pixels: widen each camera's image in place, from its end (the
+    // 8-bit image occupies the first half of the 16-bit one's room).
+    for (std::size_t cam = 0; cam < image_sizes_.size(); ++cam) {
+      std::byte* base = resources_->upload.mapped().data() + resources_->layout.level0_upload_offset_bytes(static_cast<int>(cam));
+      const auto* narrow = reinterpret_cast<const uint8_t*>(base);
+      auto* wide = reinterpret_cast<uint16_t*>(base);
+      for (std::size_t i = static_cast<std::size_t>(image_sizes_[cam].x()) * static_cast<std::size_t>(image_sizes_[cam].y()); i-- > 0;) {
+        wide[i] = static_cast<uint16_t>(narrow[i] << 8);
+      }
+    }
+    frame_format_ = InputFormat::Gray16;
+  }
   run_frame(nullptr, predicted_px);
   out.cams = keypoints_;
   times_.total_ms = ms_since(frame_start);
@@ -694,7 +725,8 @@ void VulkanFrontend::run_frame(const FrameSet* frames, const KeypointsPerCamera*
     gpu::CommandRecorder* recorder = r.recorder.get();
     r.frame_timestamps = r.timestamps.get();
     if (tuning_.prerecord) {  // recorded on first use, then reused (the frame's data is all in buffers)
-      Resources::Prerecorded& slot = r.prerecorded[static_cast<std::size_t>((has_previous_ ? 2 : 0) + parity_)];
+      Resources::Prerecorded& slot = r.prerecorded[static_cast<std::size_t>(
+          (frame_format_ == InputFormat::Gray8 ? 4 : 0) + (has_previous_ ? 2 : 0) + parity_)];
       if (!slot.recorder) {
         slot.recorder = std::make_unique<gpu::CommandRecorder>(*context_);
         slot.recorder->set_spin_wait(spin_limit(tuning_));

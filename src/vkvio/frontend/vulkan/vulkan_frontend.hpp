@@ -76,6 +76,12 @@ struct VulkanTuning {
   bool results_to_host = true;
 };
 
+/// Pixel format of images written in place (VulkanFrontend::input_images / input_images8).
+enum class InputFormat {
+  Gray16,  ///< Basalt's 16-bit pixels
+  Gray8,   ///< 8-bit pixels, taken as v << 8 (what Basalt makes of 8-bit images): half the bytes to move
+};
+
 class VulkanFrontend final : public Frontend {
  public:
   /// Picks the device per `device_options` (index or name substring; when empty, the config's
@@ -94,9 +100,14 @@ class VulkanFrontend final : public Frontend {
   /// allocates the GPU resources from the calibration's resolutions (or those of a frame processed
   /// before). The views stay valid for the frontend's life; the memory is read during the call.
   [[nodiscard]] std::vector<ImageView<uint16_t>> input_images();
-  /// process() for images already written into input_images() (every camera's: no "missing image").
+  /// The same memory for 8-bit images (one byte per pixel, stride = width), for cameras and decoders
+  /// that deliver 8 bits: the GPU then reads half the bytes. Call process_in_place(..., Gray8).
+  [[nodiscard]] std::vector<ImageView<uint8_t>> input_images8();
+  /// process() for images already written into input_images() (Gray16) or input_images8() (Gray8),
+  /// every camera's (no "missing image").
   FrameObservations process_in_place(int64_t t_ns, std::size_t frame_index,
-                                     const KeypointsPerCamera* predicted_px = nullptr);
+                                     const KeypointsPerCamera* predicted_px = nullptr,
+                                     InputFormat format = InputFormat::Gray16);
   [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
   [[nodiscard]] std::string name() const override { return "vulkan"; }
 
@@ -112,6 +123,8 @@ class VulkanFrontend final : public Frontend {
  private:
   struct Resources;
   void allocate(const std::vector<Eigen::Vector2i>& image_sizes);
+  /// Allocates for in-place input from the calibration's resolutions, unless already allocated.
+  void allocate_for_in_place();
   /// Everything of a frame after its checks; `frames` = nullptr: the images are already in place.
   void run_frame(const FrameSet* frames, const KeypointsPerCamera* predicted_px);
   void write_inputs(const FrameSet* frames, const KeypointsPerCamera* predicted_px);
@@ -153,6 +166,7 @@ class VulkanFrontend final : public Frontend {
   NonOverlapCells nonoverlap_;
   bool has_previous_ = false;
   int parity_ = 0;  ///< which half of the atlas holds the current frame's pyramids
+  InputFormat frame_format_ = InputFormat::Gray16;  ///< of the upload buffer's images this frame
   /// Per camera, for each uploaded track input, the index of its keypoint in keypoints_[cam].
   std::vector<std::vector<uint32_t>> track_sources_;
   /// Per camera ≥ 1, for each uploaded match input (reprojection guesses), its cam0 detection slot.

@@ -175,41 +175,63 @@ TEST(VulkanFrontend, IncompleteFrameIsSkippedAndTrackingResumesAsOnTheCpu) {
   EXPECT_EQ(gpu_frontend.validation_message_count(), 0);
 }
 
-// Images written in place (input_images + process_in_place) give exactly what process() gives.
+// Images written in place (input_images / input_images8 + process_in_place) give exactly what
+// process() gives: 16-bit, 8-bit read by the GPU, and 8-bit widened on the host (copy path).
 TEST(VulkanFrontend, ImagesWrittenInPlaceGiveTheSameResultAsCopiedOnes) {
   VKVIO_REQUIRE_VULKAN();
   FrontendConfig config;
   const auto calib = test::pinhole_rig(2, 320, 240);
-  const auto frames = test::synthetic_frames(2, 320, 240, 4);
-  VulkanFrontend copying(config, calib, gpu::test::test_context_options());
-  VulkanFrontend in_place(config, calib, gpu::test::test_context_options());
-  int points = 0;
-  for (const FrameSet& frame : frames) {
-    const std::vector<ImageView<uint16_t>> views = in_place.input_images();
-    ASSERT_EQ(views.size(), 2u);
-    for (std::size_t cam = 0; cam < 2; ++cam) {
-      ASSERT_EQ(views[cam].width, 320);
-      ASSERT_EQ(views[cam].height, 240);
-      for (int y = 0; y < 240; ++y) {
-        std::copy_n(&frame.images[cam](0, y), 320, views[cam].row(y));
-      }
-    }
-    const FrameObservations expected = copying.process(frame);
-    const FrameObservations actual = in_place.process_in_place(frame.t_ns, frame.frame_index);
-    EXPECT_EQ(actual.t_ns, expected.t_ns);
-    ASSERT_EQ(actual.cams.size(), expected.cams.size());
-    for (std::size_t cam = 0; cam < 2; ++cam) {
-      ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << frame.frame_index;
-      for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
-        EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id);
-        EXPECT_EQ(actual.cams[cam][i].px, expected.cams[cam][i].px);
-      }
-      points += static_cast<int>(actual.cams[cam].size());
+  auto frames = test::synthetic_frames(2, 320, 240, 4);
+  for (FrameSet& frame : frames) {  // 8-bit content (as from an 8-bit camera), so all three agree
+    for (Image16& image : frame.images) {
+      for (uint16_t& v : image.pixels()) v = static_cast<uint16_t>(v & 0xFF00u);
     }
   }
-  EXPECT_GT(points, 100);
-  EXPECT_EQ(copying.validation_message_count(), 0);
-  EXPECT_EQ(in_place.validation_message_count(), 0);
+  struct Mode {
+    const char* name;
+    InputFormat format;
+    bool level0_from_upload;
+  };
+  for (const Mode mode : {Mode{"16-bit", InputFormat::Gray16, true}, Mode{"8-bit", InputFormat::Gray8, true},
+                          Mode{"8-bit, copy path", InputFormat::Gray8, false}}) {
+    VulkanTuning tuning;
+    tuning.level0_from_upload = mode.level0_from_upload;
+    VulkanFrontend copying(config, calib, gpu::test::test_context_options());
+    VulkanFrontend in_place(config, calib, gpu::test::test_context_options(), tuning);
+    int points = 0;
+    for (const FrameSet& frame : frames) {
+      for (std::size_t cam = 0; cam < 2; ++cam) {
+        const Image16& image = frame.images[cam];
+        if (mode.format == InputFormat::Gray16) {
+          const ImageView<uint16_t> view = in_place.input_images().at(cam);
+          ASSERT_EQ(view.width, 320);
+          ASSERT_EQ(view.height, 240);
+          for (int y = 0; y < 240; ++y) std::copy_n(&image(0, y), 320, view.row(y));
+        } else {
+          const ImageView<uint8_t> view = in_place.input_images8().at(cam);
+          ASSERT_EQ(view.width, 320);
+          for (int y = 0; y < 240; ++y) {
+            for (int x = 0; x < 320; ++x) view(x, y) = static_cast<uint8_t>(image(x, y) >> 8);
+          }
+        }
+      }
+      const FrameObservations expected = copying.process(frame);
+      const FrameObservations actual = in_place.process_in_place(frame.t_ns, frame.frame_index, nullptr, mode.format);
+      EXPECT_EQ(actual.t_ns, expected.t_ns);
+      ASSERT_EQ(actual.cams.size(), expected.cams.size());
+      for (std::size_t cam = 0; cam < 2; ++cam) {
+        ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << mode.name << ", frame " << frame.frame_index;
+        for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
+          EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id) << mode.name;
+          EXPECT_EQ(actual.cams[cam][i].px, expected.cams[cam][i].px) << mode.name;
+        }
+        points += static_cast<int>(actual.cams[cam].size());
+      }
+    }
+    EXPECT_GT(points, 100) << mode.name;
+    EXPECT_EQ(copying.validation_message_count(), 0);
+    EXPECT_EQ(in_place.validation_message_count(), 0);
+  }
 }
 
 TEST(VulkanFrontend, WrongCameraCountIsAClearError) {

@@ -114,6 +114,7 @@ inline std::vector<FrameSet> synthetic_frames(int num_cameras, int width, int he
 struct PyramidBuild {
   bool batch_cameras = true;
   bool level0_from_upload = false;  ///< level 1 reads level 0 from the upload buffer and writes it
+  bool level0_8bit = false;         ///< ... as 8-bit pixels (the images' high bytes; low bytes must be 0)
   /// Words the level-1 dispatch copies from the upload buffer into an occupancy buffer; what arrived
   /// is returned in `seeds_out`.
   std::vector<uint32_t> seeds;
@@ -144,7 +145,12 @@ inline std::vector<std::vector<Image16>> gpu_pyramids(const gpu::Context& contex
   recorder.transfer_to_compute_barrier();
   for (std::size_t c = 0; c < images.size(); ++c) {
     const auto bytes = images[c].size() * sizeof(uint16_t);
-    std::memcpy(upload.mapped().data() + layout.level0_upload_offset_bytes(static_cast<int>(c)), images[c].data(), bytes);
+    std::byte* destination = upload.mapped().data() + layout.level0_upload_offset_bytes(static_cast<int>(c));
+    if (how.level0_8bit) {
+      for (std::size_t i = 0; i < images[c].size(); ++i) destination[i] = std::byte(images[c].data()[i] >> 8);
+    } else {
+      std::memcpy(destination, images[c].data(), bytes);
+    }
     if (!how.level0_from_upload) {
       recorder.copy(upload, atlas, bytes, layout.level0_upload_offset_bytes(static_cast<int>(c)),
                     uint64_t{layout.level_offset(static_cast<int>(c), 0)} * 2);
@@ -155,6 +161,7 @@ inline std::vector<std::vector<Image16>> gpu_pyramids(const gpu::Context& contex
   PyramidPass::RecordOptions options;
   options.batch_cameras = how.batch_cameras;
   options.level0_from_upload = how.level0_from_upload;
+  options.level0_8bit = how.level0_8bit;
   options.seed_words = static_cast<uint32_t>(how.seeds.size());
   options.seed_first_word = static_cast<uint32_t>(seeds_offset / 4);
   pass.record(recorder, bindings, options);

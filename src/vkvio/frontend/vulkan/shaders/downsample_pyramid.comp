@@ -10,7 +10,8 @@
 // and no barrier before it): each tile then also writes the level-0 pixels it owns into the atlas
 // (tile (i, j) owns [2Si, 2S(i+1)) × [2Rj, 2R(j+1)), the last tile of a row or column up to the
 // image edge, so every level-0 pixel is written exactly once), and the dispatch also copies the
-// frame's occupancy seeds from the upload buffer.
+// frame's occupancy seeds from the upload buffer. The upload buffer may hold 8-bit level-0 pixels
+// (widened here as v << 8).
 #version 450
 #extension GL_EXT_shader_16bit_storage : require
 #include "pass_params.h"
@@ -38,9 +39,16 @@ int reflect101(int i, int n) {
   return i;
 }
 
-uint upload_pixel(uint element) {
-  const uint word = upload_words[element >> 1];
-  return (element & 1u) != 0u ? word >> 16 : word & 0xFFFFu;
+// Pixel `element` of a camera's level 0 in the upload buffer: 16-bit, or 8-bit widened as Basalt
+// widens 8-bit images (v << 8), which halves what crosses the bus for 8-bit cameras.
+uint upload_pixel(uint camera_offset, uint element) {
+  if (push.level0_from_upload == 2u) {
+    const uint byte_index = 2u * camera_offset + element;
+    return ((upload_words[byte_index >> 2] >> ((byte_index & 3u) * 8u)) & 0xFFu) << 8;
+  }
+  const uint index = camera_offset + element;
+  const uint word = upload_words[index >> 1];
+  return (index & 1u) != 0u ? word >> 16 : word & 0xFFFFu;
 }
 
 void main() {
@@ -74,7 +82,7 @@ void main() {
     const uint element = uint(reflect101(sy, src_h)) * params.src_width + uint(reflect101(sx, src_w));
     uint value;
     if (from_upload) {
-      value = upload_pixel(params.upload_offset + element);
+      value = upload_pixel(params.upload_offset, element);
       if (sx >= 2 * first_column && sx < own_x_end && sy >= 2 * first_row && sy < own_y_end) {
         atlas[params.src_offset + element] = uint16_t(value);  // sx, sy are inside: element is (sx, sy)
       }

@@ -20,14 +20,15 @@ struct PyramidParams {
   uint dst_offset;
   uint dst_width;
   uint dst_height;
-  uint upload_offset;  ///< level 1 only: element offset of this camera's level 0 in the upload buffer
+  uint upload_offset;  ///< level 1 only: this camera's level 0 in the upload buffer, in 16-bit elements
+                       ///< (8-bit images start at the same byte: 2 · upload_offset)
   uint unused;
 };
 
 /// The push constants of one pyramid dispatch (all cameras of one level: camera = gl_WorkGroupID.z).
 struct PyramidPush {
   uint first_entry;         ///< table entry of camera 0 (or of the one camera dispatched)
-  uint level0_from_upload;  ///< 1: read level 0 from the upload buffer and write it into the atlas
+  uint level0_from_upload;  ///< 1 / 2: read level 0 (16 / 8-bit pixels) from the upload buffer, write it into the atlas
   uint seed_words;          ///< words copied from the upload buffer into the occupancy buffer (0 = none)
   uint seed_first_word;     ///< first of them, in upload words
 };
