@@ -51,6 +51,19 @@ std::chrono::nanoseconds spin_limit(const VulkanTuning& tuning) {
   return std::chrono::nanoseconds(static_cast<int64_t>(std::max(0.0, tuning.spin_wait_ms) * 1e6));
 }
 
+// Every camera's level 0 in the upload buffer as an image of `Pixel`s; an 8-bit image starts where
+// the camera's 16-bit one would (the pyramid shader knows that offset).
+template <typename Pixel>
+std::vector<ImageView<Pixel>> upload_views(const gpu::Buffer& upload, const PyramidAtlas& layout,
+                                           const std::vector<Eigen::Vector2i>& sizes) {
+  std::vector<ImageView<Pixel>> views;
+  for (std::size_t cam = 0; cam < sizes.size(); ++cam) {
+    auto* data = reinterpret_cast<Pixel*>(upload.mapped().data() + layout.level0_upload_offset_bytes(static_cast<int>(cam)));
+    views.push_back({data, sizes[cam].x(), sizes[cam].y(), sizes[cam].x()});
+  }
+  return views;
+}
+
 // Timestamp slots of one frame.
 enum Stamp : uint32_t { kStart, kUploaded, kPyramids, kTracked, kDetected, kMatched, kDetectedOthers, kEnd, kStamps };
 
@@ -663,25 +676,12 @@ void VulkanFrontend::allocate_for_in_place() {
 
 std::vector<ImageView<uint16_t>> VulkanFrontend::input_images() {
   allocate_for_in_place();
-  std::vector<ImageView<uint16_t>> views;
-  for (std::size_t cam = 0; cam < image_sizes_.size(); ++cam) {
-    auto* data = reinterpret_cast<uint16_t*>(resources_->upload.mapped().data() +
-                                             resources_->layout.level0_upload_offset_bytes(static_cast<int>(cam)));
-    views.push_back({data, image_sizes_[cam].x(), image_sizes_[cam].y(), image_sizes_[cam].x()});
-  }
-  return views;
+  return upload_views<uint16_t>(resources_->upload, resources_->layout, image_sizes_);
 }
 
 std::vector<ImageView<uint8_t>> VulkanFrontend::input_images8() {
   allocate_for_in_place();
-  std::vector<ImageView<uint8_t>> views;
-  for (std::size_t cam = 0; cam < image_sizes_.size(); ++cam) {
-    // Each camera's 8-bit image starts where its 16-bit one would (the shader knows that offset).
-    auto* data = reinterpret_cast<uint8_t*>(resources_->upload.mapped().data() +
-                                            resources_->layout.level0_upload_offset_bytes(static_cast<int>(cam)));
-    views.push_back({data, image_sizes_[cam].x(), image_sizes_[cam].y(), image_sizes_[cam].x()});
-  }
-  return views;
+  return upload_views<uint8_t>(resources_->upload, resources_->layout, image_sizes_);
 }
 
 FrameObservations VulkanFrontend::process_in_place(int64_t t_ns, std::size_t frame_index,
