@@ -273,7 +273,7 @@ int main(int argc, char** argv) {
 #if VKVIO_WITH_VULKAN
   frontend::vulkan::VulkanTuning tuning;
   bool no_spin_wait = false, no_batch = false, no_direct_level0 = false, no_prerecord = false, no_results_to_host = false;
-  bool no_in_place = false;
+  bool no_in_place = false, no_timestamps = false;
 #endif
   app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
   app.add_option("--warmup", warmup, "warm-up frames, not measured");
@@ -293,6 +293,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-direct-level0", no_direct_level0,
                "copy level 0 from the upload buffer into the atlas (+ barrier) instead of reading it in level 1");
   app.add_flag("--no-prerecord", no_prerecord, "record every frame's command buffer anew");
+  app.add_flag("--no-timestamps", no_timestamps, "no GPU timestamps (GPU stage columns then read 0)");
   app.add_flag("--no-in-place", no_in_place, "skip the second Vulkan run with images decoded in place (zero copy)");
   app.add_flag("--no-results-to-host", no_results_to_host,
                "tracking writes device memory and the final copy carries tracks and matches too");
@@ -304,6 +305,7 @@ int main(int argc, char** argv) {
   if (no_direct_level0) tuning.level0_from_upload = false;
   if (no_prerecord) tuning.prerecord = false;
   if (no_results_to_host) tuning.results_to_host = false;
+  if (no_timestamps) tuning.gpu_timestamps = false;
 #endif
 
   const std::vector<Case> cases = {{"euroc_2x752x480", 2, 752, 480, true}, {"synthetic_2x512x512", 2, 512, 512, false},
@@ -317,10 +319,11 @@ int main(int argc, char** argv) {
 #if VKVIO_WITH_VULKAN
     out["tuning"] = {{"spin_wait_ms", tuning.spin_wait_ms}, {"batch_cameras", tuning.batch_cameras},
                      {"level0_from_upload", tuning.level0_from_upload}, {"prerecord", tuning.prerecord},
-                     {"results_to_host", tuning.results_to_host}};
-    fmt::print("vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} | prerecord {} | results to host {}\n",
+                     {"results_to_host", tuning.results_to_host}, {"gpu_timestamps", tuning.gpu_timestamps}};
+    fmt::print("vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} | prerecord {} | results to host {} | "
+               "timestamps {}\n",
                tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.prerecord,
-               tuning.results_to_host);
+               tuning.results_to_host, tuning.gpu_timestamps);
     fmt::print("rows: 'vk copy' = process(), images memcpy'd into upload memory inside the timed frame; 'vk in-place' =\n"
                "      images already in upload memory (written before the frame, as a decoder would; not timed);\n"
                "      'vk in-place8' = the same with 8-bit pixels (only for 8-bit content; GPU reads half the bytes)\n");

@@ -69,7 +69,7 @@ cat "$OUT/bench_auto.txt" "$OUT/bench_shared.txt" >> "$summary"
 if [[ "${VKVIO_SKIP_AB:-0}" != 1 ]]; then
   ab_frames="${VKVIO_AB_FRAMES:-400}"
   echo "== A/B of the speed switches (euroc_2x752x480, synthetic_2x1440x1080; $ab_frames frames) ==" >> "$summary"
-  for variant in all_on no-spin-wait no-batch no-direct-level0 no-prerecord no-results-to-host all_off; do
+  for variant in all_on no-spin-wait no-batch no-direct-level0 no-prerecord no-results-to-host no-timestamps all_off; do
     case "$variant" in
       all_on) flags=() ;;
       all_off) flags=(--no-spin-wait --no-batch --no-direct-level0 --no-prerecord --no-results-to-host) ;;

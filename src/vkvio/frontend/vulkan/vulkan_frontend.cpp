@@ -410,14 +410,17 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
   Resources& r = *resources_;
   // A reusable recording must serve every frame: point counts come from the indirect buffer.
   const bool indirect = usage == gpu::CommandRecorder::Usage::Reusable;
+  const auto stamp = [&](Stamp which) {
+    if (tuning_.gpu_timestamps) ts.write(rec, which);
+  };
   const int num_cams = r.layout.num_cameras();
   const uint32_t current = parity_ == 0 ? 0 : r.atlas_half_elements;
   const uint32_t cells0 = static_cast<uint32_t>(grids_[0].num_cells());
 
   rec.begin(usage);
   if (part != RecordPart::FromMatching) {
-    ts.reset(rec);
-    ts.write(rec, kStart);
+    if (tuning_.gpu_timestamps) ts.reset(rec);
+    stamp(kStart);
     PyramidPass::RecordOptions pyramid;
     pyramid.base = static_cast<std::size_t>(parity_);
     pyramid.batch_cameras = tuning_.batch_cameras;
@@ -438,10 +441,10 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
       rec.copy(r.upload, r.occupancy, uint64_t{r.total_cells} * 4, r.upload_occupancy, 0);
       rec.transfer_to_compute_barrier();
     }
-    ts.write(rec, kUploaded);
+    stamp(kUploaded);
 
     r.pyramid->record(rec, r.pyramid_bindings, pyramid);  // ends with a barrier
-    ts.write(rec, kPyramids);
+    stamp(kPyramids);
 
     if (has_previous_) {
       if (!indirect) {
@@ -456,11 +459,11 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
       }
       rec.compute_barrier();
     }
-    ts.write(rec, kTracked);
+    stamp(kTracked);
 
     r.detect->record(rec, cam0_slots_to_host(part) ? r.detect_host_set : r.detect_set, detect_job(0));
     rec.compute_barrier();
-    ts.write(rec, kDetected);
+    stamp(kDetected);
   }
 
   if (part == RecordPart::UntilDetection) {
@@ -484,7 +487,7 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
     record_tracking(rec, static_cast<uint32_t>(num_cams), static_cast<uint32_t>(num_cams - 1), r.matching_groups, groups);
     rec.compute_barrier();
   }
-  ts.write(rec, kMatched);
+  stamp(kMatched);
 
   // No GPU pass reads the other cameras' slots: with results_to_host they go straight to readback.
   const gpu::DescriptorSet& others_set = tuning_.results_to_host ? r.detect_host_set : r.detect_set;
@@ -503,10 +506,10 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
       for (int cam = 1; cam < num_cams; ++cam) r.detect->record(rec, others_set, detect_job(cam));
     }
   }
-  ts.write(rec, kDetectedOthers);
+  stamp(kDetectedOthers);
   if (tuning_.results_to_host) {  // everything the host reads is already in readback memory
     rec.to_host_barrier();
-    ts.write(rec, kEnd);
+    stamp(kEnd);
     rec.end();
     return;
   }
@@ -530,7 +533,7 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
   }
   rec.copy_regions(r.results, r.readback, result_copies);
   rec.to_host_barrier();
-  ts.write(rec, kEnd);
+  stamp(kEnd);
   rec.end();
 }
 

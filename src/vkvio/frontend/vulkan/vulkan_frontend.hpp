@@ -74,6 +74,9 @@ struct VulkanTuning {
   /// slots by the passes that make them (no later pass reads them), cam0's slots by the matching
   /// pass that reads them anyway.
   bool results_to_host = true;
+  /// GPU timestamps between the stages (GpuStageTimes); off, the frame has no timestamp writes
+  /// and every GPU stage time reads 0.
+  bool gpu_timestamps = true;
 };
 
 /// Pixel format of images written in place (VulkanFrontend::input_images / input_images8).

@@ -135,11 +135,13 @@ TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
   expect_parity(c, "4 cameras, masks, k=2, speed switches off");
 }
 
-// Pre-recorded frames that copy their results and dispatch per camera (each count indirect).
+// Pre-recorded frames that copy their results and dispatch per camera (each count indirect), and
+// write no timestamps.
 TEST_P(VulkanFrontendTest, PrerecordedPerCameraFramesWithCopiedResultsMatchTheCpuFrontend) {
   VulkanTuning tuning;
   tuning.batch_cameras = false;
   tuning.results_to_host = false;
+  tuning.gpu_timestamps = false;
   Comparison c;
   compare_runs(config_, test::pinhole_rig(2, 640, 480), test::synthetic_frames(2, 640, 480, 4), c, tuning);
   expect_parity(c, "synthetic stereo, pre-recorded per camera, copied results");
