@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "vkvio/backend/simulated_world.hpp"
@@ -137,6 +138,55 @@ TEST(SqrtVioEstimator, ThreeCameraRigWithNonOverlappingCamera) {
   const double ate_m = ate(estimates, truth);
   std::printf("3 cameras: ATE %.4f m over %zu frames\n", ate_m, estimates.size());
   EXPECT_LT(ate_m, 0.01);
+}
+
+TEST(SqrtVioEstimator, WhenCameraZeroSeesNothingTheOtherCamerasStillMakeKeyframes) {
+  // Camera 0 blind (black frames, a covered lens) from 2 s on: Basalt's keyframe rule looks at
+  // camera 0 only and would take no keyframe, so the other cameras' new points would never become
+  // landmarks. The rule then counts all cameras.
+  SimulatedWorldConfig cfg;
+  cfg.duration_s = 8.0;
+  cfg.side_camera = true;
+  SimulatedWorld world = make_simulated_world(cfg);
+  const std::size_t blind_from = 40;
+  for (std::size_t f = blind_from; f < world.frames.size(); ++f) world.frames[f].cams[0].clear();
+  const RunResult r = run(world, BackendConfig{});
+  ASSERT_EQ(r.estimates.size(), world.frames.size());
+  int keyframes_while_blind = 0;
+  for (std::size_t f = blind_from; f < r.estimates.size(); ++f) keyframes_while_blind += r.estimates[f].is_keyframe;
+  std::printf("camera 0 blind from frame %zu: %d keyframes after, ATE %.4f m\n", blind_from, keyframes_while_blind,
+              r.ate_m);
+  EXPECT_GE(keyframes_while_blind, 3);
+  EXPECT_EQ(r.estimates.back().observations_per_camera[0], 0);
+  EXPECT_GT(r.estimates.back().observations_per_camera[1], 0);
+  EXPECT_LT(r.ate_m, 0.01);
+}
+
+TEST(SqrtVioEstimator, InitialAttitudeAveragesTheAccelerometerBeforeTheFirstFrame) {
+  // At rest, level, with accelerometer noise of ±0.05 m/s² along x alternating per sample, and
+  // the sample at the frame +0.05: from that one sample (Basalt) the tilt would be 5.1 mrad; the
+  // average of the 21 samples of the last 0.1 s leaves 0.24 mrad.
+  camera::Calibration calib = loop_world(1.0).calib;
+  calib.imu.calib_accel_bias.setZero();
+  calib.imu.calib_gyro_bias.setZero();
+  SqrtVioEstimator<double> estimator(BackendConfig{}, calib);
+  constexpr int64_t kStepNs = 5'000'000;
+  constexpr int kFrameSample = 40;  // the frame at 0.2 s
+  for (int k = 0; k <= kFrameSample + 2; ++k) {
+    ImuSample s;
+    s.t_ns = k * kStepNs;
+    s.gyro_rad_s.setZero();
+    s.accel_m_s2 = Eigen::Vector3d((k % 2 == 0 ? 0.05 : -0.05), 0.0, 9.81);
+    estimator.add_imu(s);
+  }
+  FrameObservations frame;
+  frame.t_ns = kFrameSample * kStepNs;
+  frame.cams.resize(calib.num_cameras());
+  const std::optional<PoseEstimate> e = estimator.add_frame(frame);
+  ASSERT_TRUE(e.has_value());
+  const Eigen::Vector3d up_in_world = e->T_world_imu.rotation_matrix() * Eigen::Vector3d::UnitZ();
+  const double tilt_rad = std::acos(std::min(1.0, up_in_world.z()));
+  EXPECT_LT(tilt_rad, 0.5e-3);
 }
 
 TEST(SqrtVioEstimator, RunsAreDeterministic) {

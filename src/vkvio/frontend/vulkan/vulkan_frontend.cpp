@@ -51,6 +51,19 @@ std::chrono::nanoseconds spin_limit(const VulkanTuning& tuning) {
   return std::chrono::nanoseconds(static_cast<int64_t>(std::max(0.0, tuning.spin_wait_ms) * 1e6));
 }
 
+// Every camera's level 0 in the upload buffer as an image of `Pixel`s; an 8-bit image starts where
+// the camera's 16-bit one would (the pyramid shader knows that offset).
+template <typename Pixel>
+std::vector<ImageView<Pixel>> upload_views(const gpu::Buffer& upload, const PyramidAtlas& layout,
+                                           const std::vector<Eigen::Vector2i>& sizes) {
+  std::vector<ImageView<Pixel>> views;
+  for (std::size_t cam = 0; cam < sizes.size(); ++cam) {
+    auto* data = reinterpret_cast<Pixel*>(upload.mapped().data() + layout.level0_upload_offset_bytes(static_cast<int>(cam)));
+    views.push_back({data, sizes[cam].x(), sizes[cam].y(), sizes[cam].x()});
+  }
+  return views;
+}
+
 // Timestamp slots of one frame.
 enum Stamp : uint32_t { kStart, kUploaded, kPyramids, kTracked, kDetected, kMatched, kDetectedOthers, kEnd, kStamps };
 
@@ -81,15 +94,15 @@ struct VulkanFrontend::Resources {
   std::unique_ptr<FastDetectPass> detect;
   std::unique_ptr<KltTrackPass> track;
   PyramidPass::Bindings pyramid_bindings;
-  gpu::DescriptorSet detect_set, track_set;
+  gpu::DescriptorSet detect_set, detect_host_set, track_set;  ///< detect_host_set: slots → readback
   std::unique_ptr<gpu::CommandRecorder> recorder;  ///< frames recorded anew (and the split frames)
   std::unique_ptr<gpu::TimestampQueries> timestamps;
-  /// Frames recorded once and reused: [has previous frame · 2 + parity].
+  /// Frames recorded once and reused: [8-bit input · 4 + has previous frame · 2 + parity].
   struct Prerecorded {
     std::unique_ptr<gpu::CommandRecorder> recorder;
     std::unique_ptr<gpu::TimestampQueries> timestamps;
   };
-  std::array<Prerecorded, 4> prerecorded;
+  std::array<Prerecorded, 8> prerecorded;
   gpu::TimestampQueries* frame_timestamps = nullptr;  ///< those of the frame just run
 };
 
@@ -110,6 +123,14 @@ VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration&
 VulkanFrontend::~VulkanFrontend() = default;
 
 const PyramidAtlas& VulkanFrontend::resources_layout() const { return resources_->layout; }
+
+bool VulkanFrontend::cam0_slots_to_host(RecordPart part) const {
+  // Straight into readback memory unless the matching pass reads them from device memory (and,
+  // with results_to_host, copies them into readback memory itself).
+  const bool matched_from_slots =
+      part == RecordPart::Whole && rig_.num_cameras() > 1 && grids_[0].num_cells() > 0;
+  return tuning_.results_to_host && !matched_from_slots;
+}
 
 void VulkanFrontend::set_depth_guess_m(double depth_m) {
   if (std::isfinite(depth_m) && depth_m > 0) depth_guess_m_ = depth_m;
@@ -199,10 +220,12 @@ void VulkanFrontend::allocate(const std::vector<Eigen::Vector2i>& image_sizes) {
   r->track = std::make_unique<KltTrackPass>(context, *find_patch_pattern(config_.patch_pattern), reduction_);
   r->pyramid_bindings = r->pyramid->make_bindings(r->atlas, r->layout, {0, r->atlas_half_elements}, &r->upload, &r->occupancy);
   r->detect_set = r->detect->make_set(r->atlas, r->occupancy, r->masks, r->results);
+  r->detect_host_set = r->detect->make_set(r->atlas, r->occupancy, r->masks, r->readback);
   // Tracks and matches are read by no later pass: written straight into host memory (no copy).
   r->track_set = r->track->make_set(r->atlas, r->upload, r->results, tuning_.results_to_host ? r->readback : r->results,
                                     r->occupancy, r->masks,
-                                    gpu::BufferBinding(r->upload, r->upload_jobs, uint64_t{2 * num_cams} * sizeof(TrackParams)));
+                                    gpu::BufferBinding(r->upload, r->upload_jobs, uint64_t{2 * num_cams} * sizeof(TrackParams)),
+                                    r->readback);
   r->recorder = std::make_unique<gpu::CommandRecorder>(context);
   r->recorder->set_spin_wait(spin_limit(tuning_));
   r->timestamps = std::make_unique<gpu::TimestampQueries>(context, kStamps);
@@ -337,6 +360,7 @@ void VulkanFrontend::write_track_jobs(RecordPart part) {
       p.num_points = cells0 * r.k;
       p.input_mode = 1;
       p.input_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot));  // cam0's slots
+      p.copy_slots = cam == 1 && tuning_.results_to_host ? 1u : 0u;  // the host reads them from there
     } else {  // host-computed guesses in the upload buffer
       p.num_points = static_cast<uint32_t>(match_sources_[static_cast<std::size_t>(cam)].size());
       p.input_mode = 0;
@@ -386,14 +410,17 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
   Resources& r = *resources_;
   // A reusable recording must serve every frame: point counts come from the indirect buffer.
   const bool indirect = usage == gpu::CommandRecorder::Usage::Reusable;
+  const auto stamp = [&](Stamp which) {
+    if (tuning_.gpu_timestamps) ts.write(rec, which);
+  };
   const int num_cams = r.layout.num_cameras();
   const uint32_t current = parity_ == 0 ? 0 : r.atlas_half_elements;
   const uint32_t cells0 = static_cast<uint32_t>(grids_[0].num_cells());
 
   rec.begin(usage);
   if (part != RecordPart::FromMatching) {
-    ts.reset(rec);
-    ts.write(rec, kStart);
+    if (tuning_.gpu_timestamps) ts.reset(rec);
+    stamp(kStart);
     PyramidPass::RecordOptions pyramid;
     pyramid.base = static_cast<std::size_t>(parity_);
     pyramid.batch_cameras = tuning_.batch_cameras;
@@ -401,6 +428,7 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
       // No copy and no barrier: level 1 reads level 0 from the upload buffer, writes it into the
       // atlas and copies the occupancy seeds.
       pyramid.level0_from_upload = true;
+      pyramid.level0_8bit = frame_format_ == InputFormat::Gray8;
       pyramid.seed_words = r.total_cells;
       pyramid.seed_first_word = static_cast<uint32_t>(r.upload_occupancy / 4);
     } else {
@@ -413,10 +441,10 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
       rec.copy(r.upload, r.occupancy, uint64_t{r.total_cells} * 4, r.upload_occupancy, 0);
       rec.transfer_to_compute_barrier();
     }
-    ts.write(rec, kUploaded);
+    stamp(kUploaded);
 
     r.pyramid->record(rec, r.pyramid_bindings, pyramid);  // ends with a barrier
-    ts.write(rec, kPyramids);
+    stamp(kPyramids);
 
     if (has_previous_) {
       if (!indirect) {
@@ -431,18 +459,20 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
       }
       rec.compute_barrier();
     }
-    ts.write(rec, kTracked);
+    stamp(kTracked);
 
-    r.detect->record(rec, r.detect_set, detect_job(0));
+    r.detect->record(rec, cam0_slots_to_host(part) ? r.detect_host_set : r.detect_set, detect_job(0));
     rec.compute_barrier();
-    ts.write(rec, kDetected);
+    stamp(kDetected);
   }
 
   if (part == RecordPart::UntilDetection) {
     // The host needs cam0's detections to compute reprojection guesses: read them back, stop here.
-    rec.compute_to_transfer_barrier();
-    rec.copy(r.results, r.readback, uint64_t{cells0} * r.k * sizeof(DetectionSlot), r.results_detections,
-             r.results_detections);
+    if (!cam0_slots_to_host(part)) {
+      rec.compute_to_transfer_barrier();
+      rec.copy(r.results, r.readback, uint64_t{cells0} * r.k * sizeof(DetectionSlot), r.results_detections,
+               r.results_detections);
+    }
     rec.to_host_barrier();
     rec.end();
     return;
@@ -457,8 +487,10 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
     record_tracking(rec, static_cast<uint32_t>(num_cams), static_cast<uint32_t>(num_cams - 1), r.matching_groups, groups);
     rec.compute_barrier();
   }
-  ts.write(rec, kMatched);
+  stamp(kMatched);
 
+  // No GPU pass reads the other cameras' slots: with results_to_host they go straight to readback.
+  const gpu::DescriptorSet& others_set = tuning_.results_to_host ? r.detect_host_set : r.detect_set;
   if (config_.detection_nonoverlap && num_cams > 1) {
     if (tuning_.batch_cameras && r.batch_nonoverlap) {
       DetectParams p = detect_job(1);
@@ -469,35 +501,39 @@ void VulkanFrontend::record_frame(RecordPart part, gpu::CommandRecorder& rec, gp
         p.camera_mask_step = r.mask_stride;
         p.num_masks = r.mask_stride;  // padded lists: the empty rects contain nothing
       }
-      r.detect->record(rec, r.detect_set, p, static_cast<uint32_t>(num_cams - 1));
+      r.detect->record(rec, others_set, p, static_cast<uint32_t>(num_cams - 1));
     } else {
-      for (int cam = 1; cam < num_cams; ++cam) r.detect->record(rec, r.detect_set, detect_job(cam));
+      for (int cam = 1; cam < num_cams; ++cam) r.detect->record(rec, others_set, detect_job(cam));
     }
   }
+  stamp(kDetectedOthers);
+  if (tuning_.results_to_host) {  // everything the host reads is already in readback memory
+    rec.to_host_barrier();
+    stamp(kEnd);
+    rec.end();
+    return;
+  }
   rec.compute_to_transfer_barrier();
-  ts.write(rec, kDetectedOthers);
 
-  // Only what the host reads comes back: every detection slot, and unless the tracking pass wrote
-  // them into host memory itself, this frame's tracks (all a reusable recording may see) and the matches.
+  // Only what the host reads comes back: every detection slot, this frame's tracks (all a reusable
+  // recording may see) and the matches.
   std::vector<VkBufferCopy> result_copies;
   if (r.total_cells > 0) {
     result_copies.push_back(
         {r.results_detections, r.results_detections, uint64_t{r.total_cells} * r.k * sizeof(DetectionSlot)});
   }
-  if (!tuning_.results_to_host) {
-    for (int cam = 0; cam < num_cams; ++cam) {
-      const uint64_t offset = r.results_tracks + uint64_t{static_cast<uint32_t>(cam)} * r.points_capacity * sizeof(TrackOutput);
-      const uint64_t bytes = uint64_t{indirect ? r.points_capacity : r.num_inputs[static_cast<std::size_t>(cam)]} * sizeof(TrackOutput);
-      if (has_previous_ && bytes > 0) result_copies.push_back({offset, offset, bytes});
-    }
-    if (num_cams > 1 && cells0 > 0) {
-      const uint64_t offset = r.results_matches + uint64_t{cells0} * r.k * sizeof(TrackOutput);
-      result_copies.push_back({offset, offset, uint64_t(num_cams - 1) * cells0 * r.k * sizeof(TrackOutput)});
-    }
+  for (int cam = 0; cam < num_cams; ++cam) {
+    const uint64_t offset = r.results_tracks + uint64_t{static_cast<uint32_t>(cam)} * r.points_capacity * sizeof(TrackOutput);
+    const uint64_t bytes = uint64_t{indirect ? r.points_capacity : r.num_inputs[static_cast<std::size_t>(cam)]} * sizeof(TrackOutput);
+    if (has_previous_ && bytes > 0) result_copies.push_back({offset, offset, bytes});
+  }
+  if (num_cams > 1 && cells0 > 0) {
+    const uint64_t offset = r.results_matches + uint64_t{cells0} * r.k * sizeof(TrackOutput);
+    result_copies.push_back({offset, offset, uint64_t(num_cams - 1) * cells0 * r.k * sizeof(TrackOutput)});
   }
   rec.copy_regions(r.results, r.readback, result_copies);
   rec.to_host_barrier();
-  ts.write(rec, kEnd);
+  stamp(kEnd);
   rec.end();
 }
 
@@ -622,34 +658,37 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
                        image_sizes_[cam].x(), image_sizes_[cam].y());
     }
   }
+  frame_format_ = InputFormat::Gray16;
   run_frame(&frames, predicted_px);
   out.cams = keypoints_;
   times_.total_ms = ms_since(frame_start);
   return out;
 }
 
+void VulkanFrontend::allocate_for_in_place() {
+  if (resources_) return;
+  const bool sized = calibrated_sizes_.size() == rig_.num_cameras() &&
+                     std::all_of(calibrated_sizes_.begin(), calibrated_sizes_.end(),
+                                 [](const Eigen::Vector2i& size) { return size.x() > 0 && size.y() > 0; });
+  if (!sized) {
+    throw make_error("vulkan frontend: input_images() needs the calibration's resolution of every camera "
+                     "(or one frame processed first)");
+  }
+  allocate(calibrated_sizes_);
+}
+
 std::vector<ImageView<uint16_t>> VulkanFrontend::input_images() {
-  if (!resources_) {
-    const bool sized = calibrated_sizes_.size() == rig_.num_cameras() &&
-                       std::all_of(calibrated_sizes_.begin(), calibrated_sizes_.end(),
-                                   [](const Eigen::Vector2i& size) { return size.x() > 0 && size.y() > 0; });
-    if (!sized) {
-      throw make_error("vulkan frontend: input_images() needs the calibration's resolution of every camera "
-                       "(or one frame processed first)");
-    }
-    allocate(calibrated_sizes_);
-  }
-  std::vector<ImageView<uint16_t>> views;
-  for (std::size_t cam = 0; cam < image_sizes_.size(); ++cam) {
-    auto* data = reinterpret_cast<uint16_t*>(resources_->upload.mapped().data() +
-                                             resources_->layout.level0_upload_offset_bytes(static_cast<int>(cam)));
-    views.push_back({data, image_sizes_[cam].x(), image_sizes_[cam].y(), image_sizes_[cam].x()});
-  }
-  return views;
+  allocate_for_in_place();
+  return upload_views<uint16_t>(resources_->upload, resources_->layout, image_sizes_);
+}
+
+std::vector<ImageView<uint8_t>> VulkanFrontend::input_images8() {
+  allocate_for_in_place();
+  return upload_views<uint8_t>(resources_->upload, resources_->layout, image_sizes_);
 }
 
 FrameObservations VulkanFrontend::process_in_place(int64_t t_ns, std::size_t frame_index,
-                                                   const KeypointsPerCamera* predicted_px) {
+                                                   const KeypointsPerCamera* predicted_px, InputFormat format) {
   const auto frame_start = Clock::now();
   VKVIO_ENSURE(resources_ != nullptr, "process_in_place() before input_images(): nowhere to read frame {} from",
                frame_index);
@@ -658,6 +697,20 @@ FrameObservations VulkanFrontend::process_in_place(int64_t t_ns, std::size_t fra
   out.frame_index = frame_index;
   times_ = {};
   gpu_times_ = {};
+  frame_format_ = format;
+  if (format == InputFormat::Gray8 && !level0_from_upload()) {
+    // The copy path moves 16-bit pixels: widen each camera's image in place, from its end (the
+    // 8-bit image occupies the first half of the 16-bit one's room).
+    for (std::size_t cam = 0; cam < image_sizes_.size(); ++cam) {
+      std::byte* base = resources_->upload.mapped().data() + resources_->layout.level0_upload_offset_bytes(static_cast<int>(cam));
+      const auto* narrow = reinterpret_cast<const uint8_t*>(base);
+      auto* wide = reinterpret_cast<uint16_t*>(base);
+      for (std::size_t i = static_cast<std::size_t>(image_sizes_[cam].x()) * static_cast<std::size_t>(image_sizes_[cam].y()); i-- > 0;) {
+        wide[i] = static_cast<uint16_t>(narrow[i] << 8);
+      }
+    }
+    frame_format_ = InputFormat::Gray16;
+  }
   run_frame(nullptr, predicted_px);
   out.cams = keypoints_;
   times_.total_ms = ms_since(frame_start);
@@ -675,7 +728,8 @@ void VulkanFrontend::run_frame(const FrameSet* frames, const KeypointsPerCamera*
     gpu::CommandRecorder* recorder = r.recorder.get();
     r.frame_timestamps = r.timestamps.get();
     if (tuning_.prerecord) {  // recorded on first use, then reused (the frame's data is all in buffers)
-      Resources::Prerecorded& slot = r.prerecorded[static_cast<std::size_t>((has_previous_ ? 2 : 0) + parity_)];
+      Resources::Prerecorded& slot = r.prerecorded[static_cast<std::size_t>(
+          (frame_format_ == InputFormat::Gray8 ? 4 : 0) + (has_previous_ ? 2 : 0) + parity_)];
       if (!slot.recorder) {
         slot.recorder = std::make_unique<gpu::CommandRecorder>(*context_);
         slot.recorder->set_spin_wait(spin_limit(tuning_));

@@ -5,8 +5,8 @@
 // submits ONE command buffer, recorded once per frame kind and reused (pyramids, level 1 reading
 // level 0 straight from the upload buffer → temporal tracking of every camera → cam0 detection →
 // matching of the new cam0 points into every other camera → non-overlap detection in the other
-// cameras → copy of the detection slots into host-cached readback memory; tracks and matches are
-// written there directly), one dispatch per stage for all cameras, separated by pipeline barriers,
+// cameras; every result is written straight into host-cached readback memory, with no copy at the
+// end), one dispatch per stage for all cameras, separated by pipeline barriers,
 // and polls one fence. Ids are then given on the host in the CPU frontend's order, and the
 // epipolar check runs on the host (a few hundred 3-vector dot products: a GPU pass would cost more
 // in barriers than it saves). Exception: with reprojection matching guesses (REPROJ_FIXED_DEPTH /
@@ -69,9 +69,20 @@ struct VulkanTuning {
   /// it: the tracking dispatches read their workgroup counts from a host-written indirect buffer.
   /// (Frames with reprojection matching guesses are split in two submits and recorded anew.)
   bool prerecord = true;
-  /// The tracking pass writes tracks and matches straight into the host-cached readback memory
-  /// (no later pass reads them), so the final copy only carries the detection slots.
+  /// Results are written straight into the host-cached readback memory, with no copy command (and
+  /// no barrier for one) at the end of the frame: tracks, matches and the other cameras' detection
+  /// slots by the passes that make them (no later pass reads them), cam0's slots by the matching
+  /// pass that reads them anyway.
   bool results_to_host = true;
+  /// GPU timestamps between the stages (GpuStageTimes); off, the frame has no timestamp writes
+  /// and every GPU stage time reads 0.
+  bool gpu_timestamps = true;
+};
+
+/// Pixel format of images written in place (VulkanFrontend::input_images / input_images8).
+enum class InputFormat {
+  Gray16,  ///< Basalt's 16-bit pixels
+  Gray8,   ///< 8-bit pixels, taken as v << 8 (what Basalt makes of 8-bit images): half the bytes to move
 };
 
 class VulkanFrontend final : public Frontend {
@@ -92,9 +103,14 @@ class VulkanFrontend final : public Frontend {
   /// allocates the GPU resources from the calibration's resolutions (or those of a frame processed
   /// before). The views stay valid for the frontend's life; the memory is read during the call.
   [[nodiscard]] std::vector<ImageView<uint16_t>> input_images();
-  /// process() for images already written into input_images() (every camera's: no "missing image").
+  /// The same memory for 8-bit images (one byte per pixel, stride = width), for cameras and decoders
+  /// that deliver 8 bits: the GPU then reads half the bytes. Call process_in_place(..., Gray8).
+  [[nodiscard]] std::vector<ImageView<uint8_t>> input_images8();
+  /// process() for images already written into input_images() (Gray16) or input_images8() (Gray8),
+  /// every camera's (no "missing image").
   FrameObservations process_in_place(int64_t t_ns, std::size_t frame_index,
-                                     const KeypointsPerCamera* predicted_px = nullptr);
+                                     const KeypointsPerCamera* predicted_px = nullptr,
+                                     InputFormat format = InputFormat::Gray16);
   [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
   [[nodiscard]] std::string name() const override { return "vulkan"; }
 
@@ -110,6 +126,8 @@ class VulkanFrontend final : public Frontend {
  private:
   struct Resources;
   void allocate(const std::vector<Eigen::Vector2i>& image_sizes);
+  /// Allocates for in-place input from the calibration's resolutions, unless already allocated.
+  void allocate_for_in_place();
   /// Everything of a frame after its checks; `frames` = nullptr: the images are already in place.
   void run_frame(const FrameSet* frames, const KeypointsPerCamera* predicted_px);
   void write_inputs(const FrameSet* frames, const KeypointsPerCamera* predicted_px);
@@ -129,6 +147,8 @@ class VulkanFrontend final : public Frontend {
     return tuning_.level0_from_upload && PyramidPass::can_read_level0_from_upload(resources_layout());
   }
   [[nodiscard]] const PyramidAtlas& resources_layout() const;
+  /// Whether cam0's detection writes its slots straight into readback memory (results_to_host).
+  [[nodiscard]] bool cam0_slots_to_host(RecordPart part) const;
   [[nodiscard]] bool matching_from_slots() const { return config_.matching_guess == MatchingGuess::SamePixel; }
   void read_results();
   [[nodiscard]] bool masked(std::size_t cam, const Eigen::Vector2f& px) const;
@@ -149,6 +169,7 @@ class VulkanFrontend final : public Frontend {
   NonOverlapCells nonoverlap_;
   bool has_previous_ = false;
   int parity_ = 0;  ///< which half of the atlas holds the current frame's pyramids
+  InputFormat frame_format_ = InputFormat::Gray16;  ///< of the upload buffer's images this frame
   /// Per camera, for each uploaded track input, the index of its keypoint in keypoints_[cam].
   std::vector<std::vector<uint32_t>> track_sources_;
   /// Per camera ≥ 1, for each uploaded match input (reprojection guesses), its cam0 detection slot.
