@@ -28,13 +28,7 @@ TEST(Buffer, UploadDeviceReadbackRoundTripKeepsEveryByte) {
   CommandRecorder recorder(*context);
   recorder.begin();
   recorder.copy(upload, device, kWords * 4);
-  recorder.transfer_to_compute_barrier();
-  recorder.compute_to_transfer_barrier();
-  recorder.copy(device, readback, kWords * 4);
-  recorder.to_host_barrier();
-  recorder.end();
-  recorder.submit_and_wait();
-  readback.invalidate();
+  test::finish_with_readback(recorder, device, readback, kWords * 4);
   auto result = readback.mapped_as<uint32_t>();
   for (std::size_t i = 0; i < kWords; ++i) ASSERT_EQ(result[i], source[i]) << "word " << i;
   EXPECT_EQ(context->validation_message_count(), 0);

@@ -18,13 +18,7 @@ void fill_and_check(const Context& context, CommandRecorder& recorder, uint32_t 
   Buffer readback(context, kWords * 4, MemoryDomain::Readback, "readback");
   recorder.begin();
   recorder.fill(device, value);
-  recorder.transfer_to_compute_barrier();
-  recorder.compute_to_transfer_barrier();
-  recorder.copy(device, readback, kWords * 4);
-  recorder.to_host_barrier();
-  recorder.end();
-  recorder.submit_and_wait();
-  readback.invalidate();
+  test::finish_with_readback(recorder, device, readback, kWords * 4);
   for (uint32_t word : readback.mapped_as<uint32_t>()) ASSERT_EQ(word, value);
 }
 

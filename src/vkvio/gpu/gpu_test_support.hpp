@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 
+#include "vkvio/gpu/buffer.hpp"
+#include "vkvio/gpu/command_recorder.hpp"
 #include "vkvio/gpu/context.hpp"
 #include "vkvio/gpu/instance.hpp"
 
@@ -39,6 +41,17 @@ inline std::string why_no_vulkan_device() {
   return "";
 }
 
+/// Ends a recording whose last transfer wrote `device`: makes it visible to compute, copies
+/// `bytes` of it into `readback`, submits, waits and invalidates `readback` for the host to read.
+inline void finish_with_readback(CommandRecorder& recorder, const Buffer& device, Buffer& readback, uint64_t bytes) {
+  recorder.transfer_to_compute_barrier();
+  recorder.compute_to_transfer_barrier();
+  recorder.copy(device, readback, bytes);
+  recorder.to_host_barrier();
+  recorder.end();
+  recorder.submit_and_wait();
+  readback.invalidate();
+}
 
 }  // namespace vkvio::gpu::test
 
