@@ -70,15 +70,7 @@ void run_diagnostics(const gpu::SpirvBlob& shader, const char* layout) {
   // Specialization as FastDetectPass sets it for 50 px cells, k = 1, 64 invocations, atomic-max path.
   const gpu::ComputePipeline pipeline(*context, {shader, 5, sizeof(DetectParams), {64, 50, 1, 0, 512}});
   const gpu::DescriptorSet set(*context, pipeline, {atlas, occupancy, masks, detections, dump});
-  DetectParams params{};
-  params.width = static_cast<uint32_t>(image.width());
-  params.height = static_cast<uint32_t>(image.height());
-  params.x_start = static_cast<uint32_t>(grid.x_start);
-  params.y_start = static_cast<uint32_t>(grid.y_start);
-  params.rows = static_cast<uint32_t>(grid.rows);
-  params.num_cells = num_cells;
-  params.min_threshold = static_cast<uint32_t>(min_threshold);
-  params.border_px = static_cast<uint32_t>(config.detection_border_px);
+  const DetectParams params = grid_detect_params(grid, image.width(), image.height(), config);
   gpu::CommandRecorder recorder(*context);
   recorder.begin();
   recorder.dispatch(pipeline, set, params, num_cells);

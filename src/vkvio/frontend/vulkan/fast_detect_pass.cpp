@@ -42,6 +42,21 @@ gpu::ComputePipeline make_pipeline(const gpu::Context& context, int cell_px, int
 
 }  // namespace
 
+DetectParams grid_detect_params(const CellGrid& grid, int width, int height, const FrontendConfig& config) {
+  DetectParams p{};
+  p.width = static_cast<uint32_t>(width);
+  p.height = static_cast<uint32_t>(height);
+  p.x_start = static_cast<uint32_t>(grid.x_start);
+  p.y_start = static_cast<uint32_t>(grid.y_start);
+  p.rows = static_cast<uint32_t>(grid.rows);
+  p.num_cells = static_cast<uint32_t>(grid.num_cells());
+  p.min_threshold = static_cast<uint32_t>(
+      fast_threshold_sequence(config.detection_max_threshold, config.detection_min_threshold).back());
+  p.border_px = static_cast<uint32_t>(config.detection_border_px);
+  p.safe_radius_px = config.image_safe_radius_px;
+  return p;
+}
+
 FastDetectPass::FastDetectPass(const gpu::Context& context, int cell_px, int points_per_cell, uint32_t workgroup_size,
                                bool force_bitonic)
     : context_(&context),

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "vkvio/frontend/cell_grid.hpp"
+#include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/frontend/vulkan/shaders/include/pass_params.h"
 #include "vkvio/gpu/buffer.hpp"
 #include "vkvio/gpu/command_recorder.hpp"
@@ -17,6 +18,10 @@ using DetectionGrid = CellGrid;
 inline DetectionGrid make_detection_grid(int width, int height, int cell_px) {
   return make_cell_grid(width, height, cell_px);
 }
+
+/// The detector's parameters that follow from one camera's image size, its grid and the config
+/// (thresholds, border, safe radius); buffer offsets and masks are the caller's.
+DetectParams grid_detect_params(const CellGrid& grid, int width, int height, const FrontendConfig& config);
 
 /// One detection slot as the shader writes it: position packed x | y << 16, score 0 = empty.
 struct DetectionSlot {

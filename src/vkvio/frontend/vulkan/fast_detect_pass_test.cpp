@@ -40,20 +40,8 @@ std::vector<NewKeypoint> gpu_detect(const gpu::Context& context, const Image16& 
                          gpu::MemoryDomain::Readback, "detections");
   FastDetectPass pass(context, config.detection_grid_size_px, k, 64, force_bitonic);
   const gpu::DescriptorSet set = pass.make_set(atlas, occupancy, mask_buffer, detections);
-  const std::vector<int> thresholds =
-      fast_threshold_sequence(config.detection_max_threshold, config.detection_min_threshold);
-  DetectParams params{};
-  params.image_offset = 0;
-  params.width = static_cast<uint32_t>(image.width());
-  params.height = static_cast<uint32_t>(image.height());
-  params.x_start = static_cast<uint32_t>(grid.x_start);
-  params.y_start = static_cast<uint32_t>(grid.y_start);
-  params.rows = static_cast<uint32_t>(grid.rows);
-  params.num_cells = num_cells;
-  params.min_threshold = static_cast<uint32_t>(thresholds.back());
-  params.border_px = static_cast<uint32_t>(config.detection_border_px);
+  DetectParams params = grid_detect_params(grid, image.width(), image.height(), config);
   params.num_masks = static_cast<uint32_t>(masks.size());
-  params.safe_radius_px = config.image_safe_radius_px;
   gpu::CommandRecorder recorder(context);
   recorder.begin();
   pass.record(recorder, set, params);

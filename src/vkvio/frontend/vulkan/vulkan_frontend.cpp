@@ -376,22 +376,12 @@ DetectParams VulkanFrontend::detect_job(int cam) const {
   const Resources& r = *resources_;
   const uint32_t current = parity_ == 0 ? 0 : r.atlas_half_elements;
   const CellGrid& grid = grids_[static_cast<std::size_t>(cam)];
-  DetectParams p{};
+  DetectParams p = grid_detect_params(grid, r.layout.width(cam), r.layout.height(cam), config_);
   p.image_offset = current + r.layout.level_offset(cam, 0);
-  p.width = static_cast<uint32_t>(r.layout.width(cam));
-  p.height = static_cast<uint32_t>(r.layout.height(cam));
-  p.x_start = static_cast<uint32_t>(grid.x_start);
-  p.y_start = static_cast<uint32_t>(grid.y_start);
-  p.rows = static_cast<uint32_t>(grid.rows);
-  p.num_cells = static_cast<uint32_t>(grid.num_cells());
-  p.min_threshold = static_cast<uint32_t>(
-      fast_threshold_sequence(config_.detection_max_threshold, config_.detection_min_threshold).back());
-  p.border_px = static_cast<uint32_t>(config_.detection_border_px);
   p.num_masks = r.num_masks[static_cast<std::size_t>(cam)];
   p.mask_offset = r.mask_offset[static_cast<std::size_t>(cam)];
   p.occupancy_offset = r.cell_offset[static_cast<std::size_t>(cam)];
   p.output_offset = static_cast<uint32_t>(r.results_detections / sizeof(DetectionSlot)) + r.cell_offset[static_cast<std::size_t>(cam)] * r.k;
-  p.safe_radius_px = config_.image_safe_radius_px;
   return p;
 }
 
