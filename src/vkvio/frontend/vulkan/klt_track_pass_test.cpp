@@ -39,7 +39,7 @@ void compare_tracks(const gpu::Context& context, TrackReduction reduction, const
   const Image16* images[2] = {&ref, &target};
   PyramidPass pyramid(context, context.info().subgroup_size, 8);
   const PyramidPass::Bindings pyramid_bindings = pyramid.make_bindings(atlas, layout);
-  KltTrackPass pass(context, *find_patch_pattern(config.patch_pattern), reduction);
+  KltTrackPass pass(context, *find_patch_pattern(config.patch_pattern), reduction, num_levels);
   gpu::Buffer jobs(context, sizeof(TrackParams), gpu::MemoryDomain::Upload, "jobs");
   const gpu::DescriptorSet set = pass.make_set(atlas, inputs, detections, outputs, occupancy, masks, jobs, outputs);
 
