@@ -260,6 +260,9 @@ nlohmann::json timings_json(const Timings& t) {
 int main(int argc, char** argv) {
   CLI::App app{"CPU vs Vulkan frontend benchmark"};
   int frames = 400, warmup = 50, cpu_frames = 120, cpu_threads = 0;
+  // Work-shape overrides (both frontends): to see how each stage's time scales with its work.
+  frontend::FrontendConfig defaults;
+  int pyramid_levels = defaults.pyramid_levels, max_iterations = defaults.max_iterations;
   std::string device, variant = "auto", json_path = "frontend_vulkan_bench.json";
   // $VKVIO_SHARED_DIR, else ./shared or ../shared from the working directory.
   std::string shared_dir = "../shared";
@@ -285,6 +288,8 @@ int main(int argc, char** argv) {
   app.add_option("--shared-dir", shared_dir, "folder holding data/ (EuRoC frames, textures)");
   app.add_option("--only", only, "run only these cases (names as printed)");
   app.add_flag("--skip-cpu", skip_cpu, "do not run the CPU frontend");
+  app.add_option("--levels", pyramid_levels, "reduced pyramid levels (optical_flow_levels)")->check(CLI::Range(0, 6));
+  app.add_option("--max-iterations", max_iterations, "Gauss-Newton iterations per level")->check(CLI::Range(1, 20));
 #if VKVIO_WITH_VULKAN
   // Each speed switch of the Vulkan frontend can be turned off, to measure what it contributes.
   app.add_option("--spin-wait-ms", tuning.spin_wait_ms, "poll the frame's fence this long before blocking");
@@ -316,6 +321,8 @@ int main(int argc, char** argv) {
     out["frames"] = frames;
     out["warmup"] = warmup;
     out["cpu_threads"] = cpu_threads;
+    out["pyramid_levels"] = pyramid_levels;
+    out["max_iterations"] = max_iterations;
 #if VKVIO_WITH_VULKAN
     out["tuning"] = {{"spin_wait_ms", tuning.spin_wait_ms}, {"batch_cameras", tuning.batch_cameras},
                      {"level0_from_upload", tuning.level0_from_upload}, {"prerecord", tuning.prerecord},
@@ -336,6 +343,8 @@ int main(int argc, char** argv) {
       const camera::Calibration calib = c.real_euroc ? vkvio::test::euroc_ds_calibration() : vkvio::test::pinhole_rig(c.cameras, c.width, c.height);
       frontend::FrontendConfig config;
       config.num_threads = cpu_threads;
+      config.pyramid_levels = pyramid_levels;
+      config.max_iterations = max_iterations;
       nlohmann::json jc = {{"cameras", c.cameras}, {"width", c.width}, {"height", c.height}, {"real", c.real_euroc}};
       double cpu_mean = 0;
       if (!skip_cpu) {
