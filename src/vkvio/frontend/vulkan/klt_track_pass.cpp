@@ -58,8 +58,8 @@ KltTrackPass::KltTrackPass(const gpu::Context& context, const PatchPattern& patt
   const auto points = static_cast<uint32_t>(pattern.num_points);
   const auto levels = static_cast<uint32_t>(num_levels);
   if (reduction == TrackReduction::SharedMemory) {
-    // The shader's partial_sums: (2 per level + 1) vec4 per invocation.
-    const uint32_t bytes = (2 * levels + 1) * lanes_ * 16;
+    // The shader's partial_sums: 1.5 vec4 per level and invocation.
+    const uint32_t bytes = (levels + (levels + 1) / 2) * lanes_ * 16;
     if (bytes > context.info().shared_memory_bytes) {
       throw Error(fmt::format("--vulkan-variant shared: tracking {} pyramid levels needs {} B of shared memory, GPU '{}' "
                               "has {} B",

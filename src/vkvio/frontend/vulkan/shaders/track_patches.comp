@@ -57,12 +57,13 @@ const float kBorder = 2.0;
 const float kSmallAngle = 3.4526698e-4;  // sqrt(FLT_EPSILON), as core/se2.hpp
 
 // One reduction round: the first `slots` entries of round_sums, this invocation's partial sums on
-// entry, are the workgroup totals on return (the same in every invocation). The widest round has
-// two vec4 per level (the templates); a Gauss–Newton round has three. round_sums has a literal
-// size (PyramidAtlas::kMaxLevels = 8) as glslang range-checks constant indices against a size
-// computed from specialisation constants as if it were 1; entries beyond kSumSlots stay unused.
-const uint kSumSlots = 2u * kLevels + 1u;
-vec4 round_sums[2 * 8 + 1];
+// entry, are the workgroup totals on return (the same in every invocation). Values are packed
+// densely (every reduced scalar costs shuffles or shared-memory reads): the widest round, the
+// Hessians, has 1.5 vec4 per level; a Gauss–Newton round has two. round_sums has a literal size
+// (PyramidAtlas::kMaxLevels = 8) as glslang range-checks constant indices against a size computed
+// from specialisation constants as if it were 1; entries beyond kSumSlots stay unused.
+const uint kSumSlots = kLevels + (kLevels + 1u) / 2u;
+vec4 round_sums[8 + 4];
 #if !KLT_USE_SUBGROUPS
 shared vec4 partial_sums[kSumSlots * kLanes];
 #endif
@@ -252,38 +253,46 @@ bool build_templates(uint base, int w0, int h0, int top, vec2 ref_px, out float 
       sums += vec4(vg.x, 1.0, jac[level][m].x, jac[level][m].y);
       sum_j_theta += jac[level][m].z;
     }
-    round_sums[2 * level] = sums;
-    round_sums[2 * level + 1] = vec4(sum_j_theta, 0.0, 0.0, 0.0);
+    round_sums[level] = sums;
+    if (level % 4 == 0) round_sums[int(kLevels) + level / 4] = vec4(0.0);
+    round_sums[int(kLevels) + level / 4][level % 4] = sum_j_theta;
   }
-  reduce_round(2u * kLevels);
+  reduce_round(kLevels + (kLevels + 3u) / 4u);
   float mean[kLevels];
+  vec4 hessian_sums[8 + 4];  // laid out as round_sums in the next round (this one's totals are still read)
+  for (uint k = 0; k < kSumSlots; ++k) hessian_sums[k] = vec4(0.0);
   [[unroll]] for (int level = 0; level < int(kLevels); ++level) {
     mean[level] = 1.0;
     if (level > top) continue;
-    const vec4 sums = round_sums[2 * level];
+    const vec4 sums = round_sums[level];
     const float sum = sums.x, num_valid = sums.y;
-    const vec3 sum_j_raw = vec3(sums.z, sums.w, round_sums[2 * level + 1].x);
+    const vec3 sum_j_raw = vec3(sums.z, sums.w, round_sums[int(kLevels) + level / 4][level % 4]);
     if (num_valid == 0.0) return false;
     mean[level] = sum / num_valid;
     if (!(mean[level] > kEpsilon)) return false;
     const float norm = num_valid / sum;
-    vec4 h0 = vec4(0.0), h1 = vec4(0.0);  // H00 H01 H02 H11, H12 H22
+    vec4 h0 = vec4(0.0);  // H00 H01 H02 H11
+    vec2 h1 = vec2(0.0);  // H12 H22
     for (uint m = 0; m < kPointsPerLane; ++m) {
       if (value[level][m] < 0.0) continue;
       const vec3 g = norm * (jac[level][m] - (value[level][m] / sum) * sum_j_raw);
       jac[level][m] = g;
       h0 += vec4(g.x * g.x, g.x * g.y, g.x * g.z, g.y * g.y);
-      h1 += vec4(g.y * g.z, g.z * g.z, 0.0, 0.0);
+      h1 += vec2(g.y * g.z, g.z * g.z);
     }
-    round_sums[2 * level] = h0;
-    round_sums[2 * level + 1] = h1;
+    hessian_sums[level] = h0;
+    hessian_sums[int(kLevels) + level / 2][2 * (level % 2)] = h1.x;
+    hessian_sums[int(kLevels) + level / 2][2 * (level % 2) + 1] = h1.y;
   }
-  reduce_round(2u * kLevels);
+  for (uint k = 0; k < kSumSlots; ++k) round_sums[k] = hessian_sums[k];
+  reduce_round(kSumSlots);
   not_finite = 0.0;
   [[unroll]] for (int level = 0; level < int(kLevels); ++level) {
     if (level > top) continue;
-    const vec4 h0 = round_sums[2 * level], h1 = round_sums[2 * level + 1];
-    const mat3 hessian = mat3(h0.x, h0.y, h0.z, h0.y, h0.w, h1.x, h0.z, h1.x, h1.y);
+    const vec4 h0 = round_sums[level];
+    const float h12 = round_sums[int(kLevels) + level / 2][2 * (level % 2)];
+    const float h22 = round_sums[int(kLevels) + level / 2][2 * (level % 2) + 1];
+    const mat3 hessian = mat3(h0.x, h0.y, h0.z, h0.y, h0.w, h12, h0.z, h12, h22);
     const mat3 hessian_inv = ldlt_inverse(hessian);
     for (uint m = 0; m < kPointsPerLane; ++m) {
       const float v = value[level][m];
@@ -316,6 +325,10 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
     reduce_round(1u);
     if (round_sums[0].x != 0.0) return false;
   }
+  // The Gauss–Newton round's counts travel in one float, n' + 64·(residuals + 64·non-finite
+  // invocations): integers below 2^24 (n' and the residuals ≤ 52, subgroups ≤ 128 invocations), so
+  // the sum is exact in any order.
+  const float count_base = not_finite != 0.0 ? 4096.0 : 0.0;
   float rot_c = 1.0, rot_s = 0.0;
   vec2 t = guess_px;
   for (int level = top; level >= 0; --level) {
@@ -331,9 +344,8 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
 
     // Gauss–Newton (spec A.7 c): exactly max_iterations steps, one reduction round each.
     for (uint iteration = 0; iteration < params.max_iterations; ++iteration) {
-      vec4 sum_kw = vec4(0.0);   // Σ K·w over the residuals, Σw over the target samples
-      vec4 sum_kd = vec4(0.0);   // Σ K·d over the residuals, n' = number of target samples
-      vec4 counts = vec4(0.0);   // number of residuals, non-finite template values
+      vec4 sum_kw = vec4(0.0);                     // Σ K·w over the residuals, Σw over the target samples
+      vec4 sum_kd = vec4(0.0, 0.0, 0.0, count_base);  // Σ K·d over the residuals, the counts
       for (uint m = 0; m < kPointsPerLane; ++m) {
         const uint i = lane + m * kLanes;
         if (i >= kPatternPoints) continue;
@@ -343,26 +355,28 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
         if (!in_bounds(tgt, qx, qy)) continue;
         const float w = interpolate(tgt, qx, qy);
         sum_kw.w += w;
-        sum_kd.w += 1.0;
         const float d = level_normalized[m];
         if (d >= 0.0) {  // a residual: template and target sample both exist
           sum_kw.xyz += level_solver[m] * w;
           sum_kd.xyz += level_solver[m] * d;
-          counts.x += 1.0;
+          sum_kd.w += 65.0;
+        } else {
+          sum_kd.w += 1.0;
         }
       }
-      counts.y = not_finite;
       round_sums[0] = sum_kw;
       round_sums[1] = sum_kd;
-      round_sums[2] = counts;
-      reduce_round(3u);
+      reduce_round(2u);
       sum_kw = round_sums[0];
       sum_kd = round_sums[1];
-      counts = round_sums[2];
-      if (counts.y != 0.0) return false;
+      const float upper = floor(sum_kd.w * (1.0 / 64.0));  // residuals + 64·non-finite
+      const float num_target = sum_kd.w - 64.0 * upper;     // n'
+      const float not_finite_lanes = floor(upper * (1.0 / 64.0));
+      const float num_residuals = upper - 64.0 * not_finite_lanes;
+      if (not_finite_lanes != 0.0) return false;
       if (!(sum_kw.w >= kEpsilon)) return false;
-      if (counts.x <= float(kPatternPoints / 2)) return false;
-      const float target_norm = sum_kd.w / sum_kw.w;
+      if (num_residuals <= float(kPatternPoints / 2)) return false;
+      const float target_norm = num_target / sum_kw.w;
       const vec3 increment = sum_kd.xyz - target_norm * sum_kw.xyz;  // −Σ K·(w·n'/Σw − d)
       if (!all_finite(increment.x) || !all_finite(increment.y) || !all_finite(increment.z) ||
           max(abs(increment.x), max(abs(increment.y), abs(increment.z))) >= kMaxIncrement) {
