@@ -54,7 +54,6 @@ TrackParams params;  // this workgroup's job
 const float kEpsilon = 1.1920928955078125e-7;  // FLT_EPSILON
 const float kMaxIncrement = 1e6;
 const float kBorder = 2.0;
-const float kSmallAngle = 3.4526698e-4;  // sqrt(FLT_EPSILON), as core/se2.hpp
 
 // One reduction round: the first `slots` entries of round_sums, this invocation's partial sums on
 // entry, are the workgroup totals on return (the same in every invocation). Values are packed
@@ -124,14 +123,21 @@ vec3 interpolate_with_gradient(Level level, float x, float y) {
   return vec3(at00, 0.5 * (atp0 - atm0), 0.5 * (at0p - at0m));
 }
 
-// sin and cos accurate to float rounding: Vulkan only promises 2^-11 absolute error for the
-// built-ins, far too coarse for per-iteration rotations of 1e-3 rad.
-vec2 sin_cos(float t) {
-  if (abs(t) > 0.785) return vec2(sin(t), cos(t));
+// Exp(increment) needs sin θ, cos θ, sin θ / θ and (1 − cos θ) / θ, accurate to float rounding:
+// Vulkan only promises 2^-11 absolute error for the built-ins, far too coarse for per-iteration
+// rotations of 1e-3 rad. Below 45° they come from series, which also give both ratios without a
+// division (a shorter dependency chain) and 1 − cos θ without the cancellation that keeps none of
+// its digits near θ = 1e-3 (the CPU takes 2 sin²(θ/2) for that reason). Near θ = 0 the series are
+// the CPU's small-angle forms to float rounding.
+vec4 exp_terms(float t) {
+  if (abs(t) > 0.785) {
+    const float s = sin(t), c = cos(t);
+    return vec4(s, c, s / t, (1.0 - c) / t);
+  }
   const float t2 = t * t;
-  const float s = t * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))));
-  const float c = 1.0 - t2 / 2.0 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
-  return vec2(s, c);
+  const float s_over_t = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)));
+  const float q = 1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0)));  // 2(1 − cos θ)/θ²
+  return vec4(t * s_over_t, 1.0 - t2 / 2.0 * q, s_over_t, t / 2.0 * q);
 }
 
 // H⁻¹ by an LDLᵀ factorisation with diagonal pivoting, zero pivots giving zero rows (the
@@ -383,25 +389,14 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
         return false;
       }
       // warp ← warp · Exp(increment)
-      const float theta = increment.z;
-      const vec2 sc = sin_cos(theta);
-      float s_over_t, one_minus_c_over_t;
-      if (abs(theta) < kSmallAngle) {
-        const float t2 = theta * theta;
-        s_over_t = 1.0 - t2 / 6.0;
-        one_minus_c_over_t = theta / 2.0 - theta * t2 / 24.0;
-      } else {
-        s_over_t = sc.x / theta;
-        one_minus_c_over_t = (1.0 - sc.y) / theta;
-      }
-      const vec2 exp_t = vec2(s_over_t * increment.x - one_minus_c_over_t * increment.y,
-                              one_minus_c_over_t * increment.x + s_over_t * increment.y);
-      const float c = rot_c * sc.y - rot_s * sc.x;
-      const float s = rot_s * sc.y + rot_c * sc.x;
-      const float n = sqrt(c * c + s * s);
+      const vec4 e = exp_terms(increment.z);  // sin, cos, sin/θ, (1 − cos)/θ
+      const vec2 exp_t = vec2(e.z * increment.x - e.w * increment.y, e.w * increment.x + e.z * increment.y);
+      const float c = rot_c * e.y - rot_s * e.x;
+      const float s = rot_s * e.y + rot_c * e.x;
+      const float inv_n = inversesqrt(c * c + s * s);  // renormalised as the CPU's SE2 product
       t = vec2(rot_c * exp_t.x - rot_s * exp_t.y, rot_s * exp_t.x + rot_c * exp_t.y) + t;
-      rot_c = c / n;
-      rot_s = s / n;
+      rot_c = c * inv_n;
+      rot_s = s * inv_n;
       if (!in_bounds(tgt, t.x, t.y)) return false;
     }
     t *= scale;
