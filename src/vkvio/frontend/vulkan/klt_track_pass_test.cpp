@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/frontend/vulkan/klt_track_pass.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -110,14 +111,14 @@ Image16 shifted(const Image16& image, int dx, int dy) {
   return out;
 }
 
-void expect_agreement(const Agreement& a, const char* what) {
+void expect_agreement(const Agreement& a, const char* what, float max_error_px = 0.01f) {
   std::cout << what << ": " << a.points << " points, same decision " << a.same_decision << ", accepted by both "
             << a.accepted_both << ", max position difference " << a.max_error_px << " px\n";
   ASSERT_GT(a.points, 50) << what;
   EXPECT_GT(a.accepted_both, a.points / 4) << what << ": too few accepted tracks to compare";
   // Same float32 operations in a different summation order: decisions flip only at thresholds.
   EXPECT_GE(a.same_decision, static_cast<int>(0.995 * a.points)) << what << ": " << a.same_decision << " of " << a.points;
-  EXPECT_LT(a.max_error_px, 0.01f) << what;
+  EXPECT_LT(a.max_error_px, max_error_px) << what;
 }
 
 class KltTrackPassTest : public ::testing::TestWithParam<TrackReduction> {};
@@ -155,6 +156,32 @@ TEST_P(KltTrackPassTest, RealEurocTemporalAndStereoAndKittiMatchTheCpuTracker) {
   const Image16 k0 = test::kitti_frame(0, 0);
   compare_tracks(*context, GetParam(), k0, test::kitti_frame(0, 1), corners_of(k0, 30, {0, 0}), kitti, agreement);
   expect_agreement(agreement, "real frames");
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
+// The shader sizes its per-level templates and packs their sums by the number of levels (a
+// specialisation constant): 5 levels cross a vec4 of packed sums and leave one half-used. Iteration
+// counts other than 5, 0 included (no Gauss–Newton round to carry the template checks), are
+// parameters of the same pipeline.
+TEST_P(KltTrackPassTest, FiveLevelsAndOtherIterationCountsMatchTheCpuTracker) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  if (GetParam() == TrackReduction::Subgroup && !context->info().has_subgroup_arithmetic()) {
+    GTEST_SKIP() << "device lacks subgroup arithmetic";
+  }
+  const Image16 ref = test::random_textured_image(640, 480, 22);
+  const Image16 target = shifted(ref, -4, 3);
+  const std::vector<TrackInput> points = corners_of(ref, 50, {-3.0f, 2.5f}, 1);
+  for (const int iterations : {0, 2, 7}) {
+    FrontendConfig config;
+    config.pyramid_levels = 4;
+    config.max_iterations = iterations;
+    Agreement agreement;
+    compare_tracks(*context, GetParam(), ref, target, points, config, agreement);
+    // Tighter than the other tests (≈ 1e-4 px here): a wrong sum on one level (the top one's
+    // Jacobian sum taken from another level) still converges, to 1e-3 px after 2 iterations.
+    expect_agreement(agreement, fmt::format("5 levels, {} iterations", iterations).c_str(), 5e-4f);
+  }
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 
