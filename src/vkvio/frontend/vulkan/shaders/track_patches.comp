@@ -421,11 +421,18 @@ void main() {
     offsets[m] = i < kPatternPoints ? pattern[i] : vec2(0.0);
   }
   // The job holding this workgroup: the last one starting at or before it (a few jobs at most).
-  uint job = push.first_job;
-  for (uint j = 1; j < push.num_jobs; ++j) {
-    if (gl_WorkGroupID.x >= jobs[push.first_job + j].first_group) job = push.first_job + j;
+  // The job buffer is in host memory, where each dependent read is a bus round trip: the candidate
+  // jobs are read whole and together (4 at a time), not their first_group first and then the job.
+  params = jobs[push.first_job];
+  for (uint j = 1; j < push.num_jobs; j += 4u) {
+    TrackParams candidates[4];
+    [[unroll]] for (uint k = 0; k < 4u; ++k) {
+      if (j + k < push.num_jobs) candidates[k] = jobs[push.first_job + j + k];
+    }
+    [[unroll]] for (uint k = 0; k < 4u; ++k) {
+      if (j + k < push.num_jobs && gl_WorkGroupID.x >= candidates[k].first_group) params = candidates[k];
+    }
   }
-  params = jobs[job];
   if (gl_WorkGroupID.x < params.first_group) return;
   const uint point = gl_WorkGroupID.x - params.first_group;
   if (point >= params.num_points) return;
