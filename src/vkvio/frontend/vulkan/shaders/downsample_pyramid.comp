@@ -21,6 +21,8 @@ layout(constant_id = 0) const uint kTileWidth = 8;   // S: one subgroup per tile
 layout(constant_id = 1) const uint kTileHeight = 8;  // R
 const uint kSourceRows = 2 * kTileHeight + 3;
 const uint kSourceCols = 2 * kTileWidth + 3;
+const uint kSourceCount = kSourceRows * kSourceCols;
+const uint kLoadsPerInvocation = (kSourceCount + kTileWidth * kTileHeight - 1) / (kTileWidth * kTileHeight);
 
 layout(push_constant) uniform Push { PyramidPush push; };
 layout(std430, set = 0, binding = 0) buffer Atlas { uint16_t atlas[]; };
@@ -29,7 +31,7 @@ layout(std430, set = 0, binding = 1) readonly buffer Table { PyramidParams table
 layout(std430, set = 0, binding = 2) readonly buffer Upload { uint upload_words[]; };
 layout(std430, set = 0, binding = 3) writeonly buffer Occupancy { uint occupancy[]; };
 
-shared uint source_tile[kSourceRows * kSourceCols];
+shared uint source_tile[kSourceCount];
 shared uint horizontal[kSourceRows * kTileWidth];
 
 // Reflect-101 for any index (tiny levels can need more than one reflection).
@@ -77,19 +79,28 @@ void main() {
   // Level-0 pixels this tile owns (only written when reading from the upload buffer).
   const int own_x_end = gl_WorkGroupID.x + 1 == tiles_x ? src_w : 2 * (first_column + int(kTileWidth));
   const int own_y_end = gl_WorkGroupID.y + 1 == tiles_y ? src_h : 2 * (first_row + int(kTileHeight));
-  for (uint i = local_index; i < kSourceRows * kSourceCols; i += invocations) {
+  // All of this invocation's source loads are issued before any of them is stored: level 0 comes
+  // from host memory across PCIe (microseconds a load), and a load-store loop would wait for each
+  // load in turn (the compiler cannot move a load above a store to a buffer that may alias it).
+  uint values[kLoadsPerInvocation];
+  for (uint k = 0; k < kLoadsPerInvocation; ++k) {
+    const uint i = local_index + k * invocations;
+    values[k] = 0u;
+    if (i >= kSourceCount) continue;
     const int sx = source_x0 + int(i % kSourceCols), sy = source_y0 + int(i / kSourceCols);
     const uint element = uint(reflect101(sy, src_h)) * params.src_width + uint(reflect101(sx, src_w));
-    uint value;
+    values[k] = from_upload ? upload_pixel(params.upload_offset, element) : uint(atlas[params.src_offset + element]);
+  }
+  for (uint k = 0; k < kLoadsPerInvocation; ++k) {
+    const uint i = local_index + k * invocations;
+    if (i >= kSourceCount) continue;
+    source_tile[i] = values[k];
     if (from_upload) {
-      value = upload_pixel(params.upload_offset, element);
+      const int sx = source_x0 + int(i % kSourceCols), sy = source_y0 + int(i / kSourceCols);
       if (sx >= 2 * first_column && sx < own_x_end && sy >= 2 * first_row && sy < own_y_end) {
-        atlas[params.src_offset + element] = uint16_t(value);  // sx, sy are inside: element is (sx, sy)
+        atlas[params.src_offset + uint(sy) * params.src_width + uint(sx)] = uint16_t(values[k]);  // inside: no reflection
       }
-    } else {
-      value = uint(atlas[params.src_offset + element]);
     }
-    source_tile[i] = value;
   }
   barrier();
 
