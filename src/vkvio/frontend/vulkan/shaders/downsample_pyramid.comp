@@ -23,15 +23,22 @@ const uint kSourceRows = 2 * kTileHeight + 3;
 const uint kSourceCols = 2 * kTileWidth + 3;
 const uint kSourceCount = kSourceRows * kSourceCols;
 const uint kLoadsPerInvocation = (kSourceCount + kTileWidth * kTileHeight - 1) / (kTileWidth * kTileHeight);
+// Aligned 16-byte quads one clipped source row can touch: 8 16-bit or 16 8-bit pixels a quad.
+const uint kQuadsPerRow16 = (kSourceCols + 7) / 8 + 1;
+const uint kQuadsPerRow8 = (kSourceCols + 15) / 16 + 1;
 
 layout(push_constant) uniform Push { PyramidPush push; };
 layout(std430, set = 0, binding = 0) buffer Atlas { uint16_t atlas[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Table { PyramidParams table[]; };
 // The upload buffer as 32-bit words (level-0 pixels are packed two per word, little-endian).
 layout(std430, set = 0, binding = 2) readonly buffer Upload { uint upload_words[]; };
+// The same buffer as 16-byte quads: level 0 is read a quad per invocation (see load_level0_rows).
+layout(std430, set = 0, binding = 2) readonly buffer UploadQuads { uvec4 upload_quads[]; };
 layout(std430, set = 0, binding = 3) writeonly buffer Occupancy { uint occupancy[]; };
 
 shared uint source_tile[kSourceCount];
+// Level 0 as read from the upload buffer: the tile's rows and columns clipped to the image.
+shared uint staged[kSourceCount];
 shared uint horizontal[kSourceRows * kTileWidth];
 
 // Reflect-101 for any index (tiny levels can need more than one reflection).
@@ -51,6 +58,39 @@ uint upload_pixel(uint camera_offset, uint element) {
   const uint index = camera_offset + element;
   const uint word = upload_words[index >> 1];
   return (index & 1u) != 0u ? word >> 16 : word & 0xFFFFu;
+}
+
+// Reads the tile's source rows [y0, y1) × columns [x0, x1) of level 0 (inside the image) from the
+// upload buffer into `staged`, one aligned 16-byte quad per invocation (8 16-bit or 16 8-bit
+// pixels), and writes the level-0 pixels this tile owns into the atlas. Host memory is read
+// across PCIe, where the number of requests, not the bytes, sets the time: quads cut them 4×
+// (16-bit) or 8× (8-bit) against one 32-bit word per pixel.
+void load_level0_rows(PyramidParams params, int x0, int x1, int y0, int y1, ivec4 own) {
+  const bool eight_bit = push.level0_from_upload == 2u;
+  const uint pixels_per_quad = eight_bit ? 16u : 8u;
+  const uint quads_per_row = eight_bit ? kQuadsPerRow8 : kQuadsPerRow16;
+  const uint width = params.src_width;
+  const uint tasks = uint(y1 - y0) * quads_per_row;
+  for (uint t = gl_LocalInvocationIndex; t < tasks; t += kTileWidth * kTileHeight) {
+    const uint row = uint(y0) + t / quads_per_row;
+    // Pixel index (in pixels of the upload's format) of (x0, row) and of the row's end.
+    const uint base = (eight_bit ? 2u * params.upload_offset : params.upload_offset) + row * width;
+    const uint first_quad = (base + uint(x0)) / pixels_per_quad;
+    const uint last_quad = (base + uint(x1) - 1u) / pixels_per_quad;
+    const uint quad = first_quad + t % quads_per_row;
+    if (quad > last_quad) continue;
+    const uvec4 words = upload_quads[quad];
+    for (uint k = 0; k < pixels_per_quad; ++k) {
+      const int x = int(quad * pixels_per_quad + k - base);
+      if (x < x0 || x >= x1) continue;
+      const uint word = words[k / (pixels_per_quad / 4u)];
+      const uint value = eight_bit ? ((word >> ((k & 3u) * 8u)) & 0xFFu) << 8 : (k & 1u) != 0u ? word >> 16 : word & 0xFFFFu;
+      staged[(row - uint(y0)) * kSourceCols + uint(x - x0)] = value;
+      if (x >= own.x && x < own.y && int(row) >= own.z && int(row) < own.w) {
+        atlas[params.src_offset + row * width + uint(x)] = uint16_t(value);
+      }
+    }
+  }
 }
 
 void main() {
@@ -79,26 +119,50 @@ void main() {
   // Level-0 pixels this tile owns (only written when reading from the upload buffer).
   const int own_x_end = gl_WorkGroupID.x + 1 == tiles_x ? src_w : 2 * (first_column + int(kTileWidth));
   const int own_y_end = gl_WorkGroupID.y + 1 == tiles_y ? src_h : 2 * (first_row + int(kTileHeight));
-  // All of this invocation's source loads are issued before any of them is stored: level 0 comes
-  // from host memory across PCIe (microseconds a load), and a load-store loop would wait for each
-  // load in turn (the compiler cannot move a load above a store to a buffer that may alias it).
-  uint values[kLoadsPerInvocation];
-  for (uint k = 0; k < kLoadsPerInvocation; ++k) {
-    const uint i = local_index + k * invocations;
-    values[k] = 0u;
-    if (i >= kSourceCount) continue;
-    const int sx = source_x0 + int(i % kSourceCols), sy = source_y0 + int(i / kSourceCols);
-    const uint element = uint(reflect101(sy, src_h)) * params.src_width + uint(reflect101(sx, src_w));
-    values[k] = from_upload ? upload_pixel(params.upload_offset, element) : uint(atlas[params.src_offset + element]);
+  // Level 0 from the upload buffer: quads into `staged` (the rows and columns inside the image),
+  // then the tile with its reflected borders from there. Valid when every reflected position lies
+  // inside the clipped range with at most one reflection (then the extremes decide), as for all but
+  // tiny images; else the per-pixel path below.
+  const int clip_x0 = max(source_x0, 0), clip_x1 = min(source_x0 + int(kSourceCols), src_w);
+  const int clip_y0 = max(source_y0, 0), clip_y1 = min(source_y0 + int(kSourceRows), src_h);
+  bool staged_path = from_upload && source_x0 > -src_w && source_x0 + int(kSourceCols) - 1 <= 2 * src_w - 2 &&
+                     source_y0 > -src_h && source_y0 + int(kSourceRows) - 1 <= 2 * src_h - 2;
+  for (uint k = 0; k < 2u && staged_path; ++k) {  // the first and last source column, then row
+    const int c0 = k == 0u ? source_x0 : source_x0 + int(kSourceCols) - 1;
+    const int r0 = k == 0u ? source_y0 : source_y0 + int(kSourceRows) - 1;
+    const int rc = reflect101(c0, src_w), rr = reflect101(r0, src_h);
+    staged_path = rc >= clip_x0 && rc < clip_x1 && rr >= clip_y0 && rr < clip_y1 && src_w > 2 && src_h > 2;
   }
-  for (uint k = 0; k < kLoadsPerInvocation; ++k) {
-    const uint i = local_index + k * invocations;
-    if (i >= kSourceCount) continue;
-    source_tile[i] = values[k];
-    if (from_upload) {
+  if (staged_path) {
+    load_level0_rows(params, clip_x0, clip_x1, clip_y0, clip_y1, ivec4(2 * first_column, own_x_end, 2 * first_row, own_y_end));
+    barrier();
+    for (uint i = local_index; i < kSourceCount; i += invocations) {
+      const int sx = reflect101(source_x0 + int(i % kSourceCols), src_w);
+      const int sy = reflect101(source_y0 + int(i / kSourceCols), src_h);
+      source_tile[i] = staged[uint(sy - clip_y0) * kSourceCols + uint(sx - clip_x0)];
+    }
+  } else {
+    // Per pixel. All of this invocation's loads are issued before any of them is stored (a
+    // load-store loop would wait for each load in turn: the compiler cannot move a load above a
+    // store to a buffer that may alias it).
+    uint values[kLoadsPerInvocation];
+    for (uint k = 0; k < kLoadsPerInvocation; ++k) {
+      const uint i = local_index + k * invocations;
+      values[k] = 0u;
+      if (i >= kSourceCount) continue;
       const int sx = source_x0 + int(i % kSourceCols), sy = source_y0 + int(i / kSourceCols);
-      if (sx >= 2 * first_column && sx < own_x_end && sy >= 2 * first_row && sy < own_y_end) {
-        atlas[params.src_offset + uint(sy) * params.src_width + uint(sx)] = uint16_t(values[k]);  // inside: no reflection
+      const uint element = uint(reflect101(sy, src_h)) * params.src_width + uint(reflect101(sx, src_w));
+      values[k] = from_upload ? upload_pixel(params.upload_offset, element) : uint(atlas[params.src_offset + element]);
+    }
+    for (uint k = 0; k < kLoadsPerInvocation; ++k) {
+      const uint i = local_index + k * invocations;
+      if (i >= kSourceCount) continue;
+      source_tile[i] = values[k];
+      if (from_upload) {
+        const int sx = source_x0 + int(i % kSourceCols), sy = source_y0 + int(i / kSourceCols);
+        if (sx >= 2 * first_column && sx < own_x_end && sy >= 2 * first_row && sy < own_y_end) {
+          atlas[params.src_offset + uint(sy) * params.src_width + uint(sx)] = uint16_t(values[k]);  // inside: no reflection
+        }
       }
     }
   }
