@@ -9,7 +9,9 @@
 # EuRoC and 2x1440x1080 cases (each switch off alone, and all off), in bench_ab_*.{txt,json} and
 # the summary. Exit status: 0 when every test binary passed. Knobs: OUT, VK_DRIVER_FILES (default:
 # the NVIDIA ICD), VKVIO_SHARED_DIR, VKVIO_BENCH_FRAMES (1000), VKVIO_BENCH_WARMUP (100),
-# VKVIO_BENCH_CPU_FRAMES (200), VKVIO_AB_FRAMES (400), VKVIO_SKIP_AB (1 = no A/B runs).
+# VKVIO_BENCH_CPU_FRAMES (200), VKVIO_AB_FRAMES (400), VKVIO_SKIP_AB (1 = no A/B runs),
+# VKVIO_BASELINE_BENCH (a frontend_vulkan_bench of an earlier build: run on the A/B cases in the same
+# session, so that the change between the two builds is measured on one machine at one time).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 dev="$root/.device"
@@ -80,6 +82,17 @@ if [[ "${VKVIO_SKIP_AB:-0}" != 1 ]]; then
       --json "$OUT/bench_ab_$variant.json" > "$OUT/bench_ab_$variant.txt" 2>&1
     echo "-- $variant (${flags[*]:-defaults}): rc=$?" >> "$summary"
     grep -E "vk copy|vk in-place|host:" "$OUT/bench_ab_$variant.txt" >> "$summary"
+  done
+fi
+if [[ -n "${VKVIO_BASELINE_BENCH:-}" && -x "${VKVIO_BASELINE_BENCH}" ]]; then
+  echo "== baseline build ($VKVIO_BASELINE_BENCH), then this build again, same cases ==" >> "$summary"
+  for which in baseline this; do
+    bin="$VKVIO_BASELINE_BENCH"
+    [[ $which == this ]] && bin="$dev/bin/frontend_vulkan_bench"
+    "$bin" --frames "${VKVIO_AB_FRAMES:-400}" --warmup "$warmup" --skip-cpu --only euroc_2x752x480 synthetic_2x1440x1080 \
+      --json "$OUT/bench_build_$which.json" > "$OUT/bench_build_$which.txt" 2>&1
+    echo "-- $which build: rc=$?" >> "$summary"
+    grep -E "vk copy|vk in-place" "$OUT/bench_build_$which.txt" >> "$summary"
   done
 fi
 cat "$summary"
