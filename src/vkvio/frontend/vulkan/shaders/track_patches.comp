@@ -16,12 +16,13 @@
 //   the warp): their loads, reductions and Hessian inverses overlap, two reduction rounds per
 //   direction instead of three per level;
 // - every Gauss–Newton iteration needs ONE reduction round: Σ K·r over the residuals
-//   r = w·n'/Σw − d is summed as n'/Σw · Σ K·w − Σ K·d, with Σw and n' in the same round (the
-//   CPU subtracts first; the difference is a rounding one, within the parity tests' tolerance);
+//   r = w·n'/Σw − d is summed as n'/Σw · Σ K·w − Σ K·d, with Σw and the counts in the same round
+//   (the CPU subtracts first; the difference is a rounding one, within the parity tests'
+//   tolerance), and Exp(increment) needs no division (exp_terms);
 // - a round reduces several independent values at once (the subgroupAdd calls pipeline; the
-//   shared-memory variant needs one barrier pair per round);
+//   shared-memory variant needs one barrier pair per round), packed densely;
 // - checks whose order cannot change the result (every failure rejects the track) are done where
-//   they cost nothing: the template finiteness check rides on the first iteration's round.
+//   they cost nothing: the template finiteness check rides on the iterations' rounds.
 #version 450
 #extension GL_EXT_shader_16bit_storage : require
 #extension GL_EXT_control_flow_attributes : require
