@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "vkvio/core/error.hpp"
-#include "vkvio/frontend/vulkan/pyramid_atlas.hpp"
 #include "vkvio/frontend/vulkan/shaders.hpp"
 
 namespace vkvio::frontend::vulkan {
@@ -44,8 +43,7 @@ gpu::Buffer upload_pattern(const gpu::Context& context, const PatchPattern& patt
 
 }  // namespace
 
-KltTrackPass::KltTrackPass(const gpu::Context& context, const PatchPattern& pattern, TrackReduction reduction,
-                           int num_levels)
+KltTrackPass::KltTrackPass(const gpu::Context& context, const PatchPattern& pattern, TrackReduction reduction)
     : context_(&context),
       reduction_(reduction),
       // One subgroup per point: the workgroup is exactly one subgroup wide (also for the shared
@@ -54,21 +52,10 @@ KltTrackPass::KltTrackPass(const gpu::Context& context, const PatchPattern& patt
       pattern_(upload_pattern(context, pattern)) {
   VKVIO_ENSURE(pattern.num_points > 0 && pattern.num_points <= static_cast<int>(kMaxPatternPoints),
                "pattern {} has {} points", pattern.id, pattern.num_points);
-  VKVIO_ENSURE(num_levels >= 1 && num_levels <= PyramidAtlas::kMaxLevels, "{} pyramid levels", num_levels);
   const auto points = static_cast<uint32_t>(pattern.num_points);
-  const auto levels = static_cast<uint32_t>(num_levels);
-  if (reduction == TrackReduction::SharedMemory) {
-    // The shader's partial_sums: 1.5 vec4 per level and invocation.
-    const uint32_t bytes = (levels + (levels + 1) / 2) * lanes_ * 16;
-    if (bytes > context.info().shared_memory_bytes) {
-      throw Error(fmt::format("--vulkan-variant shared: tracking {} pyramid levels needs {} B of shared memory, GPU '{}' "
-                              "has {} B",
-                              num_levels, bytes, context.info().name, context.info().shared_memory_bytes));
-    }
-  }
   pipeline_ = gpu::ComputePipeline(
       context, {reduction == TrackReduction::Subgroup ? shaders::track_patches_subgroup() : shaders::track_patches_shared(),
-                9, sizeof(TrackPush), {lanes_, points, (points + lanes_ - 1) / lanes_, levels}});
+                9, sizeof(TrackPush), {lanes_, points, (points + lanes_ - 1) / lanes_}});
 }
 
 gpu::DescriptorSet KltTrackPass::make_set(const gpu::Buffer& atlas, const gpu::Buffer& inputs,

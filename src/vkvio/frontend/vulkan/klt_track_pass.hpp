@@ -34,9 +34,7 @@ static_assert(sizeof(TrackInput) == 16 && sizeof(TrackOutput) == 16, "match vec4
 /// (track_patches.comp). The same pass tracks temporally and matches across cameras.
 class KltTrackPass {
  public:
-  /// `num_levels`: pyramid levels the shader holds templates for; every job's top_level must be
-  /// below it (a larger one is treated as num_levels − 1).
-  KltTrackPass(const gpu::Context& context, const PatchPattern& pattern, TrackReduction reduction, int num_levels);
+  KltTrackPass(const gpu::Context& context, const PatchPattern& pattern, TrackReduction reduction);
 
   /// Bindings: atlas, inputs (TrackInput), detection slots, outputs (TrackOutput), occupancy,
   /// mask rects (vec4 x, y, w, h), jobs (TrackParams), where jobs with copy_slots copy the

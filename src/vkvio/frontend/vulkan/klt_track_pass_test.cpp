@@ -40,7 +40,7 @@ void compare_tracks(const gpu::Context& context, TrackReduction reduction, const
   const Image16* images[2] = {&ref, &target};
   PyramidPass pyramid(context, context.info().subgroup_size, 8);
   const PyramidPass::Bindings pyramid_bindings = pyramid.make_bindings(atlas, layout);
-  KltTrackPass pass(context, *find_patch_pattern(config.patch_pattern), reduction, num_levels);
+  KltTrackPass pass(context, *find_patch_pattern(config.patch_pattern), reduction);
   gpu::Buffer jobs(context, sizeof(TrackParams), gpu::MemoryDomain::Upload, "jobs");
   const gpu::DescriptorSet set = pass.make_set(atlas, inputs, detections, outputs, occupancy, masks, jobs, outputs);
 
@@ -159,10 +159,8 @@ TEST_P(KltTrackPassTest, RealEurocTemporalAndStereoAndKittiMatchTheCpuTracker) {
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 
-// The shader sizes its per-level templates and packs their sums by the number of levels (a
-// specialisation constant): 5 levels cross a vec4 of packed sums and leave one half-used. Iteration
-// counts other than 5, 0 included (no Gauss–Newton round to carry the template checks), are
-// parameters of the same pipeline.
+// Level and iteration counts other than Basalt's defaults (0 iterations included: the templates'
+// checks alone decide) run through the same pipeline and must still match the CPU tracker.
 TEST_P(KltTrackPassTest, FiveLevelsAndOtherIterationCountsMatchTheCpuTracker) {
   VKVIO_REQUIRE_VULKAN();
   auto context = gpu::test::make_test_context();

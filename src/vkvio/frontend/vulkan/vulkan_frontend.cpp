@@ -217,8 +217,7 @@ void VulkanFrontend::allocate(const std::vector<Eigen::Vector2i>& image_sizes) {
   r->pyramid = std::make_unique<PyramidPass>(context, subgroup, 8);
   r->detect = std::make_unique<FastDetectPass>(context, config_.detection_grid_size_px, config_.detection_num_points_cell,
                                                cpu_device ? 64u : 256u);
-  r->track = std::make_unique<KltTrackPass>(context, *find_patch_pattern(config_.patch_pattern), reduction_,
-                                                config_.pyramid_levels + 1);
+  r->track = std::make_unique<KltTrackPass>(context, *find_patch_pattern(config_.patch_pattern), reduction_);
   r->pyramid_bindings = r->pyramid->make_bindings(r->atlas, r->layout, {0, r->atlas_half_elements}, &r->upload, &r->occupancy);
   r->detect_set = r->detect->make_set(r->atlas, r->occupancy, r->masks, r->results);
   r->detect_host_set = r->detect->make_set(r->atlas, r->occupancy, r->masks, r->readback);

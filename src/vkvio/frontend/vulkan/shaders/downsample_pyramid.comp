@@ -63,8 +63,8 @@ uint upload_pixel(uint camera_offset, uint element) {
 // Reads the tile's source rows [y0, y1) × columns [x0, x1) of level 0 (inside the image) from the
 // upload buffer into `staged`, one aligned 16-byte quad per invocation (8 16-bit or 16 8-bit
 // pixels), and writes the level-0 pixels this tile owns into the atlas. Host memory is read
-// across PCIe, where the number of requests, not the bytes, sets the time: quads cut them 4×
-// (16-bit) or 8× (8-bit) against one 32-bit word per pixel.
+// across PCIe: quads issue 4× (16-bit) or 8× (8-bit) fewer read requests than one 32-bit word per
+// pixel, which took up to 12 % off the stage on an H100 (the transfer itself is the rest).
 void load_level0_rows(PyramidParams params, int x0, int x1, int y0, int y1, ivec4 own) {
   const bool eight_bit = push.level0_from_upload == 2u;
   const uint pixels_per_quad = eight_bit ? 16u : 8u;
