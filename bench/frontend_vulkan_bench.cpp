@@ -297,6 +297,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-batch", no_batch, "one dispatch per camera per stage (not one for all cameras)");
   app.add_flag("--no-direct-level0", no_direct_level0,
                "copy level 0 from the upload buffer into the atlas (+ barrier) instead of reading it in level 1");
+  app.add_flag("--direct-level0-16bit", tuning.level0_from_upload_16bit,
+               "16-bit level 0 read by the level-1 dispatch too (default: copied, as a DMA copy beat it on the H100)");
   app.add_flag("--no-prerecord", no_prerecord, "record every frame's command buffer anew");
   app.add_flag("--no-timestamps", no_timestamps, "no GPU timestamps (GPU stage columns then read 0)");
   app.add_flag("--no-in-place", no_in_place, "skip the second Vulkan run with images decoded in place (zero copy)");
@@ -325,12 +327,13 @@ int main(int argc, char** argv) {
     out["max_iterations"] = max_iterations;
 #if VKVIO_WITH_VULKAN
     out["tuning"] = {{"spin_wait_ms", tuning.spin_wait_ms}, {"batch_cameras", tuning.batch_cameras},
-                     {"level0_from_upload", tuning.level0_from_upload}, {"prerecord", tuning.prerecord},
+                     {"level0_from_upload", tuning.level0_from_upload},
+                     {"level0_from_upload_16bit", tuning.level0_from_upload_16bit}, {"prerecord", tuning.prerecord},
                      {"results_to_host", tuning.results_to_host}, {"gpu_timestamps", tuning.gpu_timestamps}};
-    fmt::print("vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} | prerecord {} | results to host {} | "
-               "timestamps {}\n",
-               tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.prerecord,
-               tuning.results_to_host, tuning.gpu_timestamps);
+    fmt::print("vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} (16-bit too: {}) | prerecord {} | "
+               "results to host {} | timestamps {}\n",
+               tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.level0_from_upload_16bit,
+               tuning.prerecord, tuning.results_to_host, tuning.gpu_timestamps);
     fmt::print("rows: 'vk copy' = process(), images memcpy'd into upload memory inside the timed frame; 'vk in-place' =\n"
                "      images already in upload memory (written before the frame, as a decoder would; not timed);\n"
                "      'vk in-place8' = the same with 8-bit pixels (only for 8-bit content; GPU reads half the bytes)\n");

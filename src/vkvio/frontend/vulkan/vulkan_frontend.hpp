@@ -3,9 +3,9 @@
 // on the GPU. Per frame the host writes the images (or the caller decoded them there in place), the
 // previous keypoints, the tracking jobs and their workgroup counts into one upload buffer, and
 // submits ONE command buffer, recorded once per frame kind and reused (pyramids, level 1 reading
-// level 0 straight from the upload buffer → temporal tracking of every camera → cam0 detection →
-// matching of the new cam0 points into every other camera → non-overlap detection in the other
-// cameras; every result is written straight into host-cached readback memory, with no copy at the
+// 8-bit level 0 straight from the upload buffer, 16-bit level 0 copied in by DMA → temporal
+// tracking of every camera → cam0 detection → matching of the new cam0 points into every other
+// camera → non-overlap detection in the other cameras; every result is written straight into host-cached readback memory, with no copy at the
 // end), one dispatch per stage for all cameras, separated by pipeline barriers,
 // and polls one fence. Ids are then given on the host in the CPU frontend's order, and the
 // epipolar check runs on the host (a few hundred 3-vector dot products: a GPU pass would cost more
@@ -65,6 +65,11 @@ struct VulkanTuning {
   /// The level-1 pyramid dispatch reads level 0 straight from the host-written upload buffer and
   /// writes it into the atlas (and copies the occupancy seeds): no upload copy and no barrier for it.
   bool level0_from_upload = true;
+  /// ... for 16-bit level-0 pixels too. Off by default: on the H100 a DMA copy of 16-bit images
+  /// plus its barrier beat the level-1 dispatch reading them across PCIe (EuRoC 0.262 vs 0.277 ms,
+  /// 2×1440×1080 0.98 vs 1.16 ms per frame, same session), while for 8-bit pixels reading them there
+  /// (half the bytes, widened on the GPU) is the only way that does not widen them on the host first.
+  bool level0_from_upload_16bit = false;
   /// Record each frame kind's command buffer once (per atlas parity, first frame or not) and reuse
   /// it: the tracking dispatches read their workgroup counts from a host-written indirect buffer.
   /// (Frames with reprojection matching guesses are split in two submits and recorded anew.)
@@ -143,8 +148,11 @@ class VulkanFrontend final : public Frontend {
   [[nodiscard]] TrackParams track_job(int ref_cam, int tgt_cam, uint32_t ref_base, uint32_t tgt_base) const;
   [[nodiscard]] DetectParams detect_job(int cam) const;
   void write_match_inputs();
+  /// Whether this frame's level 1 reads level 0 from the upload buffer (per its pixel format).
   [[nodiscard]] bool level0_from_upload() const {
-    return tuning_.level0_from_upload && PyramidPass::can_read_level0_from_upload(resources_layout());
+    const bool wanted =
+        tuning_.level0_from_upload && (frame_format_ == InputFormat::Gray8 || tuning_.level0_from_upload_16bit);
+    return wanted && PyramidPass::can_read_level0_from_upload(resources_layout());
   }
   [[nodiscard]] const PyramidAtlas& resources_layout() const;
   /// Whether cam0's detection writes its slots straight into readback memory (results_to_host).

@@ -135,10 +135,11 @@ TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
   expect_parity(c, "4 cameras, masks, k=2, speed switches off");
 }
 
-// Pre-recorded frames that copy their results and dispatch per camera (each count indirect), and
-// write no timestamps.
+// Pre-recorded frames that copy their results and dispatch per camera (each count indirect), write
+// no timestamps, and read 16-bit level 0 in the level-1 dispatch.
 TEST_P(VulkanFrontendTest, PrerecordedPerCameraFramesWithCopiedResultsMatchTheCpuFrontend) {
   VulkanTuning tuning;
+  tuning.level0_from_upload_16bit = true;
   tuning.batch_cameras = false;
   tuning.results_to_host = false;
   tuning.gpu_timestamps = false;
@@ -178,7 +179,8 @@ TEST(VulkanFrontend, IncompleteFrameIsSkippedAndTrackingResumesAsOnTheCpu) {
 }
 
 // Images written in place (input_images / input_images8 + process_in_place) give exactly what
-// process() gives: 16-bit, 8-bit read by the GPU, and 8-bit widened on the host (copy path).
+// process() gives: 16-bit copied or read by the level-1 dispatch, 8-bit read by the GPU, and 8-bit
+// widened on the host (copy path).
 TEST(VulkanFrontend, ImagesWrittenInPlaceGiveTheSameResultAsCopiedOnes) {
   VKVIO_REQUIRE_VULKAN();
   FrontendConfig config;
@@ -193,11 +195,15 @@ TEST(VulkanFrontend, ImagesWrittenInPlaceGiveTheSameResultAsCopiedOnes) {
     const char* name;
     InputFormat format;
     bool level0_from_upload;
+    bool level0_from_upload_16bit;
   };
-  for (const Mode mode : {Mode{"16-bit", InputFormat::Gray16, true}, Mode{"8-bit", InputFormat::Gray8, true},
-                          Mode{"8-bit, copy path", InputFormat::Gray8, false}}) {
+  for (const Mode mode : {Mode{"16-bit, copy path", InputFormat::Gray16, true, false},
+                          Mode{"16-bit, read by level 1", InputFormat::Gray16, true, true},
+                          Mode{"8-bit", InputFormat::Gray8, true, false},
+                          Mode{"8-bit, copy path", InputFormat::Gray8, false, false}}) {
     VulkanTuning tuning;
     tuning.level0_from_upload = mode.level0_from_upload;
+    tuning.level0_from_upload_16bit = mode.level0_from_upload_16bit;
     VulkanFrontend copying(config, calib, gpu::test::test_context_options());
     VulkanFrontend in_place(config, calib, gpu::test::test_context_options(), tuning);
     int points = 0;
