@@ -298,7 +298,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-direct-level0", no_direct_level0,
                "copy level 0 from the upload buffer into the atlas (+ barrier) instead of reading it in level 1");
   app.add_flag("--direct-level0-16bit", tuning.level0_from_upload_16bit,
-               "16-bit level 0 read by the level-1 dispatch too (default: copied, as a DMA copy beat it on the H100)");
+               "16-bit level 0 read by the level-1 dispatch too (default: a DMA copy, faster for large 16-bit images)");
   app.add_flag("--no-prerecord", no_prerecord, "record every frame's command buffer anew");
   app.add_flag("--no-timestamps", no_timestamps, "no GPU timestamps (GPU stage columns then read 0)");
   app.add_flag("--no-in-place", no_in_place, "skip the second Vulkan run with images decoded in place (zero copy)");

@@ -65,10 +65,11 @@ struct VulkanTuning {
   /// The level-1 pyramid dispatch reads level 0 straight from the host-written upload buffer and
   /// writes it into the atlas (and copies the occupancy seeds): no upload copy and no barrier for it.
   bool level0_from_upload = true;
-  /// ... for 16-bit level-0 pixels too. Off by default: on the H100 a DMA copy of 16-bit images
-  /// plus its barrier beat the level-1 dispatch reading them across PCIe (EuRoC 0.262 vs 0.277 ms,
-  /// 2×1440×1080 0.98 vs 1.16 ms per frame, same session), while for 8-bit pixels reading them there
-  /// (half the bytes, widened on the GPU) is the only way that does not widen them on the host first.
+  /// ... for 16-bit level-0 pixels too. Off by default: a DMA copy of 16-bit images plus its barrier
+  /// beat the level-1 dispatch reading them across PCIe at 2×1440×1080 in every run (H100 0.98 vs
+  /// 1.16 ms, H200 0.68 vs 0.81 ms per frame with copied input), and was within run-to-run noise
+  /// (±0.02 ms) at EuRoC size. 8-bit pixels are still read there (half the bytes, widened on the
+  /// GPU): the copy path would have to widen them on the host first.
   bool level0_from_upload_16bit = false;
   /// Record each frame kind's command buffer once (per atlas parity, first frame or not) and reuse
   /// it: the tracking dispatches read their workgroup counts from a host-written indirect buffer.
