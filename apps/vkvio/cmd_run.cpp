@@ -203,6 +203,10 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--realtime", args->playback.realtime_speed,
                   "release frames at their timestamps, SPEED times the recorded rate (E2E = live latency); 0 = as fast as possible")
       ->capture_default_str();
+  cmd->add_option("--in-flight", args->playback.max_frames_in_flight,
+                  "as fast as possible, threaded: frames between entering the pipeline and their pose (0 = no limit; "
+                  "E2E then includes queue waits)")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "frontend threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--out", args->out, "run directory to write (trajectory.txt/.csv, frames.csv, summary.json)")->required();
   cmd->callback([args] { run(*args); });

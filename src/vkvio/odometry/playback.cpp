@@ -49,7 +49,8 @@ std::string playback_mode_name(const OdometryConfig& config, const PlaybackOptio
   const char* threads = config.synchronous ? "synchronous" : "threaded";
   if (playback.realtime()) return fmt::format("realtime x{:g}, {}", playback.realtime_speed, threads);
   if (config.synchronous || config.max_frames_in_flight == 0) return fmt::format("as fast as possible, {}", threads);
-  return fmt::format("as fast as possible, threaded, {} frames in flight", config.max_frames_in_flight);
+  return fmt::format("as fast as possible, threaded, {} frame{} in flight", config.max_frames_in_flight,
+                     config.max_frames_in_flight == 1 ? "" : "s");
 }
 
 nlohmann::json timing_definition(const OdometryConfig& config, const PlaybackOptions& playback) {
@@ -63,10 +64,11 @@ nlohmann::json timing_definition(const OdometryConfig& config, const PlaybackOpt
     e2e = "host wall-clock from push to result with the frontend then the backend on one thread: FE + BE + "
           "bookkeeping, the paper's per-frame time";
   } else if (config.max_frames_in_flight > 0) {
+    const std::size_t n = config.max_frames_in_flight;
     e2e = fmt::format(
-        "host wall-clock from the frame entering the pipeline to its result, with at most {} frames in the pipeline "
-        "(the producer waits outside it before that): frontend, backend and the wait for the other frame",
-        config.max_frames_in_flight);
+        "host wall-clock from the frame entering the pipeline to its result, with at most {} frame{} in the pipeline "
+        "(the producer waits outside it before that): frontend, backend{}",
+        n, n == 1 ? "" : "s", n == 1 ? "" : n == 2 ? " and the wait for the other frame" : " and the wait for the others");
   } else {
     e2e = "host wall-clock from push to result, including the time the frame sat in full queues";
   }

@@ -70,6 +70,12 @@ TEST(Playback, TheTimingDefinitionSaysWhatE2EMeasures) {
   nlohmann::json d = timing_definition(config, {});
   EXPECT_EQ(d["mode"], "as fast as possible, threaded, 2 frames in flight");
   EXPECT_NE(d["e2e"].get<std::string>().find("entering the pipeline"), std::string::npos);
+  EXPECT_NE(d["e2e"].get<std::string>().find("the wait for the other frame"), std::string::npos);
+  const PlaybackOptions one_in_flight{.max_frames_in_flight = 1};  // vkvio run --in-flight 1
+  configure_for_playback(config, one_in_flight);
+  d = timing_definition(config, one_in_flight);
+  EXPECT_EQ(d["mode"], "as fast as possible, threaded, 1 frame in flight");
+  EXPECT_EQ(d["e2e"].get<std::string>().find("wait for the other"), std::string::npos);  // there is none
   const PlaybackOptions realtime{.realtime_speed = 0.5};
   configure_for_playback(config, realtime);
   d = timing_definition(config, realtime);
