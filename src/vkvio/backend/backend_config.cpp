@@ -30,9 +30,9 @@ void BackendConfig::validate() const {
           kf_marg_feature_ratio, "in [0, 1]");
   require(gravity_m_s2 > 0, "gravity_m_s2", gravity_m_s2, "> 0");
   require(default_depth_m > 0, "optical_flow_matching_default_depth", default_depth_m, "> 0");
-  require(imu_gap_ns > 0, "imu_gap_ns", static_cast<double>(imu_gap_ns), "> 0");
-  require(imu_gap_accel_std_m_s2 > 0, "imu_gap_accel_std_m_s2", imu_gap_accel_std_m_s2, "> 0");
-  require(imu_gap_gyro_std_rad_s > 0, "imu_gap_gyro_std_rad_s", imu_gap_gyro_std_rad_s, "> 0");
+  require(imu_gap_ns > 0, "vio_imu_gap_ms", static_cast<double>(imu_gap_ns) * 1e-6, "> 0");
+  require(imu_gap_accel_std_m_s2 > 0, "vio_imu_gap_accel_std", imu_gap_accel_std_m_s2, "> 0");
+  require(imu_gap_gyro_std_rad_s > 0, "vio_imu_gap_gyro_std", imu_gap_gyro_std_rad_s, "> 0");
 }
 
 }  // namespace vkvio::backend

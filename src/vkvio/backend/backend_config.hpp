@@ -34,6 +34,8 @@ struct BackendConfig {
   /// not the sensor's: the IMU factor then bridges the gap loosely and vision carries the pose.
   /// Basalt has no such case (it keeps the sensor noise, and a held sample across 1 s of motion
   /// then pulls the trajectory off by decimetres).
+  /// Config JSON (VkVIO's own keys): config.vio_imu_gap_ms, config.vio_imu_gap_accel_std (m/s²),
+  /// config.vio_imu_gap_gyro_std (rad/s).
   int64_t imu_gap_ns = 50'000'000;
   double imu_gap_accel_std_m_s2 = 10.0;    ///< std of the unmeasured acceleration in a gap
   double imu_gap_gyro_std_rad_s = 3.0;     ///< std of the unmeasured rotation rate in a gap

@@ -65,6 +65,14 @@ BackendConfig load_backend_config(const std::filesystem::path& path, std::vector
       config.kf_marg_feature_ratio = field.as_number();
     } else if (name == "vio_triangulate_with_all_cams") {
       config.triangulate_with_all_cams = field.as_bool();
+    } else if (name == "vio_imu_gap_ms") {  // VkVIO's own keys (Basalt has no IMU-gap model)
+      const double gap_ms = field.as_number();
+      if (!(gap_ms > 0 && gap_ms < 1e9)) throw Error(fmt::format("{} = {} is outside (0, 1e9) ms", where, gap_ms));
+      config.imu_gap_ns = static_cast<int64_t>(gap_ms * 1e6 + 0.5);
+    } else if (name == "vio_imu_gap_accel_std") {
+      config.imu_gap_accel_std_m_s2 = field.as_number();
+    } else if (name == "vio_imu_gap_gyro_std") {
+      config.imu_gap_gyro_std_rad_s = field.as_number();
     } else if (name == "vio_kf_marg_criteria") {
       const std::string criteria = field.as_string();
       if (criteria != "KF_MARG_DEFAULT") {

@@ -68,6 +68,28 @@ TEST(BackendConfigJson, SetsWhatItReadsAndWarnsAboutUnknownKeys) {
   EXPECT_NE(warnings[0].find("config.vio_fancy"), std::string::npos);
 }
 
+TEST(BackendConfigJson, ReadsTheImuGapModel) {
+  std::vector<std::string> warnings;
+  const auto path = write_config("gap.json",
+                                 "\"config.vio_imu_gap_ms\": 20.5, \"config.vio_imu_gap_accel_std\": 4, "
+                                 "\"config.vio_imu_gap_gyro_std\": 0.5");
+  const BackendConfig c = load_backend_config(path, &warnings);
+  EXPECT_EQ(c.imu_gap_ns, 20'500'000);
+  EXPECT_DOUBLE_EQ(c.imu_gap_accel_std_m_s2, 4.0);
+  EXPECT_DOUBLE_EQ(c.imu_gap_gyro_std_rad_s, 0.5);
+  EXPECT_TRUE(warnings.empty());
+  for (const char* bad : {"\"config.vio_imu_gap_ms\": 0", "\"config.vio_imu_gap_gyro_std\": -1"}) {
+    try {
+      (void)load_backend_config(write_config("bad_gap.json", bad), &warnings);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("bad_gap.json"), std::string::npos) << message;
+      EXPECT_NE(message.find("vio_imu_gap"), std::string::npos) << message;
+    }
+  }
+}
+
 TEST(BackendConfigJson, ErrorsNameTheFileAndTheKey) {
   const auto wrong_type = write_config("t.json", "\"config.vio_max_kfs\": \"seven\"");
   EXPECT_NE(error_of(wrong_type).find("t.json: value0.\"config.vio_max_kfs\" = \"seven\" must be an integer"),
