@@ -12,6 +12,12 @@ bool precedes_in_id_order(const NewKeypoint& a, const NewKeypoint& b) {
   return a.x < b.x;
 }
 
+const Keypoint* find_by_id(const std::vector<Keypoint>& ascending_ids, KeypointId id) {
+  const auto it = std::lower_bound(ascending_ids.begin(), ascending_ids.end(), id,
+                                   [](const Keypoint& k, KeypointId v) { return k.id < v; });
+  return it != ascending_ids.end() && it->id == id ? &*it : nullptr;
+}
+
 void KeypointIdAllocator::assign(std::vector<NewKeypoint> fresh, std::vector<Keypoint>& out) {
   std::sort(fresh.begin(), fresh.end(), precedes_in_id_order);
   out.reserve(out.size() + fresh.size());

@@ -22,6 +22,9 @@ struct NewKeypoint {
 /// The id order: cell, then descending score, then y, then x.
 bool precedes_in_id_order(const NewKeypoint& a, const NewKeypoint& b);
 
+/// The keypoint with `id` in a list sorted by ascending id (as each camera's tracks are), or null.
+const Keypoint* find_by_id(const std::vector<Keypoint>& ascending_ids, KeypointId id);
+
 class KeypointIdAllocator {
  public:
   [[nodiscard]] KeypointId next_id() const { return next_; }

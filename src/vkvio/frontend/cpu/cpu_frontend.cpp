@@ -27,11 +27,6 @@ int arena_concurrency(const FrontendConfig& config) {
   return config.num_threads == 0 ? tbb::task_arena::automatic : config.num_threads;
 }
 
-const Keypoint* find_by_id(const std::vector<Keypoint>& sorted, KeypointId id) {
-  const auto it = std::lower_bound(sorted.begin(), sorted.end(), id, [](const Keypoint& k, KeypointId v) { return k.id < v; });
-  return it != sorted.end() && it->id == id ? &*it : nullptr;
-}
-
 }  // namespace
 
 CpuFrontend::CpuFrontend(FrontendConfig config, const camera::Calibration& calibration)

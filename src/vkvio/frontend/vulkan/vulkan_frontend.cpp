@@ -26,12 +26,6 @@ double ms_since(Clock::time_point start) {
 
 uint64_t align_up(uint64_t value, uint64_t alignment) { return (value + alignment - 1) / alignment * alignment; }
 
-const Keypoint* find_by_id(const std::vector<Keypoint>& sorted, KeypointId id) {
-  const auto it =
-      std::lower_bound(sorted.begin(), sorted.end(), id, [](const Keypoint& k, KeypointId v) { return k.id < v; });
-  return it != sorted.end() && it->id == id ? &*it : nullptr;
-}
-
 const FrontendConfig& validated(const FrontendConfig& config) {
   config.validate();
   if (config.pyramid_levels + 1 > PyramidAtlas::kMaxLevels) {

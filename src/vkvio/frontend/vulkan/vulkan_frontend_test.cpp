@@ -124,12 +124,8 @@ TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
   config_.detection_num_points_cell = 2;
   config_.detection_grid_size_px = 40;
   config_.masks = {{{0, 400, 640, 80}}, {}, {{300, 0, 40, 480}}, {}};
-  VulkanTuning off;
-  off.spin_wait_ms = 0;
-  off.batch_cameras = false;
-  off.level0_from_upload = false;
-  off.prerecord = false;
-  off.results_to_host = false;
+  const VulkanTuning off{
+      .spin_wait_ms = 0, .batch_cameras = false, .level0_from_upload = false, .prerecord = false, .results_to_host = false};
   Comparison c;
   compare_runs(config_, test::pinhole_rig(4, 512, 480), test::synthetic_frames(4, 512, 480, 3), c, off);
   expect_parity(c, "4 cameras, masks, k=2, speed switches off");
@@ -138,11 +134,8 @@ TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
 // Pre-recorded frames that copy their results and dispatch per camera (each count indirect), write
 // no timestamps, and read 16-bit level 0 in the level-1 dispatch.
 TEST_P(VulkanFrontendTest, PrerecordedPerCameraFramesWithCopiedResultsMatchTheCpuFrontend) {
-  VulkanTuning tuning;
-  tuning.level0_from_upload_16bit = true;
-  tuning.batch_cameras = false;
-  tuning.results_to_host = false;
-  tuning.gpu_timestamps = false;
+  const VulkanTuning tuning{
+      .batch_cameras = false, .level0_from_upload_16bit = true, .results_to_host = false, .gpu_timestamps = false};
   Comparison c;
   compare_runs(config_, test::pinhole_rig(2, 640, 480), test::synthetic_frames(2, 640, 480, 4), c, tuning);
   expect_parity(c, "synthetic stereo, pre-recorded per camera, copied results");

@@ -48,16 +48,34 @@ int reflect101(int i, int n) {
   return i;
 }
 
-// Pixel `element` of a camera's level 0 in the upload buffer: 16-bit, or 8-bit widened as Basalt
-// widens 8-bit images (v << 8), which halves what crosses the bus for 8-bit cameras.
+// The upload buffer holds 16-bit pixels, or 8-bit ones widened here as Basalt widens 8-bit images
+// (v << 8), which halves what crosses the bus for 8-bit cameras. Pixel indices below count pixels
+// of the upload's format from the buffer's start.
+bool eight_bit_upload() { return push.level0_from_upload == 2u; }
+
+// Pixel `index` out of the 32-bit word holding it (little-endian packing).
+uint unpack_pixel(uint word, uint index) {
+  return eight_bit_upload() ? ((word >> ((index & 3u) * 8u)) & 0xFFu) << 8 : (index & 1u) != 0u ? word >> 16 : word & 0xFFFFu;
+}
+
+// Pixel index of `element` of the camera whose level 0 starts at 16-bit element `camera_offset`
+// (an 8-bit image starts at the same byte).
+uint upload_index(uint camera_offset, uint element) {
+  return (eight_bit_upload() ? 2u * camera_offset : camera_offset) + element;
+}
+
 uint upload_pixel(uint camera_offset, uint element) {
-  if (push.level0_from_upload == 2u) {
-    const uint byte_index = 2u * camera_offset + element;
-    return ((upload_words[byte_index >> 2] >> ((byte_index & 3u) * 8u)) & 0xFFu) << 8;
-  }
-  const uint index = camera_offset + element;
-  const uint word = upload_words[index >> 1];
-  return (index & 1u) != 0u ? word >> 16 : word & 0xFFFFu;
+  const uint index = upload_index(camera_offset, element);
+  return unpack_pixel(upload_words[index >> (eight_bit_upload() ? 2u : 1u)], index);
+}
+
+// Whether reflect101 maps every index of [first, first + count) into [lo, hi): with at most one
+// reflection on either side it is monotonic there, so the two ends decide.
+bool reflections_inside(int first, int count, int n, int lo, int hi) {
+  const int last = first + count - 1;
+  if (n <= 2 || first <= -n || last > 2 * n - 2) return false;
+  const int a = reflect101(first, n), b = reflect101(last, n);
+  return a >= lo && a < hi && b >= lo && b < hi;
 }
 
 // Reads the tile's source rows [y0, y1) × columns [x0, x1) of level 0 (inside the image) from the
@@ -66,25 +84,23 @@ uint upload_pixel(uint camera_offset, uint element) {
 // across PCIe: quads issue 4× (16-bit) or 8× (8-bit) fewer read requests than one 32-bit word per
 // pixel, which took up to 12 % off the stage on an H100 (the transfer itself is the rest).
 void load_level0_rows(PyramidParams params, int x0, int x1, int y0, int y1, ivec4 own) {
-  const bool eight_bit = push.level0_from_upload == 2u;
-  const uint pixels_per_quad = eight_bit ? 16u : 8u;
-  const uint quads_per_row = eight_bit ? kQuadsPerRow8 : kQuadsPerRow16;
+  const uint pixels_per_quad = eight_bit_upload() ? 16u : 8u;
+  const uint quads_per_row = eight_bit_upload() ? kQuadsPerRow8 : kQuadsPerRow16;
   const uint width = params.src_width;
   const uint tasks = uint(y1 - y0) * quads_per_row;
   for (uint t = gl_LocalInvocationIndex; t < tasks; t += kTileWidth * kTileHeight) {
     const uint row = uint(y0) + t / quads_per_row;
-    // Pixel index (in pixels of the upload's format) of (x0, row) and of the row's end.
-    const uint base = (eight_bit ? 2u * params.upload_offset : params.upload_offset) + row * width;
+    const uint base = upload_index(params.upload_offset, row * width);  // pixel index of (0, row)
     const uint first_quad = (base + uint(x0)) / pixels_per_quad;
     const uint last_quad = (base + uint(x1) - 1u) / pixels_per_quad;
     const uint quad = first_quad + t % quads_per_row;
     if (quad > last_quad) continue;
     const uvec4 words = upload_quads[quad];
     for (uint k = 0; k < pixels_per_quad; ++k) {
-      const int x = int(quad * pixels_per_quad + k - base);
+      const uint index = quad * pixels_per_quad + k;
+      const int x = int(index - base);
       if (x < x0 || x >= x1) continue;
-      const uint word = words[k / (pixels_per_quad / 4u)];
-      const uint value = eight_bit ? ((word >> ((k & 3u) * 8u)) & 0xFFu) << 8 : (k & 1u) != 0u ? word >> 16 : word & 0xFFFFu;
+      const uint value = unpack_pixel(words[k / (pixels_per_quad / 4u)], index);
       staged[(row - uint(y0)) * kSourceCols + uint(x - x0)] = value;
       if (x >= own.x && x < own.y && int(row) >= own.z && int(row) < own.w) {
         atlas[params.src_offset + row * width + uint(x)] = uint16_t(value);
@@ -121,19 +137,11 @@ void main() {
   const int own_y_end = gl_WorkGroupID.y + 1 == tiles_y ? src_h : 2 * (first_row + int(kTileHeight));
   // Level 0 from the upload buffer: quads into `staged` (the rows and columns inside the image),
   // then the tile with its reflected borders from there. Valid when every reflected position lies
-  // inside the clipped range with at most one reflection (then the extremes decide), as for all but
-  // tiny images; else the per-pixel path below.
+  // inside the clipped range, as for all but tiny images; else the per-pixel path below.
   const int clip_x0 = max(source_x0, 0), clip_x1 = min(source_x0 + int(kSourceCols), src_w);
   const int clip_y0 = max(source_y0, 0), clip_y1 = min(source_y0 + int(kSourceRows), src_h);
-  bool staged_path = from_upload && source_x0 > -src_w && source_x0 + int(kSourceCols) - 1 <= 2 * src_w - 2 &&
-                     source_y0 > -src_h && source_y0 + int(kSourceRows) - 1 <= 2 * src_h - 2;
-  for (uint k = 0; k < 2u && staged_path; ++k) {  // the first and last source column, then row
-    const int c0 = k == 0u ? source_x0 : source_x0 + int(kSourceCols) - 1;
-    const int r0 = k == 0u ? source_y0 : source_y0 + int(kSourceRows) - 1;
-    const int rc = reflect101(c0, src_w), rr = reflect101(r0, src_h);
-    staged_path = rc >= clip_x0 && rc < clip_x1 && rr >= clip_y0 && rr < clip_y1 && src_w > 2 && src_h > 2;
-  }
-  if (staged_path) {
+  if (from_upload && reflections_inside(source_x0, int(kSourceCols), src_w, clip_x0, clip_x1) &&
+      reflections_inside(source_y0, int(kSourceRows), src_h, clip_y0, clip_y1)) {
     load_level0_rows(params, clip_x0, clip_x1, clip_y0, clip_y1, ivec4(2 * first_column, own_x_end, 2 * first_row, own_y_end));
     barrier();
     for (uint i = local_index; i < kSourceCount; i += invocations) {
