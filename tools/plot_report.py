@@ -53,6 +53,10 @@ class Run:
         return (self.summary.get("timing_ms") or {}).get(key) or {}
 
 
+# frames.csv columns that hold words, not numbers (the frame's health state).
+TEXT_FRAME_COLUMNS = {"state"}
+
+
 def read_frames(path):
     """frames.csv as a dict of column → float array (empty cells are NaN)."""
     if not os.path.isfile(path):
@@ -62,6 +66,9 @@ def read_frames(path):
         rows = [line.strip().split(",") for line in f if line.strip() and not line.startswith("#")]
     cols = {}
     for i, name in enumerate(header):
+        if name in TEXT_FRAME_COLUMNS:
+            cols[name] = [r[i] if i < len(r) else "" for r in rows]
+            continue
         try:
             cols[name] = np.array([float(r[i]) if r[i] != "" else np.nan for r in rows], dtype=float)
         except (IndexError, ValueError) as e:

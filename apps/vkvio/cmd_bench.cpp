@@ -11,19 +11,16 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "pipeline_run.hpp"
+#include "run_tables.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
-#include "vkvio/core/time.hpp"
 #include "vkvio/eval/bench_table.hpp"
-#include "vkvio/eval/run_directory.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
-#include "vkvio/io/frame_stream.hpp"
-#include "vkvio/odometry/odometry.hpp"
-#include "vkvio/odometry/playback.hpp"
+#include "vkvio/pipeline/run_output.hpp"
+#include "vkvio/pipeline/run_session.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -45,64 +42,44 @@ struct BenchCase {
   bool lite = false;
 };
 
-/// One dataset through the whole pipeline, frames decoded ahead on a background thread.
+/// One dataset through the whole pipeline (vkvio/pipeline), frames decoded ahead on a background thread.
 eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& dataset, const camera::Calibration& calib,
                           const std::string& dataset_name, const BenchCase& c, const std::filesystem::path& run_dir) {
-  frontend::FrontendConfig fe_config = args.config.empty() ? frontend::FrontendConfig{}
-                                                           : frontend::load_frontend_config(args.config);
-  backend::BackendConfig be_config = args.config.empty() ? backend::BackendConfig{}
-                                                         : backend::load_backend_config(args.config);
-  if (c.lite) {
-    frontend::apply_lite_preset(fe_config);
-    backend::apply_lite_preset(be_config);
+  pipeline::RunOptions options;
+  options.frontend = c.frontend;
+  options.device = args.device;
+  if (!args.config.empty()) {
+    options.frontend_config = frontend::load_frontend_config(args.config);
+    options.backend_config = backend::load_backend_config(args.config);
   }
-  std::string device;
-  auto fe = make_app_frontend(c.frontend, args.device, fe_config, calib, device);
-  odometry::OdometryConfig odometry_config = odometry::OdometryConfig::from(fe_config, be_config);
+  if (c.lite) {
+    frontend::apply_lite_preset(options.frontend_config);
+    backend::apply_lite_preset(options.backend_config);
+  }
   // Synchronous by default: the paper's Table III has E2E = FE + BE and FPS = 1000 / E2E, i.e.
   // per-frame processing time. Threaded, E2E is the latency from entering the pipeline with at
   // most 2 frames in it (odometry/playback.hpp), a different quantity.
-  odometry_config.synchronous = !args.threaded;
-  const odometry::PlaybackOptions playback;  // as fast as possible; threaded: 2 frames in flight
-  odometry::configure_for_playback(odometry_config, playback);
-  use_backend_depth_guess(odometry_config);
-  odometry::Odometry pipeline(odometry_config, std::move(fe), calib);
+  options.synchronous = !args.threaded;
+  if (args.max_frames > 0) options.max_frames = args.max_frames;
+  // A bench re-run replaces its own run directories.
+  pipeline::prepare_run_directory(run_dir, /*overwrite=*/true);
 
-  io::FrameStreamOptions stream_options;
-  if (args.max_frames > 0) stream_options.max_frames = args.max_frames;
-  io::FrameStream stream(dataset, stream_options);
-  Stopwatch wall;
-  std::size_t pushed = 0;
-  feed_dataset(dataset, stream, pipeline, [&] {
-    if (++pushed % 200 == 0) {
-      fmt::print(stderr, "\r  {} {}{}: {}/{} frames", dataset_name, c.frontend, c.lite ? " lite" : "", pushed,
-                 stream.size());
+  std::size_t done = 0;
+  const std::size_t total = std::min(options.max_frames, dataset.info().num_frames);
+  pipeline::RunCallbacks callbacks;
+  callbacks.on_result = [&](const odometry::FrameResult&) {
+    if (++done % 200 == 0) {
+      fmt::print(stderr, "\r  {} {}{}: {}/{} frames", dataset_name, c.frontend, c.lite ? " lite" : "", done, total);
     }
-  });
-  const double wall_s = wall.elapsed_ms() * 1e-3;
-  if (pushed >= 200) fmt::print(stderr, "\n");
+  };
+  const pipeline::RunResult result = pipeline::run_dataset(dataset, calib, options, callbacks);
+  if (done >= 200) fmt::print(stderr, "\n");
 
-  eval::RunData data;
-  const std::vector<odometry::FrameResult> results = pipeline.take_results();
-  for (const auto& r : results) {
-    if (was_tracked(r)) data.frames.push_back(to_record(r));
-    if (r.pose) data.trajectory.push_back({r.t_ns, r.pose->T_world_imu});
-  }
-  for (const auto& g : dataset.ground_truth()) data.ground_truth.push_back({g.t_ns, g.T_world_imu});
-  data.wall_time_s = wall_s;
-  data.summary.dataset = dataset_name;
-  data.summary.frontend = c.frontend;
-  data.summary.preset = c.lite ? "lite" : "default";
-  data.summary.device = device;
-  for (const auto& res : dataset.info().resolution) data.summary.pixels_per_frame += int64_t{res.x()} * res.y();
-  data.summary.extra = {{"dataset_path", dataset.info().root.string()},
-                        {"config", args.config},
-                        {"threaded", args.threaded},
-                        {"timing_definition", odometry::timing_definition(odometry_config, playback)},
-                        {"frames_pushed", results.size()},
-                        {"poses", data.trajectory.size()},
-                        {"cameras", per_camera_counts(results, calib.num_cameras())}};
-  return eval::write_run_directory(run_dir, data);
+  pipeline::RunDescription description;
+  description.dataset_name = dataset_name;
+  description.preset = c.lite ? "lite" : "default";
+  description.extra = {{"config", args.config}, {"threaded", args.threaded}};
+  return pipeline::write_run_directory(run_dir, result, dataset, calib, description);
 }
 
 void run_bench(const BenchArgs& args) {

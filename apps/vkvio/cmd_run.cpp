@@ -1,35 +1,28 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `vkvio run DATASET --calib C --out DIR`: the whole VIO on a recorded dataset, written as a run
-// directory (trajectory, per-frame timing, summary with ATE/RTE; docs/file_formats.md).
+// directory (trajectory, per-frame timing, summary with ATE/RTE; docs/file_formats.md). The run
+// itself is vkvio/pipeline; this is its command line.
 #include <fmt/core.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <cmath>
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include "commands.hpp"
-#include "pipeline_run.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
-#include "vkvio/core/version.hpp"
-#include "vkvio/eval/run_files.hpp"
-#include "vkvio/eval/trajectory_metrics.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
-#include "vkvio/io/frame_stream.hpp"
-#include "vkvio/io/trajectory_io.hpp"
-#include "vkvio/odometry/odometry.hpp"
 #include "vkvio/odometry/playback.hpp"
 #include "vkvio/odometry/run_progress.hpp"
+#include "vkvio/pipeline/run_output.hpp"
+#include "vkvio/pipeline/run_session.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -47,138 +40,71 @@ struct RunArgs {
   std::size_t max_frames = std::numeric_limits<std::size_t>::max();
   std::string out;
   int threads = 0;
+  double watchdog_s = 60.0;
   odometry::PlaybackOptions playback;
 };
 
-/// "V1_01_easy/mav0" → "V1_01_easy"; otherwise the folder's own name.
-std::string dataset_name(const fs::path& root) {
-  fs::path p = fs::absolute(root).lexically_normal();
-  if (p.filename().empty()) p = p.parent_path();
-  if (p.filename() == "mav0") p = p.parent_path();
-  return p.filename().string();
-}
-
-void run(const RunArgs& args) {
+pipeline::RunOptions run_options(const RunArgs& args) {
   if (args.preset != "default" && args.preset != "lite") {
     throw make_error("--preset {}: expected default or lite", args.preset);
   }
-  const camera::Calibration calib = io::load_calibration(args.calib);
-  frontend::FrontendConfig fe_config;
-  backend::BackendConfig be_config;
+  pipeline::RunOptions options;
+  options.frontend = args.frontend;
+  options.device = args.device;
   if (!args.config.empty()) {
-    fe_config = frontend::load_frontend_config(args.config);
-    be_config = backend::load_backend_config(args.config);
+    options.frontend_config = frontend::load_frontend_config(args.config);
+    options.backend_config = backend::load_backend_config(args.config);
   }
   if (args.preset == "lite") {
-    frontend::apply_lite_preset(fe_config);
-    backend::apply_lite_preset(be_config);
+    frontend::apply_lite_preset(options.frontend_config);
+    backend::apply_lite_preset(options.backend_config);
   }
-  if (args.threads > 0) fe_config.num_threads = args.threads;
-  fe_config.validate();
-  be_config.validate();
+  if (args.threads > 0) options.frontend_config.num_threads = args.threads;
+  options.synchronous = args.sync;
+  options.playback = args.playback;
+  options.max_frames = args.max_frames;
+  if (!(args.watchdog_s >= 0.0) || args.watchdog_s > 1e6) {
+    throw make_error("--watchdog {}: expected seconds >= 0 (0 = off)", args.watchdog_s);
+  }
+  options.watchdog_timeout = std::chrono::milliseconds(static_cast<int64_t>(args.watchdog_s * 1000.0));
+  return options;
+}
 
+void run(const RunArgs& args) {
+  const pipeline::RunOptions options = run_options(args);
+  const camera::Calibration calib = io::load_calibration(args.calib);
   const auto dataset = io::open_dataset(args.dataset);
-  const io::DatasetInfo& info = dataset->info();
-  if (dataset->imu().empty()) {
-    throw make_error("{}: the dataset has no IMU, and visual-inertial odometry needs one", args.dataset);
-  }
-  if (info.num_cameras != calib.num_cameras()) {
-    throw make_error("{}: the dataset has {} cameras but the calibration {} has {}", args.dataset, info.num_cameras,
-                     args.calib, calib.num_cameras());
-  }
+  const fs::path out = args.out;
+  pipeline::prepare_run_directory(out, /*overwrite=*/true);
 
-  std::string device;
-  auto fe = make_app_frontend(args.frontend, args.device, fe_config, calib, device);
-  const std::string frontend_name = fe->name();
-
-  odometry::RunProgress progress(std::min(args.max_frames, info.num_frames), stderr, isatty(STDERR_FILENO) != 0);
+  odometry::RunProgress progress(std::min(args.max_frames, dataset->info().num_frames), stderr,
+                                 isatty(STDERR_FILENO) != 0);
   std::mutex print_mutex;  // warnings come from the pipeline threads too
-  std::size_t num_warnings = 0;
-  odometry::OdometryConfig od_config = odometry::OdometryConfig::from(fe_config, be_config);
-  od_config.synchronous = args.sync;
-  od_config.imu_source = info.imu_path.string();
-  odometry::configure_for_playback(od_config, args.playback);
-  od_config.on_warning = [&](const std::string& line) {
+  pipeline::RunCallbacks callbacks;
+  callbacks.on_warning = [&](const std::string& line) {
     std::lock_guard lock(print_mutex);
     progress.clear();
     fmt::print(stderr, "warning: {}\n", line);
-    ++num_warnings;
   };
-  use_backend_depth_guess(od_config);
-  odometry::Odometry odo(od_config, std::move(fe), calib);
-
-  const fs::path out = args.out;
-  fs::create_directories(out);
-
-  io::FrameStreamOptions stream_options;
-  stream_options.max_frames = args.max_frames;
-  io::FrameStream stream(*dataset, stream_options);
-  std::vector<odometry::FrameResult> results;
-  odometry::PlaybackClock clock(args.playback.realtime_speed);
-  const auto started = std::chrono::steady_clock::now();
-  const auto collect = [&] {
-    const std::size_t before = results.size();
-    for (auto& r : odo.take_results()) results.push_back(std::move(r));
+  callbacks.on_result = [&](const odometry::FrameResult& r) {
     std::lock_guard lock(print_mutex);
-    for (std::size_t i = before; i < results.size(); ++i) progress.record(results[i]);
+    progress.record(r);
     progress.show();
   };
-  feed_dataset(*dataset, stream, odo, collect, &clock);
-  collect();
-  const double wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const pipeline::RunResult result = pipeline::run_dataset(*dataset, calib, options, callbacks);
   progress.done();
 
-  std::vector<io::StampedPose> poses;
-  std::vector<eval::FrameRecord> records;
-  nlohmann::json status_counts = nlohmann::json::object();
-  for (const auto& r : results) {
-    status_counts[odometry::frame_status_name(r.status)] = status_counts.value(odometry::frame_status_name(r.status), 0) + 1;
-    if (r.pose) poses.push_back({r.t_ns, r.pose->T_world_imu});
-    if (was_tracked(r)) records.push_back(to_record(r));
+  pipeline::RunDescription description;
+  description.dataset_name = pipeline::dataset_name_of(args.dataset);
+  description.preset = args.preset;
+  description.extra = {{"calibration", args.calib}, {"config", args.config}};
+  const eval::RunSummary summary = pipeline::write_run_directory(out, result, *dataset, calib, description);
+  if (summary.accuracy.is_object() && summary.accuracy.contains("error")) {
+    fmt::print(stderr, "warning: no ATE/RTE: {}\n", summary.accuracy["error"].get<std::string>());
   }
-  io::write_trajectory(out / "trajectory.txt", poses, io::TrajectoryFormat::Tum);
-  io::write_trajectory(out / "trajectory.csv", poses, io::TrajectoryFormat::Euroc);
-  eval::write_frames_csv(out / "frames.csv", records);
 
-  eval::RunSummary summary;
-  summary.dataset = dataset_name(args.dataset);
-  summary.frontend = frontend_name;
-  summary.preset = args.preset;
-  summary.device = device;
-  for (const auto& res : calib.resolution) summary.pixels_per_frame += static_cast<int64_t>(res.x()) * res.y();
-  summary.timing = eval::summarize_timing(records, wall_time_s);
-  if (!dataset->ground_truth().empty()) {
-    std::vector<io::StampedPose> gt;
-    for (const auto& g : dataset->ground_truth()) gt.push_back({g.t_ns, g.T_world_imu});
-    io::write_trajectory(out / "groundtruth.csv", gt, io::TrajectoryFormat::Euroc);
-    io::Trajectory estimate{poses, io::TrajectoryTimeBase::Nanoseconds};
-    io::Trajectory ground_truth{gt, io::TrajectoryTimeBase::Nanoseconds};
-    try {
-      const eval::TrajectoryEvaluation evaluation = eval::evaluate_trajectory(estimate, ground_truth);
-      summary.ate_rmse_m = evaluation.ate.rmse;
-      if (evaluation.rte.count > 0) summary.rte_rmse_m = evaluation.rte.rmse;
-      summary.accuracy = eval::to_json(evaluation);
-    } catch (const Error& e) {
-      fmt::print(stderr, "warning: no ATE/RTE: {}\n", e.what());
-      ++num_warnings;
-    }
-  }
-  summary.extra = {{"vkvio_version", std::string(version())},
-                   {"calibration", args.calib},
-                   {"config", args.config},
-                   {"synchronous", args.sync},
-                   {"frames_pushed", results.size()},
-                   {"poses", poses.size()},
-                   {"frame_status", status_counts},
-                   {"imu_samples_rejected", odo.num_rejected_imu_samples()},
-                   {"cameras", per_camera_counts(results, calib.num_cameras())},
-                   {"warnings", num_warnings},
-                   {"timing_definition", odometry::timing_definition(od_config, args.playback)},
-                   {"frames_released_late", clock.late_frames()}};
-  eval::write_run_summary(out / "summary.json", summary);
-
-  fmt::print("{}", odometry::format_timing_summary(summary.dataset, results.size(), poses.size(), summary.timing,
-                                                  od_config, args.playback));
+  fmt::print("{}", odometry::format_timing_summary(summary.dataset, result.frames.size(), summary.extra["poses"].get<std::size_t>(),
+                                                  summary.timing, result.odometry_config, result.playback));
   if (summary.ate_rmse_m) {
     fmt::print("ATE {:.4f} m (SE(3)-aligned RMSE){}\n", *summary.ate_rmse_m,
                summary.rte_rmse_m ? fmt::format(", RTE {:.4f} m (delta 6 frames)", *summary.rte_rmse_m) : "");
@@ -208,6 +134,9 @@ void register_run_command(CLI::App& app) {
                   "E2E then includes queue waits)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "frontend threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--watchdog", args->watchdog_s,
+                  "seconds without progress in the pipeline before the run stops with an error naming the stuck stage (0 = off)")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "run directory to write (trajectory.txt/.csv, frames.csv, summary.json)")->required();
   cmd->callback([args] { run(*args); });
 }

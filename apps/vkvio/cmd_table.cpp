@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "pipeline_run.hpp"
+#include "run_tables.hpp"
 #include "vkvio/eval/bench_table.hpp"
 #include "vkvio/eval/run_files.hpp"
 

@@ -15,7 +15,8 @@
 namespace vkvio::eval {
 namespace {
 
-constexpr std::size_t kFrameColumns = 11;
+constexpr std::size_t kFrameColumns = 12;
+constexpr std::size_t kFrameColumnsBeforeState = 11;  ///< files written before the `state` column
 
 std::string format_ms(double ms) { return std::isfinite(ms) ? fmt::format("{:.6f}", ms) : std::string(); }
 
@@ -52,7 +53,7 @@ std::string required_string(const nlohmann::json& j, const char* key, const std:
 const std::string& frames_csv_header() {
   static const std::string header =
       "t_ns,pyramid_ms,tracking_ms,detection_ms,matching_ms,frontend_ms,backend_ms,e2e_ms,tracked_points,landmarks,"
-      "keyframe";
+      "keyframe,state";
   return header;
 }
 
@@ -61,10 +62,10 @@ void write_frames_csv(const std::filesystem::path& path, const std::vector<Frame
   if (!out) throw make_error("{}: cannot open for writing", path.string());
   out << frames_csv_header() << '\n';
   for (const FrameRecord& f : frames) {
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", f.t_ns, format_ms(f.pyramid_ms), format_ms(f.tracking_ms),
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.t_ns, format_ms(f.pyramid_ms), format_ms(f.tracking_ms),
                        format_ms(f.detection_ms), format_ms(f.matching_ms), format_ms(f.frontend_ms),
                        format_ms(f.backend_ms), format_ms(f.e2e_ms), f.tracked_points, f.landmarks,
-                       f.keyframe ? 1 : 0);
+                       f.keyframe ? 1 : 0, f.state);
   }
   if (!out) throw make_error("{}: write failed", path.string());
 }
@@ -76,7 +77,7 @@ std::vector<FrameRecord> read_frames_csv(const std::filesystem::path& path) {
     const std::size_t number = content.number;
     if (t.substr(0, 4) == "t_ns") continue;  // the header
     const auto cells = split_commas(t);
-    if (cells.size() != kFrameColumns) {
+    if (cells.size() != kFrameColumns && cells.size() != kFrameColumnsBeforeState) {
       throw make_error("{}:{}: {} columns, expected {} ({})", path.string(), number, cells.size(), kFrameColumns,
                        frames_csv_header());
     }
@@ -92,6 +93,7 @@ std::vector<FrameRecord> read_frames_csv(const std::filesystem::path& path) {
     f.tracked_points = parse_cell<int64_t>(path, number, cells[8], 8);
     f.landmarks = parse_cell<int64_t>(path, number, cells[9], 9);
     f.keyframe = parse_cell<int>(path, number, cells[10], 10) != 0;
+    if (cells.size() > kFrameColumnsBeforeState) f.state = std::string(cells[11]);
     frames.push_back(f);
   }
   return frames;

@@ -31,12 +31,15 @@ struct FrameRecord {
   int64_t tracked_points = 0;
   int64_t landmarks = 0;
   bool keyframe = false;
+  /// The frame's health (odometry::frame_health_name: ok, degraded, lost, ...); empty in files
+  /// written before the column existed.
+  std::string state;
 };
 
 /// The header line of frames.csv, without a trailing newline.
 [[nodiscard]] const std::string& frames_csv_header();
 void write_frames_csv(const std::filesystem::path& path, const std::vector<FrameRecord>& frames);
-/// Reads frames.csv; throws vkvio::Error "<file>:<line>: ..." naming the column on bad input.
+/// Reads frames.csv (also the older layout without the `state` column); throws vkvio::Error "<file>:<line>: ..." naming the column on bad input.
 [[nodiscard]] std::vector<FrameRecord> read_frames_csv(const std::filesystem::path& path);
 
 /// Per-frame timing summarised the paper's way.

@@ -47,7 +47,7 @@ TEST_F(RunFiles, FramesCsvRoundTripsAndKeepsTheHeader) {
   std::getline(in, header);
   EXPECT_EQ(header,
             "t_ns,pyramid_ms,tracking_ms,detection_ms,matching_ms,frontend_ms,backend_ms,e2e_ms,tracked_points,"
-            "landmarks,keyframe");
+            "landmarks,keyframe,state");
   const auto read = read_frames_csv(dir_ / "frames.csv");
   ASSERT_EQ(read.size(), frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -57,6 +57,24 @@ TEST_F(RunFiles, FramesCsvRoundTripsAndKeepsTheHeader) {
     EXPECT_EQ(read[i].keyframe, frames[i].keyframe);
   }
   EXPECT_TRUE(std::isnan(read[3].detection_ms));
+}
+
+TEST_F(RunFiles, FramesCsvKeepsTheStateAndReadsTheLayoutBeforeIt) {
+  auto frames = sample_frames();
+  frames[2].state = "lost";
+  frames[4].state = "degraded";
+  write_frames_csv(dir_ / "frames.csv", frames);
+  const auto read = read_frames_csv(dir_ / "frames.csv");
+  ASSERT_EQ(read.size(), frames.size());
+  EXPECT_EQ(read[2].state, "lost");
+  EXPECT_EQ(read[4].state, "degraded");
+  // A run directory written before the state column: 11 columns, no state.
+  std::ofstream(dir_ / "old.csv") << "t_ns,pyramid_ms,tracking_ms,detection_ms,matching_ms,frontend_ms,backend_ms,e2e_ms,"
+                                     "tracked_points,landmarks,keyframe\n1,0.1,0.2,0.3,0.4,1,1,1,3,4,0\n";
+  const auto old = read_frames_csv(dir_ / "old.csv");
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_EQ(old[0].landmarks, 4);
+  EXPECT_EQ(old[0].state, "");
 }
 
 TEST_F(RunFiles, SummarizeTimingFollowsThePaperDefinitions) {

@@ -3,8 +3,13 @@
 // can wait for either. It takes IMU whenever some is there, also while it waits for a frame, so
 // a producer that runs ahead with IMU (a 1 kHz IMU, a slow backend) never blocks on a full IMU
 // queue while the backend waits for the frame that producer has not pushed yet.
+// The producer also announces each frame in the IMU stream (FrameComing) right after the IMU it
+// pushed for that frame: once the backend has taken the announcement, every sample that will ever
+// cover the frame is in, and a frame the IMU does not reach can be dropped instead of waited for.
+// Every blocking call has a timed form, so a caller can watch for a pipeline that stopped moving.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -23,11 +28,20 @@ struct PredictionRequest {
   int64_t t_ns = 0;
 };
 
+/// The producer has pushed all the IMU it will push before the frame at `t_ns`.
+struct FrameComing {
+  int64_t t_ns = 0;
+};
+
+/// How a timed push ended.
+enum class PushResult { Pushed, Closed, TimedOut };
+
 /// `Frame` is what the frontend hands over per frame (observations plus bookkeeping).
 template <typename Frame>
 class BackendInbox {
  public:
-  using Item = std::variant<ImuSample, PredictionRequest, Frame>;
+  using Item = std::variant<ImuSample, FrameComing, PredictionRequest, Frame>;
+  using Sensor = std::variant<ImuSample, FrameComing>;
 
   BackendInbox(std::size_t imu_capacity, std::size_t observation_capacity)
       : imu_capacity_(imu_capacity), observation_capacity_(observation_capacity) {
@@ -36,23 +50,28 @@ class BackendInbox {
   }
 
   /// Waits while the IMU queue is full; false once closed.
-  bool push_imu(const ImuSample& sample) {
-    std::unique_lock lock(mutex_);
-    space_.wait(lock, [&] { return closed_ || imu_.size() < imu_capacity_; });
-    if (closed_) return false;
-    imu_.push_back(sample);
-    ready_.notify_all();
-    return true;
+  bool push_imu(const ImuSample& sample) { return push_sensor_for(Sensor(sample), kForever) == PushResult::Pushed; }
+  /// As push_imu, waiting at most `timeout` for room.
+  PushResult push_imu_for(const ImuSample& sample, std::chrono::milliseconds timeout) {
+    return push_sensor_for(Sensor(sample), timeout);
+  }
+  /// Announces a frame after its IMU (in the same queue, so in order with it).
+  PushResult push_frame_coming_for(FrameComing coming, std::chrono::milliseconds timeout) {
+    return push_sensor_for(Sensor(coming), timeout);
   }
 
   /// Waits while the observation queue is full; false once closed.
-  bool push_frame(Frame frame) {
+  bool push_frame(Frame frame) { return push_frame_for(frame, kForever) == PushResult::Pushed; }
+  /// As push_frame, waiting at most `timeout`; `frame` is moved from only when pushed.
+  PushResult push_frame_for(Frame& frame, std::chrono::milliseconds timeout) {
     std::unique_lock lock(mutex_);
-    space_.wait(lock, [&] { return closed_ || observations_.size() < observation_capacity_; });
-    if (closed_) return false;
+    if (!space_.wait_for(lock, timeout, [&] { return closed_ || observations_.size() < observation_capacity_; })) {
+      return PushResult::TimedOut;
+    }
+    if (closed_) return PushResult::Closed;
     observations_.push_back(std::move(frame));
     ready_.notify_all();
-    return true;
+    return PushResult::Pushed;
   }
 
   /// Posts a prediction request only if the backend is waiting for input right now, so that the
@@ -66,7 +85,7 @@ class BackendInbox {
     return true;
   }
 
-  /// The next input: IMU, then a prediction request, then observations (only if
+  /// The next input: IMU (and frame announcements), then a prediction request, then observations (only if
   /// `accept_observations`). Nothing when the inbox is closed and holds nothing that may be returned.
   std::optional<Item> pop(bool accept_observations) {
     std::unique_lock lock(mutex_);
@@ -80,7 +99,7 @@ class BackendInbox {
     }
     std::optional<Item> item;
     if (!imu_.empty()) {
-      item.emplace(imu_.front());
+      std::visit([&](const auto& sensor) { item.emplace(sensor); }, imu_.front());
       imu_.pop_front();
     } else if (request_) {
       item.emplace(*request_);
@@ -94,11 +113,11 @@ class BackendInbox {
     return item;
   }
 
-  /// An IMU sample if one is queued; never waits.
-  std::optional<ImuSample> try_pop_imu() {
+  /// An IMU sample or frame announcement if one is queued; never waits.
+  std::optional<Sensor> try_pop_sensor() {
     std::lock_guard lock(mutex_);
     if (imu_.empty()) return std::nullopt;
-    ImuSample s = imu_.front();
+    Sensor s = imu_.front();
     imu_.pop_front();
     space_.notify_all();
     return s;
@@ -125,12 +144,25 @@ class BackendInbox {
   }
 
  private:
+  static constexpr std::chrono::milliseconds kForever{std::chrono::hours(24 * 365)};
+
+  PushResult push_sensor_for(Sensor sensor, std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    if (!space_.wait_for(lock, timeout, [&] { return closed_ || imu_.size() < imu_capacity_; })) {
+      return PushResult::TimedOut;
+    }
+    if (closed_) return PushResult::Closed;
+    imu_.push_back(sensor);
+    ready_.notify_all();
+    return PushResult::Pushed;
+  }
+
   const std::size_t imu_capacity_;
   const std::size_t observation_capacity_;
   std::mutex mutex_;
   std::condition_variable ready_;
   std::condition_variable space_;
-  std::deque<ImuSample> imu_;
+  std::deque<Sensor> imu_;  ///< IMU samples and frame announcements, in push order
   std::deque<Frame> observations_;
   std::optional<PredictionRequest> request_;
   int waiting_ = 0;  ///< consumers blocked in pop() for lack of input

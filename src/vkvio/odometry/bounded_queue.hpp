@@ -3,6 +3,7 @@
 // close() ends it instead of a sentinel element: consumers drain what is left, then get nothing.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -25,6 +26,17 @@ class BoundedQueue {
     std::unique_lock lock(mutex_);
     not_full_.wait(lock, [&] { return closed_ || items_.size() < capacity_; });
     if (closed_) return false;
+    items_.push_back(std::move(value));
+    not_empty_.notify_one();
+    return true;
+  }
+
+  /// As push(), waiting at most `timeout` for room: true when pushed (then `value` is moved
+  /// from), false when closed or timed out (`value` untouched; `timed_out` tells which).
+  bool push_for(T& value, std::chrono::milliseconds timeout, bool& timed_out) {
+    std::unique_lock lock(mutex_);
+    timed_out = !not_full_.wait_for(lock, timeout, [&] { return closed_ || items_.size() < capacity_; });
+    if (timed_out || closed_) return false;
     items_.push_back(std::move(value));
     not_empty_.notify_one();
     return true;

@@ -25,6 +25,7 @@ eval::FrameRecord to_frame_record(const FrameResult& r) {
   rec.tracked_points = r.tracked_points.empty() ? 0 : static_cast<int64_t>(r.tracked_points.front());
   rec.landmarks = r.num_landmarks;
   rec.keyframe = r.is_keyframe;
+  rec.state = frame_health_name(r.health);
   return rec;
 }
 

@@ -3,6 +3,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -60,6 +61,7 @@ void OdometryConfig::validate() const {
   require(observation_queue_capacity >= 1, "observation_queue_capacity", observation_queue_capacity, ">= 1");
   require(imu_queue_capacity >= 1, "imu_queue_capacity", imu_queue_capacity, ">= 1");
   require(imu_gap_warning_ns > 0, "imu_gap_warning_ns", imu_gap_warning_ns, "> 0");
+  require(watchdog_timeout.count() >= 0, "watchdog_timeout (ms)", watchdog_timeout.count(), ">= 0 (0 = off)");
 }
 
 Odometry::Odometry(OdometryConfig config, std::unique_ptr<frontend::Frontend> frontend, EstimatorFactory make_estimator)
@@ -113,12 +115,93 @@ void Odometry::fail_thread(std::exception_ptr error) {
   flight_cv_.notify_all();
 }
 
+template <typename TryWait>
+void Odometry::wait_watched(const char* what, TryWait&& try_wait) {
+  using std::chrono::milliseconds;
+  const milliseconds timeout = config_.watchdog_timeout;
+  const milliseconds slice = timeout.count() > 0 ? std::min(timeout, milliseconds(100)) : milliseconds(1000);
+  uint64_t seen = progress_.load();
+  auto unchanged_since = std::chrono::steady_clock::now();
+  while (!try_wait(slice)) {
+    const uint64_t progress = progress_.load();
+    const auto now = std::chrono::steady_clock::now();
+    if (progress != seen) {
+      seen = progress;
+      unchanged_since = now;
+    } else if (timeout.count() > 0 && now - unchanged_since >= timeout) {
+      raise_watchdog(what);
+    }
+  }
+}
+
+void Odometry::raise_watchdog(const char* what) {
+  std::string frontend;
+  switch (frontend_stage_.load()) {
+    case FrontendStage::WaitingForFrame: frontend = "the frontend waits for a frame"; break;
+    case FrontendStage::Tracking:
+      frontend = fmt::format("the frontend is tracking frame #{}", frontend_frame_index_.load());
+      break;
+    case FrontendStage::HandingOver:
+      frontend = fmt::format("the frontend waits for the backend to take frame #{}", frontend_frame_index_.load());
+      break;
+  }
+  std::string backend;
+  const int64_t imu_t_ns = backend_imu_t_ns_.load();
+  const std::string last_imu = imu_t_ns == INT64_MIN ? std::string("none yet") : fmt::format("t_ns {}", imu_t_ns);
+  switch (backend_stage_.load()) {
+    case BackendStage::WaitingForInput:
+      backend = fmt::format("the backend waits for input (last IMU {})", last_imu);
+      break;
+    case BackendStage::WaitingForImu:
+      backend = fmt::format("the backend waits for IMU to reach t_ns {} of frame #{} (last IMU {})",
+                            backend_frame_t_ns_.load(), backend_frame_index_.load(), last_imu);
+      break;
+    case BackendStage::Estimating:
+      backend = fmt::format("the backend is running the estimator on frame #{} (t_ns {})", backend_frame_index_.load(),
+                            backend_frame_t_ns_.load());
+      break;
+  }
+  std::size_t in_flight = 0;
+  {
+    std::lock_guard lock(flight_mutex_);
+    in_flight = frames_in_flight_;
+  }
+  const Error error(fmt::format("pipeline watchdog: no progress for {:g} s while the caller waits {}: {}; {}{}",
+                                static_cast<double>(config_.watchdog_timeout.count()) * 1e-3, what, backend, frontend,
+                                config_.max_frames_in_flight > 0 ? fmt::format("; {} frames in flight", in_flight) : ""));
+  fail_thread(std::make_exception_ptr(error));  // closes every queue: the threads return
+  finished_ = true;
+  join_threads();
+  std::lock_guard lock(error_mutex_);
+  std::rethrow_exception(thread_error_);  // the first error: this one unless a thread failed before
+}
+
+void Odometry::join_threads() {
+  if (frontend_thread_.joinable()) frontend_thread_.join();
+  if (backend_thread_.joinable()) backend_thread_.join();
+}
+
+void Odometry::mark_done(bool& done_flag) {
+  {
+    std::lock_guard lock(flight_mutex_);
+    done_flag = true;
+  }
+  flight_cv_.notify_all();
+}
+
 bool Odometry::wait_for_room_in_flight() {
-  std::unique_lock lock(flight_mutex_);
-  flight_cv_.wait(lock, [&] { return threads_failed_ || frames_in_flight_ < config_.max_frames_in_flight; });
-  if (threads_failed_) return false;
-  ++frames_in_flight_;
-  return true;
+  bool failed = false;
+  wait_watched("for room in the pipeline (max_frames_in_flight)", [&](std::chrono::milliseconds slice) {
+    std::unique_lock lock(flight_mutex_);
+    if (!flight_cv_.wait_for(lock, slice,
+                             [&] { return threads_failed_ || frames_in_flight_ < config_.max_frames_in_flight; })) {
+      return false;
+    }
+    failed = threads_failed_;
+    if (!failed) ++frames_in_flight_;
+    return true;
+  });
+  return !failed;
 }
 
 void Odometry::push_imu(const ImuSample& sample) {
@@ -150,9 +233,14 @@ void Odometry::push_imu(const ImuSample& sample) {
   last_pushed_imu_t_ns_ = sample.t_ns;
   if (config_.synchronous) {
     feed_estimator(sample);
-  } else if (!inbox_->push_imu(sample)) {
-    finish();  // a thread failed: rethrows its error
+    return;
   }
+  PushResult pushed = PushResult::TimedOut;
+  wait_watched("to hand an IMU sample to the backend", [&](std::chrono::milliseconds slice) {
+    pushed = inbox_->push_imu_for(sample, slice);
+    return pushed != PushResult::TimedOut;
+  });
+  if (pushed != PushResult::Pushed) finish();  // a thread failed: rethrows its error
 }
 
 void Odometry::push_frame_set(FrameSet frames) { push_frame_set(std::move(frames), std::nullopt); }
@@ -192,11 +280,29 @@ void Odometry::push_frame_set(FrameSet frames, std::optional<std::chrono::steady
     run_backend(std::move(work));
     return;
   }
+  // The IMU for this frame is in (the caller's contract): the backend may stop waiting for more.
+  if (work.result.status == FrameStatus::Processed) {
+    PushResult announced = PushResult::TimedOut;
+    wait_watched("to announce a frame to the backend", [&](std::chrono::milliseconds slice) {
+      announced = inbox_->push_frame_coming_for(FrameComing{work.result.t_ns}, slice);
+      return announced != PushResult::TimedOut;
+    });
+    if (announced != PushResult::Pushed) {
+      finish();  // a thread failed: rethrows its error
+      return;
+    }
+  }
   {
     std::lock_guard lock(prediction_mutex_);
     queued_frame_times_ns_.push_back(work.result.t_ns);
   }
-  if (!frame_queue_->push(std::move(work))) finish();  // a thread failed: rethrows its error
+  bool pushed = false;
+  wait_watched("for room in the frontend's queue", [&](std::chrono::milliseconds slice) {
+    bool timed_out = false;
+    pushed = frame_queue_->push_for(work, slice, timed_out);
+    return !timed_out;
+  });
+  if (!pushed) finish();  // a thread failed: rethrows its error
 }
 
 bool Odometry::gap_between(int64_t from_t_ns, int64_t to_t_ns) {
@@ -248,7 +354,9 @@ void Odometry::run_frontend(Work& work, const KeypointsPerCamera* prediction) {
 
 void Odometry::feed_estimator(const ImuSample& sample) {
   estimator_->add_imu(sample);
+  if (first_imu_t_ns_ == INT64_MIN) first_imu_t_ns_ = sample.t_ns;
   estimator_imu_t_ns_ = sample.t_ns;
+  backend_imu_t_ns_.store(sample.t_ns);
   imu_since_last_frame_.push_back(sample);
 }
 
@@ -258,13 +366,25 @@ void Odometry::run_backend(Work&& work) {
     return;
   }
   const int64_t t_ns = work.result.t_ns;
-  if (estimator_imu_t_ns_ < t_ns) {
-    warn(fmt::format("frame #{} (t_ns {}): the IMU ends before it (last sample t_ns {}): frame dropped",
-                     work.result.frame_index, t_ns, estimator_imu_t_ns_));
+  // The estimator integrates from each frame to the next: the IMU must span the frame's time.
+  std::string no_imu;
+  if (first_imu_t_ns_ == INT64_MIN) {
+    no_imu = "no IMU sample has come before it";
+  } else if (first_imu_t_ns_ > t_ns) {
+    no_imu = fmt::format("the IMU starts after it (first sample t_ns {}, {:.3f} s later)", first_imu_t_ns_,
+                         ns_to_s(first_imu_t_ns_ - t_ns));
+  } else if (estimator_imu_t_ns_ < t_ns) {
+    no_imu = fmt::format("the IMU ends before it (last sample t_ns {})", estimator_imu_t_ns_);
+  }
+  if (!no_imu.empty()) {
+    warn(fmt::format("frame #{} (t_ns {}): {}: frame dropped", work.result.frame_index, t_ns, no_imu));
     work.result.status = FrameStatus::DroppedNoImu;
     publish(std::move(work));
     return;
   }
+  backend_frame_index_.store(work.result.frame_index);
+  backend_frame_t_ns_.store(t_ns);
+  backend_stage_.store(BackendStage::Estimating);
   const auto start = std::chrono::steady_clock::now();
   std::optional<backend::PoseEstimate> pose;
   try {
@@ -274,11 +394,7 @@ void Odometry::run_backend(Work&& work) {
     warn(fmt::format("frame #{} (t_ns {}): the estimator failed ({}): reset, it starts again at the next frame",
                      work.result.frame_index, t_ns, e.what()));
     work.result.status = FrameStatus::BackendFailed;
-    estimator_ = make_estimator_();
-    for (const ImuSample& s : imu_since_last_frame_) estimator_->add_imu(s);
-    last_backend_observations_.reset();
-    std::lock_guard lock(results_mutex_);
-    health_ = {HealthState::Reinitialising, fmt::format("estimator reset at t_ns {}: {}", t_ns, e.what())};
+    reset_estimator(fmt::format("estimator reset at t_ns {}: {}", t_ns, e.what()));
   }
   work.result.backend_ms = ms_since(start);
   while (!imu_since_last_frame_.empty() && imu_since_last_frame_.front().t_ns < t_ns) imu_since_last_frame_.pop_front();
@@ -289,12 +405,44 @@ void Odometry::run_backend(Work&& work) {
     std::lock_guard lock(results_mutex_);
     health_ = {HealthState::Tracking, ""};
   }
+  work.result.segment = segment_;
+  watch_vision(work.result);
   if (work.result.status == FrameStatus::Processed) {
     if (work.result.pose) depth_guess_m_.store(estimator_->average_depth_m());
     last_backend_observations_ = work.observations;
     if (!config_.synchronous && config_.predict_keypoints) publish_prediction(work.observations);
   }
   publish(std::move(work));
+}
+
+void Odometry::reset_estimator(const std::string& why) {
+  estimator_ = make_estimator_();
+  for (const ImuSample& s : imu_since_last_frame_) estimator_->add_imu(s);
+  last_backend_observations_.reset();
+  lost_since_t_ns_ = INT64_MIN;
+  ++segment_;
+  std::lock_guard lock(results_mutex_);
+  health_ = {HealthState::Reinitialising, why};
+}
+
+void Odometry::watch_vision(const FrameResult& result) {
+  std::string reason;
+  const FrameHealth health = classify_frame(result, config_.health, reason);
+  if (health == FrameHealth::Ok || health == FrameHealth::Degraded) {
+    lost_since_t_ns_ = INT64_MIN;
+    return;
+  }
+  if (health != FrameHealth::Lost || result.status != FrameStatus::Processed) return;
+  if (lost_since_t_ns_ == INT64_MIN) lost_since_t_ns_ = result.t_ns;
+  const int64_t lost_ns = result.t_ns - lost_since_t_ns_;
+  if (config_.health.reinit_after_lost_ns <= 0 || lost_ns < config_.health.reinit_after_lost_ns) return;
+  // An estimator that drifted on the IMU alone for this long is worse than a fresh start: as after
+  // a failure, it starts again at the next frame, and the trajectory marks the break.
+  warn(fmt::format("frame #{} (t_ns {}): vision lost for {:.3f} s ({}): the estimator is re-initialised, "
+                   "trajectory segment {} starts at the next pose",
+                   result.frame_index, result.t_ns, ns_to_s(lost_ns), reason, segment_ + 1));
+  reset_estimator(fmt::format("re-initialised at t_ns {} after vision was lost for {:.3f} s ({})", result.t_ns,
+                              ns_to_s(lost_ns), reason));
 }
 
 void Odometry::publish_prediction(const FrameObservations& latest) {
@@ -307,9 +455,14 @@ void Odometry::publish_prediction(const FrameObservations& latest) {
   if (gap_between(latest.t_ns, target_t_ns)) return;
   // The IMU up to that frame is usually queued already (it is pushed before the frame).
   while (estimator_imu_t_ns_ < target_t_ns) {
-    const auto sample = inbox_->try_pop_imu();
-    if (!sample) break;
-    feed_estimator(*sample);
+    const auto sensor = inbox_->try_pop_sensor();
+    if (!sensor) break;
+    ++progress_;
+    if (const auto* sample = std::get_if<ImuSample>(&*sensor)) {
+      feed_estimator(*sample);
+    } else {
+      imu_announced_t_ns_ = std::max(imu_announced_t_ns_, std::get<FrameComing>(*sensor).t_ns);
+    }
   }
   KeypointsPerCamera keypoints = estimator_->predict_keypoints(latest, target_t_ns);
   std::lock_guard lock(prediction_mutex_);
@@ -355,7 +508,11 @@ std::optional<KeypointsPerCamera> Odometry::take_prediction(int64_t t_ns, bool w
 }
 
 void Odometry::publish(Work&& work) {
+  ++progress_;
   work.result.end_to_end_ms = ms_since(work.pushed_at);
+  work.result.health = classify_frame(work.result, config_.health, work.result.health_reason);
+  // A pose keeps the segment of the estimator that made it (set before any reset it caused).
+  if (!work.result.pose) work.result.segment = segment_;
   {
     std::lock_guard lock(results_mutex_);
     results_.push_back(std::move(work.result));
@@ -372,21 +529,30 @@ void Odometry::publish(Work&& work) {
 void Odometry::frontend_loop() {
   try {
     while (auto work = frame_queue_->pop()) {
+      frontend_frame_index_.store(work->result.frame_index);
+      frontend_stage_.store(FrontendStage::Tracking);
       const std::optional<KeypointsPerCamera> prediction =
           take_prediction(work->result.t_ns, work->result.status == FrameStatus::Processed);
       run_frontend(*work, prediction ? &*prediction : nullptr);
+      ++progress_;
+      frontend_stage_.store(FrontendStage::HandingOver);
       if (!inbox_->push_frame(std::move(*work))) break;
+      ++progress_;
+      frontend_stage_.store(FrontendStage::WaitingForFrame);
     }
   } catch (...) {
     fail_thread(std::current_exception());
   }
+  mark_done(frontend_done_);
 }
 
 void Odometry::backend_loop() {
   try {
     std::optional<Work> pending;  // a frame waiting for the IMU to reach its time
     while (true) {
+      backend_stage_.store(pending ? BackendStage::WaitingForImu : BackendStage::WaitingForInput);
       auto item = inbox_->pop(!pending.has_value());
+      ++progress_;
       if (!item) {
         if (!pending) break;
         run_backend(std::move(*pending));  // the input ended: the IMU will never reach it
@@ -395,10 +561,14 @@ void Odometry::backend_loop() {
       }
       if (auto* sample = std::get_if<ImuSample>(&*item)) {
         feed_estimator(*sample);
+      } else if (auto* coming = std::get_if<FrameComing>(&*item)) {
+        imu_announced_t_ns_ = std::max(imu_announced_t_ns_, coming->t_ns);
       } else if (auto* request = std::get_if<PredictionRequest>(&*item)) {
         answer_prediction_request(request->t_ns);
       } else {
         pending.emplace(std::move(std::get<Work>(*item)));
+        backend_frame_index_.store(pending->result.frame_index);
+        backend_frame_t_ns_.store(pending->result.t_ns);
         if (config_.backend.enforce_realtime) {
           // Spec B.1: a backend that fell behind only processes the newest queued frame.
           std::deque<Work> stale = inbox_->take_stale_frames();
@@ -414,7 +584,10 @@ void Odometry::backend_loop() {
           }
         }
       }
-      if (pending && (!pending->to_backend || estimator_imu_t_ns_ >= pending->result.t_ns)) {
+      // Run it once the IMU reaches it, or once the producer's announcement of it has been taken
+      // without the IMU reaching it: no more IMU will come for it, and run_backend() drops it.
+      if (pending && (!pending->to_backend || estimator_imu_t_ns_ >= pending->result.t_ns ||
+                      imu_announced_t_ns_ >= pending->result.t_ns)) {
         run_backend(std::move(*pending));
         pending.reset();
       }
@@ -422,16 +595,24 @@ void Odometry::backend_loop() {
   } catch (...) {
     fail_thread(std::current_exception());
   }
+  mark_done(backend_done_);
 }
 
 void Odometry::finish() {
   if (finished_) return;
   finished_ = true;
   if (started_ && !config_.synchronous) {
+    const auto wait_done = [&](const bool& done) {
+      return [&](std::chrono::milliseconds slice) {
+        std::unique_lock lock(flight_mutex_);
+        return flight_cv_.wait_for(lock, slice, [&] { return done; });
+      };
+    };
     frame_queue_->close();
-    if (frontend_thread_.joinable()) frontend_thread_.join();
+    wait_watched("for the frontend to finish the queued frames", wait_done(frontend_done_));
     inbox_->close();
-    if (backend_thread_.joinable()) backend_thread_.join();
+    wait_watched("for the backend to finish the queued frames", wait_done(backend_done_));
+    join_threads();
   }
   std::lock_guard lock(error_mutex_);
   if (thread_error_) std::rethrow_exception(thread_error_);

@@ -28,6 +28,7 @@
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/odometry/backend_inbox.hpp"
 #include "vkvio/odometry/bounded_queue.hpp"
+#include "vkvio/odometry/frame_health.hpp"
 
 namespace vkvio::odometry {
 
@@ -50,6 +51,8 @@ struct OdometryConfig {
   std::size_t max_frames_in_flight = 0;
   /// IMU samples further apart than this are reported (the gap is still integrated, as Basalt).
   int64_t imu_gap_warning_ns = 100'000'000;
+  /// When a frame counts as degraded or lost, and when lost vision re-initialises the estimator.
+  HealthConfig health;
   /// Where the IMU samples come from (e.g. the dataset's imu0/data.csv), named in IMU warnings.
   std::string imu_source;
   /// Hands the backend's average landmark depth (VioEstimator::average_depth_m(), spec E.1 item 3)
@@ -57,6 +60,10 @@ struct OdometryConfig {
   /// non-overlap masks. The Frontend interface has no such call, so the caller supplies it (e.g. a
   /// cast to its concrete frontend); empty = not used.
   std::function<void(frontend::Frontend&, double)> apply_depth_guess;
+  /// Threaded: a caller waiting in push_imu(), push_frame_set() or finish() while the pipeline
+  /// makes no progress for this long gets a vkvio::Error naming the stage that stopped and what it
+  /// waits for (a stage stuck in its work, an input that never comes); 0 = wait forever.
+  std::chrono::milliseconds watchdog_timeout{60'000};
   /// Receives every warning (one line, no prefix); stderr "warning: ..." when empty. Called from
   /// the thread that found the problem.
   std::function<void(const std::string&)> on_warning;
@@ -73,7 +80,7 @@ enum class FrameStatus {
   FrontendOnly,      ///< tracked but not handed to the backend (skip_frames)
   DroppedMissingImage,
   DroppedOutOfOrder, ///< not after the previous frame
-  DroppedNoImu,      ///< the IMU does not reach the frame's time
+  DroppedNoImu,      ///< the IMU does not cover the frame's time (ends before it or starts after it)
   DroppedRealtime,   ///< backend fell behind with enforce_realtime on
   BackendFailed,     ///< the estimator threw; it was reset and starts again at the next frame
 };
@@ -95,6 +102,11 @@ struct FrameResult {
   int num_landmarks = 0;
   bool is_keyframe = false;
   bool used_prediction = false;     ///< the frontend got IMU-predicted positions for this frame
+  FrameHealth health = FrameHealth::Ok;
+  std::string health_reason;        ///< why it is not ok (classify_frame)
+  /// Trajectory segment: 0, then one more after each estimator reset (a failure or lost vision);
+  /// poses of different segments are in different world frames.
+  int segment = 0;
 };
 
 enum class HealthState { NotInitialised, Tracking, Reinitialising };
@@ -158,6 +170,10 @@ class Odometry {
   /// then the frame is dropped) and publishes the result.
   void run_backend(Work&& work);
   void feed_estimator(const ImuSample& sample);
+  /// A new estimator, fed the IMU kept since the last frame; the next pose starts a new segment.
+  void reset_estimator(const std::string& why);
+  /// Backend: counts how long vision has been lost and resets the estimator once it is too long.
+  void watch_vision(const FrameResult& result);
   /// Threaded: prediction for the next frame the frontend will start.
   void publish_prediction(const FrameObservations& latest);
   /// Threaded, backend thread: answers the frontend's request for the frame at `t_ns` (an empty
@@ -172,6 +188,16 @@ class Odometry {
   void push_frame_set(FrameSet frames, std::optional<std::chrono::steady_clock::time_point> available_at);
   /// Threaded with max_frames_in_flight: waits for room; false when a thread failed.
   bool wait_for_room_in_flight();
+  /// Calls `try_wait(slice)` (true: done) until done, raising the watchdog's error when the
+  /// pipeline makes no progress for config_.watchdog_timeout meanwhile. `what` says what the
+  /// caller waits for.
+  template <typename TryWait>
+  void wait_watched(const char* what, TryWait&& try_wait);
+  /// Stops the threads and throws the watchdog's error naming each stage's state.
+  [[noreturn]] void raise_watchdog(const char* what);
+  /// Joins both threads (they are told to stop first by closing their inputs).
+  void join_threads();
+  void mark_done(bool& done_flag);
 
   OdometryConfig config_;
   std::unique_ptr<frontend::Frontend> frontend_;
@@ -191,8 +217,14 @@ class Odometry {
   // Backend side: the IMU the estimator holds, kept since the last processed frame so that a
   // reset estimator can be fed again.
   int64_t estimator_imu_t_ns_ = INT64_MIN;
+  int64_t first_imu_t_ns_ = INT64_MIN;
+  /// Newest frame the producer announced (FrameComing): every sample it will push before that
+  /// frame has been taken, so a frame up to this time that the IMU does not reach never will be.
+  int64_t imu_announced_t_ns_ = INT64_MIN;
   std::deque<ImuSample> imu_since_last_frame_;
   std::optional<FrameObservations> last_backend_observations_;
+  int64_t lost_since_t_ns_ = INT64_MIN;  ///< first frame of the current run of lost frames
+  int segment_ = 0;
 
   // Threads and queues.
   std::unique_ptr<BoundedQueue<Work>> frame_queue_;
@@ -204,6 +236,19 @@ class Odometry {
   std::condition_variable flight_cv_;
   std::size_t frames_in_flight_ = 0;  ///< pushed (threaded), result not published yet
   bool threads_failed_ = false;       ///< under flight_mutex_: wakes a producer waiting for room
+  bool frontend_done_ = false;        ///< under flight_mutex_: the frontend thread has returned
+  bool backend_done_ = false;         ///< under flight_mutex_
+
+  // What the watchdog reports: a counter every stage bumps when it moves, and each stage's state.
+  enum class FrontendStage { WaitingForFrame, Tracking, HandingOver };
+  enum class BackendStage { WaitingForInput, WaitingForImu, Estimating };
+  std::atomic<uint64_t> progress_{0};
+  std::atomic<FrontendStage> frontend_stage_{FrontendStage::WaitingForFrame};
+  std::atomic<BackendStage> backend_stage_{BackendStage::WaitingForInput};
+  std::atomic<std::size_t> frontend_frame_index_{0};
+  std::atomic<std::size_t> backend_frame_index_{0};
+  std::atomic<int64_t> backend_frame_t_ns_{0};
+  std::atomic<int64_t> backend_imu_t_ns_{INT64_MIN};
   bool finished_ = false;
   std::mutex error_mutex_;
   std::exception_ptr thread_error_;

@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/pipeline/run_output.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+#include <utility>
+
+#include "vkvio/core/error.hpp"
+#include "vkvio/core/version.hpp"
+#include "vkvio/eval/trajectory_metrics.hpp"
+#include "vkvio/io/trajectory_io.hpp"
+#include "vkvio/odometry/frame_records.hpp"
+#include "vkvio/odometry/playback.hpp"
+
+namespace vkvio::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Where `path` is written before it is renamed into place: hidden, in the same folder (a rename
+/// within one file system is atomic).
+fs::path temporary_name(const fs::path& path) {
+  return path.parent_path() / fmt::format(".{}.tmp", path.filename().string());
+}
+
+void rename_into_place(const fs::path& temporary, const fs::path& path) {
+  std::error_code ec;
+  fs::rename(temporary, path, ec);
+  if (ec) throw make_error("{}: cannot rename {} into place: {}", path.string(), temporary.string(), ec.message());
+}
+
+/// Files written under temporary names, renamed in the order they were added by commit().
+class StagedFiles {
+ public:
+  explicit StagedFiles(fs::path dir) : dir_(std::move(dir)) {}
+  StagedFiles(const StagedFiles&) = delete;
+  StagedFiles& operator=(const StagedFiles&) = delete;
+  ~StagedFiles() {
+    for (const auto& [temporary, path] : staged_) {
+      std::error_code ec;
+      fs::remove(temporary, ec);  // a failed write leaves no temporary behind
+    }
+  }
+  /// The temporary path to write `name` to.
+  fs::path stage(const std::string& name) {
+    staged_.emplace_back(temporary_name(dir_ / name), dir_ / name);
+    return staged_.back().first;
+  }
+  void commit() {
+    for (const auto& [temporary, path] : staged_) rename_into_place(temporary, path);
+    staged_.clear();
+  }
+
+ private:
+  fs::path dir_;
+  std::vector<std::pair<fs::path, fs::path>> staged_;
+};
+
+}  // namespace
+
+const std::vector<std::string>& run_file_names() {
+  static const std::vector<std::string> names{"trajectory.txt", "trajectory.csv", "frames.csv", "groundtruth.csv",
+                                              "summary.json"};
+  return names;
+}
+
+void prepare_run_directory(const fs::path& dir, bool overwrite) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw make_error("{}: cannot create the output folder: {}", dir.string(), ec.message());
+  if (!fs::is_directory(dir)) throw make_error("{}: the output path exists and is not a folder", dir.string());
+  std::vector<std::string> found;
+  for (const std::string& name : run_file_names()) {
+    if (fs::exists(dir / name, ec) || fs::exists(temporary_name(dir / name), ec)) found.push_back(name);
+  }
+  if (!found.empty() && !overwrite) {
+    std::string list;
+    for (const std::string& name : found) {
+      if (!list.empty()) list.append(", ");
+      list.append(name);
+    }
+    throw make_error("{}: holds the files of another run ({}); this run would mix its files with them "
+                     "(--overwrite replaces them, or choose another output folder)",
+                     dir.string(), list);
+  }
+  for (const std::string& name : found) {
+    fs::remove(dir / name, ec);
+    if (ec) throw make_error("{}: cannot remove the old run's {}: {}", dir.string(), name, ec.message());
+    fs::remove(temporary_name(dir / name), ec);
+  }
+  // Checked now, not after every frame was processed.
+  const fs::path probe = dir / ".vkvio_write_probe";
+  {
+    std::ofstream out(probe, std::ios::trunc);
+    const int open_errno = errno;
+    if (!out || !(out << "probe") || !out.flush()) {
+      throw make_error("{}: the output folder is not writable ({})", dir.string(), std::strerror(open_errno));
+    }
+  }
+  fs::remove(probe, ec);
+  if (ec) throw make_error("{}: cannot remove the write probe {}: {}", dir.string(), probe.string(), ec.message());
+}
+
+std::string dataset_name_of(const fs::path& root) {
+  fs::path p = fs::absolute(root).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  if (p.filename() == "mav0") p = p.parent_path();
+  return p.filename().string();
+}
+
+nlohmann::json per_camera_counts(const std::vector<odometry::FrameResult>& results, std::size_t num_cameras) {
+  std::vector<double> points(num_cameras, 0.0), observations(num_cameras, 0.0), hosted(num_cameras, 0.0);
+  std::size_t tracked = 0, with_pose = 0;
+  for (const odometry::FrameResult& r : results) {
+    if (odometry::frontend_ran(r)) {
+      ++tracked;
+      for (std::size_t c = 0; c < std::min(num_cameras, r.tracked_points.size()); ++c) {
+        points[c] += static_cast<double>(r.tracked_points[c]);
+      }
+    }
+    if (!r.pose || r.pose->observations_per_camera.size() != num_cameras) continue;
+    ++with_pose;
+    for (std::size_t c = 0; c < num_cameras; ++c) {
+      observations[c] += r.pose->observations_per_camera[c];
+      hosted[c] += r.pose->landmarks_hosted_per_camera[c];
+    }
+  }
+  nlohmann::json cams = nlohmann::json::array();
+  for (std::size_t c = 0; c < num_cameras; ++c) {
+    const double per_tracked = tracked > 0 ? 1.0 / static_cast<double>(tracked) : 0.0;
+    const double per_pose = with_pose > 0 ? 1.0 / static_cast<double>(with_pose) : 0.0;
+    cams.push_back({{"camera", c},
+                    {"frontend_points_mean", points[c] * per_tracked},
+                    {"window_observations_mean", observations[c] * per_pose},
+                    {"hosted_landmarks_mean", hosted[c] * per_pose}});
+  }
+  return cams;
+}
+
+eval::RunSummary summarize_run(const RunResult& result, const io::DatasetReader& dataset,
+                               const camera::Calibration& calib, const RunDescription& description) {
+  const std::vector<io::StampedPose> poses = result.trajectory();
+  eval::RunSummary summary;
+  summary.dataset = description.dataset_name;
+  summary.frontend = result.frontend_name;
+  summary.preset = description.preset;
+  summary.device = result.device;
+  for (const auto& res : calib.resolution) summary.pixels_per_frame += static_cast<int64_t>(res.x()) * res.y();
+  summary.timing = eval::summarize_timing(odometry::timed_records(result.frames), result.wall_time_s);
+  if (!dataset.ground_truth().empty()) {
+    std::vector<io::StampedPose> gt;
+    for (const auto& g : dataset.ground_truth()) gt.push_back({g.t_ns, g.T_world_imu});
+    try {
+      const eval::TrajectoryEvaluation evaluation = eval::evaluate_trajectory(
+          io::Trajectory{poses, io::TrajectoryTimeBase::Nanoseconds}, io::Trajectory{gt, io::TrajectoryTimeBase::Nanoseconds});
+      summary.ate_rmse_m = evaluation.ate.rmse;
+      if (evaluation.rte.count > 0) summary.rte_rmse_m = evaluation.rte.rmse;
+      summary.accuracy = eval::to_json(evaluation);
+    } catch (const Error& e) {
+      // A run that lost tracking early still has timings worth keeping; the reason goes on record.
+      summary.accuracy = {{"error", e.what()}};
+    }
+  }
+  nlohmann::json status_counts = nlohmann::json::object();
+  for (const odometry::FrameResult& r : result.frames) {
+    const char* name = odometry::frame_status_name(r.status);
+    status_counts[name] = status_counts.value(name, 0) + 1;
+  }
+  nlohmann::json extra = {{"vkvio_version", std::string(version())},
+                          {"dataset_path", dataset.info().root.string()},
+                          {"synchronous", result.synchronous},
+                          {"interrupted", result.interrupted},
+                          {"frames_expected", result.frames_expected},
+                          {"frames_pushed", result.frames.size()},
+                          {"poses", poses.size()},
+                          {"frame_status", status_counts},
+                          {"imu_samples_rejected", result.imu_samples_rejected},
+                          {"cameras", per_camera_counts(result.frames, calib.num_cameras())},
+                          {"warnings", result.warnings},
+                          {"timing_definition", odometry::timing_definition(result.odometry_config, result.playback)},
+                          {"frames_released_late", result.frames_released_late}};
+  if (description.extra.is_object()) {
+    for (const auto& [key, value] : description.extra.items()) extra[key] = value;
+  }
+  summary.extra = std::move(extra);
+  return summary;
+}
+
+eval::RunSummary write_run_directory(const fs::path& dir, const RunResult& result, const io::DatasetReader& dataset,
+                                     const camera::Calibration& calib, const RunDescription& description) {
+  const eval::RunSummary summary = summarize_run(result, dataset, calib, description);
+  const std::vector<io::StampedPose> poses = result.trajectory();
+  StagedFiles files(dir);
+  io::write_trajectory(files.stage("trajectory.txt"), poses, io::TrajectoryFormat::Tum);
+  io::write_trajectory(files.stage("trajectory.csv"), poses, io::TrajectoryFormat::Euroc);
+  eval::write_frames_csv(files.stage("frames.csv"), odometry::timed_records(result.frames));
+  if (!dataset.ground_truth().empty()) {
+    std::vector<io::StampedPose> gt;
+    for (const auto& g : dataset.ground_truth()) gt.push_back({g.t_ns, g.T_world_imu});
+    io::write_trajectory(files.stage("groundtruth.csv"), gt, io::TrajectoryFormat::Euroc);
+  }
+  eval::write_run_summary(files.stage("summary.json"), summary);  // staged last: renamed last
+  files.commit();
+  return summary;
+}
+
+void write_text_file_atomically(const fs::path& path, const std::string& text) {
+  const fs::path temporary = temporary_name(path);
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    if (!out) throw make_error("{}: cannot open for writing", temporary.string());
+    out << text;
+    if (!out.flush()) throw make_error("{}: write failed", temporary.string());
+  }
+  rename_into_place(temporary, path);
+}
+
+}  // namespace vkvio::pipeline

@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/pipeline/run_session.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <utility>
+
+#include "vkvio/core/error.hpp"
+#include "vkvio/pipeline/frontend_setup.hpp"
+
+namespace vkvio::pipeline {
+namespace {
+
+bool stop_requested(const std::atomic<bool>* stop) { return stop != nullptr && stop->load(); }
+
+/// The feed loop of feed_dataset() over any source of frames.
+template <typename NextFrame>
+bool feed(const io::DatasetReader& dataset, NextFrame&& next_frame, odometry::Odometry& odometry,
+          const std::function<void()>& after_push, odometry::PlaybackClock* clock, const std::atomic<bool>* stop) {
+  const std::vector<ImuSample>& imu = dataset.imu();
+  std::size_t next_imu = 0;
+  while (!stop_requested(stop)) {
+    std::optional<FrameSet> frames = next_frame();
+    if (!frames) break;
+    const auto available_at = clock ? std::optional(clock->wait_until_due(frames->t_ns)) : std::nullopt;
+    while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t_ns < frames->t_ns)) {
+      odometry.push_imu(imu[next_imu++]);
+    }
+    if (available_at && clock->realtime()) {
+      odometry.push_frame_set(std::move(*frames), *available_at);
+    } else {
+      odometry.push_frame_set(std::move(*frames));
+    }
+    if (after_push) after_push();
+  }
+  const bool stopped = stop_requested(stop);
+  if (!stopped) {
+    while (next_imu < imu.size()) odometry.push_imu(imu[next_imu++]);
+  }
+  odometry.finish();
+  return !stopped;
+}
+
+}  // namespace
+
+std::vector<io::StampedPose> RunResult::trajectory() const {
+  std::vector<io::StampedPose> poses;
+  for (const odometry::FrameResult& r : frames) {
+    if (r.pose) poses.push_back({r.t_ns, r.pose->T_world_imu});
+  }
+  return poses;
+}
+
+bool feed_dataset(const io::DatasetReader& dataset, io::FrameStream& stream, odometry::Odometry& odometry,
+                  const std::function<void()>& after_push, odometry::PlaybackClock* clock,
+                  const std::atomic<bool>* stop) {
+  return feed(dataset, [&] { return stream.next(); }, odometry, after_push, clock, stop);
+}
+
+RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibration& calib, const RunOptions& options,
+                      const RunCallbacks& callbacks) {
+  const io::DatasetInfo& info = dataset.info();
+  if (dataset.imu().empty()) {
+    throw make_error("{}: the dataset has no IMU, and visual-inertial odometry needs one", info.root.string());
+  }
+  if (info.num_cameras != calib.num_cameras()) {
+    throw make_error("{}: the dataset has {} cameras but the calibration has {}", info.root.string(), info.num_cameras,
+                     calib.num_cameras());
+  }
+  options.frontend_config.validate();
+  options.backend_config.validate();
+
+  RunResult result;
+  result.playback = options.playback;
+  result.synchronous = options.synchronous;
+  result.reader_drops.missing_image = info.num_dropped_frames;
+  auto fe = make_frontend_on_device(options.frontend, options.device, options.frontend_config, calib, result.device);
+  result.frontend_name = fe->name();
+
+  // Warnings come from the pipeline threads too: counted under a lock.
+  auto warning_mutex = std::make_shared<std::mutex>();
+  std::size_t warnings = 0;
+  const auto warn = [&, warning_mutex](const std::string& line) {
+    std::lock_guard lock(*warning_mutex);
+    ++warnings;
+    if (callbacks.on_warning) {
+      callbacks.on_warning(line);
+    } else {
+      fmt::print(stderr, "warning: {}\n", line);
+    }
+  };
+
+  odometry::OdometryConfig od_config = odometry::OdometryConfig::from(options.frontend_config, options.backend_config);
+  od_config.synchronous = options.synchronous;
+  od_config.imu_source = info.imu_path.string();
+  odometry::configure_for_playback(od_config, options.playback);
+  od_config.on_warning = warn;
+  od_config.watchdog_timeout = options.watchdog_timeout;
+  use_backend_depth_guess(od_config);
+  result.odometry_config = od_config;
+  result.odometry_config.on_warning = {};  // it refers to this call's locals
+  odometry::Odometry odo(od_config, std::move(fe), calib);
+
+  const std::size_t num_frames = dataset.frame_timestamps_ns().size();
+  const std::size_t end_frame = std::min(num_frames, options.max_frames);
+  result.frames_expected = end_frame;
+  // A frame that cannot be decoded is dropped and the stream goes on after it (FrameStream ends
+  // at its first error, so a new one starts at the next frame).
+  std::size_t next_index = 0;
+  std::optional<io::FrameStream> stream;
+  const auto next_frame = [&]() -> std::optional<FrameSet> {
+    while (next_index < end_frame) {
+      if (!stream) {
+        io::FrameStreamOptions stream_options;
+        stream_options.first_frame = next_index;
+        stream_options.max_frames = end_frame - next_index;
+        stream.emplace(dataset, stream_options);
+      }
+      try {
+        std::optional<FrameSet> frames = stream->next();
+        if (!frames) return std::nullopt;
+        next_index = frames->frame_index + 1;
+        return frames;
+      } catch (const Error& e) {
+        warn(fmt::format("frame #{}: {}: frame dropped", next_index, e.what()));
+        ++result.reader_drops.decode_error;
+        ++next_index;
+        stream.reset();
+      }
+    }
+    return std::nullopt;
+  };
+
+  odometry::PlaybackClock clock(options.playback.realtime_speed);
+  const auto started = std::chrono::steady_clock::now();
+  const auto collect = [&] {
+    for (auto& r : odo.take_results()) {
+      result.frames.push_back(std::move(r));
+      if (callbacks.on_result) callbacks.on_result(result.frames.back());
+    }
+  };
+  result.interrupted = !feed(dataset, next_frame, odo, collect, &clock, callbacks.stop);
+  collect();
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.frames_released_late = clock.late_frames();
+  result.imu_samples_rejected = odo.num_rejected_imu_samples();
+  std::lock_guard lock(*warning_mutex);
+  result.warnings = warnings;
+  return result;
+}
+
+}  // namespace vkvio::pipeline

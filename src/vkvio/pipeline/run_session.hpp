@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// One run of the whole VIO over a recorded dataset, as `vkvio run`, `vkvio bench`, the Python
+// package and an embedding program do it: frames decoded ahead, fed with their IMU into
+// odometry::Odometry at the playback clock's pace, results collected in frame order. No
+// command-line types: a caller stops it with a flag and follows it with callbacks.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "vkvio/backend/backend_config.hpp"
+#include "vkvio/camera/calibration.hpp"
+#include "vkvio/frontend/frontend_config.hpp"
+#include "vkvio/io/dataset_reader.hpp"
+#include "vkvio/io/frame_stream.hpp"
+#include "vkvio/io/trajectory_io.hpp"
+#include "vkvio/odometry/odometry.hpp"
+#include "vkvio/odometry/playback.hpp"
+
+namespace vkvio::pipeline {
+
+struct RunOptions {
+  std::string frontend = "cpu";  ///< frontend::make_frontend kind, or "vulkan"
+  std::string device;            ///< Vulkan device index or name part; empty: the best
+  frontend::FrontendConfig frontend_config;
+  backend::BackendConfig backend_config;
+  bool synchronous = false;      ///< frontend and backend on the caller's thread: bit-identical runs
+  odometry::PlaybackOptions playback;
+  std::size_t max_frames = std::numeric_limits<std::size_t>::max();
+  /// No progress for this long while the run waits on the pipeline: a vkvio::Error naming the
+  /// stage (OdometryConfig::watchdog_timeout); 0 = wait forever.
+  std::chrono::milliseconds watchdog_timeout{60'000};
+};
+
+struct RunCallbacks {
+  /// Every warning, one line without prefix; called from the pipeline's threads too. Empty:
+  /// stderr "warning: ...".
+  std::function<void(const std::string&)> on_warning;
+  /// Each result as it comes out, in frame order, on the caller's thread (progress displays).
+  std::function<void(const odometry::FrameResult&)> on_result;
+  /// Set (e.g. by a signal handler) to stop feeding: what is in the pipeline is finished and the
+  /// run returns with `interrupted` set. Read between frames.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+/// Frames the reader could not hand over, by reason (the pipeline's own drops are FrameStatus).
+struct ReaderDrops {
+  std::size_t missing_image = 0;  ///< listed, but a camera's image file is missing (skipped by the reader)
+  std::size_t decode_error = 0;   ///< an image could not be decoded (corrupt or truncated file)
+};
+
+struct RunResult {
+  std::vector<odometry::FrameResult> frames;  ///< one per frame pushed, in frame order
+  std::size_t frames_expected = 0;            ///< frames the run would push without stop or errors
+  double wall_time_s = 0.0;                   ///< first frame in to last result out
+  std::string frontend_name;
+  std::string device;                         ///< CPU model or GPU name
+  odometry::OdometryConfig odometry_config;   ///< as the pipeline ran (timing definitions)
+  odometry::PlaybackOptions playback;
+  bool synchronous = false;
+  std::size_t frames_released_late = 0;
+  std::size_t imu_samples_rejected = 0;
+  std::size_t warnings = 0;
+  ReaderDrops reader_drops;
+  bool interrupted = false;                   ///< stopped through RunCallbacks::stop
+
+  /// The estimated T_world_imu of every frame with a pose, in time order.
+  [[nodiscard]] std::vector<io::StampedPose> trajectory() const;
+};
+
+/// Pushes every frame of `stream` into `odometry` with the IMU before it up to and including the
+/// first sample at or after the frame (the backend integrates up to the frame's time and Basalt's
+/// selection needs the sample past it), then the rest of the IMU, and finishes the pipeline.
+/// `after_push` runs after each frame. With a realtime `clock`, each frame (and the IMU before it)
+/// is released at its timestamp and E2E counts from then. Returns false when `stop` ended it early
+/// (the pipeline is finished then too, without the IMU after the last frame).
+bool feed_dataset(const io::DatasetReader& dataset, io::FrameStream& stream, odometry::Odometry& odometry,
+                  const std::function<void()>& after_push = {}, odometry::PlaybackClock* clock = nullptr,
+                  const std::atomic<bool>* stop = nullptr);
+
+/// The whole run. Throws vkvio::Error for a dataset without IMU, a camera count that does not
+/// match the calibration, a bad config, and whatever stopped the pipeline (its message names it).
+[[nodiscard]] RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibration& calib,
+                                    const RunOptions& options, const RunCallbacks& callbacks = {});
+
+}  // namespace vkvio::pipeline
