@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `vkvio run DATASET --calib C --out DIR`: the whole VIO on a recorded dataset, written as a run
 // directory (trajectory, per-frame timing, summary with ATE/RTE; docs/file_formats.md). The run
-// itself is vkvio/pipeline; this is its command line.
+// itself is vkvio/pipeline; this is its command line. Exit status: 0 done; 1 error; 2 the run
+// finished but vision contributed nothing for too long (unless --allow-degraded); 130/143 stopped
+// by SIGINT/SIGTERM (the frames so far are written, summary.json says "interrupted": true).
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -14,6 +16,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
@@ -41,6 +44,8 @@ struct RunArgs {
   std::string out;
   int threads = 0;
   double watchdog_s = 60.0;
+  bool overwrite = false;
+  bool allow_degraded = false;
   odometry::PlaybackOptions playback;
 };
 
@@ -75,7 +80,7 @@ void run(const RunArgs& args) {
   const camera::Calibration calib = io::load_calibration(args.calib);
   const auto dataset = io::open_dataset(args.dataset);
   const fs::path out = args.out;
-  pipeline::prepare_run_directory(out, /*overwrite=*/true);
+  pipeline::prepare_run_directory(out, args.overwrite);  // before any frame: a bad --out fails at once
 
   odometry::RunProgress progress(std::min(args.max_frames, dataset->info().num_frames), stderr,
                                  isatty(STDERR_FILENO) != 0);
@@ -91,6 +96,8 @@ void run(const RunArgs& args) {
     progress.record(r);
     progress.show();
   };
+  const StopSignals signals;
+  callbacks.stop = signals.flag();
   const pipeline::RunResult result = pipeline::run_dataset(*dataset, calib, options, callbacks);
   progress.done();
 
@@ -109,7 +116,32 @@ void run(const RunArgs& args) {
     fmt::print("ATE {:.4f} m (SE(3)-aligned RMSE){}\n", *summary.ate_rmse_m,
                summary.rte_rmse_m ? fmt::format(", RTE {:.4f} m (delta 6 frames)", *summary.rte_rmse_m) : "");
   }
-  fmt::print("wrote {}\n", out.string());
+  std::string dropped;
+  std::size_t num_dropped = 0;
+  for (const auto& [reason, n] : result.dropped_frames()) {
+    if (n == 0) continue;
+    dropped += fmt::format("{}{} {}", dropped.empty() ? "" : ", ", reason, n);
+    num_dropped += n;
+  }
+  if (num_dropped > 0) fmt::print(stderr, "warning: {} frames dropped ({})\n", num_dropped, dropped);
+  fmt::print("{}\n", pipeline::format_health_line(result.health));
+  fmt::print("wrote {}{}\n", out.string(), result.interrupted ? " (interrupted: the frames so far)" : "");
+
+  if (result.interrupted) {
+    fmt::print(stderr, "interrupted by signal {} after {} of {} frames\n", signals.signal_number(), result.frames.size(),
+               result.frames_expected);
+    throw ExitStatus{128 + signals.signal_number()};
+  }
+  if (result.health.vision_failed) {
+    if (!args.allow_degraded) {
+      fmt::print(stderr, "error: {} (--allow-degraded accepts such a run)\n", result.health.failure);
+      throw ExitStatus{2};
+    }
+    fmt::print(stderr,
+               "warning: ******** {} ******** the run is accepted only because of --allow-degraded: do not trust this "
+               "trajectory where vision was lost\n",
+               result.health.failure);
+  }
 }
 
 }  // namespace
@@ -138,6 +170,9 @@ void register_run_command(CLI::App& app) {
                   "seconds without progress in the pipeline before the run stops with an error naming the stuck stage (0 = off)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "run directory to write (trajectory.txt/.csv, frames.csv, summary.json)")->required();
+  cmd->add_flag("--overwrite", args->overwrite, "replace the files of an earlier run in --out (default: refuse)");
+  cmd->add_flag("--allow-degraded", args->allow_degraded,
+                "exit 0 (with a loud warning) when vision contributed nothing for more than 1 s or no frame got a pose");
   cmd->callback([args] { run(*args); });
 }
 

@@ -6,6 +6,12 @@
 
 namespace vkvio::app {
 
+/// Thrown by a command that has done its work and already said why it ends with this exit
+/// status (an interrupted run: 130/143; a run whose health failed): main() returns it.
+struct ExitStatus {
+  int code = 1;
+};
+
 void register_info_command(CLI::App& app);
 void register_track_command(CLI::App& app);
 void register_eval_command(CLI::App& app);

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const vkvio::app::ExitStatus& status) {
+    return status.code;
   } catch (const vkvio::Error& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;

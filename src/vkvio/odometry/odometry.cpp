@@ -377,7 +377,13 @@ void Odometry::run_backend(Work&& work) {
     no_imu = fmt::format("the IMU ends before it (last sample t_ns {})", estimator_imu_t_ns_);
   }
   if (!no_imu.empty()) {
-    warn(fmt::format("frame #{} (t_ns {}): {}: frame dropped", work.result.frame_index, t_ns, no_imu));
+    // A recording whose IMU stops a minute early would print a line per frame; the count is in
+    // the results (and summary.json) anyway.
+    constexpr std::size_t kListed = 5;
+    if (++frames_without_imu_ <= kListed) {
+      warn(fmt::format("frame #{} (t_ns {}): {}: frame dropped{}", work.result.frame_index, t_ns, no_imu,
+                       frames_without_imu_ == kListed ? " (further frames without IMU are counted, not listed)" : ""));
+    }
     work.result.status = FrameStatus::DroppedNoImu;
     publish(std::move(work));
     return;

@@ -223,6 +223,7 @@ class Odometry {
   int64_t imu_announced_t_ns_ = INT64_MIN;
   std::deque<ImuSample> imu_since_last_frame_;
   std::optional<FrameObservations> last_backend_observations_;
+  std::size_t frames_without_imu_ = 0;   ///< dropped as DroppedNoImu so far
   int64_t lost_since_t_ns_ = INT64_MIN;  ///< first frame of the current run of lost frames
   int segment_ = 0;
 

@@ -24,7 +24,8 @@ void RunProgress::record(const FrameResult& result) {
 
 void RunProgress::show(Clock::time_point now) {
   if (done_ == 0) return;
-  const auto interval = terminal_ ? Clock::duration(kTerminalInterval) : Clock::duration(kLogInterval);
+  const auto interval = terminal_ ? Clock::duration(kTerminalInterval)
+                                  : Clock::duration(any_line_ ? kLogInterval : kFirstLogInterval);
   const bool last = done_ >= total_;
   if (!last && now - last_shown_ < interval) return;
   // A log gets no line for a run that ends before the first interval: the summary says it all.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Progress of a long run on stderr: one line rewritten in place on a terminal (5 times a second),
-// a plain line every 10 s elsewhere (a log file gets a few hundred bytes a minute, not a flood).
+// a plain line every 10 s elsewhere (a log file gets a few hundred bytes a minute, not a flood),
+// the first one after 1 s so that a log shows soon that the run is under way.
 #pragma once
 
 #include <chrono>
@@ -16,6 +17,7 @@ class RunProgress {
   using Clock = std::chrono::steady_clock;
   static constexpr std::chrono::milliseconds kTerminalInterval{200};
   static constexpr std::chrono::seconds kLogInterval{10};
+  static constexpr std::chrono::seconds kFirstLogInterval{1};
 
   /// `total` frames expected; `terminal`: `out` is a terminal (in-place line), else a log.
   RunProgress(std::size_t total, std::FILE* out, bool terminal, Clock::time_point started = Clock::now());

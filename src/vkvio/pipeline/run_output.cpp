@@ -61,6 +61,42 @@ class StagedFiles {
   std::vector<std::pair<fs::path, fs::path>> staged_;
 };
 
+/// Puts a comment line before the first pose of each new trajectory segment (an estimator reset):
+/// readers skip '#' lines, so `vkvio eval` and other tools still read the file, and a person or
+/// a script sees where the poses change their world frame. The file has one header line and
+/// then one line per pose of `result.trajectory()`.
+void mark_segments(const fs::path& path, const RunResult& result) {
+  std::vector<std::pair<std::size_t, std::string>> marks;  // (pose index, comment)
+  std::size_t pose_index = 0;
+  int segment = -1;
+  for (const odometry::FrameResult& r : result.frames) {
+    if (!r.pose) continue;
+    if (segment >= 0 && r.segment != segment) {
+      marks.emplace_back(pose_index, fmt::format("# segment {} from t_ns {}: the estimator was re-initialised; the poses "
+                                                 "from here on are in a new world frame",
+                                                 r.segment, r.t_ns));
+    }
+    segment = r.segment;
+    ++pose_index;
+  }
+  if (marks.empty()) return;
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  std::string text;
+  std::size_t next_mark = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    // Line 0 is the header, line k + 1 pose k.
+    while (next_mark < marks.size() && i == marks[next_mark].first + 1) text += marks[next_mark++].second + "\n";
+    text += lines[i] + "\n";
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out.flush()) throw make_error("{}: write failed", path.string());
+}
+
 }  // namespace
 
 const std::vector<std::string>& run_file_names() {
@@ -183,7 +219,9 @@ eval::RunSummary summarize_run(const RunResult& result, const io::DatasetReader&
                           {"cameras", per_camera_counts(result.frames, calib.num_cameras())},
                           {"warnings", result.warnings},
                           {"timing_definition", odometry::timing_definition(result.odometry_config, result.playback)},
-                          {"frames_released_late", result.frames_released_late}};
+                          {"frames_released_late", result.frames_released_late},
+                          {"dropped_frames", result.dropped_frames()},
+                          {"health", to_json(result.health)}};
   if (description.extra.is_object()) {
     for (const auto& [key, value] : description.extra.items()) extra[key] = value;
   }
@@ -196,8 +234,12 @@ eval::RunSummary write_run_directory(const fs::path& dir, const RunResult& resul
   const eval::RunSummary summary = summarize_run(result, dataset, calib, description);
   const std::vector<io::StampedPose> poses = result.trajectory();
   StagedFiles files(dir);
-  io::write_trajectory(files.stage("trajectory.txt"), poses, io::TrajectoryFormat::Tum);
-  io::write_trajectory(files.stage("trajectory.csv"), poses, io::TrajectoryFormat::Euroc);
+  for (const auto& [name, format] : {std::pair{"trajectory.txt", io::TrajectoryFormat::Tum},
+                                     std::pair{"trajectory.csv", io::TrajectoryFormat::Euroc}}) {
+    const fs::path path = files.stage(name);
+    io::write_trajectory(path, poses, format);
+    mark_segments(path, result);
+  }
   eval::write_frames_csv(files.stage("frames.csv"), odometry::timed_records(result.frames));
   if (!dataset.ground_truth().empty()) {
     std::vector<io::StampedPose> gt;

@@ -56,6 +56,24 @@ std::vector<io::StampedPose> RunResult::trajectory() const {
   return poses;
 }
 
+std::map<std::string, std::size_t> RunResult::dropped_frames() const {
+  std::map<std::string, std::size_t> dropped{{"missing_image", reader_drops.missing_image},
+                                             {"decode_error", reader_drops.decode_error},
+                                             {"no_imu", 0},
+                                             {"out_of_order", 0},
+                                             {"realtime", 0}};
+  for (const odometry::FrameResult& r : frames) {
+    switch (r.status) {
+      case odometry::FrameStatus::DroppedMissingImage: ++dropped["missing_image"]; break;
+      case odometry::FrameStatus::DroppedNoImu: ++dropped["no_imu"]; break;
+      case odometry::FrameStatus::DroppedOutOfOrder: ++dropped["out_of_order"]; break;
+      case odometry::FrameStatus::DroppedRealtime: ++dropped["realtime"]; break;
+      default: break;
+    }
+  }
+  return dropped;
+}
+
 bool feed_dataset(const io::DatasetReader& dataset, io::FrameStream& stream, odometry::Odometry& odometry,
                   const std::function<void()>& after_push, odometry::PlaybackClock* clock,
                   const std::atomic<bool>* stop) {
@@ -101,6 +119,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
   odometry::configure_for_playback(od_config, options.playback);
   od_config.on_warning = warn;
   od_config.watchdog_timeout = options.watchdog_timeout;
+  od_config.health = options.health;
   use_backend_depth_guess(od_config);
   result.odometry_config = od_config;
   result.odometry_config.on_warning = {};  // it refers to this call's locals
@@ -149,6 +168,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   result.frames_released_late = clock.late_frames();
   result.imu_samples_rejected = odo.num_rejected_imu_samples();
+  result.health = summarize_health(result.frames, options.max_vision_gap_s);
   std::lock_guard lock(*warning_mutex);
   result.warnings = warnings;
   return result;

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <functional>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "vkvio/io/trajectory_io.hpp"
 #include "vkvio/odometry/odometry.hpp"
 #include "vkvio/odometry/playback.hpp"
+#include "vkvio/pipeline/run_health.hpp"
 
 namespace vkvio::pipeline {
 
@@ -35,6 +37,11 @@ struct RunOptions {
   /// No progress for this long while the run waits on the pipeline: a vkvio::Error naming the
   /// stage (OdometryConfig::watchdog_timeout); 0 = wait forever.
   std::chrono::milliseconds watchdog_timeout{60'000};
+  /// When a frame is degraded or lost, and when lost vision re-initialises the estimator.
+  odometry::HealthConfig health;
+  /// A longer sensor-time span without any frame vision contributed to fails the run's health
+  /// (RunHealth::vision_failed).
+  double max_vision_gap_s = 1.0;
 };
 
 struct RunCallbacks {
@@ -68,6 +75,11 @@ struct RunResult {
   std::size_t warnings = 0;
   ReaderDrops reader_drops;
   bool interrupted = false;                   ///< stopped through RunCallbacks::stop
+  RunHealth health;                           ///< the frames' health added up
+
+  /// Frames dropped, by reason: the reader's (missing_image, decode_error) and the pipeline's
+  /// (missing_image, no_imu, out_of_order, realtime) together.
+  [[nodiscard]] std::map<std::string, std::size_t> dropped_frames() const;
 
   /// The estimated T_world_imu of every frame with a pose, in time order.
   [[nodiscard]] std::vector<io::StampedPose> trajectory() const;

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "stop_signals.hpp"
+
+#include <unistd.h>
+
+#include <cstring>
+
+#include "vkvio/core/error.hpp"
+
+namespace vkvio::app {
+namespace {
+
+// A signal handler can only reach globals; both are lock-free atomics (async-signal-safe).
+std::atomic<bool> stop_requested{false};
+std::atomic<int> stop_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int signal_number) {
+  if (stop_signal.exchange(signal_number) != 0) _exit(128 + signal_number);  // the second one: at once
+  stop_requested.store(true);
+  static const char kMessage[] =
+      "\nvkvio: stopping: finishing the frames in the pipeline and writing what there is (again to quit at once)\n";
+  const ssize_t ignored = write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
+  (void)ignored;
+}
+
+void install(int signal_number, struct sigaction& previous) {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;  // the run's reads and waits go on; the feed loop checks the flag
+  if (sigaction(signal_number, &action, &previous) != 0) {
+    throw make_error("cannot install the handler of signal {}: {}", signal_number, std::strerror(errno));
+  }
+}
+
+}  // namespace
+
+StopSignals::StopSignals() {
+  stop_requested.store(false);
+  stop_signal.store(0);
+  install(SIGINT, previous_int_);
+  install(SIGTERM, previous_term_);
+}
+
+StopSignals::~StopSignals() {
+  sigaction(SIGINT, &previous_int_, nullptr);
+  sigaction(SIGTERM, &previous_term_, nullptr);
+}
+
+const std::atomic<bool>* StopSignals::flag() const { return &stop_requested; }
+
+int StopSignals::signal_number() const { return stop_signal.load(); }
+
+}  // namespace vkvio::app
