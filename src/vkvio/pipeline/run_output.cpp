@@ -107,9 +107,11 @@ const std::vector<std::string>& run_file_names() {
 
 void prepare_run_directory(const fs::path& dir, bool overwrite) {
   std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw make_error("{}: the output path exists and is not a folder", dir.string());
+  }
   fs::create_directories(dir, ec);
   if (ec) throw make_error("{}: cannot create the output folder: {}", dir.string(), ec.message());
-  if (!fs::is_directory(dir)) throw make_error("{}: the output path exists and is not a folder", dir.string());
   std::vector<std::string> found;
   for (const std::string& name : run_file_names()) {
     if (fs::exists(dir / name, ec) || fs::exists(temporary_name(dir / name), ec)) found.push_back(name);
