@@ -1,0 +1,219 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The real `vkvio run` as a child process on a recording the test writes (no ../shared needed):
+// SIGINT/SIGTERM stop it cleanly with the frames so far written and marked interrupted; an output
+// folder holding another run, or one that cannot be written, is refused before any frame.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "synthetic_recording.hpp"
+#include "vkvio/io/trajectory_io.hpp"
+
+extern char** environ;
+
+namespace vkvio {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Far above any of these runs (a few seconds); only a process that never ends reaches it.
+constexpr std::chrono::seconds kDeadline{120};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path work_dir(const std::string& name) {
+  const fs::path dir = fs::path(VKVIO_TEST_WORK_DIR) / "signals" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// `vkvio run` started in the background, its stdout and stderr in files.
+class Child {
+ public:
+  Child(const fs::path& dataset, const fs::path& out, const std::vector<std::string>& extra, const fs::path& logs)
+      : log_(logs / "output.log") {
+    std::vector<std::string> args{VKVIO_APP_PATH, "run", dataset.string(), "--calib",
+                                  test::synthetic_recording_calibration().string(), "--out", out.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
+    const int rc = posix_spawn(&pid_, argv[0], &files, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&files);
+    if (rc != 0) pid_ = -1;
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGKILL);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  [[nodiscard]] bool started() const { return pid_ > 0; }
+  [[nodiscard]] std::string output() const { return read_text(log_); }
+
+  /// Waits until the output holds `needle`; false when the process ended or the deadline passed first.
+  bool wait_for_output(const std::string& needle) {
+    const auto until = std::chrono::steady_clock::now() + kDeadline;
+    while (std::chrono::steady_clock::now() < until) {
+      if (output().find(needle) != std::string::npos) return true;
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        reaped_ = true;
+        status_ = status;
+        return output().find(needle) != std::string::npos;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+
+  void signal(int number) const { kill(pid_, number); }
+
+  /// The exit status, or -1 when it did not end by the deadline (then it is killed).
+  int wait_exit() {
+    const auto until = std::chrono::steady_clock::now() + kDeadline;
+    while (!reaped_ && std::chrono::steady_clock::now() < until) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        reaped_ = true;
+        status_ = status;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!reaped_) return -1;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
+  }
+
+ private:
+  fs::path log_;
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  int status_ = 0;
+};
+
+/// A 10 s recording played at its own rate: long enough to be interrupted in the middle.
+fs::path long_recording(const fs::path& dir) {
+  test::SyntheticRecordingSpec spec;
+  spec.num_frames = 200;
+  test::write_synthetic_recording(dir / "recording", spec);
+  return dir / "recording";
+}
+
+void expect_interrupted_run(int signal_number, int expected_exit) {
+  const fs::path dir = work_dir(fmt::format("signal_{}", signal_number));
+  const fs::path out = dir / "out";
+  Child child(long_recording(dir), out, {"--realtime", "1"}, dir);
+  ASSERT_TRUE(child.started());
+  // The first progress line comes after a second of running.
+  ASSERT_TRUE(child.wait_for_output("progress [")) << child.output();
+  child.signal(signal_number);
+  const int exit_code = child.wait_exit();
+  const std::string output = child.output();
+  ASSERT_EQ(exit_code, expected_exit) << output;
+  EXPECT_NE(output.find("interrupted by signal"), std::string::npos) << output;
+
+  const nlohmann::json summary = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_TRUE(summary["extra"]["interrupted"].get<bool>());
+  const auto pushed = summary["extra"]["frames_pushed"].get<std::size_t>();
+  EXPECT_GT(pushed, 0u);
+  EXPECT_LT(pushed, 200u);
+  EXPECT_EQ(summary["extra"]["frames_expected"].get<std::size_t>(), 200u);
+  // The trajectory so far is complete and readable; no temporary file is left.
+  const io::Trajectory trajectory = io::read_trajectory(out / "trajectory.txt");
+  EXPECT_GT(trajectory.poses.size(), 0u);
+  EXPECT_EQ(trajectory.poses.size(), summary["extra"]["poses"].get<std::size_t>());
+  for (const auto& entry : fs::directory_iterator(out)) EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+}
+
+TEST(Signals, SigintWritesTheRunSoFarMarkedInterruptedAndExits130) { expect_interrupted_run(SIGINT, 130); }
+
+TEST(Signals, SigtermWritesTheRunSoFarMarkedInterruptedAndExits143) { expect_interrupted_run(SIGTERM, 143); }
+
+TEST(Outputs, AnOutFolderHoldingAnotherRunIsRefusedUnlessOverwrite) {
+  const fs::path dir = work_dir("older_run");
+  test::SyntheticRecordingSpec spec;
+  spec.num_frames = 5;
+  test::write_synthetic_recording(dir / "recording", spec);
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "summary.json") << R"({"dataset": "older", "frontend": "cpu"})";
+  {
+    Child child(dir / "recording", out, {"--allow-degraded"}, dir);
+    ASSERT_TRUE(child.started());
+    EXPECT_EQ(child.wait_exit(), 1) << child.output();
+    EXPECT_NE(child.output().find("holds the files of another run (summary.json)"), std::string::npos)
+        << child.output();
+    EXPECT_NE(read_text(out / "summary.json").find("older"), std::string::npos);  // untouched
+  }
+  Child child(dir / "recording", out, {"--allow-degraded", "--overwrite"}, dir);
+  ASSERT_TRUE(child.started());
+  EXPECT_EQ(child.wait_exit(), 0) << child.output();
+  const nlohmann::json summary = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(summary["dataset"].get<std::string>(), "recording");
+}
+
+TEST(Outputs, AnUnwritableOutFolderFailsBeforeAnyFrame) {
+  const fs::path dir = work_dir("unwritable");
+  test::write_synthetic_recording(dir / "recording", {.num_frames = 5});
+  Child child(dir / "recording", "/proc/self", {}, dir);
+  ASSERT_TRUE(child.started());
+  EXPECT_EQ(child.wait_exit(), 1) << child.output();
+  const std::string output = child.output();
+  EXPECT_NE(output.find("/proc/self: the output folder is not writable"), std::string::npos) << output;
+  EXPECT_EQ(output.find("frames,"), std::string::npos) << "frames were processed first: " << output;
+}
+
+TEST(Outputs, ARunWithoutVisionExits2UnlessAllowDegraded) {
+  // The IMU lies wholly after the images (a clock offset): no frame can be used.
+  const fs::path dir = work_dir("no_vision");
+  test::SyntheticRecordingSpec spec;
+  spec.num_frames = 30;
+  spec.imu_start_offset_ns = 100'000'000'000;
+  spec.imu_end_offset_ns = 101'000'000'000;
+  test::write_synthetic_recording(dir / "recording", spec);
+  {
+    Child child(dir / "recording", dir / "out", {}, dir);
+    ASSERT_TRUE(child.started());
+    EXPECT_EQ(child.wait_exit(), 2) << child.output();
+    EXPECT_NE(child.output().find("error: no frame of 30 got a pose"), std::string::npos) << child.output();
+    EXPECT_NE(child.output().find("30 frames dropped (no_imu 30)"), std::string::npos) << child.output();
+    const nlohmann::json summary = nlohmann::json::parse(read_text(dir / "out" / "summary.json"));
+    EXPECT_TRUE(summary["extra"]["health"]["vision_failed"].get<bool>());
+    EXPECT_EQ(summary["extra"]["dropped_frames"]["no_imu"].get<int>(), 30);
+  }
+  Child child(dir / "recording", dir / "out", {"--overwrite", "--allow-degraded"}, dir);
+  ASSERT_TRUE(child.started());
+  EXPECT_EQ(child.wait_exit(), 0) << child.output();
+  EXPECT_NE(child.output().find("********"), std::string::npos) << child.output();
+}
+
+}  // namespace
+}  // namespace vkvio
