@@ -1,5 +1,5 @@
 # One library, vkvio::vkvio, made of the module folders (the data flow: core → camera → io →
-# frontend → backend → odometry → eval). Each folder's *.cpp are its sources and its *_test.cpp its
+# frontend → backend → odometry → eval → pipeline). Each folder's *.cpp are its sources and its *_test.cpp its
 # tests (one test binary per module, vkvio_<module>_tests). New files are picked up by the glob.
 set(VKVIO_MODULES core camera io frontend frontend/cpu backend odometry eval pipeline)
 if(VKVIO_WITH_VULKAN)
