@@ -30,6 +30,13 @@ find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+# ROS bag input: ROS 2 bags are SQLite files; ROS 1 chunks may be bz2- or lz4-compressed;
+# CompressedImage messages may hold JPEG.
+find_package(SQLite3 REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 if(VKVIO_WITH_VULKAN)
   find_package(Vulkan REQUIRED)
   find_program(GLSLC glslc REQUIRED)

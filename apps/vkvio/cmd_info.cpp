@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "bag_cli.hpp"
 #include "commands.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_checks.hpp"
@@ -19,10 +20,12 @@ struct InfoOptions {
   std::string calibration;
   std::string format = "auto";
   bool check_images = false;
+  BagCliOptions bag;
 };
 
 void run_info(const InfoOptions& options) {
-  const auto reader = io::open_dataset(options.dataset, io::dataset_format_from_name(options.format));
+  const auto reader = io::open_dataset(options.dataset, io::dataset_format_from_name(options.format),
+                                       options.bag.to_bag_options());
   fmt::print("{}", io::format_dataset_summary(io::summarize_dataset(*reader)));
   if (options.check_images) {
     io::check_all_image_sizes(*reader);
@@ -42,15 +45,16 @@ void register_info_command(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("info", "Describe a dataset: frames, cameras, resolution, rates, IMU and ground truth");
   auto options = std::make_shared<InfoOptions>();
-  cmd->add_option("dataset", options->dataset, "Dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI raw or odometry)")
+  cmd->add_option("dataset", options->dataset, "Dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI raw or odometry) or ROS bag (.bag, ROS 2 folder)")
       ->required();
   cmd->add_option("--calib", options->calibration,
                   "Calibration to check against the data (camera count, resolution): Basalt JSON, EuRoC folder, Kalibr "
                   "YAML, KITTI txt");
-  cmd->add_option("--format", options->format, "Dataset layout: auto, euroc, tumvi, msd, kitti-raw, kitti-odometry")
+  cmd->add_option("--format", options->format, "Dataset layout: auto, euroc, tumvi, msd, kitti-raw, kitti-odometry, ros1-bag, ros2-bag")
       ->capture_default_str();
   cmd->add_flag("--check-images", options->check_images,
                 "Also read every image's PNG header and check that each camera's size never changes");
+  options->bag.add_to(cmd);
   cmd->callback([options] { run_info(*options); });
 }
 

@@ -260,7 +260,7 @@ TEST_F(AslReader, CalibrationResolutionMismatchNamesTheImage) {
   calibration.T_imu_cam.resize(2);
   calibration.resolution = {Eigen::Vector2i(16, 12), Eigen::Vector2i(752, 480)};
   const std::string text = error_text([&] { check_against_calibration(*reader, calibration, "euroc.json"); });
-  EXPECT_CONTAINS(text, fmt::format("cam1/data/{}.png: image of camera 1 is 16x12 but calibration euroc.json has "
+  EXPECT_CONTAINS(text, fmt::format("cam1/data/{}.png: image of camera 1 (cam1) is 16x12 but calibration euroc.json has "
                                     "resolution 752x480",
                                     frame_t_ns(0)));
   calibration.resolution[1] = Eigen::Vector2i(16, 12);

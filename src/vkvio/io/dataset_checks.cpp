@@ -20,9 +20,9 @@ void check_against_calibration(const DatasetReader& reader, const camera::Calibr
     const Eigen::Vector2i& found = info.resolution[cam];
     if (found != expected) {
       const std::filesystem::path image = reader.image_path(0, cam);
-      throw make_error("{}: image of camera {} is {}x{} but calibration {} has resolution {}x{} for it",
-                       image.empty() ? info.root.string() : image.string(), cam, found.x(), found.y(), calibration_name,
-                       expected.x(), expected.y());
+      throw make_error("{}: image of camera {} ({}) is {}x{} but calibration {} has resolution {}x{} for it",
+                       image.empty() ? info.root.string() : image.string(), cam, info.camera_names.at(cam), found.x(),
+                       found.y(), calibration_name, expected.x(), expected.y());
     }
   }
 }

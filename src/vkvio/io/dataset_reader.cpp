@@ -6,19 +6,22 @@
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/asl_dataset_reader.hpp"
+#include "vkvio/io/bag_dataset_reader.hpp"
 #include "vkvio/io/dataset_files.hpp"
 #include "vkvio/io/kitti_dataset_reader.hpp"
 
 namespace vkvio::io {
 namespace {
 
-constexpr std::array<std::pair<DatasetFormat, std::string_view>, 6> kFormatNames{{
+constexpr std::array<std::pair<DatasetFormat, std::string_view>, 8> kFormatNames{{
     {DatasetFormat::Auto, "auto"},
     {DatasetFormat::Euroc, "euroc"},
     {DatasetFormat::TumVi, "tumvi"},
     {DatasetFormat::Msd, "msd"},
     {DatasetFormat::KittiRaw, "kitti-raw"},
     {DatasetFormat::KittiOdometry, "kitti-odometry"},
+    {DatasetFormat::Ros1Bag, "ros1-bag"},
+    {DatasetFormat::Ros2Bag, "ros2-bag"},
 }};
 
 }  // namespace
@@ -36,11 +39,16 @@ DatasetFormat dataset_format_from_name(std::string_view name) {
   }
   throw make_error(
       "dataset format '{}' is not known (expected one of: auto, euroc, tumvi, msd, kitti-raw, "
-      "kitti-odometry)",
+      "kitti-odometry, ros1-bag, ros2-bag)",
       name);
 }
 
-std::unique_ptr<DatasetReader> open_dataset(const std::filesystem::path& root, DatasetFormat format) {
+std::unique_ptr<DatasetReader> open_dataset(const std::filesystem::path& root, DatasetFormat format,
+                                            const BagOptions& bag_options) {
+  if (format == DatasetFormat::Ros1Bag || format == DatasetFormat::Ros2Bag ||
+      (format == DatasetFormat::Auto && is_bag_path(root))) {
+    return open_bag(root, bag_options);
+  }
   if (!is_directory_noexcept(root)) {
     throw make_error("{}: dataset folder not found", root.string());
   }
@@ -53,6 +61,8 @@ std::unique_ptr<DatasetReader> open_dataset(const std::filesystem::path& root, D
     case DatasetFormat::KittiOdometry:
       return std::make_unique<KittiDatasetReader>(root, format);
     case DatasetFormat::Auto:
+    case DatasetFormat::Ros1Bag:
+    case DatasetFormat::Ros2Bag:
       break;
   }
   if (!find_mav0(root).empty()) return std::make_unique<AslDatasetReader>(root, DatasetFormat::Auto);

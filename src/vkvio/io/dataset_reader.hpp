@@ -13,6 +13,7 @@
 #include "vkvio/core/frame_set.hpp"
 #include "vkvio/core/imu_sample.hpp"
 #include "vkvio/core/se3.hpp"
+#include "vkvio/io/bag_options.hpp"
 
 namespace vkvio::io {
 
@@ -22,9 +23,9 @@ struct GroundTruthPose {
   SE3d T_world_imu;
 };
 
-enum class DatasetFormat { Auto, Euroc, TumVi, Msd, KittiRaw, KittiOdometry };
+enum class DatasetFormat { Auto, Euroc, TumVi, Msd, KittiRaw, KittiOdometry, Ros1Bag, Ros2Bag };
 
-/// "auto", "euroc", "tumvi", "msd", "kitti-raw", "kitti-odometry".
+/// "auto", "euroc", "tumvi", "msd", "kitti-raw", "kitti-odometry", "ros1-bag", "ros2-bag".
 std::string_view dataset_format_name(DatasetFormat format);
 /// Inverse of dataset_format_name; throws vkvio::Error listing the accepted names.
 DatasetFormat dataset_format_from_name(std::string_view name);
@@ -45,6 +46,8 @@ struct DatasetInfo {
   std::filesystem::path imu_path;           ///< empty when the dataset has no IMU
   std::filesystem::path ground_truth_path;  ///< empty when there is no ground truth
   std::size_t ground_truth_columns = 0;     ///< 8 (t, p, q) or 17+ (… v, b_w, b_a)
+  /// Further lines for `vkvio info` (a bag's unmatched images, where reading a damaged bag stopped).
+  std::vector<std::string> notes;
 };
 
 /// A dataset on disk. Frames are decoded on demand (never the whole sequence in memory);
@@ -70,8 +73,11 @@ class DatasetReader {
 /// Opens a dataset, detecting the layout when `format` is Auto: `mav0/` (or the mav0 folder itself)
 /// → EuRoC/ASL (without state_groundtruth_estimate0: MSD when it has gt/ or more than 2 cameras,
 /// TUM-VI when it has mocap0; all three use the same reader), `image_00/` → KITTI raw, `image_0/` +
-/// `times.txt` → KITTI odometry. Throws vkvio::Error naming the folder and what was looked for.
+/// `times.txt` → KITTI odometry; a `.bag` file → ROS 1 bag, a folder with metadata.yaml (or one of
+/// its `.db3` files) → ROS 2 bag, read with `bag_options`. Throws vkvio::Error naming the folder
+/// and what was looked for.
 std::unique_ptr<DatasetReader> open_dataset(const std::filesystem::path& root,
-                                            DatasetFormat format = DatasetFormat::Auto);
+                                            DatasetFormat format = DatasetFormat::Auto,
+                                            const BagOptions& bag_options = {});
 
 }  // namespace vkvio::io

@@ -71,7 +71,8 @@ std::string format_dataset_summary(const DatasetSummary& summary) {
   const int64_t origin_ns = frames.first_t_ns;
   std::string out;
   const auto line = [&out](const std::string& key, const std::string& value) {
-    out += fmt::format("{:<14}{}\n", key, value);
+    // Bag topics name cameras and may be longer than the key column.
+    out += fmt::format("{:<14}{}{}\n", key, key.size() >= 14 ? " " : "", value);
   };
   line("dataset", info.root.string());
   line("format", std::string(dataset_format_name(info.format)));
@@ -112,6 +113,7 @@ std::string format_dataset_summary(const DatasetSummary& summary) {
                                relative_s(gt.first_t_ns, origin_ns), relative_s(gt.last_t_ns, origin_ns)));
     line("  gaps", gaps_line(gt, origin_ns));
   }
+  for (const std::string& note : info.notes) line("note", note);
   return out;
 }
 

@@ -134,28 +134,29 @@ struct DecodedPng {
   std::vector<png_byte> bytes;
 };
 
-DecodedPng decode(const std::filesystem::path& path) {
-  FilePtr file = open_for_read(path);
+DecodedPng decode_file(FilePtr file, const std::string& name) {
   PngReader reader;
   DecodedPng decoded;
   if (!read_header(reader.png(), reader.info(), file.get(), false, &decoded.layout)) {
-    throw make_error("{}: cannot decode PNG header: {}", path.string(), reader.message());
+    throw make_error("{}: cannot decode PNG header: {}", name, reader.message());
   }
   const DecodedLayout& layout = decoded.layout;
   if (layout.bit_depth != 8 && layout.bit_depth != 16) {
-    throw make_error("{}: unsupported PNG bit depth {} (expected 8 or 16)", path.string(), layout.bit_depth);
+    throw make_error("{}: unsupported PNG bit depth {} (expected 8 or 16)", name, layout.bit_depth);
   }
   if (layout.width == 0 || layout.height == 0 || layout.width > (1u << 16) || layout.height > (1u << 16)) {
-    throw make_error("{}: unsupported PNG size {}x{}", path.string(), layout.width, layout.height);
+    throw make_error("{}: unsupported PNG size {}x{}", name, layout.width, layout.height);
   }
   decoded.bytes.resize(layout.row_bytes * layout.height);
   std::vector<png_bytep> rows(layout.height);
   for (png_uint_32 y = 0; y < layout.height; ++y) rows[y] = decoded.bytes.data() + y * layout.row_bytes;
   if (!read_rows(reader.png(), reader.info(), rows.data())) {
-    throw make_error("{}: cannot decode PNG (corrupt or truncated): {}", path.string(), reader.message());
+    throw make_error("{}: cannot decode PNG (corrupt or truncated): {}", name, reader.message());
   }
   return decoded;
 }
+
+DecodedPng decode(const std::filesystem::path& path) { return decode_file(open_for_read(path), path.string()); }
 
 bool write_rows(png_structp png, png_infop info, std::FILE* file, png_uint_32 width, png_uint_32 height, int bit_depth,
                 int color_type, png_bytepp rows) {
@@ -222,6 +223,17 @@ Image16 read_png_as_u16(const std::filesystem::path& path) {
 Image8 read_png_u8(const std::filesystem::path& path) {
   return first_channel<uint8_t>(
       decode(path), [](uint8_t v) { return v; }, [](uint16_t v) { return static_cast<uint8_t>(v >> 8); });
+}
+
+Image16 decode_png_as_u16(std::span<const uint8_t> bytes, const std::string& name) {
+  if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0) throw make_error("{}: not a PNG (bad signature)", name);
+  // fmemopen lets the file-based libpng reader run on bytes already in memory (a bag message).
+  FilePtr file(fmemopen(const_cast<uint8_t*>(bytes.data()), bytes.size(), "rb"));
+  if (!file) throw make_error("{}: cannot read PNG from memory: {}", name, std::strerror(errno));
+  std::fseek(file.get(), 8, SEEK_SET);
+  return first_channel<uint16_t>(
+      decode_file(std::move(file), name), [](uint8_t v) { return static_cast<uint16_t>(v << 8); },
+      [](uint16_t v) { return v; });
 }
 
 PngSize read_png_size(const std::filesystem::path& path) {

@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "vkvio/core/image.hpp"
@@ -16,6 +18,9 @@ namespace vkvio::io {
 /// depths below 8 are expanded to 8 bits first. Throws vkvio::Error naming the file when it is
 /// missing, not a PNG, truncated or corrupt.
 Image16 read_png_as_u16(const std::filesystem::path& path);
+
+/// As read_png_as_u16, from the bytes of a PNG file in memory; errors start with `name`.
+Image16 decode_png_as_u16(std::span<const uint8_t> bytes, const std::string& name);
 
 /// Reads a PNG as 8-bit grey: 8-bit grey as is, colour → first channel, 16-bit → high byte.
 Image8 read_png_u8(const std::filesystem::path& path);

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// A ROS 2 bag: a folder with metadata.yaml and one or more SQLite .db3 files (rosbag2's sqlite3
+// storage: tables topics(id, name, type, serialization_format, …) and messages(id, topic_id,
+// timestamp, data) with CDR-serialized data). Read through libsqlite3; MCAP storage and
+// compressed bags are refused with a message saying so (no Debian package reads MCAP).
+#pragma once
+
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "vkvio/io/bag_source.hpp"
+
+namespace vkvio::io {
+
+class Ros2BagDb final : public BagSource {
+ public:
+  /// `folder` holds metadata.yaml. Throws vkvio::Error naming the file and key when metadata.yaml
+  /// is missing or malformed, its storage is not sqlite3, or a .db3 file cannot be opened.
+  explicit Ros2BagDb(const std::filesystem::path& folder);
+  ~Ros2BagDb() override;
+  Ros2BagDb(const Ros2BagDb&) = delete;
+  Ros2BagDb& operator=(const Ros2BagDb&) = delete;
+
+  [[nodiscard]] RosWireFormat wire_format() const override { return RosWireFormat::Cdr; }
+  [[nodiscard]] const std::string& name() const override { return name_; }
+  [[nodiscard]] const std::vector<BagTopic>& topics() const override { return topics_; }
+  BagScanResult scan(const std::function<bool(std::size_t topic)>& wanted,
+                     const std::function<void(const BagMessage&)>& on_message) override;
+  [[nodiscard]] std::vector<uint8_t> read(const BagMessageRef& ref) const override;
+
+ private:
+  struct DbFile {
+    std::filesystem::path path;
+    sqlite3* db = nullptr;
+    std::map<int64_t, std::size_t> topic_of_id;  ///< the file's topics.id → index into topics_
+  };
+  void read_metadata();
+  void open_file(DbFile& file);
+
+  std::filesystem::path folder_;
+  std::string name_;
+  std::vector<DbFile> files_;
+  std::vector<BagTopic> topics_;
+  mutable std::mutex read_mutex_;
+};
+
+}  // namespace vkvio::io
