@@ -43,6 +43,13 @@ if(VKVIO_WITH_VULKAN)
   find_program(SPIRV_VAL spirv-val REQUIRED)
 endif()
 
+# Debian's interpreter: python3-rosbag, numpy and pybind11 are installed for it (a python3 earlier
+# on PATH, e.g. pyenv's, has none of them).
+find_program(VKVIO_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT VKVIO_PYTHON)
+  find_program(VKVIO_PYTHON NAMES python3)
+endif()
+
 include(cmake/vkvio_warnings.cmake)
 include(cmake/vkvio_shaders.cmake)
 

@@ -12,3 +12,9 @@ if(integration_tests)
   gtest_discover_tests(vkvio_integration_tests DISCOVERY_MODE PRE_TEST
     PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" ENVIRONMENT "${VKVIO_TEST_ENVIRONMENT}")
 endif()
+# ROS bag input (tests/bags): bags made with python3-rosbag and by writing rosbag2's SQLite/CDR
+# layout, run through the app. pytest exits 5 when it collects nothing, which ctest counts as failed.
+add_test(NAME bag_tests COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/bags
+         --basetemp=${CMAKE_BINARY_DIR}/test_work/bag_tests)
+set_tests_properties(bag_tests PROPERTIES TIMEOUT 900
+  ENVIRONMENT "VKVIO_APP=$<TARGET_FILE:vkvio>;VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

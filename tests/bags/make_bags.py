@@ -47,13 +47,17 @@ def load_pixels(path):
     raise SystemExit(f"{path}: unsupported PNG mode {image.mode}")
 
 
-def events(cams, imu, delay_ns):
+def events(cams, imu, args):
     """(receive time, kind, topic, payload) in receive order; IMU before images at equal times."""
+    delay_ns = args.receive_delay_ns
     out = []
-    for t, gyro, accel in imu:
-        out.append((t + delay_ns, 0, "/imu0", (t, gyro, accel)))
+    if not args.no_imu:
+        for t, gyro, accel in imu:
+            out.append((t + delay_ns, 0, "/imu0", (t, gyro, accel)))
     for k, rows in enumerate(cams):
-        for t, path in rows:
+        for i, (t, path) in enumerate(rows):
+            if k == 1 and args.drop_cam1_every and i % args.drop_cam1_every == args.drop_cam1_every - 1:
+                continue
             out.append((t + delay_ns, 1 + k, f"/cam{k}/image_raw", (t, path)))
     out.sort(key=lambda e: (e[0], e[1]))
     return out
@@ -71,7 +75,7 @@ def write_ros1(path, cams, imu, args):
         return rospy.Time(t // 1_000_000_000, t % 1_000_000_000)
 
     with rosbag.Bag(path, "w", compression=args.compression) as bag:
-        for receive_t, kind, topic, payload in events(cams, imu, args.receive_delay_ns):
+        for receive_t, kind, topic, payload in events(cams, imu, args):
             if kind == 0:
                 t, gyro, accel = payload
                 msg = Imu()
@@ -91,7 +95,7 @@ def write_ros1(path, cams, imu, args):
                     msg = ImageMsg()
                     enc, step, data, shape = load_pixels(png)
                     msg.height, msg.width = shape
-                    msg.encoding, msg.step, msg.data = enc, step, data
+                    msg.encoding, msg.step, msg.data = args.encoding or enc, step, data
                 msg.header.stamp = stamp(t)
                 msg.header.frame_id = topic.split("/")[1]
             bag.write(topic, msg, stamp(receive_t))
@@ -140,7 +144,7 @@ def cdr_imu(t, gyro, accel):
     return c.bytes()
 
 
-def cdr_image(t, frame_id, png, kind):
+def cdr_image(t, frame_id, png, kind, encoding=None):
     c = Cdr()
     c.header(t, frame_id)
     if kind == "png":
@@ -151,7 +155,7 @@ def cdr_image(t, frame_id, png, kind):
         enc, step, data, shape = load_pixels(png)
         c.put("I", shape[0])
         c.put("I", shape[1])
-        c.string(enc)
+        c.string(encoding or enc)
         c.put("B", 0)
         c.put("I", step)
         c.octets(data)
@@ -175,15 +179,16 @@ def write_ros2(folder, cams, imu, args):
         INSERT INTO schema VALUES (3, 'humble');
     """)
     image_type = "sensor_msgs/msg/CompressedImage" if args.images == "png" else "sensor_msgs/msg/Image"
-    topics = {"/imu0": (1, "sensor_msgs/msg/Imu")}
+    topics = {} if args.no_imu else {"/imu0": (1, "sensor_msgs/msg/Imu")}
     for k in range(len(cams)):
         topics[f"/cam{k}/image_raw"] = (2 + k, image_type)
     for topic, (tid, ttype) in topics.items():
         db.execute("INSERT INTO topics VALUES (?, ?, ?, 'cdr', '')", (tid, topic, ttype))
     counts = {topic: 0 for topic in topics}
     first = last = None
-    for receive_t, kind, topic, payload in events(cams, imu, args.receive_delay_ns):
-        data = cdr_imu(*payload) if kind == 0 else cdr_image(payload[0], topic.split("/")[1], payload[1], args.images)
+    for receive_t, kind, topic, payload in events(cams, imu, args):
+        data = cdr_imu(*payload) if kind == 0 else cdr_image(payload[0], topic.split("/")[1], payload[1], args.images,
+                                                                        args.encoding)
         db.execute("INSERT INTO messages (topic_id, timestamp, data) VALUES (?, ?, ?)",
                    (topics[topic][0], receive_t, data))
         counts[topic] += 1
@@ -212,6 +217,10 @@ def main():
     parser.add_argument("--compression", default="none", choices=["none", "bz2", "lz4"], help="ROS 1 chunks")
     parser.add_argument("--images", default="raw", choices=["raw", "png"], help="Image or CompressedImage (PNG)")
     parser.add_argument("--receive-delay-ns", type=int, default=1_000_000)
+    # Faults for the bad-bag tests.
+    parser.add_argument("--no-imu", action="store_true", help="leave the IMU topic out")
+    parser.add_argument("--encoding", help="label raw images with this encoding instead of theirs")
+    parser.add_argument("--drop-cam1-every", type=int, default=0, help="leave out every K-th image of cam1")
     args = parser.parse_args()
     cams, imu = read_asl(args.asl)
     if args.ros1:

@@ -19,7 +19,8 @@ class Statement {
     if (sqlite3_prepare_v2(db, sql, -1, &statement_, nullptr) != SQLITE_OK) {
       const std::string message = sqlite3_errmsg(db);
       sqlite3_finalize(statement_);
-      throw make_error("{}: not a rosbag2 SQLite file ({}: {})", file.string(), sql, message);
+      throw make_error("{}: cannot query it ({}): {} (a damaged file, or not a rosbag2 SQLite file)", file.string(), sql,
+                       message);
     }
   }
   ~Statement() { sqlite3_finalize(statement_); }

@@ -1,0 +1,204 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""ROS bags as datasets: the same trajectory as the folder they were made from (bit for bit with
+--sync), conversion back to the ASL layout, and a clear message for every kind of bad bag."""
+import os
+import re
+import shutil
+import sqlite3
+
+import pytest
+from conftest import CALIB, SOURCE_DIR, make_bags, run_tool
+
+
+def trajectory(app, dataset, out, *extra):
+    run_tool(app, "run", dataset, "--calib", CALIB, "--frontend", "cpu", "--sync", "--out", out, *extra)
+    with open(os.path.join(out, "trajectory.csv"), "rb") as f:
+        return f.read()
+
+
+@pytest.fixture(scope="session")
+def folder_trajectory(app, synthetic, tmp_path_factory):
+    data = trajectory(app, synthetic, tmp_path_factory.mktemp("run_folder"))
+    assert data.count(b"\n") > 20, "the synthetic sequence must give poses for the comparison to mean something"
+    return data
+
+
+@pytest.mark.parametrize("kind,extra", [
+    ("ros1", []),
+    ("ros1", ["--compression", "bz2"]),
+    ("ros1", ["--compression", "lz4", "--images", "png"]),
+    ("ros2", []),
+    ("ros2", ["--images", "png"]),
+])
+def test_bag_gives_the_folder_trajectory_bit_for_bit(app, synthetic, folder_trajectory, tmp_path, kind, extra):
+    bag = tmp_path / ("rec.bag" if kind == "ros1" else "rec")
+    make_bags(synthetic, *extra, **{kind: bag})
+    assert trajectory(app, bag, tmp_path / "run") == folder_trajectory
+
+
+def test_real_euroc_bags_give_the_folder_trajectory(app, tmp_path):
+    shared = os.environ.get("VKVIO_SHARED_DIR", os.path.join(SOURCE_DIR, "..", "shared"))
+    euroc = os.path.join(shared, "data", "euroc_v101_first95")
+    if not os.path.isdir(euroc):
+        pytest.skip(f"{euroc} not found (set VKVIO_SHARED_DIR)")
+    make_bags(euroc, ros1=tmp_path / "v101.bag", ros2=tmp_path / "v101")
+    folder = trajectory(app, euroc, tmp_path / "run_folder")
+    assert folder.count(b"\n") == 96
+    assert trajectory(app, tmp_path / "v101.bag", tmp_path / "run_ros1") == folder
+    assert trajectory(app, tmp_path / "v101", tmp_path / "run_ros2") == folder
+
+
+def test_convert_writes_a_folder_that_runs_the_same(app, synthetic_ros1, folder_trajectory, tmp_path):
+    out = tmp_path / "converted"
+    result = run_tool(app, "convert", synthetic_ros1, out)
+    assert "30 frames x 2 cameras, 360 IMU samples" in result.stdout
+    assert len(os.listdir(out / "mav0" / "cam1" / "data")) == 30
+    assert trajectory(app, out, tmp_path / "run") == folder_trajectory
+    again = run_tool(app, "convert", synthetic_ros1, out, check=False)
+    assert again.returncode != 0 and "already exists" in again.stderr
+
+
+def test_info_names_topics_and_counts(app, synthetic_ros1):
+    out = run_tool(app, "info", synthetic_ros1).stdout
+    assert re.search(r"format\s+ros1-bag", out)
+    assert "/cam0/image_raw 752x480" in out and "/cam1/image_raw 752x480" in out
+    assert re.search(r"frames\s+30 ", out)
+    assert "samples" in out and "/imu0" in out
+
+
+def test_stamps_bag_uses_receive_times(app, synthetic_ros1):
+    header = run_tool(app, "info", synthetic_ros1).stdout
+    bag = run_tool(app, "info", synthetic_ros1, "--stamps", "bag").stdout
+    first = lambda text: int(re.search(r"span\s+(\d+) \.\.", text).group(1))
+    assert first(bag) - first(header) == 1_000_000  # make_bags' receive delay
+
+
+def test_topics_order_the_cameras(app, synthetic_ros1):
+    out = run_tool(app, "info", synthetic_ros1, "--topics", "/cam1/image_raw,/cam0/image_raw,/imu0").stdout
+    assert out.index("/cam1/image_raw 752") < out.index("/cam0/image_raw 752")
+
+
+# ---- bad bags --------------------------------------------------------------------------------
+def expect_error(app, *args):
+    result = run_tool(app, *args, check=False)
+    assert result.returncode == 1, result.stdout + result.stderr
+    assert "error: " in result.stderr
+    return result.stderr
+
+
+def test_truncated_ros1_bag_reads_what_is_there(app, synthetic_ros1, tmp_path):
+    cut = tmp_path / "cut.bag"
+    data = open(synthetic_ros1, "rb").read()
+    cut.write_bytes(data[: len(data) * 6 // 10])
+    result = run_tool(app, "info", cut)
+    frames = int(re.search(r"frames\s+(\d+) ", result.stdout).group(1))
+    assert 5 < frames < 30
+    assert re.search(r"cut\.bag: chunk at byte \d+, record at chunk offset \d+: file ends inside it", result.stdout)
+    assert "warning: " in result.stderr and "using the messages before it" in result.stderr
+    run_tool(app, "run", cut, "--calib", CALIB, "--frontend", "cpu", "--sync", "--out", tmp_path / "run")
+
+
+def test_corrupt_ros1_record_stops_there(app, synthetic_ros1, tmp_path):
+    data = bytearray(open(synthetic_ros1, "rb").read())
+    chunks = [m.start() for m in re.finditer(rb"op=\x05", bytes(data))]
+    assert len(chunks) > 4
+    data[chunks[3] + 3] = 0x09  # the fourth chunk's op becomes one that format 2.0 does not have
+    bad = tmp_path / "bad.bag"
+    bad.write_bytes(bytes(data))
+    out = run_tool(app, "info", bad).stdout
+    assert re.search(r"bad\.bag: unknown record op 0x09 at byte \d+ \(corrupt\?\)", out)
+    assert 0 < int(re.search(r"frames\s+(\d+) ", out).group(1)) < 30
+
+
+def test_not_a_bag(app, tmp_path):
+    fake = tmp_path / "fake.bag"
+    fake.write_text("hello")
+    assert "fake.bag: not a ROS 1 bag of format 2.0" in expect_error(app, "info", fake)
+
+
+def test_truncated_ros2_database_is_named(app, synthetic, tmp_path):
+    make_bags(synthetic, ros2=tmp_path / "rec")
+    db = tmp_path / "rec" / "rec_0.db3"
+    data = open(db, "rb").read()
+    db.write_bytes(data[: len(data) // 2])
+    # SQLite cannot read a cut database at all: its schema pages are anywhere in the file.
+    err = expect_error(app, "info", tmp_path / "rec")
+    assert re.search(r"rec_0\.db3: cannot query it \(SELECT .*\): database disk image is malformed \(a damaged file", err)
+
+
+def test_corrupt_ros2_message_is_skipped_and_reported(app, synthetic, tmp_path):
+    make_bags(synthetic, ros2=tmp_path / "rec")
+    db = sqlite3.connect(tmp_path / "rec" / "rec_0.db3")
+    db.execute("UPDATE messages SET data = substr(data, 1, 30) WHERE id = "
+               "(SELECT id FROM messages WHERE topic_id = 3 ORDER BY id LIMIT 1 OFFSET 4)")
+    db.commit()
+    db.close()
+    result = run_tool(app, "info", tmp_path / "rec")
+    assert re.search(r"frames\s+29 ", result.stdout)
+    assert re.search(r"/cam1/image_raw: 1 messages could not be decoded and were skipped \(first: .*rec: "
+                     r"/cam1/image_raw message at bag time \d+ ns: message ends early: width needs 4 bytes at offset 28 of 30",
+                     result.stdout)
+    assert "/cam0/image_raw: 1 of 30 images unmatched" in result.stdout
+
+
+def test_no_imu_topic(app, synthetic, tmp_path):
+    make_bags(synthetic, "--no-imu", ros1=tmp_path / "noimu.bag")
+    err = expect_error(app, "info", tmp_path / "noimu.bag")
+    assert "noimu.bag: no sensor_msgs/Imu topic; topics in the bag: /cam0/image_raw (sensor_msgs/Image)" in err
+
+
+def test_unhandled_encoding(app, synthetic, tmp_path):
+    make_bags(synthetic, "--encoding", "bayer_rggb8", ros2=tmp_path / "bayer")
+    err = expect_error(app, "info", tmp_path / "bayer")
+    assert "topic /cam0/image_raw has image encoding 'bayer_rggb8', which is not handled (handled: mono8" in err
+
+
+def test_missing_topic_lists_the_topics(app, synthetic_ros1):
+    err = expect_error(app, "info", synthetic_ros1, "--topics", "/imu0,/cam0/image_raw,/cam2/image_raw")
+    assert ("topic /cam2/image_raw is not in the bag; topics in the bag: /cam0/image_raw (sensor_msgs/Image), "
+            "/cam1/image_raw (sensor_msgs/Image), /imu0 (sensor_msgs/Imu)") in err
+
+
+def test_image_size_not_matching_calibration(app, synthetic_ros1, tmp_path):
+    tumvi = os.path.join(os.path.dirname(CALIB), "basalt_tumvi_512_ds_calib.json")
+    err = expect_error(app, "info", synthetic_ros1, "--calib", tumvi)
+    assert "rec.bag: image of camera 0 (/cam0/image_raw) is 752x480 but calibration" in err
+    assert "has resolution 512x512" in err
+    err = expect_error(app, "run", synthetic_ros1, "--calib", tumvi, "--sync", "--out", tmp_path / "run")
+    assert "752x480" in err and "512x512" in err
+
+
+def test_unmatched_images_are_counted(app, synthetic, tmp_path):
+    make_bags(synthetic, "--drop-cam1-every", "5", ros1=tmp_path / "gaps.bag")
+    result = run_tool(app, "info", tmp_path / "gaps.bag")
+    assert re.search(r"frames\s+24 ", result.stdout)
+    assert "/cam0/image_raw: 6 of 30 images unmatched" in result.stdout
+    assert "/cam0/image_raw: 6 of 30 images unmatched" in result.stderr
+    # A tolerance above the frame period pairs cam0's orphans with a neighbour's cam1 image... which
+    # is then taken: still one frame set per cam1 image.
+    wide = run_tool(app, "info", tmp_path / "gaps.bag", "--pair-tolerance-ms", "0").stdout
+    assert re.search(r"frames\s+24 ", wide)
+
+
+def test_mcap_is_refused(app, tmp_path):
+    mcap = tmp_path / "rec.mcap"
+    mcap.write_bytes(b"\x89MCAP0\r\n")
+    assert "rec.mcap: MCAP bags are not supported" in expect_error(app, "info", mcap)
+    folder = tmp_path / "mcapbag"
+    folder.mkdir()
+    (folder / "metadata.yaml").write_text(
+        "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: mcap\n  relative_file_paths:\n"
+        "    - rec_0.mcap\n")
+    assert "storage_identifier is mcap: MCAP bags are not supported" in expect_error(app, "info", folder)
+
+
+def test_several_imu_topics_need_topics(app, synthetic, tmp_path):
+    make_bags(synthetic, ros2=tmp_path / "two")
+    db = sqlite3.connect(tmp_path / "two" / "two_0.db3")
+    db.execute("INSERT INTO topics VALUES (9, '/imu1', 'sensor_msgs/msg/Imu', 'cdr', '')")
+    db.execute("INSERT INTO messages (topic_id, timestamp, data) SELECT 9, timestamp, data FROM messages WHERE topic_id = 1")
+    db.commit()
+    db.close()
+    assert "2 IMU topics (/imu0, /imu1, …): give the one to use with --topics" in expect_error(app, "info", tmp_path / "two")
+    out = run_tool(app, "info", tmp_path / "two", "--topics", "/imu1,/cam0/image_raw,/cam1/image_raw").stdout
+    assert "/imu1" in out
