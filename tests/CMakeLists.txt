@@ -14,6 +14,7 @@ if(integration_tests)
 endif()
 # ROS bag input (tests/bags): bags made with python3-rosbag and by writing rosbag2's SQLite/CDR
 # layout, run through the app. pytest exits 5 when it collects nothing, which ctest counts as failed.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_work)
 add_test(NAME bag_tests COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/bags
          --basetemp=${CMAKE_BINARY_DIR}/test_work/bag_tests)
 set_tests_properties(bag_tests PROPERTIES TIMEOUT 900
