@@ -50,6 +50,15 @@ if(NOT VKVIO_PYTHON)
   find_program(VKVIO_PYTHON NAMES python3)
 endif()
 
+# The Python package (python/): on by default when Debian's pybind11 (and Python headers) are there.
+set(PYBIND11_FINDPYTHON ON)
+set(Python_EXECUTABLE ${VKVIO_PYTHON})
+find_package(pybind11 CONFIG QUIET)
+option(VKVIO_BUILD_PYTHON "Build the vkvio Python package" ${pybind11_FOUND})
+if(VKVIO_BUILD_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "VKVIO_BUILD_PYTHON is ON but pybind11 was not found (apt-get install pybind11-dev python3-dev)")
+endif()
+
 include(cmake/vkvio_warnings.cmake)
 include(cmake/vkvio_shaders.cmake)
 
@@ -67,6 +76,9 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)
+if(VKVIO_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(VKVIO_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -8,7 +8,8 @@ import pytest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE_DIR = os.environ.get("VKVIO_SOURCE_DIR", os.path.dirname(os.path.dirname(HERE)))
-CALIB = os.path.join(SOURCE_DIR, "data", "calib", "basalt_euroc_ds_calib.json")
+CALIB = os.path.join(HERE, "synthetic_calib.json")  # the rig make_synthetic_asl.py renders
+EUROC_CALIB = os.path.join(SOURCE_DIR, "data", "calib", "basalt_euroc_ds_calib.json")
 
 
 def run_tool(*args, check=True, timeout=300):

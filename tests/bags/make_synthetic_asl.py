@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-3-Clause
-"""Writes a small synthetic EuRoC/ASL stereo sequence: 752x480 crops of one smooth random texture
-sliding a little each frame (cam1 a fixed 12 px beside cam0), and a 200 Hz IMU at rest with
-gravity along +x (EuRoC's body frame). Enough for the VIO to initialise and output poses; the bag
-tests compare the trajectory from this folder with the one from bags made of it."""
+"""Writes a small synthetic EuRoC/ASL stereo sequence for synthetic_calib.json beside this file
+(two pinhole cameras, f = 400 px, cam1 0.1 m to the right of cam0, IMU frame = cam0 frame): a
+textured plane 3.33 m in front (12 px disparity) seen by a camera moving at constant velocity
+(the crops slide 2 px right and 1 px down per frame), and a 200 Hz IMU measuring only gravity
+(camera y axis down). Enough for the VIO to track, triangulate and output poses; the bag tests
+compare the trajectory from this folder with the one from bags made of it."""
 import argparse
 import os
 
@@ -21,7 +23,7 @@ def texture(rng, width, height):
     # Smooth in the frequency domain: corners a FAST detector finds, gradients KLT can follow.
     fy = np.fft.fftfreq(height)[:, None]
     fx = np.fft.fftfreq(width)[None, :]
-    smooth = np.real(np.fft.ifft2(np.fft.fft2(noise) * np.exp(-(fx**2 + fy**2) * 2000.0)))
+    smooth = np.real(np.fft.ifft2(np.fft.fft2(noise) * np.exp(-(fx**2 + fy**2) * 300.0)))
     smooth = (smooth - smooth.min()) / (smooth.max() - smooth.min())
     return (smooth * 235 + 10).astype(np.uint8)
 
@@ -54,7 +56,7 @@ def main():
         end = FIRST_NS + args.frames * FRAME_NS + 100_000_000
         while t < end:
             w = rng.normal(0.0, 0.002, 3)
-            a = np.array([9.81, 0.0, 0.0]) + rng.normal(0.0, 0.02, 3)
+            a = np.array([0.0, -9.81, 0.0]) + rng.normal(0.0, 0.02, 3)
             f.write(f"{t},{w[0]!r},{w[1]!r},{w[2]!r},{a[0]!r},{a[1]!r},{a[2]!r}\n")
             t += IMU_NS
 

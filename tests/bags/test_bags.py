@@ -7,11 +7,11 @@ import shutil
 import sqlite3
 
 import pytest
-from conftest import CALIB, SOURCE_DIR, make_bags, run_tool
+from conftest import CALIB, EUROC_CALIB, SOURCE_DIR, make_bags, run_tool
 
 
-def trajectory(app, dataset, out, *extra):
-    run_tool(app, "run", dataset, "--calib", CALIB, "--frontend", "cpu", "--sync", "--out", out, *extra)
+def trajectory(app, dataset, out, *extra, calib=CALIB):
+    run_tool(app, "run", dataset, "--calib", calib, "--frontend", "cpu", "--sync", "--out", out, *extra)
     with open(os.path.join(out, "trajectory.csv"), "rb") as f:
         return f.read()
 
@@ -19,7 +19,7 @@ def trajectory(app, dataset, out, *extra):
 @pytest.fixture(scope="session")
 def folder_trajectory(app, synthetic, tmp_path_factory):
     data = trajectory(app, synthetic, tmp_path_factory.mktemp("run_folder"))
-    assert data.count(b"\n") > 20, "the synthetic sequence must give poses for the comparison to mean something"
+    assert data.count(b"\n") == 31, "the synthetic sequence must give poses for the comparison to mean something"
     return data
 
 
@@ -42,10 +42,10 @@ def test_real_euroc_bags_give_the_folder_trajectory(app, tmp_path):
     if not os.path.isdir(euroc):
         pytest.skip(f"{euroc} not found (set VKVIO_SHARED_DIR)")
     make_bags(euroc, ros1=tmp_path / "v101.bag", ros2=tmp_path / "v101")
-    folder = trajectory(app, euroc, tmp_path / "run_folder")
+    folder = trajectory(app, euroc, tmp_path / "run_folder", calib=EUROC_CALIB)
     assert folder.count(b"\n") == 96
-    assert trajectory(app, tmp_path / "v101.bag", tmp_path / "run_ros1") == folder
-    assert trajectory(app, tmp_path / "v101", tmp_path / "run_ros2") == folder
+    assert trajectory(app, tmp_path / "v101.bag", tmp_path / "run_ros1", calib=EUROC_CALIB) == folder
+    assert trajectory(app, tmp_path / "v101", tmp_path / "run_ros2", calib=EUROC_CALIB) == folder
 
 
 def test_convert_writes_a_folder_that_runs_the_same(app, synthetic_ros1, folder_trajectory, tmp_path):
@@ -160,7 +160,7 @@ def test_missing_topic_lists_the_topics(app, synthetic_ros1):
 
 
 def test_image_size_not_matching_calibration(app, synthetic_ros1, tmp_path):
-    tumvi = os.path.join(os.path.dirname(CALIB), "basalt_tumvi_512_ds_calib.json")
+    tumvi = os.path.join(os.path.dirname(EUROC_CALIB), "basalt_tumvi_512_ds_calib.json")
     err = expect_error(app, "info", synthetic_ros1, "--calib", tumvi)
     assert "rec.bag: image of camera 0 (/cam0/image_raw) is 752x480 but calibration" in err
     assert "has resolution 512x512" in err
