@@ -76,6 +76,7 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)
+include(cmake/vkvio_install.cmake)
 if(VKVIO_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

@@ -8,8 +8,8 @@ endif()
 
 add_library(vkvio_lib STATIC)
 add_library(vkvio::vkvio ALIAS vkvio_lib)
-set_target_properties(vkvio_lib PROPERTIES OUTPUT_NAME vkvio POSITION_INDEPENDENT_CODE ON)
-target_include_directories(vkvio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(vkvio_lib PROPERTIES OUTPUT_NAME vkvio POSITION_INDEPENDENT_CODE ON EXPORT_NAME vkvio)
+target_include_directories(vkvio_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(vkvio_lib
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
   PRIVATE PNG::PNG yaml-cpp SQLite::SQLite3 BZip2::BZip2 JPEG::JPEG PkgConfig::LZ4)

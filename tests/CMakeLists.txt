@@ -19,3 +19,8 @@ add_test(NAME bag_tests COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider
          --basetemp=${CMAKE_BINARY_DIR}/test_work/bag_tests)
 set_tests_properties(bag_tests PROPERTIES TIMEOUT 900
   ENVIRONMENT "VKVIO_APP=$<TARGET_FILE:vkvio>;VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# The installed package (cmake/vkvio_install.cmake): examples/cpp builds against a fresh prefix.
+add_test(NAME install_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_build_example.sh
+         ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${VKVIO_PYTHON} ${CMAKE_BINARY_DIR}/test_work/install_example
+         $<IF:$<BOOL:${VKVIO_BUILD_PYTHON}>,ON,OFF>)
+set_tests_properties(install_example PROPERTIES TIMEOUT 600)
