@@ -20,7 +20,10 @@ install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/vkvio/__init__.py DESTINATION ${VKVIO_
 
 if(VKVIO_BUILD_TESTS)
   # pytest exits 5 when it collects no test: ctest counts that as a failure, not a pass.
-  add_test(NAME python_tests COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  # Its own --basetemp: pytest runs started side by side by ctest -j would prune each other's folders.
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_work)
+  add_test(NAME python_tests COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           --basetemp=${CMAKE_BINARY_DIR}/test_work/python_tests)
   set_tests_properties(python_tests PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;VKVIO_APP=$<TARGET_FILE:vkvio>;VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};${VKVIO_TEST_ENVIRONMENT}")
 endif()

@@ -24,3 +24,8 @@ add_test(NAME install_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/i
          ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${VKVIO_PYTHON} ${CMAKE_BINARY_DIR}/test_work/install_example
          $<IF:$<BOOL:${VKVIO_BUILD_PYTHON}>,ON,OFF>)
 set_tests_properties(install_example PROPERTIES TIMEOUT 600)
+# docs/integration.md: each of its command blocks runs as written.
+add_test(NAME integration_doc COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/docs
+         --basetemp=${CMAKE_BINARY_DIR}/test_work/integration_doc)
+set_tests_properties(integration_doc PROPERTIES TIMEOUT 600
+  ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};VKVIO_BUILD_DIR=${CMAKE_BINARY_DIR};VKVIO_PYTHON=${VKVIO_PYTHON};${VKVIO_TEST_ENVIRONMENT}")

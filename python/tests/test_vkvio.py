@@ -148,3 +148,20 @@ def test_example_script_plots_the_trajectory(synthetic, tmp_path):
                             capture_output=True, text=True, timeout=300, env=os.environ)
     assert result.returncode == 0, result.stderr
     assert "30 frames" in result.stdout and out.stat().st_size > 10_000
+
+
+def test_jpeg_compressed_images_decode_as_libjpeg_does(synthetic, tmp_path):
+    import io
+
+    from PIL import Image
+    run_tool(sys.executable, os.path.join(BAG_TOOLS, "make_bags.py"), synthetic, "--ros2", tmp_path / "j",
+             "--images", "jpeg")
+    bag = vkvio.open_dataset(tmp_path / "j")
+    folder = vkvio.open_dataset(synthetic)
+    frame = bag[4]
+    png = os.path.join(synthetic, "mav0", "cam1", "data", f"{frame.t_ns}.png")
+    encoded = io.BytesIO()
+    Image.open(png).convert("L").save(encoded, format="JPEG", quality=95)
+    expected = np.array(Image.open(io.BytesIO(encoded.getvalue()))).astype(np.uint16) << 8
+    assert np.array_equal(frame.images[1], expected)
+    assert not np.array_equal(frame.images[1], folder[4].images[1])  # lossy: really the JPEG path

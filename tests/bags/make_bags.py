@@ -7,6 +7,7 @@ mono16, or CompressedImage holding the folder's PNG file) and /imu0 (sensor_msgs
 message's bag time is its stamp plus --receive-delay-ns."""
 import argparse
 import csv
+import io
 import os
 import sqlite3
 import struct
@@ -45,6 +46,16 @@ def load_pixels(path):
         array = array.astype("<u2")
         return "mono16", array.shape[1] * 2, array.tobytes(), array.shape
     raise SystemExit(f"{path}: unsupported PNG mode {image.mode}")
+
+
+def compressed_bytes(png, kind):
+    """The folder's PNG file as is, or that image as a greyscale JPEG (quality 95)."""
+    if kind == "png":
+        with open(png, "rb") as f:
+            return f.read()
+    out = io.BytesIO()
+    Image.open(png).convert("L").save(out, format="JPEG", quality=95)
+    return out.getvalue()
 
 
 def events(cams, imu, args):
@@ -86,11 +97,10 @@ def write_ros1(path, cams, imu, args):
                 msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z = accel
             else:
                 t, png = payload
-                if args.images == "png":
+                if args.images in ("png", "jpeg"):
                     msg = CompressedImage()
-                    msg.format = "png"
-                    with open(png, "rb") as f:
-                        msg.data = f.read()
+                    msg.format = args.images
+                    msg.data = compressed_bytes(png, args.images)
                 else:
                     msg = ImageMsg()
                     enc, step, data, shape = load_pixels(png)
@@ -147,10 +157,9 @@ def cdr_imu(t, gyro, accel):
 def cdr_image(t, frame_id, png, kind, encoding=None):
     c = Cdr()
     c.header(t, frame_id)
-    if kind == "png":
-        c.string("png")
-        with open(png, "rb") as f:
-            c.octets(f.read())
+    if kind in ("png", "jpeg"):
+        c.string(kind)
+        c.octets(compressed_bytes(png, kind))
     else:
         enc, step, data, shape = load_pixels(png)
         c.put("I", shape[0])
@@ -178,7 +187,7 @@ def write_ros2(folder, cams, imu, args):
         CREATE INDEX timestamp_idx ON messages (timestamp ASC);
         INSERT INTO schema VALUES (3, 'humble');
     """)
-    image_type = "sensor_msgs/msg/CompressedImage" if args.images == "png" else "sensor_msgs/msg/Image"
+    image_type = "sensor_msgs/msg/CompressedImage" if args.images != "raw" else "sensor_msgs/msg/Image"
     topics = {} if args.no_imu else {"/imu0": (1, "sensor_msgs/msg/Imu")}
     for k in range(len(cams)):
         topics[f"/cam{k}/image_raw"] = (2 + k, image_type)
@@ -215,7 +224,8 @@ def main():
     parser.add_argument("--ros1", help="ROS 1 .bag to write")
     parser.add_argument("--ros2", help="ROS 2 bag folder to write")
     parser.add_argument("--compression", default="none", choices=["none", "bz2", "lz4"], help="ROS 1 chunks")
-    parser.add_argument("--images", default="raw", choices=["raw", "png"], help="Image or CompressedImage (PNG)")
+    parser.add_argument("--images", default="raw", choices=["raw", "png", "jpeg"],
+                        help="Image, or CompressedImage holding the PNG file or a JPEG of it")
     parser.add_argument("--receive-delay-ns", type=int, default=1_000_000)
     # Faults for the bad-bag tests.
     parser.add_argument("--no-imu", action="store_true", help="leave the IMU topic out")
