@@ -165,3 +165,17 @@ def test_jpeg_compressed_images_decode_as_libjpeg_does(synthetic, tmp_path):
     expected = np.array(Image.open(io.BytesIO(encoded.getvalue()))).astype(np.uint16) << 8
     assert np.array_equal(frame.images[1], expected)
     assert not np.array_equal(frame.images[1], folder[4].images[1])  # lossy: really the JPEG path
+
+
+def test_vulkan_frontend_matches_the_cpu_one(synthetic, calib):
+    if not os.environ.get("VK_DRIVER_FILES"):
+        pytest.skip("VK_DRIVER_FILES not set (ctest pins lavapipe)")
+    ds = vkvio.open_dataset(synthetic)
+    cpu, gpu = vkvio.Frontend(calib, kind="cpu"), vkvio.Frontend(calib, kind="vulkan")
+    assert gpu.name == "vulkan"
+    for i in range(2):
+        a, b = cpu.process(ds[i].t_ns, ds[i].images), gpu.process(ds[i].t_ns, ds[i].images)
+        assert np.array_equal(a[0]["ids"], b[0]["ids"])  # detection is integer: the same points
+        assert np.abs(a[0]["xy"] - b[0]["xy"]).max() < 1e-3  # KLT is float: the same to rounding
+    odometry = vkvio.Odometry(calib, frontend="vulkan", sync=True)
+    assert sum(r.pose is not None for r in vkvio.run(ds, odometry, max_frames=10)) == 10
