@@ -69,7 +69,8 @@ def events(cams, imu, args):
         for i, (t, path) in enumerate(rows):
             if k == 1 and args.drop_cam1_every and i % args.drop_cam1_every == args.drop_cam1_every - 1:
                 continue
-            out.append((t + delay_ns, 1 + k, f"/cam{k}/image_raw", (t, path)))
+            stamp = t + (args.cam1_offset_ns if k == 1 else 0)
+            out.append((stamp + delay_ns, 1 + k, f"/cam{k}/image_raw", (stamp, path)))
     out.sort(key=lambda e: (e[0], e[1]))
     return out
 
@@ -230,6 +231,7 @@ def main():
     # Faults for the bad-bag tests.
     parser.add_argument("--no-imu", action="store_true", help="leave the IMU topic out")
     parser.add_argument("--encoding", help="label raw images with this encoding instead of theirs")
+    parser.add_argument("--cam1-offset-ns", type=int, default=0, help="shift cam1's stamps")
     parser.add_argument("--drop-cam1-every", type=int, default=0, help="leave out every K-th image of cam1")
     args = parser.parse_args()
     cams, imu = read_asl(args.asl)

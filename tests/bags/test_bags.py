@@ -174,10 +174,30 @@ def test_unmatched_images_are_counted(app, synthetic, tmp_path):
     assert re.search(r"frames\s+24 ", result.stdout)
     assert "/cam0/image_raw: 6 of 30 images unmatched" in result.stdout
     assert "/cam0/image_raw: 6 of 30 images unmatched" in result.stderr
-    # A tolerance above the frame period pairs cam0's orphans with a neighbour's cam1 image... which
-    # is then taken: still one frame set per cam1 image.
-    wide = run_tool(app, "info", tmp_path / "gaps.bag", "--pair-tolerance-ms", "0").stdout
-    assert re.search(r"frames\s+24 ", wide)
+    # The cameras' stamps are equal here: a tolerance of 0 pairs the same images.
+    exact = run_tool(app, "info", tmp_path / "gaps.bag", "--pair-tolerance-ms", "0").stdout
+    assert re.search(r"frames\s+24 ", exact)
+    # Offset cam1 by 3 ms: the default 5 ms still pairs it, 2 ms pairs nothing.
+    make_bags(synthetic, "--cam1-offset-ns", "3000000", ros2=tmp_path / "offset")
+    assert re.search(r"frames\s+30 ", run_tool(app, "info", tmp_path / "offset").stdout)
+    err = expect_error(app, "info", tmp_path / "offset", "--pair-tolerance-ms", "2")
+    assert "no frame set with an image of every camera (/cam0/image_raw, /cam1/image_raw) within 2.000 ms" in err
+
+
+def test_repeated_stamps_are_dropped_and_reported(app, synthetic, tmp_path):
+    make_bags(synthetic, ros2=tmp_path / "dup")
+    db = sqlite3.connect(tmp_path / "dup" / "dup_0.db3")
+    db.execute("INSERT INTO messages (topic_id, timestamp, data) SELECT topic_id, timestamp, data FROM messages "
+               "WHERE topic_id = 1 ORDER BY id LIMIT 3")  # three IMU samples recorded twice
+    db.execute("INSERT INTO messages (topic_id, timestamp, data) SELECT topic_id, timestamp, data FROM messages "
+               "WHERE topic_id = 2 ORDER BY id LIMIT 1")  # one cam0 image twice
+    db.commit()
+    db.close()
+    out = run_tool(app, "info", tmp_path / "dup").stdout
+    assert "/imu0: 3 samples with a repeated stamp dropped" in out
+    assert "360 samples" in out
+    assert "/cam0/image_raw: 1 of 31 images unmatched" in out
+    assert re.search(r"frames\s+30 ", out)
 
 
 def test_mcap_is_refused(app, tmp_path):
