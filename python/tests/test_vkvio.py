@@ -94,6 +94,13 @@ def test_bad_images_are_refused(calib):
         odo.push_frames(1, [np.zeros((480, 752), np.float32), np.zeros((480, 752), np.uint8)])
     with pytest.raises(vkvio.Error, match=r"images\[1\]: expected a 2-D"):
         odo.push_frames(1, [np.zeros((480, 752), np.uint8), np.zeros((480, 752, 3), np.uint8)])
+    for sync in (True, False):  # threaded: the frontend thread's error comes back from finish()
+        odo = vkvio.Odometry(calib, sync=sync)
+        odo.push_imu(0, [0, 0, 0], [0, -9.81, 0])
+        odo.push_imu(100_000_000, [0, 0, 0], [0, -9.81, 0])
+        with pytest.raises(vkvio.Error, match="camera 0 image is 100x100 but the calibration's resolution is 752x480"):
+            odo.push_frames(50_000_000, [np.zeros((100, 100), np.uint8)] * 2)
+            odo.finish()
 
 
 def read_csv_trajectory(path):
