@@ -30,10 +30,33 @@ find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+# ROS bag input: ROS 2 bags are SQLite files; ROS 1 chunks may be bz2- or lz4-compressed;
+# CompressedImage messages may hold JPEG.
+find_package(SQLite3 REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 if(VKVIO_WITH_VULKAN)
   find_package(Vulkan REQUIRED)
   find_program(GLSLC glslc REQUIRED)
   find_program(SPIRV_VAL spirv-val REQUIRED)
+endif()
+
+# Debian's interpreter: python3-rosbag, numpy and pybind11 are installed for it (a python3 earlier
+# on PATH, e.g. pyenv's, has none of them).
+find_program(VKVIO_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT VKVIO_PYTHON)
+  find_program(VKVIO_PYTHON NAMES python3)
+endif()
+
+# The Python package (python/): on by default when Debian's pybind11 (and Python headers) are there.
+set(PYBIND11_FINDPYTHON ON)
+set(Python_EXECUTABLE ${VKVIO_PYTHON})
+find_package(pybind11 CONFIG QUIET)
+option(VKVIO_BUILD_PYTHON "Build the vkvio Python package" ${pybind11_FOUND})
+if(VKVIO_BUILD_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "VKVIO_BUILD_PYTHON is ON but pybind11 was not found (apt-get install pybind11-dev python3-dev)")
 endif()
 
 include(cmake/vkvio_warnings.cmake)
@@ -53,6 +76,10 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)
+include(cmake/vkvio_install.cmake)
+if(VKVIO_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(VKVIO_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -12,3 +12,20 @@ if(integration_tests)
   gtest_discover_tests(vkvio_integration_tests DISCOVERY_MODE PRE_TEST
     PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" ENVIRONMENT "${VKVIO_TEST_ENVIRONMENT}")
 endif()
+# ROS bag input (tests/bags): bags made with python3-rosbag and by writing rosbag2's SQLite/CDR
+# layout, run through the app. pytest exits 5 when it collects nothing, which ctest counts as failed.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_work)
+add_test(NAME bag_tests COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/bags
+         --basetemp=${CMAKE_BINARY_DIR}/test_work/bag_tests)
+set_tests_properties(bag_tests PROPERTIES TIMEOUT 900
+  ENVIRONMENT "VKVIO_APP=$<TARGET_FILE:vkvio>;VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# The installed package (cmake/vkvio_install.cmake): examples/cpp builds against a fresh prefix.
+add_test(NAME install_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_build_example.sh
+         ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${VKVIO_PYTHON} ${CMAKE_BINARY_DIR}/test_work/install_example
+         $<IF:$<BOOL:${VKVIO_BUILD_PYTHON}>,ON,OFF>)
+set_tests_properties(install_example PROPERTIES TIMEOUT 600)
+# docs/integration.md: each of its command blocks runs as written.
+add_test(NAME integration_doc COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/docs
+         --basetemp=${CMAKE_BINARY_DIR}/test_work/integration_doc)
+set_tests_properties(integration_doc PROPERTIES TIMEOUT 600
+  ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};VKVIO_BUILD_DIR=${CMAKE_BINARY_DIR};VKVIO_PYTHON=${VKVIO_PYTHON};${VKVIO_TEST_ENVIRONMENT}")
