@@ -12,6 +12,7 @@
 #include "vkvio/backend/triangulation.hpp"
 #include "vkvio/backend/window_marginalizer.hpp"
 #include "vkvio/core/error.hpp"
+#include "vkvio/core/time.hpp"
 
 namespace vkvio::backend {
 namespace {
@@ -153,6 +154,8 @@ template <typename Scalar>
 std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObservations& observations) {
   const int num_cams = static_cast<int>(window_.cameras.size());
   const int64_t t_ns = observations.t_ns;
+  last_times_ = FramePhaseTimes{};
+  Stopwatch phase;
   if (static_cast<int>(observations.cams.size()) != num_cams) {
     throw make_error("backend: frame t_ns {} has {} cameras, the calibration has {}", t_ns, observations.cams.size(),
                      num_cams);
@@ -208,6 +211,8 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
       window_.kf_ids.empty() ||
       should_take_keyframe(cam0_blind ? connected_all : connected0, cam0_blind ? unconnected_all : unconnected0,
                            frames_after_kf_, config_.new_kf_keypoints_thresh, config_.min_frames_after_kf);
+  last_times_.prepare_ms = phase.elapsed_ms();
+  phase.reset();
   if (is_keyframe) {
     window_.kf_ids.insert(t_ns);
     frames_after_kf_ = 0;
@@ -218,6 +223,8 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   } else {
     ++frames_after_kf_;
   }
+  last_times_.triangulate_ms = phase.elapsed_ms();
+  phase.reset();
 
   MarginalizationInput marg_input;
   for (const auto& [id, lm] : window_.landmarks.landmarks()) {
@@ -234,9 +241,17 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
     const MarginalizationResult marg = marginalize_window(window_, config_, marg_input);
     for (const int64_t t : marg.frames_removed) frames_.erase(t);
     for (const int64_t t : marg.keyframes_removed) num_points_kf_.erase(t);
+    last_times_.marginalize_linearize_ms = marg.linearize_ms;
+    last_times_.marginalize_stack_ms = marg.stack_ms;
+    last_times_.marginalize_qr_ms = marg.qr_ms;
+    last_times_.marginalize_update_ms = marg.update_ms;
   }
+  last_times_.optimize = last_stats_;
+  phase.reset();
   compute_average_depth(frames_.at(t_ns));
-  return make_estimate(is_keyframe);
+  PoseEstimate estimate = make_estimate(is_keyframe);
+  last_times_.finish_ms = phase.elapsed_ms();
+  return estimate;
 }
 
 template <typename Scalar>

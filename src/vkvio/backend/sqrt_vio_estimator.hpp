@@ -15,6 +15,18 @@
 
 namespace vkvio::backend {
 
+/// Wall time of one add_frame's phases (ms), for profiling (bench/backend_replay).
+struct FramePhaseTimes {
+  double prepare_ms = 0;      ///< IMU preintegration, connecting observations, keyframe decision
+  double triangulate_ms = 0;  ///< new landmarks of a keyframe
+  OptimizeStats optimize;     ///< LM, with its own phases
+  double marginalize_linearize_ms = 0;
+  double marginalize_stack_ms = 0;
+  double marginalize_qr_ms = 0;
+  double marginalize_update_ms = 0;
+  double finish_ms = 0;       ///< average depth and the estimate
+};
+
 template <typename Scalar>
 class SqrtVioEstimator final : public VioEstimator {
  public:
@@ -28,6 +40,7 @@ class SqrtVioEstimator final : public VioEstimator {
   /// Read-only view for tests and benchmarks.
   [[nodiscard]] const SlidingWindow<Scalar>& window() const { return window_; }
   [[nodiscard]] const OptimizeStats& last_optimize_stats() const { return last_stats_; }
+  [[nodiscard]] const FramePhaseTimes& last_phase_times() const { return last_times_; }
 
  private:
   /// Preintegration over (t0, t1] from the buffered samples, or nothing when no sample is there.
@@ -58,6 +71,7 @@ class SqrtVioEstimator final : public VioEstimator {
   bool opt_started_ = false;
   double average_depth_m_;
   OptimizeStats last_stats_;
+  FramePhaseTimes last_times_;
 };
 
 }  // namespace vkvio::backend

@@ -7,6 +7,7 @@
 #include "vkvio/backend/vision_linearizer.hpp"
 #include "vkvio/backend/window_optimizer.hpp"
 #include "vkvio/core/error.hpp"
+#include "vkvio/core/time.hpp"
 
 namespace vkvio::backend {
 namespace {
@@ -71,8 +72,11 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
     const bool lost = config.marg_lost_landmarks && input.lost_landmarks.count(id) != 0;
     if (host_removed || lost) lm_ids.push_back(id);
   }
+  Stopwatch phase;
   std::vector<LandmarkBlock<Scalar>> blocks;
   linearize_landmarks(window, order, lm_ids, blocks);
+  result.linearize_ms = phase.elapsed_ms();
+  phase.reset();
 
   int rows = window.prior.J.rows();
   for (const LandmarkBlock<Scalar>& block : blocks) rows += block.num_pose_cols() > 0 ? block.num_reduced_rows() : 0;
@@ -133,7 +137,11 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
       push_range(keep_cols, slot.offset, 6);  // a keyframe pose that stays
     }
   }
+  result.stack_ms = phase.elapsed_ms();
+  phase.reset();
   SqrtPrior<Scalar> prior = marginalize_sqrt<Scalar>(stacked, marg_cols, keep_cols);
+  result.qr_ms = phase.elapsed_ms();
+  phase.reset();
 
   // 5. Update the window: new poses and anchor are linearised at their current values.
   for (const int64_t t_ns : states_marg_vel_bias) {
@@ -179,6 +187,7 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
   if (config.marg_lost_landmarks) {
     for (const KeypointId id : input.lost_landmarks) window.landmarks.remove(id);
   }
+  result.update_ms = phase.elapsed_ms();
   result.marginalized = true;
   return result;
 }

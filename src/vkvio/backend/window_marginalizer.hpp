@@ -20,6 +20,11 @@ struct MarginalizationResult {
   bool marginalized = false;
   std::set<int64_t> frames_removed;      ///< frames no longer in the window at all
   std::set<int64_t> keyframes_removed;   ///< keyframes whose pose was marginalised
+  // Wall time of the phases (ms).
+  double linearize_ms = 0;  ///< landmark blocks of the marginalised landmarks
+  double stack_ms = 0;      ///< the stacked [J | r] of blocks, IMU factors and prior
+  double qr_ms = 0;         ///< square-root marginalisation (Householder QR)
+  double update_ms = 0;     ///< window and landmark bookkeeping after it
 };
 
 /// Does nothing unless |frame_poses| > max_kfs or |frame_states| ≥ max_states.

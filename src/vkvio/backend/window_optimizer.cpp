@@ -7,6 +7,7 @@
 
 #include "vkvio/backend/vision_linearizer.hpp"
 #include "vkvio/core/error.hpp"
+#include "vkvio/core/time.hpp"
 
 namespace vkvio::backend {
 namespace {
@@ -103,9 +104,12 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
 
   while (it <= config.max_iterations && !terminated) {
     // Linearise at the current estimate.
+    Stopwatch phase;
+    double f_before = linearize_landmarks(window, order, ids, blocks);
+    stats.linearize_ms += phase.elapsed_ms();
+    phase.reset();
     MatX<Scalar> H = MatX<Scalar>::Zero(n, n);
     VecX<Scalar> b = VecX<Scalar>::Zero(n);
-    double f_before = linearize_landmarks(window, order, ids, blocks);
     for (const LandmarkBlock<Scalar>& block : blocks) block.add_to_reduced_system(H, b);
 
     for (auto s = window.frame_states.begin(); s != window.frame_states.end(); ++s) {
@@ -133,6 +137,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
       b.head(np) += window.prior.J.transpose() * r_prior;
       f_before += 0.5 * double(r_prior.squaredNorm());
     }
+    stats.reduce_ms += phase.elapsed_ms();
     if (first) {
       stats.initial_cost = f_before;
       first = false;
@@ -141,6 +146,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
 
     // Damped solves on this linearisation until a step is accepted.
     while (it <= config.max_iterations && !terminated) {
+      phase.reset();
       VecX<Scalar> delta;
       bool solved = false;
       for (int attempt = 0; attempt < 3 && !solved; ++attempt) {
@@ -156,6 +162,8 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
         }
       }
       if (!solved) throw Error("backend: the reduced system has no finite solution (numerical failure)");
+      stats.solve_ms += phase.elapsed_ms();
+      phase.reset();
 
       backup.save(window);
       // Model decrease of the reduced (Gauss-Newton) model, undamped.
@@ -178,7 +186,11 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
         state.apply_increment(delta.template segment<15>(order.slots.at(t_ns).offset));
       }
 
+      stats.update_ms += phase.elapsed_ms();
+      phase.reset();
       const double f_after = window_cost(window);
+      stats.cost_ms += phase.elapsed_ms();
+      phase.reset();
       const double f_diff = f_before - f_after;
       const double step_quality = f_diff / l_diff;
       ++it;
@@ -194,6 +206,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
         break;  // relinearise
       }
       backup.restore(window);
+      stats.update_ms += phase.elapsed_ms();
       lambda *= nu;
       nu *= 2;
       if (lambda > config.lm_lambda_max) terminated = true;

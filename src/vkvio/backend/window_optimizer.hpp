@@ -12,6 +12,12 @@ struct OptimizeStats {
   int iterations = 0;          ///< solves, rejected steps included
   double initial_cost = 0;
   double final_cost = 0;
+  // Wall time of the phases, summed over the iterations (ms): where a frame's time goes.
+  double linearize_ms = 0;     ///< landmark blocks: Jacobians, QR of the landmark columns
+  double reduce_ms = 0;        ///< blocks, IMU factors and prior summed into the reduced system
+  double solve_ms = 0;         ///< damping and LDLT
+  double update_ms = 0;        ///< back-substitution, increments, backup/restore
+  double cost_ms = 0;          ///< cost at the new estimate
 };
 
 /// Total cost ½|·|² of vision (robust), IMU, bias walk and prior at the current estimate.
