@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <numeric>
 #include <string>
@@ -147,6 +148,14 @@ void record(const Options& o) {
   }
 }
 
+/// CPU time of the whole process (all threads), ms: on a loaded shared machine it moves much less
+/// than wall time, so it is the figure to compare builds by there.
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 struct Stat {
   double mean = 0, median = 0, p99 = 0, max = 0;
   static Stat of(std::vector<double> v) {
@@ -179,6 +188,7 @@ std::vector<std::pair<const char*, double>> phases_of(const backend::FramePhaseT
 
 struct RunResult {
   std::vector<double> add_frame_ms;           ///< frames after the warm-up
+  std::vector<double> cpu_ms;                 ///< process CPU time of those add_frame calls
   std::vector<double> phase_sum_ms;           ///< per phase, summed over those frames
   std::vector<io::StampedPose> poses;
   double iterations = 0;
@@ -204,6 +214,7 @@ RunResult replay_once(const backend::BackendRecording& rec, const backend::Backe
     } else if (e.kind == backend::RecordedEvent::Kind::Imu) {
       est->add_imu(e.imu);
     } else {
+      const double cpu_start = process_cpu_ms();
       Stopwatch watch;
       std::optional<backend::PoseEstimate> pose;
       try {
@@ -213,10 +224,12 @@ RunResult replay_once(const backend::BackendRecording& rec, const backend::Backe
         continue;
       }
       const double ms = watch.elapsed_ms();
+      const double cpu = process_cpu_ms() - cpu_start;
       if (!pose) continue;
       out.poses.push_back({pose->t_ns, pose->T_world_imu});
       if (frame++ < warmup_frames) continue;
       out.add_frame_ms.push_back(ms);
+      out.cpu_ms.push_back(cpu);
       out.iterations += pose->num_iterations;
       out.landmarks += pose->num_landmarks;
       out.observations += pose->num_observations;
@@ -249,7 +262,7 @@ void replay(const Options& o) {
              o.warmup_frames);
   for (const int threads : o.threads) {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    std::vector<double> means, medians, p99s, maxes;
+    std::vector<double> means, medians, p99s, maxes, cpu_means;
     std::vector<RunResult> runs;
     for (int r = 0; r < o.repeats; ++r) {
       runs.push_back(replay_once(rec, config, calib, o.warmup_frames));
@@ -258,6 +271,7 @@ void replay(const Options& o) {
       medians.push_back(s.median);
       p99s.push_back(s.p99);
       maxes.push_back(s.max);
+      cpu_means.push_back(Stat::of(runs.back().cpu_ms).mean);
     }
     // The run with the median mean stands for this thread count (other users of the machine
     // inflate some runs); every run's mean is listed beside it.
@@ -274,6 +288,8 @@ void replay(const Options& o) {
     j["threads"] = threads;
     j["add_frame_ms"] = {{"mean", s.mean}, {"median", s.median}, {"p99", s.p99}, {"max", s.max}};
     j["run_means_ms"] = means;
+    j["cpu_ms_mean"] = Stat::of(rep.cpu_ms).mean;
+    j["run_cpu_means_ms"] = cpu_means;
     j["iterations_per_frame"] = rep.iterations / n;
     j["landmarks_mean"] = rep.landmarks / n;
     j["observations_mean"] = rep.observations / n;
@@ -283,6 +299,8 @@ void replay(const Options& o) {
     fmt::print("threads {:2}  add_frame mean {:.3f} ms  median {:.3f}  p99 {:.3f}  max {:.2f}   (run means:", threads,
                s.mean, s.median, s.p99, s.max);
     for (const double m : means) fmt::print(" {:.3f}", m);
+    fmt::print(")\n  process CPU per frame {:.3f} ms (run CPU means:", Stat::of(rep.cpu_ms).mean);
+    for (const double m : cpu_means) fmt::print(" {:.3f}", m);
     fmt::print(")\n  window {:.0f} landmarks {:.0f} observations, {:.2f} iterations/frame, {} failures\n",
                rep.landmarks / n, rep.observations / n, rep.iterations / n, rep.failures);
     if (!rep.phase_sum_ms.empty()) {

@@ -9,8 +9,8 @@
 namespace vkvio::backend {
 
 template <typename Scalar>
-void LandmarkBlock<Scalar>::reset(std::vector<int> pose_offsets, int num_rows) {
-  pose_offsets_ = std::move(pose_offsets);
+void LandmarkBlock<Scalar>::reset(const std::vector<int>& pose_offsets, int num_rows) {
+  pose_offsets_.assign(pose_offsets.begin(), pose_offsets.end());
   storage_.setZero(num_rows, num_pose_cols() + kLandmarkSize + 1);
   H_pose_.setZero(num_pose_cols(), num_pose_cols());
   b_pose_.setZero(num_pose_cols());
@@ -44,18 +44,17 @@ void LandmarkBlock<Scalar>::eliminate_landmark() {
   // gemv/outer-product path costs more in set-up than in arithmetic.
   const Eigen::Index rows = storage_.rows();
   const Eigen::Index cols = storage_.cols();
-  VecX v(rows);
+  if (householder_.size() < rows) householder_.resize(rows);
   for (Eigen::Index j = 0; j < kLandmarkSize && j + 1 < rows; ++j) {
     const Eigen::Index c = landmark_col() + j;
     const Eigen::Index m = rows - j;
     Scalar tau;
     Scalar beta;
-    VecX essential(m - 1);
+    auto essential = householder_.segment(1, m - 1);
     storage_.col(c).tail(m).makeHouseholder(essential, tau, beta);
     if (tau == Scalar(0)) continue;  // already triangular in this column
-    v(0) = Scalar(1);
-    v.segment(1, m - 1) = essential;
-    const auto vm = v.head(m);
+    householder_(0) = Scalar(1);
+    const auto vm = householder_.head(m);
     for (Eigen::Index k = 0; k < cols; ++k) {
       if (k == c) continue;
       auto col = storage_.col(k).tail(m);
@@ -94,6 +93,18 @@ void LandmarkBlock<Scalar>::add_to_reduced_system(MatX& H, VecX& b) const {
     for (int j = 0; j < k; ++j) {
       H.template block<6, 6>(oi, pose_offsets_[j]) += H_pose_.template block<6, 6>(kPoseSize * i, kPoseSize * j);
     }
+  }
+}
+
+template <typename Scalar>
+void LandmarkBlock<Scalar>::add_slot_rows_to_reduced_system(int slot, MatX& H, VecX& b) const {
+  if (!contributes_to_reduced_system()) return;
+  const int k = static_cast<int>(pose_offsets_.size());
+  const int oi = pose_offsets_[slot];
+  b.template segment<6>(oi) += b_pose_.template segment<6>(kPoseSize * slot);
+  for (int j = 0; j < k; ++j) {
+    if (pose_offsets_[j] < oi) continue;
+    H.template block<6, 6>(oi, pose_offsets_[j]) += H_pose_.template block<6, 6>(kPoseSize * slot, kPoseSize * j);
   }
 }
 

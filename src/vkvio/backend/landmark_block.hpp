@@ -20,7 +20,8 @@ class LandmarkBlock {
   static constexpr int kLandmarkSize = 3;
 
   /// `pose_offsets`: where each local 6-column pose slot lives in the global system.
-  void reset(std::vector<int> pose_offsets, int num_rows);
+  /// Keeps the buffers: a block reset to the same shape (the next LM iteration) allocates nothing.
+  void reset(const std::vector<int>& pose_offsets, int num_rows);
 
   /// Writes two whitened rows; a negative slot means "no pose Jacobian" (host = target frame).
   void set_observation_rows(int row, int host_slot, const Eigen::Matrix<Scalar, 2, 6>& d_r_d_host, int target_slot,
@@ -41,6 +42,13 @@ class LandmarkBlock {
 
   /// H += (Q₂ᵀJ)ᵀ(Q₂ᵀJ), b += (Q₂ᵀJ)ᵀ Q₂ᵀr at the global offsets (H is the full symmetric matrix).
   void add_to_reduced_system(MatX& H, VecX& b) const;
+  /// The part of add_to_reduced_system() in the 6 rows of local pose slot `slot` (H's rows at
+  /// pose_offsets()[slot]; b's 6 entries there), in the columns of the slots at or right of it
+  /// (the block is exactly symmetric, so the rest is the mirror image). Calling it for every slot
+  /// adds to H's upper block triangle exactly what add_to_reduced_system() adds there.
+  void add_slot_rows_to_reduced_system(int slot, MatX& H, VecX& b) const;
+  /// Whether add_to_reduced_system() adds anything.
+  [[nodiscard]] bool contributes_to_reduced_system() const { return num_reduced_rows() > 0 && !pose_offsets_.empty(); }
 
   /// Landmark increment −R⁻¹(Q₁ᵀr + Q₁ᵀJ Δ) for the global pose increment Δ; also returns the
   /// decrease of this block's linear-model cost ½|J Δ_full + r|² beyond the reduced part.
@@ -52,6 +60,7 @@ class LandmarkBlock {
 
   std::vector<int> pose_offsets_;
   MatX storage_;
+  VecX householder_;  ///< scratch of eliminate_landmark(), kept to avoid an allocation per column
   // (Q₂ᵀJ)ᵀ(Q₂ᵀJ) = JᵀJ − (Q₁ᵀJ)ᵀ(Q₁ᵀJ) because QQᵀ = I: JᵀJ is block-sparse (each observation
   // touches two poses), so this costs a third of multiplying out the dense Q₂ᵀ rows.
   MatX H_pose_;

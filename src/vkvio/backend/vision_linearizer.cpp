@@ -73,15 +73,18 @@ double robust_cost(const SlidingWindow<Scalar>& window, const Eigen::Matrix<Scal
 template <typename Scalar>
 double linearize_one(const SlidingWindow<Scalar>& window, const PoseCache<Scalar>& poses, const VariableOrder& order,
                      const Landmark<Scalar>& lm, LandmarkBlock<Scalar>& block) {
+  // Scratch reused by every landmark this thread linearises (no allocation per landmark).
+  thread_local std::vector<ObsRows<Scalar>> rows;
+  thread_local std::vector<int> pose_offsets;
+  thread_local std::vector<int64_t> slot_frames;
+  rows.clear();
+  pose_offsets.clear();
+  slot_frames.clear();
   const int host = poses.find(lm.host.t_ns);
   if (host < 0 || order.find(lm.host.t_ns) == nullptr) {
-    block.reset({}, 0);
+    block.reset(pose_offsets, 0);
     return 0;
   }
-  std::vector<ObsRows<Scalar>> rows;
-  rows.reserve(lm.obs.size());
-  std::vector<int> pose_offsets;
-  std::vector<int64_t> slot_frames;
   const auto slot_for = [&](int64_t t_ns) {
     for (std::size_t i = 0; i < slot_frames.size(); ++i) {
       if (slot_frames[i] == t_ns) return static_cast<int>(i);
@@ -123,7 +126,7 @@ double linearize_one(const SlidingWindow<Scalar>& window, const PoseCache<Scalar
     rows.push_back(o);
   }
 
-  block.reset(std::move(pose_offsets), 2 * static_cast<int>(rows.size()));
+  block.reset(pose_offsets, 2 * static_cast<int>(rows.size()));
   for (std::size_t i = 0; i < rows.size(); ++i) {
     block.set_observation_rows(2 * static_cast<int>(i), rows[i].host_slot, rows[i].jac.d_r_d_host, rows[i].target_slot,
                                rows[i].jac.d_r_d_target, rows[i].jac.d_r_d_landmark, rows[i].r);

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/window_optimizer.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
+#include "vkvio/backend/reduced_system.hpp"
 #include "vkvio/backend/vision_linearizer.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/time.hpp"
@@ -91,8 +95,14 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
                window.prior.J.cols(), window.prior_dim());
 
   std::vector<KeypointId> ids;
+  std::vector<Landmark<Scalar>*> landmarks;  // landmarks[i] is ids[i]; the map does not change here
   ids.reserve(window.landmarks.size());
-  for (const auto& [id, lm] : window.landmarks.landmarks()) ids.push_back(id);
+  landmarks.reserve(window.landmarks.size());
+  for (auto& [id, lm] : window.landmarks.landmarks()) {
+    ids.push_back(id);
+    landmarks.push_back(&lm);
+  }
+  std::vector<Scalar> q1_decrease(ids.size());
   std::vector<LandmarkBlock<Scalar>> blocks;
   WindowBackup<Scalar> backup;
 
@@ -110,7 +120,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     phase.reset();
     MatX<Scalar> H = MatX<Scalar>::Zero(n, n);
     VecX<Scalar> b = VecX<Scalar>::Zero(n);
-    for (const LandmarkBlock<Scalar>& block : blocks) block.add_to_reduced_system(H, b);
+    add_blocks_to_reduced_system(blocks, H, b);
 
     for (auto s = window.frame_states.begin(); s != window.frame_states.end(); ++s) {
       const auto next = std::next(s);
@@ -168,17 +178,17 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
       backup.save(window);
       // Model decrease of the reduced (Gauss-Newton) model, undamped.
       double l_diff = -double(delta.dot(b) + Scalar(0.5) * delta.dot(H * delta));
-      {
-        std::size_t i = 0;
-        for (auto& [id, lm] : window.landmarks.landmarks()) {
-          Scalar q1_decrease = 0;
-          const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease);
-          l_diff += double(q1_decrease);
-          lm.u += dl.template head<2>();
-          lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
-          ++i;
-        }
-      }
+      // Landmarks are independent; the decreases are summed afterwards in landmark order.
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, landmarks.size(), 32),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                            Landmark<Scalar>& lm = *landmarks[i];
+                            const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease[i]);
+                            lm.u += dl.template head<2>();
+                            lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
+                          }
+                        });
+      for (const Scalar q : q1_decrease) l_diff += double(q);
       for (auto& [t_ns, pose] : window.frame_poses) {
         pose.apply_increment(delta.template segment<6>(order.slots.at(t_ns).offset));
       }
