@@ -1,12 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/window_optimizer.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
+#include "vkvio/backend/reduced_system.hpp"
 #include "vkvio/backend/vision_linearizer.hpp"
 #include "vkvio/core/error.hpp"
+#include "vkvio/core/time.hpp"
 
 namespace vkvio::backend {
 namespace {
@@ -90,8 +95,14 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
                window.prior.J.cols(), window.prior_dim());
 
   std::vector<KeypointId> ids;
+  std::vector<Landmark<Scalar>*> landmarks;  // landmarks[i] is ids[i]; the map does not change here
   ids.reserve(window.landmarks.size());
-  for (const auto& [id, lm] : window.landmarks.landmarks()) ids.push_back(id);
+  landmarks.reserve(window.landmarks.size());
+  for (auto& [id, lm] : window.landmarks.landmarks()) {
+    ids.push_back(id);
+    landmarks.push_back(&lm);
+  }
+  std::vector<Scalar> q1_decrease(ids.size());
   std::vector<LandmarkBlock<Scalar>> blocks;
   WindowBackup<Scalar> backup;
 
@@ -103,10 +114,13 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
 
   while (it <= config.max_iterations && !terminated) {
     // Linearise at the current estimate.
+    Stopwatch phase;
+    double f_before = linearize_landmarks(window, order, ids, blocks);
+    stats.linearize_ms += phase.elapsed_ms();
+    phase.reset();
     MatX<Scalar> H = MatX<Scalar>::Zero(n, n);
     VecX<Scalar> b = VecX<Scalar>::Zero(n);
-    double f_before = linearize_landmarks(window, order, ids, blocks);
-    for (const LandmarkBlock<Scalar>& block : blocks) block.add_to_reduced_system(H, b);
+    add_blocks_to_reduced_system(blocks, H, b);
 
     for (auto s = window.frame_states.begin(); s != window.frame_states.end(); ++s) {
       const auto next = std::next(s);
@@ -133,6 +147,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
       b.head(np) += window.prior.J.transpose() * r_prior;
       f_before += 0.5 * double(r_prior.squaredNorm());
     }
+    stats.reduce_ms += phase.elapsed_ms();
     if (first) {
       stats.initial_cost = f_before;
       first = false;
@@ -141,6 +156,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
 
     // Damped solves on this linearisation until a step is accepted.
     while (it <= config.max_iterations && !terminated) {
+      phase.reset();
       VecX<Scalar> delta;
       bool solved = false;
       for (int attempt = 0; attempt < 3 && !solved; ++attempt) {
@@ -156,21 +172,23 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
         }
       }
       if (!solved) throw Error("backend: the reduced system has no finite solution (numerical failure)");
+      stats.solve_ms += phase.elapsed_ms();
+      phase.reset();
 
       backup.save(window);
       // Model decrease of the reduced (Gauss-Newton) model, undamped.
       double l_diff = -double(delta.dot(b) + Scalar(0.5) * delta.dot(H * delta));
-      {
-        std::size_t i = 0;
-        for (auto& [id, lm] : window.landmarks.landmarks()) {
-          Scalar q1_decrease = 0;
-          const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease);
-          l_diff += double(q1_decrease);
-          lm.u += dl.template head<2>();
-          lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
-          ++i;
-        }
-      }
+      // Landmarks are independent; the decreases are summed afterwards in landmark order.
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, landmarks.size(), 32),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                            Landmark<Scalar>& lm = *landmarks[i];
+                            const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease[i]);
+                            lm.u += dl.template head<2>();
+                            lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
+                          }
+                        });
+      for (const Scalar q : q1_decrease) l_diff += double(q);
       for (auto& [t_ns, pose] : window.frame_poses) {
         pose.apply_increment(delta.template segment<6>(order.slots.at(t_ns).offset));
       }
@@ -178,7 +196,11 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
         state.apply_increment(delta.template segment<15>(order.slots.at(t_ns).offset));
       }
 
+      stats.update_ms += phase.elapsed_ms();
+      phase.reset();
       const double f_after = window_cost(window);
+      stats.cost_ms += phase.elapsed_ms();
+      phase.reset();
       const double f_diff = f_before - f_after;
       const double step_quality = f_diff / l_diff;
       ++it;
@@ -194,6 +216,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
         break;  // relinearise
       }
       backup.restore(window);
+      stats.update_ms += phase.elapsed_ms();
       lambda *= nu;
       nu *= 2;
       if (lambda > config.lm_lambda_max) terminated = true;
