@@ -153,7 +153,7 @@ std::string read_all(std::FILE* f) {
 
 std::size_t count_lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
 
-TEST(RunProgress, ALogGetsALineEveryTenSecondsAndTheLastFrame) {
+TEST(RunProgress, ALogGetsALineAfterASecondThenEveryTenSecondsAndTheLastFrame) {
   std::FILE* f = std::tmpfile();
   ASSERT_NE(f, nullptr);
   const auto t0 = Clock::now();
@@ -167,8 +167,9 @@ TEST(RunProgress, ALogGetsALineEveryTenSecondsAndTheLastFrame) {
   progress.done();
   const std::string text = read_all(f);
   std::fclose(f);
-  EXPECT_EQ(count_lines(text), 3u) << text;  // at 10 s, 20 s and the end
-  EXPECT_NE(text.find("progress [401/1000] 40.1 FPS  FE 10.00 ms  BE 20.00 ms  0 landmarks\n"), std::string::npos) << text;
+  EXPECT_EQ(count_lines(text), 4u) << text;  // at 1 s (the run is under way), 11 s, 21 s and the end
+  EXPECT_NE(text.find("progress [41/1000] 41.0 FPS"), std::string::npos) << text;
+  EXPECT_NE(text.find("progress [441/1000] 40.1 FPS  FE 10.00 ms  BE 20.00 ms  0 landmarks\n"), std::string::npos) << text;
   EXPECT_NE(text.find("progress [1000/1000]"), std::string::npos) << text;
   EXPECT_EQ(text.find('\r'), std::string::npos);  // no terminal control in a log
 }
