@@ -30,40 +30,6 @@ bool has_any(const KeypointsPerCamera& keypoints) {
 
 }  // namespace
 
-const char* frame_status_name(FrameStatus status) {
-  switch (status) {
-    case FrameStatus::Processed: return "processed";
-    case FrameStatus::FrontendOnly: return "frontend_only";
-    case FrameStatus::DroppedMissingImage: return "dropped_missing_image";
-    case FrameStatus::DroppedOutOfOrder: return "dropped_out_of_order";
-    case FrameStatus::DroppedNoImu: return "dropped_no_imu";
-    case FrameStatus::DroppedRealtime: return "dropped_realtime";
-    case FrameStatus::BackendFailed: return "backend_failed";
-  }
-  return "unknown";
-}
-
-OdometryConfig OdometryConfig::from(const frontend::FrontendConfig& frontend_config,
-                                    const backend::BackendConfig& backend_config) {
-  OdometryConfig config;
-  config.backend = backend_config;
-  config.skip_frames = frontend_config.skip_frames;
-  config.predict_keypoints = frontend_config.predict_with_imu;
-  return config;
-}
-
-void OdometryConfig::validate() const {
-  const auto require = [](bool ok, const char* field, auto value, const char* expected) {
-    if (!ok) throw make_error("odometry config: {} = {} is invalid (expected {})", field, value, expected);
-  };
-  require(skip_frames >= 1, "skip_frames", skip_frames, ">= 1");
-  require(frame_queue_capacity >= 1, "frame_queue_capacity", frame_queue_capacity, ">= 1");
-  require(observation_queue_capacity >= 1, "observation_queue_capacity", observation_queue_capacity, ">= 1");
-  require(imu_queue_capacity >= 1, "imu_queue_capacity", imu_queue_capacity, ">= 1");
-  require(imu_gap_warning_ns > 0, "imu_gap_warning_ns", imu_gap_warning_ns, "> 0");
-  require(watchdog_timeout.count() >= 0, "watchdog_timeout (ms)", watchdog_timeout.count(), ">= 0 (0 = off)");
-}
-
 Odometry::Odometry(OdometryConfig config, std::unique_ptr<frontend::Frontend> frontend, EstimatorFactory make_estimator)
     : config_(std::move(config)), frontend_(std::move(frontend)), make_estimator_(std::move(make_estimator)) {
   config_.validate();
@@ -132,48 +98,6 @@ void Odometry::wait_watched(const char* what, TryWait&& try_wait) {
       raise_watchdog(what);
     }
   }
-}
-
-void Odometry::raise_watchdog(const char* what) {
-  std::string frontend;
-  switch (frontend_stage_.load()) {
-    case FrontendStage::WaitingForFrame: frontend = "the frontend waits for a frame"; break;
-    case FrontendStage::Tracking:
-      frontend = fmt::format("the frontend is tracking frame #{}", frontend_frame_index_.load());
-      break;
-    case FrontendStage::HandingOver:
-      frontend = fmt::format("the frontend waits for the backend to take frame #{}", frontend_frame_index_.load());
-      break;
-  }
-  std::string backend;
-  const int64_t imu_t_ns = backend_imu_t_ns_.load();
-  const std::string last_imu = imu_t_ns == INT64_MIN ? std::string("none yet") : fmt::format("t_ns {}", imu_t_ns);
-  switch (backend_stage_.load()) {
-    case BackendStage::WaitingForInput:
-      backend = fmt::format("the backend waits for input (last IMU {})", last_imu);
-      break;
-    case BackendStage::WaitingForImu:
-      backend = fmt::format("the backend waits for IMU to reach t_ns {} of frame #{} (last IMU {})",
-                            backend_frame_t_ns_.load(), backend_frame_index_.load(), last_imu);
-      break;
-    case BackendStage::Estimating:
-      backend = fmt::format("the backend is running the estimator on frame #{} (t_ns {})", backend_frame_index_.load(),
-                            backend_frame_t_ns_.load());
-      break;
-  }
-  std::size_t in_flight = 0;
-  {
-    std::lock_guard lock(flight_mutex_);
-    in_flight = frames_in_flight_;
-  }
-  const Error error(fmt::format("pipeline watchdog: no progress for {:g} s while the caller waits {}: {}; {}{}",
-                                static_cast<double>(config_.watchdog_timeout.count()) * 1e-3, what, backend, frontend,
-                                config_.max_frames_in_flight > 0 ? fmt::format("; {} frames in flight", in_flight) : ""));
-  fail_thread(std::make_exception_ptr(error));  // closes every queue: the threads return
-  finished_ = true;
-  join_threads();
-  std::lock_guard lock(error_mutex_);
-  std::rethrow_exception(thread_error_);  // the first error: this one unless a thread failed before
 }
 
 void Odometry::join_threads() {
@@ -305,16 +229,6 @@ void Odometry::push_frame_set(FrameSet frames, std::optional<std::chrono::steady
   if (!pushed) finish();  // a thread failed: rethrows its error
 }
 
-bool Odometry::gap_between(int64_t from_t_ns, int64_t to_t_ns) {
-  // One held sample standing for a whole gap says little about the motion in it, and a wrong
-  // KLT start is worse than none (measured: 1 s gap, 1.8 m ATE with predictions, 1.3 cm without).
-  std::lock_guard lock(prediction_mutex_);
-  for (const auto& [before, after] : imu_gaps_ns_) {
-    if (before < to_t_ns && after > from_t_ns) return true;
-  }
-  return false;
-}
-
 void Odometry::run_frontend(Work& work, const KeypointsPerCamera* prediction) {
   if (work.result.status != FrameStatus::Processed) return;
   if (config_.apply_depth_guess) {
@@ -419,98 +333,6 @@ void Odometry::run_backend(Work&& work) {
     if (!config_.synchronous && config_.predict_keypoints) publish_prediction(work.observations);
   }
   publish(std::move(work));
-}
-
-void Odometry::reset_estimator(const std::string& why) {
-  estimator_ = make_estimator_();
-  for (const ImuSample& s : imu_since_last_frame_) estimator_->add_imu(s);
-  last_backend_observations_.reset();
-  lost_since_t_ns_ = INT64_MIN;
-  ++segment_;
-  std::lock_guard lock(results_mutex_);
-  health_ = {HealthState::Reinitialising, why};
-}
-
-void Odometry::watch_vision(const FrameResult& result) {
-  std::string reason;
-  const FrameHealth health = classify_frame(result, config_.health, reason);
-  if (health == FrameHealth::Ok || health == FrameHealth::Degraded) {
-    lost_since_t_ns_ = INT64_MIN;
-    return;
-  }
-  if (health != FrameHealth::Lost || result.status != FrameStatus::Processed) return;
-  if (lost_since_t_ns_ == INT64_MIN) lost_since_t_ns_ = result.t_ns;
-  const int64_t lost_ns = result.t_ns - lost_since_t_ns_;
-  if (config_.health.reinit_after_lost_ns <= 0 || lost_ns < config_.health.reinit_after_lost_ns) return;
-  // An estimator that drifted on the IMU alone for this long is worse than a fresh start: as after
-  // a failure, it starts again at the next frame, and the trajectory marks the break.
-  warn(fmt::format("frame #{} (t_ns {}): vision lost for {:.3f} s ({}): the estimator is re-initialised, "
-                   "trajectory segment {} starts at the next pose",
-                   result.frame_index, result.t_ns, ns_to_s(lost_ns), reason, segment_ + 1));
-  reset_estimator(fmt::format("re-initialised at t_ns {} after vision was lost for {:.3f} s ({})", result.t_ns,
-                              ns_to_s(lost_ns), reason));
-}
-
-void Odometry::publish_prediction(const FrameObservations& latest) {
-  int64_t target_t_ns = 0;
-  {
-    std::lock_guard lock(prediction_mutex_);
-    if (queued_frame_times_ns_.empty()) return;  // the frontend has nothing queued to predict for
-    target_t_ns = queued_frame_times_ns_.front();
-  }
-  if (gap_between(latest.t_ns, target_t_ns)) return;
-  // The IMU up to that frame is usually queued already (it is pushed before the frame).
-  while (estimator_imu_t_ns_ < target_t_ns) {
-    const auto sensor = inbox_->try_pop_sensor();
-    if (!sensor) break;
-    ++progress_;
-    if (const auto* sample = std::get_if<ImuSample>(&*sensor)) {
-      feed_estimator(*sample);
-    } else {
-      imu_announced_t_ns_ = std::max(imu_announced_t_ns_, std::get<FrameComing>(*sensor).t_ns);
-    }
-  }
-  KeypointsPerCamera keypoints = estimator_->predict_keypoints(latest, target_t_ns);
-  std::lock_guard lock(prediction_mutex_);
-  prediction_target_t_ns_ = target_t_ns;
-  prediction_ = std::move(keypoints);
-}
-
-void Odometry::answer_prediction_request(int64_t t_ns) {
-  KeypointsPerCamera keypoints;
-  const auto& latest = last_backend_observations_;
-  if (latest && latest->t_ns < t_ns && !gap_between(latest->t_ns, t_ns)) {
-    keypoints = estimator_->predict_keypoints(*latest, t_ns);
-  }
-  {
-    std::lock_guard lock(prediction_mutex_);
-    prediction_answered_t_ns_ = t_ns;
-    if (has_any(keypoints)) {
-      prediction_target_t_ns_ = t_ns;
-      prediction_ = std::move(keypoints);
-    }
-  }
-  prediction_cv_.notify_all();
-}
-
-std::optional<KeypointsPerCamera> Odometry::take_prediction(int64_t t_ns, bool wanted) {
-  std::unique_lock lock(prediction_mutex_);
-  if (!queued_frame_times_ns_.empty()) queued_frame_times_ns_.pop_front();
-  if (!config_.predict_keypoints || !wanted) return std::nullopt;
-  if (prediction_target_t_ns_ != t_ns) {
-    lock.unlock();
-    if (!inbox_->request_prediction_if_idle(t_ns)) return std::nullopt;
-    lock.lock();
-    // The idle backend answers within a prediction's time (well under a millisecond); the limit
-    // only guards against a backend that took a frame just before the request.
-    prediction_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return prediction_answered_t_ns_ >= t_ns; });
-    if (prediction_target_t_ns_ != t_ns) return std::nullopt;
-  }
-  prediction_target_t_ns_ = -1;
-  KeypointsPerCamera keypoints = std::move(prediction_);
-  prediction_ = {};
-  if (!has_any(keypoints)) return std::nullopt;
-  return keypoints;
 }
 
 void Odometry::publish(Work&& work) {
