@@ -24,6 +24,7 @@
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/odometry/odometry.hpp"
 #include "vkvio/odometry/playback.hpp"
+#include "vkvio/odometry/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -38,6 +39,7 @@ struct BenchArgs {
   std::size_t max_frames = 0;
   bool threaded = false;
   std::string device;
+  bool force = false;
 };
 
 struct BenchCase {
@@ -47,7 +49,8 @@ struct BenchCase {
 
 /// One dataset through the whole pipeline, frames decoded ahead on a background thread.
 eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& dataset, const camera::Calibration& calib,
-                          const std::string& dataset_name, const BenchCase& c, const std::filesystem::path& run_dir) {
+                          const std::string& dataset_name, const BenchCase& c, const std::filesystem::path& run_dir,
+                          const odometry::RunInputs& inputs) {
   frontend::FrontendConfig fe_config = args.config.empty() ? frontend::FrontendConfig{}
                                                            : frontend::load_frontend_config(args.config);
   backend::BackendConfig be_config = args.config.empty() ? backend::BackendConfig{}
@@ -70,6 +73,7 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
 
   io::FrameStreamOptions stream_options;
   if (args.max_frames > 0) stream_options.max_frames = args.max_frames;
+  inputs.restrict(stream_options);
   io::FrameStream stream(dataset, stream_options);
   Stopwatch wall;
   std::size_t pushed = 0;
@@ -134,13 +138,18 @@ void run_bench(const BenchArgs& args) {
   std::vector<eval::RunSummary> summaries;
   for (std::size_t d = 0; d < args.datasets.size(); ++d) {
     const auto dataset = io::open_dataset(args.datasets[d]);
-    const camera::Calibration calib = io::load_calibration(args.calibs.size() == 1 ? args.calibs[0] : args.calibs[d]);
+    const std::string& calib_path = args.calibs.size() == 1 ? args.calibs[0] : args.calibs[d];
+    const camera::Calibration calib = io::load_calibration(calib_path);
+    const backend::BackendConfig be_config = args.config.empty() ? backend::BackendConfig{} : backend::load_backend_config(args.config);
+    const odometry::RunInputs inputs = odometry::require_run_inputs(
+        *dataset, calib, args.config.empty() ? frontend::FrontendConfig{} : frontend::load_frontend_config(args.config),
+        &be_config, odometry::run_input_options(calib_path, args.config, args.force));
     std::string name = std::filesystem::path(args.datasets[d]).lexically_normal().filename().string();
     if (name.empty()) name = std::filesystem::path(args.datasets[d]).lexically_normal().parent_path().filename().string();
     for (const BenchCase& c : cases) {
       const std::string run_name = fmt::format("{}_{}{}", name, c.frontend, c.lite ? "_lite" : "");
       fmt::print(stderr, "running {} ...\n", run_name);
-      summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name));
+      summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name, inputs));
     }
   }
   sort_by_pixels_per_frame(summaries);
@@ -165,6 +174,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")->delimiter(',')->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
+  cmd->add_flag("--force", args->force, odometry::force_help());
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the other frame); default: one after the other per frame");
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();

@@ -29,6 +29,7 @@
 #include "vkvio/io/trajectory_io.hpp"
 #include "vkvio/odometry/odometry.hpp"
 #include "vkvio/odometry/playback.hpp"
+#include "vkvio/odometry/run_input_checks.hpp"
 #include "vkvio/odometry/run_progress.hpp"
 
 namespace vkvio::app {
@@ -44,6 +45,7 @@ struct RunArgs {
   std::string frontend = "cpu";
   std::string device;
   bool sync = false;
+  bool force = false;
   std::size_t max_frames = std::numeric_limits<std::size_t>::max();
   std::string out;
   int threads = 0;
@@ -79,6 +81,8 @@ void run(const RunArgs& args) {
 
   const auto dataset = io::open_dataset(args.dataset);
   const io::DatasetInfo& info = dataset->info();
+  const odometry::RunInputs inputs = odometry::require_run_inputs(
+      *dataset, calib, fe_config, &be_config, odometry::run_input_options(args.calib, args.config, args.force));
   if (dataset->imu().empty()) {
     throw make_error("{}: the dataset has no IMU, and visual-inertial odometry needs one", args.dataset);
   }
@@ -112,6 +116,7 @@ void run(const RunArgs& args) {
 
   io::FrameStreamOptions stream_options;
   stream_options.max_frames = args.max_frames;
+  inputs.restrict(stream_options);
   io::FrameStream stream(*dataset, stream_options);
   std::vector<odometry::FrameResult> results;
   odometry::PlaybackClock clock(args.playback.realtime_speed);
@@ -200,6 +205,7 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
   cmd->add_flag("--sync", args->sync, "frontend and backend on one thread: the same output bit for bit on every run");
   cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
+  cmd->add_flag("--force", args->force, odometry::force_help());
   cmd->add_option("--realtime", args->playback.realtime_speed,
                   "release frames at their timestamps, SPEED times the recorded rate (E2E = live latency); 0 = as fast as possible")
       ->capture_default_str();

@@ -21,6 +21,7 @@
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
+#include "vkvio/odometry/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -37,6 +38,7 @@ struct TrackOptions {
   int threads = -1;  // -1: keep the config's num_threads
   std::size_t max_frames = 0;
   int draw = 0;
+  bool force = false;
 };
 
 /// Mean and standard deviation, accumulated in one pass (Welford).
@@ -74,10 +76,13 @@ void run_track(const TrackOptions& opt) {
   if (opt.vulkan_variant == "shared") config.vulkan_variant = frontend::VulkanVariant::Shared;
   if (opt.vulkan_variant == "auto") config.vulkan_variant = frontend::VulkanVariant::Auto;
   config.validate();
+  const odometry::RunInputs inputs = odometry::require_run_inputs(
+      *reader, calib, config, nullptr, odometry::run_input_options(opt.calib, opt.config, opt.force, /*needs_imu=*/false));
   const auto frontend = frontend::make_frontend(opt.frontend, config, calib);
 
   io::FrameStreamOptions stream_options;
   if (opt.max_frames > 0) stream_options.max_frames = opt.max_frames;
+  inputs.restrict(stream_options);
   io::FrameStream stream(*reader, stream_options);
   const std::size_t total = stream.size();
   const std::size_t draw_step = opt.draw > 0 ? std::max<std::size_t>(1, total / static_cast<std::size_t>(opt.draw)) : 0;
@@ -188,6 +193,7 @@ void register_track_command(CLI::App& app) {
       ->check(CLI::IsMember({"subgroup", "shared", "auto"}));
   cmd->add_option("--threads", opt->threads, "Worker threads (0 = all cores, 1 = single thread)");
   cmd->add_option("--max-frames", opt->max_frames, "Process at most this many frames");
+  cmd->add_flag("--force", opt->force, odometry::force_help());
   cmd->add_option("--out", opt->out, "Output folder")->required();
   cmd->add_option("--draw", opt->draw, "Write this many PNGs with the tracks drawn, spread over the run");
   cmd->callback([opt] { run_track(*opt); });

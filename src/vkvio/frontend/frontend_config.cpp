@@ -3,6 +3,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 
 #include "vkvio/core/config_json.hpp"
 #include "vkvio/core/error.hpp"
+#include "vkvio/frontend/cell_grid.hpp"
 #include "vkvio/frontend/patch_pattern.hpp"
 
 namespace vkvio::frontend {
@@ -39,8 +41,10 @@ std::string_view matching_guess_name(MatchingGuess guess) {
 }
 
 void FrontendConfig::validate() const {
-  require(pyramid_levels >= 0 && pyramid_levels <= 8, "optical_flow_levels",
-          fmt::format("= {} is outside [0, 8]", pyramid_levels));
+  // 0 levels leaves KLT the full-resolution image only: its few-pixel basin loses every track
+  // between frames (measured on EuRoC: 0 landmarks in every frame).
+  require(pyramid_levels >= 1 && pyramid_levels <= 8, "optical_flow_levels",
+          fmt::format("= {} is outside [1, 8]", pyramid_levels));
   require(detection_grid_size_px >= 8, "optical_flow_detection_grid_size",
           fmt::format("= {} must be at least 8 px (FAST needs a 3 px margin inside each cell)", detection_grid_size_px));
   require(detection_num_points_cell >= 1 && detection_num_points_cell <= 1024, "optical_flow_detection_num_points_cell",
@@ -133,6 +137,46 @@ FrontendConfig load_frontend_config(const std::filesystem::path& path, std::vect
   validate_config_file(file, [&] { config.validate(); });
   report_config_warnings(warnings, warnings_out);
   return config;
+}
+
+void check_frontend_config(const FrontendConfig& config, const camera::Calibration& calibration, std::string_view source,
+                           InputFindings& out) {
+  const std::string file = source.empty() ? std::string("frontend config") : std::string(source);
+  for (std::size_t cam = 0; cam < calibration.resolution.size(); ++cam) {
+    const int w = calibration.resolution[cam].x(), h = calibration.resolution[cam].y();
+    if (w <= 0 || h <= 0) continue;  // the calibration check reports it
+    const CellGrid grid = make_cell_grid(w, h, config.detection_grid_size_px);
+    if (grid.num_cells() == 0) {
+      out.error(fmt::format("{}: value0.config.optical_flow_detection_grid_size = {} px is larger than camera {}'s {}x{} "
+                            "image: no detection cell fits, nothing is ever detected",
+                            file, config.detection_grid_size_px, cam, w, h));
+    }
+    if (2 * config.detection_border_px >= std::min(w, h)) {
+      out.error(fmt::format("{}: detection border {} px leaves nothing of camera {}'s {}x{} image", file,
+                            config.detection_border_px, cam, w, h));
+    }
+    // The top level must still hold a patch (radius 3) with room to move.
+    constexpr int kMinTopLevelPx = 16;
+    const int top_px = std::min(w, h) >> std::clamp(config.pyramid_levels, 0, 30);
+    if (top_px < kMinTopLevelPx) {
+      out.forcible_error(fmt::format("{}: value0.config.optical_flow_levels = {} shrinks camera {}'s {}x{} image to {} px "
+                                     "at the top level (< {} px: too small to track a patch)",
+                                     file, config.pyramid_levels, cam, w, h, top_px, kMinTopLevelPx));
+    }
+    if (cam < config.masks.size()) {
+      for (const MaskRect& m : config.masks[cam]) {
+        if (m.x <= 0 && m.y <= 0 && m.x + m.w >= static_cast<float>(w) && m.y + m.h >= static_cast<float>(h)) {
+          out.forcible_error(fmt::format("{}: a mask ({}, {}, {}, {}) covers all of camera {}'s {}x{} image: it is blind",
+                                         file, m.x, m.y, m.w, m.h, cam, w, h));
+        }
+      }
+    }
+  }
+  if (config.image_safe_radius_px > 0 && config.image_safe_radius_px < 0.5f * static_cast<float>(config.detection_grid_size_px)) {
+    out.forcible_error(fmt::format("{}: value0.config.optical_flow_image_safe_radius = {} px is less than half a {} px "
+                                   "detection cell: almost nothing of the image is kept",
+                                   file, config.image_safe_radius_px, config.detection_grid_size_px));
+  }
 }
 
 void apply_lite_preset(FrontendConfig& config) {

@@ -9,6 +9,9 @@
 #include <string_view>
 #include <vector>
 
+#include "vkvio/camera/calibration.hpp"
+#include "vkvio/core/input_findings.hpp"
+
 namespace vkvio::frontend {
 
 /// Axis-aligned rectangle in level-0 pixels where nothing is detected or tracked: x ≤ px < x+w.
@@ -58,6 +61,13 @@ struct FrontendConfig {
 /// appended to `warnings_out` as one line each, or printed to stderr when it is null. Throws
 /// vkvio::Error naming the file and key for unreadable JSON, wrong types or invalid values.
 FrontendConfig load_frontend_config(const std::filesystem::path& path, std::vector<std::string>* warnings_out = nullptr);
+
+/// Checks `config` against the rig it runs on (what validate() cannot know): a detection cell
+/// larger than an image (no cell, nothing detected), a border or a mask that leaves nothing, a
+/// pyramid deeper than the image. Appends one finding per problem naming `source` (the config file,
+/// or "" for the defaults) and the key.
+void check_frontend_config(const FrontendConfig& config, const camera::Calibration& calibration, std::string_view source,
+                           InputFindings& out);
 
 /// The `lite` preset: fewer, stronger points for small devices (FAST min threshold 20, 82 px cells,
 /// 3 Gauss–Newton iterations per level).

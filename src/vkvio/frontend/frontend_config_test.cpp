@@ -131,5 +131,69 @@ TEST(KeypointIds, CellThenDescendingScoreThenYThenX) {
   EXPECT_EQ(out.back().id, 5u);  // the counter continues, ids are never reused
 }
 
+camera::Calibration stereo_752x480() {
+  camera::Calibration calib;
+  for (int i = 0; i < 2; ++i) {
+    calib.cameras.emplace_back(camera::CameraType::Pinhole, Eigen::Vector4d(458, 457, 367, 248));
+    calib.T_imu_cam.emplace_back(SO3d(), Eigen::Vector3d(0.11 * i, 0, 0));
+    calib.resolution.emplace_back(752, 480);
+  }
+  return calib;
+}
+
+std::vector<std::string> errors_against_rig(const FrontendConfig& config, bool force = false) {
+  InputFindings out;
+  check_frontend_config(config, stereo_752x480(), "cfg.json", out);
+  return out.errors(force);
+}
+
+TEST(FrontendConfigChecks, TheDefaultsFitTheRig) { EXPECT_TRUE(errors_against_rig(FrontendConfig{}).empty()); }
+
+TEST(FrontendConfigChecks, ZeroPyramidLevelsIsAnErrorNamingFileAndKey) {
+  // 0 levels: 132 points per frame in cam0 and 0 landmarks on EuRoC, exit 0 (measured on main).
+  const std::string text = error_of(write_json("levels.json", R"({"value0": {"config.optical_flow_levels": 0}})"));
+  EXPECT_NE(text.find("levels.json"), std::string::npos) << text;
+  EXPECT_NE(text.find("optical_flow_levels = 0 is outside [1, 8]"), std::string::npos) << text;
+}
+
+TEST(FrontendConfigChecks, ACellLargerThanTheImageIsAnError) {
+  FrontendConfig config;
+  config.detection_grid_size_px = 1000;
+  const auto errors = errors_against_rig(config, /*force=*/true);
+  ASSERT_EQ(errors.size(), 2u);  // one per camera, not forcible
+  EXPECT_NE(errors[0].find("cfg.json: value0.config.optical_flow_detection_grid_size = 1000 px is larger than camera 0's "
+                           "752x480 image"),
+            std::string::npos)
+      << errors[0];
+}
+
+TEST(FrontendConfigChecks, APyramidDeeperThanTheImageIsAForcibleError) {
+  FrontendConfig config;
+  config.pyramid_levels = 6;  // 480 >> 6 = 7 px at the top
+  const auto errors = errors_against_rig(config);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NE(errors[0].find("optical_flow_levels = 6 shrinks camera 0's 752x480 image to 7 px"), std::string::npos) << errors[0];
+  EXPECT_TRUE(errors_against_rig(config, /*force=*/true).empty());
+}
+
+TEST(FrontendConfigChecks, ABorderOrAMaskThatLeavesNothingIsAnError) {
+  FrontendConfig config;
+  config.detection_border_px = 240;
+  EXPECT_EQ(errors_against_rig(config, true).size(), 2u);
+  FrontendConfig masked;
+  masked.masks = {{}, {MaskRect{0, 0, 752, 480}}};
+  const auto errors = errors_against_rig(masked);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("covers all of camera 1's 752x480 image"), std::string::npos) << errors[0];
+}
+
+TEST(FrontendConfigChecks, ASafeRadiusUnderHalfACellIsAForcibleError) {
+  FrontendConfig config;
+  config.image_safe_radius_px = 20;
+  const auto errors = errors_against_rig(config);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("optical_flow_image_safe_radius = 20 px"), std::string::npos) << errors[0];
+}
+
 }  // namespace
 }  // namespace vkvio::frontend

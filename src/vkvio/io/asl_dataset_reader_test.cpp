@@ -177,6 +177,34 @@ TEST_F(AslReader, DuplicateFrameTimestampsAreRejected) {
                   fmt::format("cam0/data.csv:2: duplicate frame timestamp {} (also on line 1)", frame_t_ns(0)));
 }
 
+TEST_F(AslReader, FrameTimestampsInSecondsAreRejectedNamingTheLine) {
+  write_asl_dataset(root_);
+  write_text(mav0_ / "cam0" / "data.csv", fmt::format("#timestamp [ns],filename\n{0},{0}.png\n1000.05,{1}.png\n",
+                                                      frame_t_ns(0), frame_t_ns(1)));
+  EXPECT_CONTAINS(open_error(), "cam0/data.csv:3: field 1 (timestamp [ns]) = '1000.05' has a fraction");
+}
+
+TEST_F(AslReader, SomeFrameLinesInWholeSecondsAreRejected) {
+  // The first line in whole seconds, the rest in ns: the order holds, the units do not.
+  write_asl_dataset(root_);
+  write_text(mav0_ / "cam0" / "data.csv",
+             fmt::format("1403715273,{}.png\n1403715273312143104,{}.png\n", frame_t_ns(0), frame_t_ns(1)));
+  EXPECT_CONTAINS(open_error(), "cam0/data.csv:2: frame timestamp");
+  EXPECT_CONTAINS(open_error(), "the lines mix time units");
+}
+
+TEST_F(AslReader, ImuTimestampsInSecondsAreRejected) {
+  write_asl_dataset(root_);
+  write_text(mav0_ / "imu0" / "data.csv", "1000.000,0,0,0,0,0,0\n1000.005,0,0,0,0,0,0\n");
+  EXPECT_CONTAINS(open_error(), "imu0/data.csv:2: field 1 = '1000.005' has a fraction");
+}
+
+TEST_F(AslReader, GroundTruthTimestampsInSecondsAreRejected) {
+  write_asl_dataset(root_);
+  write_text(mav0_ / "state_groundtruth_estimate0" / "data.csv", "1000.5,0,0,0,1,0,0,0\n");
+  EXPECT_CONTAINS(open_error(), "state_groundtruth_estimate0/data.csv:1: field 1 = '1000.5' has a fraction");
+}
+
 TEST_F(AslReader, UnparsableImuFieldNamesItsColumn) {
   write_asl_dataset(root_);
   write_text(mav0_ / "imu0" / "data.csv",

@@ -13,6 +13,7 @@ namespace vkvio::io {
 namespace {
 
 constexpr std::size_t kMaxQuotedChars = 120;  // keeps the one-line error readable
+constexpr int64_t kMaxTimestampStepNs = 1'000'000'000'000'000;  // 11.6 days
 
 std::string_view trim(std::string_view s) {
   const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
@@ -102,13 +103,21 @@ int64_t TextLine::as_timestamp_ns(std::size_t index) const {
   int64_t value = 0;
   const auto [end, ec] = std::from_chars(integer_part.data(), integer_part.data() + integer_part.size(), value);
   bool ok = ec == std::errc() && end == integer_part.data() + integer_part.size() && !integer_part.empty();
+  bool zero_fraction = true;
   if (ok && dot != std::string_view::npos) {
-    // Some tools write "1403715274312143104.0000000000"; only the first fractional digit can round.
-    const std::string_view fraction = field.substr(dot + 1);
-    for (const char c : fraction) ok = ok && c >= '0' && c <= '9';
-    if (ok && !fraction.empty() && fraction[0] >= '5') ++value;
+    // Some tools write "1403715274312143104.0000000000": a zero fraction is still integer ns.
+    for (const char c : field.substr(dot + 1)) {
+      ok = ok && c >= '0' && c <= '9';
+      zero_fraction = zero_fraction && c == '0';
+    }
   }
   if (!ok) fail(fmt::format("{} = '{}' is not an integer timestamp in nanoseconds", column_name(index), field));
+  if (!zero_fraction) {
+    // "1403715273.262142976" is seconds: read as ns it would be 1.4 s, silently off by 1e9.
+    fail(fmt::format("{} = '{}' has a fraction: timestamps must be integer nanoseconds (in seconds? multiply by 1e9)",
+                     column_name(index), field));
+  }
+  if (value < 0) fail(fmt::format("{} = '{}' is negative: timestamps must be nanoseconds >= 0", column_name(index), field));
   return value;
 }
 
@@ -151,7 +160,17 @@ void for_each_line(const std::filesystem::path& path, char separator,
 
 void check_strictly_increasing(const TextLine& line, std::string_view what, int64_t t_ns, int64_t previous_t_ns,
                                std::size_t previous_line) {
-  if (previous_line == 0 || t_ns > previous_t_ns) return;
+  if (previous_line == 0) return;
+  if (t_ns > previous_t_ns) {
+    // No recording pauses for 11 days between two lines: such a jump is a line in other units
+    // (seconds or µs among nanoseconds) that happens to keep the order.
+    if (t_ns - previous_t_ns > kMaxTimestampStepNs) {
+      line.fail(fmt::format("{} timestamp {} is {:.3g} s after the previous one {} (line {}): the lines mix time units "
+                            "(timestamps must be integer nanoseconds)",
+                            what, t_ns, static_cast<double>(t_ns - previous_t_ns) * 1e-9, previous_t_ns, previous_line));
+    }
+    return;
+  }
   if (t_ns == previous_t_ns) {
     line.fail(fmt::format("duplicate {} timestamp {} (also on line {})", what, t_ns, previous_line));
   }

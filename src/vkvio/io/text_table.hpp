@@ -28,7 +28,8 @@ struct TextLine {
   void require_fields(std::size_t min_fields, std::string_view what) const;
   [[nodiscard]] double as_double(std::size_t index) const;
   [[nodiscard]] int64_t as_int64(std::size_t index) const;
-  /// A nanosecond timestamp: an integer, optionally followed by a fraction ("…104.0000"), rounded.
+  /// A nanosecond timestamp: an integer ≥ 0, optionally followed by a zero fraction ("…104.0000").
+  /// A non-zero fraction ("1403715273.262142976": seconds) or a negative value throws.
   [[nodiscard]] int64_t as_timestamp_ns(std::size_t index) const;
   /// Throws an error "file:line: <message>: '<line text>'".
   [[noreturn]] void fail(std::string_view message) const;

@@ -32,10 +32,45 @@ TEST_F(TextTable, SkipsCommentsAndBlankLinesAndCountsLinesFromOne) {
 }
 
 TEST_F(TextTable, TimestampsMayCarryAZeroFraction) {
-  write_text(dir_ / "t.csv", "1403715274312143104.0000000000,x\n17.5,x\n17.49,x\n");
+  write_text(dir_ / "t.csv", "1403715274312143104.0000000000,x\n17.000,x\n");
   std::vector<int64_t> t;
   for_each_line(dir_ / "t.csv", ',', [&](const TextLine& line) { t.push_back(line.as_timestamp_ns(0)); });
-  EXPECT_EQ(t, (std::vector<int64_t>{1403715274312143104, 18, 17}));
+  EXPECT_EQ(t, (std::vector<int64_t>{1403715274312143104, 17}));
+}
+
+TEST_F(TextTable, TimestampsInSecondsAreAnErrorNamingTheLine) {
+  // Seconds read as ns would be 1.4 s instead of 44 years: the fraction gives them away.
+  write_text(dir_ / "s.csv", "#timestamp [ns],filename\n1403715273262142976,a.png\n1403715273.312143104,b.png\n");
+  const std::string text = error_text([&] {
+    for_each_line(dir_ / "s.csv", ',', [&](const TextLine& line) { (void)line.as_timestamp_ns(0); });
+  });
+  EXPECT_CONTAINS(text, "s.csv:3: field 1 (timestamp [ns]) = '1403715273.312143104' has a fraction: timestamps must be "
+                        "integer nanoseconds (in seconds? multiply by 1e9)");
+}
+
+TEST_F(TextTable, NegativeTimestampsAreAnError) {
+  write_text(dir_ / "n.csv", "-5,x\n");
+  EXPECT_CONTAINS(error_text([&] {
+                    for_each_line(dir_ / "n.csv", ',', [&](const TextLine& line) { (void)line.as_timestamp_ns(0); });
+                  }),
+                  "n.csv:1: field 1 = '-5' is negative");
+}
+
+TEST_F(TextTable, AJumpOfYearsBetweenLinesIsMixedUnits) {
+  // A first line in whole seconds keeps the order with the nanoseconds after it.
+  write_text(dir_ / "m.csv", "1403715273,x\n1403715273312143104,x\n");
+  const std::string text = error_text([&] {
+    std::size_t previous_line = 0;
+    int64_t previous = 0;
+    for_each_line(dir_ / "m.csv", ',', [&](const TextLine& line) {
+      const int64_t t = line.as_timestamp_ns(0);
+      check_strictly_increasing(line, "frame", t, previous, previous_line);
+      previous = t;
+      previous_line = line.line_number;
+    });
+  });
+  EXPECT_CONTAINS(text, "m.csv:2: frame timestamp 1403715273312143104 is 1.4e+09 s after the previous one 1403715273 "
+                        "(line 1): the lines mix time units");
 }
 
 TEST_F(TextTable, SpaceSeparatedFields) {

@@ -116,8 +116,16 @@ StampedPose parse_euroc(const std::filesystem::path& path, const DataLine& line)
   }
   std::optional<int64_t> t_ns = parse_int64(tokens[0]);
   if (!t_ns) {
-    // Some tools write nanoseconds as a float ("1.4037e+18"): accept it, rounded.
-    if (const auto d = parse_double(tokens[0])) t_ns = static_cast<int64_t>(std::llround(*d));
+    // Some tools write nanoseconds as a float ("1.4037e+18"): accept it, rounded. A fraction
+    // ("1403715273.262142976") is seconds, not ns: read as ns it would be off by 1e9.
+    if (const auto d = parse_double(tokens[0])) {
+      if (*d != std::floor(*d)) {
+        throw make_error("{}:{}: timestamp '{}' has a fraction: EuRoC timestamps are integer nanoseconds (in seconds? "
+                         "multiply by 1e9, or write the TUM format)",
+                         path.string(), line.number, tokens[0]);
+      }
+      t_ns = static_cast<int64_t>(std::llround(*d));
+    }
   }
   if (!t_ns) throw make_error("{}:{}: timestamp '{}' is not an integer of nanoseconds", path.string(), line.number, tokens[0]);
   static constexpr std::string_view kNames[] = {"t_ns", "px", "py", "pz", "qw", "qx", "qy", "qz"};

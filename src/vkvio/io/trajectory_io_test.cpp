@@ -134,6 +134,8 @@ TEST_F(TrajectoryIo, BadInputsNameFileAndLine) {
   expect_error("100,1,2,3,1,0,0\n", ":1: EuRoC line has 7 columns");
   expect_error("100,1,2,3,1,0,0,0\nabc,1,2,3,1,0,0,0\n", ":2: timestamp 'abc'");
   expect_error("100,1,2,nan,1,0,0,0\n", "column 4 (pz)");
+  // Seconds in a EuRoC (ns) file: the float fallback for "1.4e+18" must not take them as 1.4 s.
+  expect_error("1403715273.262142976,1,2,3,1,0,0,0\n", ":1: timestamp '1403715273.262142976' has a fraction");
   expect_error("1 0 0 0 0 1 0 0 0 0 1 0\n2 0 0 0 0 1 0 0 0 0 1 0\n", ":2: the 3x3 block is not a rotation");
   expect_error("-1 0 0 0 0 1 0 0 0 0 1 0\n", "det = -1");
   EXPECT_THROW((void)read_trajectory(dir_ / "missing.txt"), Error);
