@@ -161,7 +161,7 @@ void CommandRecorder::wait() {
         in_flight_ = false;
         return;
       }
-      if (status != VK_NOT_READY) VKVIO_VK_CHECK(status);  // device lost and the like
+      if (status != VK_NOT_READY) throw_vk_error("vkGetFenceStatus", status);  // device lost and the like
     } while (std::chrono::steady_clock::now() < deadline);
   }
   VKVIO_VK_CHECK(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX));

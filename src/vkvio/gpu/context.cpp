@@ -67,14 +67,16 @@ uint32_t select_device(const std::vector<DeviceInfo>& devices, const std::string
   if (std::all_of(selector.begin(), selector.end(), [](unsigned char c) { return std::isdigit(c) != 0; })) {
     const auto index = static_cast<uint32_t>(std::stoul(selector));
     if (index >= devices.size()) {
-      throw Error(fmt::format("--device {}: no such device index (devices: {})", selector, device_list(devices)));
+      throw Error(fmt::format("--device {}: no such device index (devices: {}; `vkvio devices` lists them)", selector,
+                              device_list(devices)));
     }
     return index;
   }
   for (const auto& d : devices) {
     if (lower(d.name).find(lower(selector)) != std::string::npos) return d.index;
   }
-  throw Error(fmt::format("--device '{}': no device name contains it (devices: {})", selector, device_list(devices)));
+  throw Error(fmt::format("--device '{}': no device name contains it (devices: {}; `vkvio devices` lists them)", selector,
+                          device_list(devices)));
 }
 
 Context::Context(const ContextOptions& options) {
@@ -93,13 +95,7 @@ Context::Context(const ContextOptions& options) {
   VKVIO_VK_CHECK(vkEnumeratePhysicalDevices(instance.handle(), &count, physical.data()));
   physical_device_ = physical[index];
 
-  if (info_.api_version < VK_API_VERSION_1_1) {
-    throw Error(fmt::format("GPU '{}' lacks Vulkan 1.1 (it reports {})", info_.name, info_.api_version_string()));
-  }
-  if (info_.compute_queue_family == UINT32_MAX) throw Error(fmt::format("GPU '{}' lacks a compute queue", info_.name));
-  if (!info_.storage_buffer_16bit) {
-    throw Error(fmt::format("GPU '{}' lacks storageBuffer16BitAccess (16-bit pyramid storage)", info_.name));
-  }
+  if (const std::string unmet = unmet_requirements(info_, options.requirements); !unmet.empty()) throw Error(unmet);
 
   if (instance.validation_enabled()) {
     VkDebugUtilsMessengerCreateInfoEXT messenger_info{};

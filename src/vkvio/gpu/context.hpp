@@ -18,6 +18,8 @@ struct ContextOptions {
   std::string device;
   /// Enables VK_LAYER_KHRONOS_validation (also enabled by VKVIO_VALIDATION=1); messages are counted.
   bool validation = false;
+  /// Features and limits the device must have; Context throws naming the ones it lacks.
+  DeviceRequirements requirements;
 };
 
 /// Counts validation-layer messages of one Context (shared with the debug callback).

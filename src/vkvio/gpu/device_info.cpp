@@ -172,4 +172,27 @@ std::vector<DeviceInfo> enumerate_devices() {
   return out;
 }
 
+std::string unmet_requirements(const DeviceInfo& info, const DeviceRequirements& required) {
+  std::string missing;
+  const auto add = [&](const std::string& what) { missing += (missing.empty() ? "" : ", ") + what; };
+  if (info.api_version < required.min_api_version) {
+    add(fmt::format("Vulkan {}.{} (it has {})", VK_API_VERSION_MAJOR(required.min_api_version),
+                    VK_API_VERSION_MINOR(required.min_api_version), info.api_version_string()));
+  }
+  if (info.compute_queue_family == UINT32_MAX) add("a compute queue");
+  if (required.storage_buffer_16bit && !info.storage_buffer_16bit) add("storageBuffer16BitAccess (16-bit pyramid storage)");
+  if (info.shared_memory_bytes < required.min_shared_memory_bytes) {
+    add(fmt::format("maxComputeSharedMemorySize {} B (it has {} B)", required.min_shared_memory_bytes, info.shared_memory_bytes));
+  }
+  if (info.max_workgroup_invocations < required.min_workgroup_invocations) {
+    add(fmt::format("maxComputeWorkGroupInvocations {} (it has {})", required.min_workgroup_invocations,
+                    info.max_workgroup_invocations));
+  }
+  if (required.subgroup_arithmetic && !info.has_subgroup_arithmetic()) add("subgroup arithmetic in compute shaders");
+  if (missing.empty()) return "";
+  return fmt::format("GPU [{}] '{}' lacks what VkVIO needs: {}; `vkvio devices` lists every device's features and limits, "
+                     "--device picks another",
+                     info.index, info.name, missing);
+}
+
 }  // namespace vkvio::gpu

@@ -55,6 +55,20 @@ struct DeviceInfo {
   [[nodiscard]] std::string driver_version_string() const;
 };
 
+/// What a device must have for a Context to be made on it. The defaults are what every VkVIO pass
+/// needs; a caller adds its own limits (a shared-memory size, subgroup arithmetic).
+struct DeviceRequirements {
+  uint32_t min_api_version = VK_API_VERSION_1_1;
+  bool storage_buffer_16bit = true;       ///< the 16-bit pyramid storage
+  uint32_t min_shared_memory_bytes = 0;   ///< maxComputeSharedMemorySize
+  uint32_t min_workgroup_invocations = 0; ///< maxComputeWorkGroupInvocations
+  bool subgroup_arithmetic = false;       ///< subgroup reductions in compute shaders
+};
+
+/// "" when `info` meets `required`; else one line naming the device, each missing feature or limit
+/// with the device's value and the one required, and where to look for another device.
+std::string unmet_requirements(const DeviceInfo& info, const DeviceRequirements& required);
+
 /// "ARITHMETIC|BALLOT|…" for VkSubgroupFeatureFlags.
 std::string subgroup_operations_string(VkSubgroupFeatureFlags flags);
 /// "COMPUTE|FRAGMENT|…" for VkShaderStageFlags.

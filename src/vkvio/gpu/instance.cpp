@@ -82,7 +82,16 @@ Instance::Instance(bool validation) {
   info.ppEnabledLayerNames = layers.data();
   info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
   info.ppEnabledExtensionNames = extensions.data();
-  VKVIO_VK_CHECK(vkCreateInstance(&info, nullptr, &instance_));
+  const VkResult created = vkCreateInstance(&info, nullptr, &instance_);
+  if (created != VK_SUCCESS) {
+    // Without a driver the loader says VK_ERROR_INCOMPATIBLE_DRIVER; name where it looked.
+    const char* driver_files = std::getenv("VK_DRIVER_FILES");
+    const char* icd_filenames = std::getenv("VK_ICD_FILENAMES");
+    throw VulkanError(fmt::format("{} (VK_DRIVER_FILES={}{})", vk_error_message("vkCreateInstance", created),
+                                  driver_files != nullptr ? driver_files : "unset",
+                                  icd_filenames != nullptr ? fmt::format(", VK_ICD_FILENAMES={}", icd_filenames) : ""),
+                      created);
+  }
   validation_ = validation;
 }
 

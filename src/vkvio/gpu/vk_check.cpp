@@ -37,8 +37,39 @@ std::string vk_result_name(VkResult result) {
   }
 }
 
+std::string vk_result_meaning(VkResult result) {
+  switch (result) {
+    case VK_ERROR_INCOMPATIBLE_DRIVER:
+    case VK_ERROR_INITIALIZATION_FAILED:
+      return "no usable Vulkan driver (install one, e.g. Debian's mesa-vulkan-drivers for the CPU driver lavapipe or "
+             "the GPU vendor's, or point VK_DRIVER_FILES at its ICD .json)";
+    case VK_ERROR_DEVICE_LOST:
+      return "the GPU device was lost (driver reset, GPU hang or the GPU went away): nothing more can run on it";
+    case VK_ERROR_OUT_OF_DEVICE_MEMORY:
+      return "the GPU is out of memory (free it from other programs, or use smaller images or fewer cameras)";
+    case VK_ERROR_OUT_OF_HOST_MEMORY:
+      return "out of host memory";
+    case VK_ERROR_FEATURE_NOT_PRESENT:
+    case VK_ERROR_EXTENSION_NOT_PRESENT:
+      return "the device lacks a feature VkVIO needs (`vkvio devices` lists what each device has)";
+    case VK_ERROR_LAYER_NOT_PRESENT:
+      return "a requested layer is not installed (validation: Debian's vulkan-validationlayers)";
+    case VK_TIMEOUT:
+      return "the GPU did not finish in time (hung?)";
+    default:
+      return "";
+  }
+}
+
+std::string vk_error_message(const char* call_text, VkResult result) {
+  const std::string call(call_text);
+  const std::string function = call.substr(0, call.find('('));
+  const std::string meaning = vk_result_meaning(result);
+  return fmt::format("{} failed: {}{}{}", function, vk_result_name(result), meaning.empty() ? "" : ": ", meaning);
+}
+
 void throw_vk_error(const char* call_text, VkResult result) {
-  throw Error(fmt::format("{} failed: {}", call_text, vk_result_name(result)));
+  throw VulkanError(vk_error_message(call_text, result), result);
 }
 
 }  // namespace vkvio::gpu

@@ -14,6 +14,8 @@
 #include "vkvio/frontend/patch_pattern.hpp"
 #include "vkvio/gpu/buffer.hpp"
 #include "vkvio/gpu/command_recorder.hpp"
+#include "vkvio/frontend/vulkan/environment_remedy.hpp"
+#include "vkvio/gpu/vk_check.hpp"
 
 namespace vkvio::frontend::vulkan {
 namespace {
@@ -33,6 +35,24 @@ const FrontendConfig& validated(const FrontendConfig& config) {
                      PyramidAtlas::kMaxLevels - 1);
   }
   return config;
+}
+
+std::unique_ptr<gpu::Context> make_context(const gpu::ContextOptions& options) {
+  try {
+    return std::make_unique<gpu::Context>(options);
+  } catch (const Error& e) {
+    rethrow_start_fault(e);
+  }
+}
+
+// A lost device or exhausted GPU memory during a frame ends the run: say which frame, and the remedy.
+template <typename Work>
+void with_remedy(std::size_t frame_index, int64_t t_ns, Work&& work) {
+  try {
+    work();
+  } catch (const gpu::VulkanError& e) {
+    rethrow_frame_fault(e, frame_index, t_ns);
+  }
 }
 
 // The device of the options, else the config's vulkan_device.
@@ -105,7 +125,7 @@ VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration&
     : config_(validated(config)),
       tuning_(tuning),
       rig_(calibration),
-      context_(std::make_unique<gpu::Context>(with_config_device(device_options, config_))),
+      context_(make_context(with_config_device(device_options, config_))),
       calibrated_sizes_(calibration.resolution),
       reduction_(choose_track_reduction(context_->info(), config_.vulkan_variant)) {
   if (find_patch_pattern(config_.patch_pattern) == nullptr) {
@@ -633,7 +653,7 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
   if (!resources_) {
     std::vector<Eigen::Vector2i> sizes;
     for (const Image16& image : frames.images) sizes.emplace_back(image.width(), image.height());
-    allocate(sizes);
+    with_remedy(frames.frame_index, frames.t_ns, [&] { allocate(sizes); });
   }
   for (std::size_t cam = 0; cam < num_cams; ++cam) {
     if (frames.images[cam].width() != image_sizes_[cam].x() || frames.images[cam].height() != image_sizes_[cam].y()) {
@@ -643,7 +663,7 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
     }
   }
   frame_format_ = InputFormat::Gray16;
-  run_frame(&frames, predicted_px);
+  with_remedy(frames.frame_index, frames.t_ns, [&] { run_frame(&frames, predicted_px); });
   out.cams = keypoints_;
   times_.total_ms = ms_since(frame_start);
   return out;
@@ -695,7 +715,7 @@ FrameObservations VulkanFrontend::process_in_place(int64_t t_ns, std::size_t fra
     }
     frame_format_ = InputFormat::Gray16;
   }
-  run_frame(nullptr, predicted_px);
+  with_remedy(frame_index, t_ns, [&] { run_frame(nullptr, predicted_px); });
   out.cams = keypoints_;
   times_.total_ms = ms_since(frame_start);
   return out;

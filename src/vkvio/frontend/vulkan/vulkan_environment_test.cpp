@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The Vulkan frontend's environment faults carry the user's way out: the CPU frontend.
+#include <gtest/gtest.h>
+
+#include "test_rigs.hpp"
+#include "vkvio/core/error.hpp"
+#include "vkvio/frontend/vulkan/environment_remedy.hpp"
+#include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
+#include "vkvio/gpu/gpu_test_support.hpp"
+
+namespace vkvio::frontend::vulkan {
+namespace {
+
+TEST(VulkanFrontendEnvironment, ADeviceLackingAForcedLimitSaysSoAndNamesTheCpuFrontend) {
+  VKVIO_REQUIRE_VULKAN();
+  gpu::ContextOptions options = gpu::test::test_context_options();
+  options.requirements.min_workgroup_invocations = 1u << 30;  // no device has that many
+  try {
+    VulkanFrontend frontend(FrontendConfig{}, vkvio::test::euroc_ds_calibration(), options);
+    FAIL() << "the frontend was made";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("Vulkan frontend: GPU [", 0), 0u) << m;
+    EXPECT_NE(m.find("maxComputeWorkGroupInvocations 1073741824"), std::string::npos) << m;
+    EXPECT_NE(m.find("(the CPU frontend needs no GPU: --frontend cpu)"), std::string::npos) << m;
+  }
+}
+
+TEST(VulkanFrontendEnvironment, NoMatchingDeviceNamesTheDevicesAndTheCpuFrontend) {
+  VKVIO_REQUIRE_VULKAN();
+  gpu::ContextOptions options = gpu::test::test_context_options();
+  options.device = "no such gpu";
+  try {
+    VulkanFrontend frontend(FrontendConfig{}, vkvio::test::euroc_ds_calibration(), options);
+    FAIL() << "the frontend was made";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("--device 'no such gpu': no device name contains it"), std::string::npos) << m;
+    EXPECT_NE(m.find("`vkvio devices` lists them"), std::string::npos) << m;
+    EXPECT_NE(m.find("--frontend cpu"), std::string::npos) << m;
+  }
+}
+
+TEST(VulkanFrontendEnvironment, ADeviceLostDuringAFrameNamesTheFrameAndTheCpuFrontend) {
+  // A lost device cannot be made on lavapipe: the frame's error is built as the frontend builds it.
+  const gpu::VulkanError lost(gpu::vk_error_message("vkQueueSubmit(queue_, 1, &info, fence_)", VK_ERROR_DEVICE_LOST),
+                              VK_ERROR_DEVICE_LOST);
+  try {
+    rethrow_frame_fault(lost, 17, 1403715274112143104);
+  } catch (const gpu::VulkanError& e) {
+    EXPECT_EQ(e.result(), VK_ERROR_DEVICE_LOST);
+    EXPECT_EQ(std::string(e.what()),
+              "Vulkan frontend, frame 17 (t_ns 1403715274112143104): vkQueueSubmit failed: VK_ERROR_DEVICE_LOST: the GPU "
+              "device was lost (driver reset, GPU hang or the GPU went away): nothing more can run on it (the CPU frontend "
+              "needs no GPU: --frontend cpu)");
+  }
+  const gpu::VulkanError oom(gpu::vk_error_message("vkAllocateMemory(device_, &allocate, nullptr, &memory_)",
+                                                   VK_ERROR_OUT_OF_DEVICE_MEMORY),
+                             VK_ERROR_OUT_OF_DEVICE_MEMORY);
+  try {
+    rethrow_frame_fault(oom, 0, 5);
+  } catch (const gpu::VulkanError& e) {
+    EXPECT_NE(std::string(e.what()).find("vkAllocateMemory failed: VK_ERROR_OUT_OF_DEVICE_MEMORY: the GPU is out of memory"),
+              std::string::npos);
+  }
+}
+
+TEST(VulkanFrontendEnvironment, AStartFaultKeepsItsVkResult) {
+  try {
+    rethrow_start_fault(gpu::VulkanError("vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER", VK_ERROR_INCOMPATIBLE_DRIVER));
+  } catch (const gpu::VulkanError& e) {
+    EXPECT_EQ(e.result(), VK_ERROR_INCOMPATIBLE_DRIVER);
+    EXPECT_EQ(std::string(e.what()), "Vulkan frontend: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER (the CPU "
+                                     "frontend needs no GPU: --frontend cpu)");
+  }
+}
+
+}  // namespace
+}  // namespace vkvio::frontend::vulkan

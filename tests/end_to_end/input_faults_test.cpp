@@ -1,0 +1,199 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `vkvio run` on copies of the real EuRoC frames (../shared/data/euroc_v101_first95) with one input
+// fault each: the checks before the first frame stop a run that cannot work with the reason, and
+// narrow one whose IMU covers only part of the images. Every run has a time limit: on the main of
+// before these checks, an IMU ending early hung the threaded pipeline.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_data.hpp"
+
+namespace vkvio {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int64_t kFirstFrameNs = 1403715273262142976;  // the first frame of euroc_v101_first95
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path source_dataset() { return test::shared_data_dir() / "euroc_v101_first95"; }
+fs::path euroc_calibration() { return fs::path(VKVIO_SOURCE_DIR) / "data" / "calib" / "basalt_euroc_ds_calib.json"; }
+
+/// A copy of the dataset: CSV files copied (to be edited), image folders as symbolic links.
+fs::path dataset_copy(const std::string& name) {
+  const fs::path root = fs::path(VKVIO_TEST_WORK_DIR) / "input_faults" / name;
+  fs::remove_all(root);
+  const fs::path src = source_dataset() / "mav0";
+  for (const char* cam : {"cam0", "cam1"}) {
+    fs::create_directories(root / "mav0" / cam);
+    fs::create_directory_symlink(src / cam / "data", root / "mav0" / cam / "data");
+    fs::copy_file(src / cam / "data.csv", root / "mav0" / cam / "data.csv");
+  }
+  for (const char* folder : {"imu0", "state_groundtruth_estimate0"}) {
+    fs::create_directories(root / "mav0" / folder);
+    fs::copy_file(src / folder / "data.csv", root / "mav0" / folder / "data.csv");
+  }
+  return root;
+}
+
+/// Rewrites a CSV through `edit(data line index from 0, line) -> replacement, "" to delete`.
+void edit_csv(const fs::path& path, const std::function<std::string(std::size_t, const std::string&)>& edit) {
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  fs::permissions(path, fs::perms::owner_write, fs::perm_options::add);
+  std::ofstream out(path, std::ios::trunc);
+  std::size_t data_index = 0;
+  for (const std::string& line : lines) {
+    if (line.empty() || line[0] == '#') {
+      out << line << "\n";
+      continue;
+    }
+    const std::string replaced = edit(data_index++, line);
+    if (!replaced.empty()) out << replaced << "\n";
+  }
+}
+
+int64_t timestamp_of(const std::string& line) { return std::stoll(line.substr(0, line.find(','))); }
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;
+  fs::path out;
+};
+
+/// `vkvio run` with a 5-minute limit (exit 124 when it hangs), threaded unless `args` says --sync.
+RunResult run_vkvio(const fs::path& dataset, const std::string& args, const fs::path& calib = euroc_calibration(),
+              const std::string& env = "") {
+  RunResult r;
+  r.out = dataset.string() + "_out";
+  fs::remove_all(r.out);
+  const fs::path log = dataset.string() + ".log";
+  const std::string command = env + " timeout 300 '" + VKVIO_APP_PATH + "' run '" + dataset.string() + "' --calib '" +
+                              calib.string() + "' --out '" + r.out.string() + "' --max-frames 40 " + args + " > '" +
+                              log.string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = read_text(log);
+  return r;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+TEST(InputFaults, AnImuEndingBeforeTheImagesWarnsAndRunsTheCoveredFramesThreaded) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  const fs::path d = dataset_copy("imu_ends_early");
+  // The IMU stops 1 s after the first frame: frames 0-20 have IMU, 21-94 do not.
+  edit_csv(d / "mav0" / "imu0" / "data.csv",
+           [](std::size_t, const std::string& line) { return timestamp_of(line) <= kFirstFrameNs + 1'000'000'000 ? line : ""; });
+  const RunResult r = run_vkvio(d, "");  // threaded: hung forever before the check
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "the IMU ends 3.700 s before the last frame: the last 74 frames")) << r.output;
+  const nlohmann::json summary = nlohmann::json::parse(read_text(r.out / "summary.json"));
+  EXPECT_EQ(summary["extra"]["frames_pushed"].get<int>(), 21);
+}
+
+TEST(InputFaults, AnImuWhollyAfterTheImagesIsAnError) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  const fs::path d = dataset_copy("imu_after");
+  // A 10 s clock offset: the run exited 0 with ATE 0.14-0.26 m and no warning before the check.
+  edit_csv(d / "mav0" / "imu0" / "data.csv", [](std::size_t, const std::string& line) {
+    return std::to_string(timestamp_of(line) + 10'000'000'000) + line.substr(line.find(','));
+  });
+  const RunResult r = run_vkvio(d, "--sync");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "error: " + (d / "mav0" / "imu0" / "data.csv").string() +
+                                     ": the IMU lies wholly after the images (5.300 s after them; a clock offset?)"))
+      << r.output;
+  EXPECT_FALSE(fs::exists(r.out / "trajectory.txt"));
+}
+
+TEST(InputFaults, AnImuStartingAfterTheImagesSkipsTheFramesBeforeIt) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  const fs::path d = dataset_copy("imu_starts_late");
+  edit_csv(d / "mav0" / "imu0" / "data.csv",
+           [](std::size_t, const std::string& line) { return timestamp_of(line) >= kFirstFrameNs + 1'000'000'000 ? line : ""; });
+  const RunResult r = run_vkvio(d, "--sync");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "the first 20 frames (before t_ns 1403715274262142976) have no IMU and are skipped"))
+      << r.output;
+  const std::string trajectory = read_text(r.out / "trajectory.csv");
+  EXPECT_FALSE(contains(trajectory, "\n1403715273262142976,")) << "the first frame has a pose";
+  EXPECT_TRUE(contains(trajectory, "\n1403715274262142976,")) << trajectory.substr(0, 300);
+}
+
+TEST(InputFaults, AFrameTimestampInSecondsIsAnErrorNamingTheLine) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  const fs::path d = dataset_copy("frame_in_seconds");
+  // Only the first line in seconds: before, the run exited 0 with poses 1e19 m away.
+  edit_csv(d / "mav0" / "cam0" / "data.csv", [](std::size_t i, const std::string& line) {
+    if (i != 0) return line;
+    const std::string t = line.substr(0, line.find(','));
+    return t.substr(0, 10) + "." + t.substr(10) + line.substr(line.find(','));
+  });
+  const RunResult r = run_vkvio(d, "--sync");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "cam0/data.csv:2: field 1 (timestamp [ns]) = '1403715273.262142976' has a fraction"))
+      << r.output;
+}
+
+TEST(InputFaults, BothCamerasAtOnePoseIsAnErrorThatForceAccepts) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  const fs::path d = dataset_copy("same_pose");
+  nlohmann::json calib = nlohmann::json::parse(read_text(euroc_calibration()));
+  calib["value0"]["T_imu_cam"][1] = calib["value0"]["T_imu_cam"][0];
+  const fs::path calib_path = d / "same_pose_calib.json";
+  std::ofstream(calib_path) << calib.dump();
+  // Before: exit 0, 0 landmarks in every frame.
+  const RunResult r = run_vkvio(d, "--sync", calib_path);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "put cameras 0 and 1 at one optical centre")) << r.output;
+  EXPECT_TRUE(contains(r.output, "[--force accepts it]")) << r.output;
+  const RunResult forced = run_vkvio(d, "--sync --force", calib_path);
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_TRUE(contains(forced.output, "warning: ")) << forced.output;
+}
+
+TEST(EnvironmentFaults, NoVulkanDriverNamesTheFixAndTheCpuFrontend) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  const fs::path d = dataset_copy("no_driver");
+  const RunResult r = run_vkvio(d, "--sync --frontend vulkan", euroc_calibration(), "VK_DRIVER_FILES=/nonexistent.json");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "error: Vulkan frontend: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER: no "
+                                 "usable Vulkan driver"))
+      << r.output;
+  EXPECT_TRUE(contains(r.output, "VK_DRIVER_FILES=/nonexistent.json")) << r.output;
+  EXPECT_TRUE(contains(r.output, "--frontend cpu")) << r.output;
+}
+
+TEST(EnvironmentFaults, NoDeviceMatchingDeviceNamesTheDevices) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  const char* driver = std::getenv("VK_DRIVER_FILES");
+  if (driver == nullptr || !fs::exists(driver)) GTEST_SKIP() << "no Vulkan driver named by VK_DRIVER_FILES";
+  const fs::path d = dataset_copy("no_such_device");
+  const RunResult r = run_vkvio(d, "--sync --frontend vulkan --device no-such-gpu");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "--device 'no-such-gpu': no device name contains it (devices: [0]")) << r.output;
+  EXPECT_TRUE(contains(r.output, "`vkvio devices` lists them")) << r.output;
+}
+
+}  // namespace
+}  // namespace vkvio
