@@ -21,18 +21,29 @@ uint32_t candidate_capacity(int cell_px) {
   return capacity;
 }
 
+// The shader's shared memory: the cell's scores and flags, the candidate list, two counters.
+uint64_t shared_bytes_for(int cell_px) {
+  return uint64_t{8} * static_cast<uint64_t>(cell_px * cell_px) + 4 * candidate_capacity(cell_px) + 8;
+}
+
 gpu::ComputePipeline make_pipeline(const gpu::Context& context, int cell_px, int points_per_cell,
                                    uint32_t workgroup_size, bool force_bitonic) {
   if (cell_px < 7 || cell_px > 255) {
-    throw Error(fmt::format("detection_grid_size_px {} is outside the Vulkan detector's range 7..255", cell_px));
+    throw Error(fmt::format("config.optical_flow_detection_grid_size {} px is outside the Vulkan detector's range "
+                            "7..255 (the CPU frontend has no upper bound: --frontend cpu)",
+                            cell_px));
   }
   VKVIO_ENSURE(points_per_cell >= 1, "points per cell {}", points_per_cell);
   const uint32_t capacity = candidate_capacity(cell_px);
-  const uint64_t shared_bytes = uint64_t{8} * static_cast<uint64_t>(cell_px * cell_px) + 4 * capacity + 8;
+  const uint64_t shared_bytes = shared_bytes_for(cell_px);
   const gpu::DeviceInfo& info = context.info();
   if (shared_bytes > info.shared_memory_bytes) {
-    throw Error(fmt::format("GPU '{}' lacks shared memory for {} px detection cells ({} B needed, {} B available)",
-                            info.name, cell_px, shared_bytes, info.shared_memory_bytes));
+    int fits = cell_px;
+    while (fits > 8 && shared_bytes_for(fits) > info.shared_memory_bytes) --fits;
+    throw Error(fmt::format("GPU '{}' lacks shared memory for {} px detection cells ({} B needed, {} B available): "
+                            "config.optical_flow_detection_grid_size {} px fits it; the CPU frontend needs no GPU: "
+                            "--frontend cpu",
+                            info.name, cell_px, shared_bytes, info.shared_memory_bytes, fits));
   }
   workgroup_size = std::min(workgroup_size, info.max_workgroup_invocations);
   return gpu::ComputePipeline(context, {shaders::detect_fast(), 4, sizeof(DetectParams),

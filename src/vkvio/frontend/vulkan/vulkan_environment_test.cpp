@@ -6,6 +6,7 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/vulkan/environment_remedy.hpp"
 #include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
+#include "vulkan_test_support.hpp"
 #include "vkvio/gpu/gpu_test_support.hpp"
 
 namespace vkvio::frontend::vulkan {
@@ -72,6 +73,26 @@ TEST(VulkanFrontendEnvironment, AStartFaultKeepsItsVkResult) {
     EXPECT_EQ(e.result(), VK_ERROR_INCOMPATIBLE_DRIVER);
     EXPECT_EQ(std::string(e.what()), "Vulkan frontend: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER (the CPU "
                                      "frontend needs no GPU: --frontend cpu)");
+  }
+}
+
+TEST(VulkanFrontendEnvironment, CellsTooLargeForTheSharedMemoryNameACellSizeThatFits) {
+  VKVIO_REQUIRE_VULKAN();
+  FrontendConfig config;
+  config.detection_grid_size_px = 200;  // 320 KB of scores: more than any GPU's shared memory
+  const camera::Calibration calib = vkvio::test::euroc_ds_calibration();
+  VulkanFrontend frontend(config, calib, gpu::test::test_context_options());
+  FrameSet frame;
+  for (std::size_t cam = 0; cam < calib.num_cameras(); ++cam) {
+    frame.images.push_back(test::random_textured_image(calib.resolution[cam].x(), calib.resolution[cam].y(), 7));
+  }
+  try {
+    (void)frontend.process(frame);
+    FAIL() << "the frame was processed";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("lacks shared memory for 200 px detection cells"), std::string::npos) << m;
+    EXPECT_NE(m.find("px fits it; the CPU frontend needs no GPU: --frontend cpu"), std::string::npos) << m;
   }
 }
 
