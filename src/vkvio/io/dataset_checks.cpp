@@ -151,7 +151,7 @@ ImuCoveredFrames check_imu_coverage(const DatasetReader& reader, InputFindings& 
 }
 
 void check_sensor_rates(const DatasetReader& reader, const camera::Calibration& calibration,
-                        std::string_view calibration_name, InputFindings& out) {
+                        std::string_view calibration_name, InputFindings& out, bool check_imu) {
   const DatasetInfo& info = reader.info();
   const std::vector<int64_t>& frames = reader.frame_timestamps_ns();
   const std::string frame_file = file_or(info.frame_list_path, info.root.string());
@@ -161,8 +161,14 @@ void check_sensor_rates(const DatasetReader& reader, const camera::Calibration& 
                           "(microseconds? they must be integer ns)",
                           frame_file, frame_step, 1e9 / static_cast<double>(frame_step)));
   }
+  const auto& gt = reader.ground_truth();
+  if (!gt.empty() && !frames.empty() && (gt.back().t_ns < frames.front() || gt.front().t_ns > frames.back())) {
+    out.warning(fmt::format("{}: the ground truth {} does not overlap the frames {}: no ATE/RTE can be computed",
+                            file_or(info.ground_truth_path, "ground truth"), span_text(gt.front().t_ns, gt.back().t_ns),
+                            span_text(frames.front(), frames.back())));
+  }
   const std::vector<ImuSample>& imu = reader.imu();
-  if (imu.size() < 2) return;
+  if (!check_imu || imu.size() < 2) return;
   std::vector<int64_t> imu_t(imu.size());
   for (std::size_t k = 0; k < imu.size(); ++k) imu_t[k] = imu[k].t_ns;
   const int64_t imu_step = median_step_ns(imu_t);
@@ -183,12 +189,6 @@ void check_sensor_rates(const DatasetReader& reader, const camera::Calibration& 
                               "discretised with the calibration's rate",
                               calibration_name, calib_rate_hz, imu_file, imu_rate_hz));
     }
-  }
-  const auto& gt = reader.ground_truth();
-  if (!gt.empty() && !frames.empty() && (gt.back().t_ns < frames.front() || gt.front().t_ns > frames.back())) {
-    out.warning(fmt::format("{}: the ground truth {} does not overlap the frames {}: no ATE/RTE can be computed",
-                            file_or(info.ground_truth_path, "ground truth"), span_text(gt.front().t_ns, gt.back().t_ns),
-                            span_text(frames.front(), frames.back())));
   }
 }
 

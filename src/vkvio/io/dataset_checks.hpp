@@ -41,9 +41,10 @@ ImuCoveredFrames check_imu_coverage(const DatasetReader& reader, InputFindings& 
 /// Sampling rates that no camera or IMU has betray wrong time units (µs or ms read as ns): camera
 /// frames closer than 1 ms or an IMU faster than 100 kHz is an error naming the file; an IMU rate
 /// far from the calibration's value0.imu_update_rate is a warning (the noise is scaled by it).
-/// Ground truth that does not overlap the frames is a warning (no ATE).
+/// Ground truth that does not overlap the frames is a warning (no ATE). `check_imu` false: the
+/// frames only (a run of the frontend alone has no use for the IMU).
 void check_sensor_rates(const DatasetReader& reader, const camera::Calibration& calibration,
-                        std::string_view calibration_name, InputFindings& out);
+                        std::string_view calibration_name, InputFindings& out, bool check_imu = true);
 
 /// Median step of strictly increasing timestamps (0 when fewer than 2).
 [[nodiscard]] int64_t median_step_ns(const std::vector<int64_t>& t_ns);

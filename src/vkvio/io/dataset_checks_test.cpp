@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "io_test_fixtures.hpp"
+#include "vkvio/camera/calibration_checks.hpp"
+#include "vkvio/io/calibration_io.hpp"
 #include "test_data.hpp"
 
 namespace vkvio::io {
@@ -183,6 +185,13 @@ TEST(SensorRates, GroundTruthOutsideTheFramesIsAWarning) {
   EXPECT_CONTAINS(out.warnings()[0], "does not overlap the frames");
 }
 
+TEST(SensorRates, TheFrontendAloneSkipsTheImuChecks) {
+  FakeDataset d(times(kT0, kFrameNs, 40), times(kT0, 5'000, 100));  // an IMU in µs
+  InputFindings out;
+  check_sensor_rates(d, stereo_calibration(), "calib.json", out, /*check_imu=*/false);
+  EXPECT_TRUE(out.empty());
+}
+
 TEST(DatasetAgainstCalibration, CameraCountAndResolutionAreErrors) {
   FakeDataset d = dataset(kT0, 500);
   camera::Calibration calib = stereo_calibration();
@@ -196,6 +205,24 @@ TEST(DatasetAgainstCalibration, CameraCountAndResolutionAreErrors) {
   check_against_calibration(d, calib, "calib.json", count);
   ASSERT_EQ(count.errors().size(), 1u);
   EXPECT_CONTAINS(count.errors()[0], "dataset fake has 2 cameras, calibration calib.json has 1");
+}
+
+TEST(CalibrationChecksOnRealFiles, EveryShippedCalibrationPasses) {
+  // The physical checks must not reject a real rig: every calibration of data/calib and
+  // ../shared/data/calib (EuRoC, TUM-VI, Hilti, MSD, Odyssey+, Reverb G2, Index).
+  std::vector<fs::path> files;
+  for (const fs::path& dir : {fs::path(VKVIO_SOURCE_DIR) / "data" / "calib", vkvio::test::shared_data_dir() / "calib"}) {
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.path().filename().string().find("_calib.json") != std::string::npos) files.push_back(entry.path());
+    }
+  }
+  ASSERT_FALSE(files.empty());
+  for (const fs::path& file : files) {
+    InputFindings out;
+    camera::check_calibration(load_calibration(file), file.string(), out);
+    EXPECT_TRUE(out.errors().empty()) << out.errors().front();
+  }
 }
 
 TEST(ImuCoverage, RealDatasetFilesWithAnImuThatEndsEarly) {

@@ -74,7 +74,7 @@ RunInputs check_run_inputs(const io::DatasetReader& dataset, const camera::Calib
   io::check_against_calibration(dataset, calibration, options.calibration, out);
   camera::check_calibration(calibration, options.calibration, out);
   frontend::check_frontend_config(frontend_config, calibration, options.config, out);
-  io::check_sensor_rates(dataset, calibration, options.calibration, out);
+  io::check_sensor_rates(dataset, calibration, options.calibration, out, options.needs_imu);
   if (options.needs_imu) result.covered = io::check_imu_coverage(dataset, out);
   if (backend_config != nullptr) check_backend_against(*backend_config, dataset, calibration, options, out);
   return result;
