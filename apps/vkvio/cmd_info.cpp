@@ -6,10 +6,12 @@
 #include <string>
 
 #include "commands.hpp"
+#include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_checks.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/dataset_summary.hpp"
+#include "vkvio/odometry/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -33,6 +35,12 @@ void run_info(const InfoOptions& options) {
     io::check_against_calibration(*reader, calibration, options.calibration);
     fmt::print("{:<14}{}: {} cameras, resolutions match\n", "calibration", options.calibration,
                calibration.num_cameras());
+    // What `vkvio run` would say before its first frame (default config), without running.
+    const odometry::RunInputs inputs = odometry::require_run_inputs(
+        *reader, calibration, frontend::FrontendConfig{}, nullptr,
+        odometry::run_input_options(options.calibration, "", false, !reader->imu().empty()));
+    fmt::print("{:<14}the input checks of vkvio run pass ({} of {} frames inside the IMU's span)\n", "checks",
+               inputs.covered.size(), reader->info().num_frames);
   }
 }
 
@@ -45,8 +53,8 @@ void register_info_command(CLI::App& app) {
   cmd->add_option("dataset", options->dataset, "Dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI raw or odometry)")
       ->required();
   cmd->add_option("--calib", options->calibration,
-                  "Calibration to check against the data (camera count, resolution): Basalt JSON, EuRoC folder, Kalibr "
-                  "YAML, KITTI txt");
+                  "Calibration to check against the data (camera count, resolution, and every input check of vkvio "
+                  "run: IMU span, time units, the calibration's physics): Basalt JSON, EuRoC folder, Kalibr YAML, KITTI txt");
   cmd->add_option("--format", options->format, "Dataset layout: auto, euroc, tumvi, msd, kitti-raw, kitti-odometry")
       ->capture_default_str();
   cmd->add_flag("--check-images", options->check_images,

@@ -126,6 +126,24 @@ TEST(InputFaults, AnImuWhollyAfterTheImagesIsAnError) {
   EXPECT_FALSE(fs::exists(r.out / "trajectory.txt"));
 }
 
+TEST(InputFaults, InfoWithACalibrationRunsTheChecksWithoutRunning) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  const fs::path d = dataset_copy("info_imu_after");
+  edit_csv(d / "mav0" / "imu0" / "data.csv", [](std::size_t, const std::string& line) {
+    return std::to_string(timestamp_of(line) + 10'000'000'000) + line.substr(line.find(','));
+  });
+  const std::string command = std::string("'") + VKVIO_APP_PATH + "' info '" + d.string() + "' --calib '" +
+                              euroc_calibration().string() + "' > '" + d.string() + ".info' 2>&1";
+  const int status = std::system(command.c_str());
+  const std::string output = read_text(d.string() + ".info");
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << output;
+  EXPECT_TRUE(contains(output, "the IMU lies wholly after the images")) << output;
+  const std::string clean = std::string("'") + VKVIO_APP_PATH + "' info '" + source_dataset().string() + "' --calib '" +
+                            euroc_calibration().string() + "' > '" + d.string() + ".clean' 2>&1";
+  EXPECT_EQ(std::system(clean.c_str()), 0);
+  EXPECT_TRUE(contains(read_text(d.string() + ".clean"), "the input checks of vkvio run pass (95 of 95 frames"));
+}
+
 TEST(InputFaults, AnImuStartingAfterTheImagesSkipsTheFramesBeforeIt) {
   VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("imu_starts_late");
