@@ -20,6 +20,11 @@ constexpr int64_t kMinImuStepNs = 10'000;
 constexpr int64_t kMaxImuStepNs = 50'000'000;
 // IMU gaps worth a word: the backend bridges them with its gap model, but vision then carries the pose.
 constexpr int64_t kReportedImuGapNs = 500'000'000;
+// The median accelerometer magnitude of a recording is gravity give or take the platform's motion.
+constexpr double kMinMedianAccelM_s2 = 4.0;
+constexpr double kMaxMedianAccelM_s2 = 20.0;
+// Handheld and drone rigs turn at up to a few rad/s; a median above this is deg/s.
+constexpr double kMaxMedianGyroRad_s = 20.0;
 // A calibration rate this far from the measured one scales the IMU noise wrongly.
 constexpr double kMaxRateRatio = 1.5;
 
@@ -148,6 +153,37 @@ ImuCoveredFrames check_imu_coverage(const DatasetReader& reader, InputFindings& 
                             largest_gap_at_ns));
   }
   return covered;
+}
+
+void check_imu_units(const DatasetReader& reader, InputFindings& out) {
+  const std::vector<ImuSample>& imu = reader.imu();
+  const std::vector<int64_t>& frames = reader.frame_timestamps_ns();
+  if (imu.empty() || frames.empty()) return;
+  std::vector<double> accel, gyro;
+  for (const ImuSample& s : imu) {
+    if (s.t_ns < frames.front() || s.t_ns > frames.back()) continue;
+    accel.push_back(s.accel_m_s2.norm());
+    gyro.push_back(s.gyro_rad_s.norm());
+  }
+  if (accel.empty()) return;  // no overlap: check_imu_coverage reports it
+  const auto median = [](std::vector<double>& v) {
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  };
+  const double accel_m_s2 = median(accel), gyro_rad_s = median(gyro);
+  const std::string imu_file = file_or(reader.info().imu_path, "the IMU");
+  // Gravity alone is 9.81 m/s²; a platform's own acceleration rarely doubles or cancels it for long.
+  if (accel_m_s2 < kMinMedianAccelM_s2 || accel_m_s2 > kMaxMedianAccelM_s2) {
+    out.forcible_error(fmt::format("{}: the accelerometer reads {:.3f} m/s² (median magnitude within the frames), gravity "
+                                   "is 9.81: {} (columns 5-7 must be m/s²)",
+                                   imu_file, accel_m_s2, accel_m_s2 < 2.0 && accel_m_s2 > 0.5 ? "in g?" : "wrong units or columns?"));
+  }
+  if (gyro_rad_s > kMaxMedianGyroRad_s) {
+    out.forcible_error(fmt::format("{}: the gyro reads {:.1f} rad/s (median magnitude within the frames): in deg/s? "
+                                   "(columns 2-4 must be rad/s)",
+                                   imu_file, gyro_rad_s));
+  }
 }
 
 void check_sensor_rates(const DatasetReader& reader, const camera::Calibration& calibration,

@@ -46,6 +46,11 @@ ImuCoveredFrames check_imu_coverage(const DatasetReader& reader, InputFindings& 
 void check_sensor_rates(const DatasetReader& reader, const camera::Calibration& calibration,
                         std::string_view calibration_name, InputFindings& out, bool check_imu = true);
 
+/// Measurement units: the median accelerometer magnitude of the samples within the frames must be
+/// near gravity (about 1: in g, not m/s²; 0: no accelerometer), the median gyro magnitude a
+/// plausible rate (above 20 rad/s: deg/s, not rad/s). Forcible errors naming the IMU file.
+void check_imu_units(const DatasetReader& reader, InputFindings& out);
+
 /// Median step of strictly increasing timestamps (0 when fewer than 2).
 [[nodiscard]] int64_t median_step_ns(const std::vector<int64_t>& t_ns);
 

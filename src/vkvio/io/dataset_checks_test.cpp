@@ -192,6 +192,32 @@ TEST(SensorRates, TheFrontendAloneSkipsTheImuChecks) {
   EXPECT_TRUE(out.empty());
 }
 
+TEST(ImuUnits, AnAccelerometerInGIsAForcibleError) {
+  FakeDataset d = dataset(kT0, 500);
+  for (ImuSample& s : d.imu_) s.accel_m_s2 = Eigen::Vector3d(0.02, -0.01, 1.0);  // g
+  InputFindings out;
+  check_imu_units(d, out);
+  ASSERT_EQ(out.errors().size(), 1u);
+  EXPECT_CONTAINS(out.errors()[0], "fake/mav0/imu0/data.csv: the accelerometer reads 1.000 m/s² (median magnitude within "
+                                   "the frames), gravity is 9.81: in g?");
+  EXPECT_TRUE(out.errors(/*force=*/true).empty());
+}
+
+TEST(ImuUnits, AGyroInDegreesPerSecondIsAForcibleError) {
+  FakeDataset d = dataset(kT0, 500);
+  for (ImuSample& s : d.imu_) s.gyro_rad_s = Eigen::Vector3d(30.0, -20.0, 5.0);  // deg/s
+  InputFindings out;
+  check_imu_units(d, out);
+  ASSERT_EQ(out.errors().size(), 1u);
+  EXPECT_CONTAINS(out.errors()[0], "the gyro reads 36.4 rad/s (median magnitude within the frames): in deg/s?");
+}
+
+TEST(ImuUnits, GravityInMetresPerSecondSquaredPasses) {
+  InputFindings out;
+  check_imu_units(dataset(kT0, 500), out);  // 9.81 m/s², 0 rad/s
+  EXPECT_TRUE(out.empty());
+}
+
 TEST(DatasetAgainstCalibration, CameraCountAndResolutionAreErrors) {
   FakeDataset d = dataset(kT0, 500);
   camera::Calibration calib = stereo_calibration();

@@ -75,7 +75,10 @@ RunInputs check_run_inputs(const io::DatasetReader& dataset, const camera::Calib
   camera::check_calibration(calibration, options.calibration, out);
   frontend::check_frontend_config(frontend_config, calibration, options.config, out);
   io::check_sensor_rates(dataset, calibration, options.calibration, out, options.needs_imu);
-  if (options.needs_imu) result.covered = io::check_imu_coverage(dataset, out);
+  if (options.needs_imu) {
+    result.covered = io::check_imu_coverage(dataset, out);
+    io::check_imu_units(dataset, out);
+  }
   if (backend_config != nullptr) check_backend_against(*backend_config, dataset, calibration, options, out);
   return result;
 }
@@ -108,7 +111,7 @@ RunInputs require_run_inputs(const io::DatasetReader& dataset, const camera::Cal
 const char* force_help() {
   return "run although the input checks found a problem a user can have a reason for (principal point outside the "
          "image, two cameras at one optical centre, a camera > 10 m from the IMU, an IMU bias > 5 m/s² or 1 rad/s, an "
-         "IMU slower than 20 Hz, a pyramid top level < 16 px, a mask covering a whole image, a safe radius under half a "
+         "IMU slower than 20 Hz, an accelerometer far from gravity or a gyro in deg/s, a pyramid top level < 16 px, a mask covering a whole image, a safe radius under half a "
          "cell, vio_max_iterations 0); these then print as warnings";
 }
 
