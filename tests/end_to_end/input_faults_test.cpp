@@ -190,6 +190,30 @@ TEST(InputFaults, BothCamerasAtOnePoseIsAnErrorThatForceAccepts) {
   EXPECT_TRUE(contains(forced.output, "warning: ")) << forced.output;
 }
 
+TEST(InputFaults, TrackAndBenchRunTheSameChecks) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  const fs::path d = dataset_copy("track_bench");
+  const fs::path config = d / "big_cells.json";
+  std::ofstream(config) << R"({"value0": {"config.optical_flow_detection_grid_size": 1000}})";
+  const auto run = [&](const std::string& command_line) {
+    const std::string log = d.string() + ".cmd.log";
+    const int status = std::system((std::string("timeout 300 '") + VKVIO_APP_PATH + "' " + command_line + " > '" + log + "' 2>&1").c_str());
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(log));
+  };
+  // Before: track and bench ran with 0 points in every frame and exited 0.
+  const auto [track_status, track_output] =
+      run("track '" + d.string() + "' --calib '" + euroc_calibration().string() + "' --config '" + config.string() +
+          "' --max-frames 5 --out '" + (d.string() + "_track") + "'");
+  EXPECT_EQ(track_status, 1) << track_output;
+  EXPECT_TRUE(contains(track_output, "optical_flow_detection_grid_size = 1000 px is larger than camera 0's 752x480 image"))
+      << track_output;
+  const auto [bench_status, bench_output] =
+      run("bench '" + d.string() + "' --calib '" + euroc_calibration().string() + "' --config '" + config.string() +
+          "' --frontends cpu --max-frames 5 --out '" + (d.string() + "_bench") + "'");
+  EXPECT_EQ(bench_status, 1) << bench_output;
+  EXPECT_TRUE(contains(bench_output, "no detection cell fits")) << bench_output;
+}
+
 TEST(EnvironmentFaults, NoVulkanDriverNamesTheFixAndTheCpuFrontend) {
   VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("no_driver");
