@@ -4,7 +4,6 @@
 // narrow one whose IMU covers only part of the images. Every run has a time limit: on the main of
 // before these checks, an IMU ending early hung the threaded pipeline.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -82,7 +81,7 @@ struct RunResult {
 
 /// `vkvio run` with a 5-minute limit (exit 124 when it hangs), threaded unless `args` says --sync.
 RunResult run_vkvio(const fs::path& dataset, const std::string& args, const fs::path& calib = euroc_calibration(),
-              const std::string& env = "") {
+                    const std::string& env = "") {
   RunResult r;
   r.out = dataset.string() + "_out";
   fs::remove_all(r.out);
@@ -102,8 +101,9 @@ TEST(InputFaults, AnImuEndingBeforeTheImagesWarnsAndRunsTheCoveredFramesThreaded
   VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("imu_ends_early");
   // The IMU stops 1 s after the first frame: frames 0-20 have IMU, 21-94 do not.
-  edit_csv(d / "mav0" / "imu0" / "data.csv",
-           [](std::size_t, const std::string& line) { return timestamp_of(line) <= kFirstFrameNs + 1'000'000'000 ? line : ""; });
+  edit_csv(d / "mav0" / "imu0" / "data.csv", [](std::size_t, const std::string& line) {
+    return timestamp_of(line) <= kFirstFrameNs + 1'000'000'000 ? line : "";
+  });
   const RunResult r = run_vkvio(d, "");  // threaded: hung forever before the check
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "the IMU ends 3.700 s before the last frame: the last 74 frames")) << r.output;
@@ -147,8 +147,9 @@ TEST(InputFaults, InfoWithACalibrationRunsTheChecksWithoutRunning) {
 TEST(InputFaults, AnImuStartingAfterTheImagesSkipsTheFramesBeforeIt) {
   VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("imu_starts_late");
-  edit_csv(d / "mav0" / "imu0" / "data.csv",
-           [](std::size_t, const std::string& line) { return timestamp_of(line) >= kFirstFrameNs + 1'000'000'000 ? line : ""; });
+  edit_csv(d / "mav0" / "imu0" / "data.csv", [](std::size_t, const std::string& line) {
+    return timestamp_of(line) >= kFirstFrameNs + 1'000'000'000 ? line : "";
+  });
   const RunResult r = run_vkvio(d, "--sync");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "the first 20 frames (before t_ns 1403715274262142976) have no IMU and are skipped"))
@@ -197,7 +198,8 @@ TEST(InputFaults, TrackAndBenchRunTheSameChecks) {
   std::ofstream(config) << R"({"value0": {"config.optical_flow_detection_grid_size": 1000}})";
   const auto run = [&](const std::string& command_line) {
     const std::string log = d.string() + ".cmd.log";
-    const int status = std::system((std::string("timeout 300 '") + VKVIO_APP_PATH + "' " + command_line + " > '" + log + "' 2>&1").c_str());
+    const int status = std::system(
+        (std::string("timeout 300 '") + VKVIO_APP_PATH + "' " + command_line + " > '" + log + "' 2>&1").c_str());
     return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(log));
   };
   // Before: track and bench ran with 0 points in every frame and exited 0.
@@ -205,7 +207,8 @@ TEST(InputFaults, TrackAndBenchRunTheSameChecks) {
       run("track '" + d.string() + "' --calib '" + euroc_calibration().string() + "' --config '" + config.string() +
           "' --max-frames 5 --out '" + (d.string() + "_track") + "'");
   EXPECT_EQ(track_status, 1) << track_output;
-  EXPECT_TRUE(contains(track_output, "optical_flow_detection_grid_size = 1000 px is larger than camera 0's 752x480 image"))
+  EXPECT_TRUE(
+      contains(track_output, "optical_flow_detection_grid_size = 1000 px is larger than camera 0's 752x480 image"))
       << track_output;
   const auto [bench_status, bench_output] =
       run("bench '" + d.string() + "' --calib '" + euroc_calibration().string() + "' --config '" + config.string() +
@@ -217,10 +220,12 @@ TEST(InputFaults, TrackAndBenchRunTheSameChecks) {
 TEST(EnvironmentFaults, NoVulkanDriverNamesTheFixAndTheCpuFrontend) {
   VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("no_driver");
-  const RunResult r = run_vkvio(d, "--sync --frontend vulkan", euroc_calibration(), "VK_DRIVER_FILES=/nonexistent.json");
+  const RunResult r =
+      run_vkvio(d, "--sync --frontend vulkan", euroc_calibration(), "VK_DRIVER_FILES=/nonexistent.json");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_TRUE(contains(r.output, "error: Vulkan frontend: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER: no "
-                                 "usable Vulkan driver"))
+  EXPECT_TRUE(contains(r.output,
+                       "error: Vulkan frontend: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER: no "
+                       "usable Vulkan driver"))
       << r.output;
   EXPECT_TRUE(contains(r.output, "VK_DRIVER_FILES=/nonexistent.json")) << r.output;
   EXPECT_TRUE(contains(r.output, "--frontend cpu")) << r.output;

@@ -26,7 +26,8 @@ void check_camera(const Calibration& calib, std::size_t i, std::string_view sour
   const std::string where = fmt::format("{}: value0.intrinsics[{}].intrinsics", source, i);
   const auto& names = param_names(cam.type());
   for (Eigen::Index k = 0; k < p.size(); ++k) {
-    if (!std::isfinite(p[k])) out.error(fmt::format("{}.{} = {} is not finite", where, names[static_cast<std::size_t>(k)], p[k]));
+    if (!std::isfinite(p[k]))
+      out.error(fmt::format("{}.{} = {} is not finite", where, names[static_cast<std::size_t>(k)], p[k]));
   }
   if (!all_finite(p)) return;
   if (!(p[0] > 0.0) || !(p[1] > 0.0)) {
@@ -45,8 +46,10 @@ void check_camera(const Calibration& calib, std::size_t i, std::string_view sour
   }
   switch (cam.type()) {
     case CameraType::DoubleSphere:
-      if (!(p[5] >= 0.0 && p[5] <= 1.0)) out.error(fmt::format("{}.alpha = {} is outside [0, 1] (double sphere)", where, p[5]));
-      if (!(p[4] > -1.0 && p[4] < 1.0)) out.error(fmt::format("{}.xi = {} is outside (-1, 1) (double sphere)", where, p[4]));
+      if (!(p[5] >= 0.0 && p[5] <= 1.0))
+        out.error(fmt::format("{}.alpha = {} is outside [0, 1] (double sphere)", where, p[5]));
+      if (!(p[4] > -1.0 && p[4] < 1.0))
+        out.error(fmt::format("{}.xi = {} is outside (-1, 1) (double sphere)", where, p[4]));
       break;
     case CameraType::Eucm:
       if (!(p[4] >= 0.0 && p[4] <= 1.0)) out.error(fmt::format("{}.alpha = {} is outside [0, 1] (EUCM)", where, p[4]));
@@ -55,7 +58,8 @@ void check_camera(const Calibration& calib, std::size_t i, std::string_view sour
     case CameraType::Ucm:
       if (!(p[4] >= 0.0 && p[4] <= 1.0)) out.error(fmt::format("{}.alpha = {} is outside [0, 1] (UCM)", where, p[4]));
       break;
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -75,17 +79,19 @@ void check_pose(const Calibration& calib, std::size_t i, std::string_view source
                           q.norm(), ortho_error));
   }
   if (t.norm() > kMaxLeverArmM) {
-    out.forcible_error(fmt::format("{}: camera {:.3f} m from the IMU (px py pz = {} {} {}): millimetres instead of metres?",
-                                   where, t.norm(), t.x(), t.y(), t.z()));
+    out.forcible_error(
+        fmt::format("{}: camera {:.3f} m from the IMU (px py pz = {} {} {}): millimetres instead of metres?", where,
+                    t.norm(), t.x(), t.y(), t.z()));
   }
 }
 
 void check_imu(const ImuCalibration& imu, std::string_view source, InputFindings& out) {
   const auto positive = [&](const Eigen::Vector3d& v, const char* key, const char* unit) {
     if (!v.allFinite() || !(v.minCoeff() > 0.0)) {
-      out.error(fmt::format("{}: value0.{} = [{}, {}, {}] {}: noise densities must be > 0 (0 makes the IMU exact, "
-                            "an infinite weight)",
-                            source, key, v.x(), v.y(), v.z(), unit));
+      out.error(
+          fmt::format("{}: value0.{} = [{}, {}, {}] {}: noise densities must be > 0 (0 makes the IMU exact, "
+                      "an infinite weight)",
+                      source, key, v.x(), v.y(), v.z(), unit));
     }
   };
   positive(imu.accel_noise_std, "accel_noise_std", "m/s²/√Hz");
@@ -100,12 +106,14 @@ void check_imu(const ImuCalibration& imu, std::string_view source, InputFindings
     return;
   }
   if (imu.calib_accel_bias.head<3>().norm() > kMaxAccelBiasM_s2) {
-    out.forcible_error(fmt::format("{}: value0.calib_accel_bias bias |b| = {:.3f} m/s² is not a sensor bias (> {} m/s²)",
-                                   source, imu.calib_accel_bias.head<3>().norm(), kMaxAccelBiasM_s2));
+    out.forcible_error(
+        fmt::format("{}: value0.calib_accel_bias bias |b| = {:.3f} m/s² is not a sensor bias (> {} m/s²)", source,
+                    imu.calib_accel_bias.head<3>().norm(), kMaxAccelBiasM_s2));
   }
   if (imu.calib_gyro_bias.head<3>().norm() > kMaxGyroBiasRad_s) {
-    out.forcible_error(fmt::format("{}: value0.calib_gyro_bias bias |b| = {:.3f} rad/s is not a sensor bias (> {} rad/s)",
-                                   source, imu.calib_gyro_bias.head<3>().norm(), kMaxGyroBiasRad_s));
+    out.forcible_error(
+        fmt::format("{}: value0.calib_gyro_bias bias |b| = {:.3f} rad/s is not a sensor bias (> {} rad/s)", source,
+                    imu.calib_gyro_bias.head<3>().norm(), kMaxGyroBiasRad_s));
   }
 }
 
@@ -140,17 +148,19 @@ void check_calibration(const Calibration& calibration, std::string_view source, 
     if (!views_overlap(calibration, 0, i)) continue;
     const double baseline = baseline_m(calibration, 0, i);
     if (baseline < kSameCentreM) {
-      out.forcible_error(fmt::format(
-          "{}: value0.T_imu_cam[0] and [{}] put cameras 0 and {} at one optical centre ({:.2g} m apart) looking the same "
-          "way: stereo matching then triangulates nothing (0 landmarks while the rig stands still)",
-          source, i, i, baseline));
+      out.forcible_error(
+          fmt::format("{}: value0.T_imu_cam[0] and [{}] put cameras 0 and {} at one optical centre ({:.2g} m apart) "
+                      "looking the same "
+                      "way: stereo matching then triangulates nothing (0 landmarks while the rig stands still)",
+                      source, i, i, baseline));
     }
   }
   check_imu(calibration.imu, source, out);
   if (calibration.cam_time_offset_ns != 0) {
-    out.warning(fmt::format("{}: value0.cam_time_offset_ns = {} is read but not applied (as Basalt): shift the image "
-                            "timestamps instead",
-                            source, calibration.cam_time_offset_ns));
+    out.warning(
+        fmt::format("{}: value0.cam_time_offset_ns = {} is read but not applied (as Basalt): shift the image "
+                    "timestamps instead",
+                    source, calibration.cam_time_offset_ns));
   }
 }
 

@@ -32,13 +32,13 @@ std::string all(const InputFindings& f) {
   return s;
 }
 
-#define EXPECT_ONE_ERROR(findings, fragment, forcible)                                     \
-  do {                                                                                     \
-    const InputFindings f_ = (findings);                                                   \
-    ASSERT_EQ(f_.errors().size(), 1u) << all(f_);                                          \
-    EXPECT_NE(f_.errors()[0].find(fragment), std::string::npos) << f_.errors()[0];         \
-    EXPECT_EQ(f_.errors(/*force=*/true).empty(), (forcible)) << f_.errors()[0];            \
-    EXPECT_EQ(f_.errors()[0].find('\n'), std::string::npos);                               \
+#define EXPECT_ONE_ERROR(findings, fragment, forcible)                             \
+  do {                                                                             \
+    const InputFindings f_ = (findings);                                           \
+    ASSERT_EQ(f_.errors().size(), 1u) << all(f_);                                  \
+    EXPECT_NE(f_.errors()[0].find(fragment), std::string::npos) << f_.errors()[0]; \
+    EXPECT_EQ(f_.errors(/*force=*/true).empty(), (forcible)) << f_.errors()[0];    \
+    EXPECT_EQ(f_.errors()[0].find('\n'), std::string::npos);                       \
   } while (false)
 
 TEST(CalibrationChecks, AGoodRigHasNoFindings) { EXPECT_TRUE(check(euroc_like()).empty()) << all(check(euroc_like())); }
@@ -46,7 +46,8 @@ TEST(CalibrationChecks, AGoodRigHasNoFindings) { EXPECT_TRUE(check(euroc_like())
 TEST(CalibrationChecks, BothCamerasAtOnePoseIsAForcibleError) {
   Calibration calib = euroc_like();
   calib.T_imu_cam[1] = calib.T_imu_cam[0];
-  EXPECT_ONE_ERROR(check(calib), "calib.json: value0.T_imu_cam[0] and [1] put cameras 0 and 1 at one optical centre", true);
+  EXPECT_ONE_ERROR(check(calib), "calib.json: value0.T_imu_cam[0] and [1] put cameras 0 and 1 at one optical centre",
+                   true);
 }
 
 TEST(CalibrationChecks, OneCentreLookingOppositeWaysIsFine) {
@@ -61,7 +62,10 @@ TEST(CalibrationChecks, PrincipalPointOutsideTheImageIsAForcibleError) {
   Eigen::VectorXd p = calib.cameras[1].params();
   p[2] = 900;
   calib.cameras[1] = CameraModel<double>(CameraType::DoubleSphere, p);
-  EXPECT_ONE_ERROR(check(calib), "calib.json: value0.intrinsics[1].intrinsics: principal point (cx, cy) = (900, 249.3) is outside the 752x480 image", true);
+  EXPECT_ONE_ERROR(check(calib),
+                   "calib.json: value0.intrinsics[1].intrinsics: principal point (cx, cy) = (900, 249.3) is outside "
+                   "the 752x480 image",
+                   true);
 }
 
 TEST(CalibrationChecks, FocalLengthNotPositiveIsAnError) {
@@ -69,7 +73,8 @@ TEST(CalibrationChecks, FocalLengthNotPositiveIsAnError) {
   Eigen::VectorXd p = calib.cameras[0].params();
   p[1] = -348.7;
   calib.cameras[0] = CameraModel<double>(CameraType::DoubleSphere, p);
-  EXPECT_ONE_ERROR(check(calib), "value0.intrinsics[0].intrinsics: fx = 349.7, fy = -348.7: focal lengths must be > 0", false);
+  EXPECT_ONE_ERROR(check(calib), "value0.intrinsics[0].intrinsics: fx = 349.7, fy = -348.7: focal lengths must be > 0",
+                   false);
 }
 
 TEST(CalibrationChecks, ModelParametersOutOfRangeAreErrors) {
@@ -83,7 +88,8 @@ TEST(CalibrationChecks, ModelParametersOutOfRangeAreErrors) {
 TEST(CalibrationChecks, ZeroNoiseDensityIsAnError) {
   Calibration calib = euroc_like();
   calib.imu.accel_noise_std.setZero();
-  EXPECT_ONE_ERROR(check(calib), "calib.json: value0.accel_noise_std = [0, 0, 0] m/s²/√Hz: noise densities must be > 0", false);
+  EXPECT_ONE_ERROR(check(calib), "calib.json: value0.accel_noise_std = [0, 0, 0] m/s²/√Hz: noise densities must be > 0",
+                   false);
   calib = euroc_like();
   calib.imu.gyro_bias_std.y() = -1e-4;
   EXPECT_ONE_ERROR(check(calib), "value0.gyro_bias_std", false);

@@ -38,7 +38,8 @@ class InputFindings {
     for (const InputFinding& f : items_) {
       const bool is_error = f.level == InputFinding::Level::Error && !(force && f.forcible);
       if (is_error != want_errors) continue;
-      out.push_back(f.level == InputFinding::Level::Error && !is_error ? f.message + " (accepted: --force)" : f.message);
+      out.push_back(f.level == InputFinding::Level::Error && !is_error ? f.message + " (accepted: --force)"
+                                                                       : f.message);
     }
     return out;
   }

@@ -15,8 +15,9 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 
 TEST(VkResultMessages, DeviceLostSaysSoAndNamesTheCallWithoutItsArguments) {
   const std::string m = vk_error_message("vkQueueSubmit(queue_, 1, &info, fence_)", VK_ERROR_DEVICE_LOST);
-  EXPECT_EQ(m, "vkQueueSubmit failed: VK_ERROR_DEVICE_LOST: the GPU device was lost (driver reset, GPU hang or the GPU "
-               "went away): nothing more can run on it");
+  EXPECT_EQ(m,
+            "vkQueueSubmit failed: VK_ERROR_DEVICE_LOST: the GPU device was lost (driver reset, GPU hang or the GPU "
+            "went away): nothing more can run on it");
 }
 
 TEST(VkResultMessages, EveryEnvironmentFaultHasAMeaning) {
@@ -84,7 +85,8 @@ TEST(DeviceRequirements, AContextOnADeviceLackingAForcedLimitIsRefused) {
     Context context(options);
     FAIL() << "a context was made";
   } catch (const Error& e) {
-    EXPECT_TRUE(contains(e.what(), "lacks what VkVIO needs: maxComputeSharedMemorySize 1073741824 B (it has")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "lacks what VkVIO needs: maxComputeSharedMemorySize 1073741824 B (it has"))
+        << e.what();
   }
 }
 
@@ -99,14 +101,16 @@ TEST(DeviceSelection, NoMatchingDeviceNamesTheDevicesAndTheCommand) {
               "--device 'nvidia': no device name contains it (devices: [0] Test GPU; `vkvio devices` lists them)");
   }
   EXPECT_THROW((void)select_device(devices, "3"), Error);
-  EXPECT_TRUE(contains([&] {
-    try {
-      (void)select_device({}, "");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  }(), "no Vulkan device found"));
+  EXPECT_TRUE(contains(
+      [&] {
+        try {
+          (void)select_device({}, "");
+        } catch (const Error& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      }(),
+      "no Vulkan device found"));
 }
 
 }  // namespace

@@ -105,10 +105,11 @@ ImuCoveredFrames check_imu_coverage(const DatasetReader& reader, InputFindings& 
   const std::string spans = fmt::format("IMU {} vs frames {} of {}", span_text(i0, i1), span_text(f0, f1), frame_file);
   if (i1 < f0 || i0 > f1) {
     const bool before = i1 < f0;
-    out.error(fmt::format("{}: the IMU lies wholly {} the images ({:.3f} s {} them; a clock offset?): {}; no frame can "
-                          "be run",
-                          imu_file, before ? "before" : "after", ns_to_s(before ? f0 - i1 : i0 - f1),
-                          before ? "before" : "after", spans));
+    out.error(
+        fmt::format("{}: the IMU lies wholly {} the images ({:.3f} s {} them; a clock offset?): {}; no frame can "
+                    "be run",
+                    imu_file, before ? "before" : "after", ns_to_s(before ? f0 - i1 : i0 - f1),
+                    before ? "before" : "after", spans));
     return covered;
   }
   // A frame needs IMU up to its time; the first one also the sample at or before it (gravity).
@@ -120,17 +121,18 @@ ImuCoveredFrames check_imu_coverage(const DatasetReader& reader, InputFindings& 
     return covered;
   }
   if (covered.first > 0) {
-    out.warning(fmt::format("{}: the IMU starts {:.3f} s after the first frame: the first {} frame{} (before t_ns {}) "
-                            "have no IMU and are skipped; the run starts at frame {} (t_ns {})",
-                            imu_file, ns_to_s(i0 - f0), covered.first, covered.first == 1 ? "" : "s", i0, covered.first,
-                            frames[covered.first]));
+    out.warning(
+        fmt::format("{}: the IMU starts {:.3f} s after the first frame: the first {} frame{} (before t_ns {}) "
+                    "have no IMU and are skipped; the run starts at frame {} (t_ns {})",
+                    imu_file, ns_to_s(i0 - f0), covered.first, covered.first == 1 ? "" : "s", i0, covered.first,
+                    frames[covered.first]));
   }
   if (covered.end < frames.size()) {
     const std::size_t n = frames.size() - covered.end;
-    out.warning(fmt::format("{}: the IMU ends {:.3f} s before the last frame: the last {} frame{} (after t_ns {}) have "
-                            "no IMU and are not run; the run ends at frame {} (t_ns {})",
-                            imu_file, ns_to_s(f1 - i1), n, n == 1 ? "" : "s", i1, covered.end - 1,
-                            frames[covered.end - 1]));
+    out.warning(
+        fmt::format("{}: the IMU ends {:.3f} s before the last frame: the last {} frame{} (after t_ns {}) have "
+                    "no IMU and are not run; the run ends at frame {} (t_ns {})",
+                    imu_file, ns_to_s(f1 - i1), n, n == 1 ? "" : "s", i1, covered.end - 1, frames[covered.end - 1]));
   }
   // Gaps inside the frames that are run.
   std::size_t gaps = 0;
@@ -147,10 +149,10 @@ ImuCoveredFrames check_imu_coverage(const DatasetReader& reader, InputFindings& 
     }
   }
   if (gaps > 0) {
-    out.warning(fmt::format("{}: {} gap{} longer than {:.1f} s within the frames (largest {:.3f} s after t_ns {}): the "
-                            "backend bridges them loosely and vision alone carries the pose there",
-                            imu_file, gaps, gaps == 1 ? "" : "s", ns_to_s(kReportedImuGapNs), ns_to_s(largest_gap_ns),
-                            largest_gap_at_ns));
+    out.warning(fmt::format(
+        "{}: {} gap{} longer than {:.1f} s within the frames (largest {:.3f} s after t_ns {}): the "
+        "backend bridges them loosely and vision alone carries the pose there",
+        imu_file, gaps, gaps == 1 ? "" : "s", ns_to_s(kReportedImuGapNs), ns_to_s(largest_gap_ns), largest_gap_at_ns));
   }
   return covered;
 }
@@ -175,14 +177,16 @@ void check_imu_units(const DatasetReader& reader, InputFindings& out) {
   const std::string imu_file = file_or(reader.info().imu_path, "the IMU");
   // Gravity alone is 9.81 m/s²; a platform's own acceleration rarely doubles or cancels it for long.
   if (accel_m_s2 < kMinMedianAccelM_s2 || accel_m_s2 > kMaxMedianAccelM_s2) {
-    out.forcible_error(fmt::format("{}: the accelerometer reads {:.3f} m/s² (median magnitude within the frames), gravity "
-                                   "is 9.81: {} (columns 5-7 must be m/s²)",
-                                   imu_file, accel_m_s2, accel_m_s2 < 2.0 && accel_m_s2 > 0.5 ? "in g?" : "wrong units or columns?"));
+    out.forcible_error(
+        fmt::format("{}: the accelerometer reads {:.3f} m/s² (median magnitude within the frames), gravity "
+                    "is 9.81: {} (columns 5-7 must be m/s²)",
+                    imu_file, accel_m_s2, accel_m_s2 < 2.0 && accel_m_s2 > 0.5 ? "in g?" : "wrong units or columns?"));
   }
   if (gyro_rad_s > kMaxMedianGyroRad_s) {
-    out.forcible_error(fmt::format("{}: the gyro reads {:.1f} rad/s (median magnitude within the frames): in deg/s? "
-                                   "(columns 2-4 must be rad/s)",
-                                   imu_file, gyro_rad_s));
+    out.forcible_error(
+        fmt::format("{}: the gyro reads {:.1f} rad/s (median magnitude within the frames): in deg/s? "
+                    "(columns 2-4 must be rad/s)",
+                    imu_file, gyro_rad_s));
   }
 }
 
@@ -193,9 +197,10 @@ void check_sensor_rates(const DatasetReader& reader, const camera::Calibration& 
   const std::string frame_file = file_or(info.frame_list_path, info.root.string());
   const int64_t frame_step = median_step_ns(frames);
   if (frame_step > 0 && frame_step < kMinFrameStepNs) {
-    out.error(fmt::format("{}: frames are {} ns apart (median), {:.0f} Hz: the timestamps are not nanoseconds "
-                          "(microseconds? they must be integer ns)",
-                          frame_file, frame_step, 1e9 / static_cast<double>(frame_step)));
+    out.error(
+        fmt::format("{}: frames are {} ns apart (median), {:.0f} Hz: the timestamps are not nanoseconds "
+                    "(microseconds? they must be integer ns)",
+                    frame_file, frame_step, 1e9 / static_cast<double>(frame_step)));
   }
   const auto& gt = reader.ground_truth();
   if (!gt.empty() && !frames.empty() && (gt.back().t_ns < frames.front() || gt.front().t_ns > frames.back())) {
@@ -211,19 +216,23 @@ void check_sensor_rates(const DatasetReader& reader, const camera::Calibration& 
   const double imu_rate_hz = 1e9 / static_cast<double>(imu_step);
   const std::string imu_file = file_or(info.imu_path, "the IMU");
   if (imu_step < kMinImuStepNs) {
-    out.error(fmt::format("{}: samples are {} ns apart (median), {:.0f} Hz: the timestamps are not nanoseconds "
-                          "(microseconds? they must be integer ns)",
-                          imu_file, imu_step, imu_rate_hz));
+    out.error(
+        fmt::format("{}: samples are {} ns apart (median), {:.0f} Hz: the timestamps are not nanoseconds "
+                    "(microseconds? they must be integer ns)",
+                    imu_file, imu_step, imu_rate_hz));
   } else if (imu_step > kMaxImuStepNs) {
-    out.forcible_error(fmt::format("{}: samples are {:.3f} s apart (median), {:.1f} Hz: too slow to carry the pose "
-                                   "between frames (VIO needs ≥ 20 Hz, typically 200 Hz)",
-                                   imu_file, ns_to_s(imu_step), imu_rate_hz));
+    out.forcible_error(
+        fmt::format("{}: samples are {:.3f} s apart (median), {:.1f} Hz: too slow to carry the pose "
+                    "between frames (VIO needs ≥ 20 Hz, typically 200 Hz)",
+                    imu_file, ns_to_s(imu_step), imu_rate_hz));
   } else {
     const double calib_rate_hz = calibration.imu.imu_update_rate_hz;
-    if (calib_rate_hz > 0 && (imu_rate_hz > calib_rate_hz * kMaxRateRatio || imu_rate_hz * kMaxRateRatio < calib_rate_hz)) {
-      out.warning(fmt::format("{}: value0.imu_update_rate = {} Hz but {} is sampled at {:.1f} Hz: the IMU noise is "
-                              "discretised with the calibration's rate",
-                              calibration_name, calib_rate_hz, imu_file, imu_rate_hz));
+    if (calib_rate_hz > 0 &&
+        (imu_rate_hz > calib_rate_hz * kMaxRateRatio || imu_rate_hz * kMaxRateRatio < calib_rate_hz)) {
+      out.warning(
+          fmt::format("{}: value0.imu_update_rate = {} Hz but {} is sampled at {:.1f} Hz: the IMU noise is "
+                      "discretised with the calibration's rate",
+                      calibration_name, calib_rate_hz, imu_file, imu_rate_hz));
     }
   }
 }

@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "io_test_fixtures.hpp"
+#include "test_data.hpp"
 #include "vkvio/camera/calibration_checks.hpp"
 #include "vkvio/io/calibration_io.hpp"
-#include "test_data.hpp"
 
 namespace vkvio::io {
 namespace {
@@ -172,7 +172,8 @@ TEST(SensorRates, CalibrationRateFarFromTheMeasuredOneIsAWarning) {
   InputFindings out;
   check_sensor_rates(dataset(kT0, 500), calib, "calib.json", out);
   ASSERT_EQ(out.warnings().size(), 1u);
-  EXPECT_CONTAINS(out.warnings()[0], "calib.json: value0.imu_update_rate = 800 Hz but fake/mav0/imu0/data.csv is sampled at 200.0 Hz");
+  EXPECT_CONTAINS(out.warnings()[0],
+                  "calib.json: value0.imu_update_rate = 800 Hz but fake/mav0/imu0/data.csv is sampled at 200.0 Hz");
 }
 
 TEST(SensorRates, GroundTruthOutsideTheFramesIsAWarning) {
@@ -198,8 +199,9 @@ TEST(ImuUnits, AnAccelerometerInGIsAForcibleError) {
   InputFindings out;
   check_imu_units(d, out);
   ASSERT_EQ(out.errors().size(), 1u);
-  EXPECT_CONTAINS(out.errors()[0], "fake/mav0/imu0/data.csv: the accelerometer reads 1.000 m/s² (median magnitude within "
-                                   "the frames), gravity is 9.81: in g?");
+  EXPECT_CONTAINS(out.errors()[0],
+                  "fake/mav0/imu0/data.csv: the accelerometer reads 1.000 m/s² (median magnitude within "
+                  "the frames), gravity is 9.81: in g?");
   EXPECT_TRUE(out.errors(/*force=*/true).empty());
 }
 
@@ -237,7 +239,8 @@ TEST(CalibrationChecksOnRealFiles, EveryShippedCalibrationPasses) {
   // The physical checks must not reject a real rig: every calibration of data/calib and
   // ../shared/data/calib (EuRoC, TUM-VI, Hilti, MSD, Odyssey+, Reverb G2, Index).
   std::vector<fs::path> files;
-  for (const fs::path& dir : {fs::path(VKVIO_SOURCE_DIR) / "data" / "calib", vkvio::test::shared_data_dir() / "calib"}) {
+  for (const fs::path& dir :
+       {fs::path(VKVIO_SOURCE_DIR) / "data" / "calib", vkvio::test::shared_data_dir() / "calib"}) {
     if (!fs::is_directory(dir)) continue;
     for (const auto& entry : fs::directory_iterator(dir)) {
       if (entry.path().filename().string().find("_calib.json") != std::string::npos) files.push_back(entry.path());
@@ -265,7 +268,8 @@ TEST(ImuCoverage, RealDatasetFilesWithAnImuThatEndsEarly) {
   const ImuCoveredFrames covered = check_imu_coverage(*reader, out);
   EXPECT_EQ(covered.end, 5u);
   ASSERT_EQ(out.warnings().size(), 1u);
-  EXPECT_CONTAINS(out.warnings()[0], (dir / "mav0" / "imu0" / "data.csv").string() + ": the IMU ends 0.250 s before the last frame: the last 5 frames");
+  EXPECT_CONTAINS(out.warnings()[0], (dir / "mav0" / "imu0" / "data.csv").string() +
+                                         ": the IMU ends 0.250 s before the last frame: the last 5 frames");
   fs::remove_all(dir);
 }
 

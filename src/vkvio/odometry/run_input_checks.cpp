@@ -23,15 +23,17 @@ void check_backend_against(const backend::BackendConfig& config, const io::Datas
     if (!camera::views_overlap(calibration, 0, cam)) continue;
     const double baseline = camera::baseline_m(calibration, 0, cam);
     if (baseline >= kSameCentreM && baseline < config.min_triangulation_dist_m) {
-      out.warning(fmt::format("{}: value0.config.vio_min_triangulation_dist = {} m exceeds the {:.4f} m baseline of "
-                              "cameras 0 and {} ({}): stereo never triangulates, landmarks come from motion only",
-                              file, config.min_triangulation_dist_m, baseline, cam, options.calibration));
+      out.warning(
+          fmt::format("{}: value0.config.vio_min_triangulation_dist = {} m exceeds the {:.4f} m baseline of "
+                      "cameras 0 and {} ({}): stereo never triangulates, landmarks come from motion only",
+                      file, config.min_triangulation_dist_m, baseline, cam, options.calibration));
     }
   }
   if (config.max_iterations == 0) {
-    out.forcible_error(fmt::format("{}: value0.config.vio_max_iterations = 0: the backend never optimises, poses are "
-                                   "IMU predictions only",
-                                   file));
+    out.forcible_error(
+        fmt::format("{}: value0.config.vio_max_iterations = 0: the backend never optimises, poses are "
+                    "IMU predictions only",
+                    file));
   }
   const std::vector<ImuSample>& imu = dataset.imu();
   if (imu.size() >= 2) {
@@ -39,10 +41,11 @@ void check_backend_against(const backend::BackendConfig& config, const io::Datas
     for (std::size_t k = 0; k < imu.size(); ++k) t[k] = imu[k].t_ns;
     const int64_t step = io::median_step_ns(t);
     if (step > 0 && config.imu_gap_ns <= step) {
-      out.warning(fmt::format("{}: value0.config.vio_imu_gap_ms = {:.3f} ms is not above the IMU's sample interval "
-                              "{:.3f} ms ({}): every IMU step counts as a gap and gets the loose gap noise",
-                              file, static_cast<double>(config.imu_gap_ns) * 1e-6, static_cast<double>(step) * 1e-6,
-                              dataset.info().imu_path.string()));
+      out.warning(
+          fmt::format("{}: value0.config.vio_imu_gap_ms = {:.3f} ms is not above the IMU's sample interval "
+                      "{:.3f} ms ({}): every IMU step counts as a gap and gets the loose gap noise",
+                      file, static_cast<double>(config.imu_gap_ns) * 1e-6, static_cast<double>(step) * 1e-6,
+                      dataset.info().imu_path.string()));
     }
   }
 }
@@ -111,7 +114,8 @@ RunInputs require_run_inputs(const io::DatasetReader& dataset, const camera::Cal
 const char* force_help() {
   return "run although the input checks found a problem a user can have a reason for (principal point outside the "
          "image, two cameras at one optical centre, a camera > 10 m from the IMU, an IMU bias > 5 m/s² or 1 rad/s, an "
-         "IMU slower than 20 Hz, an accelerometer far from gravity or a gyro in deg/s, a pyramid top level < 16 px, a mask covering a whole image, a safe radius under half a "
+         "IMU slower than 20 Hz, an accelerometer far from gravity or a gyro in deg/s, a pyramid top level < 16 px, a "
+         "mask covering a whole image, a safe radius under half a "
          "cell, vio_max_iterations 0); these then print as warnings";
 }
 

@@ -22,7 +22,8 @@ class FakeDataset : public io::DatasetReader {
   FakeDataset(std::size_t num_frames, int64_t imu_first_ns, std::size_t imu_samples) {
     for (std::size_t i = 0; i < num_frames; ++i) frames_.push_back(kT0 + static_cast<int64_t>(i) * 50'000'000);
     for (std::size_t k = 0; k < imu_samples; ++k) {
-      imu_.push_back({imu_first_ns + static_cast<int64_t>(k) * 5'000'000, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 9.81)});
+      imu_.push_back(
+          {imu_first_ns + static_cast<int64_t>(k) * 5'000'000, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 9.81)});
     }
     info_.root = "seq";
     info_.num_cameras = 2;
@@ -87,9 +88,11 @@ TEST(RunInputChecks, EveryErrorIsOneLineAndTheFirstComesFirst) {
   calib.imu.imu_update_rate_hz = -1;
   const backend::BackendConfig be;
   std::vector<std::string> warnings;
-  const std::string text = error_of([&] { (void)require_run_inputs(d, calib, frontend::FrontendConfig{}, &be, quiet(&warnings)); });
+  const std::string text =
+      error_of([&] { (void)require_run_inputs(d, calib, frontend::FrontendConfig{}, &be, quiet(&warnings)); });
   EXPECT_EQ(text.rfind("calib.json: value0.imu_update_rate = -1 Hz must be > 0", 0), 0u) << text;
-  EXPECT_NE(text.find("\nerror: seq/mav0/imu0/data.csv: the IMU lies wholly after the images"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nerror: seq/mav0/imu0/data.csv: the IMU lies wholly after the images"), std::string::npos)
+      << text;
 }
 
 TEST(RunInputChecks, ForceTurnsOnlyForcibleErrorsIntoWarnings) {
@@ -98,7 +101,8 @@ TEST(RunInputChecks, ForceTurnsOnlyForcibleErrorsIntoWarnings) {
   calib.T_imu_cam[1] = calib.T_imu_cam[0];  // one optical centre: forcible
   const backend::BackendConfig be;
   std::vector<std::string> warnings;
-  const std::string text = error_of([&] { (void)require_run_inputs(d, calib, frontend::FrontendConfig{}, &be, quiet(&warnings)); });
+  const std::string text =
+      error_of([&] { (void)require_run_inputs(d, calib, frontend::FrontendConfig{}, &be, quiet(&warnings)); });
   EXPECT_NE(text.find("at one optical centre"), std::string::npos) << text;
   EXPECT_NE(text.find("[--force accepts it]"), std::string::npos) << text;
   (void)require_run_inputs(d, calib, frontend::FrontendConfig{}, &be, quiet(&warnings, /*force=*/true));
@@ -108,8 +112,9 @@ TEST(RunInputChecks, ForceTurnsOnlyForcibleErrorsIntoWarnings) {
   // A focal length ≤ 0 is never accepted.
   Eigen::Vector4d p(-458, 457, 367, 248);
   calib.cameras[0] = camera::CameraModel<double>(camera::CameraType::Pinhole, p);
-  EXPECT_NE(error_of([&] { (void)require_run_inputs(d, calib, frontend::FrontendConfig{}, &be, quiet(&warnings, true)); })
-                .find("focal lengths must be > 0"),
+  EXPECT_NE(error_of([&] {
+              (void)require_run_inputs(d, calib, frontend::FrontendConfig{}, &be, quiet(&warnings, true));
+            }).find("focal lengths must be > 0"),
             std::string::npos);
 }
 
@@ -141,7 +146,9 @@ TEST(RunInputChecks, TheFrontendAloneNeedsNoImu) {
   const RunInputs inputs = require_run_inputs(d, stereo(), frontend::FrontendConfig{}, nullptr, options);
   EXPECT_EQ(inputs.covered.size(), 40u);
   options.needs_imu = true;
-  EXPECT_NE(error_of([&] { (void)require_run_inputs(d, stereo(), frontend::FrontendConfig{}, nullptr, options); }).find("has no IMU"),
+  EXPECT_NE(error_of([&] {
+              (void)require_run_inputs(d, stereo(), frontend::FrontendConfig{}, nullptr, options);
+            }).find("has no IMU"),
             std::string::npos);
 }
 
@@ -153,15 +160,18 @@ TEST(RunInputChecks, BackendSettingsThatDefeatTheRigWarnOrFail) {
   std::vector<std::string> warnings;
   (void)require_run_inputs(d, stereo(), frontend::FrontendConfig{}, &be, quiet(&warnings));
   ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_NE(warnings[0].find("cfg.json: value0.config.vio_min_triangulation_dist = 0.2 m exceeds the 0.1100 m baseline"),
-            std::string::npos)
+  EXPECT_NE(
+      warnings[0].find("cfg.json: value0.config.vio_min_triangulation_dist = 0.2 m exceeds the 0.1100 m baseline"),
+      std::string::npos)
       << warnings[0];
-  EXPECT_NE(warnings[1].find("vio_imu_gap_ms = 5.000 ms is not above the IMU's sample interval 5.000 ms"), std::string::npos)
+  EXPECT_NE(warnings[1].find("vio_imu_gap_ms = 5.000 ms is not above the IMU's sample interval 5.000 ms"),
+            std::string::npos)
       << warnings[1];
   be = backend::BackendConfig{};
   be.max_iterations = 0;
-  EXPECT_NE(error_of([&] { (void)require_run_inputs(d, stereo(), frontend::FrontendConfig{}, &be, quiet(&warnings)); })
-                .find("vio_max_iterations = 0"),
+  EXPECT_NE(error_of([&] {
+              (void)require_run_inputs(d, stereo(), frontend::FrontendConfig{}, &be, quiet(&warnings));
+            }).find("vio_max_iterations = 0"),
             std::string::npos);
 }
 

@@ -7,7 +7,8 @@ namespace vkvio::frontend::vulkan {
 
 void rethrow_start_fault(const Error& error) {
   const std::string message = fmt::format("Vulkan frontend: {} ({})", error.what(), kCpuFrontendRemedy);
-  if (const auto* vulkan = dynamic_cast<const gpu::VulkanError*>(&error)) throw gpu::VulkanError(message, vulkan->result());
+  if (const auto* vulkan = dynamic_cast<const gpu::VulkanError*>(&error))
+    throw gpu::VulkanError(message, vulkan->result());
   throw Error(message);
 }
 

@@ -6,8 +6,8 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/vulkan/environment_remedy.hpp"
 #include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
-#include "vulkan_test_support.hpp"
 #include "vkvio/gpu/gpu_test_support.hpp"
+#include "vulkan_test_support.hpp"
 
 namespace vkvio::frontend::vulkan {
 namespace {
@@ -50,29 +50,33 @@ TEST(VulkanFrontendEnvironment, ADeviceLostDuringAFrameNamesTheFrameAndTheCpuFro
     rethrow_frame_fault(lost, 17, 1403715274112143104);
   } catch (const gpu::VulkanError& e) {
     EXPECT_EQ(e.result(), VK_ERROR_DEVICE_LOST);
-    EXPECT_EQ(std::string(e.what()),
-              "Vulkan frontend, frame 17 (t_ns 1403715274112143104): vkQueueSubmit failed: VK_ERROR_DEVICE_LOST: the GPU "
-              "device was lost (driver reset, GPU hang or the GPU went away): nothing more can run on it (the CPU frontend "
-              "needs no GPU: --frontend cpu)");
+    EXPECT_EQ(
+        std::string(e.what()),
+        "Vulkan frontend, frame 17 (t_ns 1403715274112143104): vkQueueSubmit failed: VK_ERROR_DEVICE_LOST: the GPU "
+        "device was lost (driver reset, GPU hang or the GPU went away): nothing more can run on it (the CPU frontend "
+        "needs no GPU: --frontend cpu)");
   }
-  const gpu::VulkanError oom(gpu::vk_error_message("vkAllocateMemory(device_, &allocate, nullptr, &memory_)",
-                                                   VK_ERROR_OUT_OF_DEVICE_MEMORY),
-                             VK_ERROR_OUT_OF_DEVICE_MEMORY);
+  const gpu::VulkanError oom(
+      gpu::vk_error_message("vkAllocateMemory(device_, &allocate, nullptr, &memory_)", VK_ERROR_OUT_OF_DEVICE_MEMORY),
+      VK_ERROR_OUT_OF_DEVICE_MEMORY);
   try {
     rethrow_frame_fault(oom, 0, 5);
   } catch (const gpu::VulkanError& e) {
-    EXPECT_NE(std::string(e.what()).find("vkAllocateMemory failed: VK_ERROR_OUT_OF_DEVICE_MEMORY: the GPU is out of memory"),
-              std::string::npos);
+    EXPECT_NE(
+        std::string(e.what()).find("vkAllocateMemory failed: VK_ERROR_OUT_OF_DEVICE_MEMORY: the GPU is out of memory"),
+        std::string::npos);
   }
 }
 
 TEST(VulkanFrontendEnvironment, AStartFaultKeepsItsVkResult) {
   try {
-    rethrow_start_fault(gpu::VulkanError("vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER", VK_ERROR_INCOMPATIBLE_DRIVER));
+    rethrow_start_fault(
+        gpu::VulkanError("vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER", VK_ERROR_INCOMPATIBLE_DRIVER));
   } catch (const gpu::VulkanError& e) {
     EXPECT_EQ(e.result(), VK_ERROR_INCOMPATIBLE_DRIVER);
-    EXPECT_EQ(std::string(e.what()), "Vulkan frontend: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER (the CPU "
-                                     "frontend needs no GPU: --frontend cpu)");
+    EXPECT_EQ(std::string(e.what()),
+              "Vulkan frontend: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER (the CPU "
+              "frontend needs no GPU: --frontend cpu)");
   }
 }
 

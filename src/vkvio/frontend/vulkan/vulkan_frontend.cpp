@@ -12,9 +12,9 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/frame_start.hpp"
 #include "vkvio/frontend/patch_pattern.hpp"
+#include "vkvio/frontend/vulkan/environment_remedy.hpp"
 #include "vkvio/gpu/buffer.hpp"
 #include "vkvio/gpu/command_recorder.hpp"
-#include "vkvio/frontend/vulkan/environment_remedy.hpp"
 #include "vkvio/gpu/vk_check.hpp"
 
 namespace vkvio::frontend::vulkan {
