@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -229,6 +230,20 @@ TEST(EnvironmentFaults, NoVulkanDriverNamesTheFixAndTheCpuFrontend) {
       << r.output;
   EXPECT_TRUE(contains(r.output, "VK_DRIVER_FILES=/nonexistent.json")) << r.output;
   EXPECT_TRUE(contains(r.output, "--frontend cpu")) << r.output;
+}
+
+TEST(EnvironmentFaults, DevicesWithoutADriverSaysWhatToInstall) {
+  const fs::path log = fs::path(VKVIO_TEST_WORK_DIR) / "devices_no_driver.log";
+  fs::create_directories(log.parent_path());
+  const std::string command = std::string("VK_DRIVER_FILES=/nonexistent.json timeout 60 '") + VKVIO_APP_PATH +
+                              "' devices > '" + log.string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  const std::string output = read_text(log);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << output;
+  EXPECT_TRUE(contains(output, "error: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER: no usable Vulkan driver "
+                               "(install one, e.g. Debian's mesa-vulkan-drivers"))
+      << output;
+  EXPECT_EQ(std::count(output.begin(), output.end(), '\n'), 1) << output;
 }
 
 TEST(EnvironmentFaults, NoDeviceMatchingDeviceNamesTheDevices) {
