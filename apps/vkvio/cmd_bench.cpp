@@ -21,6 +21,7 @@
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_session.hpp"
+#include "vkvio/odometry/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -35,6 +36,7 @@ struct BenchArgs {
   std::size_t max_frames = 0;
   bool threaded = false;
   std::string device;
+  bool force = false;
 };
 
 struct BenchCase {
@@ -44,7 +46,8 @@ struct BenchCase {
 
 /// One dataset through the whole pipeline (vkvio/pipeline), frames decoded ahead on a background thread.
 eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& dataset, const camera::Calibration& calib,
-                          const std::string& dataset_name, const BenchCase& c, const std::filesystem::path& run_dir) {
+                          const std::string& dataset_name, const BenchCase& c, const std::filesystem::path& run_dir,
+                          const odometry::RunInputs& inputs) {
   pipeline::RunOptions options;
   options.frontend = c.frontend;
   options.device = args.device;
@@ -60,7 +63,11 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   // per-frame processing time. Threaded, E2E is the latency from entering the pipeline with at
   // most 2 frames in it (odometry/playback.hpp), a different quantity.
   options.synchronous = !args.threaded;
-  if (args.max_frames > 0) options.max_frames = args.max_frames;
+  io::FrameStreamOptions frames_to_run;
+  if (args.max_frames > 0) frames_to_run.max_frames = args.max_frames;
+  inputs.restrict(frames_to_run);
+  options.first_frame = frames_to_run.first_frame;
+  options.max_frames = frames_to_run.max_frames;
   // A bench re-run replaces its own run directories.
   pipeline::prepare_run_directory(run_dir, /*overwrite=*/true);
 
@@ -111,13 +118,18 @@ void run_bench(const BenchArgs& args) {
   std::vector<eval::RunSummary> summaries;
   for (std::size_t d = 0; d < args.datasets.size(); ++d) {
     const auto dataset = io::open_dataset(args.datasets[d]);
-    const camera::Calibration calib = io::load_calibration(args.calibs.size() == 1 ? args.calibs[0] : args.calibs[d]);
+    const std::string& calib_path = args.calibs.size() == 1 ? args.calibs[0] : args.calibs[d];
+    const camera::Calibration calib = io::load_calibration(calib_path);
+    const backend::BackendConfig be_config = args.config.empty() ? backend::BackendConfig{} : backend::load_backend_config(args.config);
+    const odometry::RunInputs inputs = odometry::require_run_inputs(
+        *dataset, calib, args.config.empty() ? frontend::FrontendConfig{} : frontend::load_frontend_config(args.config),
+        &be_config, odometry::run_input_options(calib_path, args.config, args.force));
     std::string name = std::filesystem::path(args.datasets[d]).lexically_normal().filename().string();
     if (name.empty()) name = std::filesystem::path(args.datasets[d]).lexically_normal().parent_path().filename().string();
     for (const BenchCase& c : cases) {
       const std::string run_name = fmt::format("{}_{}{}", name, c.frontend, c.lite ? "_lite" : "");
       fmt::print(stderr, "running {} ...\n", run_name);
-      summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name));
+      summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name, inputs));
     }
   }
   sort_by_pixels_per_frame(summaries);
@@ -142,6 +154,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")->delimiter(',')->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
+  cmd->add_flag("--force", args->force, odometry::force_help());
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the other frame); default: one after the other per frame");
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();

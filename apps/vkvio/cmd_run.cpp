@@ -23,6 +23,7 @@
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/odometry/playback.hpp"
+#include "vkvio/odometry/run_input_checks.hpp"
 #include "vkvio/odometry/run_progress.hpp"
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_session.hpp"
@@ -40,6 +41,7 @@ struct RunArgs {
   std::string frontend = "cpu";
   std::string device;
   bool sync = false;
+  bool force = false;
   std::size_t max_frames = std::numeric_limits<std::size_t>::max();
   std::string out;
   int threads = 0;
@@ -76,13 +78,21 @@ pipeline::RunOptions run_options(const RunArgs& args) {
 }
 
 void run(const RunArgs& args) {
-  const pipeline::RunOptions options = run_options(args);
+  pipeline::RunOptions options = run_options(args);
   const camera::Calibration calib = io::load_calibration(args.calib);
   const auto dataset = io::open_dataset(args.dataset);
+  const odometry::RunInputs inputs = odometry::require_run_inputs(
+      *dataset, calib, options.frontend_config, &options.backend_config,
+      odometry::run_input_options(args.calib, args.config, args.force));
+  io::FrameStreamOptions frames_to_run;
+  frames_to_run.max_frames = options.max_frames;
+  inputs.restrict(frames_to_run);
+  options.first_frame = frames_to_run.first_frame;
+  options.max_frames = frames_to_run.max_frames;
   const fs::path out = args.out;
   pipeline::prepare_run_directory(out, args.overwrite);  // before any frame: a bad --out fails at once
 
-  odometry::RunProgress progress(std::min(args.max_frames, dataset->info().num_frames), stderr,
+  odometry::RunProgress progress(std::min(options.max_frames, dataset->info().num_frames), stderr,
                                  isatty(STDERR_FILENO) != 0);
   std::mutex print_mutex;  // warnings come from the pipeline threads too
   pipeline::RunCallbacks callbacks;
@@ -158,6 +168,7 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
   cmd->add_flag("--sync", args->sync, "frontend and backend on one thread: the same output bit for bit on every run");
   cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
+  cmd->add_flag("--force", args->force, odometry::force_help());
   cmd->add_option("--realtime", args->playback.realtime_speed,
                   "release frames at their timestamps, SPEED times the recorded rate (E2E = live latency); 0 = as fast as possible")
       ->capture_default_str();

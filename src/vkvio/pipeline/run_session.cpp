@@ -126,11 +126,12 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
   odometry::Odometry odo(od_config, std::move(fe), calib);
 
   const std::size_t num_frames = dataset.frame_timestamps_ns().size();
-  const std::size_t end_frame = std::min(num_frames, options.max_frames);
-  result.frames_expected = end_frame;
+  const std::size_t first_frame = std::min(num_frames, options.first_frame);
+  const std::size_t end_frame = first_frame + std::min(num_frames - first_frame, options.max_frames);
+  result.frames_expected = end_frame - first_frame;
   // A frame that cannot be decoded is dropped and the stream goes on after it (FrameStream ends
   // at its first error, so a new one starts at the next frame).
-  std::size_t next_index = 0;
+  std::size_t next_index = first_frame;
   std::optional<io::FrameStream> stream;
   const auto next_frame = [&]() -> std::optional<FrameSet> {
     while (next_index < end_frame) {

@@ -33,7 +33,10 @@ struct RunOptions {
   backend::BackendConfig backend_config;
   bool synchronous = false;      ///< frontend and backend on the caller's thread: bit-identical runs
   odometry::PlaybackOptions playback;
-  std::size_t max_frames = std::numeric_limits<std::size_t>::max();
+  /// Frames before this index are not run (e.g. those before the IMU starts:
+  /// odometry::RunInputs::restrict decides both numbers).
+  std::size_t first_frame = 0;
+  std::size_t max_frames = std::numeric_limits<std::size_t>::max();  ///< at most this many from first_frame
   /// No progress for this long while the run waits on the pipeline: a vkvio::Error naming the
   /// stage (OdometryConfig::watchdog_timeout); 0 = wait forever.
   std::chrono::milliseconds watchdog_timeout{60'000};
