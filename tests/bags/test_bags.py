@@ -222,3 +222,21 @@ def test_several_imu_topics_need_topics(app, synthetic, tmp_path):
     assert "2 IMU topics (/imu0, /imu1, …): give the one to use with --topics" in expect_error(app, "info", tmp_path / "two")
     out = run_tool(app, "info", tmp_path / "two", "--topics", "/imu1,/cam0/image_raw,/cam1/image_raw").stdout
     assert "/imu1" in out
+
+
+def test_randomly_damaged_bags_never_crash(app, synthetic_ros1, tmp_path):
+    import random
+    rng = random.Random(2026)
+    data = open(synthetic_ros1, "rb").read()
+    for trial in range(20):
+        damaged = bytearray(data)
+        # Mostly in the first chunks, where the record headers and message headers are parsed.
+        for _ in range(8):
+            damaged[rng.randrange(min(len(damaged), 3_000_000))] = rng.randrange(256)
+        bag = tmp_path / f"damaged{trial}.bag"
+        bag.write_bytes(bytes(damaged))
+        result = run_tool(app, "info", bag, check=False, timeout=120)
+        assert result.returncode in (0, 1), f"trial {trial}: exit {result.returncode}\n{result.stderr[-500:]}"
+        if result.returncode == 1:
+            assert result.stderr.startswith("error: ") or "\nerror: " in result.stderr
+        bag.unlink()

@@ -52,6 +52,12 @@ bool decode_jpeg_grey(jpeg_decompress_struct* jpeg, JpegErrors* errors, std::spa
   if (setjmp(errors->jump) != 0) return false;
   jpeg_mem_src(jpeg, bytes.data(), static_cast<unsigned long>(bytes.size()));
   jpeg_read_header(jpeg, TRUE);
+  // A corrupt header must not make us allocate gigabytes: VkVIO's images are at most 2^16 a side.
+  if (jpeg->image_width > (1u << 16) || jpeg->image_height > (1u << 16)) {
+    std::snprintf(errors->message, sizeof(errors->message), "image size %ux%u is not plausible", jpeg->image_width,
+                  jpeg->image_height);
+    return false;
+  }
   jpeg->out_color_space = JCS_GRAYSCALE;
   jpeg_start_decompress(jpeg);
   *width = static_cast<int>(jpeg->output_width);
