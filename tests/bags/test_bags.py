@@ -240,3 +240,26 @@ def test_randomly_damaged_bags_never_crash(app, synthetic_ros1, tmp_path):
         if result.returncode == 1:
             assert result.stderr.startswith("error: ") or "\nerror: " in result.stderr
         bag.unlink()
+
+
+def test_opening_shows_progress_on_a_terminal(app, synthetic_ros1):
+    import pty
+    import subprocess
+    leader, follower = pty.openpty()
+    with open(os.devnull, "w") as null:
+        proc = subprocess.run([app, "info", str(synthetic_ros1)], stdout=null, stderr=follower, timeout=120)
+    os.close(follower)
+    text = b""
+    while True:
+        try:
+            chunk = os.read(leader, 4096)
+        except OSError:
+            break
+        if not chunk:
+            break
+        text += chunk
+    os.close(leader)
+    assert proc.returncode == 0
+    assert b"rec.bag: reading 100%" in text
+    # Not a terminal: no progress text in captured stderr.
+    assert "reading" not in run_tool(app, "info", synthetic_ros1).stderr

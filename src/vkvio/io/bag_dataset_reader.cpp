@@ -9,6 +9,8 @@
 #include <map>
 #include <set>
 
+#include <unistd.h>
+
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/bag_images.hpp"
 #include "vkvio/io/dataset_files.hpp"
@@ -35,6 +37,29 @@ struct TopicData {
   std::string bad_encoding;    ///< the first raw encoding not handled
   std::size_t undecodable = 0;
   std::string first_undecodable;
+};
+
+/// A percentage on one stderr line while the bag is read, when stderr is a terminal.
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::string bag) : bag_(std::move(bag)), enabled_(isatty(STDERR_FILENO) != 0) {}
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  ~ProgressLine() {
+    if (shown_ >= 0) std::fprintf(stderr, "\n");
+  }
+  void update(uint64_t done, uint64_t total) {
+    if (!enabled_) return;
+    const int percent = total == 0 ? 100 : static_cast<int>(done * 100 / total);
+    if (percent == shown_) return;
+    shown_ = percent;
+    std::fprintf(stderr, "\r%s: reading %d%%", bag_.c_str(), percent);
+  }
+
+ private:
+  std::string bag_;
+  bool enabled_;
+  int shown_ = -1;
 };
 
 }  // namespace
@@ -69,6 +94,7 @@ BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFor
     if (!given.empty() && given.count(t.name) == 0) return false;
     return ros_message_kind(t.type) != RosMessageKind::Other;
   };
+  auto progress_line = std::make_unique<ProgressLine>(bag);
   const RosWireFormat wire = source_->wire_format();
   const bool header_stamps = options_.stamps == BagStamps::Header;
   const BagScanResult scan = source_->scan(wanted, [&](const BagMessage& m) {
@@ -98,7 +124,14 @@ BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFor
     } catch (const Error& e) {
       if (d.undecodable++ == 0) d.first_undecodable = e.what();
     }
+  }, [&](uint64_t done, uint64_t total) {
+    if (options_.on_progress) {
+      options_.on_progress(done, total);
+    } else {
+      progress_line->update(done, total);
+    }
   });
+  progress_line.reset();  // ends the line before any warning
   const std::vector<BagTopic>& topics = source_->topics();
   if (!scan.complete) {
     stopped_reason_ = scan.stopped_reason;

@@ -28,6 +28,10 @@ struct BagOptions {
   int64_t pair_tolerance_ns = 5'000'000;
   /// Receives warnings (a cut-off bag, unmatched images); stderr "warning: ..." when empty.
   std::function<void(const std::string&)> on_warning;
+  /// Progress of the pass over the bag on opening (bytes of a ROS 1 bag, messages of a ROS 2 one):
+  /// called now and then with (done, total). When empty, a percentage is shown on stderr if it is
+  /// a terminal (opening a large recording takes a while).
+  std::function<void(uint64_t done, uint64_t total)> on_progress;
 };
 
 }  // namespace vkvio::io

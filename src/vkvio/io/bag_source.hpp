@@ -50,8 +50,10 @@ class BagSource {
   /// `topic` indices of messages already seen stay valid).
   [[nodiscard]] virtual const std::vector<BagTopic>& topics() const = 0;
   /// Calls `on_message` for every message in file order. `wanted(topic)` may skip a topic's bytes.
+  /// `progress(done, total)` is called between messages or chunks.
   virtual BagScanResult scan(const std::function<bool(std::size_t topic)>& wanted,
-                             const std::function<void(const BagMessage&)>& on_message) = 0;
+                             const std::function<void(const BagMessage&)>& on_message,
+                             const std::function<void(uint64_t done, uint64_t total)>& progress) = 0;
   /// The bytes of a message seen during scan(); thread-safe. Throws vkvio::Error naming the file.
   [[nodiscard]] virtual std::vector<uint8_t> read(const BagMessageRef& ref) const = 0;
 };

@@ -257,7 +257,8 @@ std::string Ros1BagFile::scan_chunk(std::size_t chunk_index, uint64_t chunk_reco
 }
 
 BagScanResult Ros1BagFile::scan(const std::function<bool(std::size_t)>& wanted,
-                                const std::function<void(const BagMessage&)>& on_message) {
+                                const std::function<void(const BagMessage&)>& on_message,
+                                const std::function<void(uint64_t, uint64_t)>& progress) {
   BagScanResult result;
   const auto stop = [&](std::string reason) {
     result.complete = false;
@@ -341,6 +342,7 @@ BagScanResult Ros1BagFile::scan(const std::function<bool(std::size_t)>& wanted,
       return stop(fmt::format("{}: unknown record op 0x{:02x} at byte {} (corrupt?)", name_, op, pos));
     }
     pos = data_offset + data_bytes;
+    progress(pos, file_size_);
   }
   return result;
 }

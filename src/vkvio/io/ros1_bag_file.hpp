@@ -31,7 +31,8 @@ class Ros1BagFile final : public BagSource {
   [[nodiscard]] const std::string& name() const override { return name_; }
   [[nodiscard]] const std::vector<BagTopic>& topics() const override { return topics_; }
   BagScanResult scan(const std::function<bool(std::size_t topic)>& wanted,
-                     const std::function<void(const BagMessage&)>& on_message) override;
+                     const std::function<void(const BagMessage&)>& on_message,
+                     const std::function<void(uint64_t done, uint64_t total)>& progress) override;
   [[nodiscard]] std::vector<uint8_t> read(const BagMessageRef& ref) const override;
 
  private:

@@ -105,8 +105,16 @@ void Ros2BagDb::open_file(DbFile& file) {
 }
 
 BagScanResult Ros2BagDb::scan(const std::function<bool(std::size_t)>& wanted,
-                              const std::function<void(const BagMessage&)>& on_message) {
+                              const std::function<void(const BagMessage&)>& on_message,
+                              const std::function<void(uint64_t, uint64_t)>& progress) {
   BagScanResult result;
+  // Message ids grow from 1 in each file: the largest id is a count that costs no table scan.
+  uint64_t total = 0;
+  for (DbFile& file : files_) {
+    const Statement count(file.db, "SELECT MAX(id) FROM messages", file.path);
+    if (sqlite3_step(count.get()) == SQLITE_ROW) total += static_cast<uint64_t>(sqlite3_column_int64(count.get(), 0));
+  }
+  uint64_t done = 0;
   for (std::size_t f = 0; f < files_.size(); ++f) {
     DbFile& file = files_[f];
     // Row order is recording order; ORDER BY timestamp would make SQLite sort the blobs too.
@@ -115,6 +123,7 @@ BagScanResult Ros2BagDb::scan(const std::function<bool(std::size_t)>& wanted,
     int rc = SQLITE_OK;
     while ((rc = sqlite3_step(statement.get())) == SQLITE_ROW) {
       last_id = sqlite3_column_int64(statement.get(), 0);
+      if (++done % 256 == 0) progress(done, total);
       const int64_t topic_id = sqlite3_column_int64(statement.get(), 1);
       const auto topic = file.topic_of_id.find(topic_id);
       if (topic == file.topic_of_id.end()) {
@@ -144,6 +153,7 @@ BagScanResult Ros2BagDb::scan(const std::function<bool(std::size_t)>& wanted,
       return result;
     }
   }
+  progress(total, total);
   return result;
 }
 
