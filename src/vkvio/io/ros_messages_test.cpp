@@ -94,7 +94,10 @@ TEST_P(RosMessages, DataShorterThanStepTimesHeightIsAnError) {
   EXPECT_THROW((void)decode_ros_image(w.bytes_, GetParam(), "m"), Error);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothFormats, RosMessages, ::testing::Values(RosWireFormat::Ros1, RosWireFormat::Cdr));
+INSTANTIATE_TEST_SUITE_P(BothFormats, RosMessages, ::testing::Values(RosWireFormat::Ros1, RosWireFormat::Cdr),
+                         [](const ::testing::TestParamInfo<RosWireFormat>& info) {
+                           return std::string(info.param == RosWireFormat::Ros1 ? "Ros1" : "Cdr");
+                         });
 
 TEST(RosMessages, BigEndianCdrIsRefused) {
   const std::vector<uint8_t> bytes = {0x00, 0x00, 0x00, 0x00, 0, 0, 0, 1, 0, 0, 0, 0};
