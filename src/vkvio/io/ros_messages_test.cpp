@@ -95,8 +95,8 @@ TEST_P(RosMessages, DataShorterThanStepTimesHeightIsAnError) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothFormats, RosMessages, ::testing::Values(RosWireFormat::Ros1, RosWireFormat::Cdr),
-                         [](const ::testing::TestParamInfo<RosWireFormat>& info) {
-                           return std::string(info.param == RosWireFormat::Ros1 ? "Ros1" : "Cdr");
+                         [](const ::testing::TestParamInfo<RosWireFormat>& param_info) {
+                           return std::string(param_info.param == RosWireFormat::Ros1 ? "Ros1" : "Cdr");
                          });
 
 TEST(RosMessages, BigEndianCdrIsRefused) {
