@@ -15,6 +15,7 @@
 #include <mutex>
 #include <string>
 
+#include "bag_cli.hpp"
 #include "commands.hpp"
 #include "stop_signals.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
@@ -49,6 +50,7 @@ struct RunArgs {
   bool overwrite = false;
   bool allow_degraded = false;
   odometry::PlaybackOptions playback;
+  BagCliOptions bag;
 };
 
 pipeline::RunOptions run_options(const RunArgs& args) {
@@ -80,7 +82,7 @@ pipeline::RunOptions run_options(const RunArgs& args) {
 void run(const RunArgs& args) {
   pipeline::RunOptions options = run_options(args);
   const camera::Calibration calib = io::load_calibration(args.calib);
-  const auto dataset = io::open_dataset(args.dataset);
+  const auto dataset = io::open_dataset(args.dataset, io::DatasetFormat::Auto, args.bag.to_bag_options());
   const odometry::RunInputs inputs = odometry::require_run_inputs(
       *dataset, calib, options.frontend_config, &options.backend_config,
       odometry::run_input_options(args.calib, args.config, args.force));
@@ -159,7 +161,7 @@ void run(const RunArgs& args) {
 void register_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Run visual-inertial odometry on a dataset and write a run directory");
-  cmd->add_option("dataset", args->dataset, "dataset folder (EuRoC/ASL, TUM-VI or MSD layout)")->required();
+  cmd->add_option("dataset", args->dataset, "dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI) or ROS bag (.bag file, ROS 2 folder)")->required();
   cmd->add_option("--calib", args->calib, "calibration (Basalt JSON, EuRoC sensor.yaml, ...)")->required();
   cmd->add_option("--config", args->config, "Basalt config JSON (config.optical_flow_* and config.vio_* keys)");
   cmd->add_option("--preset", args->preset, "default or lite (FAST min threshold 20, 82 px cells, 3 iterations, 6 keyframes)")
@@ -184,6 +186,7 @@ void register_run_command(CLI::App& app) {
   cmd->add_flag("--overwrite", args->overwrite, "replace the files of an earlier run in --out (default: refuse)");
   cmd->add_flag("--allow-degraded", args->allow_degraded,
                 "exit 0 (with a loud warning) when vision contributed nothing for more than 1 s or no frame got a pose");
+  args->bag.add_to(cmd);
   cmd->callback([args] { run(*args); });
 }
 
