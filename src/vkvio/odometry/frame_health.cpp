@@ -20,7 +20,8 @@ const char* frame_health_name(FrameHealth health) {
   return "unknown";
 }
 
-FrameHealth classify_frame(const FrameResult& r, const HealthConfig& config, std::string& reason) {
+FrameHealth classify_frame(const FrameResult& r, const HealthConfig& config, bool vision_started,
+                           std::string& reason) {
   reason.clear();
   switch (r.status) {
     case FrameStatus::DroppedMissingImage: reason = "missing image"; return FrameHealth::Dropped;
@@ -32,17 +33,17 @@ FrameHealth classify_frame(const FrameResult& r, const HealthConfig& config, std
     case FrameStatus::FrontendOnly: break;
   }
   const std::size_t points = std::accumulate(r.tracked_points.begin(), r.tracked_points.end(), std::size_t{0});
-  if (points == 0) {
-    reason = "no tracked points";
-    return r.status == FrameStatus::Processed && !r.pose ? FrameHealth::NotInitialised : FrameHealth::Lost;
-  }
   if (r.status == FrameStatus::Processed && !r.pose) {
     reason = "estimator initialising";
     return FrameHealth::NotInitialised;
   }
+  if (points == 0) {
+    reason = vision_started ? "no tracked points" : "no tracked points yet";
+    return vision_started ? FrameHealth::Lost : FrameHealth::NotInitialised;
+  }
   if (r.status == FrameStatus::Processed && r.num_landmarks == 0) {
-    reason = "no landmarks";
-    return FrameHealth::Lost;
+    reason = vision_started ? "no landmarks" : "no landmarks yet";
+    return vision_started ? FrameHealth::Lost : FrameHealth::NotInitialised;
   }
   for (std::size_t cam = 0; cam < r.tracked_points.size(); ++cam) {
     if (r.tracked_points[cam] == 0) {

@@ -32,6 +32,10 @@ struct HealthConfig {
 
 /// The frame's health and, unless ok, why (a short phrase without per-frame numbers, so that
 /// reasons can be counted: "fewer than 15 landmarks", "camera 1 sees no points").
-[[nodiscard]] FrameHealth classify_frame(const FrameResult& result, const HealthConfig& config, std::string& reason);
+/// `vision_started`: a frame since the estimator's (re)initialisation had vision (ok or degraded).
+/// Until then a frame without landmarks or points is not initialised rather than lost: a rig
+/// without stereo overlap has no landmark before it has moved.
+[[nodiscard]] FrameHealth classify_frame(const FrameResult& result, const HealthConfig& config, bool vision_started,
+                                         std::string& reason);
 
 }  // namespace vkvio::odometry

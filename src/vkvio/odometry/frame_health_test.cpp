@@ -26,6 +26,9 @@ FrameResult processed(std::vector<std::size_t> points, int landmarks, bool pose 
 TEST(FrameHealth, EachStateWithItsReason) {
   const HealthConfig config;  // 15 landmarks, 20 points
   std::string why;
+  const auto classify_frame = [](const FrameResult& r, const HealthConfig& c, std::string& reason) {
+    return odometry::classify_frame(r, c, /*vision_started=*/true, reason);
+  };
   EXPECT_EQ(classify_frame(processed({80, 70}, 120), config, why), FrameHealth::Ok);
   EXPECT_EQ(why, "");
   EXPECT_EQ(classify_frame(processed({80, 70}, 9), config, why), FrameHealth::Degraded);
@@ -46,6 +49,27 @@ TEST(FrameHealth, EachStateWithItsReason) {
   dropped.status = FrameStatus::BackendFailed;
   EXPECT_EQ(classify_frame(dropped, config, why), FrameHealth::Lost);
   EXPECT_STREQ(frame_health_name(FrameHealth::NotInitialised), "not_initialised");
+}
+
+TEST(FrameHealth, BeforeVisionFirstContributesNothingIsLost) {
+  // A rig without stereo overlap has no landmark until it has moved: initialising, not lost.
+  std::string why;
+  EXPECT_EQ(classify_frame(processed({80, 70}, 0), HealthConfig{}, false, why), FrameHealth::NotInitialised);
+  EXPECT_EQ(why, "no landmarks yet");
+  EXPECT_EQ(classify_frame(processed({0, 0}, 0), HealthConfig{}, false, why), FrameHealth::NotInitialised);
+  EXPECT_EQ(why, "no tracked points yet");
+  EXPECT_EQ(classify_frame(processed({80, 70}, 120), HealthConfig{}, false, why), FrameHealth::Ok);
+}
+
+TEST(FrameHealth, NoLandmarksAtTheStartDoNotReinitialise) {
+  Harness h(true);
+  for (std::size_t i = 0; i < 35; ++i) h.be->no_landmark_frames.push_back(i);  // 1.75 s, then landmarks
+  auto odo = h.make();
+  const auto results = play(*odo, 40, regular_imu(kStart, kEnd));
+  EXPECT_EQ(h.be->instances.load(), 1);
+  EXPECT_EQ(results[20].health, FrameHealth::NotInitialised);
+  EXPECT_EQ(results[20].health_reason, "no landmarks yet");
+  EXPECT_EQ(results[36].health, FrameHealth::Degraded);
 }
 
 TEST(FrameHealth, ResultsCarryTheirState) {

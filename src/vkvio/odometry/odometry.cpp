@@ -338,7 +338,10 @@ void Odometry::run_backend(Work&& work) {
 void Odometry::publish(Work&& work) {
   ++progress_;
   work.result.end_to_end_ms = ms_since(work.pushed_at);
-  work.result.health = classify_frame(work.result, config_.health, work.result.health_reason);
+  // The backend's frames got their health in watch_vision(); the others get it here.
+  if (work.result.status != FrameStatus::Processed && work.result.status != FrameStatus::BackendFailed) {
+    work.result.health = classify_frame(work.result, config_.health, vision_started_, work.result.health_reason);
+  }
   // A pose keeps the segment of the estimator that made it (set before any reset it caused).
   if (!work.result.pose) work.result.segment = segment_;
   {

@@ -172,8 +172,9 @@ class Odometry {
   void feed_estimator(const ImuSample& sample);
   /// A new estimator, fed the IMU kept since the last frame; the next pose starts a new segment.
   void reset_estimator(const std::string& why);
-  /// Backend: counts how long vision has been lost and resets the estimator once it is too long.
-  void watch_vision(const FrameResult& result);
+  /// Backend: sets the frame's health, counts how long vision has been lost and resets the
+  /// estimator once it is too long.
+  void watch_vision(FrameResult& result);
   /// Threaded: prediction for the next frame the frontend will start.
   void publish_prediction(const FrameObservations& latest);
   /// Threaded, backend thread: answers the frontend's request for the frame at `t_ns` (an empty
@@ -225,6 +226,7 @@ class Odometry {
   std::optional<FrameObservations> last_backend_observations_;
   std::size_t frames_without_imu_ = 0;   ///< dropped as DroppedNoImu so far
   int64_t lost_since_t_ns_ = INT64_MIN;  ///< first frame of the current run of lost frames
+  bool vision_started_ = false;           ///< a frame since the last (re)initialisation had vision
   int segment_ = 0;
 
   // Threads and queues.

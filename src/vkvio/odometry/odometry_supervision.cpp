@@ -57,16 +57,19 @@ void Odometry::reset_estimator(const std::string& why) {
   for (const ImuSample& s : imu_since_last_frame_) estimator_->add_imu(s);
   last_backend_observations_.reset();
   lost_since_t_ns_ = INT64_MIN;
+  vision_started_ = false;
   ++segment_;
   std::lock_guard lock(results_mutex_);
   health_ = {HealthState::Reinitialising, why};
 }
 
-void Odometry::watch_vision(const FrameResult& result) {
-  std::string reason;
-  const FrameHealth health = classify_frame(result, config_.health, reason);
+void Odometry::watch_vision(FrameResult& result) {
+  result.health = classify_frame(result, config_.health, vision_started_, result.health_reason);
+  const FrameHealth health = result.health;
+  const std::string& reason = result.health_reason;
   if (health == FrameHealth::Ok || health == FrameHealth::Degraded) {
     lost_since_t_ns_ = INT64_MIN;
+    vision_started_ = true;
     return;
   }
   if (health != FrameHealth::Lost || result.status != FrameStatus::Processed) return;

@@ -24,9 +24,11 @@ const std::vector<odometry::FrameHealth>& all_states() {
 
 }  // namespace
 
-RunHealth summarize_health(const std::vector<odometry::FrameResult>& results, double max_vision_gap_s) {
+RunHealth summarize_health(const std::vector<odometry::FrameResult>& results, double max_vision_gap_s,
+                           double max_vision_start_s) {
   RunHealth health;
   health.max_vision_gap_s = max_vision_gap_s;
+  health.max_vision_start_s = max_vision_start_s;
   for (const odometry::FrameHealth state : all_states()) health.frames_per_state[odometry::frame_health_name(state)] = 0;
   std::set<int> segments;
   for (const odometry::FrameResult& r : results) {
@@ -41,10 +43,14 @@ RunHealth summarize_health(const std::vector<odometry::FrameResult>& results, do
   health.segments = static_cast<int>(segments.size());
   if (results.empty()) return health;
 
-  // Spans between frames vision contributed to, the run's first and last frame standing in at the ends.
+  // Spans between frames vision contributed to, the run's last frame standing in at the end.
   int64_t from_t_ns = results.front().t_ns;
   bool any = false;
   const auto consider = [&](int64_t to_t_ns) {
+    if (!any) {
+      health.vision_start_s = ns_to_s(to_t_ns - from_t_ns);
+      return;
+    }
     const double span_s = ns_to_s(to_t_ns - from_t_ns);
     if (span_s > health.longest_vision_gap_s) {
       health.longest_vision_gap_s = span_s;
@@ -58,7 +64,7 @@ RunHealth summarize_health(const std::vector<odometry::FrameResult>& results, do
     from_t_ns = r.t_ns;
     any = true;
   }
-  consider(results.back().t_ns);
+  consider(results.back().t_ns);  // the tail (or, without vision, the whole run as its start)
 
   if (health.poses == 0) {
     health.vision_failed = true;
@@ -66,6 +72,10 @@ RunHealth summarize_health(const std::vector<odometry::FrameResult>& results, do
   } else if (!any) {
     health.vision_failed = true;
     health.failure = fmt::format("vision contributed to no frame of {}: every pose is IMU-only", results.size());
+  } else if (health.vision_start_s > max_vision_start_s) {
+    health.vision_failed = true;
+    health.failure = fmt::format("vision contributed nothing for the first {:.2f} s (allowed {:g} s)",
+                                 health.vision_start_s, max_vision_start_s);
   } else if (health.longest_vision_gap_s > max_vision_gap_s) {
     health.vision_failed = true;
     health.failure = fmt::format(
@@ -81,6 +91,8 @@ nlohmann::json to_json(const RunHealth& health) {
   return {{"frames", health.frames_per_state},
           {"reasons", reasons},
           {"segments", health.segments},
+          {"vision_start_s", health.vision_start_s},
+          {"max_vision_start_s", health.max_vision_start_s},
           {"longest_vision_gap_s", health.longest_vision_gap_s},
           {"vision_gap_from_t_ns", health.vision_gap_from_t_ns},
           {"vision_gap_to_t_ns", health.vision_gap_to_t_ns},
@@ -103,8 +115,8 @@ std::string format_health_line(const RunHealth& health) {
     for (const auto& [reason, n] : reasons->second) why += fmt::format("{}{} {}", why.empty() ? "" : ", ", reason, n);
     line += fmt::format(" ({})", why);
   }
-  line += fmt::format("; {} segment{}; longest span without vision {:.2f} s", health.segments,
-                      health.segments == 1 ? "" : "s", health.longest_vision_gap_s);
+  line += fmt::format("; {} segment{}; vision from {:.2f} s, longest span without it {:.2f} s", health.segments,
+                      health.segments == 1 ? "" : "s", health.vision_start_s, health.longest_vision_gap_s);
   return line;
 }
 

@@ -168,7 +168,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   result.frames_released_late = clock.late_frames();
   result.imu_samples_rejected = odo.num_rejected_imu_samples();
-  result.health = summarize_health(result.frames, options.max_vision_gap_s);
+  result.health = summarize_health(result.frames, options.max_vision_gap_s, options.max_vision_start_s);
   std::lock_guard lock(*warning_mutex);
   result.warnings = warnings;
   return result;

@@ -42,6 +42,9 @@ struct RunOptions {
   /// A longer sensor-time span without any frame vision contributed to fails the run's health
   /// (RunHealth::vision_failed).
   double max_vision_gap_s = 1.0;
+  /// A longer time before vision first contributes fails it too (a rig without stereo overlap
+  /// has no landmark before it has moved).
+  double max_vision_start_s = 5.0;
 };
 
 struct RunCallbacks {

@@ -156,8 +156,8 @@ TEST_F(RunSession, FramesBeforeAnImuThatStartsLateAreDroppedAndCounted) {
   ASSERT_EQ(r.result.frames.size(), 40u);
   EXPECT_EQ(r.result.dropped_frames().at("no_imu"), 21u);
   EXPECT_TRUE(warned(r, "the IMU starts after it"));
-  EXPECT_TRUE(r.result.health.vision_failed);  // 1 s before the IMU starts, without a pose
   EXPECT_GT(r.result.trajectory().size(), 0u);
+  EXPECT_GT(r.result.health.vision_start_s, 1.0);  // the summary says how long the start went without
 }
 
 TEST_F(RunSession, ADatasetWithoutImuIsAnError) {
