@@ -15,5 +15,6 @@ void register_bench_command(CLI::App& app);
 void register_devices_command(CLI::App& app);
 void register_run_command(CLI::App& app);
 void register_calib_command(CLI::App& app);
+void register_simulate_command(CLI::App& app);
 
 }  // namespace vkvio::app

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   vkvio::app::register_devices_command(app);
   vkvio::app::register_run_command(app);
   vkvio::app::register_calib_command(app);
+  vkvio::app::register_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
