@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `vkvio run` end to end on a 15 s semi-synthetic EuRoC sequence (real V1_01 trajectory, rendered
-// stereo images, synthesised IMU: images, IMU, GT and calibration agree exactly), and on damaged
-// copies of it.
+// `vkvio run` end to end on a 15 s simulated EuRoC sequence (`vkvio simulate`: the real V1_01
+// trajectory, rendered stereo images of the room scene, synthesised IMU: images, IMU, GT and
+// calibration agree exactly), and on damaged copies of it.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -46,29 +46,34 @@ std::size_t count_data_lines(const fs::path& path) {
   return n;
 }
 
-/// The rendered sequence, made once per build tree (render_fixture.sh caches it and serialises
-/// parallel test processes). Empty when it cannot be made; `why` then says why.
-fs::path sequence(std::string& why) {
-  static fs::path path;
-  static std::string error;
-  static bool tried = false;
-  if (!tried) {
-    tried = true;
-    const fs::path work = VKVIO_TEST_WORK_DIR;
-    fs::create_directories(work);
-    const fs::path script = fs::path(VKVIO_SOURCE_DIR) / "tests" / "end_to_end" / "render_fixture.sh";
-    const fs::path listing = work / "render_fixture.out";
-    const std::string command = "bash '" + script.string() + "' '" + test::shared_dir().string() + "' '" +
-                                work.string() + "' 0 15 > '" + listing.string() + "' 2>&1";
-    if (std::system(command.c_str()) != 0) {
-      error = "render_fixture.sh failed: " + read_text(listing);
-    } else {
-      std::string last;
-      std::istringstream lines(read_text(listing));
-      for (std::string line; std::getline(lines, line);) last = line;
-      path = last;
-    }
+/// Renders (or reuses) a sequence with `vkvio simulate` into the test work folder, once per build
+/// tree and set of arguments (tests/support/simulate_cached.sh caches it and serialises parallel
+/// test processes). Empty when it cannot be made; `why` then says why.
+fs::path simulate(const std::string& name, const std::string& args, std::string& why) {
+  const fs::path work = VKVIO_TEST_WORK_DIR;
+  fs::create_directories(work);
+  const fs::path script = fs::path(VKVIO_SOURCE_DIR) / "tests" / "support" / "simulate_cached.sh";
+  const fs::path listing = work / (name + ".out");
+  const std::string command = "bash '" + script.string() + "' '" + VKVIO_APP_PATH + "' '" + (work / name).string() +
+                              "' " + args + " > '" + listing.string() + "' 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    why = "simulate_cached.sh failed: " + read_text(listing);
+    return {};
   }
+  return work / name;
+}
+
+fs::path data_file(const std::string& relative) { return fs::path(VKVIO_SOURCE_DIR) / "data" / relative; }
+
+/// The main sequence: the first 15 s of V1_01 (the still start, then flight).
+fs::path sequence(std::string& why) {
+  static std::string error;
+  static const fs::path path = simulate(
+      "v101_sim_0_15",
+      "--trajectory '" + data_file("trajectories/V101_body.csv").string() + "' --calib '" +
+          data_file("calib/basalt_euroc_ds_calib.json").string() + "' --scene '" +
+          data_file("scenes/room.json").string() + "' --t-start 0 --t-end 15 --seed 1 --threads 2",
+      error);
   why = error;
   return path;
 }
@@ -87,7 +92,7 @@ RunOutput run_vkvio(const fs::path& dataset, const fs::path& out, const std::str
   const fs::path log = out.string() + ".log";
   const std::string command = std::string("'") + VKVIO_APP_PATH + "' run '" + dataset.string() + "' --calib '" +
                               (dataset / "calib.json").string() + "' --config '" +
-                              (test::shared_data_dir() / "calib" / "basalt_euroc_config.json").string() +
+                              data_file("config/euroc.json").string() +
                               "' --frontend cpu --out '" + out.string() + "' " + extra_args + " > '" + log.string() +
                               "' 2>&1";
   const int status = std::system(command.c_str());
@@ -99,7 +104,6 @@ RunOutput run_vkvio(const fs::path& dataset, const fs::path& out, const std::str
 nlohmann::json summary_of(const RunOutput& r) { return nlohmann::json::parse(read_text(r.dir / "summary.json")); }
 
 #define VKVIO_REQUIRE_SEQUENCE(var)                                      \
-  VKVIO_REQUIRE_SHARED_DATA();                                           \
   std::string why_##var;                                                 \
   const fs::path var = sequence(why_##var);                              \
   ASSERT_FALSE(var.empty()) << why_##var

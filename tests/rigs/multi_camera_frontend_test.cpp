@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The CPU frontend on N-camera rigs, on short semisynth renders made in the test's set-up by
-// scripts/render_rigs.sh (cached in the build folder): the 4-camera HP Reverb G2 (2 front, 2 side
+// The CPU frontend on N-camera rigs, on short renders made in the test's set-up by the
+// in-project simulator (`vkvio simulate`, cached in the build folder): the 4-camera HP Reverb G2 (2 front, 2 side
 // cameras) and the Hilti rig's cameras 3 and 4, which face opposite ways (no overlap at all).
 // Every camera must get keypoints and keep tracks; a camera whose images go black for a stretch
 // gets no points there, gets them back afterwards, and the other cameras do not notice.
@@ -98,8 +98,8 @@ std::vector<std::pair<float, float>> positions(const FrameObservations& o, std::
 }
 
 struct RigCase {
-  std::string rig;           ///< render_rigs.sh and data/config name
-  std::string window;        ///< render_rigs.sh --window
+  std::string rig;           ///< rig_render.hpp recipe and data/config name
+  std::string window;        ///< trajectory window "S,E" (seconds after its first sample)
   std::size_t num_cameras;
   int min_points_per_frame;  ///< every camera, every frame
   double min_median_survival;
@@ -111,7 +111,6 @@ void PrintTo(const RigCase& c, std::ostream* os) { *os << c.rig; }
 class MultiCameraFrontendTest : public ::testing::TestWithParam<RigCase> {
  protected:
   void SetUp() override {
-    VKVIO_REQUIRE_SHARED_DATA();
     std::string why;
     sequence_ = test::render_rig(GetParam().rig, GetParam().window, kFrames, why);
     ASSERT_FALSE(sequence_.empty()) << why;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `vkvio run` end to end on multi-camera rigs, on short semisynth renders (scripts/render_rigs.sh,
-// 1×1 supersampling, cached in the build tree): the 4-camera HP Reverb G2, the Hilti rig's
+// `vkvio run` end to end on multi-camera rigs, on short renders of the in-project simulator
+// (`vkvio simulate`, cached in the build tree): the 4-camera HP Reverb G2, the Hilti rig's
 // opposite-facing cameras 3 and 4 (no overlap: every landmark is triangulated over time), and the
 // Reverb G2 with one camera black for 2 s. Every camera must contribute observations to the
 // backend (summary.json extra.cameras), and the trajectory must stay within an ATE bound.
@@ -72,7 +72,6 @@ RunOutput run_vkvio(const fs::path& dataset, const std::string& config, const st
 }
 
 #define VKVIO_REQUIRE_RIG_RENDER(var, rig, window)                 \
-  VKVIO_REQUIRE_SHARED_DATA();                                     \
   std::string why_##var;                                           \
   const fs::path var = test::render_rig(rig, window, kFrames, why_##var); \
   ASSERT_FALSE(var.empty()) << why_##var

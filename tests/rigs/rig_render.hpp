@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Short semisynth renders of a rig for the tests of tests/rigs/, made by scripts/render_rigs.sh and
-// cached beside the test binary (the script reuses a finished render and serialises parallel test
-// processes with a lock).
+// Short renders of a rig for the tests of tests/rigs/, made by the in-project simulator
+// (`vkvio simulate`, through tests/support/simulate_cached.sh) and cached beside the test binary (a
+// finished render is reused, and a lock serialises parallel test processes).
 #pragma once
 
 #include <fmt/core.h>
@@ -33,9 +33,34 @@ inline std::filesystem::path rig_render_cache_dir() {
   return (ec ? std::filesystem::temp_directory_path() : exe.parent_path()) / "rig_renders";
 }
 
+/// The simulator's inputs per rig (data/calib, data/trajectories, data/scenes): trajectories that
+/// fit the scenes, the rig's cameras.
+struct RigRecipe {
+  const char* calibration;
+  const char* trajectory;
+  const char* scene;
+  const char* extra;  ///< e.g. a camera subset
+};
+
+inline bool rig_recipe(const std::string& rig, RigRecipe& out) {
+  static const std::map<std::string, RigRecipe> recipes = {
+      {"euroc", {"basalt_euroc_ds_calib.json", "MH01_body.csv", "hall", ""}},
+      {"tumvi_512", {"basalt_tumvi_512_ds_calib.json", "V101_body.csv", "room", ""}},
+      {"odysseyplus", {"monadofork_odysseyplus_kb4_calib.json", "V101_body.csv", "room", ""}},
+      {"reverbg2", {"monadofork_reverbg2v2_calib.json", "V201_body.csv", "room", ""}},
+      {"index", {"monadofork_msdmi_calib.json", "MH01_body.csv", "hall", ""}},
+      {"hilti5", {"monadofork_hilti_ds_calib.json", "MH01_body.csv", "hall", ""}},
+      {"hilti_opposite", {"monadofork_hilti_ds_calib.json", "V101_body.csv", "room", "--cams 3,4"}},
+  };
+  const auto it = recipes.find(rig);
+  if (it == recipes.end()) return false;
+  out = it->second;
+  return true;
+}
+
 /// Renders (or reuses) `max_frames` frames of `rig` from `window` ("S,E" seconds after the first GT
-/// sample) at 1×1 supersampling (the tests' budget: a few seconds of CPU per 100 images).
-/// Returns the sequence folder, or an empty path and `why` on failure.
+/// sample) with `vkvio simulate` (edge supersampling, its default: a few seconds of CPU per 100
+/// images). Returns the sequence folder, or an empty path and `why` on failure.
 inline std::filesystem::path render_rig(const std::string& rig, const std::string& window, int max_frames,
                                         std::string& why) {
   namespace fs = std::filesystem;
@@ -45,22 +70,31 @@ inline std::filesystem::path render_rig(const std::string& rig, const std::strin
   if (it == cache.end()) {
     const fs::path out = rig_render_cache_dir();
     fs::create_directories(out);
-    const fs::path listing = out / fmt::format("{}_{}_{}.out", rig, window, max_frames);
-    const std::string command = fmt::format(
-        "VKVIO_SHARED_DIR='{}' bash '{}' '{}' --rig {} --window {} --max-frames {} --ss 1 > '{}' 2>&1",
-        shared_dir().string(), (fs::path(VKVIO_SOURCE_DIR) / "scripts" / "render_rigs.sh").string(), out.string(), rig,
-        window, max_frames, listing.string());
+    RigRecipe recipe{};
     fs::path dir;
     std::string error;
-    if (std::system(command.c_str()) != 0) {
-      error = "render_rigs.sh failed: " + read_text_file(listing);
+    const auto comma = window.find(',');
+    if (!rig_recipe(rig, recipe)) {
+      error = "no simulator recipe for rig " + rig;
+    } else if (comma == std::string::npos) {
+      error = "window '" + window + "' is not S,E";
     } else {
-      std::istringstream lines(read_text_file(listing));
-      const std::string prefix = "RIG " + rig + " ";
-      for (std::string line; std::getline(lines, line);) {
-        if (line.rfind(prefix, 0) == 0) dir = line.substr(prefix.size());
+      const fs::path data = fs::path(VKVIO_SOURCE_DIR) / "data";
+      const fs::path seq = out / fmt::format("{}_w{}-{}_f{}", rig, window.substr(0, comma), window.substr(comma + 1),
+                                             max_frames);
+      const fs::path listing = seq.string() + ".out";
+      const std::string command = fmt::format(
+          "bash '{}' '{}' '{}' --calib '{}' --trajectory '{}' --scene '{}' {} --t-start {} --t-end {} --max-frames {} "
+          "--seed 1 --threads 2 > '{}' 2>&1",
+          (fs::path(VKVIO_SOURCE_DIR) / "tests" / "support" / "simulate_cached.sh").string(), VKVIO_APP_PATH,
+          seq.string(), (data / "calib" / recipe.calibration).string(),
+          (data / "trajectories" / recipe.trajectory).string(), (data / "scenes" / (std::string(recipe.scene) + ".json")).string(),
+          recipe.extra, window.substr(0, comma), window.substr(comma + 1), max_frames, listing.string());
+      if (std::system(command.c_str()) != 0) {
+        error = "simulate_cached.sh failed: " + read_text_file(listing);
+      } else {
+        dir = seq;
       }
-      if (dir.empty()) error = "render_rigs.sh printed no folder: " + read_text_file(listing);
     }
     it = cache.emplace(key, std::make_pair(dir, error)).first;
   }
