@@ -110,9 +110,9 @@ void register_simulate_command(CLI::App& app) {
   cmd->add_option("--still", o.procedural.still_s, "Procedural: seconds standing still first (static initialisation)")
       ->capture_default_str();
   cmd->add_option("--speed", o.procedural.speed_scale, "Procedural: pace factor of the motion")->capture_default_str();
-  cmd->add_option("--t-start", o.t_start_s, "Ground truth: window start, seconds after its first sample")
+  cmd->add_option("--t-start", o.t_start_s, "Window start, seconds after the trajectory's first sample")
       ->capture_default_str();
-  cmd->add_option("--t-end", o.t_end_s, "Ground truth: window end, seconds after its first sample (-1: to the end)")
+  cmd->add_option("--t-end", o.t_end_s, "Window end, seconds after the trajectory's first sample (-1: to the end)")
       ->capture_default_str();
   cmd->add_option("--cam-rate", o.camera_rate_hz, "Camera frame rate [Hz]")->capture_default_str();
   cmd->add_option("--max-frames", o.max_frames, "Render only the first N frames of the window (0: all)")
@@ -120,7 +120,7 @@ void register_simulate_command(CLI::App& app) {
   cmd->add_option("--imu", a->imu, "A real IMU CSV (EuRoC imu0/data.csv) to copy instead of synthesising one");
   cmd->add_option("--imu-rate", o.imu_rate_hz, "Synthesised IMU rate [Hz] (0: the calibration's imu_update_rate)")
       ->capture_default_str();
-  cmd->add_flag("!--no-imu-noise", o.imu_noise,
+  cmd->add_flag("--no-imu-noise{false}", o.imu_noise,
                 "Synthesise an exact IMU (no white noise, constant bias = the calibration's)");
   cmd->add_option("--imu-pad", o.imu_pad_s, "IMU and ground truth before the first and after the last frame [s]")
       ->capture_default_str();
@@ -141,7 +141,8 @@ void register_simulate_command(CLI::App& app) {
   cmd->add_flag("--quiet", a->quiet, "No progress lines");
   // Faults.
   cmd->add_option("--drop-frames", a->drop_frames,
-                  "Fault: frames missing from every camera (no image, no data.csv line), e.g. 30,50-52")
+                  "Fault: frames missing from every camera (no image, no data.csv line). FRAMES (here and below): 0-based "
+                  "indices of the window's frames, comma separated, A-B a range, A- to the end; e.g. 30,50-52")
       ->group("Faults");
   cmd->add_option("--drop-image", a->drop_images,
                   "Fault: CAM:FRAMES listed in camK/data.csv but the PNG is missing (repeatable), e.g. 1:30")

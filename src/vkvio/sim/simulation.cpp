@@ -95,8 +95,10 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
     if (options.t_end_s >= 0.0) end_ns = std::min(end_ns, t0 + static_cast<int64_t>(std::llround(options.t_end_s * 1e9)));
   } else {
     spline.emplace(procedural_trajectory(options.procedural, scene, head_mount(calibration)));
-    begin_ns = options.procedural.t0_ns + pad_ns;
-    end_ns = options.procedural.t0_ns + static_cast<int64_t>(std::llround(options.procedural.duration_s * 1e9)) - pad_ns;
+    const int64_t t0 = options.procedural.t0_ns;
+    begin_ns = std::max(t0 + pad_ns, t0 + static_cast<int64_t>(std::llround(options.t_start_s * 1e9)));
+    end_ns = t0 + static_cast<int64_t>(std::llround(options.procedural.duration_s * 1e9)) - pad_ns;
+    if (options.t_end_s >= 0.0) end_ns = std::min(end_ns, t0 + static_cast<int64_t>(std::llround(options.t_end_s * 1e9)));
   }
 
   // The IMU: synthesised, or the real file's samples in the span.
@@ -109,8 +111,8 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
     end_ns = std::min(end_ns, imu.samples.back().t_ns - pad_ns);
   }
   std::vector<int64_t> capture_ns = frame_times(begin_ns, end_ns, options.camera_rate_hz, options.max_frames);
-  if (capture_ns.size() < 2) {
-    throw make_error("the trajectory leaves fewer than 2 frames in the window (check --t-start / --t-end / --duration)");
+  if (capture_ns.empty()) {
+    throw make_error("the trajectory leaves no frame in the window (check --t-start / --t-end / --duration)");
   }
   const int64_t imu_begin = capture_ns.front() - pad_ns, imu_end = capture_ns.back() + pad_ns;
   if (real_imu) {

@@ -25,8 +25,8 @@ struct SimulationOptions {
   // Trajectory: a ground-truth file, or a procedural motion.
   std::filesystem::path ground_truth;      ///< EuRoC CSV or TUM; empty: procedural
   ProceduralOptions procedural;
-  double t_start_s = 0.0;                  ///< ground truth: window after its first sample
-  double t_end_s = -1.0;                   ///< ground truth: −1 = to the end
+  double t_start_s = 0.0;                  ///< window start after the trajectory's first sample
+  double t_end_s = -1.0;                   ///< window end after the first sample; −1 = to the end
 
   double camera_rate_hz = 20.0;
   int max_frames = 0;                      ///< 0: all
