@@ -22,7 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Measured 0.0010 m (synchronous and threaded, CPU frontend, 301 frames). Basalt reaches 0.032 m
+// Measured 0.0018 m (synchronous, CPU frontend, 297 frames of `vkvio simulate`; 0.0010 m on the
+// 301 frames of ../shared/tools/semisynth's render of the same window). Basalt reaches 0.032 m
 // over the whole 143 s of V1_01 with the real IMU (shared/reference/basalt_results.md); 15 s with
 // an IMU that agrees exactly with the images should stay well below that, while a broken estimator
 // (wrong frame, sign, scale or time) drifts by decimetres to metres. 2 cm leaves room for other

@@ -28,17 +28,19 @@ namespace {
 namespace fs = std::filesystem;
 
 // Reverb G2 on V201 1-6 s: 2 s still (the static initialisation), then 3 s of motion; 100 frames
-// of 4 × 640×480. Measured ATE 0.0012 m (CPU and Vulkan frontend). The front pair overlaps, so
+// of 4 × 640×480. Measured ATE 0.0006 m (CPU and Vulkan frontend; 0.0012 m on the renders of
+// ../shared/tools/semisynth that these tests used before). The front pair overlaps, so
 // this is stereo VIO with two extra cameras and an IMU that agrees exactly with the images: a
 // broken camera model, extrinsic or host camera shows up as centimetres to metres. 2 cm (as
 // tests/end_to_end) leaves room for other machines' rounding.
 constexpr const char* kReverbWindow = "1,6";
 constexpr double kReverbAteBoundM = 0.02;
-// Hilti cameras 3 and 4 on V101 3-8 s: 1 s still, then 4 s of motion. Measured ATE 0.010 m. No
+// Hilti cameras 3 and 4 on V101 3-8 s: 1 s still, then 4 s of motion. Measured ATE 0.022 m (0.010 m
+// on semisynth's photo-textured renders). No
 // camera overlaps another, so nothing can be triangulated while the rig stands still and the
 // estimate rests on the IMU alone until motion gives parallax (with Basalt's one-sample initial
 // attitude the 8 s window that starts with 3 s still drifted to ATE 0.084 m, docs/rigs.md); bound
-// 5 cm = 5× the measurement.
+// 5 cm = 2.3× the measurement (5× semisynth's).
 constexpr const char* kHiltiWindow = "3,8";
 constexpr double kHiltiAteBoundM = 0.05;
 constexpr int kFrames = 100;

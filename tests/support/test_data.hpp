@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Where tests find ../shared/data: $VKVIO_SHARED_DIR (the folder holding data/, tools/, ...),
 // by default ../shared beside the repository. Tests that need it skip with the reason when absent.
+// The end-to-end and rig tests (tests/) need none of it: they render their input with
+// `vkvio simulate` from the repository's data/ (tests/support/simulate_cached.sh).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -33,7 +35,9 @@ inline std::filesystem::path make_temp_dir(const std::string& name) {
 #define VKVIO_REQUIRE_SHARED_DATA()                                                                \
   do {                                                                                             \
     if (!::vkvio::test::has_shared_data()) {                                                       \
-      GTEST_SKIP() << "shared data not found at " << ::vkvio::test::shared_data_dir()             \
+      GTEST_SKIP() << "needs real data of ../shared/data (real EuRoC V1_01 or KITTI frames, or "   \
+                      "calibrations, configs and ground truths not in data/), not found at "       \
+                   << ::vkvio::test::shared_data_dir()                                             \
                    << " (set VKVIO_SHARED_DIR to the folder holding data/)";                      \
     }                                                                                              \
   } while (false)
