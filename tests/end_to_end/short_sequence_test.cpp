@@ -244,3 +244,38 @@ TEST(EndToEnd, FramesWithoutFeaturesDoNotStopTheRun) {
 
 }  // namespace
 }  // namespace vkvio
+
+namespace vkvio {
+namespace {
+
+TEST(EndToEnd, SimulatedFaultsDoNotStopTheRunAndKeepTheEstimateClose) {
+  // The first 9 s of V1_01 (still until ~4 s, then flight) with the simulator's faults in the
+  // moving part: an exposure drop, two saturated frames, two dropped frames, 1 ms timestamp jitter
+  // and a 3 ms camera-IMU clock offset.
+  std::string why;
+  const fs::path seq = simulate(
+      "v101_sim_faults_0_9",
+      "--trajectory '" + data_file("trajectories/V101_body.csv").string() + "' --calib '" +
+          data_file("calib/basalt_euroc_ds_calib.json").string() + "' --scene '" +
+          data_file("scenes/room.json").string() +
+          "' --t-start 0 --t-end 9 --seed 2 --threads 2 --exposure 100-115:0.4 --saturate 0:120-121 "
+          "--drop-frames 130-131 --jitter 1 --time-offset 3",
+      why);
+  ASSERT_FALSE(seq.empty()) << why;
+  const std::size_t frames = frame_files(seq, 0).size();
+  const nlohmann::json made = nlohmann::json::parse(read_text(seq / "sequence.json"));
+  const int64_t span_ns = made["frames"]["last_capture_ns"].get<int64_t>() - made["frames"]["first_capture_ns"].get<int64_t>();
+  ASSERT_EQ(frames, static_cast<std::size_t>(span_ns / 50'000'000 + 1 - 2));  // 20 Hz, 2 dropped
+  const RunOutput r = run_vkvio(seq, fs::path(VKVIO_TEST_WORK_DIR) / "e2e_sim_faults", "--sync");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_GE(count_data_lines(r.dir / "trajectory.csv"), frames - 1);
+  const nlohmann::json s = summary_of(r);
+  ASSERT_TRUE(s["ate_rmse_m"].is_number()) << s.dump(2);
+  std::printf("simulated faults: ATE %.4f m over %zu frames\n", s["ate_rmse_m"].get<double>(), frames);
+  // Without faults this window gives millimetres; 5 cm is "still tracking", a lost or diverged
+  // estimate is metres off.
+  EXPECT_LT(s["ate_rmse_m"].get<double>(), 0.05);
+}
+
+}  // namespace
+}  // namespace vkvio
