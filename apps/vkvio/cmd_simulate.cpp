@@ -122,6 +122,17 @@ void register_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-imu-noise{false}", o.imu_noise,
                 "Synthesise an exact IMU (no white noise, constant bias = the calibration's)");
+  cmd->add_option("--gyro-noise", o.gyro_noise_density,
+                  "True gyro white noise [rad/s/sqrt(Hz)] when it differs from the calibration's (-1: the calibration's)")
+      ->capture_default_str();
+  cmd->add_option("--accel-noise", o.accel_noise_density,
+                  "True accelerometer white noise [m/s^2/sqrt(Hz)] (-1: the calibration's)")
+      ->capture_default_str();
+  cmd->add_option("--gyro-walk", o.gyro_bias_walk, "True gyro bias random walk [rad/s^2/sqrt(Hz)] (-1: the calibration's)")
+      ->capture_default_str();
+  cmd->add_option("--accel-walk", o.accel_bias_walk,
+                  "True accelerometer bias random walk [m/s^3/sqrt(Hz)] (-1: the calibration's)")
+      ->capture_default_str();
   cmd->add_option("--imu-pad", o.imu_pad_s, "IMU and ground truth before the first and after the last frame [s]")
       ->capture_default_str();
   cmd->add_option("--ss", o.quality.supersample, "N x N rays in every pixel (1: one ray plus the edge pass)")

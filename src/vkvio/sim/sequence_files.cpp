@@ -158,10 +158,10 @@ void write_sequence_json(const SequenceDescription& d) {
     j["imu"] = {{"source", "synthesised"},
                 {"rate_hz", o.imu_rate_hz > 0.0 ? o.imu_rate_hz : imu.imu_update_rate_hz},
                 {"noise", o.imu_noise},
-                {"gyro_noise_density", vec(imu.gyro_noise_std)},
-                {"accel_noise_density", vec(imu.accel_noise_std)},
-                {"gyro_bias_random_walk", vec(imu.gyro_bias_std)},
-                {"accel_bias_random_walk", vec(imu.accel_bias_std)},
+                {"gyro_noise_density", o.gyro_noise_density >= 0 ? vec(Eigen::Vector3d::Constant(o.gyro_noise_density)) : vec(imu.gyro_noise_std)},
+                {"accel_noise_density", o.accel_noise_density >= 0 ? vec(Eigen::Vector3d::Constant(o.accel_noise_density)) : vec(imu.accel_noise_std)},
+                {"gyro_bias_random_walk", o.gyro_bias_walk >= 0 ? vec(Eigen::Vector3d::Constant(o.gyro_bias_walk)) : vec(imu.gyro_bias_std)},
+                {"accel_bias_random_walk", o.accel_bias_walk >= 0 ? vec(Eigen::Vector3d::Constant(o.accel_bias_walk)) : vec(imu.accel_bias_std)},
                 {"gravity_world", vec(kGravityWorld)}};
   }
   nlohmann::json cams = nlohmann::json::array();

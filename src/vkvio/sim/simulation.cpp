@@ -126,7 +126,12 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
     imu_options.rate_hz = options.imu_rate_hz > 0.0 ? options.imu_rate_hz : calibration.imu.imu_update_rate_hz;
     imu_options.noise = options.imu_noise;
     imu_options.seed = options.seed;
-    imu = synthesise_imu(*spline, calibration.imu, imu_begin, imu_end, imu_options);
+    camera::ImuCalibration sensor = calibration.imu;
+    if (options.gyro_noise_density >= 0.0) sensor.gyro_noise_std.setConstant(options.gyro_noise_density);
+    if (options.accel_noise_density >= 0.0) sensor.accel_noise_std.setConstant(options.accel_noise_density);
+    if (options.gyro_bias_walk >= 0.0) sensor.gyro_bias_std.setConstant(options.gyro_bias_walk);
+    if (options.accel_bias_walk >= 0.0) sensor.accel_bias_std.setConstant(options.accel_bias_walk);
+    imu = synthesise_imu(*spline, sensor, imu_begin, imu_end, imu_options);
   }
 
   // The scene must hold every camera centre at every frame.

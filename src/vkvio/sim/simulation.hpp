@@ -35,6 +35,10 @@ struct SimulationOptions {
   std::filesystem::path imu_file;
   double imu_rate_hz = 0.0;                ///< 0: the calibration's imu_update_rate
   bool imu_noise = true;
+  /// The true sensor's noise when it differs from what the calibration tells the estimator
+  /// (densities as in Basalt's fields; < 0: the calibration's). calib.json keeps the calibration's.
+  double gyro_noise_density = -1.0, accel_noise_density = -1.0;
+  double gyro_bias_walk = -1.0, accel_bias_walk = -1.0;
   double imu_pad_s = 0.1;                  ///< IMU and ground truth before the first and after the last frame
 
   RenderQuality quality;
