@@ -4,8 +4,8 @@ if(integration_tests)
   add_executable(vkvio_integration_tests ${integration_tests})
   target_link_libraries(vkvio_integration_tests PRIVATE vkvio_lib vkvio_test_support GTest::gtest_main)
   vkvio_set_warnings(vkvio_integration_tests)
-  # End-to-end tests run the app on a sequence rendered by ../shared/tools/semisynth, which
-  # tests/end_to_end/render_fixture.sh builds and renders into the build tree.
+  # End-to-end and rig tests run the app on sequences rendered by the app itself (`vkvio simulate`,
+  # through tests/support/simulate_cached.sh, cached in the build tree).
   add_dependencies(vkvio_integration_tests vkvio)
   target_compile_definitions(vkvio_integration_tests PRIVATE VKVIO_APP_PATH="$<TARGET_FILE:vkvio>"
     VKVIO_TEST_WORK_DIR="${CMAKE_BINARY_DIR}/test_work")

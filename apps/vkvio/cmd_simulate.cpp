@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -185,8 +186,13 @@ void register_simulate_command(CLI::App& app) {
       ->group("Faults")
       ->capture_default_str();
   cmd->callback([a, cmd] {
-    // The options as given, one "name=value" per line (CLI11's config form), for sequence.json.
-    a->options.command_line = cmd->config_to_str(false, false);
+    // The options as given, one "name=value" per line (CLI11's config form), for sequence.json;
+    // without the output folder, so that the same inputs give the same bytes wherever they go.
+    std::istringstream given(cmd->config_to_str(false, false));
+    a->options.command_line.clear();
+    for (std::string line; std::getline(given, line);) {
+      if (line.rfind("out=", 0) != 0 && line.rfind("quiet=", 0) != 0) a->options.command_line += line + "\n";
+    }
     run_simulate(*a);
   });
 }
