@@ -187,11 +187,13 @@ void register_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([a, cmd] {
     // The options as given, one "name=value" per line (CLI11's config form), for sequence.json;
-    // without the output folder, so that the same inputs give the same bytes wherever they go.
+    // without the output folder and the thread count, so that the same inputs give the same bytes
+    // wherever they go and however many cores make them.
     std::istringstream given(cmd->config_to_str(false, false));
     a->options.command_line.clear();
     for (std::string line; std::getline(given, line);) {
-      if (line.rfind("out=", 0) != 0 && line.rfind("quiet=", 0) != 0) a->options.command_line += line + "\n";
+      const bool recorded = line.rfind("out=", 0) != 0 && line.rfind("quiet=", 0) != 0 && line.rfind("threads=", 0) != 0;
+      if (recorded) a->options.command_line += line + "\n";
     }
     run_simulate(*a);
   });
