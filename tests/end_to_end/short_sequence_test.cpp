@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `vkvio run` end to end on a 15 s semi-synthetic EuRoC sequence (real V1_01 trajectory, rendered
-// stereo images, synthesised IMU: images, IMU, GT and calibration agree exactly), and on damaged
-// copies of it.
+// `vkvio run` end to end on a 15 s simulated EuRoC sequence (`vkvio simulate`: the real V1_01
+// trajectory, rendered stereo images of the room scene, synthesised IMU: images, IMU, GT and
+// calibration agree exactly), and on damaged copies of it.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -22,7 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Measured 0.0010 m (synchronous and threaded, CPU frontend, 301 frames). Basalt reaches 0.032 m
+// Measured 0.0018 m (synchronous, CPU frontend, 297 frames of `vkvio simulate`; 0.0010 m on the
+// 301 frames of ../shared/tools/semisynth's render of the same window). Basalt reaches 0.032 m
 // over the whole 143 s of V1_01 with the real IMU (shared/reference/basalt_results.md); 15 s with
 // an IMU that agrees exactly with the images should stay well below that, while a broken estimator
 // (wrong frame, sign, scale or time) drifts by decimetres to metres. 2 cm leaves room for other
@@ -46,29 +47,34 @@ std::size_t count_data_lines(const fs::path& path) {
   return n;
 }
 
-/// The rendered sequence, made once per build tree (render_fixture.sh caches it and serialises
-/// parallel test processes). Empty when it cannot be made; `why` then says why.
-fs::path sequence(std::string& why) {
-  static fs::path path;
-  static std::string error;
-  static bool tried = false;
-  if (!tried) {
-    tried = true;
-    const fs::path work = VKVIO_TEST_WORK_DIR;
-    fs::create_directories(work);
-    const fs::path script = fs::path(VKVIO_SOURCE_DIR) / "tests" / "end_to_end" / "render_fixture.sh";
-    const fs::path listing = work / "render_fixture.out";
-    const std::string command = "bash '" + script.string() + "' '" + test::shared_dir().string() + "' '" +
-                                work.string() + "' 0 15 > '" + listing.string() + "' 2>&1";
-    if (std::system(command.c_str()) != 0) {
-      error = "render_fixture.sh failed: " + read_text(listing);
-    } else {
-      std::string last;
-      std::istringstream lines(read_text(listing));
-      for (std::string line; std::getline(lines, line);) last = line;
-      path = last;
-    }
+/// Renders (or reuses) a sequence with `vkvio simulate` into the test work folder, once per build
+/// tree and set of arguments (tests/support/simulate_cached.sh caches it and serialises parallel
+/// test processes). Empty when it cannot be made; `why` then says why.
+fs::path simulate(const std::string& name, const std::string& args, std::string& why) {
+  const fs::path work = VKVIO_TEST_WORK_DIR;
+  fs::create_directories(work);
+  const fs::path script = fs::path(VKVIO_SOURCE_DIR) / "tests" / "support" / "simulate_cached.sh";
+  const fs::path listing = work / (name + ".out");
+  const std::string command = "bash '" + script.string() + "' '" + VKVIO_APP_PATH + "' '" + (work / name).string() +
+                              "' " + args + " > '" + listing.string() + "' 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    why = "simulate_cached.sh failed: " + read_text(listing);
+    return {};
   }
+  return work / name;
+}
+
+fs::path data_file(const std::string& relative) { return fs::path(VKVIO_SOURCE_DIR) / "data" / relative; }
+
+/// The main sequence: the first 15 s of V1_01 (the still start, then flight).
+fs::path sequence(std::string& why) {
+  static std::string error;
+  static const fs::path path = simulate(
+      "v101_sim_0_15",
+      "--trajectory '" + data_file("trajectories/V101_body.csv").string() + "' --calib '" +
+          data_file("calib/basalt_euroc_ds_calib.json").string() + "' --scene '" +
+          data_file("scenes/room.json").string() + "' --t-start 0 --t-end 15 --seed 1 --threads 2",
+      error);
   why = error;
   return path;
 }
@@ -87,7 +93,7 @@ RunOutput run_vkvio(const fs::path& dataset, const fs::path& out, const std::str
   const fs::path log = out.string() + ".log";
   const std::string command = std::string("'") + VKVIO_APP_PATH + "' run '" + dataset.string() + "' --calib '" +
                               (dataset / "calib.json").string() + "' --config '" +
-                              (test::shared_data_dir() / "calib" / "basalt_euroc_config.json").string() +
+                              data_file("config/euroc.json").string() +
                               "' --frontend cpu --out '" + out.string() + "' " + extra_args + " > '" + log.string() +
                               "' 2>&1";
   const int status = std::system(command.c_str());
@@ -99,7 +105,6 @@ RunOutput run_vkvio(const fs::path& dataset, const fs::path& out, const std::str
 nlohmann::json summary_of(const RunOutput& r) { return nlohmann::json::parse(read_text(r.dir / "summary.json")); }
 
 #define VKVIO_REQUIRE_SEQUENCE(var)                                      \
-  VKVIO_REQUIRE_SHARED_DATA();                                           \
   std::string why_##var;                                                 \
   const fs::path var = sequence(why_##var);                              \
   ASSERT_FALSE(var.empty()) << why_##var
@@ -235,6 +240,41 @@ TEST(EndToEnd, FramesWithoutFeaturesDoNotStopTheRun) {
   EXPECT_EQ(count_data_lines(r.dir / "frames.csv"), 70u + 1u);
   // The backend carries on on the IMU, and tracking picks up again after the black frames.
   EXPECT_GE(count_data_lines(r.dir / "trajectory.csv"), 60u);
+}
+
+}  // namespace
+}  // namespace vkvio
+
+namespace vkvio {
+namespace {
+
+TEST(EndToEnd, SimulatedFaultsDoNotStopTheRunAndKeepTheEstimateClose) {
+  // The first 9 s of V1_01 (still until ~4 s, then flight) with the simulator's faults in the
+  // moving part: an exposure drop, two saturated frames, two dropped frames, 1 ms timestamp jitter
+  // and a 3 ms camera-IMU clock offset.
+  std::string why;
+  const fs::path seq = simulate(
+      "v101_sim_faults_0_9",
+      "--trajectory '" + data_file("trajectories/V101_body.csv").string() + "' --calib '" +
+          data_file("calib/basalt_euroc_ds_calib.json").string() + "' --scene '" +
+          data_file("scenes/room.json").string() +
+          "' --t-start 0 --t-end 9 --seed 2 --threads 2 --exposure 100-115:0.4 --saturate 0:120-121 "
+          "--drop-frames 130-131 --jitter 1 --time-offset 3",
+      why);
+  ASSERT_FALSE(seq.empty()) << why;
+  const std::size_t frames = frame_files(seq, 0).size();
+  const nlohmann::json made = nlohmann::json::parse(read_text(seq / "sequence.json"));
+  const int64_t span_ns = made["frames"]["last_capture_ns"].get<int64_t>() - made["frames"]["first_capture_ns"].get<int64_t>();
+  ASSERT_EQ(frames, static_cast<std::size_t>(span_ns / 50'000'000 + 1 - 2));  // 20 Hz, 2 dropped
+  const RunOutput r = run_vkvio(seq, fs::path(VKVIO_TEST_WORK_DIR) / "e2e_sim_faults", "--sync");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_GE(count_data_lines(r.dir / "trajectory.csv"), frames - 1);
+  const nlohmann::json s = summary_of(r);
+  ASSERT_TRUE(s["ate_rmse_m"].is_number()) << s.dump(2);
+  std::printf("simulated faults: ATE %.4f m over %zu frames\n", s["ate_rmse_m"].get<double>(), frames);
+  // Without faults this window gives millimetres; 5 cm is "still tracking", a lost or diverged
+  // estimate is metres off.
+  EXPECT_LT(s["ate_rmse_m"].get<double>(), 0.05);
 }
 
 }  // namespace
