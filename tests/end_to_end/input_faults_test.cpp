@@ -187,9 +187,11 @@ TEST(InputFaults, BothCamerasAtOnePoseIsAnErrorThatForceAccepts) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_TRUE(contains(r.output, "put cameras 0 and 1 at one optical centre")) << r.output;
   EXPECT_TRUE(contains(r.output, "[--force accepts it]")) << r.output;
+  // --force runs it; the run's health then says what the warning predicted: vision gave nothing.
   const RunResult forced = run_vkvio(d, "--sync --force", calib_path);
-  EXPECT_EQ(forced.exit_code, 0) << forced.output;
-  EXPECT_TRUE(contains(forced.output, "warning: ")) << forced.output;
+  EXPECT_EQ(forced.exit_code, 2) << forced.output;
+  EXPECT_TRUE(contains(forced.output, "(accepted: --force)")) << forced.output;
+  EXPECT_TRUE(contains(forced.output, "vision contributed to no frame")) << forced.output;
 }
 
 TEST(InputFaults, TrackAndBenchRunTheSameChecks) {

@@ -192,24 +192,25 @@ TEST(Outputs, AnUnwritableOutFolderFailsBeforeAnyFrame) {
 }
 
 TEST(Outputs, ARunWithoutVisionExits2UnlessAllowDegraded) {
-  // The IMU lies wholly after the images (a clock offset): no frame can be used.
+  // A FAST threshold above any contrast of the recording: no point in any frame, every pose
+  // IMU-only. (An IMU wholly after the images, the other way to get there, is refused before the
+  // first frame: InputFaults.AnImuWhollyAfterTheImagesIsAnError.)
   const fs::path dir = work_dir("no_vision");
   test::SyntheticRecordingSpec spec;
   spec.num_frames = 30;
-  spec.imu_start_offset_ns = 100'000'000'000;
-  spec.imu_end_offset_ns = 101'000'000'000;
   test::write_synthetic_recording(dir / "recording", spec);
+  const fs::path blind_config = dir / "blind_config.json";
+  std::ofstream(blind_config) << R"({"value0": {"config.optical_flow_detection_min_threshold": 255,
+                                                 "config.optical_flow_detection_max_threshold": 255}})";
   {
-    Child child(dir / "recording", dir / "out", {}, dir);
+    Child child(dir / "recording", dir / "out", {"--config", blind_config.string()}, dir);
     ASSERT_TRUE(child.started());
     EXPECT_EQ(child.wait_exit(), 2) << child.output();
-    EXPECT_NE(child.output().find("error: no frame of 30 got a pose"), std::string::npos) << child.output();
-    EXPECT_NE(child.output().find("30 frames dropped (no_imu 30)"), std::string::npos) << child.output();
+    EXPECT_NE(child.output().find("error: vision contributed to no frame of 30"), std::string::npos) << child.output();
     const nlohmann::json summary = nlohmann::json::parse(read_text(dir / "out" / "summary.json"));
     EXPECT_TRUE(summary["extra"]["health"]["vision_failed"].get<bool>());
-    EXPECT_EQ(summary["extra"]["dropped_frames"]["no_imu"].get<int>(), 30);
   }
-  Child child(dir / "recording", dir / "out", {"--overwrite", "--allow-degraded"}, dir);
+  Child child(dir / "recording", dir / "out", {"--config", blind_config.string(), "--overwrite", "--allow-degraded"}, dir);
   ASSERT_TRUE(child.started());
   EXPECT_EQ(child.wait_exit(), 0) << child.output();
   EXPECT_NE(child.output().find("********"), std::string::npos) << child.output();

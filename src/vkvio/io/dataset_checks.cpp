@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include <fmt/format.h>
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/time.hpp"
@@ -10,6 +13,18 @@
 #include "vkvio/io/png_io.hpp"
 
 namespace vkvio::io {
+
+namespace {
+/// The dataset's name for a camera ("cam1", "image_01", a bag topic), "camera N" where it has none.
+std::string camera_name(const DatasetInfo& info, std::size_t cam) {
+  return cam < info.camera_names.size() ? info.camera_names[cam] : fmt::format("camera {}", cam);
+}
+/// " (cam1)" after "camera 1" where the dataset names its cameras.
+std::string camera_name_suffix(const DatasetInfo& info, std::size_t cam) {
+  return cam < info.camera_names.size() ? fmt::format(" ({})", info.camera_names[cam]) : std::string();
+}
+}  // namespace
+
 namespace {
 
 // Cameras of VIO rigs run at 1-200 Hz; frames 1 ms apart are µs (or ms) read as ns.
@@ -52,8 +67,8 @@ void check_against_calibration(const DatasetReader& reader, const camera::Calibr
     const Eigen::Vector2i& found = info.resolution[cam];
     if (found != expected) {
       const std::filesystem::path image = reader.image_path(0, cam);
-      out.error(fmt::format("{}: image of camera {} ({}) is {}x{} but calibration {} has resolution {}x{} for it",
-                            image.empty() ? info.root.string() : image.string(), cam, info.camera_names.at(cam),
+      out.error(fmt::format("{}: image of camera {}{} is {}x{} but calibration {} has resolution {}x{} for it",
+                            image.empty() ? info.root.string() : image.string(), cam, camera_name_suffix(info, cam),
                             found.x(), found.y(), calibration_name, expected.x(), expected.y()));
     }
   }
@@ -74,7 +89,7 @@ void check_all_image_sizes(const DatasetReader& reader) {
       const std::filesystem::path path = reader.image_path(index, cam);
       if (path.empty()) return;  // a reader that cannot name its files cannot be checked this way
       const PngSize size = read_png_size(path);
-      check_frame_image_size({size.width, size.height}, path, info.resolution[cam], info.camera_names.at(cam));
+      check_frame_image_size({size.width, size.height}, path, info.resolution[cam], camera_name(info, cam));
     }
   }
 }
