@@ -185,6 +185,8 @@ RunSummary read_run_summary(const std::filesystem::path& path) {
     in >> j;
   } catch (const nlohmann::json::parse_error& e) {
     throw make_error("{}: not valid JSON (byte {}): {}", path.string(), e.byte, e.what());
+  } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range 406: a number beyond double's range
+    throw make_error("{}: not valid JSON: {}", path.string(), e.what());
   }
   return run_summary_from_json(j, path.string());
 }

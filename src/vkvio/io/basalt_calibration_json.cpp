@@ -137,6 +137,8 @@ camera::Calibration load_basalt_calibration_json(const fs::path& path) {
     doc = json::parse(in);
   } catch (const json::parse_error& e) {
     throw make_error("{}: not valid JSON (byte {}): {}", file, e.byte, e.what());
+  } catch (const json::exception& e) {  // e.g. out_of_range 406: a number beyond double's range
+    throw make_error("{}: not valid JSON: {}", file, e.what());
   }
   if (!doc.is_object() || !doc.contains("value0")) {
     throw make_error("{}: missing field value0 (expected Basalt's calibration layout {{\"value0\": {{...}}}})", file);
@@ -199,6 +201,14 @@ void save_calibration_json(const camera::Calibration& calib, const fs::path& pat
   const std::size_t n = calib.num_cameras();
   VKVIO_ENSURE(calib.T_imu_cam.size() == n && calib.resolution.size() == n,
                "calibration has {} cameras, {} poses, {} resolutions", n, calib.T_imu_cam.size(), calib.resolution.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    // 0x0 is the in-memory "unknown" (e.g. a KITTI calib.txt without images beside it); Basalt's
+    // layout needs a real size, and a file we could not read back must not be written.
+    if (calib.resolution[i].x() <= 0 || calib.resolution[i].y() <= 0) {
+      throw make_error("{}: camera {} has no known image size ({}x{}); Basalt's calibration JSON needs one", path.string(),
+                       i, calib.resolution[i].x(), calib.resolution[i].y());
+    }
+  }
   using ojson = nlohmann::ordered_json;
   ojson poses = ojson::array(), intrinsics = ojson::array(), resolution = ojson::array(), vignette = ojson::array();
   for (std::size_t i = 0; i < n; ++i) {
