@@ -29,9 +29,12 @@ endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# -O1 -g1: the sanitizers' usual level, with line numbers in reports; it compiles in a fraction
+# of -O2 -g's time, which is what a CI run of a few minutes of fuzzing can afford.
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Fuzz CACHE STRING "Build type" FORCE)
 endif()
+set(CMAKE_CXX_FLAGS_FUZZ "-O1 -g1" CACHE STRING "Flags of the Fuzz build type")
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
