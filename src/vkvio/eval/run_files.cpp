@@ -42,6 +42,16 @@ std::optional<double> optional_number(const nlohmann::json& j, const char* key, 
   return j[key].get<double>();
 }
 
+/// A count: a whole number from 0 to 2^53 (what a double holds exactly; a cast of anything
+/// outside the integer type's range is undefined).
+std::optional<double> optional_count(const nlohmann::json& j, const char* key, const std::string& where) {
+  const std::optional<double> value = optional_number(j, key, where);
+  if (value && !(*value >= 0.0 && *value <= 9007199254740992.0 && *value == std::floor(*value))) {
+    throw make_error("{}: '{}' must be a whole number >= 0, found {}", where, key, j[key].dump());
+  }
+  return value;
+}
+
 std::string required_string(const nlohmann::json& j, const char* key, const std::string& where) {
   if (!j.contains(key) || !j[key].is_string()) throw make_error("{}: '{}' must be a string", where, key);
   return j[key].get<std::string>();
@@ -146,8 +156,8 @@ RunSummary run_summary_from_json(const nlohmann::json& j, const std::string& whe
   s.frontend = required_string(j, "frontend", where);
   if (j.contains("preset") && j["preset"].is_string()) s.preset = j["preset"].get<std::string>();
   if (j.contains("device") && j["device"].is_string()) s.device = j["device"].get<std::string>();
-  s.pixels_per_frame = static_cast<int64_t>(optional_number(j, "pixels_per_frame", where).value_or(0.0));
-  s.timing.frames = static_cast<std::size_t>(optional_number(j, "frames", where).value_or(0.0));
+  s.pixels_per_frame = static_cast<int64_t>(optional_count(j, "pixels_per_frame", where).value_or(0.0));
+  s.timing.frames = static_cast<std::size_t>(optional_count(j, "frames", where).value_or(0.0));
   s.timing.wall_time_s = optional_number(j, "wall_time_s", where).value_or(0.0);
   s.timing.fps = optional_number(j, "fps", where).value_or(0.0);
   s.ate_rmse_m = optional_number(j, "ate_rmse_m", where);

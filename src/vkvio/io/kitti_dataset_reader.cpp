@@ -52,7 +52,11 @@ TimeList read_times(const fs::path& path, bool clock_time) {
     } else {
       // times.txt holds seconds from the start of the sequence, e.g. "1.036606e-01".
       if (line.fields.size() != 1) line.fail("expected one time in seconds");
-      t_ns = s_to_ns(line.as_double(0));
+      const double t_s = line.as_double(0);
+      // Beyond 1e9 s (31 years) or below 0 is not a time from the start of a drive, and would
+      // overflow the nanosecond clock or the spans computed from it.
+      if (!(t_s >= 0.0 && t_s <= 1e9)) line.fail(fmt::format("time {} s is outside 0 ... 1e9 s", t_s));
+      t_ns = s_to_ns(t_s);
     }
     check_strictly_increasing(line, "frame", t_ns, times.t_ns.empty() ? 0 : times.t_ns.back(),
                               times.line_numbers.empty() ? 0 : times.line_numbers.back());
@@ -90,7 +94,8 @@ bool parse_kitti_clock_time(std::string_view text, int64_t& t_ns_out) {
   }
   const std::chrono::year_month_day date{std::chrono::year{year}, std::chrono::month{static_cast<unsigned>(month)},
                                          std::chrono::day{static_cast<unsigned>(day)}};
-  if (!date.ok() || hour > 23 || minute > 59 || second > 60) return false;
+  // Nanoseconds since 1970 in int64 reach 2262; a KITTI drive is from this era.
+  if (!date.ok() || year < 1970 || year > 2200 || hour > 23 || minute > 59 || second > 60) return false;
   const int64_t days = std::chrono::sys_days{date}.time_since_epoch().count();
   t_ns_out = ((days * 24 + hour) * 60 + minute) * 60'000'000'000LL + second * 1'000'000'000LL + fraction_ns;
   return true;
