@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "vkvio/core/error.hpp"
@@ -32,6 +33,12 @@ ConfigField::ConfigField(const std::string& file, const std::string& key, const 
 
 int ConfigField::as_int() const {
   if (!value_.is_number_integer()) throw make_error("{} = {} must be an integer", where_, value_.dump());
+  // get<int>() of 4294967299 wraps to 3: a wrong setting that looks like a right one.
+  const bool fits = value_.is_number_unsigned()
+                        ? value_.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<int>::max())
+                        : value_.get<int64_t>() >= std::numeric_limits<int>::min() &&
+                              value_.get<int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits) throw make_error("{} = {} is out of range for an integer", where_, value_.dump());
   return value_.get<int>();
 }
 

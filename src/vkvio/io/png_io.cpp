@@ -2,6 +2,7 @@
 #include "vkvio/io/png_io.hpp"
 
 #include <png.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -97,6 +98,17 @@ struct DecodedLayout {
   std::size_t row_bytes = 0;
 };
 
+/// Deflate packs at most ~1032:1, so a file of n bytes holds at most ~1032·n bytes of pixels. A
+/// corrupt 80-byte header announcing 65536x65536 RGB16 would otherwise have us allocate 24 GiB
+/// before libpng finds the data missing. True when the size is unknown (not a plain file).
+bool pixels_fit_in_file(std::FILE* file, uint64_t decoded_bytes) {
+  struct stat st {};
+  const int fd = ::fileno(file);
+  if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return true;
+  constexpr uint64_t kMaxDeflateRatio = 1032;
+  return decoded_bytes <= (static_cast<uint64_t>(st.st_size) + 1024) * kMaxDeflateRatio;
+}
+
 /// Reads the header and sets up expansion so every row comes out as 8- or 16-bit samples
 /// (16-bit in host byte order). Returns false on a libpng error.
 bool read_header(png_structp png, png_infop info, std::FILE* file, bool header_only, DecodedLayout* layout) {
@@ -118,6 +130,9 @@ bool read_header(png_structp png, png_infop info, std::FILE* file, bool header_o
   layout->channels = png_get_channels(png, info);
   layout->bit_depth = png_get_bit_depth(png, info);
   layout->row_bytes = png_get_rowbytes(png, info);
+  if (!pixels_fit_in_file(file, static_cast<uint64_t>(layout->row_bytes) * layout->height)) {
+    png_error(png, "the header's image size needs more data than the file holds (corrupt header)");
+  }
   return true;
 }
 
