@@ -44,14 +44,18 @@ TEST(LongRun, FourLapsOfRealEurocFramesGiveTheSameAnswerWithFlatMemory) {
     if (auto* cpu = dynamic_cast<frontend::cpu::CpuFrontend*>(&fe)) cpu->set_depth_guess_m(depth_m);
   };
   odometry::Odometry odometry(config, frontend::make_frontend("cpu", fe_config, calib), calib);
-  const odometry::LongRunReport report = odometry::run_long(dataset, odometry, {.sample_period_s = 0.5});
+  odometry::LongRunOptions options;
+  options.sample_period_s = 0.5;
+  const odometry::LongRunReport report = odometry::run_long(dataset, odometry, options);
 
   ASSERT_EQ(report.laps.size(), kLaps);
   for (const odometry::LapReport& lap : report.laps) {
     SCOPED_TRACE(testing::Message() << "lap " << lap.lap);
     EXPECT_EQ(lap.frames, dataset.frames_per_lap());
     EXPECT_EQ(lap.dropped, 0u);
-    if (lap.lap > 0) EXPECT_EQ(lap.poses, lap.frames);  // initialised once, tracked through every seam
+    if (lap.lap > 0) {
+      EXPECT_EQ(lap.poses, lap.frames);  // initialised once, tracked through every seam
+    }
     ASSERT_TRUE(std::isfinite(lap.ate_rmse_m));
     EXPECT_LT(lap.ate_rmse_m, 0.05);
   }
