@@ -88,8 +88,10 @@ int run(int argc, char** argv) {
   fs::create_directories(out_dir);
   {
     auto memory = fmt::output_file((out_dir / "memory.csv").string());
-    memory.print("elapsed_s,frames_pushed,results,rss_mib\n");
-    for (const auto& s : report.samples) memory.print("{:.3f},{},{},{:.3f}\n", s.elapsed_s, s.frames_pushed, s.results, s.rss_mb);
+    memory.print("elapsed_s,frames_pushed,results,rss_mib,heap_in_use_mib\n");
+    for (const auto& s : report.samples) {
+      memory.print("{:.3f},{},{},{:.3f},{:.3f}\n", s.elapsed_s, s.frames_pushed, s.results, s.rss_mb, s.heap_in_use_mb);
+    }
     auto lap_file = fmt::output_file((out_dir / "laps.csv").string());
     lap_file.print("lap,frames,poses,dropped,ate_rmse_m,last_x_m,last_y_m,last_z_m,elapsed_s,rss_mib\n");
     for (const auto& l : report.laps) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/odometry/long_run.hpp"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -22,6 +24,15 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+double heap_in_use_mb_now() {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+  const struct mallinfo2 info = ::mallinfo2();
+  return static_cast<double>(info.uordblks + info.hblkhd) / (1024.0 * 1024.0);
+#else
+  return std::numeric_limits<double>::quiet_NaN();
+#endif
+}
 
 double rss_mb_now() {
   const auto bytes = resident_set_bytes();
@@ -55,7 +66,7 @@ class MemorySampler {
 
  private:
   void sample_locked() {
-    samples_.push_back({seconds_since(start_), pushed_.load(), results_.load(), rss_mb_now()});
+    samples_.push_back({seconds_since(start_), pushed_.load(), results_.load(), rss_mb_now(), heap_in_use_mb_now()});
   }
   void loop() {
     std::unique_lock lock(mutex_);

@@ -20,6 +20,9 @@ struct MemorySample {
   std::size_t frames_pushed = 0;
   std::size_t results = 0;       ///< results taken out of the pipeline so far
   double rss_mb = 0.0;           ///< resident set size, MiB
+  /// Bytes malloc has handed out and not got back, MiB (glibc; NaN elsewhere): growing RSS with a
+  /// flat heap is fragmentation, with a growing heap it is live data.
+  double heap_in_use_mb = 0.0;
 };
 
 struct LapReport {
