@@ -11,7 +11,8 @@
 #   bench/device/run_e2e.sh --collect      # adds .device/e2e/: the V1_01 GT and IMU, the config
 # On the lent machine, from the repository root of the copied working tree, .device carried:
 #   bench/device/run_e2e.sh                # renders with 16 threads, then vkvio bench twice
-# Knobs: OUT (default out/e2e), E2E_THREADS (16), E2E_MAX_FRAMES (0 = all 2871), E2E_SKIP_THREADED
+# Knobs: OUT (default out/e2e), E2E_THREADS (16), E2E_T_END (render only the first S seconds;
+# default: all 143.5 s), E2E_MAX_FRAMES (0 = all 2871), E2E_SKIP_THREADED
 # (1 = synchronous runs only), E2E_SEQ (a rendered sequence to use instead), VK_DRIVER_FILES (default: the NVIDIA ICD). Writes to $OUT:
 # summary.txt, table_sync.txt, table_threaded.txt, bench_*.json and e2e_runs.tar.gz (every run
 # directory and the logs).
@@ -59,7 +60,7 @@ if [[ ! -f "$seq/mav0/cam0/data.csv" ]]; then
   # The scene's texture paths are the tool's defaults; point them at the carried photos.
   "$ss" render --gt "$e2e_dev/gt.csv" --imu "$e2e_dev/imu.csv" \
     --scene "$rigs_dev/shared/tools/semisynth/scenes/vicon_room.json" --tex-dirs "$rigs_dev/textures" \
-    --threads "$threads" --overwrite --out "$seq" >"$OUT/render.log" 2>&1
+    ${E2E_T_END:+--t-end "$E2E_T_END"} --threads "$threads" --overwrite --out "$seq" >"$OUT/render.log" 2>&1
   echo "render rc=$? in $((SECONDS - t0)) s: $(tail -1 "$OUT/render.log")" >>"$summary"
 fi
 
