@@ -56,4 +56,18 @@ inline camera::Calibration pinhole_rig(int num_cameras, int width, int height) {
   return calib;
 }
 
+/// EuRoC's 752×480 stereo pair as plain pinhole cameras (its cam0 intrinsics, an 11 cm baseline):
+/// what the input-check tests hold a dataset and a config against.
+inline camera::Calibration pinhole_stereo_752x480() {
+  camera::Calibration calib;
+  Eigen::VectorXd p(4);
+  p << 458, 457, 367, 248;
+  for (int c = 0; c < 2; ++c) {
+    calib.T_imu_cam.emplace_back(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.11 * c, 0, 0));
+    calib.cameras.emplace_back(camera::CameraType::Pinhole, p);
+    calib.resolution.emplace_back(752, 480);
+  }
+  return calib;
+}
+
 }  // namespace vkvio::test

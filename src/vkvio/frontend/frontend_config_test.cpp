@@ -8,6 +8,7 @@
 #include "test_data.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/keypoint_ids.hpp"
+#include "test_rigs.hpp"
 
 namespace vkvio::frontend {
 namespace {
@@ -131,19 +132,9 @@ TEST(KeypointIds, CellThenDescendingScoreThenYThenX) {
   EXPECT_EQ(out.back().id, 5u);  // the counter continues, ids are never reused
 }
 
-camera::Calibration stereo_752x480() {
-  camera::Calibration calib;
-  for (int i = 0; i < 2; ++i) {
-    calib.cameras.emplace_back(camera::CameraType::Pinhole, Eigen::Vector4d(458, 457, 367, 248));
-    calib.T_imu_cam.emplace_back(SO3d(), Eigen::Vector3d(0.11 * i, 0, 0));
-    calib.resolution.emplace_back(752, 480);
-  }
-  return calib;
-}
-
 std::vector<std::string> errors_against_rig(const FrontendConfig& config, bool force = false) {
   InputFindings out;
-  check_frontend_config(config, stereo_752x480(), "cfg.json", out);
+  check_frontend_config(config, test::pinhole_stereo_752x480(), "cfg.json", out);
   return out.errors(force);
 }
 

@@ -9,6 +9,7 @@
 #include "test_data.hpp"
 #include "vkvio/camera/calibration_checks.hpp"
 #include "vkvio/io/calibration_io.hpp"
+#include "test_rigs.hpp"
 
 namespace vkvio::io {
 namespace {
@@ -58,16 +59,6 @@ std::string joined(const std::vector<std::string>& lines) {
   std::string out;
   for (const auto& l : lines) out += l + "\n";
   return out;
-}
-
-camera::Calibration stereo_calibration() {
-  camera::Calibration calib;
-  for (int i = 0; i < 2; ++i) {
-    calib.cameras.emplace_back(camera::CameraType::Pinhole, Eigen::Vector4d(458, 457, 367, 248));
-    calib.T_imu_cam.emplace_back(SO3d(), Eigen::Vector3d(0.11 * i, 0, 0));
-    calib.resolution.emplace_back(752, 480);
-  }
-  return calib;
 }
 
 TEST(ImuCoverage, FullCoverageIsSilentAndCoversEveryFrame) {
@@ -144,7 +135,7 @@ TEST(ImuCoverage, LongGapsWithinTheFramesAreAWarning) {
 TEST(SensorRates, MicrosecondFrameTimestampsAreAnError) {
   FakeDataset d(times(1'403'715'273'262'142, 50'000, 40), times(1'403'715'273'262'142, 5'000 * 1000, 100));
   InputFindings out;
-  check_sensor_rates(d, stereo_calibration(), "calib.json", out);
+  check_sensor_rates(d, test::pinhole_stereo_752x480(), "calib.json", out);
   ASSERT_FALSE(out.errors().empty());
   EXPECT_CONTAINS(out.errors()[0], "fake/mav0/cam0/data.csv: frames are 50000 ns apart (median), 20000 Hz");
 }
@@ -152,7 +143,7 @@ TEST(SensorRates, MicrosecondFrameTimestampsAreAnError) {
 TEST(SensorRates, MicrosecondImuTimestampsAreAnError) {
   FakeDataset d(times(kT0, kFrameNs, 40), times(kT0, 5'000, 100));
   InputFindings out;
-  check_sensor_rates(d, stereo_calibration(), "calib.json", out);
+  check_sensor_rates(d, test::pinhole_stereo_752x480(), "calib.json", out);
   ASSERT_EQ(out.errors().size(), 1u);
   EXPECT_CONTAINS(out.errors()[0], "fake/mav0/imu0/data.csv: samples are 5000 ns apart (median), 200000 Hz");
 }
@@ -160,14 +151,14 @@ TEST(SensorRates, MicrosecondImuTimestampsAreAnError) {
 TEST(SensorRates, ASlowImuIsAForcibleError) {
   FakeDataset d(times(kT0, kFrameNs, 40), times(kT0, 100'000'000, 30));  // 10 Hz
   InputFindings out;
-  check_sensor_rates(d, stereo_calibration(), "calib.json", out);
+  check_sensor_rates(d, test::pinhole_stereo_752x480(), "calib.json", out);
   ASSERT_EQ(out.errors().size(), 1u);
   EXPECT_CONTAINS(out.errors()[0], "too slow to carry the pose");
   EXPECT_TRUE(out.errors(/*force=*/true).empty());
 }
 
 TEST(SensorRates, CalibrationRateFarFromTheMeasuredOneIsAWarning) {
-  camera::Calibration calib = stereo_calibration();
+  camera::Calibration calib = test::pinhole_stereo_752x480();
   calib.imu.imu_update_rate_hz = 800;
   InputFindings out;
   check_sensor_rates(dataset(kT0, 500), calib, "calib.json", out);
@@ -181,7 +172,7 @@ TEST(SensorRates, GroundTruthOutsideTheFramesIsAWarning) {
   d.gt_.push_back({kT0 + 100'000'000'000, SE3d()});
   d.info_.ground_truth_path = "fake/mav0/state_groundtruth_estimate0/data.csv";
   InputFindings out;
-  check_sensor_rates(d, stereo_calibration(), "calib.json", out);
+  check_sensor_rates(d, test::pinhole_stereo_752x480(), "calib.json", out);
   ASSERT_EQ(out.warnings().size(), 1u);
   EXPECT_CONTAINS(out.warnings()[0], "does not overlap the frames");
 }
@@ -189,7 +180,7 @@ TEST(SensorRates, GroundTruthOutsideTheFramesIsAWarning) {
 TEST(SensorRates, TheFrontendAloneSkipsTheImuChecks) {
   FakeDataset d(times(kT0, kFrameNs, 40), times(kT0, 5'000, 100));  // an IMU in µs
   InputFindings out;
-  check_sensor_rates(d, stereo_calibration(), "calib.json", out, /*check_imu=*/false);
+  check_sensor_rates(d, test::pinhole_stereo_752x480(), "calib.json", out, /*check_imu=*/false);
   EXPECT_TRUE(out.empty());
 }
 
@@ -222,7 +213,7 @@ TEST(ImuUnits, GravityInMetresPerSecondSquaredPasses) {
 
 TEST(DatasetAgainstCalibration, CameraCountAndResolutionAreErrors) {
   FakeDataset d = dataset(kT0, 500);
-  camera::Calibration calib = stereo_calibration();
+  camera::Calibration calib = test::pinhole_stereo_752x480();
   calib.resolution[1] = {640, 480};
   InputFindings out;
   check_against_calibration(d, calib, "calib.json", out);

@@ -11,6 +11,7 @@
 #include "test_data.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/calibration_io.hpp"
+#include "test_rigs.hpp"
 
 namespace vkvio::odometry {
 namespace {
@@ -45,16 +46,6 @@ class FakeDataset : public io::DatasetReader {
   std::vector<io::GroundTruthPose> gt_;
 };
 
-camera::Calibration stereo() {
-  camera::Calibration calib;
-  for (int i = 0; i < 2; ++i) {
-    calib.cameras.emplace_back(camera::CameraType::Pinhole, Eigen::Vector4d(458, 457, 367, 248));
-    calib.T_imu_cam.emplace_back(SO3d(), Eigen::Vector3d(0.11 * i, 0, 0));
-    calib.resolution.emplace_back(752, 480);
-  }
-  return calib;
-}
-
 std::string error_of(const std::function<void()>& call) {
   try {
     call();
@@ -74,7 +65,7 @@ TEST(RunInputChecks, CleanInputsPassSilentlyAndRunEveryFrame) {
   const FakeDataset d(40, FakeDataset::kT0, 500);
   const backend::BackendConfig be;
   std::vector<std::string> warnings;
-  const RunInputs inputs = require_run_inputs(d, stereo(), frontend::FrontendConfig{}, &be, quiet(&warnings));
+  const RunInputs inputs = require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be, quiet(&warnings));
   EXPECT_TRUE(warnings.empty());
   io::FrameStreamOptions stream;
   inputs.restrict(stream);
@@ -84,7 +75,7 @@ TEST(RunInputChecks, CleanInputsPassSilentlyAndRunEveryFrame) {
 
 TEST(RunInputChecks, EveryErrorIsOneLineAndTheFirstComesFirst) {
   const FakeDataset d(40, FakeDataset::kT0 + 100'000'000'000, 500);  // IMU wholly after the images
-  camera::Calibration calib = stereo();
+  camera::Calibration calib = test::pinhole_stereo_752x480();
   calib.imu.imu_update_rate_hz = -1;
   const backend::BackendConfig be;
   std::vector<std::string> warnings;
@@ -97,7 +88,7 @@ TEST(RunInputChecks, EveryErrorIsOneLineAndTheFirstComesFirst) {
 
 TEST(RunInputChecks, ForceTurnsOnlyForcibleErrorsIntoWarnings) {
   const FakeDataset d(40, FakeDataset::kT0, 500);
-  camera::Calibration calib = stereo();
+  camera::Calibration calib = test::pinhole_stereo_752x480();
   calib.T_imu_cam[1] = calib.T_imu_cam[0];  // one optical centre: forcible
   const backend::BackendConfig be;
   std::vector<std::string> warnings;
@@ -123,7 +114,7 @@ TEST(RunInputChecks, PartialImuNarrowsTheFramesToRun) {
   const FakeDataset d(40, FakeDataset::kT0 + 10 * 50'000'000, 201);
   const backend::BackendConfig be;
   std::vector<std::string> warnings;
-  const RunInputs inputs = require_run_inputs(d, stereo(), frontend::FrontendConfig{}, &be, quiet(&warnings));
+  const RunInputs inputs = require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be, quiet(&warnings));
   ASSERT_EQ(warnings.size(), 2u);
   EXPECT_NE(warnings[0].find("the first 10 frames"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[1].find("the last 9 frames"), std::string::npos) << warnings[1];
@@ -143,11 +134,11 @@ TEST(RunInputChecks, TheFrontendAloneNeedsNoImu) {
   std::vector<std::string> warnings;
   RunInputOptions options = quiet(&warnings);
   options.needs_imu = false;
-  const RunInputs inputs = require_run_inputs(d, stereo(), frontend::FrontendConfig{}, nullptr, options);
+  const RunInputs inputs = require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, nullptr, options);
   EXPECT_EQ(inputs.covered.size(), 40u);
   options.needs_imu = true;
   EXPECT_NE(error_of([&] {
-              (void)require_run_inputs(d, stereo(), frontend::FrontendConfig{}, nullptr, options);
+              (void)require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, nullptr, options);
             }).find("has no IMU"),
             std::string::npos);
 }
@@ -158,7 +149,7 @@ TEST(RunInputChecks, BackendSettingsThatDefeatTheRigWarnOrFail) {
   be.min_triangulation_dist_m = 0.2;  // above the 0.11 m baseline
   be.imu_gap_ns = 5'000'000;          // = the IMU's period
   std::vector<std::string> warnings;
-  (void)require_run_inputs(d, stereo(), frontend::FrontendConfig{}, &be, quiet(&warnings));
+  (void)require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be, quiet(&warnings));
   ASSERT_EQ(warnings.size(), 2u);
   EXPECT_NE(
       warnings[0].find("cfg.json: value0.config.vio_min_triangulation_dist = 0.2 m exceeds the 0.1100 m baseline"),
@@ -170,7 +161,7 @@ TEST(RunInputChecks, BackendSettingsThatDefeatTheRigWarnOrFail) {
   be = backend::BackendConfig{};
   be.max_iterations = 0;
   EXPECT_NE(error_of([&] {
-              (void)require_run_inputs(d, stereo(), frontend::FrontendConfig{}, &be, quiet(&warnings));
+              (void)require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be, quiet(&warnings));
             }).find("vio_max_iterations = 0"),
             std::string::npos);
 }
