@@ -74,12 +74,15 @@ class BackendInbox {
     return PushResult::Pushed;
   }
 
-  /// Posts a prediction request only if the backend is waiting for input right now, so that the
-  /// answer comes at once (it takes the IMU queued before it first); true when posted. A busy
-  /// backend is not asked: the frontend would wait for a whole frame of it.
+  /// Posts a prediction request only if the backend is not working on a frame right now (it waits
+  /// for input, or takes IMU and frame announcements, which are quick), so that the answer comes at
+  /// once (it takes the IMU queued before it first); true when posted. A backend busy with a frame
+  /// is not asked: the frontend would wait for a whole frame of it. (Asking only a blocked backend
+  /// lost the race to each frame's announcement whenever the machine was slow: under ASan 1 of 15
+  /// paced frames got a prediction.)
   bool request_prediction_if_idle(int64_t t_ns) {
     std::lock_guard lock(mutex_);
-    if (closed_ || waiting_ == 0) return false;
+    if (closed_ || (waiting_ == 0 && frame_in_hand_)) return false;
     request_ = PredictionRequest{t_ns};
     ready_.notify_all();
     return true;
@@ -89,6 +92,7 @@ class BackendInbox {
   /// `accept_observations`). Nothing when the inbox is closed and holds nothing that may be returned.
   std::optional<Item> pop(bool accept_observations) {
     std::unique_lock lock(mutex_);
+    frame_in_hand_ = false;  // back for input: done with the frame popped last (or holding it for IMU)
     const auto has_input = [&] {
       return !imu_.empty() || request_.has_value() || (accept_observations && !observations_.empty());
     };
@@ -108,6 +112,7 @@ class BackendInbox {
     } else if (accept_observations && !observations_.empty()) {
       item.emplace(std::move(observations_.front()));
       observations_.pop_front();
+      frame_in_hand_ = true;
     }
     if (item) space_.notify_all();
     return item;
@@ -166,6 +171,7 @@ class BackendInbox {
   std::deque<Frame> observations_;
   std::optional<PredictionRequest> request_;
   int waiting_ = 0;  ///< consumers blocked in pop() for lack of input
+  bool frame_in_hand_ = false;  ///< the last pop() returned a frame and its consumer has not come back
   bool closed_ = false;
 };
 
