@@ -57,7 +57,8 @@ set(src ${CMAKE_CURRENT_LIST_DIR}/../src)
 file(GLOB parser_sources CONFIGURE_DEPENDS ${src}/vkvio/core/*.cpp ${src}/vkvio/camera/*.cpp ${src}/vkvio/io/*.cpp)
 list(FILTER parser_sources EXCLUDE REGEX "_test\\.cpp$")
 list(APPEND parser_sources ${src}/vkvio/backend/backend_config.cpp ${src}/vkvio/backend/backend_config_json.cpp
-     ${src}/vkvio/frontend/frontend_config.cpp ${src}/vkvio/eval/run_files.cpp ${src}/vkvio/eval/timing_stats.cpp)
+     ${src}/vkvio/frontend/frontend_config.cpp ${src}/vkvio/frontend/cell_grid.cpp ${src}/vkvio/eval/run_files.cpp
+     ${src}/vkvio/eval/timing_stats.cpp)
 
 # Sanitizers abort on the first report (-fno-sanitize-recover) so that libFuzzer records the input.
 set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
