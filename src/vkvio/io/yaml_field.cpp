@@ -12,6 +12,24 @@
 
 namespace vkvio::io::detail {
 
+namespace {
+/// yaml-cpp's messages quote the offending character as is ("unknown escape character: " and a
+/// newline, say): control characters become \xNN so that the error stays one line (found by
+/// fuzz_euroc_sensor_yaml and fuzz_kalibr_yaml).
+std::string one_line(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      out += fmt::format("\\x{:02x}", byte);
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+}  // namespace
+
 YamlField YamlField::load(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
@@ -27,7 +45,7 @@ YamlField YamlField::load(const std::filesystem::path& path) {
   try {
     return YamlField(YAML::Load(text), "", file);
   } catch (const YAML::Exception& e) {
-    throw make_error("{}:{}: not valid YAML: {}", file, e.mark.line + 1, e.msg);
+    throw make_error("{}:{}: not valid YAML: {}", file, e.mark.line + 1, one_line(e.msg));
   }
 }
 
