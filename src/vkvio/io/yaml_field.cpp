@@ -128,7 +128,8 @@ SE3d YamlField::transform() const {
 }
 
 void YamlField::fail(const std::string& what) const {
-  throw make_error("{}: {} {}", file_, where_.empty() ? std::string("document") : where_, what);
+  // `what` may quote the file's own text (a value that is not a number): kept on one line.
+  throw make_error("{}: {} {}", file_, where_.empty() ? std::string("document") : where_, one_line(what));
 }
 
 }  // namespace vkvio::io::detail
