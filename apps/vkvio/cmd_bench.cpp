@@ -51,23 +51,13 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   pipeline::RunOptions options;
   options.frontend = c.frontend;
   options.device = args.device;
-  if (!args.config.empty()) {
-    options.frontend_config = frontend::load_frontend_config(args.config);
-    options.backend_config = backend::load_backend_config(args.config);
-  }
-  if (c.lite) {
-    frontend::apply_lite_preset(options.frontend_config);
-    backend::apply_lite_preset(options.backend_config);
-  }
+  pipeline::load_configs(options, args.config, c.lite);
   // Synchronous by default: the paper's Table III has E2E = FE + BE and FPS = 1000 / E2E, i.e.
   // per-frame processing time. Threaded, E2E is the latency from entering the pipeline with at
   // most 2 frames in it (odometry/playback.hpp), a different quantity.
   options.synchronous = !args.threaded;
-  io::FrameStreamOptions frames_to_run;
-  if (args.max_frames > 0) frames_to_run.max_frames = args.max_frames;
-  inputs.restrict(frames_to_run);
-  options.first_frame = frames_to_run.first_frame;
-  options.max_frames = frames_to_run.max_frames;
+  if (args.max_frames > 0) options.max_frames = args.max_frames;
+  pipeline::run_only_covered_frames(options, inputs);
   // A bench re-run replaces its own run directories.
   pipeline::prepare_run_directory(run_dir, /*overwrite=*/true);
 

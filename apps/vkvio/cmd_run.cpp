@@ -60,14 +60,7 @@ pipeline::RunOptions run_options(const RunArgs& args) {
   pipeline::RunOptions options;
   options.frontend = args.frontend;
   options.device = args.device;
-  if (!args.config.empty()) {
-    options.frontend_config = frontend::load_frontend_config(args.config);
-    options.backend_config = backend::load_backend_config(args.config);
-  }
-  if (args.preset == "lite") {
-    frontend::apply_lite_preset(options.frontend_config);
-    backend::apply_lite_preset(options.backend_config);
-  }
+  pipeline::load_configs(options, args.config, args.preset == "lite");
   if (args.threads > 0) options.frontend_config.num_threads = args.threads;
   options.synchronous = args.sync;
   options.playback = args.playback;
@@ -86,11 +79,7 @@ void run(const RunArgs& args) {
   const odometry::RunInputs inputs = odometry::require_run_inputs(
       *dataset, calib, options.frontend_config, &options.backend_config,
       odometry::run_input_options(args.calib, args.config, args.force));
-  io::FrameStreamOptions frames_to_run;
-  frames_to_run.max_frames = options.max_frames;
-  inputs.restrict(frames_to_run);
-  options.first_frame = frames_to_run.first_frame;
-  options.max_frames = frames_to_run.max_frames;
+  pipeline::run_only_covered_frames(options, inputs);
   const fs::path out = args.out;
   pipeline::prepare_run_directory(out, args.overwrite);  // before any frame: a bad --out fails at once
 

@@ -10,10 +10,31 @@
 #include <optional>
 #include <utility>
 
+#include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/pipeline/frontend_setup.hpp"
 
 namespace vkvio::pipeline {
+
+void load_configs(RunOptions& options, const std::string& config_path, bool lite) {
+  if (!config_path.empty()) {
+    options.frontend_config = frontend::load_frontend_config(config_path);
+    options.backend_config = backend::load_backend_config(config_path);
+  }
+  if (lite) {
+    frontend::apply_lite_preset(options.frontend_config);
+    backend::apply_lite_preset(options.backend_config);
+  }
+}
+
+void run_only_covered_frames(RunOptions& options, const odometry::RunInputs& inputs) {
+  io::FrameStreamOptions frames_to_run;
+  frames_to_run.first_frame = options.first_frame;
+  frames_to_run.max_frames = options.max_frames;
+  inputs.restrict(frames_to_run);
+  options.first_frame = frames_to_run.first_frame;
+  options.max_frames = frames_to_run.max_frames;
+}
 namespace {
 
 bool stop_requested(const std::atomic<bool>* stop) { return stop != nullptr && stop->load(); }

@@ -22,6 +22,7 @@
 #include "vkvio/io/trajectory_io.hpp"
 #include "vkvio/odometry/odometry.hpp"
 #include "vkvio/odometry/playback.hpp"
+#include "vkvio/odometry/run_input_checks.hpp"
 #include "vkvio/pipeline/run_health.hpp"
 
 namespace vkvio::pipeline {
@@ -49,6 +50,14 @@ struct RunOptions {
   /// has no landmark before it has moved).
   double max_vision_start_s = 5.0;
 };
+
+/// The frontend and backend configs of a Basalt config JSON (the defaults when `config_path` is
+/// empty), with the lite preset on top when `lite`: what `vkvio run` and `vkvio bench` both do.
+void load_configs(RunOptions& options, const std::string& config_path, bool lite);
+
+/// Narrows `options` (first_frame, max_frames) to the frames the input checks found inside the
+/// IMU's span (odometry::RunInputs::restrict).
+void run_only_covered_frames(RunOptions& options, const odometry::RunInputs& inputs);
 
 struct RunCallbacks {
   /// Every warning, one line without prefix; called from the pipeline's threads too. Empty:
