@@ -7,7 +7,8 @@
 #   bench/device/run_backend_replay.sh --collect REC CALIB [BASE_BIN]
 #       copies build/bench/backend_replay and its libraries, the recording REC (made with
 #       `backend_replay --record`), its calibration CALIB and Basalt's EuRoC config into
-#       .device/backend/ (~10 MB); BASE_BIN (optional): an earlier build of backend_replay to time
+#       .device/backend/ (~10 MB; REC and CALIB may be "-" when the lent machine records with
+#       --record); BASE_BIN (optional): an earlier build of backend_replay to time
 #       in the same run, e.g. build/bench/backend_replay_main (main's backend, same harness).
 # On the lent machine, from the repository root of the copied working tree, .device carried:
 #   bench/device/run_backend_replay.sh
@@ -42,8 +43,9 @@ if [[ "${1:-}" == "--collect" ]]; then
   cp "$root/build/bench/backend_replay" "$dev/bin/backend_replay"
   [[ -n "$base" ]] && cp "$base" "$dev/bin/backend_replay_base"
   for b in "$dev"/bin/*; do copy_dependencies "$b"; done
-  cp "$rec" "$dev/recording.bin"
-  cp "$calib" "$dev/calib.json"
+  # REC and CALIB "-": no recording here; the lent machine records one with --record SEQ.
+  [[ "$rec" != - ]] && cp "$rec" "$dev/recording.bin"
+  [[ "$calib" != - ]] && cp "$calib" "$dev/calib.json"
   cp "$shared/data/calib/basalt_euroc_config.json" "$dev/config.json"
   du -sh "$dev"
   exit 0
