@@ -174,9 +174,13 @@ DecodedPng decode_file(FilePtr file, const std::string& name) {
 DecodedPng decode(const std::filesystem::path& path) { return decode_file(open_for_read(path), path.string()); }
 
 bool write_rows(png_structp png, png_infop info, std::FILE* file, png_uint_32 width, png_uint_32 height, int bit_depth,
-                int color_type, png_bytepp rows) {
+                int color_type, png_bytepp rows, PngEncoding encoding) {
   if (setjmp(png_jmpbuf(png)) != 0) return false;
   png_init_io(png, file);
+  if (encoding == PngEncoding::fast) {
+    png_set_compression_level(png, 1);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
+  }
   png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
@@ -187,7 +191,7 @@ bool write_rows(png_structp png, png_infop info, std::FILE* file, png_uint_32 wi
 }
 
 void write_any(const std::filesystem::path& path, int width, int height, int bit_depth, int color_type,
-               const uint8_t* pixels, std::size_t row_bytes) {
+               const uint8_t* pixels, std::size_t row_bytes, PngEncoding encoding = PngEncoding::small) {
   if (width <= 0 || height <= 0)
     throw make_error("{}: cannot write an empty {}x{} image", path.string(), width, height);
   FilePtr file(std::fopen(path.c_str(), "wb"));
@@ -199,7 +203,7 @@ void write_any(const std::filesystem::path& path, int width, int height, int bit
     rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(pixels + static_cast<std::size_t>(y) * row_bytes);
   }
   if (!write_rows(writer.png(), writer.info(), file.get(), static_cast<png_uint_32>(width),
-                  static_cast<png_uint_32>(height), bit_depth, color_type, rows.data())) {
+                  static_cast<png_uint_32>(height), bit_depth, color_type, rows.data(), encoding)) {
     throw make_error("{}: cannot write PNG: {}", path.string(), writer.message());
   }
   if (std::fflush(file.get()) != 0) throw make_error("{}: cannot write PNG: {}", path.string(), std::strerror(errno));
@@ -261,9 +265,9 @@ PngSize read_png_size(const std::filesystem::path& path) {
   return {static_cast<int>(layout.width), static_cast<int>(layout.height)};
 }
 
-void write_png(const std::filesystem::path& path, const Image8& image) {
+void write_png(const std::filesystem::path& path, const Image8& image, PngEncoding encoding) {
   write_any(path, image.width(), image.height(), 8, PNG_COLOR_TYPE_GRAY, image.data(),
-            static_cast<std::size_t>(image.width()));
+            static_cast<std::size_t>(image.width()), encoding);
 }
 
 void write_png_u16(const std::filesystem::path& path, const Image16& image) {

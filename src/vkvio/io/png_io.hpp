@@ -25,8 +25,13 @@ Image16 decode_png_as_u16(std::span<const uint8_t> bytes, const std::string& nam
 /// Reads a PNG as 8-bit grey: 8-bit grey as is, colour → first channel, 16-bit → high byte.
 Image8 read_png_u8(const std::filesystem::path& path);
 
+/// How hard deflate works. `fast` (zlib level 1, Paeth filter on every row) encodes a 752×480
+/// rendered frame ~3× faster than `small` (libpng's defaults: level 6, a filter chosen per row)
+/// for files ~13 % larger: what a renderer writing thousands of frames wants.
+enum class PngEncoding { small, fast };
+
 /// Writes an 8-bit grey PNG. Throws vkvio::Error naming the file when it cannot be written.
-void write_png(const std::filesystem::path& path, const Image8& image);
+void write_png(const std::filesystem::path& path, const Image8& image, PngEncoding encoding = PngEncoding::small);
 
 /// Writes a 16-bit grey PNG (TUM-VI's format; also what tests use to make 16-bit fixtures).
 void write_png_u16(const std::filesystem::path& path, const Image16& image);

@@ -50,6 +50,22 @@ TEST_F(PngIo, EightBitGreyRoundTripsAndShiftsToSixteenBits) {
   EXPECT_EQ(size.height, 19);
 }
 
+TEST_F(PngIo, FastEncodingRoundTripsTheSamePixelsInAnotherFile) {
+  // A noisy image, where the encodings differ in bytes (a smooth gradient could come out alike).
+  Image8 original(97, 61);
+  uint32_t state = 12345;
+  for (int y = 0; y < 61; ++y)
+    for (int x = 0; x < 97; ++x) {
+      state = state * 1664525u + 1013904223u;
+      original(x, y) = static_cast<uint8_t>((x * 3 + y) / 2 + static_cast<int>(state >> 28));
+    }
+  write_png(dir_ / "small.png", original);
+  write_png(dir_ / "fast.png", original, PngEncoding::fast);
+  EXPECT_EQ(read_png_u8(dir_ / "fast.png"), original);
+  EXPECT_EQ(read_png_u8(dir_ / "small.png"), original);
+  EXPECT_NE(fs::file_size(dir_ / "fast.png"), fs::file_size(dir_ / "small.png"));
+}
+
 TEST_F(PngIo, SixteenBitGreyIsCopiedUnchanged) {
   Image16 original(23, 11);
   for (int y = 0; y < 11; ++y)

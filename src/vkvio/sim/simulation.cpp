@@ -234,7 +234,7 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
     writers.run([&options, &faults, images, frame, stamp = stamp_ns[i]] {
       for (std::size_t c = 0; c < images->size(); ++c) {
         if (faults.image_dropped(static_cast<int>(c), frame)) continue;
-        io::write_png(camera_image_path(options.out_dir, c, stamp), (*images)[c]);
+        io::write_png(camera_image_path(options.out_dir, c, stamp), (*images)[c], io::PngEncoding::fast);
       }
     });
     if (rendered % 8 == 0) writers.wait();  // bounds the images held in memory
