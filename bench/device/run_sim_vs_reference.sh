@@ -7,7 +7,9 @@
 # after the other on the same machine. Run after run_e2e.sh, in the same device call:
 #   bench/device/run_sim_vs_reference.sh
 # Knobs: OUT (default out/sim_vs_ref), SIM_REF_SEQ (the reference render; default run_e2e.sh's
-# E2E_SEQ or /tmp/vkvio_e2e/v101_semisynth), SIM_THREADS (16), SIM_SEED (1).
+# E2E_SEQ or /tmp/vkvio_e2e/v101_semisynth), SIM_THREADS (16), SIM_SEED (1), SIM_SKIP_REF (1: run
+# the VIO on the vkvio simulate render only, when run_e2e.sh's synchronous CPU-frontend run of the
+# reference render in the same call is the other row).
 # Writes to $OUT: summary.txt (render time, both tables), bench_sim_vs_ref.json, sim_runs.tar.gz.
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -34,9 +36,14 @@ t0=$SECONDS
 echo "vkvio simulate rc=$? in $((SECONDS - t0)) s, $(ls "$own/mav0/cam0/data" 2>/dev/null | wc -l) frames" >>"$summary"
 
 t1=$SECONDS
-"$dev/bin/vkvio" bench "$ref" "$own" --calib "$ref/calib.json" "$own/calib.json" --config "$dev/e2e/config.json" \
+if [[ "${SIM_SKIP_REF:-0}" == 1 ]]; then
+  datasets=("$own"); calibs=("$own/calib.json"); rows="vkvio simulate only"
+else
+  datasets=("$ref" "$own"); calibs=("$ref/calib.json" "$own/calib.json"); rows="first row: the reference render, second: vkvio simulate"
+fi
+"$dev/bin/vkvio" bench "${datasets[@]}" --calib "${calibs[@]}" --config "$dev/e2e/config.json" \
   --frontends cpu --out /tmp/vkvio_sim_vs_ref/bench >"$OUT/table.txt" 2>"$OUT/bench.log"
-echo "bench rc=$? in $((SECONDS - t1)) s (first row: the reference render, second: vkvio simulate)" >>"$summary"
+echo "bench rc=$? in $((SECONDS - t1)) s ($rows)" >>"$summary"
 cp /tmp/vkvio_sim_vs_ref/bench/bench.json "$OUT/bench_sim_vs_ref.json" 2>/dev/null
 tar -czf "$OUT/sim_runs.tar.gz" -C /tmp/vkvio_sim_vs_ref bench -C "$OUT" simulate.log bench.log 2>/dev/null
 rm -f "$OUT/simulate.log" "$OUT/bench.log"
