@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `vkvio bench DATASET... --calib C...`: each dataset with the CPU and then the Vulkan frontend (and
-// optionally Vulkan with the lite preset) in one process, one after the other; prints the paper's
+// optionally every frontend with the lite preset) in one process, one after the other; prints the paper's
 // runtime table and writes a run directory per run plus bench.json.
 #include <fmt/core.h>
 
@@ -50,7 +50,8 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
                           const odometry::RunInputs& inputs) {
   pipeline::RunOptions options;
   options.frontend = c.frontend;
-  options.device = args.device;
+  // --device picks the GPU of the GPU frontends' runs; the CPU baseline's runs beside them take none.
+  if (c.frontend != "cpu") options.device = args.device;
   pipeline::load_configs(options, args.config, c.lite);
   // Synchronous by default: the paper's Table III has E2E = FE + BE and FPS = 1000 / E2E, i.e.
   // per-frame processing time. Threaded, E2E is the latency from entering the pipeline with at
@@ -94,18 +95,17 @@ void run_bench(const BenchArgs& args) {
     cases.push_back({kind, false});
   }
   if (args.lite) {
-    const std::size_t before = cases.size();
-    for (const std::string& kind : args.frontends) {
-      if (kind != "cpu" && std::find(available.begin(), available.end(), kind) != available.end()) {
-        cases.push_back({kind, true});
-      }
-    }
-    // The lite preset is the GPU configuration of the paper (VkVIO-lite); the CPU baseline keeps its own.
-    if (cases.size() == before) fmt::print(stderr, "warning: --lite applies to GPU frontends only, and none is in this run\n");
+    // The lite preset (a small computer's configuration) with every frontend asked for: with the CPU
+    // frontend it is the stand-in for a computer without a usable GPU.
+    const std::size_t plain = cases.size();
+    for (std::size_t i = 0; i < plain; ++i) cases.push_back({cases[i].frontend, true});
   }
   if (cases.empty()) throw make_error("no frontend to run (asked for {}; this build has none of them)", args.frontends.size());
 
   std::vector<eval::RunSummary> summaries;
+  // A run that fails (a GPU lacking a limit, a dataset the backend cannot start on) is reported and
+  // the others go on: a table of the runs that worked, and the failures, beat no table at all.
+  std::vector<std::string> failures;
   for (std::size_t d = 0; d < args.datasets.size(); ++d) {
     const auto dataset = io::open_dataset(args.datasets[d]);
     const std::string& calib_path = args.calibs.size() == 1 ? args.calibs[0] : args.calibs[d];
@@ -119,17 +119,31 @@ void run_bench(const BenchArgs& args) {
     for (const BenchCase& c : cases) {
       const std::string run_name = fmt::format("{}_{}{}", name, c.frontend, c.lite ? "_lite" : "");
       fmt::print(stderr, "running {} ...\n", run_name);
-      summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name, inputs));
+      try {
+        summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name, inputs));
+      } catch (const Error& e) {
+        fmt::print(stderr, "error: run {} failed: {}\n", run_name, e.what());
+        failures.push_back(fmt::format("{}: {}", run_name, e.what()));
+      }
     }
   }
+  if (summaries.empty()) throw make_error("every run failed; the first: {}", failures.front());
   sort_by_pixels_per_frame(summaries);
   const auto rows = eval::make_bench_rows(summaries);
   fmt::print("{}", eval::format_bench_table(rows));
   const std::string cameras = format_camera_table(summaries);
   fmt::print("{}", cameras);
+  std::string failed_lines;
+  for (const std::string& f : failures) failed_lines += fmt::format("failed: {}\n", f);
+  fmt::print("{}", failed_lines);
   eval::write_bench_outputs(args.out, rows);
   write_text_file(std::filesystem::path(args.out) / "cameras.txt", cameras);
+  write_text_file(std::filesystem::path(args.out) / "failed.txt", failed_lines);
   fmt::print("wrote {} runs, bench.json, table.txt and cameras.txt to {}\n", summaries.size(), args.out);
+  if (!failures.empty()) {
+    throw make_error("{} of {} runs failed (listed in {}): {}", failures.size(), failures.size() + summaries.size(),
+                     (std::filesystem::path(args.out) / "failed.txt").string(), failures.front());
+  }
 }
 
 }  // namespace
@@ -140,7 +154,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("DATASET", args->datasets, "dataset folders (EuRoC/ASL, TUM-VI, MSD, KITTI)")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--calib", args->calibs, "calibration (one for all datasets, or one per dataset)")->required()->check(CLI::ExistingPath);
   cmd->add_option("--config", args->config, "Basalt-style config JSON (optical_flow_* and vio_* keys)")->check(CLI::ExistingFile);
-  cmd->add_flag("--lite", args->lite, "also run the GPU frontend with the lite preset");
+  cmd->add_flag("--lite", args->lite, "also run every frontend with the lite preset");
   cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")->delimiter(',')->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Short renders of a rig for the tests of tests/rigs/, made by the in-project simulator
+// Short renders of a rig for the tests (tests/rigs/, tests/end_to_end/), made by the in-project simulator
 // (`vkvio simulate`, through tests/support/simulate_cached.sh) and cached beside the test binary (a
 // finished render is reused, and a lock serialises parallel test processes).
 #pragma once
