@@ -27,10 +27,12 @@ std::string error_of(const std::filesystem::path& path) {
   return "";
 }
 
+/// Upstream Basalt's and the Monado fork's configs, copied unchanged (data/config/README.md).
+std::filesystem::path upstream_config(const char* name) { return test::repo_data_dir() / "config" / "upstream" / name; }
+
 TEST(BackendConfigJson, ReadsBasaltsEurocConfig) {
-  VKVIO_REQUIRE_SHARED_DATA();
   std::vector<std::string> warnings;
-  const BackendConfig c = load_backend_config(test::shared_data_dir() / "calib" / "basalt_euroc_config.json", &warnings);
+  const BackendConfig c = load_backend_config(upstream_config("basalt_euroc_config.json"), &warnings);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   EXPECT_EQ(c.max_states, 3);
   EXPECT_EQ(c.max_kfs, 7);
@@ -44,11 +46,10 @@ TEST(BackendConfigJson, ReadsBasaltsEurocConfig) {
 }
 
 TEST(BackendConfigJson, ReadsTheTumViAndMonadoForkConfigs) {
-  VKVIO_REQUIRE_SHARED_DATA();
   std::vector<std::string> warnings;
-  const BackendConfig tum = load_backend_config(test::shared_data_dir() / "calib" / "basalt_tumvi_512_config.json", &warnings);
+  const BackendConfig tum = load_backend_config(upstream_config("basalt_tumvi_512_config.json"), &warnings);
   EXPECT_DOUBLE_EQ(tum.lm_lambda_initial, 1e-7);  // spec B.10: TUM-VI differs here
-  const BackendConfig msd = load_backend_config(test::shared_data_dir() / "calib" / "monadofork_msdmi_config.json", &warnings);
+  const BackendConfig msd = load_backend_config(upstream_config("monadofork_msdmi_config.json"), &warnings);
   EXPECT_TRUE(msd.triangulate_with_all_cams);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
 }

@@ -55,7 +55,7 @@ Percentiles percentiles(std::vector<double> v) {
 /// Static calibration of Basalt's EuRoC calibration file; its M matrices are zero, so the
 /// calibrated sample is raw − bias.
 void load_euroc_biases(Vec3& accel_bias, Vec3& gyro_bias) {
-  std::ifstream in(test::shared_data_dir() / "calib" / "basalt_euroc_ds_calib.json");
+  std::ifstream in(test::repo_data_dir() / "calib" / "basalt_euroc_ds_calib.json");
   const nlohmann::json calib = nlohmann::json::parse(in).at("value0");
   const auto& a = calib.at("calib_accel_bias");
   const auto& g = calib.at("calib_gyro_bias");
@@ -66,20 +66,20 @@ void load_euroc_biases(Vec3& accel_bias, Vec3& gyro_bias) {
 }
 
 TEST(ImuPreintegrationEuroc, RealV101WindowsStayWithinTheGroundTruthMismatch) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto mav = test::shared_data_dir() / "euroc_v101_first95" / "mav0";
+  // The whole V1_01 IMU and ground truth (the files of ../shared's euroc_v101_first95/mav0, copied).
+  const auto trajectories = test::repo_data_dir() / "trajectories";
   Vec3 accel_bias, gyro_bias;
   load_euroc_biases(accel_bias, gyro_bias);
 
   std::vector<int64_t> imu_t;
-  const auto imu_rows = read_csv(mav / "imu0" / "data.csv", imu_t);
+  const auto imu_rows = read_csv(trajectories / "V101_imu.csv", imu_t);
   std::vector<ImuSample> imu;
   for (std::size_t i = 0; i < imu_rows.size(); ++i) {
     const auto& r = imu_rows[i];
     imu.push_back({imu_t[i], Vec3(r[0], r[1], r[2]) - gyro_bias, Vec3(r[3], r[4], r[5]) - accel_bias});
   }
   std::vector<int64_t> gt_t;
-  const auto gt_rows = read_csv(mav / "state_groundtruth_estimate0" / "data.csv", gt_t);
+  const auto gt_rows = read_csv(trajectories / "V101_body.csv", gt_t);
   std::vector<GtPose> gt;
   for (std::size_t i = 0; i < gt_rows.size(); ++i) {
     const auto& r = gt_rows[i];

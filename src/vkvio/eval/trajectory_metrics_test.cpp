@@ -178,9 +178,8 @@ TEST(TrajectoryMetrics, JsonHasTheDocumentedKeys) {
   EXPECT_EQ(j["align"], "se3");
 }
 
-TEST(TrajectoryMetricsSharedData, RealGroundTruthAgainstANoisyRigidCopy) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const io::Trajectory gt = io::read_trajectory(test::shared_data_dir() / "euroc_gt_body" / "V101_body.csv");
+TEST(TrajectoryMetricsRealData, RealGroundTruthAgainstANoisyRigidCopy) {
+  const io::Trajectory gt = io::read_trajectory(test::repo_data_dir() / "trajectories" / "V101_body.csv");
   const SE3d T(SO3d::exp(Eigen::Vector3d(0.0, 0.0, 1.3)), Eigen::Vector3d(10, -5, 1));
   io::Trajectory est = transformed(gt, T);
   EXPECT_LT(evaluate_trajectory(est, gt).ate.rmse, 1e-9);

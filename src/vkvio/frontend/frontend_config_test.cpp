@@ -13,7 +13,8 @@
 namespace vkvio::frontend {
 namespace {
 
-std::filesystem::path calib_dir() { return vkvio::test::shared_data_dir() / "calib"; }
+/// Upstream Basalt's and the Monado fork's configs, copied unchanged (data/config/README.md).
+std::filesystem::path calib_dir() { return vkvio::test::repo_data_dir() / "config" / "upstream"; }
 
 std::string error_of(const std::filesystem::path& path) {
   try {
@@ -32,7 +33,6 @@ std::filesystem::path write_json(const std::string& name, const std::string& tex
 }
 
 TEST(FrontendConfig, ReadsBasaltsEuRoCAndKittiConfigs) {
-  VKVIO_REQUIRE_SHARED_DATA();
   std::vector<std::string> warnings;
   const FrontendConfig euroc = load_frontend_config(calib_dir() / "basalt_euroc_config.json", &warnings);
   EXPECT_TRUE(warnings.empty());
@@ -50,7 +50,6 @@ TEST(FrontendConfig, ReadsBasaltsEuRoCAndKittiConfigs) {
 }
 
 TEST(FrontendConfig, ReadsTheMonadoForkKeys) {
-  VKVIO_REQUIRE_SHARED_DATA();
   std::vector<std::string> warnings;
   const FrontendConfig msdmi = load_frontend_config(calib_dir() / "monadofork_msdmi_config.json", &warnings);
   EXPECT_FLOAT_EQ(msdmi.image_safe_radius_px, 472.0f);

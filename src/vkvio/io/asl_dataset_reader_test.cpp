@@ -295,38 +295,37 @@ TEST_F(AslReader, CalibrationResolutionMismatchNamesTheImage) {
   EXPECT_NO_THROW(check_against_calibration(*reader, calibration, "euroc.json"));
 }
 
-// --- the real EuRoC V1_01 excerpt in ../shared/data ---
+// --- the real EuRoC V1_01 excerpt in data/euroc_v101_frames (data/README.md) ---
 
-TEST(AslReaderRealData, EurocV101First95) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto reader = open_dataset(vkvio::test::shared_data_dir() / "euroc_v101_first95");
+TEST(AslReaderRealData, EurocV101Frames) {
+  const auto reader = open_dataset(vkvio::test::real_euroc_dir());
   const DatasetInfo& info = reader->info();
   EXPECT_EQ(info.format, DatasetFormat::Euroc);
   EXPECT_EQ(info.num_cameras, 2u);
-  EXPECT_EQ(info.num_frames, 95u);
+  EXPECT_EQ(info.num_frames, 12u);
   EXPECT_EQ(info.num_dropped_frames, 0u);
   EXPECT_EQ(info.resolution[0], Eigen::Vector2i(752, 480));
   EXPECT_EQ(info.resolution[1], Eigen::Vector2i(752, 480));
   const auto& t = reader->frame_timestamps_ns();
-  EXPECT_EQ(t.front(), 1403715273262142976);
-  EXPECT_EQ(t.back(), 1403715277962142976);  // 94 intervals of 50 ms
+  EXPECT_EQ(t.front(), 1403715274312143104);  // frame 21 of V1_01: 1.05 s after its first
+  EXPECT_EQ(t.back(), 1403715274862142976);   // 11 intervals of 50 ms
 
   const auto& imu = reader->imu();
-  ASSERT_EQ(imu.size(), 29120u);
+  ASSERT_EQ(imu.size(), 211u);  // 200 Hz from the first frame to 0.5 s after the last
   const double imu_rate_hz =
       static_cast<double>(imu.size() - 1) / (1e-9 * static_cast<double>(imu.back().t_ns - imu.front().t_ns));
   EXPECT_NEAR(imu_rate_hz, 200.0, 0.01);
-  EXPECT_EQ(imu.front().t_ns, 1403715273262142976);
-  EXPECT_DOUBLE_EQ(imu.front().accel_m_s2.x(), 9.0874956666666655);  // first data line of imu0/data.csv
-  EXPECT_DOUBLE_EQ(imu.front().gyro_rad_s.y(), 0.017453292519943295);
+  EXPECT_EQ(imu.front().t_ns, 1403715274312143104);
+  EXPECT_DOUBLE_EQ(imu.front().accel_m_s2.x(), 8.834157208333334);  // first data line of imu0/data.csv
+  EXPECT_DOUBLE_EQ(imu.front().gyro_rad_s.y(), 0.037699111843077518);
 
   EXPECT_EQ(info.ground_truth_columns, 8u);
   const auto& gt = reader->ground_truth();
-  ASSERT_EQ(gt.size(), 2871u);
-  EXPECT_EQ(gt.front().t_ns, 1403715274312143104);  // 1.05 s after the first image (README: ≈1 s)
+  ASSERT_EQ(gt.size(), 22u);
+  EXPECT_EQ(gt.front().t_ns, 1403715274312143104);  // V1_01's first ground-truth pose
   EXPECT_NEAR(gt.front().T_world_imu.translation().x(), 0.878703, 1e-9);
 
-  const FrameSet frame = reader->load_frame(94);
+  const FrameSet frame = reader->load_frame(11);
   EXPECT_EQ(frame.t_ns, t.back());
   EXPECT_EQ(frame.images[1].width(), 752);
   EXPECT_NO_THROW(check_all_image_sizes(*reader));

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "io_test_fixtures.hpp"
 #include "test_data.hpp"
 #include "vkvio/core/error.hpp"
 
@@ -61,6 +62,7 @@ const std::map<std::string, ShippedCalib>& shipped_calibs() {
       {"basalt_tumvi_512_eucm_calib.json", {2, CameraType::Eucm, 512, 512}},
       {"monadofork_euroc_rt8_calib.json", {2, CameraType::PinholeRadtan8, 752, 480}},
       {"monadofork_hilti_ds_calib.json", {5, CameraType::DoubleSphere, 720, 540}},
+      {"monadofork_hilti_ds_cams34_calib.json", {2, CameraType::DoubleSphere, 720, 540}},
       {"monadofork_index_calib.json", {2, CameraType::KannalaBrandt4, 960, 960}},
       {"monadofork_msdmi_calib.json", {2, CameraType::KannalaBrandt4, 960, 960}},
       {"monadofork_odysseyplus_kb4_calib.json", {2, CameraType::KannalaBrandt4, 640, 480}},
@@ -92,9 +94,8 @@ void expect_same_calibration(const camera::Calibration& a, const camera::Calibra
 }
 
 TEST_F(CalibrationIoTest, LoadsEveryShippedBasaltCalibration) {
-  VKVIO_REQUIRE_SHARED_DATA();
   std::size_t seen = 0;
-  for (const auto& entry : fs::directory_iterator(vkvio::test::shared_data_dir() / "calib")) {
+  for (const auto& entry : fs::directory_iterator(vkvio::test::repo_data_dir() / "calib")) {
     const std::string name = entry.path().filename().string();
     if (entry.path().extension() != ".json" || name.find("_config") != std::string::npos) continue;
     ++seen;
@@ -118,8 +119,7 @@ TEST_F(CalibrationIoTest, LoadsEveryShippedBasaltCalibration) {
 }
 
 TEST_F(CalibrationIoTest, EurocDoubleSphereKnownValues) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto calib = load_calibration(vkvio::test::shared_data_dir() / "calib" / "basalt_euroc_ds_calib.json");
+  const auto calib = load_calibration(vkvio::test::repo_data_dir() / "calib" / "basalt_euroc_ds_calib.json");
   const auto& p = calib.cameras[0].params();
   // spec C.2: fx 349.756, fy 348.725, cx 365.894, cy 249.330, ξ −0.24096, α 0.56700
   EXPECT_EQ(p[0], 349.7560023050409);
@@ -148,30 +148,48 @@ TEST_F(CalibrationIoTest, EurocDoubleSphereKnownValues) {
 }
 
 TEST_F(CalibrationIoTest, Radtan8RpmaxIsReadOrEstimated) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto odyssey = load_calibration(vkvio::test::shared_data_dir() / "calib" / "monadofork_odysseyplus_rt8_calib.json");
+  const auto odyssey = load_calibration(vkvio::test::repo_data_dir() / "calib" / "monadofork_odysseyplus_rt8_calib.json");
   EXPECT_EQ(odyssey.cameras[0].rpmax(), 2.794111490249634);
   EXPECT_EQ(odyssey.cameras[0].params()[9], 0.8943193554878235);  // k4
   EXPECT_EQ(odyssey.imu.imu_update_rate_hz, 250.0);
   EXPECT_EQ(odyssey.imu.accel_noise_std, Eigen::Vector3d::Constant(0.010700000450015068));
   EXPECT_EQ(odyssey.imu.calib_gyro_bias[11], -0.0008063316345214844);
   // The EuRoC radtan file says rpmax = −1 ("estimate"); EuRoC's k1, k2 never fold back: no limit.
-  const auto euroc = load_calibration(vkvio::test::shared_data_dir() / "calib" / "monadofork_euroc_rt8_calib.json");
+  const auto euroc = load_calibration(vkvio::test::repo_data_dir() / "calib" / "monadofork_euroc_rt8_calib.json");
   EXPECT_EQ(euroc.cameras[0].rpmax(), 0.0);
   EXPECT_EQ(euroc.cameras[0].params()[4], -0.28340811);
 }
 
 TEST_F(CalibrationIoTest, HiltiHasFiveCameras) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto calib = load_calibration(vkvio::test::shared_data_dir() / "calib" / "monadofork_hilti_ds_calib.json");
+  const auto calib = load_calibration(vkvio::test::repo_data_dir() / "calib" / "monadofork_hilti_ds_calib.json");
   ASSERT_EQ(calib.num_cameras(), 5u);
   EXPECT_EQ(calib.cameras[4].params()[0], 278.3976903449578);
   EXPECT_EQ(calib.imu.imu_update_rate_hz, 398.89442421384854);
 }
 
+// ../shared's kitti_raw_0001/basalt_calib.json (drive 0001's rectified pair in Basalt's layout, no
+// IMU: every IMU field zero), written out here with the same values as the real file.
 TEST_F(CalibrationIoTest, KittiBasaltCalibration) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto calib = load_calibration(vkvio::test::shared_data_dir() / "kitti_raw_0001" / "basalt_calib.json");
+  const nlohmann::json pose0 = {{"px", 0.0}, {"py", 0.0}, {"pz", 0.0}, {"qx", 0.0}, {"qy", 0.0}, {"qz", 0.0}, {"qw", 1.0}};
+  nlohmann::json pose1 = pose0;
+  pose1["px"] = 0.5371505882506209;
+  const nlohmann::json pinhole = {{"camera_type", "pinhole"},
+                                  {"intrinsics", {{"fx", 721.5377}, {"fy", 721.5377}, {"cx", 609.5593}, {"cy", 172.854}}}};
+  const nlohmann::json doc = {{"value0",
+                               {{"T_imu_cam", {pose0, pose1}},
+                                {"intrinsics", {pinhole, pinhole}},
+                                {"resolution", {{1242, 375}, {1242, 375}}},
+                                {"vignette", nlohmann::json::array()},
+                                {"calib_accel_bias", std::vector<double>(9, 0.0)},
+                                {"calib_gyro_bias", std::vector<double>(12, 0.0)},
+                                {"imu_update_rate", 0.0},
+                                {"accel_noise_std", {0.0, 0.0, 0.0}},
+                                {"gyro_noise_std", {0.0, 0.0, 0.0}},
+                                {"accel_bias_std", {0.0, 0.0, 0.0}},
+                                {"gyro_bias_std", {0.0, 0.0, 0.0}},
+                                {"cam_time_offset_ns", 0}}}};
+  write_text(dir_ / "basalt_calib.json", doc.dump(4));
+  const auto calib = load_calibration(dir_ / "basalt_calib.json");
   ASSERT_EQ(calib.num_cameras(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(calib.cameras[i].type(), CameraType::Pinhole);
@@ -185,8 +203,7 @@ TEST_F(CalibrationIoTest, KittiBasaltCalibration) {
 // --- EuRoC sensor.yaml ---------------------------------------------------------------------------
 
 TEST_F(CalibrationIoTest, EurocSensorYamlFiles) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const fs::path root = vkvio::test::shared_data_dir() / "euroc_v101_first95";
+  const fs::path root = vkvio::test::real_euroc_dir();
   EXPECT_EQ(detect_calibration_format(root), CalibrationFormat::Euroc);
   EXPECT_EQ(detect_calibration_format(root / "mav0"), CalibrationFormat::Euroc);
   const auto calib = load_calibration(root);
@@ -215,7 +232,7 @@ TEST_F(CalibrationIoTest, EurocSensorYamlFiles) {
   EXPECT_EQ(calib.imu.accel_noise_std, Eigen::Vector3d::Constant(2.0000e-3));
   EXPECT_EQ(calib.imu.accel_bias_std, Eigen::Vector3d::Constant(3.0000e-3));
   // Same rig as Basalt's DS calibration: the camera positions agree to a few mm.
-  const auto ds = load_calibration(vkvio::test::shared_data_dir() / "calib" / "basalt_euroc_ds_calib.json");
+  const auto ds = load_calibration(vkvio::test::repo_data_dir() / "calib" / "basalt_euroc_ds_calib.json");
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_LT((calib.T_imu_cam[i].translation() - ds.T_imu_cam[i].translation()).norm(), 0.01);
     EXPECT_LT((calib.T_imu_cam[i].so3().inverse() * ds.T_imu_cam[i].so3()).log().norm(), 0.01);  // rad
@@ -592,9 +609,8 @@ TEST_F(CalibrationIoTest, MissingFileAndUnknownFormat) {
 }
 
 TEST_F(CalibrationIoTest, KittiTextIsDelegated) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const fs::path kitti = vkvio::test::shared_data_dir() / "kitti_raw_0001";
-  if (!fs::exists(kitti / "calib_cam_to_cam.txt")) GTEST_SKIP() << "no calib_cam_to_cam.txt in " << kitti;
+  const fs::path kitti = dir_ / "kitti_drive";
+  write_text(kitti / "calib_cam_to_cam.txt", test_fixtures::kKitti0926CamToCam);
   EXPECT_EQ(detect_calibration_format(kitti / "calib_cam_to_cam.txt"), CalibrationFormat::Kitti);
   const auto calib = load_calibration(kitti / "calib_cam_to_cam.txt");
   ASSERT_EQ(calib.num_cameras(), 2u);

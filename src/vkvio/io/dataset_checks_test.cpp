@@ -227,17 +227,13 @@ TEST(DatasetAgainstCalibration, CameraCountAndResolutionAreErrors) {
 }
 
 TEST(CalibrationChecksOnRealFiles, EveryShippedCalibrationPasses) {
-  // The physical checks must not reject a real rig: every calibration of data/calib and
-  // ../shared/data/calib (EuRoC, TUM-VI, Hilti, MSD, Odyssey+, Reverb G2, Index).
+  // The physical checks must not reject a real rig: every calibration of data/calib (EuRoC,
+  // TUM-VI, Hilti, MSD, Odyssey+, Reverb G2, Index; all those of ../shared/data/calib too).
   std::vector<fs::path> files;
-  for (const fs::path& dir :
-       {fs::path(VKVIO_SOURCE_DIR) / "data" / "calib", vkvio::test::shared_data_dir() / "calib"}) {
-    if (!fs::is_directory(dir)) continue;
-    for (const auto& entry : fs::directory_iterator(dir)) {
-      if (entry.path().filename().string().find("_calib.json") != std::string::npos) files.push_back(entry.path());
-    }
+  for (const auto& entry : fs::directory_iterator(vkvio::test::repo_data_dir() / "calib")) {
+    if (entry.path().filename().string().find("_calib.json") != std::string::npos) files.push_back(entry.path());
   }
-  ASSERT_FALSE(files.empty());
+  ASSERT_GE(files.size(), 12u);
   for (const fs::path& file : files) {
     InputFindings out;
     camera::check_calibration(load_calibration(file), file.string(), out);

@@ -34,28 +34,31 @@ TEST(StreamStats, EmptyAndSingle) {
   EXPECT_EQ(one.span_ns(), 0);
 }
 
+// data/README.md: 12 frames at 20 Hz, IMU and ground truth from the first frame to 0.5 s after the last.
 TEST(DatasetSummary, RealEurocMatchesTheReadme) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto reader = open_dataset(vkvio::test::shared_data_dir() / "euroc_v101_first95");
+  const auto reader = open_dataset(vkvio::test::real_euroc_dir());
   const DatasetSummary summary = summarize_dataset(*reader);
-  EXPECT_EQ(summary.frames.count, 95u);
+  EXPECT_EQ(summary.frames.count, 12u);
   EXPECT_NEAR(summary.frames.rate_hz, 20.0, 1e-3);
   EXPECT_NEAR(summary.imu.rate_hz, 200.0, 0.01);
-  EXPECT_NEAR(1e-9 * static_cast<double>(summary.imu.span_ns()), 145.6, 0.01);
+  EXPECT_NEAR(1e-9 * static_cast<double>(summary.imu.span_ns()), 1.05, 0.003);
   EXPECT_EQ(summary.imu.num_gaps, 0u);
-  EXPECT_NEAR(1e-9 * static_cast<double>(summary.ground_truth.first_t_ns - summary.frames.first_t_ns), 1.05, 1e-6);
+  EXPECT_EQ(summary.ground_truth.first_t_ns, summary.frames.first_t_ns);
   const std::string text = format_dataset_summary(summary);
   EXPECT_CONTAINS(text, "cam1        752x480");
-  EXPECT_CONTAINS(text, "imu           29120 samples");
-  EXPECT_CONTAINS(text, "from +1.050 s to +144.550 s of the first frame");
+  EXPECT_CONTAINS(text, "imu           211 samples");
+  EXPECT_CONTAINS(text, "from +0.000 s to +1.050 s of the first frame");
 }
 
-TEST(DatasetSummary, RealKittiHasNoImuAndNoGroundTruth) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto reader = open_dataset(vkvio::test::shared_data_dir() / "kitti_raw_0001");
+// Drive 0001's layout and real timestamps (io_test_fixtures.hpp): the real images stay in ../shared.
+TEST(DatasetSummary, KittiHasNoImuAndNoGroundTruth) {
+  const fs::path root = vkvio::test::make_temp_dir("dataset_summary_kitti");
+  write_kitti_drive_0001_layout(root);
+  const auto reader = open_dataset(root);
   const std::string text = format_dataset_summary(summarize_dataset(*reader));
-  EXPECT_CONTAINS(text, "frames        108");
-  EXPECT_CONTAINS(text, "rate        9.695 Hz");
+  fs::remove_all(root);
+  EXPECT_CONTAINS(text, "frames        6");
+  EXPECT_CONTAINS(text, "rate        9.701 Hz");
   EXPECT_CONTAINS(text, "imu           none");
   EXPECT_CONTAINS(text, "ground truth  none");
 }

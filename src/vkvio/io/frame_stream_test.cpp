@@ -111,9 +111,8 @@ TEST(FrameStream, PropagatesACorruptPngOfARealLayout) {
   fs::remove_all(root);
 }
 
-TEST(FrameStreamRealData, EurocYieldsAll95FramesInOrder) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto reader = open_dataset(vkvio::test::shared_data_dir() / "euroc_v101_first95");
+TEST(FrameStreamRealData, EurocYieldsAllFramesInOrder) {
+  const auto reader = open_dataset(vkvio::test::real_euroc_dir());
   FrameStream stream(*reader);
   std::size_t count = 0;
   while (auto frame = stream.next()) {
@@ -122,7 +121,7 @@ TEST(FrameStreamRealData, EurocYieldsAll95FramesInOrder) {
     ASSERT_EQ(frame->images[1].width(), 752);
     ++count;
   }
-  EXPECT_EQ(count, 95u);
+  EXPECT_EQ(count, 12u);
 }
 
 }  // namespace

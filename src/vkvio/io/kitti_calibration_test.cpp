@@ -29,9 +29,9 @@ class KittiCalibration : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 };
 
-TEST(KittiCalibrationRealData, RawCamToCamGivesThePinholePairAndBaseline) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const fs::path root = vkvio::test::shared_data_dir() / "kitti_raw_0001";
+TEST_F(KittiCalibration, RealRawCamToCamGivesThePinholePairAndBaseline) {
+  const fs::path root = dir_ / "2011_09_26_drive_0001_sync";
+  write_kitti_drive_0001_layout(root);
   const camera::Calibration calibration = load_kitti_calibration(root / "calib_cam_to_cam.txt");
   ASSERT_EQ(calibration.num_cameras(), 2u);
   for (const auto& camera : calibration.cameras) {

@@ -146,28 +146,27 @@ TEST_F(KittiReader, ImageSizeChangeIsNamed) {
                   "image_00/data/0000000001.png: image is 8x7 but the first frame of image_00 is 8x6");
 }
 
-TEST(KittiReaderRealData, Raw0001) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const fs::path root = vkvio::test::shared_data_dir() / "kitti_raw_0001";
-  const auto reader = open_dataset(root);
+// Drive 0001's layout and real timestamps (synthetic 1242x375 images: the real ones stay in ../shared).
+TEST_F(KittiReader, RealDrive0001LayoutAndTimestamps) {
+  write_kitti_drive_0001_layout(root_);
+  const auto reader = open_dataset(root_);
   const DatasetInfo& info = reader->info();
   EXPECT_EQ(info.format, DatasetFormat::KittiRaw);
   EXPECT_EQ(info.num_cameras, 2u);
-  EXPECT_EQ(info.num_frames, 108u);
+  EXPECT_EQ(info.num_frames, kKitti0001Times00.size());
   EXPECT_EQ(info.resolution[0], Eigen::Vector2i(1242, 375));
   EXPECT_EQ(info.resolution[1], Eigen::Vector2i(1242, 375));
   EXPECT_TRUE(reader->imu().empty());
   EXPECT_TRUE(reader->ground_truth().empty());
-  // Every timestamp agrees with the README's independently derived ns column.
-  std::vector<int64_t> derived;
-  for_each_line(root / "times_ns_derived.csv", ',', [&](const TextLine& line) { derived.push_back(line.as_int64(1)); });
-  EXPECT_EQ(reader->frame_timestamps_ns(), derived);
+  // image_00's times (image_01's differ by up to 0.9 ms) agree with the independently derived ns.
+  EXPECT_EQ(reader->frame_timestamps_ns(), std::vector<int64_t>(kKitti0001Times00Ns.begin(), kKitti0001Times00Ns.end()));
   const auto& t = reader->frame_timestamps_ns();
-  const double rate_hz = 107.0 / (1e-9 * static_cast<double>(t.back() - t.front()));
+  const double rate_hz = 5.0 / (1e-9 * static_cast<double>(t.back() - t.front()));
   EXPECT_NEAR(rate_hz, 9.7, 0.05);
-  const FrameSet frame = reader->load_frame(107);
+  const FrameSet frame = reader->load_frame(5);
   EXPECT_EQ(frame.images[0].width(), 1242);
   EXPECT_EQ(frame.images[1].height(), 375);
+  EXPECT_EQ(frame.images[1](7, 3), fixture_image(1242, 375, 5, 1)(7, 3) << 8);
 }
 
 }  // namespace

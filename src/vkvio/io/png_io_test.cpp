@@ -107,8 +107,7 @@ TEST_F(PngIo, UnwritablePathIsNamed) {
 }
 
 TEST(PngIoRealData, EurocFrameIs752x480EightBit) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const fs::path path = test::shared_data_dir() / "euroc_v101_first95/mav0/cam0/data/1403715273262142976.png";
+  const fs::path path = test::real_euroc_dir() / "mav0/cam0/data/1403715274312143104.png";
   const Image16 image = read_png_as_u16(path);
   EXPECT_EQ(image.width(), 752);
   EXPECT_EQ(image.height(), 480);

@@ -158,9 +158,8 @@ TEST(TrajectoryFormatNames, ParseAndReject) {
   EXPECT_THROW((void)parse_trajectory_format("csv"), Error);
 }
 
-TEST(TrajectoryIoSharedData, ReadsRealEurocGroundTruth) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const Trajectory gt = read_trajectory(test::shared_data_dir() / "euroc_gt_body" / "V101_body.csv");
+TEST(TrajectoryIoRealData, ReadsRealEurocGroundTruth) {
+  const Trajectory gt = read_trajectory(test::repo_data_dir() / "trajectories" / "V101_body.csv");
   EXPECT_EQ(gt.poses.size(), 2871u);  // 2872 lines minus the header
   EXPECT_EQ(gt.poses.front().t_ns, 1403715274312143104LL);
 }

@@ -167,8 +167,7 @@ TEST(RunInputChecks, BackendSettingsThatDefeatTheRigWarnOrFail) {
 }
 
 TEST(RunInputChecks, RealEurocFilesAndCalibrationPass) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto dataset = io::open_dataset(test::shared_data_dir() / "euroc_v101_first95");
+  const auto dataset = io::open_dataset(test::real_euroc_dir());
   const fs::path calib_path = fs::path(VKVIO_SOURCE_DIR) / "data" / "calib" / "basalt_euroc_ds_calib.json";
   const camera::Calibration calib = io::load_calibration(calib_path);
   const backend::BackendConfig be;

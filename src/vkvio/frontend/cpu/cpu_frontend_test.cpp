@@ -81,22 +81,23 @@ void expect_plausible_stereo(const camera::Calibration& calib, const std::vector
 class CpuFrontendOnEuRoC : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!vkvio::test::has_shared_data()) return;
-    frames_ = new std::vector<FrameSet>(test::load_stereo(test::euroc_cam_dir(0), test::euroc_cam_dir(1), 95));
+    frames_ = new std::vector<FrameSet>(test::load_stereo(test::euroc_cam_dir(0), test::euroc_cam_dir(1), 1000));
   }
   static void TearDownTestSuite() {
     delete frames_;
     frames_ = nullptr;
   }
-  void SetUp() override { VKVIO_REQUIRE_SHARED_DATA(); }
+  void SetUp() override { ASSERT_EQ(frames_->size(), vkvio::test::kRealEurocFrames); }
   static std::vector<FrameSet>* frames_;
 };
 std::vector<FrameSet>* CpuFrontendOnEuRoC::frames_ = nullptr;
 
-// Basalt on these 95 static frames: 132 cam0 / 70 cam1 points per frame, survival median 0.98.
-// Bounds: within ~15 % of Basalt's counts, survival at least 0.95, and since the camera stands
-// still most first-frame tracks live through all 95 frames. (The median track length over all
-// tracks is short: cells with only weak corners get a new point nearly every frame.)
+// Basalt on ../shared's 95 static frames (0-94; these 12 are 21-32 of them): 132 cam0 / 70 cam1
+// points per frame, survival median 0.98. We measure on these 12: 132.0 / 71.3, survival 0.970,
+// 0.84 of the first frame's points tracked to the last. Bounds: within ~15 % of Basalt's counts,
+// survival at least 0.95, and since the camera stands still most first-frame tracks live through
+// all frames. (The median track length over all tracks is short: cells with only weak corners get
+// a new point nearly every frame.)
 TEST_F(CpuFrontendOnEuRoC, TracksTheStaticSequenceLikeBasalt) {
   FrontendConfig config;  // = basalt_euroc_config.json
   const RunResult r = run(config, test::euroc_ds_calibration(), *frames_);
@@ -117,14 +118,13 @@ TEST_F(CpuFrontendOnEuRoC, TracksTheStaticSequenceLikeBasalt) {
 
 TEST_F(CpuFrontendOnEuRoC, StereoMatchesSatisfyTheEpipolarConstraintAtPlausibleDepths) {
   FrontendConfig config;
-  const std::vector<FrameSet> first(frames_->begin(), frames_->begin() + 20);
-  const RunResult r = run(config, test::euroc_ds_calibration(), first);
+  const RunResult r = run(config, test::euroc_ds_calibration(), *frames_);
   // The Vicon room: walls and floor within 0.3–15 m of the MAV.
   expect_plausible_stereo(test::euroc_ds_calibration(), r.observations, config.epipolar_error, 0.3, 15.0);
 }
 
 TEST_F(CpuFrontendOnEuRoC, OutputDoesNotDependOnTheNumberOfThreads) {
-  const std::vector<FrameSet> first(frames_->begin(), frames_->begin() + 15);
+  const std::vector<FrameSet>& first = *frames_;
   FrontendConfig config;
   config.num_threads = 1;
   const RunResult single = run(config, test::euroc_ds_calibration(), first);
@@ -214,7 +214,7 @@ TEST_F(CpuFrontendOnEuRoC, OppositeFacingCameraDetectsAndTracksItsOwnPoints) {
   const std::vector<uint8_t> stereo_seen = stereo.cells_seen_by_cam0(1, grid, 2.0, 752, 480);
   EXPECT_GE(std::count(stereo_seen.begin(), stereo_seen.end(), 1), grid.num_cells() * 8 / 10);
 
-  const std::vector<FrameSet> first(frames_->begin(), frames_->begin() + 20);
+  const std::vector<FrameSet>& first = *frames_;
   FrontendConfig config;
   const RunResult on = run(config, calib, first);
   int own = 0;
@@ -310,7 +310,7 @@ TEST_F(CpuFrontendOnEuRoC, PredictedPositionsCarryTracksAcrossLargeMotion) {
 
 class CpuFrontendOnKitti : public ::testing::Test {
  protected:
-  void SetUp() override { VKVIO_REQUIRE_SHARED_DATA(); }
+  void SetUp() override { VKVIO_REQUIRE_REAL_KITTI(); }
 };
 
 // Basalt with basalt_kitti_config.json over all 108 frames: 527 cam0 / 251 cam1 points per frame,

@@ -89,20 +89,19 @@ void expect_fast_parity(const std::filesystem::path& path, int cell_px) {
 }
 
 TEST(FastDetector, MatchesOpenCvOnRealEuRoCFramesPerCell) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const auto cam0 = test::list_pngs(test::euroc_cam_dir(0));
   const auto cam1 = test::list_pngs(test::euroc_cam_dir(1));
-  ASSERT_GE(cam0.size(), 95u);
-  ASSERT_GE(cam1.size(), 95u);
-  for (const auto& path : {cam0[0], cam0[47], cam1[94]}) expect_fast_parity(path, 50);
+  ASSERT_EQ(cam0.size(), vkvio::test::kRealEurocFrames);
+  ASSERT_EQ(cam1.size(), vkvio::test::kRealEurocFrames);
+  for (const auto& path : {cam0[0], cam0[6], cam1[11]}) expect_fast_parity(path, 50);
 }
 
-TEST(FastDetector, MatchesOpenCvOnRealKittiFramesPerCell) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto cam0 = test::list_pngs(test::kitti_cam_dir(0));
-  const auto cam1 = test::list_pngs(test::kitti_cam_dir(1));
-  ASSERT_GE(cam0.size(), 100u);
-  for (const auto& path : {cam0[0], cam0[60], cam1[107]}) expect_fast_parity(path, 30);
+// KITTI's 30 px cells (basalt_kitti_config.json) on EuRoC frames: the real KITTI frames this ran on
+// are not in the repository; 752 = 25 x 30 + 2 leaves a partial column of cells as 1242 did.
+TEST(FastDetector, MatchesOpenCvOnRealFramesWithThirtyPixelCells) {
+  const auto cam0 = test::list_pngs(test::euroc_cam_dir(0));
+  const auto cam1 = test::list_pngs(test::euroc_cam_dir(1));
+  for (const auto& path : {cam1.at(3), cam0.at(9)}) expect_fast_parity(path, 30);
 }
 
 TEST(FastDetector, TinyImagesHaveNoCorners) {

@@ -89,27 +89,32 @@ TEST(ImagePyramid, RoundsHalfUp) {
   EXPECT_EQ(pyramid.level(1)(1, 1), 5);
 }
 
-TEST(ImagePyramid, AgreesWithOpenCvPyrDownOnRealFrames) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  // cv::pyrDown uses the same kernel, reflect-101 and (sum + 128) >> 8 on 16-bit input.
-  for (const auto& path : {test::list_pngs(test::euroc_cam_dir(0)).at(10), test::list_pngs(test::kitti_cam_dir(1)).at(7)}) {
-    const Image16 image = test::read_image16(path);
-    const ImagePyramid pyramid = build_pyramid(image, 4);
-    cv::Mat level(image.height(), image.width(), CV_16UC1, const_cast<uint16_t*>(image.data()));
-    for (int l = 1; l <= 4; ++l) {
-      cv::Mat next;
-      cv::pyrDown(level, next, cv::Size(level.cols / 2, level.rows / 2), cv::BORDER_REFLECT_101);
-      const Image16& ours = pyramid.level(l);
-      ASSERT_EQ(next.cols, ours.width());
-      ASSERT_EQ(next.rows, ours.height());
-      int mismatches = 0;
-      for (int y = 0; y < next.rows; ++y) {
-        for (int x = 0; x < next.cols; ++x) mismatches += next.at<uint16_t>(y, x) != ours(x, y);
-      }
-      EXPECT_EQ(mismatches, 0) << path << " level " << l;
-      level = next;
+// cv::pyrDown uses the same kernel, reflect-101 and (sum + 128) >> 8 on 16-bit input.
+void expect_same_as_pyr_down(const Image16& image) {
+  const ImagePyramid pyramid = build_pyramid(image, 4);
+  cv::Mat level(image.height(), image.width(), CV_16UC1, const_cast<uint16_t*>(image.data()));
+  for (int l = 1; l <= 4; ++l) {
+    cv::Mat next;
+    cv::pyrDown(level, next, cv::Size(level.cols / 2, level.rows / 2), cv::BORDER_REFLECT_101);
+    const Image16& ours = pyramid.level(l);
+    ASSERT_EQ(next.cols, ours.width());
+    ASSERT_EQ(next.rows, ours.height());
+    int mismatches = 0;
+    for (int y = 0; y < next.rows; ++y) {
+      for (int x = 0; x < next.cols; ++x) mismatches += next.at<uint16_t>(y, x) != ours(x, y);
     }
+    EXPECT_EQ(mismatches, 0) << image.width() << "x" << image.height() << " level " << l;
+    level = next;
   }
+}
+
+TEST(ImagePyramid, AgreesWithOpenCvPyrDownOnRealFrames) {
+  const cv::Mat frame = test::read_grey8(test::list_pngs(test::euroc_cam_dir(0)).at(10));
+  expect_same_as_pyr_down(test::to_image16(frame));
+  // A 741x375 crop of the other camera: odd sizes at every level (370x187, 185x93, 92x46), where the
+  // border rule shows (KITTI's 1242x375 frames, not in the repository, checked that before).
+  const cv::Mat other = test::read_grey8(test::list_pngs(test::euroc_cam_dir(1)).at(3));
+  expect_same_as_pyr_down(test::to_image16(other(cv::Rect(5, 50, 741, 375)).clone()));
 }
 
 }  // namespace

@@ -48,7 +48,6 @@ std::vector<Eigen::Vector2f> detect_corners(const Image16& image, const Frontend
 class PatchTrackerOnEuRoC : public ::testing::Test {
  protected:
   void SetUp() override {
-    VKVIO_REQUIRE_SHARED_DATA();
     image_ = test::read_image16(test::list_pngs(test::euroc_cam_dir(0)).at(0));
     points_ = detect_corners(image_, config_, 40);  // away from the border
     ASSERT_GE(points_.size(), 20u);
@@ -128,11 +127,11 @@ TEST_F(PatchTrackerOnEuRoC, RecoversIntegerTranslations) {
 // bilinear ones help only at 0.5 px; the same update with exact band-limited samples recovers the
 // same moves to 0.0005 px (subpixel_synthesis_test.cpp), so the mean normalisation, the
 // central-difference Jacobian and the synthesis are not the cause. Hence two tiers:
-//  * the cameras' own sharpness (EuRoC, KITTI): median over all motions ≤ 0.03 px;
+//  * the camera's own sharpness (EuRoC): median over all motions ≤ 0.03 px;
 //  * the same texture behind an extra Gaussian lens blur of σ = 0.5 px (an optic slightly softer
 //    than these cameras'): median ≤ 0.02 px, the bound.
-// Crops are 720×480 (EuRoC) and 1200×360 (KITTI): mirror-extended lengths with small prime
-// factors keep the DFTs fast.
+// The textures are 720×480 crops of two real EuRoC frames (cam0 and cam1, data/euroc_v101_frames):
+// mirror-extended lengths with small prime factors keep the DFTs fast.
 struct SubPixelMotion {
   double theta_rad = 0;
   Eigen::Vector2d t_px = Eigen::Vector2d::Zero();
@@ -172,9 +171,8 @@ class PatchTrackerSubPixel : public ::testing::Test {
   static constexpr std::array<double, 2> kLensSigmaPx = {0.0, 0.5};
 
   void SetUp() override {
-    VKVIO_REQUIRE_SHARED_DATA();
     add_texture(test::list_pngs(test::euroc_cam_dir(0)).at(0), cv::Rect(16, 0, 720, 480));
-    add_texture(test::list_pngs(test::kitti_cam_dir(0)).at(0), cv::Rect(20, 8, 1200, 360));
+    add_texture(test::list_pngs(test::euroc_cam_dir(1)).at(6), cv::Rect(16, 0, 720, 480));
   }
 
   void add_texture(const std::filesystem::path& png, const cv::Rect& crop) {
@@ -250,10 +248,12 @@ TEST_F(PatchTrackerSubPixel, RecoversSubPixelTranslationsAndRotationsOfRealTextu
     }
     std::printf("lens %.1f px, all motions: %zu tracks, median %.4f px, p90 %.4f px, worst motion median %.4f px\n",
                 kLensSigmaPx[lens], pooled.errors.size(), pooled.quantile(0.5), pooled.quantile(0.9), worst_median);
-    // Measured (this data, 2026-12-13): native median 0.0236, p90 0.0664, worst motion 0.0411 px;
-    // lens 0.5 px median 0.0188, p90 0.0561, worst motion 0.0356 px. A tracker off by 0.03 px in x
-    // (checked by perturbing track_point's result) gives pooled medians 0.0371 and 0.0348 px:
-    // both pooled median bounds fail.
+    // Measured (these two EuRoC textures, 2026-12-21): native median 0.0241, p90 0.0660, worst
+    // motion 0.0424 px; lens 0.5 px median 0.0193, p90 0.0596, worst motion 0.0366 px. A tracker
+    // off by 0.03 px in x (checked by perturbing track_point's result) gives pooled medians 0.0369
+    // and 0.0343 px: both pooled median bounds fail. (With a 1200×360 KITTI crop as the second
+    // texture, while this test read ../shared: 0.0236 / 0.0664 / 0.0411 and 0.0188 / 0.0561 /
+    // 0.0356 px, 2026-12-13.)
     const bool native = kLensSigmaPx[lens] == 0;
     EXPECT_LE(pooled.quantile(0.5), native ? 0.03f : 0.02f) << "lens " << kLensSigmaPx[lens];
     EXPECT_LE(pooled.quantile(0.9), native ? 0.08f : 0.065f) << "lens " << kLensSigmaPx[lens];

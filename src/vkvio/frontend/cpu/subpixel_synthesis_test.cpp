@@ -24,7 +24,6 @@ cv::Mat euroc_scene() {
 }
 
 TEST(SubPixelSynthesis, IntegerMovesAreExactCopiesInsideTheImage) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const cv::Mat scene = euroc_scene();
   const cv::Mat moved = test::move_scene(scene, 0, 0, 0, 2, 1);
   double max_diff = 0;
@@ -100,7 +99,6 @@ Eigen::Vector2d track_band_limited(const cv::Mat& ref, const cv::Mat& target, co
 }
 
 TEST(SubPixelSynthesis, ABandLimitedTrackerRecoversSubPixelMovesExactly) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const cv::Mat scene = euroc_scene();
   cv::Mat grey8;
   scene.convertTo(grey8, CV_8U, 1.0 / 256);

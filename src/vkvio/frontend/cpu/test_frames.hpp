@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Test-only helpers (included by *_test.cpp only): the real EuRoC and KITTI frames of ../shared,
+// Test-only helpers (included by *_test.cpp only): the real EuRoC frames of data/ and the real KITTI
+// frames of ../shared,
 // read with OpenCV (the oracle library of these tests) and converted as Basalt does (8-bit << 8).
 #pragma once
 
@@ -32,10 +33,10 @@ inline std::vector<std::filesystem::path> list_pngs(const std::filesystem::path&
 }
 
 inline std::filesystem::path euroc_cam_dir(int cam) {
-  return vkvio::test::shared_data_dir() / "euroc_v101_first95" / "mav0" / ("cam" + std::to_string(cam)) / "data";
+  return vkvio::test::real_euroc_dir() / "mav0" / ("cam" + std::to_string(cam)) / "data";
 }
 inline std::filesystem::path kitti_cam_dir(int cam) {
-  return vkvio::test::shared_data_dir() / "kitti_raw_0001" / ("image_0" + std::to_string(cam)) / "data";
+  return vkvio::test::shared_kitti_dir() / ("image_0" + std::to_string(cam)) / "data";
 }
 
 inline cv::Mat read_grey8(const std::filesystem::path& path) {

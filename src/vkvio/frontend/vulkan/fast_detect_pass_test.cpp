@@ -104,13 +104,15 @@ INSTANTIATE_TEST_SUITE_P(Selections, FastDetectPassTest,
                          ::testing::Values(DetectCase{1, false, 50}, DetectCase{1, true, 50}, DetectCase{3, false, 50},
                                            DetectCase{2, false, 30}, DetectCase{1, false, 40}));
 
-TEST(FastDetectPass, RealEurocAndKittiFramesGiveTheCpuKeypoints) {
-  VKVIO_REQUIRE_SHARED_DATA();
+TEST(FastDetectPass, RealEurocFramesGiveTheCpuKeypoints) {
   VKVIO_REQUIRE_VULKAN();
   auto context = gpu::test::make_test_context();
-  for (int i : {0, 20}) expect_same_detections(*context, test::euroc_frame(0, i), DetectCase{1, false, 50}, {}, 0, 3);
-  expect_same_detections(*context, test::euroc_frame(1, 10), DetectCase{4, false, 50}, {}, 0, 4);
-  expect_same_detections(*context, test::kitti_frame(0, 3), DetectCase{1, false, 30}, {}, 0, 5);
+  for (int i : {0, 11}) expect_same_detections(*context, test::euroc_frame(0, i), DetectCase{1, false, 50}, {}, 0, 3);
+  expect_same_detections(*context, test::euroc_frame(1, 6), DetectCase{4, false, 50}, {}, 0, 4);
+  // KITTI's 30 px cells on a 741x375 crop (partial cells on both axes), which KITTI's 1242x375
+  // frames (not in the repository) checked before.
+  expect_same_detections(*context, test::crop(test::euroc_frame(0, 3), 5, 50, 741, 375), DetectCase{1, false, 30}, {},
+                         0, 5);
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 

@@ -139,8 +139,7 @@ TEST_P(KltTrackPassTest, RandomImageShiftedByKnownFlowMatchesTheCpuTracker) {
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 
-TEST_P(KltTrackPassTest, RealEurocTemporalAndStereoAndKittiMatchTheCpuTracker) {
-  VKVIO_REQUIRE_SHARED_DATA();
+TEST_P(KltTrackPassTest, RealEurocTemporalAndStereoMatchTheCpuTracker) {
   VKVIO_REQUIRE_VULKAN();
   auto context = gpu::test::make_test_context();
   if (GetParam() == TrackReduction::Subgroup && !context->info().has_subgroup_arithmetic()) {
@@ -149,13 +148,26 @@ TEST_P(KltTrackPassTest, RealEurocTemporalAndStereoAndKittiMatchTheCpuTracker) {
   FrontendConfig euroc;
   Agreement agreement;
   const Image16 e0 = test::euroc_frame(0, 0);
-  compare_tracks(*context, GetParam(), e0, test::euroc_frame(0, 20), corners_of(e0, 50, {0, 0}), euroc, agreement);
+  compare_tracks(*context, GetParam(), e0, test::euroc_frame(0, 11), corners_of(e0, 50, {0, 0}), euroc, agreement);
   compare_tracks(*context, GetParam(), e0, test::euroc_frame(1, 0), corners_of(e0, 50, {0, 0}), euroc, agreement);
+  expect_agreement(agreement, "real EuRoC frames");
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
+// KITTI's large inter-frame motion (a car at ~10 Hz), which the static EuRoC excerpt lacks.
+TEST_P(KltTrackPassTest, RealKittiTemporalMatchesTheCpuTracker) {
+  VKVIO_REQUIRE_REAL_KITTI();
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  if (GetParam() == TrackReduction::Subgroup && !context->info().has_subgroup_arithmetic()) {
+    GTEST_SKIP() << "device lacks subgroup arithmetic";
+  }
   FrontendConfig kitti;
   kitti.pyramid_levels = 3;
+  Agreement agreement;
   const Image16 k0 = test::kitti_frame(0, 0);
   compare_tracks(*context, GetParam(), k0, test::kitti_frame(0, 1), corners_of(k0, 30, {0, 0}), kitti, agreement);
-  expect_agreement(agreement, "real frames");
+  expect_agreement(agreement, "real KITTI frames");
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 

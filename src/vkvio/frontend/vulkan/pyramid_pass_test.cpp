@@ -121,19 +121,24 @@ TEST(PyramidPass, LevelOneDispatchCopiesTheOccupancySeeds) {
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 
-TEST(PyramidPass, RealEurocAndKittiStereoFramesAreBitExact) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  VKVIO_REQUIRE_VULKAN();
-  auto context = gpu::test::make_test_context();
-  const std::vector<Image16> images = {test::euroc_frame(0, 0), test::euroc_frame(1, 0), test::kitti_frame(0, 5),
-                                       test::kitti_frame(1, 5)};
-  const uint32_t s = context->info().subgroup_size;
+void expect_real_stereo_pair_bit_exact(const gpu::Context& context, const std::vector<Image16>& images, const char* what) {
   for (const bool from_upload : {false, true}) {
     test::PyramidBuild how;
     how.level0_from_upload = from_upload;
-    const auto pyramids = test::gpu_pyramids(*context, images, 4, s, 8, how);
-    for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], c < 2 ? "euroc" : "kitti");
+    const auto pyramids = test::gpu_pyramids(context, images, 4, context.info().subgroup_size, 8, how);
+    for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], what);
   }
+}
+
+TEST(PyramidPass, RealEurocStereoFramesAreBitExact) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  const Image16 left = test::euroc_frame(0, 0), right = test::euroc_frame(1, 0);
+  expect_real_stereo_pair_bit_exact(*context, {left, right}, "euroc");
+  // Odd sizes at every level (741x375 → 370x187 → 185x93 → 92x46), where the border rule shows:
+  // what KITTI's 1242x375 frames checked here before (they are not in the repository).
+  expect_real_stereo_pair_bit_exact(*context, {test::crop(left, 5, 50, 741, 375), test::crop(right, 6, 55, 741, 375)},
+                                    "euroc 741x375 crop");
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 

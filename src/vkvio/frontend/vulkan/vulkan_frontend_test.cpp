@@ -95,14 +95,13 @@ TEST_P(VulkanFrontendTest, FourCamerasWithMasksAndTwoPointsPerCellMatchTheCpuFro
 }
 
 TEST_P(VulkanFrontendTest, RealEurocStereoFramesMatchTheCpuFrontend) {
-  VKVIO_REQUIRE_SHARED_DATA();
   Comparison c;
-  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 5, 10, 15, 20}), c);
+  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 3, 6, 9, 11}), c);
   expect_parity(c, "EuRoC");
 }
 
 TEST_P(VulkanFrontendTest, RealKittiStereoFramesMatchTheCpuFrontend) {
-  VKVIO_REQUIRE_SHARED_DATA();
+  VKVIO_REQUIRE_REAL_KITTI();
   config_.detection_grid_size_px = 30;
   config_.epipolar_error = 0.001f;
   Comparison c;
@@ -111,11 +110,10 @@ TEST_P(VulkanFrontendTest, RealKittiStereoFramesMatchTheCpuFrontend) {
 }
 
 TEST_P(VulkanFrontendTest, ReprojectionMatchingGuessesMatchTheCpuFrontend) {
-  VKVIO_REQUIRE_SHARED_DATA();
   config_.matching_guess = MatchingGuess::ReprojectFixedDepth;
   config_.matching_default_depth_m = 3.0;
   Comparison c;
-  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 10, 20}), c);
+  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 5, 11}), c);
   expect_parity(c, "EuRoC, reprojection guesses");
 }
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Test-only helpers of the Vulkan frontend's parity tests: test images (random textured and the real
-// frames in ../shared/data) and a GPU pyramid builder that reads every level back.
+// Test-only helpers of the Vulkan frontend's parity tests: test images (random textured, the real
+// EuRoC frames of data/ and the real KITTI frames of ../shared/data) and a GPU pyramid builder that reads every level back.
 #pragma once
 
 #include <algorithm>
@@ -64,10 +64,18 @@ inline std::vector<std::filesystem::path> png_files(const std::filesystem::path&
 }
 
 inline std::filesystem::path euroc_camera_dir(int camera) {
-  return vkvio::test::shared_data_dir() / "euroc_v101_first95" / "mav0" / (camera == 0 ? "cam0" : "cam1") / "data";
+  return vkvio::test::real_euroc_dir() / "mav0" / (camera == 0 ? "cam0" : "cam1") / "data";
 }
 inline std::filesystem::path kitti_camera_dir(int camera) {
-  return vkvio::test::shared_data_dir() / "kitti_raw_0001" / (camera == 0 ? "image_00" : "image_01") / "data";
+  return vkvio::test::shared_kitti_dir() / (camera == 0 ? "image_00" : "image_01") / "data";
+}
+/// The `width`×`height` window of `image` at (x0, y0): real pixels at other sizes than the camera's.
+inline Image16 crop(const Image16& image, int x0, int y0, int width, int height) {
+  Image16 out(width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) out(x, y) = image(x0 + x, y0 + y);
+  }
+  return out;
 }
 inline Image16 euroc_frame(int camera, int index) { return io::read_png_as_u16(png_files(euroc_camera_dir(camera)).at(static_cast<std::size_t>(index))); }
 inline Image16 kitti_frame(int camera, int index) { return io::read_png_as_u16(png_files(kitti_camera_dir(camera)).at(static_cast<std::size_t>(index))); }
