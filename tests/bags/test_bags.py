@@ -37,13 +37,10 @@ def test_bag_gives_the_folder_trajectory_bit_for_bit(app, synthetic, folder_traj
 
 
 def test_real_euroc_bags_give_the_folder_trajectory(app, tmp_path):
-    shared = os.environ.get("VKVIO_SHARED_DIR", os.path.join(SOURCE_DIR, "..", "shared"))
-    euroc = os.path.join(shared, "data", "euroc_v101_first95")
-    if not os.path.isdir(euroc):
-        pytest.skip(f"{euroc} not found (set VKVIO_SHARED_DIR)")
+    euroc = os.path.join(SOURCE_DIR, "data", "euroc_v101_frames")  # 12 real frames (data/README.md)
     make_bags(euroc, ros1=tmp_path / "v101.bag", ros2=tmp_path / "v101")
     folder = trajectory(app, euroc, tmp_path / "run_folder", calib=EUROC_CALIB)
-    assert folder.count(b"\n") == 96
+    assert folder.count(b"\n") == 13, "a header and a pose per frame"
     assert trajectory(app, tmp_path / "v101.bag", tmp_path / "run_ros1", calib=EUROC_CALIB) == folder
     assert trajectory(app, tmp_path / "v101", tmp_path / "run_ros2", calib=EUROC_CALIB) == folder
 

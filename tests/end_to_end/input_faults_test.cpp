@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `vkvio run` on copies of the real EuRoC frames (../shared/data/euroc_v101_first95) with one input
-// fault each: the checks before the first frame stop a run that cannot work with the reason, and
+// `vkvio run` on copies of the real EuRoC frames (data/euroc_v101_frames: 12 frames, 0.55 s, IMU to
+// 0.5 s after the last) with one input fault each: the checks before the first frame stop a run that cannot work with the reason, and
 // narrow one whose IMU covers only part of the images. Every run has a time limit: on the main of
 // before these checks, an IMU ending early hung the threaded pipeline.
 #include <gtest/gtest.h>
@@ -23,7 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int64_t kFirstFrameNs = 1403715273262142976;  // the first frame of euroc_v101_first95
+constexpr int64_t kFirstFrameNs = 1403715274312143104;  // the first frame of data/euroc_v101_frames
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
@@ -32,7 +32,7 @@ std::string read_text(const fs::path& path) {
   return ss.str();
 }
 
-fs::path source_dataset() { return test::shared_data_dir() / "euroc_v101_first95"; }
+fs::path source_dataset() { return test::real_euroc_dir(); }
 fs::path euroc_calibration() { return fs::path(VKVIO_SOURCE_DIR) / "data" / "calib" / "basalt_euroc_ds_calib.json"; }
 
 /// A copy of the dataset: CSV files copied (to be edited), image folders as symbolic links.
@@ -99,21 +99,19 @@ RunResult run_vkvio(const fs::path& dataset, const std::string& args, const fs::
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST(InputFaults, AnImuEndingBeforeTheImagesWarnsAndRunsTheCoveredFramesThreaded) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("imu_ends_early");
-  // The IMU stops 1 s after the first frame: frames 0-20 have IMU, 21-94 do not.
+  // The IMU stops 0.3 s after the first frame: frames 0-6 have IMU, 7-11 do not.
   edit_csv(d / "mav0" / "imu0" / "data.csv", [](std::size_t, const std::string& line) {
-    return timestamp_of(line) <= kFirstFrameNs + 1'000'000'000 ? line : "";
+    return timestamp_of(line) <= kFirstFrameNs + 300'000'000 ? line : "";
   });
   const RunResult r = run_vkvio(d, "");  // threaded: hung forever before the check
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "the IMU ends 3.700 s before the last frame: the last 74 frames")) << r.output;
+  EXPECT_TRUE(contains(r.output, "the IMU ends 0.250 s before the last frame: the last 5 frames")) << r.output;
   const nlohmann::json summary = nlohmann::json::parse(read_text(r.out / "summary.json"));
-  EXPECT_EQ(summary["extra"]["frames_pushed"].get<int>(), 21);
+  EXPECT_EQ(summary["extra"]["frames_pushed"].get<int>(), 7);
 }
 
 TEST(InputFaults, AnImuWhollyAfterTheImagesIsAnError) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("imu_after");
   // A 10 s clock offset: the run exited 0 with ATE 0.14-0.26 m and no warning before the check.
   edit_csv(d / "mav0" / "imu0" / "data.csv", [](std::size_t, const std::string& line) {
@@ -122,13 +120,12 @@ TEST(InputFaults, AnImuWhollyAfterTheImagesIsAnError) {
   const RunResult r = run_vkvio(d, "--sync");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_TRUE(contains(r.output, "error: " + (d / "mav0" / "imu0" / "data.csv").string() +
-                                     ": the IMU lies wholly after the images (5.300 s after them; a clock offset?)"))
+                                     ": the IMU lies wholly after the images (9.450 s after them; a clock offset?)"))
       << r.output;
   EXPECT_FALSE(fs::exists(r.out / "trajectory.txt"));
 }
 
 TEST(InputFaults, InfoWithACalibrationRunsTheChecksWithoutRunning) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("info_imu_after");
   edit_csv(d / "mav0" / "imu0" / "data.csv", [](std::size_t, const std::string& line) {
     return std::to_string(timestamp_of(line) + 10'000'000'000) + line.substr(line.find(','));
@@ -142,26 +139,24 @@ TEST(InputFaults, InfoWithACalibrationRunsTheChecksWithoutRunning) {
   const std::string clean = std::string("'") + VKVIO_APP_PATH + "' info '" + source_dataset().string() + "' --calib '" +
                             euroc_calibration().string() + "' > '" + d.string() + ".clean' 2>&1";
   EXPECT_EQ(std::system(clean.c_str()), 0);
-  EXPECT_TRUE(contains(read_text(d.string() + ".clean"), "the input checks of vkvio run pass (95 of 95 frames"));
+  EXPECT_TRUE(contains(read_text(d.string() + ".clean"), "the input checks of vkvio run pass (12 of 12 frames"));
 }
 
 TEST(InputFaults, AnImuStartingAfterTheImagesSkipsTheFramesBeforeIt) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("imu_starts_late");
   edit_csv(d / "mav0" / "imu0" / "data.csv", [](std::size_t, const std::string& line) {
-    return timestamp_of(line) >= kFirstFrameNs + 1'000'000'000 ? line : "";
+    return timestamp_of(line) >= kFirstFrameNs + 300'000'000 ? line : "";
   });
   const RunResult r = run_vkvio(d, "--sync");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "the first 20 frames (before t_ns 1403715274262142976) have no IMU and are skipped"))
+  EXPECT_TRUE(contains(r.output, "the first 6 frames (before t_ns 1403715274612143104) have no IMU and are skipped"))
       << r.output;
   const std::string trajectory = read_text(r.out / "trajectory.csv");
-  EXPECT_FALSE(contains(trajectory, "\n1403715273262142976,")) << "the first frame has a pose";
-  EXPECT_TRUE(contains(trajectory, "\n1403715274262142976,")) << trajectory.substr(0, 300);
+  EXPECT_FALSE(contains(trajectory, "\n1403715274312143104,")) << "the first frame has a pose";
+  EXPECT_TRUE(contains(trajectory, "\n1403715274612143104,")) << trajectory.substr(0, 300);
 }
 
 TEST(InputFaults, AFrameTimestampInSecondsIsAnErrorNamingTheLine) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("frame_in_seconds");
   // Only the first line in seconds: before, the run exited 0 with poses 1e19 m away.
   edit_csv(d / "mav0" / "cam0" / "data.csv", [](std::size_t i, const std::string& line) {
@@ -171,12 +166,11 @@ TEST(InputFaults, AFrameTimestampInSecondsIsAnErrorNamingTheLine) {
   });
   const RunResult r = run_vkvio(d, "--sync");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_TRUE(contains(r.output, "cam0/data.csv:2: field 1 (timestamp [ns]) = '1403715273.262142976' has a fraction"))
+  EXPECT_TRUE(contains(r.output, "cam0/data.csv:2: field 1 (timestamp [ns]) = '1403715274.312143104' has a fraction"))
       << r.output;
 }
 
 TEST(InputFaults, BothCamerasAtOnePoseIsAnErrorThatForceAccepts) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("same_pose");
   nlohmann::json calib = nlohmann::json::parse(read_text(euroc_calibration()));
   calib["value0"]["T_imu_cam"][1] = calib["value0"]["T_imu_cam"][0];
@@ -195,7 +189,6 @@ TEST(InputFaults, BothCamerasAtOnePoseIsAnErrorThatForceAccepts) {
 }
 
 TEST(InputFaults, TrackAndBenchRunTheSameChecks) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("track_bench");
   const fs::path config = d / "big_cells.json";
   std::ofstream(config) << R"({"value0": {"config.optical_flow_detection_grid_size": 1000}})";
@@ -221,7 +214,6 @@ TEST(InputFaults, TrackAndBenchRunTheSameChecks) {
 }
 
 TEST(EnvironmentFaults, NoVulkanDriverNamesTheFixAndTheCpuFrontend) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const fs::path d = dataset_copy("no_driver");
   const RunResult r =
       run_vkvio(d, "--sync --frontend vulkan", euroc_calibration(), "VK_DRIVER_FILES=/nonexistent.json");
@@ -249,7 +241,6 @@ TEST(EnvironmentFaults, DevicesWithoutADriverSaysWhatToInstall) {
 }
 
 TEST(EnvironmentFaults, NoDeviceMatchingDeviceNamesTheDevices) {
-  VKVIO_REQUIRE_SHARED_DATA();
   const char* driver = std::getenv("VK_DRIVER_FILES");
   if (driver == nullptr || !fs::exists(driver)) GTEST_SKIP() << "no Vulkan driver named by VK_DRIVER_FILES";
   const fs::path d = dataset_copy("no_such_device");

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `vkvio bench` end to end on the real EuRoC frames of ../shared (CPU frontend; the Vulkan one
-// too when this build has it, on whatever driver the test environment pins).
+// `vkvio bench` end to end on the real EuRoC frames of data/euroc_v101_frames (CPU frontend; the
+// Vulkan one too when this build has it, on whatever driver the test environment pins).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -26,24 +26,22 @@ std::pair<int, std::string> run_capture(const std::string& command) {
 }
 
 TEST(BenchCommand, RunsTheCpuFrontendOnRealEurocFramesAndWritesTheTable) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto data = test::shared_data_dir();
+  const auto data = test::repo_data_dir();
   const auto out = test::make_temp_dir("bench_command");
-  const std::string command = std::string("'") + VKVIO_APP_PATH + "' bench '" +
-                              (data / "euroc_v101_first95").string() + "' --calib '" +
-                              (data / "calib" / "basalt_euroc_ds_calib.json").string() + "' --config '" +
-                              (data / "calib" / "basalt_euroc_config.json").string() +
+  const std::string command = std::string("'") + VKVIO_APP_PATH + "' bench '" + test::real_euroc_dir().string() +
+                              "' --calib '" + (data / "calib" / "basalt_euroc_ds_calib.json").string() +
+                              "' --config '" + (data / "config" / "upstream" / "basalt_euroc_config.json").string() +
                               "' --frontends cpu --out '" + out.string() + "'";
   const auto [status, output] = run_capture(command);
   ASSERT_EQ(status, 0) << output;
   EXPECT_NE(output.find("FE [ms]"), std::string::npos) << output;
-  const auto run_dir = out / "euroc_v101_first95_cpu";
+  const auto run_dir = out / "euroc_v101_frames_cpu";
   for (const char* f : {"trajectory.csv", "frames.csv", "summary.json"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(run_dir / f)) << f;
   }
   const RunSummary s = read_run_summary(run_dir / "summary.json");
   EXPECT_EQ(s.frontend, "cpu");
-  EXPECT_EQ(s.timing.frames, 95u);
+  EXPECT_EQ(s.timing.frames, test::kRealEurocFrames);
   EXPECT_EQ(s.pixels_per_frame, 2 * 752 * 480);
   EXPECT_GT(s.timing.fps, 0.0);
   EXPECT_GT(s.timing.frontend_ms.mean, 0.0);
@@ -54,10 +52,8 @@ TEST(BenchCommand, RunsTheCpuFrontendOnRealEurocFramesAndWritesTheTable) {
 }
 
 TEST(BenchCommand, RejectsMismatchedCalibrationCount) {
-  VKVIO_REQUIRE_SHARED_DATA();
-  const auto data = test::shared_data_dir();
-  const std::string ds = (data / "euroc_v101_first95").string();
-  const std::string calib = (data / "calib" / "basalt_euroc_ds_calib.json").string();
+  const std::string ds = test::real_euroc_dir().string();
+  const std::string calib = (test::repo_data_dir() / "calib" / "basalt_euroc_ds_calib.json").string();
   const auto [status, output] = run_capture(std::string("'") + VKVIO_APP_PATH + "' bench '" + ds + "' '" + ds +
                                             "' --calib '" + calib + "' --calib '" + calib + "' --calib '" + calib +
                                             "' --out /tmp/vkvio_bench_never");
