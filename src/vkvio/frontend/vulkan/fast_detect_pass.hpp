@@ -33,11 +33,13 @@ struct DetectionSlot {
 static_assert(sizeof(DetectionSlot) == 8, "matches uvec2 in detect_fast.comp");
 
 /// Grid FAST detection, one workgroup per cell (detect_fast.comp). k = 1 picks the best corner by
-/// an atomic max unless `force_bitonic`; k > 1 always sorts.
+/// an atomic max unless `force_bitonic`; k > 1 always sorts. A cell is kept in shared memory at
+/// 8 B a pixel, or packed at 2 B a pixel where that does not fit the device or `force_packed`
+/// (tests); cells that fit neither are an Error naming the largest cell size that fits.
 class FastDetectPass {
  public:
   FastDetectPass(const gpu::Context& context, int cell_px, int points_per_cell, uint32_t workgroup_size,
-                 bool force_bitonic = false);
+                 bool force_bitonic = false, bool force_packed = false);
 
   /// Bindings: atlas (uint16), occupancy (uint per cell), masks (vec4 x, y, w, h), detection slots.
   [[nodiscard]] gpu::DescriptorSet make_set(const gpu::Buffer& atlas, const gpu::Buffer& occupancy,
@@ -47,11 +49,14 @@ class FastDetectPass {
   void record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, const DetectParams& params,
               uint32_t num_cameras = 1) const;
   [[nodiscard]] int points_per_cell() const { return points_per_cell_; }
+  /// Whether the cells are kept packed (8-bit pixels and scores) in shared memory.
+  [[nodiscard]] bool packed() const { return packed_; }
 
  private:
   const gpu::Context* context_;
   int points_per_cell_;
   gpu::ComputePipeline pipeline_;
+  bool packed_ = false;
 };
 
 }  // namespace vkvio::frontend::vulkan

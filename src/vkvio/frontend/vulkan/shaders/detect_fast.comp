@@ -9,6 +9,11 @@
 // survivors at the lowest threshold (a survivor at t is a survivor at every lower t), so one score
 // map at the last threshold suffices. k = 1 uses an atomic max of a packed key; k > 1 a bitonic sort.
 // Cells marked in the occupancy buffer (a tracked point is inside, or the host skipped them) exit.
+// Shared memory holds the tile and the score map at one uint per pixel, or (kPackedCell = 1, for
+// cells whose 8 B/px do not fit, e.g. the lite preset's 82 px on 32 or 48 KiB) four pixels and four
+// scores per uint: pixels are 8-bit after >> 8 and a FAST score is at most 254 (the largest
+// difference is 255, the score is one less), so nothing is lost. Each packed word is written whole
+// by one invocation, so no two invocations store to the same word.
 #version 450
 #extension GL_EXT_shader_16bit_storage : require
 #include "pass_params.h"
@@ -19,6 +24,7 @@ layout(constant_id = 1) const uint kCellPx = 50;
 layout(constant_id = 2) const uint kPointsPerCell = 1;
 layout(constant_id = 3) const uint kUseBitonic = 0;      // 1: bitonic top-k even for k = 1 (tests both)
 layout(constant_id = 4) const uint kCandidateCapacity = 512;  // power of two ≥ max strict maxima per cell
+layout(constant_id = 5) const uint kPackedCell = 0;     // 1: 4 pixels / 4 scores per uint (see above)
 
 layout(push_constant) uniform Push { DetectParams params; };
 layout(std430, set = 0, binding = 0) readonly buffer Atlas { uint16_t atlas[]; };
@@ -36,11 +42,13 @@ layout(std430, set = 0, binding = 3) writeonly buffer Detections { uvec2 detecti
 layout(std430, set = 0, binding = 4) writeonly buffer DebugDump { uint debug_dump[]; };
 #endif
 
-// Tile, scores and candidates in one shared array.
-shared uint cell_data[2 * kCellPx * kCellPx + kCandidateCapacity];
-#define TILE(i) cell_data[i]
-#define SCORES(i) cell_data[kCellPx * kCellPx + (i)]
-#define CANDIDATES(i) cell_data[2 * kCellPx * kCellPx + (i)]
+// Tile, scores and candidates in one shared array; each map takes kMapWords words.
+const uint kMapWords = kPackedCell != 0 ? (kCellPx * kCellPx + 3) / 4 : kCellPx * kCellPx;
+shared uint cell_data[2 * kMapWords + kCandidateCapacity];
+uint packed_byte(uint word_index, uint i) { return (cell_data[word_index + (i >> 2)] >> ((i & 3u) * 8u)) & 0xFFu; }
+#define TILE(i) (kPackedCell != 0 ? packed_byte(0u, (i)) : cell_data[i])
+#define SCORES(i) (kPackedCell != 0 ? packed_byte(kMapWords, (i)) : cell_data[kMapWords + (i)])
+#define CANDIDATES(i) cell_data[2 * kMapWords + (i)]
 shared uint best_key;
 shared uint candidate_count;
 
@@ -118,10 +126,23 @@ void main() {
   const int cell_x = int(params.x_start + (cell / params.rows) * kCellPx);
   const int cell_y = int(params.y_start + (cell % params.rows) * kCellPx);
   const uint n = kCellPx * kCellPx;
-  for (uint i = lid; i < n; i += kWorkgroupSize) {
-    const uint x = i % kCellPx, y = i / kCellPx;
-    TILE(i) = uint(atlas[params.image_offset + camera * params.camera_image_step + uint(cell_y + int(y)) * params.width +
-                         uint(cell_x + int(x))]) >> 8;
+  const uint image_base = params.image_offset + camera * params.camera_image_step;
+  if (kPackedCell == 0) {
+    for (uint i = lid; i < n; i += kWorkgroupSize) {
+      const uint x = i % kCellPx, y = i / kCellPx;
+      cell_data[i] = uint(atlas[image_base + uint(cell_y + int(y)) * params.width + uint(cell_x + int(x))]) >> 8;
+    }
+  } else {
+    for (uint w = lid; w < kMapWords; w += kWorkgroupSize) {
+      uint word = 0;
+      for (uint b = 0; b < 4; ++b) {
+        const uint i = 4 * w + b;
+        if (i >= n) break;
+        const uint x = i % kCellPx, y = i / kCellPx;
+        word |= (uint(atlas[image_base + uint(cell_y + int(y)) * params.width + uint(cell_x + int(x))]) >> 8) << (8 * b);
+      }
+      cell_data[w] = word;
+    }
   }
   if (lid == 0) {
     best_key = 0;
@@ -132,10 +153,24 @@ void main() {
   for (uint i = lid; i < n; i += kWorkgroupSize) debug_dump[cell * 3u * n + i] = TILE(i);
 #endif
 
-  for (uint i = lid; i < n; i += kWorkgroupSize) {
-    const int x = int(i % kCellPx), y = int(i / kCellPx);
-    const bool interior = x >= 3 && y >= 3 && x < int(kCellPx) - 3 && y < int(kCellPx) - 3;
-    SCORES(i) = interior ? fast_score(x, y) : 0u;
+  if (kPackedCell == 0) {
+    for (uint i = lid; i < n; i += kWorkgroupSize) {
+      const int x = int(i % kCellPx), y = int(i / kCellPx);
+      const bool interior = x >= 3 && y >= 3 && x < int(kCellPx) - 3 && y < int(kCellPx) - 3;
+      cell_data[kMapWords + i] = interior ? fast_score(x, y) : 0u;
+    }
+  } else {
+    for (uint w = lid; w < kMapWords; w += kWorkgroupSize) {
+      uint word = 0;
+      for (uint b = 0; b < 4; ++b) {
+        const uint i = 4 * w + b;
+        if (i >= n) break;
+        const int x = int(i % kCellPx), y = int(i / kCellPx);
+        const bool interior = x >= 3 && y >= 3 && x < int(kCellPx) - 3 && y < int(kCellPx) - 3;
+        if (interior) word |= fast_score(x, y) << (8 * b);
+      }
+      cell_data[kMapWords + w] = word;
+    }
   }
   barrier();
 #if DETECT_DEBUG_DUMP
