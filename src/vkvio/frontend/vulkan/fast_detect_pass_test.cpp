@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <random>
 
 #include "vkvio/frontend/cell_grid.hpp"
@@ -17,13 +18,18 @@ struct DetectCase {
   int points_per_cell = 1;
   bool force_bitonic = false;
   int cell_px = 50;
+  bool force_packed = false;  ///< 8-bit tile and scores even where the 8 B/px layout fits
 };
+void PrintTo(const DetectCase& c, std::ostream* os) {
+  *os << "k=" << c.points_per_cell << " bitonic=" << c.force_bitonic << " cell=" << c.cell_px
+      << "px packed_forced=" << c.force_packed;
+}
 
 /// Runs the GPU detector on `image` with the given cells occupied and returns the keypoints in
 /// the CPU reference's order (cell order, then rank).
 std::vector<NewKeypoint> gpu_detect(const gpu::Context& context, const Image16& image,
                                           const std::vector<uint8_t>& occupied, const FrontendConfig& config,
-                                          const std::vector<MaskRect>& masks, bool force_bitonic) {
+                                          const std::vector<MaskRect>& masks, const DetectCase& detect_case) {
   const DetectionGrid grid = make_detection_grid(image.width(), image.height(), config.detection_grid_size_px);
   const int k = config.detection_num_points_cell;
   const auto num_cells = static_cast<uint32_t>(grid.num_cells());
@@ -38,7 +44,11 @@ std::vector<NewKeypoint> gpu_detect(const gpu::Context& context, const Image16& 
   }
   gpu::Buffer detections(context, std::max<uint32_t>(num_cells * static_cast<uint32_t>(k), 1) * 8,
                          gpu::MemoryDomain::Readback, "detections");
-  FastDetectPass pass(context, config.detection_grid_size_px, k, 64, force_bitonic);
+  FastDetectPass pass(context, config.detection_grid_size_px, k, 64, detect_case.force_bitonic,
+                      detect_case.force_packed);
+  if (detect_case.force_packed) {
+    EXPECT_TRUE(pass.packed());
+  }
   const gpu::DescriptorSet set = pass.make_set(atlas, occupancy, mask_buffer, detections);
   DetectParams params = grid_detect_params(grid, image.width(), image.height(), config);
   params.num_masks = static_cast<uint32_t>(masks.size());
@@ -78,9 +88,10 @@ void expect_same_detections(const gpu::Context& context, const Image16& image, c
                           static_cast<float>(grid.y_start + (cell % grid.rows) * c.cell_px) + 0.5f * c.cell_px);
   }
   const std::vector<NewKeypoint> expected = cpu::detect_grid(image, existing, config, masks);
-  const std::vector<NewKeypoint> actual = gpu_detect(context, image, occupied, config, masks, c.force_bitonic);
+  const std::vector<NewKeypoint> actual = gpu_detect(context, image, occupied, config, masks, c);
   ASSERT_FALSE(expected.empty());
-  ASSERT_EQ(actual.size(), expected.size()) << "k=" << c.points_per_cell << " bitonic=" << c.force_bitonic;
+  ASSERT_EQ(actual.size(), expected.size()) << "k=" << c.points_per_cell << " bitonic=" << c.force_bitonic
+                                            << " cell " << c.cell_px << " px, packed forced=" << c.force_packed;
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(actual[i].cell, expected[i].cell) << "keypoint " << i;
     EXPECT_EQ(actual[i].x, expected[i].x) << "keypoint " << i << " cell " << expected[i].cell;
@@ -104,6 +115,28 @@ INSTANTIATE_TEST_SUITE_P(Selections, FastDetectPassTest,
                          ::testing::Values(DetectCase{1, false, 50}, DetectCase{1, true, 50}, DetectCase{3, false, 50},
                                            DetectCase{2, false, 30}, DetectCase{1, false, 40}));
 
+// The packed layout (4 pixels and 4 scores per shared word): forced on cells that fit unpacked,
+// 43 px for a last word only partly used (43² = 1849 = 4·462 + 1), and the lite preset's 82 px,
+// which are packed wherever their 61 992 B unpacked do not fit (lavapipe's 32 KiB, NVIDIA's 48 KiB).
+INSTANTIATE_TEST_SUITE_P(PackedCells, FastDetectPassTest,
+                         ::testing::Values(DetectCase{1, false, 50, true}, DetectCase{1, true, 50, true},
+                                           DetectCase{3, false, 50, true}, DetectCase{2, false, 30, true},
+                                           DetectCase{2, true, 43, true}, DetectCase{1, false, 82},
+                                           DetectCase{1, true, 82}, DetectCase{4, false, 82}));
+
+TEST(FastDetectPass, CellsArePackedOnlyWhereTheirFullLayoutDoesNotFit) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  // 50 px: 8 B · 2500 + 4 B · 512 candidates + 8 = 22 056 B, which every Vulkan device has (≥ 16 KiB
+  // is the spec's minimum, but no device we run on has less than 32 KiB).
+  if (context->info().shared_memory_bytes >= 22056) {
+    EXPECT_FALSE(FastDetectPass(*context, 50, 1, 64).packed());
+  }
+  // 82 px: 8 B · 6724 + 4 B · 2048 + 8 = 61 992 B unpacked, 2 · 6724 + 8192 + 8 = 21 648 B packed.
+  EXPECT_EQ(FastDetectPass(*context, 82, 1, 64).packed(), context->info().shared_memory_bytes < 61992);
+  EXPECT_TRUE(FastDetectPass(*context, 50, 1, 64, false, true).packed());
+}
+
 TEST(FastDetectPass, RealEurocAndKittiFramesGiveTheCpuKeypoints) {
   VKVIO_REQUIRE_SHARED_DATA();
   VKVIO_REQUIRE_VULKAN();
@@ -111,6 +144,22 @@ TEST(FastDetectPass, RealEurocAndKittiFramesGiveTheCpuKeypoints) {
   for (int i : {0, 20}) expect_same_detections(*context, test::euroc_frame(0, i), DetectCase{1, false, 50}, {}, 0, 3);
   expect_same_detections(*context, test::euroc_frame(1, 10), DetectCase{4, false, 50}, {}, 0, 4);
   expect_same_detections(*context, test::kitti_frame(0, 3), DetectCase{1, false, 30}, {}, 0, 5);
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
+// The lite preset's cells (82 px, packed where the full layout does not fit) and forced packed
+// cells on real images, k = 1 by atomic max and by sort, k > 1, with masks and a safe radius.
+TEST(FastDetectPass, RealEurocAndKittiFramesGiveTheCpuKeypointsInPackedCells) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  const std::vector<MaskRect> masks = {{0, 400, 752, 80}, {300.5f, 50, 90, 120}};
+  for (int i : {0, 20, 60}) expect_same_detections(*context, test::euroc_frame(0, i), DetectCase{1, false, 82}, {}, 0, 6);
+  expect_same_detections(*context, test::euroc_frame(1, 10), DetectCase{1, true, 82}, masks, 0, 7);
+  expect_same_detections(*context, test::euroc_frame(1, 40), DetectCase{3, false, 82}, masks, 330, 8);
+  expect_same_detections(*context, test::euroc_frame(0, 30), DetectCase{4, false, 50, true}, masks, 0, 9);
+  expect_same_detections(*context, test::euroc_frame(0, 90), DetectCase{1, false, 50, true}, {}, 0, 10);
+  expect_same_detections(*context, test::kitti_frame(0, 3), DetectCase{2, false, 30, true}, {}, 0, 11);
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 

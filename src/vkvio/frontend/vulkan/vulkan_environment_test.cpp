@@ -80,24 +80,44 @@ TEST(VulkanFrontendEnvironment, AStartFaultKeepsItsVkResult) {
   }
 }
 
-TEST(VulkanFrontendEnvironment, CellsTooLargeForTheSharedMemoryNameACellSizeThatFits) {
-  VKVIO_REQUIRE_VULKAN();
-  FrontendConfig config;
-  config.detection_grid_size_px = 200;  // 320 KB of scores: more than any GPU's shared memory
-  const camera::Calibration calib = vkvio::test::euroc_ds_calibration();
-  VulkanFrontend frontend(config, calib, gpu::test::test_context_options());
+/// One frame of random images for `calib`'s cameras.
+FrameSet random_frame(const camera::Calibration& calib) {
   FrameSet frame;
   for (std::size_t cam = 0; cam < calib.num_cameras(); ++cam) {
     frame.images.push_back(test::random_textured_image(calib.resolution[cam].x(), calib.resolution[cam].y(), 7));
   }
+  return frame;
+}
+
+// 200 px cells need 2 B · 40 000 + 4 B · 16 384 candidates + 8 = 145 544 B even packed: more than
+// any GPU's shared memory. The size the error names must then run.
+TEST(VulkanFrontendEnvironment, CellsTooLargeForTheSharedMemoryNameACellSizeThatFits) {
+  VKVIO_REQUIRE_VULKAN();
+  FrontendConfig config;
+  config.detection_grid_size_px = 200;
+  const camera::Calibration calib = vkvio::test::euroc_ds_calibration();
+  VulkanFrontend frontend(config, calib, gpu::test::test_context_options());
+  std::string m;
   try {
-    (void)frontend.process(frame);
+    (void)frontend.process(random_frame(calib));
     FAIL() << "the frame was processed";
   } catch (const Error& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("lacks shared memory for 200 px detection cells"), std::string::npos) << m;
-    EXPECT_NE(m.find("px fits it; the CPU frontend needs no GPU: --frontend cpu"), std::string::npos) << m;
+    m = e.what();
   }
+  EXPECT_NE(m.find("lacks shared memory for 200 px detection cells"), std::string::npos) << m;
+  const std::string fits_tail = " px fits it; the CPU frontend needs no GPU: --frontend cpu";
+  const std::size_t tail = m.find(fits_tail);
+  ASSERT_NE(tail, std::string::npos) << m;
+  const std::size_t number = m.rfind(' ', tail - 1) + 1;
+  const int fits_px = std::stoi(m.substr(number, tail - number));
+  EXPECT_GE(fits_px, 82) << "the lite preset's 82 px cells must fit (32 KiB on lavapipe, 48 KiB on NVIDIA): " << m;
+  EXPECT_LT(fits_px, 200) << m;
+  config.detection_grid_size_px = fits_px;
+  VulkanFrontend fitting(config, calib, gpu::test::test_context_options());
+  EXPECT_NO_THROW((void)fitting.process(random_frame(calib))) << fits_px << " px";
+  config.detection_grid_size_px = fits_px + 1;
+  VulkanFrontend one_larger(config, calib, gpu::test::test_context_options());
+  EXPECT_THROW((void)one_larger.process(random_frame(calib)), Error) << fits_px + 1 << " px";
 }
 
 }  // namespace

@@ -119,6 +119,23 @@ TEST_P(VulkanFrontendTest, ReprojectionMatchingGuessesMatchTheCpuFrontend) {
   expect_parity(c, "EuRoC, reprojection guesses");
 }
 
+// The lite preset's 82 px cells, which are packed in shared memory wherever their 8 B/px layout
+// does not fit (lavapipe, NVIDIA), with its lower threshold and fewer iterations.
+TEST_P(VulkanFrontendTest, LitePresetMatchesTheCpuFrontend) {
+  apply_lite_preset(config_);
+  Comparison c;
+  compare_runs(config_, test::pinhole_rig(2, 640, 480), test::synthetic_frames(2, 640, 480, 4), c);
+  expect_parity(c, "synthetic stereo, lite preset");
+}
+
+TEST_P(VulkanFrontendTest, RealEurocStereoFramesWithTheLitePresetMatchTheCpuFrontend) {
+  VKVIO_REQUIRE_SHARED_DATA();
+  apply_lite_preset(config_);
+  Comparison c;
+  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 5, 10, 15, 20, 25, 30}), c);
+  expect_parity(c, "EuRoC, lite preset");
+}
+
 // The speed switches change no result: every one off (the way the frontend ran before them).
 TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
   config_.detection_num_points_cell = 2;
