@@ -65,6 +65,8 @@ void FrontendConfig::validate() const {
           fmt::format("= {} must be > 0", max_recovered_dist2_px2));
   require(std::isfinite(epipolar_error) && epipolar_error > 0, "optical_flow_epipolar_error",
           fmt::format("= {} must be > 0", epipolar_error));
+  require(std::isfinite(duplicate_track_radius_px) && duplicate_track_radius_px >= 0, "duplicate_track_radius_px",
+          fmt::format("= {} must be >= 0 (0 = off)", duplicate_track_radius_px));
   require(std::isfinite(matching_default_depth_m) && matching_default_depth_m > 0, "optical_flow_matching_default_depth",
           fmt::format("= {} m must be > 0", matching_default_depth_m));
   require(skip_frames >= 1, "optical_flow_skip_frames", fmt::format("= {} must be >= 1", skip_frames));

@@ -40,6 +40,9 @@ struct FrontendConfig {
   float max_recovered_dist2_px2 = 0.04f;    ///< forward-backward check, level-0 px²
   // Matching
   float epipolar_error = 0.005f;            ///< |f0ᵀ E f1| threshold
+  /// Cameras ≥ 1: a track this close to a stronger one is dropped (duplicate_tracks.hpp); 0 = keep
+  /// every one, as Basalt. Not a Basalt key: VkVIO's own, so that a still camera stays bounded.
+  float duplicate_track_radius_px = 1.0f;
   MatchingGuess matching_guess = MatchingGuess::SamePixel;
   double matching_default_depth_m = 2.0;
   int skip_frames = 1;                      ///< output every n-th frame (the odometry applies it)

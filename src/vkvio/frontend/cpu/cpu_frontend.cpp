@@ -11,6 +11,7 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/cpu/grid_detector.hpp"
 #include "vkvio/frontend/cpu/patch_tracker.hpp"
+#include "vkvio/frontend/duplicate_tracks.hpp"
 #include "vkvio/frontend/frame_start.hpp"
 
 namespace vkvio::frontend::cpu {
@@ -215,26 +216,33 @@ void CpuFrontend::filter_epipolar() {
   const std::vector<Keypoint>& cam0 = keypoints_[0];
   for (std::size_t cam = 1; cam < keypoints_.size(); ++cam) {
     std::vector<Keypoint>& points = keypoints_[cam];
-    std::vector<PointTemplates>& templates = templates_[cam];
-    std::size_t kept = 0;
+    std::vector<uint8_t> drop(points.size(), 0);
     for (std::size_t i = 0; i < points.size(); ++i) {
-      const Keypoint& kp = points[i];
-      const Keypoint* in_cam0 = find_by_id(cam0, kp.id);
-      bool keep = true;  // a cam-i-only track has nothing to be checked against
-      if (in_cam0 != nullptr) {
-        const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, kp.px);
-        keep = error && *error <= config_.epipolar_error;
+      // A cam-i-only track has nothing to be checked against.
+      if (const Keypoint* in_cam0 = find_by_id(cam0, points[i].id)) {
+        const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, points[i].px);
+        drop[i] = !error || *error > config_.epipolar_error;
       }
-      if (!keep) continue;
-      if (kept != i) {
-        points[kept] = points[i];
-        templates[kept] = std::move(templates[i]);
-      }
-      ++kept;
     }
-    points.resize(kept);
-    templates.resize(kept);
+    remove_points(cam, drop);
+    remove_points(cam, duplicate_tracks(points, cam0, config_.duplicate_track_radius_px));
   }
+}
+
+void CpuFrontend::remove_points(std::size_t cam, const std::vector<uint8_t>& drop) {
+  std::vector<Keypoint>& points = keypoints_[cam];
+  std::vector<PointTemplates>& templates = templates_[cam];
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (drop[i] != 0) continue;
+    if (kept != i) {
+      points[kept] = points[i];
+      templates[kept] = std::move(templates[i]);
+    }
+    ++kept;
+  }
+  points.resize(kept);
+  templates.resize(kept);
 }
 
 }  // namespace vkvio::frontend::cpu

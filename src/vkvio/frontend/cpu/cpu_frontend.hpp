@@ -49,7 +49,10 @@ class CpuFrontend final : public Frontend {
   void track_all(const KeypointsPerCamera* predicted_px);
   void detect(std::size_t cam, const std::vector<uint8_t>& skip_cell);
   void match_new_points(std::size_t first_new_cam0);
+  /// Epipolar check of cameras ≥ 1 against cam0, then their duplicate tracks (duplicate_tracks.hpp).
   void filter_epipolar();
+  /// Drops camera `cam`'s points (and their templates) where `drop` is 1.
+  void remove_points(std::size_t cam, const std::vector<uint8_t>& drop);
   [[nodiscard]] bool masked(std::size_t cam, const Eigen::Vector2f& px) const;
   [[nodiscard]] double matching_depth_m() const;
   const std::vector<uint8_t>& nonoverlap_cells(std::size_t cam);

@@ -115,6 +115,48 @@ TEST_F(CpuFrontendOnEuRoC, TracksTheStaticSequenceLikeBasalt) {
   EXPECT_GE(persistence, 0.6);
 }
 
+/// Pairs of camera-`cam` points closer than `radius_px`.
+int close_pairs(const std::vector<Keypoint>& points, float radius_px) {
+  int pairs = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t j = i + 1; j < points.size(); ++j) pairs += (points[i].px - points[j].px).norm() < radius_px;
+  }
+  return pairs;
+}
+
+// The static frames played 4 times in a row (as a looped long run): each time a cam0 track ends,
+// cam0 re-detects the corner and its match lands on the cam1 track that outlived it. Basalt's rule
+// (radius 0) keeps both, so cam1 collects duplicates; with the default radius cam1 has none and
+// holds no more points at the end than after the first pass.
+TEST_F(CpuFrontendOnEuRoC, StillCameraCollectsNoDuplicateTracksInCam1) {
+  const auto run_passes = [&](float radius_px, std::vector<std::size_t>& cam1_after_pass) {
+    FrontendConfig config;
+    config.duplicate_track_radius_px = radius_px;
+    CpuFrontend frontend(config, test::euroc_ds_calibration());
+    FrameObservations last;
+    const int64_t period_ns = frames_->back().t_ns - frames_->front().t_ns + 50'000'000;
+    for (std::size_t pass = 0; pass < 4; ++pass) {
+      for (const FrameSet& original : *frames_) {
+        FrameSet frame = original;
+        frame.t_ns += static_cast<int64_t>(pass) * period_ns;
+        frame.frame_index += pass * frames_->size();
+        last = frontend.process(frame);
+      }
+      cam1_after_pass.push_back(last.cams[1].size());
+    }
+    return close_pairs(last.cams[1], 1.0f);
+  };
+  std::vector<std::size_t> basalt_counts, counts;
+  const int basalt_pairs = run_passes(0.0f, basalt_counts);
+  const int pairs = run_passes(FrontendConfig{}.duplicate_track_radius_px, counts);
+  std::printf("cam1 after each pass: Basalt's rule %zu %zu %zu %zu (%d pairs < 1 px), VkVIO %zu %zu %zu %zu (%d)\n",
+              basalt_counts[0], basalt_counts[1], basalt_counts[2], basalt_counts[3], basalt_pairs, counts[0], counts[1],
+              counts[2], counts[3], pairs);
+  EXPECT_GE(basalt_pairs, 2);  // the mechanism is there to remove (3 pairs on these frames)
+  EXPECT_EQ(pairs, 0);
+  EXPECT_LE(counts[3], counts[0] + 3);  // a few cells' worth of noise, not a growth
+}
+
 TEST_F(CpuFrontendOnEuRoC, StereoMatchesSatisfyTheEpipolarConstraintAtPlausibleDepths) {
   FrontendConfig config;
   const std::vector<FrameSet> first(frames_->begin(), frames_->begin() + 20);

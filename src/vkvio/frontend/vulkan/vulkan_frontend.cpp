@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/frontend/duplicate_tracks.hpp"
 #include "vkvio/frontend/frame_start.hpp"
 #include "vkvio/frontend/patch_pattern.hpp"
 #include "vkvio/frontend/vulkan/environment_remedy.hpp"
@@ -614,6 +615,14 @@ void VulkanFrontend::read_results() {
       const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, kp.px);
       return !error || *error > config_.epipolar_error;
     });
+    // Then its duplicate tracks, by the CPU frontend's rule (the same function).
+    const std::vector<uint8_t> duplicate = duplicate_tracks(keypoints_[cam], cam0, config_.duplicate_track_radius_px);
+    std::vector<Keypoint>& points = keypoints_[cam];
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (duplicate[i] == 0) points[kept++] = points[i];
+    }
+    points.resize(kept);
   }
 }
 
