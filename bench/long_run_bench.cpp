@@ -78,8 +78,8 @@ int run(int argc, char** argv) {
   options.sample_period_s = sample_s;
   options.on_lap = [&](const odometry::LapReport& lap) {
     if (lap.lap % 25 == 0 || lap.lap + 1 == laps) {
-      fmt::print("lap {:4d}  {:7.1f} s  RSS {:7.1f} MiB  ATE {:.4f} m  poses {}/{}\n", lap.lap, lap.elapsed_s,
-                 lap.rss_mb, lap.ate_rmse_m, lap.poses, lap.frames);
+      fmt::print("lap {:4d}  {:7.1f} s  RSS {:7.1f} MiB  ATE {:.4f} m  poses {}/{}  points {}\n", lap.lap, lap.elapsed_s,
+                 lap.rss_mb, lap.ate_rmse_m, lap.poses, lap.frames, lap.max_tracked_points);
       std::fflush(stdout);
     }
   };
@@ -93,11 +93,11 @@ int run(int argc, char** argv) {
       memory.print("{:.3f},{},{},{:.3f},{:.3f}\n", s.elapsed_s, s.frames_pushed, s.results, s.rss_mb, s.heap_in_use_mb);
     }
     auto lap_file = fmt::output_file((out_dir / "laps.csv").string());
-    lap_file.print("lap,frames,poses,dropped,ate_rmse_m,last_x_m,last_y_m,last_z_m,elapsed_s,rss_mib\n");
+    lap_file.print("lap,frames,poses,dropped,ate_rmse_m,last_x_m,last_y_m,last_z_m,elapsed_s,rss_mib,max_tracked_points\n");
     for (const auto& l : report.laps) {
-      lap_file.print("{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.3f},{:.3f}\n", l.lap, l.frames, l.poses, l.dropped,
+      lap_file.print("{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.3f},{:.3f},{}\n", l.lap, l.frames, l.poses, l.dropped,
                      l.ate_rmse_m, l.last_position_m.x(), l.last_position_m.y(), l.last_position_m.z(), l.elapsed_s,
-                     l.rss_mb);
+                     l.rss_mb, l.max_tracked_points);
     }
   }
 
@@ -125,7 +125,18 @@ int run(int argc, char** argv) {
              warmup_s, rss_after_warmup, report.samples.empty() ? std::nan("") : report.samples.back().rss_mb, rss_max);
   fmt::print("RSS slope after warm-up: {:.2f} MiB/hour ({} samples)\n", report.rss_slope_mb_per_hour(warmup_s),
              report.samples.size());
+  fmt::print("slope after warm-up against frames: RSS {:.0f} B/frame, heap in use {:.0f} B/frame\n",
+             report.slope_bytes_per_frame(warmup_s, false), report.slope_bytes_per_frame(warmup_s, true));
   fmt::print("frames in flight: at most {}\n", report.max_in_flight);
+  if (report.laps.size() > warmup_laps) {
+    std::size_t points_max = 0;
+    for (std::size_t i = warmup_laps; i < report.laps.size(); ++i) {
+      points_max = std::max(points_max, report.laps[i].max_tracked_points);
+    }
+    fmt::print("tracked points (all cameras, most in a frame): lap {} {}, last lap {}, max after warm-up {}\n",
+               warmup_laps, report.laps[warmup_laps].max_tracked_points, report.laps.back().max_tracked_points,
+               points_max);
+  }
   fmt::print("ATE per lap after warm-up: min {:.5f} m, median {:.5f} m, max {:.5f} m ({} laps)\n", ate_min,
              median_of(ate), ate_max, ate.size());
   if (!report.laps.empty()) {

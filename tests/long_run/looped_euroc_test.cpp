@@ -66,6 +66,12 @@ TEST(LongRun, FourLapsOfRealEurocFramesGiveTheSameAnswerWithFlatMemory) {
   // Holding each frame's two 752x480 16-bit images would add 1.4 MiB a frame, 270 MiB over two
   // laps. (The last lap's RSS comes after the read-ahead drained: laps 0 and 2 are compared.)
   EXPECT_LT(report.laps[2].rss_mb - report.laps[0].rss_mb, 40.0);
+  // The frontend's tracks (and the KLT templates each carries) stay as many: a still camera once
+  // gained cam1 duplicates lap after lap (too slowly to see in 4 laps; the frontend test
+  // StillCameraCollectsNoDuplicateTracksInCam1 shows that mechanism). 20 % is far above the
+  // few-point jitter between laps of the threaded pipeline.
+  ASSERT_GT(report.laps[1].max_tracked_points, 0u);
+  EXPECT_LE(report.laps[3].max_tracked_points, report.laps[1].max_tracked_points * 6 / 5);
   EXPECT_LE(report.max_in_flight, 2u);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
 }

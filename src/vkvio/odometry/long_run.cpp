@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <limits>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <thread>
 
@@ -104,6 +105,8 @@ class LapAccounting {
     current_.lap = lap;
     ++current_.frames;
     if (result.status != FrameStatus::Processed && result.status != FrameStatus::FrontendOnly) ++current_.dropped;
+    current_.max_tracked_points = std::max(
+        current_.max_tracked_points, std::accumulate(result.tracked_points.begin(), result.tracked_points.end(), std::size_t{0}));
     if (result.pose) {
       ++current_.poses;
       estimate_.poses.push_back({result.t_ns, result.pose->T_world_imu});
@@ -150,20 +153,37 @@ class LapAccounting {
 
 }  // namespace
 
-double LongRunReport::rss_slope_mb_per_hour(double after_s) const {
+namespace {
+
+/// Least-squares slope of y over x for the samples taken at or after `after_s` with finite y.
+template <typename X, typename Y>
+double slope_of(const std::vector<MemorySample>& samples, double after_s, X x_of, Y y_of) {
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (const MemorySample& s : samples) {
-    if (s.elapsed_s < after_s || !std::isfinite(s.rss_mb)) continue;
-    const double x = s.elapsed_s / 3600.0;
+    const double y = y_of(s);
+    if (s.elapsed_s < after_s || !std::isfinite(y)) continue;
+    const double x = x_of(s);
     n += 1;
     sx += x;
-    sy += s.rss_mb;
+    sy += y;
     sxx += x * x;
-    sxy += x * s.rss_mb;
+    sxy += x * y;
   }
   const double denominator = n * sxx - sx * sx;
   if (n < 2 || denominator <= 0) return std::numeric_limits<double>::quiet_NaN();
   return (n * sxy - sx * sy) / denominator;
+}
+
+}  // namespace
+
+double LongRunReport::rss_slope_mb_per_hour(double after_s) const {
+  return slope_of(samples, after_s, [](const MemorySample& s) { return s.elapsed_s / 3600.0; },
+                  [](const MemorySample& s) { return s.rss_mb; });
+}
+
+double LongRunReport::slope_bytes_per_frame(double after_s, bool heap) const {
+  return slope_of(samples, after_s, [](const MemorySample& s) { return static_cast<double>(s.frames_pushed); },
+                  [&](const MemorySample& s) { return (heap ? s.heap_in_use_mb : s.rss_mb) * 1024.0 * 1024.0; });
 }
 
 LongRunReport run_long(const io::LoopedDataset& dataset, Odometry& odometry, const LongRunOptions& options) {

@@ -30,6 +30,9 @@ struct LapReport {
   std::size_t frames = 0;        ///< results of this lap
   std::size_t poses = 0;         ///< results with a pose
   std::size_t dropped = 0;       ///< results neither Processed nor FrontendOnly
+  /// Most points the frontend tracked in one frame of the lap, all cameras: state the frontend
+  /// carries per track, which must not grow lap by lap on a looped recording.
+  std::size_t max_tracked_points = 0;
   double ate_rmse_m = 0.0;       ///< SE(3)-aligned against the lap's ground truth; NaN without 2 matches
   Eigen::Vector3d last_position_m = Eigen::Vector3d::Zero();  ///< the lap's last estimated position
   double elapsed_s = 0.0;        ///< when the lap's last result came out
@@ -45,6 +48,9 @@ struct LongRunReport {
   /// Least-squares slope of resident memory over the samples taken after `after_s`, MiB per hour;
   /// NaN with fewer than 2 such samples.
   [[nodiscard]] double rss_slope_mb_per_hour(double after_s) const;
+  /// Least-squares slope against frames pushed of the samples taken after `after_s`, bytes per
+  /// frame: of resident memory, or (`heap`) of malloc's bytes in use. NaN with fewer than 2.
+  [[nodiscard]] double slope_bytes_per_frame(double after_s, bool heap) const;
 };
 
 struct LongRunOptions {
