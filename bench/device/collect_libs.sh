@@ -55,6 +55,8 @@ copy_dependencies() {
   done
 }
 for b in "$out"/bin/*; do copy_dependencies "$b"; done
+# The test binaries find data/ through the source folder compiled in; the lent machine links it there.
+echo "$root" >"$out/source_dir.txt"
 
 if [[ $with_layer == 1 ]]; then
   manifest=/usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json
