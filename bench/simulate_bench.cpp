@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     expose_ms += ms_since(t);
     t = Clock::now();
     tbb::parallel_for(std::size_t{0}, calib.num_cameras(), [&](std::size_t c) {
-      vkvio::io::write_png(dir / fmt::format("cam{}.png", c), images[c]);
+      vkvio::io::write_png(dir / fmt::format("cam{}.png", c), images[c], vkvio::io::PngEncoding::fast);  // as vkvio simulate
     });
     png_ms += ms_since(t);
   }
