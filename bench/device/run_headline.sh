@@ -7,7 +7,7 @@
 # from .device/fe_shared). Everything comes back in one archive, $OUT/all.tar.gz.
 # Here: collect_libs.sh, run_rigs.sh --collect, run_e2e.sh --collect, and .device/fe_shared/data
 # (euroc_v101_first95/mav0/cam{0,1}/data with some real frames, textures -> ../../rigs/textures).
-# Knobs: T_E2E, T_TESTS, T_SIM, T_FE (seconds each step may take), FE_N, FE_CPU (frontend bench frames).
+# Knobs: SKIP_SIM=1, T_E2E, T_TESTS, T_SIM, T_FE (seconds each step may take), FE_N, FE_CPU (frontend bench frames).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -25,10 +25,12 @@ LD_LIBRARY_PATH=.device/lib VKVIO_TEST_NO_VALIDATION=1 timeout "${T_TESTS:-45}" 
   >"$O/tests/frontend_vulkan_tests.log" 2>&1
 echo "vkvio_frontend_vulkan_tests rc=$? (source dir ${src_dir:-unknown})"
 grep -E "^\[  (PASSED|FAILED|SKIPPED) |points, same decision|keypoints in both" "$O/tests/frontend_vulkan_tests.log" | sort -u | head -30
-OUT=$O/sim SIM_REF_SEQ=$S SIM_SKIP_REF=1 timeout "${T_SIM:-80}" bench/device/run_sim_vs_reference.sh; echo "sim rc=$?"
+if [[ "${SKIP_SIM:-0}" != 1 ]]; then
+  OUT=$O/sim SIM_REF_SEQ=$S SIM_SKIP_REF=1 timeout "${T_SIM:-80}" bench/device/run_sim_vs_reference.sh; echo "sim rc=$?"
+fi
 VKVIO_SHARED_DIR=.device/fe_shared LD_LIBRARY_PATH=.device/lib timeout "${T_FE:-40}" .device/bin/frontend_vulkan_bench \
   --frames "${FE_N:-500}" --warmup 50 --cpu-frames "${FE_CPU:-60}" --json "$O/fe/bench.json" >"$O/fe/bench.txt" 2>&1
 echo "fe rc=$?"
 grep -E "vk in-place8|vk copy|cpu " "$O/fe/bench.txt" | head -40
-cd "$O" && tar czf all.tar.gz e2e sim fe tests && rm -rf e2e sim fe tests
+cd "$O" && tar czf all.tar.gz $(ls -d e2e sim fe tests 2>/dev/null) && rm -rf e2e sim fe tests
 ls -la "$O"
