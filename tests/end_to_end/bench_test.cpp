@@ -4,16 +4,14 @@
 // other runs still make the table, bench.json and their run directories, and the exit status is 1.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
-#include <sys/wait.h>
 
 #include "rig_render.hpp"
+#include "run_command.hpp"
 #include "test_data.hpp"
 
 namespace vkvio {
@@ -21,15 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::pair<int, std::string> run_capture(const std::string& command) {
-  std::string output;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return {-1, output};
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using test::run_capture;
 
 TEST(Bench, AFailingRunIsReportedAndTheOthersStillMakeTheTable) {
   std::string why;

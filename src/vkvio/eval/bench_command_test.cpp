@@ -3,27 +3,17 @@
 // Vulkan one too when this build has it, on whatever driver the test environment pins).
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
+#include "run_command.hpp"
 #include "test_data.hpp"
 #include "vkvio/eval/run_files.hpp"
 
 namespace vkvio::eval {
 namespace {
 
-std::pair<int, std::string> run_capture(const std::string& command) {
-  std::string output;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return {-1, output};
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using test::run_capture;
 
 TEST(BenchCommand, RunsTheCpuFrontendOnRealEurocFramesAndWritesTheTable) {
   const auto data = test::repo_data_dir();

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <sys/wait.h>
 
+#include "run_command.hpp"
 #include "test_data.hpp"
 #include "vkvio/eval/python_tool.hpp"
 #include "vkvio/eval/run_directory.hpp"
@@ -31,14 +31,8 @@ std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 /// Runs a shell command, capturing stdout and stderr together.
 CommandResult run_command(const std::string& command) {
-  CommandResult result;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = ::pclose(pipe);
-  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  const auto [status, output] = test::run_capture(command);
+  return {status, output};
 }
 
 bool python_has_numpy_and_matplotlib() {
