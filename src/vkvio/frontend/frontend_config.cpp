@@ -65,7 +65,7 @@ void FrontendConfig::validate() const {
           fmt::format("= {} must be > 0", max_recovered_dist2_px2));
   require(std::isfinite(epipolar_error) && epipolar_error > 0, "optical_flow_epipolar_error",
           fmt::format("= {} must be > 0", epipolar_error));
-  require(std::isfinite(duplicate_track_radius_px) && duplicate_track_radius_px >= 0, "duplicate_track_radius_px",
+  require(std::isfinite(duplicate_track_radius_px) && duplicate_track_radius_px >= 0, "optical_flow_duplicate_track_radius",
           fmt::format("= {} must be >= 0 (0 = off)", duplicate_track_radius_px));
   require(std::isfinite(matching_default_depth_m) && matching_default_depth_m > 0, "optical_flow_matching_default_depth",
           fmt::format("= {} m must be > 0", matching_default_depth_m));
@@ -126,6 +126,8 @@ FrontendConfig load_frontend_config(const std::filesystem::path& path, std::vect
       config.matching_guess = matching_guess_from_name(field.as_string(), where);
     } else if (name == "optical_flow_matching_default_depth") {
       config.matching_default_depth_m = field.as_number();
+    } else if (name == "optical_flow_duplicate_track_radius") {  // VkVIO's own key (Basalt keeps duplicates)
+      config.duplicate_track_radius_px = static_cast<float>(field.as_number());
     } else if (name == "optical_flow_predict_with_imu") {
       config.predict_with_imu = field.as_bool();
     } else if (name == "optical_flow_recall_enable") {

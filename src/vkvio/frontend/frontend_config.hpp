@@ -41,7 +41,8 @@ struct FrontendConfig {
   // Matching
   float epipolar_error = 0.005f;            ///< |f0ᵀ E f1| threshold
   /// Cameras ≥ 1: a track this close to a stronger one is dropped (duplicate_tracks.hpp); 0 = keep
-  /// every one, as Basalt. Not a Basalt key: VkVIO's own, so that a still camera stays bounded.
+  /// every one, as Basalt. Not a Basalt key: VkVIO's own (config.optical_flow_duplicate_track_radius),
+  /// so that a still camera stays bounded.
   float duplicate_track_radius_px = 1.0f;
   MatchingGuess matching_guess = MatchingGuess::SamePixel;
   double matching_default_depth_m = 2.0;

@@ -73,6 +73,19 @@ TEST(FrontendConfig, ReportsUnknownOpticalFlowKeysAndIgnoresOtherSections) {
   EXPECT_NE(warnings[0].find("unknown.json"), std::string::npos) << warnings[0];
 }
 
+TEST(FrontendConfig, ReadsVkviosDuplicateTrackRadiusAndRefusesANegativeOne) {
+  EXPECT_FLOAT_EQ(FrontendConfig{}.duplicate_track_radius_px, 1.0f);
+  const auto off = write_json("off.json", R"({"value0": {"config.optical_flow_duplicate_track_radius": 0}})");
+  std::vector<std::string> warnings;
+  EXPECT_FLOAT_EQ(load_frontend_config(off, &warnings).duplicate_track_radius_px, 0.0f);
+  EXPECT_TRUE(warnings.empty());
+  const auto wide = write_json("wide.json", R"({"value0": {"config.optical_flow_duplicate_track_radius": 2.5}})");
+  EXPECT_FLOAT_EQ(load_frontend_config(wide).duplicate_track_radius_px, 2.5f);
+  const std::string negative =
+      error_of(write_json("negative.json", R"({"value0": {"config.optical_flow_duplicate_track_radius": -1}})"));
+  EXPECT_NE(negative.find("optical_flow_duplicate_track_radius"), std::string::npos) << negative;
+}
+
 TEST(FrontendConfig, BadFilesAndValuesNameTheFileAndKey) {
   EXPECT_NE(error_of("/nonexistent/config.json").find("/nonexistent/config.json"), std::string::npos);
   EXPECT_NE(error_of(write_json("broken.json", "{ not json")).find("not valid JSON"), std::string::npos);
