@@ -37,4 +37,13 @@ std::vector<uint8_t> duplicate_tracks(const std::vector<Keypoint>& points, const
   return duplicate;
 }
 
+void erase_duplicate_tracks(std::vector<Keypoint>& points, const std::vector<Keypoint>& cam0, float radius_px) {
+  const std::vector<uint8_t> duplicate = duplicate_tracks(points, cam0, radius_px);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (duplicate[i] == 0) points[kept++] = points[i];
+  }
+  points.resize(kept);
+}
+
 }  // namespace vkvio::frontend

@@ -22,4 +22,8 @@ namespace vkvio::frontend {
 [[nodiscard]] std::vector<uint8_t> duplicate_tracks(const std::vector<Keypoint>& points,
                                                     const std::vector<Keypoint>& cam0, float radius_px);
 
+/// Removes from `points` those duplicate_tracks() marks, keeping the others' order (for a frontend
+/// that keeps nothing per point beside the keypoint; the CPU one also drops its templates).
+void erase_duplicate_tracks(std::vector<Keypoint>& points, const std::vector<Keypoint>& cam0, float radius_px);
+
 }  // namespace vkvio::frontend

@@ -36,5 +36,14 @@ TEST(DuplicateTracks, ADroppedPointDoesNotSuppressItsNeighbours) {
   EXPECT_EQ(duplicate_tracks(cam1, cam0, 1.0f), (std::vector<uint8_t>{0, 1, 0}));
 }
 
+TEST(DuplicateTracks, EraseRemovesTheMarkedPointsInOrder) {
+  const std::vector<Keypoint> cam0{at(1, 10, 10), at(9, 50.2f, 40)};
+  std::vector<Keypoint> cam1{at(1, 8, 10), at(3, 48.0f, 40), at(9, 48.3f, 40)};
+  erase_duplicate_tracks(cam1, cam0, 1.0f);
+  ASSERT_EQ(cam1.size(), 2u);
+  EXPECT_EQ(cam1[0].id, 1u);
+  EXPECT_EQ(cam1[1].id, 9u);
+}
+
 }  // namespace
 }  // namespace vkvio::frontend

@@ -616,13 +616,7 @@ void VulkanFrontend::read_results() {
       return !error || *error > config_.epipolar_error;
     });
     // Then its duplicate tracks, by the CPU frontend's rule (the same function).
-    const std::vector<uint8_t> duplicate = duplicate_tracks(keypoints_[cam], cam0, config_.duplicate_track_radius_px);
-    std::vector<Keypoint>& points = keypoints_[cam];
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      if (duplicate[i] == 0) points[kept++] = points[i];
-    }
-    points.resize(kept);
+    erase_duplicate_tracks(keypoints_[cam], cam0, config_.duplicate_track_radius_px);
   }
 }
 
