@@ -9,6 +9,7 @@ namespace vkvio::python {
 namespace py = pybind11;
 void bind_odometry(py::module_& m);
 void bind_io(py::module_& m);
+void bind_extras(py::module_& m);
 }  // namespace vkvio::python
 
 PYBIND11_MODULE(_vkvio, m) {
@@ -18,4 +19,5 @@ PYBIND11_MODULE(_vkvio, m) {
   pybind11::register_exception<vkvio::Error>(m, "Error", PyExc_ValueError);
   vkvio::python::bind_odometry(m);
   vkvio::python::bind_io(m);
+  vkvio::python::bind_extras(m);
 }

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
+
 #include "vkvio/core/error.hpp"
 
 namespace vkvio::python {
@@ -33,6 +35,13 @@ Image16 image_from_numpy(const py::handle& handle, const std::string& what) {
   if (array.ndim() != 2) throw make_error("{}: expected a 2-D (height, width) array, got {} dimensions", what, array.ndim());
   if (array.shape(0) <= 0 || array.shape(1) <= 0 || array.shape(0) > (1 << 16) || array.shape(1) > (1 << 16)) {
     throw make_error("{}: image size {}x{} is not usable", what, array.shape(1), array.shape(0));
+  }
+  // Reading a uint16 at an odd address is undefined behaviour: such a view must be copied first.
+  const auto address = reinterpret_cast<std::uintptr_t>(array.data());
+  const auto item = static_cast<std::uintptr_t>(array.itemsize());
+  if (address % item != 0 || array.strides(0) % array.itemsize() != 0 || array.strides(1) % array.itemsize() != 0) {
+    throw make_error("{}: the array's elements are not aligned in memory (strides {}, {}): pass np.ascontiguousarray(image)",
+                     what, array.strides(0), array.strides(1));
   }
   if (array.dtype().is(py::dtype::of<uint8_t>())) return copy_image<uint8_t>(array, 8);
   if (array.dtype().is(py::dtype::of<uint16_t>())) return copy_image<uint16_t>(array, 0);

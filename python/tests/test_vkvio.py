@@ -90,17 +90,26 @@ def test_uint8_and_uint16_input_are_the_same(synthetic, calib):
 
 def test_bad_images_are_refused(calib):
     odo = vkvio.Odometry(calib, sync=True)
-    with pytest.raises(vkvio.Error, match=r"images\[0\]: dtype float32 is not handled"):
+    odo.push_imu(0, [0, 0, 0], [0, -9.81, 0])
+    with pytest.raises(vkvio.InputError, match=r"images\[0\]: dtype float32 is not handled"):
         odo.push_frames(1, [np.zeros((480, 752), np.float32), np.zeros((480, 752), np.uint8)])
-    with pytest.raises(vkvio.Error, match=r"images\[1\]: expected a 2-D"):
+    with pytest.raises(vkvio.InputError, match=r"images\[1\]: shape \(480, 752, 3\) is a 3-channel image"):
         odo.push_frames(1, [np.zeros((480, 752), np.uint8), np.zeros((480, 752, 3), np.uint8)])
-    for sync in (True, False):  # threaded: the frontend thread's error comes back from finish()
+    for sync in (True, False):  # checked at the call, threaded or not
         odo = vkvio.Odometry(calib, sync=sync)
         odo.push_imu(0, [0, 0, 0], [0, -9.81, 0])
         odo.push_imu(100_000_000, [0, 0, 0], [0, -9.81, 0])
-        with pytest.raises(vkvio.Error, match="camera 0 image is 100x100 but the calibration's resolution is 752x480"):
+        with pytest.raises(vkvio.InputError, match=r"images\[0\]: shape \(100, 100\) \(height, width\) but the "
+                           r"calibration's resolution is 752x480"):
             odo.push_frames(50_000_000, [np.zeros((100, 100), np.uint8)] * 2)
-            odo.finish()
+        odo.finish()
+    # The compiled core still checks on its own (a caller of vkvio._vkvio, or strict=False).
+    raw = vkvio._vkvio.Odometry(calib._impl, None, "cpu", False, "default", None)
+    raw.push_imu(0, [0, 0, 0], [0, -9.81, 0])
+    raw.push_imu(100_000_000, [0, 0, 0], [0, -9.81, 0])
+    with pytest.raises(vkvio.Error, match="camera 0 image is 100x100 but the calibration's resolution is 752x480"):
+        raw.push_frames(50_000_000, [np.zeros((100, 100), np.uint8)] * 2)
+        raw.finish()
 
 
 def read_csv_trajectory(path):
