@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_dask.hpp"
 #include "commands.hpp"
 #include "run_tables.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
@@ -37,6 +38,7 @@ struct BenchArgs {
   bool threaded = false;
   std::string device;
   bool force = false;
+  std::string dask;  ///< a Dask scheduler address, "local" or "local:N": the runs as Dask tasks
 };
 
 struct BenchCase {
@@ -146,6 +148,28 @@ void run_bench(const BenchArgs& args) {
   }
 }
 
+/// vkvio.batch's arguments for the same runs (python/vkvio/batch.py main()).
+std::vector<std::string> dask_batch_args(const BenchArgs& args) {
+  std::vector<std::string> out;
+  if (args.dask.rfind("local", 0) == 0) {
+    if (args.dask.size() > 6 && args.dask[5] == ':') out = {"--workers", args.dask.substr(6)};
+    else if (args.dask != "local") throw make_error("--dask {}: expected a scheduler address, local or local:N", args.dask);
+  } else {
+    out = {"--scheduler", args.dask};
+  }
+  out.insert(out.end(), args.datasets.begin(), args.datasets.end());
+  for (const std::string& c : args.calibs) out.insert(out.end(), {"--calib", c});
+  std::string frontends;
+  for (const std::string& f : args.frontends) frontends += (frontends.empty() ? "" : ",") + f;
+  out.insert(out.end(), {"--out", args.out, "--frontends", frontends, "--max-frames", std::to_string(args.max_frames)});
+  if (!args.config.empty()) out.insert(out.end(), {"--config", args.config});
+  if (!args.device.empty()) out.insert(out.end(), {"--device", args.device});
+  if (args.lite) out.emplace_back("--lite");
+  if (args.threaded) out.emplace_back("--threaded");
+  if (args.force) out.emplace_back("--force");
+  return out;
+}
+
 }  // namespace
 
 void register_bench_command(CLI::App& app) {
@@ -162,7 +186,13 @@ void register_bench_command(CLI::App& app) {
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the other frame); default: one after the other per frame");
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();
-  cmd->callback([args] { run_bench(*args); });
+  cmd->add_option("--dask", args->dask,
+                  "run each (dataset, frontend, preset) as a Dask task: a scheduler address (tcp://host:8786), or "
+                  "local / local:N for N local workers (python/vkvio/batch.py; docs/scale.md)");
+  cmd->callback([args] {
+    if (!args->dask.empty()) exec_bench_on_dask(dask_batch_args(*args));
+    run_bench(*args);
+  });
 }
 
 }  // namespace vkvio::app

@@ -383,7 +383,7 @@ def _connect(scheduler: Any, n_workers: int, timeout_s: float) -> Any:
     Client, LocalCluster = dist.Client, dist.LocalCluster
     if scheduler is None:
         # One cell at a time per worker process; each may use the GPU (one machine, one GPU).
-        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None,
+        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                                resources={"GPU": 1})
         return Client(cluster), cluster
     if isinstance(scheduler, Client):
