@@ -202,6 +202,7 @@ def test_strict_false_keeps_the_library_behaviour(calib, capfd):
     odo.finish()
     statuses = [r.status for r in odo.results()]
     assert statuses == ["dropped_no_imu"]
+    assert "(t_ns 900) is not after the previous sample (t_ns 1000): rejected" in capfd.readouterr().err
 
 
 def test_mypy_accepts_the_stubs_and_the_typed_example(tmp_path):
