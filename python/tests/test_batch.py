@@ -71,19 +71,19 @@ def table_columns(out):
 
 def test_the_table_equals_the_serial_bench_and_a_rerun_skips_finished_cells(sequences, client, tmp_path):
     serial = tmp_path / "serial"
-    run_tool(app(), "bench", sequences["seqA"], sequences["seqB"], "--calib", CALIB, "--frontends", "cpu",
+    run_tool(app(), "bench", sequences["seqA"], sequences["seqB"], "--calib", CALIB, "--frontends", "cpu", "--lite",
              "--max-frames", MAX_FRAMES, "--out", serial)
     out = tmp_path / "dask"
     seen = []
-    result = vkvio.batch.run([sequences["seqA"], sequences["seqB"]], [CALIB], out, frontends=["cpu"],
-                             max_frames=MAX_FRAMES, scheduler=client,
+    result = vkvio.batch.run([sequences["seqA"], sequences["seqB"]], [CALIB], out, configs=["default", "lite"],
+                             frontends=["cpu"], max_frames=MAX_FRAMES, scheduler=client,
                              progress=lambda done, total, o: seen.append((done, total, o.cell.name, o.status)))
-    assert [o.status for o in result.outcomes] == ["done", "done"] and result.failed == []
-    assert sorted(seen) == [(1, 2, "seqA_cpu", "done"), (2, 2, "seqB_cpu", "done")] or \
-        sorted(seen) == [(1, 2, "seqB_cpu", "done"), (2, 2, "seqA_cpu", "done")]
+    assert [o.status for o in result.outcomes] == ["done"] * 4 and result.failed == []
+    assert [s[:2] for s in seen] == [(1, 4), (2, 4), (3, 4), (4, 4)]
+    assert sorted(s[2] for s in seen) == ["seqA_cpu", "seqA_cpu_lite", "seqB_cpu", "seqB_cpu_lite"]
     assert {o.host for o in result.outcomes} == {socket.gethostname()}
     serial_rows = rows_without_timing(serial)
-    assert len(serial_rows) == 2 and serial_rows[0]["extra"]["poses"] > 5
+    assert [r["preset"] for r in serial_rows] == ["default", "lite"] * 2 and serial_rows[0]["extra"]["poses"] > 5
     assert rows_without_timing(out) == serial_rows
     assert table_columns(out) == table_columns(serial)
     for name in ("table.txt", "cameras.txt", "failed.txt"):
@@ -92,9 +92,9 @@ def test_the_table_equals_the_serial_bench_and_a_rerun_skips_finished_cells(sequ
     assert sorted(os.listdir(out / "seqA_cpu")) == sorted(os.listdir(serial / "seqA_cpu") + ["cell.json"])
 
     before = (out / "bench.json").read_text()
-    again = vkvio.batch.run([sequences["seqA"], sequences["seqB"]], [CALIB], out, frontends=["cpu"],
-                            max_frames=MAX_FRAMES, scheduler=client)
-    assert [o.status for o in again.outcomes] == ["skipped", "skipped"]
+    again = vkvio.batch.run([sequences["seqA"], sequences["seqB"]], [CALIB], out, configs=["default", "lite"],
+                            frontends=["cpu"], max_frames=MAX_FRAMES, scheduler=client)
+    assert [o.status for o in again.outcomes] == ["skipped"] * 4
     assert (out / "bench.json").read_text() == before
     # Other parameters are another run: not skipped.
     other = vkvio.batch.run([sequences["seqA"]], [CALIB], out, frontends=["cpu"], max_frames=MAX_FRAMES - 5,
