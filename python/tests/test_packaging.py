@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""`pip install --target DIR .` with pip's build isolation and no package index: the in-tree
+"""`pip install --target DIR .` and `pip install .` (into a venv) with pip's build isolation and no package index: the in-tree
 backend finds Debian's setuptools, setup.py reuses the configured build (VKVIO_BUILD_DIR, nothing
 rebuilt), and the installed package imports in a clean interpreter and runs a short sequence."""
 import os
@@ -51,3 +51,16 @@ print(len(results), sum(r.pose is not None for r in results))
     assert n == 10 and posed > 3
     version = subprocess.run([str(package / "bin" / "vkvio"), "--version"], capture_output=True, text=True)
     assert version.returncode == 0 and version.stdout.strip()
+
+    # `pip install .` into an interpreter's own site-packages: a venv that sees Debian's numpy (the
+    # system interpreter with --break-system-packages is the same install). Debian's pip drives it
+    # from outside (--python), so the venv needs no pip of its own (python3-venv's ensurepip).
+    venv = tmp_path / "env"
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", "--system-site-packages", str(venv)], check=True)
+    result = subprocess.run([sys.executable, "-m", "pip", "--python", str(venv / "bin" / "python"), "install",
+                             "--no-deps", SOURCE_DIR], capture_output=True, text=True, timeout=600, env=env, cwd=tmp_path)
+    assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-4000:]
+    result = subprocess.run([str(venv / "bin" / "python"), "-I", "-c", "import vkvio, vkvio.batch; print(vkvio.__file__)"],
+                            capture_output=True, text=True, timeout=120, env=clean, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.startswith(str(venv / "lib")) and "site-packages/vkvio/" in result.stdout
