@@ -151,10 +151,10 @@ void run_bench(const BenchArgs& args) {
 /// vkvio.batch's arguments for the same runs (python/vkvio/batch.py main()).
 std::vector<std::string> dask_batch_args(const BenchArgs& args) {
   std::vector<std::string> out;
-  if (args.dask.rfind("local", 0) == 0) {
-    if (args.dask.size() > 6 && args.dask[5] == ':') out = {"--workers", args.dask.substr(6)};
-    else if (args.dask != "local") throw make_error("--dask {}: expected a scheduler address, local or local:N", args.dask);
-  } else {
+  // "local" / "local:N" start a local cluster; anything else ("localhost:8786" too) is an address.
+  if (args.dask.rfind("local:", 0) == 0) {
+    out = {"--workers", args.dask.substr(6)};
+  } else if (args.dask != "local") {
     out = {"--scheduler", args.dask};
   }
   out.insert(out.end(), args.datasets.begin(), args.datasets.end());

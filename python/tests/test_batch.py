@@ -133,6 +133,16 @@ def test_an_unreachable_scheduler_is_a_quick_clear_error(sequences, tmp_path):
         vkvio.batch.run([sequences["seqA"]], [CALIB], tmp_path / "a", frontends=["cpu"], scheduler=address,
                         connect_timeout_s=2)
     assert time.monotonic() - start < 10
+    # A scheduler without workers: an error, not tasks waiting for ever.
+    empty = distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=":0")
+    try:
+        with pytest.raises(vkvio.BatchError, match=f"the Dask scheduler at {empty.scheduler_address} has no worker"):
+            vkvio.batch.run([sequences["seqA"]], [CALIB], tmp_path / "c", frontends=["cpu"],
+                            scheduler=empty.scheduler_address, connect_timeout_s=2)
+    finally:
+        empty.close()
+    with pytest.raises(vkvio.BatchError, match="n_workers 0: expected an integer >= 1"):
+        vkvio.batch.run([sequences["seqA"]], [CALIB], tmp_path / "d", frontends=["cpu"], n_workers=0)
     # The same through the command line: vkvio bench --dask hands the grid to vkvio.batch.
     env = dict(os.environ)
     start = time.monotonic()

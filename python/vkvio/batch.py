@@ -382,6 +382,8 @@ def _connect(scheduler: Any, n_workers: int, timeout_s: float) -> Any:
     dist = _distributed()
     Client, LocalCluster = dist.Client, dist.LocalCluster
     if scheduler is None:
+        if isinstance(n_workers, bool) or not isinstance(n_workers, int) or n_workers < 1:
+            raise BatchError(f"n_workers {n_workers!r}: expected an integer >= 1 (the local cluster's worker processes)")
         # One cell at a time per worker process; each may use the GPU (one machine, one GPU).
         cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                                resources={"GPU": 1})
@@ -471,6 +473,11 @@ def run(datasets: Sequence[PathLike], calibs: Sequence[PathLike], out: PathLike,
         client, cluster = _connect(scheduler, n_workers, connect_timeout_s)
         batch_id = uuid.uuid4().hex[:12]
         try:
+            try:  # a scheduler without workers would keep the tasks waiting for ever
+                client.wait_for_workers(1, timeout=connect_timeout_s)
+            except Exception:
+                raise BatchError(f"the Dask scheduler at {client.scheduler.address} has no worker (waited "
+                                 f"{connect_timeout_s:g} s): start dask-worker processes for it") from None
             as_completed = _distributed().as_completed
             offered = {k for w in client.scheduler_info()["workers"].values() for k in (w.get("resources") or {})}
             futures = {}
