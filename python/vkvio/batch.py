@@ -509,8 +509,9 @@ def run(datasets: Sequence[PathLike], calibs: Sequence[PathLike], out: PathLike,
                     _distributed().Variable(f"vkvio-cell-{cell.name}-{batch_id}-attempts", client=client).delete()
                 except Exception:  # nothing to delete: the cell never started
                     pass
-            if cluster is not None:
+            if client is not scheduler:  # made here (an address or a local cluster): closed here
                 client.close()
+            if cluster is not None:
                 cluster.close()
 
     result = BatchResult(out_dir, [outcomes[c] for c in cells])
