@@ -7,7 +7,7 @@ from typing import Any, Callable, List, Optional, Sequence, Union
 
 from . import _checks, _vkvio
 from .calibration import Calibration, unwrap
-from .errors import ConfigError, Error, PipelineError, raised_as
+from .errors import ConfigError, Error, OrderError, PipelineError, raised_as
 from .results import CameraKeypoints, FrameResult
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -233,7 +233,6 @@ class Frontend:
         t = _checks.timestamp(t_ns, "process: t_ns")
         checked = _checks.images(images, "process: images", self._resolution)
         if self._last_t_ns is not None and t <= self._last_t_ns:
-            from .errors import OrderError
             raise OrderError(f"process: t_ns {t} is not after the previous frame's t_ns {self._last_t_ns}")
         with raised_as(PipelineError):
             cams = self._impl.process(t, checked)
