@@ -187,6 +187,10 @@ def test_wrong_input_is_a_clear_error_at_the_call(calib):
     odo.finish()
     with pytest.raises(vkvio.Error, match="push_imu: the odometry is finished"):
         imu(odo, 80_000_000)
+    frontend = vkvio.Frontend(calib)
+    frontend.process(10, good)
+    with pytest.raises(vkvio.OrderError, match="process: t_ns 10 is not after the previous frame's t_ns 10"):
+        frontend.process(10, good)
     # The compiled core refuses an unaligned array too, instead of reading it out of bounds.
     raw = vkvio._vkvio.Frontend(calib._impl, None, "cpu", "default")
     with pytest.raises(vkvio.Error, match=r"images\[0\]: the array's elements are not aligned in memory"):
