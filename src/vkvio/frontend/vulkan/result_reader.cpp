@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/frontend/vulkan/result_reader.hpp"
+
+#include <algorithm>
+#include <optional>
+
+#include "vkvio/frontend/duplicate_tracks.hpp"
+#include "vkvio/frontend/vulkan/fast_detect_pass.hpp"
+#include "vkvio/frontend/vulkan/klt_track_pass.hpp"
+
+namespace vkvio::frontend::vulkan {
+
+ResultReader::ResultReader(const FrameLayout& layout, const FrontendConfig& config, const RigGeometry& rig,
+                           gpu::Buffer& readback)
+    : layout_(&layout), config_(&config), rig_(&rig), readback_(&readback) {}
+
+std::vector<NewKeypoint> ResultReader::fresh_detections(const std::byte* base, std::size_t cam) const {
+  const FrameLayout& l = *layout_;
+  std::vector<NewKeypoint> fresh;
+  const auto* slots = reinterpret_cast<const DetectionSlot*>(base + l.results_detections) + l.cell_offset[cam] * l.k;
+  const auto cells = static_cast<uint32_t>(l.grids[cam].num_cells());
+  for (uint32_t s = 0; s < cells * l.k; ++s) {
+    if (slots[s].score != 0) {
+      fresh.push_back({static_cast<int>(s / l.k), slots[s].x(), slots[s].y(), static_cast<int>(slots[s].score)});
+    }
+  }
+  return fresh;
+}
+
+void ResultReader::read(const FrameState& state, KeypointsPerCamera& keypoints, KeypointIdAllocator& ids) const {
+  const FrameLayout& l = *layout_;
+  readback_->invalidate();
+  const std::byte* base = readback_->mapped().data();
+  const std::size_t num_cams = keypoints.size();
+
+  if (state.has_previous) {
+    for (std::size_t cam = 0; cam < num_cams; ++cam) {
+      const auto* outputs = reinterpret_cast<const TrackOutput*>(base + l.results_tracks) + cam * l.points_capacity;
+      const std::vector<uint32_t>& sources = state.track_sources[cam];
+      std::vector<Keypoint> kept;
+      kept.reserve(sources.size());
+      for (std::size_t i = 0; i < sources.size(); ++i) {
+        if (outputs[i].accepted == 0) continue;
+        const Keypoint& kp = keypoints[cam][sources[i]];
+        kept.push_back({kp.id, Eigen::Vector2f(outputs[i].x, outputs[i].y), kp.score});
+      }
+      keypoints[cam] = std::move(kept);
+    }
+  }
+
+  // cam0's detections get ids in slot order (cell, then rank = the id order), then their matches.
+  const std::size_t first_new = keypoints[0].size();
+  ids.assign(fresh_detections(base, 0), keypoints[0]);
+  if (num_cams > 1 && l.cells0() > 0) read_matches(base, state, first_new, keypoints);
+  if (config_->detection_nonoverlap) {
+    for (std::size_t cam = 1; cam < num_cams; ++cam) ids.assign(fresh_detections(base, cam), keypoints[cam]);
+  }
+  check_other_cameras(keypoints);
+}
+
+void ResultReader::read_matches(const std::byte* base, const FrameState& state, std::size_t first_new,
+                                KeypointsPerCamera& keypoints) const {
+  const FrameLayout& l = *layout_;
+  const uint32_t cells0 = l.cells0();
+  const auto* slots = reinterpret_cast<const DetectionSlot*>(base + l.results_detections);
+  std::vector<uint32_t> new_index(cells0 * l.k, 0);  // slot → index among this frame's cam0 detections
+  for (uint32_t s = 0, n = 0; s < cells0 * l.k; ++s) {
+    if (slots[s].score != 0) new_index[s] = n++;
+  }
+  const bool from_slots = config_->matching_guess == MatchingGuess::SamePixel;
+  for (std::size_t cam = 1; cam < keypoints.size(); ++cam) {
+    const auto* matches = reinterpret_cast<const TrackOutput*>(base + l.results_matches) + cam * cells0 * l.k;
+    if (from_slots) {
+      for (uint32_t s = 0; s < cells0 * l.k; ++s) {
+        if (slots[s].score == 0 || matches[s].accepted == 0) continue;
+        const Keypoint& kp = keypoints[0][first_new + new_index[s]];
+        keypoints[cam].push_back({kp.id, Eigen::Vector2f(matches[s].x, matches[s].y), kp.score});
+      }
+    } else {
+      const std::vector<uint32_t>& sources = state.match_sources[cam];
+      for (std::size_t i = 0; i < sources.size(); ++i) {
+        if (matches[i].accepted == 0) continue;
+        const Keypoint& kp = keypoints[0][first_new + new_index[sources[i]]];
+        keypoints[cam].push_back({kp.id, Eigen::Vector2f(matches[i].x, matches[i].y), kp.score});
+      }
+    }
+  }
+}
+
+void ResultReader::check_other_cameras(KeypointsPerCamera& keypoints) const {
+  // Epipolar check against cam0 (spec A.10), on the host.
+  const std::vector<Keypoint>& cam0 = keypoints[0];
+  for (std::size_t cam = 1; cam < keypoints.size(); ++cam) {
+    std::erase_if(keypoints[cam], [&](const Keypoint& kp) {
+      const Keypoint* in_cam0 = find_by_id(cam0, kp.id);
+      if (in_cam0 == nullptr) return false;
+      const std::optional<float> error = rig_->epipolar_error(in_cam0->px, cam, kp.px);
+      return !error || *error > config_->epipolar_error;
+    });
+    // Then its duplicate tracks, by the CPU frontend's rule (the same function).
+    erase_duplicate_tracks(keypoints[cam], cam0, config_->duplicate_track_radius_px);
+  }
+}
+
+}  // namespace vkvio::frontend::vulkan

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The Vulkan frontend's speed switches and its in-place input formats (vulkan_frontend.hpp).
+#pragma once
+
+namespace vkvio::frontend::vulkan {
+
+/// Speed switches of the Vulkan frontend, none of which changes a result: all on by default; the
+/// benchmark turns each off (--no-…) so that one run measures what each contributes.
+struct VulkanTuning {
+  /// Poll the frame's fence this long before blocking on it (0 = block at once): a blocking wait
+  /// pays the driver's wake-up latency, most of a short frame's time and spread.
+  double spin_wait_ms = 2.0;
+  /// One dispatch per pyramid level, one for every camera's temporal tracking, one for the matching
+  /// into every other camera and one for the non-overlap detection of cameras ≥ 1 (of one size);
+  /// else one dispatch per camera each.
+  bool batch_cameras = true;
+  /// The level-1 pyramid dispatch reads level 0 straight from the host-written upload buffer and
+  /// writes it into the atlas (and copies the occupancy seeds): no upload copy and no barrier for it.
+  bool level0_from_upload = true;
+  /// ... for 16-bit level-0 pixels too. Off by default: a DMA copy of 16-bit images plus its barrier
+  /// beat the level-1 dispatch reading them across PCIe at 2×1440×1080 in every run (H100 0.98 vs
+  /// 1.16 ms, H200 0.68 vs 0.81 ms per frame with copied input), and was within run-to-run noise
+  /// (±0.02 ms) at EuRoC size. 8-bit pixels are still read there (half the bytes, widened on the
+  /// GPU): the copy path would have to widen them on the host first.
+  bool level0_from_upload_16bit = false;
+  /// Record each frame kind's command buffer once (per atlas parity, first frame or not) and reuse
+  /// it: the tracking dispatches read their workgroup counts from a host-written indirect buffer.
+  /// (Frames with reprojection matching guesses are split in two submits and recorded anew.)
+  bool prerecord = true;
+  /// Results are written straight into the host-cached readback memory, with no copy command (and
+  /// no barrier for one) at the end of the frame: tracks, matches and the other cameras' detection
+  /// slots by the passes that make them (no later pass reads them), cam0's slots by the matching
+  /// pass that reads them anyway.
+  bool results_to_host = true;
+  /// GPU timestamps between the stages (GpuStageTimes); off, the frame has no timestamp writes
+  /// and every GPU stage time reads 0.
+  bool gpu_timestamps = true;
+};
+
+/// Pixel format of images written in place (VulkanFrontend::input_images / input_images8).
+enum class InputFormat {
+  Gray16,  ///< Basalt's 16-bit pixels
+  Gray8,   ///< 8-bit pixels, taken as v << 8 (what Basalt makes of 8-bit images): half the bytes to move
+};
+
+}  // namespace vkvio::frontend::vulkan
