@@ -4,6 +4,11 @@
 // moving by a few pixels per frame so that tracking does real work). Reports per frame the host
 // wall time (mean, std, p50, p99) and the GPU stage times from timestamps; prints a table and writes
 // JSON. Reports only: nothing is asserted.
+// Back to back (frames submitted one after the other: the GPU stays at its working clock) and paced
+// (--pace-ms N: N ms idle between frames, as in a real run, where a GPU that lowers its clock when
+// idle runs each frame at whatever clock it dropped to); the first frame apart from the others
+// (everything is prepared at construction, so it should cost no more than the others), and the
+// dispatches and barriers each frame records.
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
@@ -17,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vkvio/camera/calibration.hpp"
@@ -159,6 +165,9 @@ std::vector<FrameSet> make_frames(const Case& c, const fs::path& shared_dir, int
 }
 
 struct Timings {
+  double first_wall = 0, first_gpu_total = 0;  ///< frame 0 (never in the measured frames)
+  uint32_t dispatches = 0, barriers = 0;       ///< recorded per frame (the last frame's)
+  uint64_t keep_warm_dispatches = 0;
   std::vector<double> wall, pyramid, tracking, detection, matching, gpu_total, upload, readback;
   std::vector<double> host_inputs, host_record, host_submit_wait, host_results;
   std::vector<double> in_place_write;  ///< in-place mode: the untimed image write into upload memory
@@ -170,11 +179,13 @@ struct Timings {
 // `in_place_write`, and is NOT in the frame's wall time), then process_in_place() runs the frame.
 // `eight_bit` (with in_place): the images are written as 8-bit pixels (input_images8), as an 8-bit
 // decoder would; only for sequences whose 16-bit pixels all have a zero low byte.
+// `pace_ms` > 0: that long idle (sleeping) after each frame, as between the frames of a real run.
 Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int warmup, bool gpu, bool in_place = false,
-            bool eight_bit = false) {
+            bool eight_bit = false, double pace_ms = 0) {
   Timings t;
   double points = 0;
   for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (f > 0 && pace_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(pace_ms));
     FrameObservations obs;
 #if VKVIO_WITH_VULKAN
     if (in_place) {
@@ -207,6 +218,12 @@ Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int war
     (void)eight_bit;
     obs = fe.process(frames[f]);
 #endif
+    if (f == 0) {
+      t.first_wall = fe.last_times().total_ms;
+#if VKVIO_WITH_VULKAN
+      if (gpu) t.first_gpu_total = static_cast<frontend::vulkan::VulkanFrontend&>(fe).last_gpu_times().total_ms;
+#endif
+    }
     if (static_cast<int>(f) < warmup) continue;
     const FrontendStageTimes& s = fe.last_times();
     t.wall.push_back(s.total_ms);
@@ -225,6 +242,9 @@ Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int war
       t.host_record.push_back(g.host_record_ms);
       t.host_submit_wait.push_back(g.host_submit_wait_ms);
       t.host_results.push_back(g.host_results_ms);
+      t.dispatches = g.dispatches;
+      t.barriers = g.barriers;
+      t.keep_warm_dispatches = static_cast<frontend::vulkan::VulkanFrontend&>(fe).keep_warm_dispatches();
     }
 #else
     (void)gpu;
@@ -252,6 +272,14 @@ nlohmann::json timings_json(const Timings& t) {
     j["host_results"] = to_json(stats_of(t.host_results));
   }
   if (!t.in_place_write.empty()) j["in_place_image_write_not_in_wall"] = to_json(stats_of(t.in_place_write));
+  const double p50 = stats_of(t.wall).p50;
+  j["first_frame"] = {{"wall_ms", t.first_wall}, {"gpu_total_ms", t.first_gpu_total},
+                      {"wall_over_p50", p50 > 0 ? t.first_wall / p50 : 0.0}};
+  if (!t.gpu_total.empty()) {
+    j["dispatches_per_frame"] = t.dispatches;
+    j["barriers_per_frame"] = t.barriers;
+    j["keep_warm_dispatches"] = t.keep_warm_dispatches;
+  }
   return j;
 }
 
@@ -273,6 +301,10 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> only;
   bool skip_cpu = false;
+  // 0 = back to back; each value > 0 adds rows paced by that idle gap (ms) between frames.
+  std::vector<double> paces_ms = {0};
+  int paced_frames = 100;
+  bool keep_warm = false, no_prepare = false, no_detect_before_matching = false;
 #if VKVIO_WITH_VULKAN
   frontend::vulkan::VulkanTuning tuning;
   bool no_spin_wait = false, no_batch = false, no_direct_level0 = false, no_prerecord = false, no_results_to_host = false;
@@ -290,6 +322,14 @@ int main(int argc, char** argv) {
   app.add_flag("--skip-cpu", skip_cpu, "do not run the CPU frontend");
   app.add_option("--levels", pyramid_levels, "reduced pyramid levels (optical_flow_levels)")->check(CLI::Range(0, 6));
   app.add_option("--max-iterations", max_iterations, "Gauss-Newton iterations per level")->check(CLI::Range(1, 20));
+  app.add_option("--pace-ms", paces_ms,
+                 "idle gap between frames in ms, one row set per value (0 = back to back; e.g. 5, or 50 = 20 Hz)")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--paced-frames", paced_frames, "frames per paced row (the first 10 not measured)")->check(CLI::Range(12, 100000));
+  app.add_flag("--gpu-keep-warm", keep_warm, "Vulkan: a tiny dispatch every few ms between frames (FrontendConfig::vulkan_keep_warm)");
+  app.add_flag("--no-prepare", no_prepare, "Vulkan: allocate and record at the first frame, not at construction");
+  app.add_flag("--no-detect-before-matching", no_detect_before_matching,
+               "Vulkan: the other cameras' non-overlap detection after the matching (one more barrier), not beside cam0's");
 #if VKVIO_WITH_VULKAN
   // Each speed switch of the Vulkan frontend can be turned off, to measure what it contributes.
   app.add_option("--spin-wait-ms", tuning.spin_wait_ms, "poll the frame's fence this long before blocking");
@@ -313,11 +353,20 @@ int main(int argc, char** argv) {
   if (no_prerecord) tuning.prerecord = false;
   if (no_results_to_host) tuning.results_to_host = false;
   if (no_timestamps) tuning.gpu_timestamps = false;
+  if (no_prepare) tuning.prepare_at_construction = false;
+  if (no_detect_before_matching) tuning.detect_before_matching = false;
+#else
+  (void)keep_warm;
+  (void)no_prepare;
+  (void)no_detect_before_matching;
 #endif
 
   const std::vector<Case> cases = {{"euroc_2x752x480", 2, 752, 480, true}, {"synthetic_2x512x512", 2, 512, 512, false},
                                    {"synthetic_2x640x480", 2, 640, 480, false}, {"synthetic_4x640x480", 4, 640, 480, false},
-                                   {"synthetic_2x960x960", 2, 960, 960, false}, {"synthetic_2x1440x1080", 2, 1440, 1080, false}};
+                                   {"synthetic_2x960x960", 2, 960, 960, false}, {"synthetic_2x1440x1080", 2, 1440, 1080, false},
+                                   // 4x the pixels of EuRoC and of 2x1440x1080: run only when named in --only.
+                                   {"synthetic_2x1504x960", 2, 1504, 960, false}, {"synthetic_2x2880x2160", 2, 2880, 2160, false}};
+  const auto named_only = [](const std::string& name) { return name == "synthetic_2x1504x960" || name == "synthetic_2x2880x2160"; };
   try {
     nlohmann::json out;
     out["frames"] = frames;
@@ -325,11 +374,15 @@ int main(int argc, char** argv) {
     out["cpu_threads"] = cpu_threads;
     out["pyramid_levels"] = pyramid_levels;
     out["max_iterations"] = max_iterations;
+    out["paces_ms"] = paces_ms;
+    out["keep_warm"] = keep_warm;
 #if VKVIO_WITH_VULKAN
     out["tuning"] = {{"spin_wait_ms", tuning.spin_wait_ms}, {"batch_cameras", tuning.batch_cameras},
                      {"level0_from_upload", tuning.level0_from_upload},
                      {"level0_from_upload_16bit", tuning.level0_from_upload_16bit}, {"prerecord", tuning.prerecord},
-                     {"results_to_host", tuning.results_to_host}, {"gpu_timestamps", tuning.gpu_timestamps}};
+                     {"results_to_host", tuning.results_to_host}, {"gpu_timestamps", tuning.gpu_timestamps},
+                     {"prepare_at_construction", tuning.prepare_at_construction},
+                     {"detect_before_matching", tuning.detect_before_matching}};
     fmt::print("vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} (16-bit too: {}) | prerecord {} | "
                "results to host {} | timestamps {}\n",
                tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.level0_from_upload_16bit,
@@ -342,12 +395,18 @@ int main(int argc, char** argv) {
                "wall mean", "wall std", "wall p99", "gpu total", "pyramid", "tracking", "detect", "speedup");
     for (const Case& c : cases) {
       if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;
-      const std::vector<FrameSet> sequence = make_frames(c, shared_dir, std::max(frames, cpu_frames));
+      if (only.empty() && named_only(c.name)) continue;
+      const bool any_paced = std::any_of(paces_ms.begin(), paces_ms.end(), [](double p) { return p > 0; });
+      const bool any_back_to_back = std::any_of(paces_ms.begin(), paces_ms.end(), [](double p) { return p <= 0; });
+      const std::vector<FrameSet> sequence =
+          make_frames(c, shared_dir,
+                      std::max({any_back_to_back ? frames : 0, skip_cpu ? 0 : cpu_frames, any_paced ? paced_frames : 0}));
       const camera::Calibration calib = c.real_euroc ? vkvio::test::euroc_ds_calibration() : vkvio::test::pinhole_rig(c.cameras, c.width, c.height);
       frontend::FrontendConfig config;
       config.num_threads = cpu_threads;
       config.pyramid_levels = pyramid_levels;
       config.max_iterations = max_iterations;
+      config.vulkan_keep_warm = keep_warm;
       nlohmann::json jc = {{"cameras", c.cameras}, {"width", c.width}, {"height", c.height}, {"real", c.real_euroc}};
       double cpu_mean = 0;
       if (!skip_cpu) {
@@ -367,49 +426,65 @@ int main(int argc, char** argv) {
                                                     : frontend::VulkanVariant::Auto;
       gpu::ContextOptions options;
       options.device = device;
-      const std::vector<FrameSet> part(sequence.begin(), sequence.begin() + frames);
       // Two input modes, each with a fresh frontend: "copy" (process(): the images are copied into
       // upload memory inside the timed frame) and "in-place" (the images are already in upload
       // memory, written there before the frame as a decoder would: that write is not timed).
       // 8-bit content (EuRoC and the texture mosaics come from 8-bit PNGs): also a third mode, written
       // in place as 8-bit pixels (half the bytes for the GPU to read).
-      const bool eight_bit_content = std::all_of(part.begin(), part.end(), [](const FrameSet& set) {
+      const bool eight_bit_content = std::all_of(sequence.begin(), sequence.end(), [](const FrameSet& set) {
         return std::all_of(set.images.begin(), set.images.end(), [](const Image16& image) {
           return std::all_of(image.data(), image.data() + image.size(), [](uint16_t v) { return (v & 0xFFu) == 0; });
         });
       });
-      for (const int mode : {0, 1, 2}) {
-        const bool in_place = mode >= 1, eight_bit = mode == 2;
-        if (in_place && no_in_place) continue;
-        if (eight_bit && !eight_bit_content) continue;
-        frontend::vulkan::VulkanFrontend vk(config, calib, options, tuning);
-        if (!out.contains("device")) {
-          const gpu::DeviceInfo& info = vk.device_info();
-          out["device"] = {{"name", info.name}, {"driver", info.driver_name}, {"driver_version", info.driver_version_string()},
-                           {"driver_info", info.driver_info}, {"api_version", info.api_version_string()},
-                           {"subgroup_size", info.subgroup_size}};
-          fmt::print("device: {} | driver {} {} ({}) | Vulkan {} | subgroup {} | tracking variant {}\n", info.name,
-                     info.driver_name, info.driver_version_string(), info.driver_info, info.api_version_string(),
-                     info.subgroup_size, vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
+      for (const double pace_ms : paces_ms) {
+        const bool paced = pace_ms > 0;
+        const std::string pace_key = paced ? fmt::format("_paced{:g}ms", pace_ms) : "";
+        const std::string pace_label = paced ? fmt::format(" @{:g}ms", pace_ms) : "";
+        const std::vector<FrameSet> part(sequence.begin(), sequence.begin() + (paced ? paced_frames : frames));
+        const int row_warmup = paced ? 10 : warmup;
+        for (const int mode : {0, 1, 2}) {
+          const bool in_place = mode >= 1, eight_bit = mode == 2;
+          if (in_place && no_in_place) continue;
+          if (eight_bit && !eight_bit_content) continue;
+          const auto construct_start = std::chrono::steady_clock::now();
+          frontend::vulkan::VulkanFrontend vk(config, calib, options, tuning);
+          const double construct_ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - construct_start).count();
+          if (!out.contains("device")) {
+            const gpu::DeviceInfo& info = vk.device_info();
+            out["device"] = {{"name", info.name}, {"driver", info.driver_name}, {"driver_version", info.driver_version_string()},
+                             {"driver_info", info.driver_info}, {"api_version", info.api_version_string()},
+                             {"subgroup_size", info.subgroup_size}};
+            fmt::print("device: {} | driver {} {} ({}) | Vulkan {} | subgroup {} | tracking variant {}\n", info.name,
+                       info.driver_name, info.driver_version_string(), info.driver_info, info.api_version_string(),
+                       info.subgroup_size, vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
+          }
+          const Timings t = run(vk, part, row_warmup, true, in_place, eight_bit, pace_ms);
+          const Stats wall = stats_of(t.wall);
+          const std::string key = (eight_bit ? "vulkan_in_place_8bit" : in_place ? "vulkan_in_place" : "vulkan") + pace_key;
+          jc[key] = timings_json(t);
+          jc[key]["pace_ms"] = pace_ms;
+          jc[key]["construct_ms"] = construct_ms;
+          jc[key]["variant"] = vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared";
+          jc[key]["input_mode"] = eight_bit  ? "in-place 8-bit (image write into upload memory not timed)"
+                                  : in_place ? "in-place (image write into upload memory not timed)"
+                                             : "copy (memcpy timed)";
+          if (cpu_mean > 0) jc["speedup_wall_mean" + key.substr(6)] = cpu_mean / wall.mean;
+          fmt::print("{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f} ms (means){}\n", "",
+                     stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
+                     stats_of(t.host_results).mean,
+                     in_place ? fmt::format("; untimed in-place image write {:.3f}", stats_of(t.in_place_write).mean) : "");
+          fmt::print("{:<24} first frame {:.3f} ms (GPU {:.3f}; {:.2f}x the median) | construction {:.1f} ms | {} dispatches, "
+                     "{} barriers per frame{}\n",
+                     "", t.first_wall, t.first_gpu_total, wall.p50 > 0 ? t.first_wall / wall.p50 : 0.0, construct_ms,
+                     t.dispatches, t.barriers,
+                     keep_warm ? fmt::format(" | {} keep-warm dispatches", t.keep_warm_dispatches) : "");
+          fmt::print("{:<24} {:>8.0f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>8.1f}\n",
+                     c.name + (eight_bit ? " vk in-place8" : in_place ? " vk in-place" : " vk copy") + pace_label,
+                     t.points_per_frame, wall.mean, wall.std, wall.p99, stats_of(t.gpu_total).mean,
+                     stats_of(t.pyramid).mean, stats_of(t.tracking).mean, stats_of(t.detection).mean,
+                     cpu_mean > 0 ? cpu_mean / wall.mean : 0.0);
         }
-        const Timings t = run(vk, part, warmup, true, in_place, eight_bit);
-        const Stats wall = stats_of(t.wall);
-        const std::string key = eight_bit ? "vulkan_in_place_8bit" : in_place ? "vulkan_in_place" : "vulkan";
-        jc[key] = timings_json(t);
-        jc[key]["variant"] = vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared";
-        jc[key]["input_mode"] = eight_bit  ? "in-place 8-bit (image write into upload memory not timed)"
-                                : in_place ? "in-place (image write into upload memory not timed)"
-                                           : "copy (memcpy timed)";
-        if (cpu_mean > 0) jc["speedup_wall_mean" + key.substr(6)] = cpu_mean / wall.mean;
-        fmt::print("{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f} ms (means){}\n", "",
-                   stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
-                   stats_of(t.host_results).mean,
-                   in_place ? fmt::format("; untimed in-place image write {:.3f}", stats_of(t.in_place_write).mean) : "");
-        fmt::print("{:<24} {:>8.0f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>8.1f}\n",
-                   c.name + (eight_bit ? " vk in-place8" : in_place ? " vk in-place" : " vk copy"), t.points_per_frame,
-                   wall.mean, wall.std, wall.p99,
-                   stats_of(t.gpu_total).mean, stats_of(t.pyramid).mean, stats_of(t.tracking).mean,
-                   stats_of(t.detection).mean, cpu_mean > 0 ? cpu_mean / wall.mean : 0.0);
       }
 #endif
       out["cases"][c.name] = jc;

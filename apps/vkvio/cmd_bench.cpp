@@ -36,6 +36,7 @@ struct BenchArgs {
   std::size_t max_frames = 0;
   bool threaded = false;
   std::string device;
+  bool gpu_keep_warm = false;
   bool force = false;
 };
 
@@ -53,6 +54,7 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   // --device picks the GPU of the GPU frontends' runs; the CPU baseline's runs beside them take none.
   if (c.frontend != "cpu") options.device = args.device;
   pipeline::load_configs(options, args.config, c.lite);
+  if (args.gpu_keep_warm) options.frontend_config.vulkan_keep_warm = true;
   // Synchronous by default: the paper's Table III has E2E = FE + BE and FPS = 1000 / E2E, i.e.
   // per-frame processing time. Threaded, E2E is the latency from entering the pipeline with at
   // most 2 frames in it (odometry/playback.hpp), a different quantity.
@@ -158,6 +160,9 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")->delimiter(',')->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
+  cmd->add_flag("--gpu-keep-warm", args->gpu_keep_warm,
+                "Vulkan frontend: a tiny dispatch every 2 ms between frames keeps an idling GPU at its "
+                "working clock (costs power; clocks are never changed; docs/vulkan_frontend.md)");
   cmd->add_flag("--force", args->force, odometry::force_help());
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the other frame); default: one after the other per frame");

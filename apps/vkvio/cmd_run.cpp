@@ -41,6 +41,7 @@ struct RunArgs {
   std::string preset = "default";
   std::string frontend = "cpu";
   std::string device;
+  bool gpu_keep_warm = false;
   bool sync = false;
   bool force = false;
   std::size_t max_frames = std::numeric_limits<std::size_t>::max();
@@ -61,6 +62,7 @@ pipeline::RunOptions run_options(const RunArgs& args) {
   options.frontend = args.frontend;
   options.device = args.device;
   pipeline::load_configs(options, args.config, args.preset == "lite");
+  if (args.gpu_keep_warm) options.frontend_config.vulkan_keep_warm = true;
   if (args.threads > 0) options.frontend_config.num_threads = args.threads;
   options.synchronous = args.sync;
   options.playback = args.playback;
@@ -157,6 +159,9 @@ void register_run_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--frontend", args->frontend, "cpu or vulkan")->capture_default_str();
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
+  cmd->add_flag("--gpu-keep-warm", args->gpu_keep_warm,
+                "Vulkan frontend: a tiny dispatch every 2 ms between frames keeps an idling GPU at its "
+                "working clock (costs power; clocks are never changed; docs/vulkan_frontend.md)");
   cmd->add_flag("--sync", args->sync, "frontend and backend on one thread: the same output bit for bit on every run");
   cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
   cmd->add_flag("--force", args->force, odometry::force_help());

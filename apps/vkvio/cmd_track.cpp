@@ -34,6 +34,7 @@ struct TrackOptions {
   std::string frontend = "cpu";
   std::string device;          // Vulkan device index or name substring
   std::string vulkan_variant;  // subgroup | shared | auto; "" keeps the config's
+  bool gpu_keep_warm = false;
   std::string out;
   int threads = -1;  // -1: keep the config's num_threads
   std::size_t max_frames = 0;
@@ -72,6 +73,7 @@ void run_track(const TrackOptions& opt) {
   }
   if (opt.threads >= 0) config.num_threads = opt.threads;
   if (!opt.device.empty()) config.vulkan_device = opt.device;
+  if (opt.gpu_keep_warm) config.vulkan_keep_warm = true;
   if (opt.vulkan_variant == "subgroup") config.vulkan_variant = frontend::VulkanVariant::Subgroup;
   if (opt.vulkan_variant == "shared") config.vulkan_variant = frontend::VulkanVariant::Shared;
   if (opt.vulkan_variant == "auto") config.vulkan_variant = frontend::VulkanVariant::Auto;
@@ -189,6 +191,9 @@ void register_track_command(CLI::App& app) {
   cmd->add_option("--frontend", opt->frontend, "Frontend implementation: cpu or vulkan (when built with Vulkan)")
       ->capture_default_str();
   cmd->add_option("--device", opt->device, "Vulkan frontend: device index or name substring (see `vkvio devices`)");
+  cmd->add_flag("--gpu-keep-warm", opt->gpu_keep_warm,
+                "Vulkan frontend: a tiny dispatch every 2 ms between frames keeps an idling GPU at its "
+                "working clock (costs power; clocks are never changed; docs/vulkan_frontend.md)");
   cmd->add_option("--vulkan-variant", opt->vulkan_variant, "Vulkan tracking reduction: subgroup, shared or auto")
       ->check(CLI::IsMember({"subgroup", "shared", "auto"}));
   cmd->add_option("--threads", opt->threads, "Worker threads (0 = all cores, 1 = single thread)");

@@ -54,6 +54,9 @@ struct FrontendConfig {
   int num_threads = 0;                      ///< 0 = all cores (TBB), 1 = single thread
   VulkanVariant vulkan_variant = VulkanVariant::Auto;
   std::string vulkan_device;                ///< Vulkan frontend: device index or name substring, "" = best
+  /// Vulkan frontend: a tiny dispatch every few ms between frames, so that a GPU that lowers its
+  /// clock when idle runs frames at its working clock (vulkan/keep_warm.hpp; costs power; off).
+  bool vulkan_keep_warm = false;
 
   /// Throws vkvio::Error naming the bad field.
   void validate() const;

@@ -39,7 +39,10 @@ CommandRecorder::CommandRecorder(CommandRecorder&& other) noexcept
       pool_(std::exchange(other.pool_, VK_NULL_HANDLE)),
       command_buffer_(std::exchange(other.command_buffer_, VK_NULL_HANDLE)),
       fence_(std::exchange(other.fence_, VK_NULL_HANDLE)),
-      in_flight_(std::exchange(other.in_flight_, false)) {}
+      in_flight_(std::exchange(other.in_flight_, false)),
+      spin_limit_(other.spin_limit_),
+      recorded_dispatches_(other.recorded_dispatches_),
+      recorded_barriers_(other.recorded_barriers_) {}
 
 CommandRecorder::~CommandRecorder() {
   if (device_ == VK_NULL_HANDLE) return;
@@ -50,6 +53,8 @@ CommandRecorder::~CommandRecorder() {
 
 void CommandRecorder::begin(Usage usage) {
   VKVIO_ENSURE(!in_flight_, "begin() while the previous submission is still in flight");
+  recorded_dispatches_ = 0;
+  recorded_barriers_ = 0;
   VKVIO_VK_CHECK(vkResetCommandPool(device_, pool_, 0));
   VkCommandBufferBeginInfo info{};
   info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
@@ -76,6 +81,7 @@ void CommandRecorder::dispatch(const ComputePipeline& pipeline, const Descriptor
   if (groups_x == 0 || groups_y == 0 || groups_z == 0) return;
   bind(pipeline, set, push_constants);
   vkCmdDispatch(command_buffer_, groups_x, groups_y, groups_z);
+  ++recorded_dispatches_;
 }
 
 void CommandRecorder::dispatch_indirect(const ComputePipeline& pipeline, const DescriptorSet& set,
@@ -83,6 +89,7 @@ void CommandRecorder::dispatch_indirect(const ComputePipeline& pipeline, const D
                                         VkDeviceSize offset) {
   bind(pipeline, set, push_constants);
   vkCmdDispatchIndirect(command_buffer_, arguments.handle(), offset);
+  ++recorded_dispatches_;
 }
 
 void CommandRecorder::memory_barrier(VkPipelineStageFlags source_stage, VkAccessFlags source_access,
@@ -92,6 +99,7 @@ void CommandRecorder::memory_barrier(VkPipelineStageFlags source_stage, VkAccess
   barrier.srcAccessMask = source_access;
   barrier.dstAccessMask = destination_access;
   vkCmdPipelineBarrier(command_buffer_, source_stage, destination_stage, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+  ++recorded_barriers_;
 }
 
 void CommandRecorder::compute_barrier() {

@@ -75,6 +75,10 @@ class CommandRecorder {
   }
 
   [[nodiscard]] VkCommandBuffer command_buffer() const { return command_buffer_; }
+  /// What the recording since begin() holds: dispatches (direct and indirect) and pipeline barriers,
+  /// the chain a frame pays for on a GPU at low clock (reported by the frontend benchmark).
+  [[nodiscard]] uint32_t recorded_dispatches() const { return recorded_dispatches_; }
+  [[nodiscard]] uint32_t recorded_barriers() const { return recorded_barriers_; }
 
  private:
   void bind(const ComputePipeline& pipeline, const DescriptorSet& set, std::span<const std::byte> push_constants);
@@ -87,6 +91,8 @@ class CommandRecorder {
   VkFence fence_ = VK_NULL_HANDLE;
   bool in_flight_ = false;
   std::chrono::nanoseconds spin_limit_{0};
+  uint32_t recorded_dispatches_ = 0;
+  uint32_t recorded_barriers_ = 0;
 };
 
 }  // namespace vkvio::gpu

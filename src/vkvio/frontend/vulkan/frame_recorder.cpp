@@ -21,6 +21,11 @@ bool FrameRecorder::cam0_slots_to_host(RecordPart part) const {
   return tuning_->results_to_host && !matched_from_slots;
 }
 
+bool FrameRecorder::others_detected_first(RecordPart part) const {
+  return tuning_->detect_before_matching && part == RecordPart::Whole && config_->detection_nonoverlap &&
+         layout_->num_cameras() > 1;
+}
+
 void FrameRecorder::stamp(const Frame& f, Stamp which) const {
   if (tuning_->gpu_timestamps) f.timestamps.write(f.rec, which);
 }
@@ -39,6 +44,8 @@ void FrameRecorder::record(RecordPart part, const FrameState& state, gpu::Comman
     record_temporal_tracking(f);
     stamp(f, kTracked);
     record_cam0_detection(f);
+    if (others_detected_first(part)) record_nonoverlap_detection(f);  // no barrier between the two
+    f.rec.compute_barrier();
     stamp(f, kDetected);
   }
   if (part == RecordPart::UntilDetection) {
@@ -46,9 +53,12 @@ void FrameRecorder::record(RecordPart part, const FrameState& state, gpu::Comman
     rec.end();
     return;
   }
-  record_matching(f);
+  const bool matched = record_matching(f);
   stamp(f, kMatched);
-  record_nonoverlap_detection(f);
+  if (!others_detected_first(part) && config_->detection_nonoverlap && layout_->num_cameras() > 1) {
+    if (matched) f.rec.compute_barrier();  // the matches mark the cells the detection skips
+    record_nonoverlap_detection(f);
+  }
   stamp(f, kDetectedOthers);
   record_result_copy(f);
   rec.to_host_barrier();
@@ -117,7 +127,6 @@ void FrameRecorder::record_cam0_detection(const Frame& f) const {
   const FrameResources& r = *resources_;
   r.detect->record(f.rec, cam0_slots_to_host(f.part) ? r.detect_host_set : r.detect_set,
                    detect_job(*layout_, *config_, 0, f.state.parity));
-  f.rec.compute_barrier();
 }
 
 void FrameRecorder::record_cam0_readback(const Frame& f) const {
@@ -131,10 +140,10 @@ void FrameRecorder::record_cam0_readback(const Frame& f) const {
   f.rec.to_host_barrier();
 }
 
-void FrameRecorder::record_matching(const Frame& f) const {
+bool FrameRecorder::record_matching(const Frame& f) const {
   const FrameLayout& l = *layout_;
   const int num_cams = l.num_cameras();
-  if (num_cams <= 1 || l.cells0() == 0) return;
+  if (num_cams <= 1 || l.cells0() == 0) return false;
   std::vector<uint32_t> groups;
   for (int cam = 1; cam < num_cams; ++cam) {
     groups.push_back(f.part == RecordPart::Whole
@@ -143,7 +152,7 @@ void FrameRecorder::record_matching(const Frame& f) const {
   }
   record_tracking(f.rec, static_cast<uint32_t>(num_cams), static_cast<uint32_t>(num_cams - 1), f.state.matching_groups,
                   groups);
-  f.rec.compute_barrier();
+  return true;
 }
 
 void FrameRecorder::record_nonoverlap_detection(const Frame& f) const {

@@ -32,6 +32,8 @@ class FrameRecorder {
   [[nodiscard]] bool level0_from_upload(InputFormat format) const;
   /// Whether cam0's detection writes its slots straight into readback memory (results_to_host).
   [[nodiscard]] bool cam0_slots_to_host(RecordPart part) const;
+  /// Whether a frame's `part` detects in the other cameras beside cam0, before the matching.
+  [[nodiscard]] bool others_detected_first(RecordPart part) const;
 
  private:
   /// What every stage of one recording needs.
@@ -49,7 +51,8 @@ class FrameRecorder {
   void record_cam0_detection(const Frame& f) const;
   /// The end of an UntilDetection part: cam0's slots to the host.
   void record_cam0_readback(const Frame& f) const;
-  void record_matching(const Frame& f) const;
+  /// Whether anything was recorded (no barrier after it: the caller adds one where a pass reads it).
+  bool record_matching(const Frame& f) const;
   void record_nonoverlap_detection(const Frame& f) const;
   /// Without results_to_host: what the host reads, copied into readback memory.
   void record_result_copy(const Frame& f) const;

@@ -31,6 +31,9 @@ struct FrameState {
   std::vector<std::vector<uint32_t>> match_sources;
   /// Workgroups of this frame's tracking dispatches (the jobs' points; see UploadWriter::write_track_jobs).
   uint32_t temporal_groups = 0, matching_groups = 0;
+  /// The other cameras' non-overlap detection ran beside cam0's, before the matching
+  /// (VulkanTuning::detect_before_matching): the reader drops what lies in cells the matches occupy.
+  bool others_detected_first = false;
   gpu::TimestampQueries* timestamps = nullptr;  ///< those of the frame just run
 
   /// Element offset in the atlas of this frame's pyramids and of the previous frame's.

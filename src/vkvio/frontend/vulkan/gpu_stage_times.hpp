@@ -24,6 +24,9 @@ struct GpuStageTimes {
   double host_record_ms = 0;   ///< command buffer recording
   double host_submit_wait_ms = 0;  ///< submit + fence wait (includes the GPU time)
   double host_results_ms = 0;  ///< reading results, ids, epipolar check
+  // The frame's command buffers (both of a split frame): the chain of dependent work it pays for.
+  uint32_t dispatches = 0;
+  uint32_t barriers = 0;
 };
 
 /// Timestamp slots of one frame, in recording order.

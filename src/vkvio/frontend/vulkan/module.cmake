@@ -4,6 +4,7 @@ vkvio_add_shaders(TARGET vkvio_lib
   SOURCES
     ${vkvio_vulkan_shader_dir}/downsample_pyramid.comp
     ${vkvio_vulkan_shader_dir}/detect_fast.comp
+    ${vkvio_vulkan_shader_dir}/keep_warm.comp
   VARIANTS
     "track_patches_subgroup|${vkvio_vulkan_shader_dir}/track_patches.comp|-DKLT_USE_SUBGROUPS=1"
     "track_patches_shared|${vkvio_vulkan_shader_dir}/track_patches.comp|-DKLT_USE_SUBGROUPS=0"

@@ -51,9 +51,17 @@ void ResultReader::read(const FrameState& state, KeypointsPerCamera& keypoints, 
   // cam0's detections get ids in slot order (cell, then rank = the id order), then their matches.
   const std::size_t first_new = keypoints[0].size();
   ids.assign(fresh_detections(base, 0), keypoints[0]);
+  std::vector<std::size_t> first_match(num_cams, 0);
+  for (std::size_t cam = 0; cam < num_cams; ++cam) first_match[cam] = keypoints[cam].size();
   if (num_cams > 1 && l.cells0() > 0) read_matches(base, state, first_new, keypoints);
   if (config_->detection_nonoverlap) {
-    for (std::size_t cam = 1; cam < num_cams; ++cam) ids.assign(fresh_detections(base, cam), keypoints[cam]);
+    for (std::size_t cam = 1; cam < num_cams; ++cam) {
+      std::vector<NewKeypoint> fresh = fresh_detections(base, cam);
+      if (state.others_detected_first) {
+        drop_matched_cells(fresh, cam, std::span<const Keypoint>(keypoints[cam]).subspan(first_match[cam]));
+      }
+      ids.assign(std::move(fresh), keypoints[cam]);
+    }
   }
   check_other_cameras(keypoints);
 }
@@ -85,6 +93,18 @@ void ResultReader::read_matches(const std::byte* base, const FrameState& state, 
       }
     }
   }
+}
+
+void ResultReader::drop_matched_cells(std::vector<NewKeypoint>& fresh, std::size_t cam,
+                                      std::span<const Keypoint> points) const {
+  if (points.empty() || fresh.empty()) return;
+  const CellGrid& grid = layout_->grids[cam];
+  std::vector<uint8_t> occupied(static_cast<std::size_t>(grid.num_cells()), 0);
+  for (const Keypoint& kp : points) {  // the CPU frontend's rule (grid_detector.cpp): the cell of each point
+    const int cell = grid.cell_of(kp.px);
+    if (cell >= 0) occupied[static_cast<std::size_t>(cell)] = 1;
+  }
+  std::erase_if(fresh, [&](const NewKeypoint& p) { return occupied[static_cast<std::size_t>(p.cell)] != 0; });
 }
 
 void ResultReader::check_other_cameras(KeypointsPerCamera& keypoints) const {

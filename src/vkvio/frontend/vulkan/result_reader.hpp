@@ -5,6 +5,9 @@
 // ≥ 1, on the host with the CPU frontend's own functions.
 #pragma once
 
+#include <span>
+#include <vector>
+
 #include "vkvio/core/observations.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/frontend/keypoint_ids.hpp"
@@ -27,6 +30,9 @@ class ResultReader {
   void read_matches(const std::byte* base, const FrameState& state, std::size_t first_new,
                     KeypointsPerCamera& keypoints) const;
   void check_other_cameras(KeypointsPerCamera& keypoints) const;
+  /// Drops from `fresh` (camera `cam`'s non-overlap detections) those in a cell that one of
+  /// `points` (the camera's matches of this frame) occupies.
+  void drop_matched_cells(std::vector<NewKeypoint>& fresh, std::size_t cam, std::span<const Keypoint> points) const;
 
   const FrameLayout* layout_;
   const FrontendConfig* config_;

@@ -11,4 +11,5 @@ gpu::SpirvBlob detect_fast_debug();           // tests only (FastDetectDiagnosti
 gpu::SpirvBlob detect_fast_debug_builtins();  // tests only: the score with GLSL min/max
 gpu::SpirvBlob track_patches_subgroup();
 gpu::SpirvBlob track_patches_shared();
+gpu::SpirvBlob keep_warm();
 }  // namespace vkvio::shaders

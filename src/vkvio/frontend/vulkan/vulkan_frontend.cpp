@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 #include "vkvio/core/error.hpp"
@@ -13,6 +14,7 @@
 #include "vkvio/frontend/vulkan/frame_layout.hpp"
 #include "vkvio/frontend/vulkan/frame_recorder.hpp"
 #include "vkvio/frontend/vulkan/frame_resources.hpp"
+#include "vkvio/frontend/vulkan/keep_warm.hpp"
 #include "vkvio/frontend/vulkan/result_reader.hpp"
 #include "vkvio/frontend/vulkan/upload_writer.hpp"
 #include "vkvio/gpu/vk_check.hpp"
@@ -59,6 +61,27 @@ gpu::ContextOptions with_config_device(gpu::ContextOptions options, const Fronte
   return options;
 }
 
+// The queue is the frame's alone between frame_begins() and frame_ends() (no keep-warm submit).
+class FrameOnQueue {
+ public:
+  explicit FrameOnQueue(KeepWarm* keep_warm) : keep_warm_(keep_warm) {
+    if (keep_warm_ != nullptr) keep_warm_->frame_begins();
+  }
+  FrameOnQueue(const FrameOnQueue&) = delete;
+  FrameOnQueue& operator=(const FrameOnQueue&) = delete;
+  ~FrameOnQueue() {
+    if (keep_warm_ != nullptr) keep_warm_->frame_ends();
+  }
+
+ private:
+  KeepWarm* keep_warm_;
+};
+
+bool all_sized(const std::vector<Eigen::Vector2i>& sizes, std::size_t num_cameras) {
+  return sizes.size() == num_cameras &&
+         std::all_of(sizes.begin(), sizes.end(), [](const Eigen::Vector2i& size) { return size.x() > 0 && size.y() > 0; });
+}
+
 // Every camera's level 0 in the upload buffer as an image of `Pixel`s; an 8-bit image starts where
 // the camera's 16-bit one would (the pyramid shader knows that offset).
 template <typename Pixel>
@@ -86,9 +109,21 @@ VulkanFrontend::VulkanFrontend(FrontendConfig config, const camera::Calibration&
     throw make_error("optical_flow_pattern = {} is not one of 24, 50, 51, 52", config_.patch_pattern);
   }
   keypoints_.resize(rig_.num_cameras());
+  if (tuning_.prepare_at_construction && all_sized(calibrated_sizes_, rig_.num_cameras())) {
+    try {
+      allocate(calibrated_sizes_);
+    } catch (const Error&) {
+      // What cannot be allocated for this device and config (cells too large for its shared memory,
+      // GPU memory) is reported by the first frame, as without preparation: start unallocated.
+      layout_.reset(), resources_.reset(), writer_.reset(), recorder_.reset(), reader_.reset();
+    }
+  }
+  if (config_.vulkan_keep_warm) keep_warm_ = std::make_unique<KeepWarm>(*context_, tuning_.keep_warm);
 }
 
 VulkanFrontend::~VulkanFrontend() = default;
+
+uint64_t VulkanFrontend::keep_warm_dispatches() const { return keep_warm_ ? keep_warm_->dispatches() : 0; }
 
 void VulkanFrontend::set_depth_guess_m(double depth_m) {
   if (std::isfinite(depth_m) && depth_m > 0) depth_guess_m_ = depth_m;
@@ -107,6 +142,45 @@ void VulkanFrontend::allocate(const std::vector<Eigen::Vector2i>& image_sizes) {
   reader_ = std::make_unique<ResultReader>(*layout, config_, rig_, resources->readback);
   layout_ = std::move(layout);
   resources_ = std::move(resources);
+  if (tuning_.prepare_at_construction) prepare();
+}
+
+void VulkanFrontend::prepare() {
+  const FrameOnQueue on_queue(keep_warm_.get());
+  // Blank inputs: zero images detect nothing and no point is tracked; every later frame rewrites
+  // what it reads, so nothing of this reaches a result.
+  std::memset(resources_->upload.mapped().data(), 0, layout_->upload_bytes);
+  const auto num_cams = static_cast<std::size_t>(layout_->num_cameras());
+  FrameState blank;
+  blank.num_inputs.assign(num_cams, 0);
+  blank.track_sources.assign(num_cams, {});
+  blank.match_sources.assign(num_cams, {});
+  const bool reused = tuning_.prerecord && config_.matching_guess == MatchingGuess::SamePixel;
+  std::vector<InputFormat> formats = {InputFormat::Gray16};
+  if (recorder_->level0_from_upload(InputFormat::Gray8)) formats.push_back(InputFormat::Gray8);
+  // The first frame (no previous one, parity 0) and the second (parity 1) run once, so that their
+  // pipelines and memory have been used; the others are recorded only.
+  for (const InputFormat format : formats) {
+    for (const bool has_previous : {false, true}) {
+      for (const int parity : {0, 1}) {
+        blank.format = format, blank.has_previous = has_previous, blank.parity = parity;
+        const bool run = format == InputFormat::Gray16 && has_previous == (parity == 1);
+        if (!reused && !run) continue;
+        writer_->write_track_jobs(RecordPart::Whole, blank);
+        FrameResources::Recording* recording = &resources_->one_time;
+        if (reused) {
+          recording = &resources_->prerecorded[FrameResources::prerecorded_slot(format, has_previous, parity)];
+          *recording = FrameResources::make_recording(*context_, tuning_);
+          recorder_->record(RecordPart::Whole, blank, *recording->recorder, *recording->timestamps,
+                            gpu::CommandRecorder::Usage::Reusable);
+        } else {
+          recorder_->record(RecordPart::Whole, blank, *recording->recorder, *recording->timestamps,
+                            gpu::CommandRecorder::Usage::OneTime);
+        }
+        if (run) recording->recorder->submit_and_wait();
+      }
+    }
+  }
 }
 
 FrameObservations VulkanFrontend::process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
@@ -142,10 +216,7 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
 
 void VulkanFrontend::allocate_for_in_place() {
   if (resources_) return;
-  const bool sized = calibrated_sizes_.size() == rig_.num_cameras() &&
-                     std::all_of(calibrated_sizes_.begin(), calibrated_sizes_.end(),
-                                 [](const Eigen::Vector2i& size) { return size.x() > 0 && size.y() > 0; });
-  if (!sized) {
+  if (!all_sized(calibrated_sizes_, rig_.num_cameras())) {
     throw make_error("vulkan frontend: input_images() needs the calibration's resolution of every camera "
                      "(or one frame processed first)");
   }
@@ -201,7 +272,10 @@ void VulkanFrontend::submit_whole_frame() {
                       gpu::CommandRecorder::Usage::OneTime);
   }
   state_.timestamps = recording->timestamps.get();
+  state_.others_detected_first = recorder_->others_detected_first(RecordPart::Whole);
   gpu_times_.host_record_ms = ms_since(mark);
+  gpu_times_.dispatches = recording->recorder->recorded_dispatches();
+  gpu_times_.barriers = recording->recorder->recorded_barriers();
   mark = Clock::now();
   recording->recorder->submit_and_wait();  // the one submit of the frame
   gpu_times_.host_submit_wait_ms = ms_since(mark);
@@ -211,9 +285,12 @@ void VulkanFrontend::submit_split_frame() {
   const auto start = Clock::now();
   FrameResources::Recording& recording = resources_->one_time;
   state_.timestamps = recording.timestamps.get();
+  state_.others_detected_first = false;
   writer_->write_track_jobs(RecordPart::UntilDetection, state_);
   recorder_->record(RecordPart::UntilDetection, state_, *recording.recorder, *recording.timestamps,
                     gpu::CommandRecorder::Usage::OneTime);
+  gpu_times_.dispatches = recording.recorder->recorded_dispatches();
+  gpu_times_.barriers = recording.recorder->recorded_barriers();
   recording.recorder->submit_and_wait();
   const double depth_m = depth_guess_m_ && config_.matching_guess == MatchingGuess::ReprojectAverageDepth
                              ? *depth_guess_m_
@@ -222,6 +299,8 @@ void VulkanFrontend::submit_split_frame() {
   writer_->write_track_jobs(RecordPart::FromMatching, state_);
   recorder_->record(RecordPart::FromMatching, state_, *recording.recorder, *recording.timestamps,
                     gpu::CommandRecorder::Usage::OneTime);
+  gpu_times_.dispatches += recording.recorder->recorded_dispatches();
+  gpu_times_.barriers += recording.recorder->recorded_barriers();
   recording.recorder->submit_and_wait();
   gpu_times_.host_submit_wait_ms = ms_since(start);
 }
@@ -232,10 +311,13 @@ void VulkanFrontend::run_frame(const FrameSet* frames, const KeypointsPerCamera*
   writer_->write_track_inputs(state_, keypoints_, predicted_px);
   writer_->write_occupancy_seeds([this](std::size_t cam) -> const std::vector<uint8_t>& { return nonoverlap_cells(cam); });
   gpu_times_.host_inputs_ms = ms_since(mark);
-  if (config_.matching_guess == MatchingGuess::SamePixel) {
-    submit_whole_frame();
-  } else {
-    submit_split_frame();
+  {
+    const FrameOnQueue on_queue(keep_warm_.get());
+    if (config_.matching_guess == MatchingGuess::SamePixel) {
+      submit_whole_frame();
+    } else {
+      submit_split_frame();
+    }
   }
   mark = Clock::now();
   reader_->read(state_, keypoints_, ids_);

@@ -38,6 +38,7 @@ struct FrameResources;
 class UploadWriter;
 class FrameRecorder;
 class ResultReader;
+class KeepWarm;
 
 class VulkanFrontend final : public Frontend {
  public:
@@ -76,10 +77,15 @@ class VulkanFrontend final : public Frontend {
   [[nodiscard]] int validation_message_count() const { return context_->validation_message_count(); }
   [[nodiscard]] const FrontendConfig& config() const { return config_; }
   [[nodiscard]] const VulkanTuning& tuning() const { return tuning_; }
+  /// Keep-warm dispatches submitted so far (0 without config.vulkan_keep_warm).
+  [[nodiscard]] uint64_t keep_warm_dispatches() const;
 
  private:
   /// Makes the layout and every GPU object for the sequence's image sizes (once).
   void allocate(const std::vector<Eigen::Vector2i>& image_sizes);
+  /// After allocate(): every frame kind's command buffer recorded, the first kinds run once on
+  /// blank inputs (VulkanTuning::prepare_at_construction).
+  void prepare();
   /// Allocates for in-place input from the calibration's resolutions, unless already allocated.
   void allocate_for_in_place();
   /// Everything of a frame after its checks; `frames` = nullptr: the images are already in place.
@@ -102,6 +108,7 @@ class VulkanFrontend final : public Frontend {
   std::unique_ptr<UploadWriter> writer_;
   std::unique_ptr<FrameRecorder> recorder_;
   std::unique_ptr<ResultReader> reader_;
+  std::unique_ptr<KeepWarm> keep_warm_;  ///< with config.vulkan_keep_warm
   FrameState state_;
   KeypointsPerCamera keypoints_;  ///< per camera, ascending id
   KeypointIdAllocator ids_;

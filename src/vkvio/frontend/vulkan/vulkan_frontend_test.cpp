@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <iostream>
 #include <map>
+#include <thread>
 
 #include "vkvio/frontend/cpu/cpu_frontend.hpp"
 #include "vkvio/frontend/vulkan/vulkan_test_support.hpp"
@@ -139,7 +141,8 @@ TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
   config_.detection_grid_size_px = 40;
   config_.masks = {{{0, 400, 640, 80}}, {}, {{300, 0, 40, 480}}, {}};
   const VulkanTuning off{
-      .spin_wait_ms = 0, .batch_cameras = false, .level0_from_upload = false, .prerecord = false, .results_to_host = false};
+      .spin_wait_ms = 0, .batch_cameras = false, .level0_from_upload = false, .prerecord = false, .results_to_host = false,
+      .prepare_at_construction = false, .detect_before_matching = false};
   Comparison c;
   compare_runs(config_, test::pinhole_rig(4, 512, 480), test::synthetic_frames(4, 512, 480, 3), c, off);
   expect_parity(c, "4 cameras, masks, k=2, speed switches off");
@@ -247,6 +250,42 @@ TEST(VulkanFrontend, ImagesWrittenInPlaceGiveTheSameResultAsCopiedOnes) {
     EXPECT_EQ(copying.validation_message_count(), 0);
     EXPECT_EQ(in_place.validation_message_count(), 0);
   }
+}
+
+// The keep-warm submits its dispatch between frames (the frames here are 30 ms apart, its interval
+// 2 ms) and changes nothing the frames give: same ids and positions as without it. Prepared at
+// construction or at the first frame, the results are the same too.
+TEST(VulkanFrontend, KeepWarmDispatchesBetweenFramesAndChangesNoResult) {
+  VKVIO_REQUIRE_VULKAN();
+  FrontendConfig config;
+  const auto calib = test::pinhole_rig(2, 320, 240);
+  const auto frames = test::synthetic_frames(2, 320, 240, 3);
+  VulkanTuning lazy;
+  lazy.prepare_at_construction = false;
+  VulkanFrontend plain(config, calib, gpu::test::test_context_options(), lazy);
+  config.vulkan_keep_warm = true;
+  VulkanTuning light;  // a lighter dispatch: on lavapipe it runs on the same CPU cores as the test
+  light.keep_warm.iterations = 64;
+  VulkanFrontend warm(config, calib, gpu::test::test_context_options(), light);
+  int points = 0;
+  for (const FrameSet& frame : frames) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    const FrameObservations expected = plain.process(frame);
+    const FrameObservations actual = warm.process(frame);
+    for (std::size_t cam = 0; cam < 2; ++cam) {
+      ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << frame.frame_index;
+      for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
+        EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id);
+        EXPECT_EQ(actual.cams[cam][i].px, expected.cams[cam][i].px);
+      }
+      points += static_cast<int>(actual.cams[cam].size());
+    }
+    EXPECT_GT(warm.last_gpu_times().dispatches, 0u);
+  }
+  EXPECT_GT(points, 50);
+  EXPECT_GE(warm.keep_warm_dispatches(), 3u) << "at least one per gap";
+  EXPECT_EQ(plain.keep_warm_dispatches(), 0u);
+  EXPECT_EQ(warm.validation_message_count(), 0);
 }
 
 TEST(VulkanFrontend, WrongCameraCountIsAClearError) {

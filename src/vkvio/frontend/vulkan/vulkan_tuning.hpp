@@ -2,7 +2,16 @@
 // The Vulkan frontend's speed switches and its in-place input formats (vulkan_frontend.hpp).
 #pragma once
 
+#include <cstdint>
+
 namespace vkvio::frontend::vulkan {
+
+/// The keep-warm's dispatches (keep_warm.hpp; on with FrontendConfig::vulkan_keep_warm).
+struct KeepWarmOptions {
+  double interval_ms = 2.0;    ///< idle time before each keep-warm dispatch
+  uint32_t workgroups = 64;    ///< of 64 invocations each
+  uint32_t iterations = 2048;  ///< dependent integer multiply-adds per invocation (a few µs at working clock)
+};
 
 /// Speed switches of the Vulkan frontend, none of which changes a result: all on by default; the
 /// benchmark turns each off (--no-…) so that one run measures what each contributes.
@@ -35,6 +44,18 @@ struct VulkanTuning {
   /// GPU timestamps between the stages (GpuStageTimes); off, the frame has no timestamp writes
   /// and every GPU stage time reads 0.
   bool gpu_timestamps = true;
+  /// When the calibration gives every camera's resolution: allocate everything, record every frame
+  /// kind's command buffer and run the first frame kinds once on blank images (results discarded)
+  /// at construction, so that the first frame pays no pipeline, recording or memory first use (on
+  /// the six-rig table it cost up to 60 ms). Off: all of that happens in the first frame.
+  bool prepare_at_construction = true;
+  /// The other cameras' non-overlap detection in the same step as cam0's (no barrier between the
+  /// two dispatches), before the matching instead of after it: one dependent step fewer per
+  /// frame. The cells that the matches then occupy lose their detections on the host, which is
+  /// what the CPU frontend's detection after the matching skips. (Frames split for reprojection
+  /// guesses keep the order.)
+  bool detect_before_matching = true;
+  KeepWarmOptions keep_warm = {};
 };
 
 /// Pixel format of images written in place (VulkanFrontend::input_images / input_images8).
