@@ -327,6 +327,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--paced-frames", paced_frames, "frames per paced row (the first 10 not measured)")->check(CLI::Range(12, 100000));
   app.add_flag("--gpu-keep-warm", keep_warm, "Vulkan: a tiny dispatch every few ms between frames (FrontendConfig::vulkan_keep_warm)");
+#if VKVIO_WITH_VULKAN
+  app.add_option("--keep-warm-interval-ms", tuning.keep_warm.interval_ms, "keep-warm: idle ms before each dispatch")
+      ->check(CLI::Range(0.1, 1000.0));
+  app.add_option("--keep-warm-iterations", tuning.keep_warm.iterations,
+                 "keep-warm: dependent multiply-adds per invocation (its duration)")->check(CLI::Range(1, 1 << 24));
+  app.add_option("--keep-warm-workgroups", tuning.keep_warm.workgroups, "keep-warm: workgroups of 64 invocations")
+      ->check(CLI::Range(1, 65535));
+#endif
   app.add_flag("--no-prepare", no_prepare, "Vulkan: allocate and record at the first frame, not at construction");
   app.add_flag("--no-detect-before-matching", no_detect_before_matching,
                "Vulkan: the other cameras' non-overlap detection after the matching (one more barrier), not beside cam0's");
@@ -382,7 +390,10 @@ int main(int argc, char** argv) {
                      {"level0_from_upload_16bit", tuning.level0_from_upload_16bit}, {"prerecord", tuning.prerecord},
                      {"results_to_host", tuning.results_to_host}, {"gpu_timestamps", tuning.gpu_timestamps},
                      {"prepare_at_construction", tuning.prepare_at_construction},
-                     {"detect_before_matching", tuning.detect_before_matching}};
+                     {"detect_before_matching", tuning.detect_before_matching},
+                     {"keep_warm_interval_ms", tuning.keep_warm.interval_ms},
+                     {"keep_warm_iterations", tuning.keep_warm.iterations},
+                     {"keep_warm_workgroups", tuning.keep_warm.workgroups}};
     fmt::print("vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} (16-bit too: {}) | prerecord {} | "
                "results to host {} | timestamps {}\n",
                tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.level0_from_upload_16bit,

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Issue 25 item 1 in one device call: the Vulkan frontend at the clock the GPU really runs at.
 # frontend_vulkan_bench back to back and paced (an idle gap of 5 ms, and of 50 ms = 20 Hz, between
-# frames), each without and with --gpu-keep-warm, on EuRoC (2x752x480), 2x1440x1080 and 4x the
+# frames), each without and with --gpu-keep-warm (default, and 16x heavier), on EuRoC (2x752x480), 2x1440x1080 and 4x the
 # pixels of each (2x1504x960, 2x2880x2160), while nvidia-smi samples the SM clock, utilisation and
 # power every 100 ms (read-only; skipped where nvidia-smi is absent, e.g. on lavapipe). The program
 # never changes clocks. Writes $OUT/summary.txt (one table) and $OUT/clock_runs.tar.gz (every bench
@@ -13,7 +13,7 @@
 # Knobs: OUT (default out/frontend_clock), FE_FRAMES (back-to-back frames, 400; FE_BIG_FRAMES for
 # 2x2880x2160, 150), FE_WARMUP (back-to-back frames not measured, 30), FE_PACED5_FRAMES
 # (150), FE_PACED50_FRAMES (60), FE_CASES (space-separated bench case names), FE_PACES ("0 5 50"),
-# FE_KEEP_WARM ("off on"), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place),
+# FE_KEEP_WARM ("off on heavy"), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place),
 # VK_DRIVER_FILES (default: the NVIDIA ICD when present).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -78,7 +78,7 @@ summary="$OUT/summary.txt"
 
 cases=${FE_CASES:-"euroc_2x752x480 synthetic_2x1504x960 synthetic_2x1440x1080 synthetic_2x2880x2160"}
 paces=${FE_PACES:-"0 5 50"}
-keep_warm=${FE_KEEP_WARM:-"off on"}
+keep_warm=${FE_KEEP_WARM:-"off on heavy"}
 for kw in $keep_warm; do
   for pace in $paces; do
     for c in $cases; do
@@ -92,7 +92,10 @@ for kw in $keep_warm; do
         *) frames="--paced-frames ${FE_PACED50_FRAMES:-60}" ;;
       esac
       args=(--skip-cpu --only "$c" --pace-ms "$pace" --json "$runs/$name.json")
+      # on: the default keep-warm (64 x 64 invocations x 2048 steps every 2 ms idle, a few µs);
+      # heavy: 16x longer dispatches, in case the default is too light to hold the clock.
       [[ "$kw" == on ]] && args+=(--gpu-keep-warm)
+      [[ "$kw" == heavy ]] && args+=(--gpu-keep-warm --keep-warm-iterations 32768)
       sampler=""
       if [[ -n "$smi" ]]; then
         "$smi" --query-gpu=timestamp,clocks.sm,utilization.gpu,power.draw --format=csv,noheader,nounits -lms 100 \
@@ -147,7 +150,10 @@ for path in sorted(glob.glob(os.path.join(runs, "*.json"))):
             mode = t.get("input_mode", key).split(" (")[0]
             w = t["host_wall"]; g = t.get("gpu_total", {})
             first = t.get("first_frame", {})
-            row = [case, f"{t.get('pace_ms', 0):g}", "on" if data.get("keep_warm") else "off", mode,
+            kw = "off"
+            if data.get("keep_warm"):
+                kw = "heavy" if data.get("tuning", {}).get("keep_warm_iterations", 0) > 2048 else "on"
+            row = [case, f"{t.get('pace_ms', 0):g}", kw, mode,
                    f"{w['mean_ms']:.3f}", f"{w['p50_ms']:.3f}", f"{w['p99_ms']:.3f}", f"{g.get('mean_ms', 0):.3f}",
                    f"{t['pyramid']['mean_ms']:.3f}", f"{t['tracking']['mean_ms']:.3f}",
                    f"{t['detection']['mean_ms']:.3f}", f"{t['matching']['mean_ms']:.3f}",
@@ -156,7 +162,8 @@ for path in sorted(glob.glob(os.path.join(runs, "*.json"))):
                    str(t.get("keep_warm_dispatches", "-")), clock, util, power]
             rows.append(row)
 # Per case: back to back, then paced by gap; keep-warm off before on.
-for row in sorted(rows, key=lambda r: (r[0], float(r[1]), r[2] == "on", r[3])):
+order = {"off": 0, "on": 1, "heavy": 2}
+for row in sorted(rows, key=lambda r: (r[0], float(r[1]), order[r[2]], r[3])):
     print(line(row))
 PY
 echo "summary python rc=$?"
