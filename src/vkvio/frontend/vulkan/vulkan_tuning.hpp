@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The Vulkan frontend's speed switches and its in-place input formats (vulkan_frontend.hpp).
+#pragma once
+
+#include <cstdint>
+
+namespace vkvio::frontend::vulkan {
+
+/// The keep-warm's dispatches (keep_warm.hpp; on with FrontendConfig::vulkan_keep_warm).
+struct KeepWarmOptions {
+  double interval_ms = 2.0;    ///< idle time before each keep-warm dispatch
+  uint32_t workgroups = 64;    ///< of 64 invocations each
+  uint32_t iterations = 2048;  ///< dependent integer multiply-adds per invocation (a few µs at working clock)
+};
+
+/// Speed switches of the Vulkan frontend, none of which changes a result: all on by default; the
+/// benchmark turns each off (--no-…) so that one run measures what each contributes.
+struct VulkanTuning {
+  /// Poll the frame's fence this long before blocking on it (0 = block at once): a blocking wait
+  /// pays the driver's wake-up latency, most of a short frame's time and spread.
+  double spin_wait_ms = 2.0;
+  /// One dispatch per pyramid level, one for every camera's temporal tracking, one for the matching
+  /// into every other camera and one for the non-overlap detection of cameras ≥ 1 (of one size);
+  /// else one dispatch per camera each.
+  bool batch_cameras = true;
+  /// The level-1 pyramid dispatch reads level 0 straight from the host-written upload buffer and
+  /// writes it into the atlas (and copies the occupancy seeds): no upload copy and no barrier for it.
+  bool level0_from_upload = true;
+  /// ... for 16-bit level-0 pixels too. Off by default: a DMA copy of 16-bit images plus its barrier
+  /// beat the level-1 dispatch reading them across PCIe at 2×1440×1080 in every run (H100 0.98 vs
+  /// 1.16 ms, H200 0.68 vs 0.81 ms per frame with copied input), and was within run-to-run noise
+  /// (±0.02 ms) at EuRoC size. 8-bit pixels are still read there (half the bytes, widened on the
+  /// GPU): the copy path would have to widen them on the host first.
+  bool level0_from_upload_16bit = false;
+  /// Record each frame kind's command buffer once (per atlas parity, first frame or not) and reuse
+  /// it: the tracking dispatches read their workgroup counts from a host-written indirect buffer.
+  /// (Frames with reprojection matching guesses are split in two submits and recorded anew.)
+  bool prerecord = true;
+  /// Results are written straight into the host-cached readback memory, with no copy command (and
+  /// no barrier for one) at the end of the frame: tracks, matches and the other cameras' detection
+  /// slots by the passes that make them (no later pass reads them), cam0's slots by the matching
+  /// pass that reads them anyway.
+  bool results_to_host = true;
+  /// GPU timestamps between the stages (GpuStageTimes); off, the frame has no timestamp writes
+  /// and every GPU stage time reads 0.
+  bool gpu_timestamps = true;
+  /// When the calibration gives every camera's resolution: allocate everything, record every frame
+  /// kind's command buffer and run the first frame kinds once on blank images (results discarded)
+  /// at construction, so that the first frame pays no pipeline, recording or memory first use (on
+  /// the six-rig table it cost up to 60 ms). Off: all of that happens in the first frame.
+  bool prepare_at_construction = true;
+  /// The other cameras' non-overlap detection in the same step as cam0's (no barrier between the
+  /// two dispatches), before the matching instead of after it: one dependent step fewer per
+  /// frame. The cells that the matches then occupy lose their detections on the host, which is
+  /// what the CPU frontend's detection after the matching skips. (Frames split for reprojection
+  /// guesses keep the order.)
+  bool detect_before_matching = true;
+  KeepWarmOptions keep_warm = {};
+};
+
+/// Pixel format of images written in place (VulkanFrontend::input_images / input_images8).
+enum class InputFormat {
+  Gray16,  ///< Basalt's 16-bit pixels
+  Gray8,   ///< 8-bit pixels, taken as v << 8 (what Basalt makes of 8-bit images): half the bytes to move
+};
+
+}  // namespace vkvio::frontend::vulkan
