@@ -21,3 +21,13 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vkvioConfigVersion.
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vkvioConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/vkvioConfigVersion.cmake
         DESTINATION ${VKVIO_CMAKE_DIR} COMPONENT dev)
+
+# ---- The data files a user of the installed app needs (issue 24; apart from the headers above) ----
+# The configs and calibrations per rig, the simulator's scenes and trajectories, and the report's
+# scripts: the installed `vkvio` finds them in <prefix>/share/vkvio (core/install_paths.hpp), so
+# `vkvio run --config`, `vkvio simulate` and `vkvio report` work without the source tree.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/config ${PROJECT_SOURCE_DIR}/data/calib ${PROJECT_SOURCE_DIR}/data/scenes
+                  ${PROJECT_SOURCE_DIR}/data/trajectories
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/vkvio/data COMPONENT runtime)
+install(FILES ${PROJECT_SOURCE_DIR}/tools/plot_report.py ${PROJECT_SOURCE_DIR}/tools/eval_check.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/vkvio/tools COMPONENT runtime)

@@ -144,7 +144,7 @@ def plot_trajectory(run, out_png):
     ate = run.summary.get("ate_rmse_m")
     title = f"{run.label}: top view, {note}"
     if ate is not None:
-        title += f"\nATE RMSE {ate:.3f} m"
+        title += f"\nATE RMSE {ate:.4f} m"  # 0.1 mm: short EuRoC runs differ below a millimetre
     top.set_title(title)
     for k, axis in enumerate("xyz"):
         ax = fig.add_subplot(3, 2, 2 * (k + 1))
@@ -316,7 +316,7 @@ def write_html(out_dir, runs, figures):
                  ("", fmt_ms(r.timing("backend"))), ("", fmt_ms(r.timing("e2e"))),
                  ("", "–" if row["e2e_speedup"] is None else f"{row['e2e_speedup']:.1f}×"),
                  ("", fmt_num(r.timing("e2e").get("p99"), ".2f")),
-                 ("", fmt_num(s.get("ate_rmse_m"), ".3f")), ("", fmt_num(s.get("rte_rmse_m"), ".3f"))]
+                 ("", fmt_num(s.get("ate_rmse_m"), ".4f")), ("", fmt_num(s.get("rte_rmse_m"), ".4f"))]
         lines.append("<tr>" + "".join(f"<td class='{c}'>{html.escape(v)}</td>" for c, v in cells) + "</tr>")
     lines.append("</table>")
     lines.append("<p class='note'>FE/BE/E2E: host wall-clock time per frame, mean ± standard deviation. "

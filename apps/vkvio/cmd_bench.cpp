@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `vkvio bench DATASET... --calib C...`: each dataset with the CPU and then the Vulkan frontend (and
 // optionally every frontend with the lite preset) in one process, one after the other; prints the paper's
-// runtime table and writes a run directory per run plus bench.json.
+// runtime table and writes a run directory per run plus bench.json. SIGINT/SIGTERM/SIGHUP end the
+// run in hand with its frames so far (marked interrupted), skip the rest, write the table of what
+// ran, note it in failed.txt and exit 128 + the signal.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -10,8 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "bag_cli.hpp"
 #include "commands.hpp"
+#include "progress_line.hpp"
 #include "run_tables.hpp"
+#include "stop_signals.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/eval/bench_table.hpp"
@@ -19,6 +24,7 @@
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
+#include "vkvio/io/output_folder.hpp"
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_session.hpp"
 #include "vkvio/odometry/run_input_checks.hpp"
@@ -37,6 +43,7 @@ struct BenchArgs {
   bool threaded = false;
   std::string device;
   bool force = false;
+  BagCliOptions bag;
 };
 
 struct BenchCase {
@@ -47,7 +54,7 @@ struct BenchCase {
 /// One dataset through the whole pipeline (vkvio/pipeline), frames decoded ahead on a background thread.
 eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& dataset, const camera::Calibration& calib,
                           const std::string& dataset_name, const BenchCase& c, const std::filesystem::path& run_dir,
-                          const odometry::RunInputs& inputs) {
+                          const odometry::RunInputs& inputs, const StopSignals& signals) {
   pipeline::RunOptions options;
   options.frontend = c.frontend;
   // --device picks the GPU of the GPU frontends' runs; the CPU baseline's runs beside them take none.
@@ -60,24 +67,26 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   if (args.max_frames > 0) options.max_frames = args.max_frames;
   pipeline::run_only_covered_frames(options, inputs);
   // A bench re-run replaces its own run directories.
-  pipeline::prepare_run_directory(run_dir, /*overwrite=*/true);
+  io::OutputFolder run_folder = pipeline::prepare_run_directory(run_dir, /*overwrite=*/true);
+  for (const std::string& line : run_folder.warnings()) fmt::print(stderr, "warning: {}\n", line);
 
   std::size_t done = 0;
   const std::size_t total = std::min(options.max_frames, dataset.info().num_frames);
+  ProgressLine progress(stderr, 200);
   pipeline::RunCallbacks callbacks;
   callbacks.on_result = [&](const odometry::FrameResult&) {
-    if (++done % 200 == 0) {
-      fmt::print(stderr, "\r  {} {}{}: {}/{} frames", dataset_name, c.frontend, c.lite ? " lite" : "", done, total);
-    }
+    ++done;
+    progress.show(done, total, fmt::format("  {} {}{}: {}/{} frames", dataset_name, c.frontend, c.lite ? " lite" : "", done, total));
   };
+  callbacks.stop = signals.flag();  // a signal ends this run with the frames so far, marked
   const pipeline::RunResult result = pipeline::run_dataset(dataset, calib, options, callbacks);
-  if (done >= 200) fmt::print(stderr, "\n");
+  progress.done();
 
   pipeline::RunDescription description;
   description.dataset_name = dataset_name;
   description.preset = c.lite ? "lite" : "default";
   description.extra = {{"config", args.config}, {"threaded", args.threaded}};
-  return pipeline::write_run_directory(run_dir, result, dataset, calib, description);
+  return pipeline::write_run_directory(run_folder, result, dataset, calib, description);
 }
 
 void run_bench(const BenchArgs& args) {
@@ -102,12 +111,21 @@ void run_bench(const BenchArgs& args) {
   }
   if (cases.empty()) throw make_error("no frontend to run (asked for {}; this build has none of them)", args.frontends.size());
 
+  // The bench folder is locked for the whole bench (each run folder in it too, by its run).
+  io::OutputFolder bench_folder(args.out, "vkvio bench");
+  for (const std::filesystem::path& stale :
+       bench_folder.remove_stale_temporaries({"bench.json", "table.txt", "cameras.txt", "failed.txt"})) {
+    fmt::print(stderr, "warning: {}: removed a temporary left by a vkvio that was stopped while writing\n", stale.string());
+  }
+  bench_folder.check_writable();
+  const StopSignals signals;
   std::vector<eval::RunSummary> summaries;
   // A run that fails (a GPU lacking a limit, a dataset the backend cannot start on) is reported and
   // the others go on: a table of the runs that worked, and the failures, beat no table at all.
   std::vector<std::string> failures;
   for (std::size_t d = 0; d < args.datasets.size(); ++d) {
-    const auto dataset = io::open_dataset(args.datasets[d]);
+    if (signals.stop_requested()) break;
+    const auto dataset = io::open_dataset(args.datasets[d], io::DatasetFormat::Auto, args.bag.to_bag_options());
     const std::string& calib_path = args.calibs.size() == 1 ? args.calibs[0] : args.calibs[d];
     const camera::Calibration calib = io::load_calibration(calib_path);
     const backend::BackendConfig be_config = args.config.empty() ? backend::BackendConfig{} : backend::load_backend_config(args.config);
@@ -117,16 +135,18 @@ void run_bench(const BenchArgs& args) {
     std::string name = std::filesystem::path(args.datasets[d]).lexically_normal().filename().string();
     if (name.empty()) name = std::filesystem::path(args.datasets[d]).lexically_normal().parent_path().filename().string();
     for (const BenchCase& c : cases) {
+      if (signals.stop_requested()) break;
       const std::string run_name = fmt::format("{}_{}{}", name, c.frontend, c.lite ? "_lite" : "");
       fmt::print(stderr, "running {} ...\n", run_name);
       try {
-        summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name, inputs));
+        summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name, inputs, signals));
       } catch (const Error& e) {
         fmt::print(stderr, "error: run {} failed: {}\n", run_name, e.what());
         failures.push_back(fmt::format("{}: {}", run_name, e.what()));
       }
     }
   }
+  if (summaries.empty() && signals.stop_requested()) signals.exit_interrupted("no complete run");
   if (summaries.empty()) throw make_error("every run failed; the first: {}", failures.front());
   sort_by_pixels_per_frame(summaries);
   const auto rows = eval::make_bench_rows(summaries);
@@ -135,11 +155,17 @@ void run_bench(const BenchArgs& args) {
   fmt::print("{}", cameras);
   std::string failed_lines;
   for (const std::string& f : failures) failed_lines += fmt::format("failed: {}\n", f);
+  if (signals.stop_requested()) {
+    failed_lines += fmt::format("interrupted: stopped by signal {} after {} runs; the last one's summary.json says "
+                                "\"interrupted\": true\n",
+                                signals.signal_number(), summaries.size());
+  }
   fmt::print("{}", failed_lines);
   eval::write_bench_outputs(args.out, rows);
   write_text_file(std::filesystem::path(args.out) / "cameras.txt", cameras);
   write_text_file(std::filesystem::path(args.out) / "failed.txt", failed_lines);
   fmt::print("wrote {} runs, bench.json, table.txt and cameras.txt to {}\n", summaries.size(), args.out);
+  if (signals.stop_requested()) signals.exit_interrupted(fmt::format("{} runs (marked in failed.txt)", summaries.size()));
   if (!failures.empty()) {
     throw make_error("{} of {} runs failed (listed in {}): {}", failures.size(), failures.size() + summaries.size(),
                      (std::filesystem::path(args.out) / "failed.txt").string(), failures.front());
@@ -151,7 +177,10 @@ void run_bench(const BenchArgs& args) {
 void register_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   auto* cmd = app.add_subcommand("bench", "Each dataset with the CPU then the Vulkan frontend; the paper's runtime table");
-  cmd->add_option("DATASET", args->datasets, "dataset folders (EuRoC/ASL, TUM-VI, MSD, KITTI)")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("DATASET", args->datasets,
+                  "datasets: folders (EuRoC/ASL, TUM-VI, MSD, KITTI) or ROS bags (.bag file, ROS 2 folder)")
+      ->required()
+      ->check(CLI::ExistingPath);
   cmd->add_option("--calib", args->calibs, "calibration (one for all datasets, or one per dataset)")->required()->check(CLI::ExistingPath);
   cmd->add_option("--config", args->config, "Basalt-style config JSON (optical_flow_* and vio_* keys)")->check(CLI::ExistingFile);
   cmd->add_flag("--lite", args->lite, "also run every frontend with the lite preset");
@@ -162,6 +191,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the other frame); default: one after the other per frame");
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();
+  args->bag.add_to(cmd);
   cmd->callback([args] { run_bench(*args); });
 }
 

@@ -1,18 +1,30 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// vkvio convert: a ROS bag (or any dataset) to the EuRoC/ASL folder layout.
+// vkvio convert: a ROS bag (or any dataset) to the EuRoC/ASL folder layout. SIGINT/SIGTERM/SIGHUP
+// stop it after the frame in hand: the frames so far are a complete shorter dataset, marked by
+// OUTPUT/INTERRUPTED.txt; exit 128 + the signal.
 #include <fmt/core.h>
-#include <unistd.h>
 
+#include <filesystem>
 #include <memory>
 #include <string>
 
 #include "bag_cli.hpp"
 #include "commands.hpp"
+#include "progress_line.hpp"
+#include "stop_signals.hpp"
+#include "vkvio/core/error.hpp"
 #include "vkvio/io/asl_dataset_writer.hpp"
+#include "vkvio/io/checked_file.hpp"
 #include "vkvio/io/dataset_reader.hpp"
+#include "vkvio/io/output_folder.hpp"
 
 namespace vkvio::app {
 namespace {
+
+namespace fs = std::filesystem;
+
+/// Beside mav0/ when the conversion was stopped by a signal: says what the folder holds.
+constexpr const char* kInterruptedFile = "INTERRUPTED.txt";
 
 struct ConvertOptions {
   std::string input;
@@ -27,14 +39,37 @@ void run_convert(const ConvertOptions& options) {
   const io::DatasetInfo& info = reader->info();
   fmt::print(stderr, "{}: {} cameras, {} frames, {} IMU samples\n", options.input, info.num_cameras, info.num_frames,
              reader->imu().size());
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  const io::AslWriteStats stats = io::write_asl_dataset(*reader, options.output, [&](std::size_t done, std::size_t total) {
-    if (tty && (done % 20 == 0 || done == total)) fmt::print(stderr, "\rconvert: {}/{} frames", done, total);
-  });
-  if (tty) fmt::print(stderr, "\n");
-  fmt::print("wrote {}/mav0: {} frames x {} cameras, {} IMU samples{}\n", options.output, stats.frames,
+  // Written into a hidden staging folder and moved into place whole: a full disk, an error or a
+  // kill never leaves a partial mav0/ under OUTPUT.
+  io::OutputFolder out(options.output, "vkvio convert");
+  for (const fs::path& stale : out.remove_stale_temporaries({"mav0", kInterruptedFile})) {
+    fmt::print(stderr, "warning: {}: removed a temporary left by a vkvio that was stopped while writing\n", stale.string());
+  }
+  std::error_code ec;
+  if (fs::exists(out.dir() / "mav0", ec)) {
+    throw make_error("{}: already exists; give an empty or new output folder", (out.dir() / "mav0").string());
+  }
+  out.check_writable();
+  const fs::path staging = out.stage_tree();
+  const StopSignals signals;
+  ProgressLine progress(stderr, 100);
+  const io::AslWriteStats stats = io::write_asl_dataset(
+      *reader, staging,
+      [&](std::size_t done, std::size_t total) { progress.show(done, total, fmt::format("convert: {}/{} frames", done, total)); },
+      signals.flag());
+  progress.done();
+  if (stats.interrupted) {
+    io::write_file_checked(staging / kInterruptedFile,
+                           fmt::format("vkvio convert {} was stopped by signal {} after {} of {} frames: mav0/ holds "
+                                       "those frames (complete, readable) and all IMU samples\n",
+                                       options.input, signals.signal_number(), stats.frames, stats.frames_expected));
+  }
+  out.commit();
+  fmt::print("wrote {}/mav0: {} frames x {} cameras, {} IMU samples{}{}\n", options.output, stats.frames,
              info.num_cameras, stats.imu_samples,
-             stats.ground_truth_poses > 0 ? fmt::format(", {} ground-truth poses", stats.ground_truth_poses) : "");
+             stats.ground_truth_poses > 0 ? fmt::format(", {} ground-truth poses", stats.ground_truth_poses) : "",
+             stats.interrupted ? fmt::format(" (interrupted: marked in {})", kInterruptedFile) : "");
+  if (stats.interrupted) signals.exit_interrupted(fmt::format("{} of {} frames", stats.frames, stats.frames_expected));
 }
 
 }  // namespace

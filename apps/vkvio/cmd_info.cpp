@@ -4,9 +4,13 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bag_cli.hpp"
 #include "commands.hpp"
+#include "vkvio/backend/backend_config_json.hpp"
+#include "vkvio/core/error.hpp"
+#include "vkvio/core/input_findings.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_checks.hpp"
@@ -20,6 +24,7 @@ namespace {
 struct InfoOptions {
   std::string dataset;
   std::string calibration;
+  std::string config;
   std::string format = "auto";
   bool check_images = false;
   BagCliOptions bag;
@@ -38,12 +43,42 @@ void run_info(const InfoOptions& options) {
     io::check_against_calibration(*reader, calibration, options.calibration);
     fmt::print("{:<14}{}: {} cameras, resolutions match\n", "calibration", options.calibration,
                calibration.num_cameras());
-    // What `vkvio run` would say before its first frame (default config), without running.
-    const odometry::RunInputs inputs = odometry::require_run_inputs(
-        *reader, calibration, frontend::FrontendConfig{}, nullptr,
-        odometry::run_input_options(options.calibration, "", false, !reader->imu().empty()));
-    fmt::print("{:<14}the input checks of vkvio run pass ({} of {} frames inside the IMU's span)\n", "checks",
-               inputs.covered.size(), reader->info().num_frames);
+    // Exactly the checks `vkvio run` makes before its first frame (its default configs unless
+    // --config), and their verdict: an input run refuses is never reported as passing.
+    frontend::FrontendConfig frontend_config;
+    backend::BackendConfig backend_config;
+    if (!options.config.empty()) {
+      frontend_config = frontend::load_frontend_config(options.config);
+      backend_config = backend::load_backend_config(options.config);
+    }
+    const odometry::RunInputs run_checks = odometry::check_run_inputs(
+        *reader, calibration, frontend_config, &backend_config,
+        odometry::run_input_options(options.calibration, options.config, false));
+    const odometry::RunInputs track_checks = odometry::check_run_inputs(
+        *reader, calibration, frontend_config, nullptr,
+        odometry::run_input_options(options.calibration, options.config, false, /*needs_imu=*/false));
+    for (const std::string& warning : run_checks.findings.warnings(false)) fmt::print(stderr, "warning: {}\n", warning);
+    const auto errors_of = [](const odometry::RunInputs& inputs) {
+      std::vector<std::string> errors;
+      for (const InputFinding& f : inputs.findings.items()) {
+        if (f.level == InputFinding::Level::Error) errors.push_back(f.forcible ? f.message + " [--force accepts it]" : f.message);
+      }
+      return errors;
+    };
+    const std::vector<std::string> run_errors = errors_of(run_checks);
+    const std::vector<std::string> track_errors = errors_of(track_checks);
+    fmt::print("{:<14}vkvio track (the frontend alone): {}\n", "checks",
+               track_errors.empty() ? std::string("the input checks pass")
+                                    : fmt::format("refused, {} error(s), the first: {}", track_errors.size(), track_errors.front()));
+    if (run_errors.empty()) {
+      fmt::print("{:<14}vkvio run: the input checks pass ({} of {} frames inside the IMU's span)\n", "checks",
+                 run_checks.covered.size(), reader->info().num_frames);
+      return;
+    }
+    fmt::print("{:<14}vkvio run: refused, {} error(s)\n", "checks", run_errors.size());
+    std::string message = run_errors.front();
+    for (std::size_t i = 1; i < run_errors.size(); ++i) message += "\nerror: " + run_errors[i];
+    throw Error(message);
   }
 }
 
@@ -58,6 +93,7 @@ void register_info_command(CLI::App& app) {
   cmd->add_option("--calib", options->calibration,
                   "Calibration to check against the data (camera count, resolution, and every input check of vkvio "
                   "run: IMU span, time units, the calibration's physics): Basalt JSON, EuRoC folder, Kalibr YAML, KITTI txt");
+  cmd->add_option("--config", options->config, "Config whose checks vkvio run --config would make (default: its defaults)");
   cmd->add_option("--format", options->format, "Dataset layout: auto, euroc, tumvi, msd, kitti-raw, kitti-odometry, ros1-bag, ros2-bag")
       ->capture_default_str();
   cmd->add_flag("--check-images", options->check_images,

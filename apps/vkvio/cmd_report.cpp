@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/eval/python_tool.hpp"
+#include "vkvio/io/output_folder.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -26,10 +27,17 @@ void run_report(const ReportArgs& args) {
       throw make_error("{}: not a run directory (no summary.json; write one with `vkvio run --out`)", dir);
     }
   }
-  std::vector<std::string> script_args{"--out", args.out};
+  // The script writes into a staging folder moved into place when it succeeded: a failure (a full
+  // disk, a plot error) leaves no half report, and the folder is locked while it runs.
+  io::OutputFolder out(args.out, "vkvio report");
+  out.remove_stale_temporaries({});
+  out.check_writable();
+  const std::filesystem::path staging = out.stage_tree();
+  std::vector<std::string> script_args{"--out", staging.string()};
   script_args.insert(script_args.end(), args.run_dirs.begin(), args.run_dirs.end());
   const int status = eval::run_python_tool("plot_report.py", script_args);
   if (status != 0) throw make_error("tools/plot_report.py failed with exit status {} (see its message above)", status);
+  out.commit({"report.html"});  // the page last: the figures it shows are in place
   fmt::print("report written to {}\n", (std::filesystem::path(args.out) / "report.html").string());
 }
 

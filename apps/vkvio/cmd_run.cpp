@@ -2,8 +2,9 @@
 // `vkvio run DATASET --calib C --out DIR`: the whole VIO on a recorded dataset, written as a run
 // directory (trajectory, per-frame timing, summary with ATE/RTE; docs/file_formats.md). The run
 // itself is vkvio/pipeline; this is its command line. Exit status: 0 done; 1 error; 2 the run
-// finished but vision contributed nothing for too long (unless --allow-degraded); 130/143 stopped
-// by SIGINT/SIGTERM (the frames so far are written, summary.json says "interrupted": true).
+// finished but vision contributed nothing for too long (unless --allow-degraded); 130/143/129
+// stopped by SIGINT/SIGTERM/SIGHUP (the frames so far are written, summary.json says
+// "interrupted": true).
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -81,7 +82,9 @@ void run(const RunArgs& args) {
       odometry::run_input_options(args.calib, args.config, args.force));
   pipeline::run_only_covered_frames(options, inputs);
   const fs::path out = args.out;
-  pipeline::prepare_run_directory(out, args.overwrite);  // before any frame: a bad --out fails at once
+  // Before any frame: a bad --out fails at once; the folder stays locked until the run is written.
+  io::OutputFolder out_folder = pipeline::prepare_run_directory(out, args.overwrite);
+  for (const std::string& line : out_folder.warnings()) fmt::print(stderr, "warning: {}\n", line);
 
   odometry::RunProgress progress(std::min(options.max_frames, dataset->info().num_frames), stderr,
                                  isatty(STDERR_FILENO) != 0);
@@ -106,7 +109,7 @@ void run(const RunArgs& args) {
   description.dataset_name = pipeline::dataset_name_of(args.dataset);
   description.preset = args.preset;
   description.extra = {{"calibration", args.calib}, {"config", args.config}};
-  const eval::RunSummary summary = pipeline::write_run_directory(out, result, *dataset, calib, description);
+  const eval::RunSummary summary = pipeline::write_run_directory(out_folder, result, *dataset, calib, description);
   if (summary.accuracy.is_object() && summary.accuracy.contains("error")) {
     fmt::print(stderr, "warning: no ATE/RTE: {}\n", summary.accuracy["error"].get<std::string>());
   }
@@ -129,9 +132,7 @@ void run(const RunArgs& args) {
   fmt::print("wrote {}{}\n", out.string(), result.interrupted ? " (interrupted: the frames so far)" : "");
 
   if (result.interrupted) {
-    fmt::print(stderr, "interrupted by signal {} after {} of {} frames\n", signals.signal_number(), result.frames.size(),
-               result.frames_expected);
-    throw ExitStatus{128 + signals.signal_number()};
+    signals.exit_interrupted(fmt::format("{} of {} frames", result.frames.size(), result.frames_expected));
   }
   if (result.health.vision_failed) {
     if (!args.allow_degraded) {

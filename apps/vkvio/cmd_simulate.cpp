@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// vkvio simulate: renders a rig moving through a scene into an EuRoC/ASL sequence (sim/).
+// vkvio simulate: renders a rig moving through a scene into an EuRoC/ASL sequence (sim/). The
+// options are checked before anything is rendered (sim/simulation_checks.hpp); SIGINT/SIGTERM/
+// SIGHUP stop it after the frame in hand with the frames so far written and marked, exit 128 + N.
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/sim/data_files.hpp"
 #include "vkvio/sim/simulation.hpp"
@@ -68,11 +71,14 @@ void run_simulate(SimulateArgs& a) {
   for (const auto& s : a.blind) f.blind.push_back(sim::BlindCamera::parse(s, "--blind"));
   for (const auto& s : a.exposure) f.exposure.push_back(sim::ExposureChange::parse(s, "--exposure"));
   for (const auto& s : a.imu_gaps) f.imu_gaps.push_back(sim::TimeSpan::parse(s, "--imu-gap"));
+  if (a.threads < 0) throw make_error("--threads {}: expected a thread count >= 0 (0: all cores)", a.threads);
   std::unique_ptr<tbb::global_control> limit;
   if (a.threads > 0) {
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(a.threads));
   }
+  const StopSignals signals;  // SIGINT/SIGTERM/SIGHUP: the frames so far, marked in sequence.json
+  o.stop = signals.flag();
   std::size_t last_percent = 101;
   const sim::SimulationReport r = sim::simulate(o, [&](std::size_t done, std::size_t total) {
     if (a.quiet || total == 0) return;
@@ -82,9 +88,12 @@ void run_simulate(SimulateArgs& a) {
       last_percent = percent;
     }
   });
-  fmt::print("simulate: {} frames, {} IMU samples -> {}\n", r.frames, r.imu_samples, a.out);
+  for (const std::string& line : r.warnings) fmt::print(stderr, "warning: {}\n", line);
+  fmt::print("simulate: {} frames, {} IMU samples -> {}{}\n", r.frames, r.imu_samples, a.out,
+             r.interrupted ? " (interrupted: the frames so far, \"interrupted\": true in sequence.json)" : "");
   fmt::print("simulate: render {:.1f} ms per frame (all cameras, wall), {:.1f} s in all; nearest object {} at {:.2f} m\n",
              r.render_ms_per_frame, r.total_s, r.nearest_object.empty() ? "-" : r.nearest_object, r.min_clearance_m);
+  if (r.interrupted) signals.exit_interrupted(fmt::format("{} frames", r.frames));
 }
 
 }  // namespace

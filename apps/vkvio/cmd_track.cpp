@@ -1,30 +1,38 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `vkvio track`: runs a frontend alone over a dataset and writes its keypoints, per-frame stage
 // times and a summary (points per camera, track lengths, stage mean ± std), optionally PNGs
-// with the tracks drawn.
+// with the tracks drawn. The outputs are staged and renamed into place when complete
+// (io::OutputFolder); SIGINT/SIGTERM/SIGHUP stop it after the frame in hand, write the frames so
+// far with "interrupted": true in summary.json, and exit 128 + the signal.
 #include <fmt/core.h>
 #include <fmt/os.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bag_cli.hpp"
 #include "commands.hpp"
+#include "progress_line.hpp"
+#include "stop_signals.hpp"
 #include "track_drawing.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/frontend/track_statistics.hpp"
 #include "vkvio/io/calibration_io.hpp"
+#include "vkvio/io/checked_file.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
+#include "vkvio/io/output_folder.hpp"
 #include "vkvio/odometry/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct TrackOptions {
   std::string dataset;
@@ -39,7 +47,14 @@ struct TrackOptions {
   std::size_t max_frames = 0;
   int draw = 0;
   bool force = false;
+  BagCliOptions bag;
 };
+
+/// The files a track folder holds (the drawings besides).
+const std::vector<std::string>& track_file_names() {
+  static const std::vector<std::string> names{"keypoints.csv", "timing.csv", "summary.json"};
+  return names;
+}
 
 /// Mean and standard deviation, accumulated in one pass (Welford).
 struct RunningStat {
@@ -55,9 +70,8 @@ struct RunningStat {
 };
 
 void run_track(const TrackOptions& opt) {
-  const std::filesystem::path out_dir(opt.out);
-  std::filesystem::create_directories(out_dir);
-  const auto reader = io::open_dataset(opt.dataset);
+  if (opt.draw < 0) throw make_error("--draw {}: expected a number of drawings >= 0", opt.draw);
+  const auto reader = io::open_dataset(opt.dataset, io::DatasetFormat::Auto, opt.bag.to_bag_options());
   const camera::Calibration calib = io::load_calibration(opt.calib);
   if (calib.num_cameras() != reader->info().num_cameras) {
     throw make_error("{}: {} cameras, but dataset {} has {}", opt.calib, calib.num_cameras(), opt.dataset,
@@ -80,6 +94,14 @@ void run_track(const TrackOptions& opt) {
       *reader, calib, config, nullptr, odometry::run_input_options(opt.calib, opt.config, opt.force, /*needs_imu=*/false));
   const auto frontend = frontend::make_frontend(opt.frontend, config, calib);
 
+  // Locked and checked before the first frame; every file staged until the end.
+  io::OutputFolder out(opt.out, "vkvio track");
+  for (const fs::path& stale : out.remove_stale_temporaries(track_file_names())) {
+    fmt::print(stderr, "warning: {}: removed a temporary left by a vkvio that was stopped while writing\n", stale.string());
+  }
+  out.check_writable();
+  for (const std::string& line : out.warnings()) fmt::print(stderr, "warning: {}\n", line);
+
   io::FrameStreamOptions stream_options;
   if (opt.max_frames > 0) stream_options.max_frames = opt.max_frames;
   inputs.restrict(stream_options);
@@ -87,32 +109,36 @@ void run_track(const TrackOptions& opt) {
   const std::size_t total = stream.size();
   const std::size_t draw_step = opt.draw > 0 ? std::max<std::size_t>(1, total / static_cast<std::size_t>(opt.draw)) : 0;
 
-  std::ofstream keypoints_csv(out_dir / "keypoints.csv");
-  std::ofstream timing_csv(out_dir / "timing.csv");
-  if (!keypoints_csv || !timing_csv) throw make_error("{}: cannot write keypoints.csv / timing.csv", out_dir.string());
-  keypoints_csv << "t_ns,frame,cam,id,x,y,score\n";
-  timing_csv << "frame,t_ns,pyramid_ms,tracking_ms,detection_ms,matching_ms,total_ms\n";
+  io::CheckedFile keypoints_csv(out.stage("keypoints.csv"));
+  io::CheckedFile timing_csv(out.stage("timing.csv"));
+  keypoints_csv.write("t_ns,frame,cam,id,x,y,score\n");
+  timing_csv.write("frame,t_ns,pyramid_ms,tracking_ms,detection_ms,matching_ms,total_ms\n");
 
   frontend::TrackStatistics stats;
   TrackDrawer drawer;
   RunningStat pyramid, tracking, detection, matching, total_ms;
   int drawn = 0;
   std::vector<std::string> drawings;
-  auto last_print = std::chrono::steady_clock::now();
   fmt::print(stderr, "track: {} frames of {} with the {} frontend ({} threads)\n", total, opt.dataset,
              frontend->name(), config.num_threads == 0 ? std::string("all") : std::to_string(config.num_threads));
+  const StopSignals signals;
+  ProgressLine progress(stderr, 100);
   std::size_t count = 0;
-  while (std::optional<FrameSet> frame = stream.next()) {
+  while (!signals.stop_requested()) {
+    std::optional<FrameSet> frame = stream.next();
+    if (!frame) break;
     const FrameObservations obs = frontend->process(*frame);
     const FrontendStageTimes& t = frontend->last_times();
+    std::string lines;
     for (std::size_t cam = 0; cam < obs.cams.size(); ++cam) {
       for (const Keypoint& kp : obs.cams[cam]) {
-        keypoints_csv << fmt::format("{},{},{},{},{:.4f},{:.4f},{}\n", obs.t_ns, obs.frame_index, cam, kp.id, kp.px.x(),
-                                     kp.px.y(), kp.score);
+        lines += fmt::format("{},{},{},{},{:.4f},{:.4f},{}\n", obs.t_ns, obs.frame_index, cam, kp.id, kp.px.x(),
+                             kp.px.y(), kp.score);
       }
     }
-    timing_csv << fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n", obs.frame_index, obs.t_ns, t.pyramid_ms,
-                              t.tracking_ms, t.detection_ms, t.matching_ms, t.total_ms);
+    keypoints_csv.write(lines);
+    timing_csv.write(fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n", obs.frame_index, obs.t_ns, t.pyramid_ms,
+                                 t.tracking_ms, t.detection_ms, t.matching_ms, t.total_ms));
     pyramid.add(t.pyramid_ms);
     tracking.add(t.tracking_ms);
     detection.add(t.detection_ms);
@@ -121,20 +147,19 @@ void run_track(const TrackOptions& opt) {
     stats.add(obs);
     drawer.update(obs);
     if (draw_step > 0 && drawn < opt.draw && count % draw_step == draw_step - 1) {
-      const auto path = out_dir / fmt::format("track_{:06d}.png", obs.frame_index);
-      drawer.draw(*frame, obs, path);
-      drawings.push_back(path.filename().string());
+      const std::string name = fmt::format("track_{:06d}.png", obs.frame_index);
+      drawer.draw(*frame, obs, out.stage(name));
+      drawings.push_back(name);
       ++drawn;
     }
     ++count;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_print > std::chrono::seconds(1) || count == total) {
-      fmt::print(stderr, "\rframe {}/{}: cam0 {} points, {:.2f} ms per frame (mean)   ", count, total,
-                 obs.cams.empty() ? 0 : obs.cams[0].size(), total_ms.mean);
-      last_print = now;
-    }
+    progress.show(count, total,
+                  fmt::format("frame {}/{}: cam0 {} points, {:.2f} ms per frame (mean)", count, total,
+                              obs.cams.empty() ? 0 : obs.cams[0].size(), total_ms.mean));
   }
-  fmt::print(stderr, "\n");
+  progress.done();
+  keypoints_csv.close();
+  timing_csv.close();
 
   nlohmann::json summary;
   summary["dataset"] = opt.dataset;
@@ -142,6 +167,8 @@ void run_track(const TrackOptions& opt) {
   summary["frontend"] = frontend->name();
   summary["num_threads"] = config.num_threads;
   summary["frames"] = count;
+  summary["frames_expected"] = total;
+  summary["interrupted"] = signals.stop_requested();
   auto stage = [](const RunningStat& s) { return nlohmann::json{{"mean_ms", s.mean}, {"std_ms", s.stddev()}}; };
   summary["stages"] = {{"pyramid", stage(pyramid)},     {"tracking", stage(tracking)}, {"detection", stage(detection)},
                        {"matching", stage(matching)}, {"total", stage(total_ms)}};
@@ -169,12 +196,14 @@ void run_track(const TrackOptions& opt) {
   }
   summary["cameras"] = cams;
   summary["drawings"] = drawings;
-  std::ofstream(out_dir / "summary.json") << summary.dump(2) << "\n";
+  io::write_file_checked(out.stage("summary.json"), summary.dump(2) + "\n");
+  out.commit();  // summary.json last: it says the rest is complete
   fmt::print("stage ms per frame (mean ± std): pyramid {:.3f} ± {:.3f}, tracking {:.3f} ± {:.3f}, detection {:.3f} ± "
              "{:.3f}, matching {:.3f} ± {:.3f}, total {:.3f} ± {:.3f}\n",
              pyramid.mean, pyramid.stddev(), tracking.mean, tracking.stddev(), detection.mean, detection.stddev(),
              matching.mean, matching.stddev(), total_ms.mean, total_ms.stddev());
-  fmt::print("wrote {}\n", out_dir.string());
+  fmt::print("wrote {}{}\n", out.dir().string(), signals.stop_requested() ? " (interrupted: the frames so far)" : "");
+  if (signals.stop_requested()) signals.exit_interrupted(fmt::format("{} of {} frames", count, total));
 }
 
 }  // namespace
@@ -182,7 +211,9 @@ void run_track(const TrackOptions& opt) {
 void register_track_command(CLI::App& app) {
   auto opt = std::make_shared<TrackOptions>();
   auto* cmd = app.add_subcommand("track", "Run the frontend alone over a dataset: keypoints, stage times, track statistics");
-  cmd->add_option("dataset", opt->dataset, "Dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI)")->required();
+  cmd->add_option("dataset", opt->dataset,
+                  "Dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI) or ROS bag (.bag file, ROS 2 folder)")
+      ->required();
   cmd->add_option("--calib", opt->calib, "Calibration: Basalt JSON, EuRoC folder, Kalibr YAML or KITTI calib_cam_to_cam.txt")->required();
   cmd->add_option("--config", opt->config, "Basalt config JSON (config.optical_flow_* keys)");
   cmd->add_option("--preset", opt->preset, "Preset applied after the config: lite");
@@ -196,6 +227,7 @@ void register_track_command(CLI::App& app) {
   cmd->add_flag("--force", opt->force, odometry::force_help());
   cmd->add_option("--out", opt->out, "Output folder")->required();
   cmd->add_option("--draw", opt->draw, "Write this many PNGs with the tracks drawn, spread over the run");
+  opt->bag.add_to(cmd);
   cmd->callback([opt] { run_track(*opt); });
 }
 

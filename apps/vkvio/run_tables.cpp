@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/pipeline/run_output.hpp"
 
 namespace vkvio::app {
 
@@ -61,10 +62,7 @@ std::string format_camera_table(const std::vector<eval::RunSummary>& runs) {
 }
 
 void write_text_file(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw make_error("{}: cannot open for writing", path.string());
-  out << text;
-  if (!out) throw make_error("{}: write failed", path.string());
+  pipeline::write_text_file_atomically(path, text);  // checked, never left cut short
 }
 
 }  // namespace vkvio::app

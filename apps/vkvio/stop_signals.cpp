@@ -5,19 +5,22 @@
 
 #include <cstring>
 
+#include <fmt/core.h>
+
+#include "commands.hpp"
 #include "vkvio/core/error.hpp"
 
 namespace vkvio::app {
 namespace {
 
 // A signal handler can only reach globals; both are lock-free atomics (async-signal-safe).
-std::atomic<bool> stop_requested{false};
+std::atomic<bool> stop_flag{false};
 std::atomic<int> stop_signal{0};
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_stop_signal(int signal_number) {
   if (stop_signal.exchange(signal_number) != 0) _exit(128 + signal_number);  // the second one: at once
-  stop_requested.store(true);
+  stop_flag.store(true);
   static const char kMessage[] =
       "\nvkvio: stopping: finishing the frames in the pipeline and writing what there is (again to quit at once)\n";
   const ssize_t ignored = write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
@@ -37,19 +40,28 @@ void install(int signal_number, struct sigaction& previous) {
 }  // namespace
 
 StopSignals::StopSignals() {
-  stop_requested.store(false);
+  stop_flag.store(false);
   stop_signal.store(0);
   install(SIGINT, previous_int_);
   install(SIGTERM, previous_term_);
+  install(SIGHUP, previous_hup_);
 }
 
 StopSignals::~StopSignals() {
   sigaction(SIGINT, &previous_int_, nullptr);
   sigaction(SIGTERM, &previous_term_, nullptr);
+  sigaction(SIGHUP, &previous_hup_, nullptr);
 }
 
-const std::atomic<bool>* StopSignals::flag() const { return &stop_requested; }
+const std::atomic<bool>* StopSignals::flag() const { return &stop_flag; }
 
 int StopSignals::signal_number() const { return stop_signal.load(); }
+
+void StopSignals::exit_interrupted(const std::string& what) const {
+  const int number = signal_number();
+  const char* name = number == SIGINT ? "SIGINT" : number == SIGTERM ? "SIGTERM" : number == SIGHUP ? "SIGHUP" : "signal";
+  fmt::print(stderr, "interrupted by signal {} ({}) after {}\n", number, name, what);
+  throw ExitStatus{128 + number};
+}
 
 }  // namespace vkvio::app

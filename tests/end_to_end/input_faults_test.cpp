@@ -139,7 +139,7 @@ TEST(InputFaults, InfoWithACalibrationRunsTheChecksWithoutRunning) {
   const std::string clean = std::string("'") + VKVIO_APP_PATH + "' info '" + source_dataset().string() + "' --calib '" +
                             euroc_calibration().string() + "' > '" + d.string() + ".clean' 2>&1";
   EXPECT_EQ(std::system(clean.c_str()), 0);
-  EXPECT_TRUE(contains(read_text(d.string() + ".clean"), "the input checks of vkvio run pass (12 of 12 frames"));
+  EXPECT_TRUE(contains(read_text(d.string() + ".clean"), "vkvio run: the input checks pass (12 of 12 frames"));
 }
 
 TEST(InputFaults, AnImuStartingAfterTheImagesSkipsTheFramesBeforeIt) {

@@ -19,18 +19,14 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.hpp"
 #include "synthetic_recording.hpp"
 #include "vkvio/io/trajectory_io.hpp"
-
-extern char** environ;
 
 namespace vkvio {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Far above any of these runs (a few seconds); only a process that never ends reaches it.
-constexpr std::chrono::seconds kDeadline{120};
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
@@ -46,77 +42,21 @@ fs::path work_dir(const std::string& name) {
   return dir;
 }
 
-/// `vkvio run` started in the background, its stdout and stderr in files.
-class Child {
+/// `vkvio run` started in the background, its stdout and stderr in a file.
+class Child : public test::ChildProcess {
  public:
-  Child(const fs::path& dataset, const fs::path& out, const std::vector<std::string>& extra, const fs::path& logs)
-      : log_(logs / "output.log") {
+  Child(const fs::path& dataset, const fs::path& out, const std::vector<std::string>& extra, const fs::path& logs,
+        const std::string& log_name = "output.log")
+      : ChildProcess(arguments(dataset, out, extra), logs / log_name) {}
+
+ private:
+  static std::vector<std::string> arguments(const fs::path& dataset, const fs::path& out,
+                                            const std::vector<std::string>& extra) {
     std::vector<std::string> args{VKVIO_APP_PATH, "run", dataset.string(), "--calib",
                                   test::synthetic_recording_calibration().string(), "--out", out.string()};
     args.insert(args.end(), extra.begin(), extra.end());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t files;
-    posix_spawn_file_actions_init(&files);
-    posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
-    const int rc = posix_spawn(&pid_, argv[0], &files, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&files);
-    if (rc != 0) pid_ = -1;
+    return args;
   }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      int status = 0;
-      waitpid(pid_, &status, 0);
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  [[nodiscard]] bool started() const { return pid_ > 0; }
-  [[nodiscard]] std::string output() const { return read_text(log_); }
-
-  /// Waits until the output holds `needle`; false when the process ended or the deadline passed first.
-  bool wait_for_output(const std::string& needle) {
-    const auto until = std::chrono::steady_clock::now() + kDeadline;
-    while (std::chrono::steady_clock::now() < until) {
-      if (output().find(needle) != std::string::npos) return true;
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        reaped_ = true;
-        status_ = status;
-        return output().find(needle) != std::string::npos;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
-  }
-
-  void signal(int number) const { kill(pid_, number); }
-
-  /// The exit status, or -1 when it did not end by the deadline (then it is killed).
-  int wait_exit() {
-    const auto until = std::chrono::steady_clock::now() + kDeadline;
-    while (!reaped_ && std::chrono::steady_clock::now() < until) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        reaped_ = true;
-        status_ = status;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    if (!reaped_) return -1;
-    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
-  }
-
- private:
-  fs::path log_;
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  int status_ = 0;
 };
 
 /// A 10 s recording played at its own rate: long enough to be interrupted in the middle.
@@ -156,6 +96,28 @@ void expect_interrupted_run(int signal_number, int expected_exit) {
 TEST(Signals, SigintWritesTheRunSoFarMarkedInterruptedAndExits130) { expect_interrupted_run(SIGINT, 130); }
 
 TEST(Signals, SigtermWritesTheRunSoFarMarkedInterruptedAndExits143) { expect_interrupted_run(SIGTERM, 143); }
+
+// A closed terminal or ssh session: on 9cb03b6 SIGHUP killed the run with nothing written.
+TEST(Signals, SighupWritesTheRunSoFarMarkedInterruptedAndExits129) { expect_interrupted_run(SIGHUP, 129); }
+
+TEST(Outputs, ASecondRunIntoTheSameFolderIsRefusedNamingTheFirstsPid) {
+  // On 9cb03b6 both runs passed the "holds another run" check and wrote into one folder.
+  const fs::path dir = work_dir("two_writers");
+  const fs::path out = dir / "out";
+  Child first(long_recording(dir), out, {"--realtime", "1"}, dir, "first.log");
+  ASSERT_TRUE(first.started());
+  ASSERT_TRUE(first.wait_for_output("progress [")) << first.output();
+  Child second(dir / "recording", out, {"--overwrite"}, dir, "second.log");
+  ASSERT_TRUE(second.started());
+  EXPECT_EQ(second.wait_exit(), 1) << second.output();
+  EXPECT_NE(second.output().find(fmt::format("{}: another vkvio is writing into this folder (PID {}, vkvio run)",
+                                             out.string(), first.pid())),
+            std::string::npos)
+      << second.output();
+  first.signal(SIGINT);
+  EXPECT_EQ(first.wait_exit(), 130) << first.output();
+  EXPECT_TRUE(fs::exists(out / "summary.json"));  // the first run's, whole
+}
 
 TEST(Outputs, AnOutFolderHoldingAnotherRunIsRefusedUnlessOverwrite) {
   const fs::path dir = work_dir("older_run");

@@ -24,6 +24,22 @@ cmake --build "$work/build" > "$work/build.log"
 "$python" "$src/tests/bags/make_synthetic_asl.py" "$work/data" --frames 12
 "$work/build/live_odometry" "$work/data" "$src/tests/bags/synthetic_calib.json" | tee "$work/run.log"
 grep -q "^12 frames, 12 poses$" "$work/run.log"
+# The runtime component: the app with the data files a user needs (configs, calibrations, scenes,
+# the report script), found from the prefix, not from this source tree (issue 24).
+cmake --install "$build" --prefix "$work/prefix" --component runtime > "$work/install_runtime.log"
+test -f "$work/prefix/share/vkvio/data/calib/basalt_euroc_ds_calib.json"
+test -f "$work/prefix/share/vkvio/data/config/euroc.json"
+test -f "$work/prefix/share/vkvio/data/scenes/room.json"
+test -f "$work/prefix/share/vkvio/tools/plot_report.py"
+if "$work/prefix/bin/vkvio" simulate "$work/sim" --calib no_such_rig > "$work/sim.log" 2>&1; then
+  echo "FAIL: simulate with an unknown rig name succeeded"
+  exit 1
+fi
+if ! grep -q "in $work/prefix/share/vkvio/data/calib" "$work/sim.log"; then
+  echo "FAIL: the installed app does not look for its data in the prefix:"
+  cat "$work/sim.log"
+  exit 1
+fi
 if [ "$with_python" = ON ]; then
   cmake --install "$build" --prefix "$work/prefix" --component python > "$work/install_python.log"
   (cd "$work" && PYTHONPATH="$work/prefix/lib/python3/dist-packages" "$python" -c \

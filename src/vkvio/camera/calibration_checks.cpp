@@ -129,7 +129,7 @@ bool views_overlap(const Calibration& calibration, std::size_t a, std::size_t b)
   return za.dot(zb) > 0.0;
 }
 
-void check_calibration(const Calibration& calibration, std::string_view source, InputFindings& out) {
+void check_calibration(const Calibration& calibration, std::string_view source, InputFindings& out, bool imu_fields) {
   const std::size_t n = calibration.num_cameras();
   if (n == 0) {
     out.error(fmt::format("{}: value0.intrinsics has no camera", source));
@@ -155,7 +155,7 @@ void check_calibration(const Calibration& calibration, std::string_view source, 
                       source, i, i, baseline));
     }
   }
-  check_imu(calibration.imu, source, out);
+  if (imu_fields) check_imu(calibration.imu, source, out);
   if (calibration.cam_time_offset_ns != 0) {
     out.warning(
         fmt::format("{}: value0.cam_time_offset_ns = {} is read but not applied (as Basalt): shift the image "

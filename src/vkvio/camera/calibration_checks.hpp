@@ -13,7 +13,10 @@ namespace vkvio::camera {
 
 /// Appends one finding per problem to `out`, each naming `source` (the calibration file) and the
 /// field in Basalt's JSON names (value0.intrinsics[i].intrinsics.cx, value0.T_imu_cam[i], ...).
-void check_calibration(const Calibration& calibration, std::string_view source, InputFindings& out);
+/// `imu_fields` false: the IMU's noise, rate and biases are not checked (a command that uses no
+/// IMU, `vkvio track`, on a camera-only calibration such as KITTI's with imu_update_rate 0).
+void check_calibration(const Calibration& calibration, std::string_view source, InputFindings& out,
+                       bool imu_fields = true);
 
 /// The distance between the optical centres of cameras `a` and `b` (metres).
 [[nodiscard]] double baseline_m(const Calibration& calibration, std::size_t a, std::size_t b);

@@ -25,6 +25,16 @@ nlohmann::json read_basalt_config_values(const std::filesystem::path& path, std:
     throw make_error("{}: expected a top-level object \"value0\" holding the \"config.*\" keys (Basalt's layout)",
                      file);
   }
+  const nlohmann::json& values = root["value0"];
+  // A file of the other kind parses as a config with no known key and would run silently on
+  // the defaults: a calibration (Basalt's JSON) given as --config is refused naming what it is.
+  bool has_config_key = false;
+  for (const auto& [key, value] : values.items()) has_config_key = has_config_key || key.rfind("config.", 0) == 0;
+  if (!has_config_key && (values.contains("intrinsics") || values.contains("T_imu_cam"))) {
+    throw make_error("{}: this is a camera calibration (value0.intrinsics, value0.T_imu_cam), not a config of "
+                     "\"config.*\" keys: give it as --calib",
+                     file);
+  }
   return std::move(root["value0"]);
 }
 

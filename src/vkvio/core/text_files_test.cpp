@@ -63,6 +63,22 @@ TEST(ConfigJson, RejectsFilesWithoutValue0) {
   EXPECT_THROW((void)read_basalt_config_values(write_file("bad.json", "{"), "test config"), Error);
 }
 
+TEST(ConfigJson, ACalibrationIsRefusedNamingWhatItIs) {
+  // On 9cb03b6 a calibration given as --config parsed as a config without known keys: the run
+  // went on silently with the defaults.
+  const auto path = write_file("calib.json", R"({"value0": {"T_imu_cam": [], "intrinsics": [], "resolution": []}})");
+  try {
+    (void)read_basalt_config_values(path, "test config");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), path.string() + ": this is a camera calibration (value0.intrinsics, "
+                                                     "value0.T_imu_cam), not a config of \"config.*\" keys: give it as --calib");
+  }
+  // A config that also carries other keys is still a config.
+  EXPECT_NO_THROW((void)read_basalt_config_values(
+      write_file("mixed.json", R"({"value0": {"config.optical_flow_levels": 3, "T_imu_cam": []}})"), "test config"));
+}
+
 TEST(ConfigJson, ValidationErrorsGetTheFileName) {
   try {
     validate_config_file("f.json", [] { throw Error("x must be > 0"); });

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/checked_file.hpp"
+#include "vkvio/io/output_folder.hpp"
 
 namespace vkvio::eval {
 namespace {
@@ -29,7 +31,8 @@ std::optional<double> ratio(const TimingStats& baseline, const TimingStats& run)
 
 std::string mean_std(const TimingStats& s) { return s.count == 0 ? "-" : fmt::format("{:.2f} ± {:.2f}", s.mean, s.std); }
 std::string speedup(const std::optional<double>& x) { return x ? fmt::format("{:.1f}x", *x) : "-"; }
-std::string metres(const std::optional<double>& x) { return x ? fmt::format("{:.3f}", *x) : "-"; }
+/// To 0.1 mm: short runs differ below a millimetre.
+std::string metres(const std::optional<double>& x) { return x ? fmt::format("{:.4f}", *x) : "-"; }
 
 /// Display width in columns: "±" is one column but two UTF-8 bytes.
 std::size_t display_width(const std::string& s) {
@@ -117,14 +120,18 @@ void write_bench_outputs(const std::filesystem::path& dir, const std::vector<Ben
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw make_error("{}: cannot create folder: {}", dir.string(), ec.message());
-  {
-    std::ofstream out(dir / "bench.json", std::ios::trunc);
-    if (!out) throw make_error("{}: cannot open for writing", (dir / "bench.json").string());
-    out << bench_json(rows).dump(2) << '\n';
+  // Through temporaries: a bench stopped or failing here leaves no file cut short.
+  for (const auto& [name, text] : {std::pair{"bench.json", bench_json(rows).dump(2) + '\n'},
+                                   std::pair{"table.txt", format_bench_table(rows)}}) {
+    const std::filesystem::path temporary = io::temporary_path_of(dir / name);
+    try {
+      io::write_file_checked(temporary, text);
+      std::filesystem::rename(temporary, dir / name);
+    } catch (...) {
+      std::filesystem::remove(temporary, ec);
+      throw;
+    }
   }
-  std::ofstream out(dir / "table.txt", std::ios::trunc);
-  if (!out) throw make_error("{}: cannot open for writing", (dir / "table.txt").string());
-  out << format_bench_table(rows);
 }
 
 }  // namespace vkvio::eval

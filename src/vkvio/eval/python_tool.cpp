@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/core/install_paths.hpp"
 
 extern char** environ;
 
@@ -26,6 +27,7 @@ std::filesystem::path tools_dir() {
     if (!std::filesystem::is_directory(env)) throw make_error("VKVIO_TOOLS_DIR={} is not a folder", env);
     return env;
   }
+  if (const auto installed = installed_share_dir("tools")) return *installed;  // an installed app
   const std::filesystem::path compiled = VKVIO_REPO_TOOLS_DIR;
   if (std::filesystem::is_directory(compiled)) return compiled;
   throw make_error("the tools folder {} (from the build) is gone; set VKVIO_TOOLS_DIR to the folder holding "

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/checked_file.hpp"
 #include "vkvio/core/text_lines.hpp"
 
 namespace vkvio::eval {
@@ -68,16 +69,15 @@ const std::string& frames_csv_header() {
 }
 
 void write_frames_csv(const std::filesystem::path& path, const std::vector<FrameRecord>& frames) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw make_error("{}: cannot open for writing", path.string());
-  out << frames_csv_header() << '\n';
+  io::CheckedFile out(path);  // every write checked: a full disk is an error naming the file
+  out.write(frames_csv_header() + '\n');
   for (const FrameRecord& f : frames) {
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.t_ns, format_ms(f.pyramid_ms), format_ms(f.tracking_ms),
+    out.write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.t_ns, format_ms(f.pyramid_ms), format_ms(f.tracking_ms),
                        format_ms(f.detection_ms), format_ms(f.matching_ms), format_ms(f.frontend_ms),
                        format_ms(f.backend_ms), format_ms(f.e2e_ms), f.tracked_points, f.landmarks,
-                       f.keyframe ? 1 : 0, f.state);
+                       f.keyframe ? 1 : 0, f.state));
   }
-  if (!out) throw make_error("{}: write failed", path.string());
+  out.close();
 }
 
 std::vector<FrameRecord> read_frames_csv(const std::filesystem::path& path) {
@@ -183,10 +183,7 @@ RunSummary run_summary_from_json(const nlohmann::json& j, const std::string& whe
 }
 
 void write_run_summary(const std::filesystem::path& path, const RunSummary& summary) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw make_error("{}: cannot open for writing", path.string());
-  out << to_json(summary).dump(2) << '\n';
-  if (!out) throw make_error("{}: write failed", path.string());
+  io::write_file_checked(path, to_json(summary).dump(2) + '\n');
 }
 
 RunSummary read_run_summary(const std::filesystem::path& path) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // End-to-end checks of `vkvio eval` and `vkvio report` through the real executable, and of the
 // independent numpy computation tools/eval_check.py against it.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -212,6 +213,12 @@ TEST_F(Tools, ReportWritesFiguresAndHtml) {
   EXPECT_NE(html.find("<td class='l'>MGO02</td><td class='l'>vulkan</td>"), std::string::npos);
   // The fixture's Vulkan frontend is ~9× faster than its CPU one: a speedup column is filled in.
   EXPECT_NE(html.find("×</td>"), std::string::npos);
+  // ATE and RTE to 0.1 mm (on 9cb03b6 the report rounded them to 1 mm).
+  const RunSummary v101 = read_run_summary(dir_ / "runs" / "v101_vk" / "summary.json");
+  EXPECT_NE(html.find(fmt::format("<td class=''>{:.4f}</td><td class=''>{:.4f}</td>", v101.ate_rmse_m.value(),
+                                  v101.rte_rmse_m.value())),
+            std::string::npos)
+      << html;
 
   // The same runs as a text table, and a run folder as both EST and GT of `vkvio eval`.
   const CommandResult table = run_command(quoted(VKVIO_APP_PATH) + " table" + dirs + " --out " + quoted((dir_ / "table").string()));

@@ -4,9 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/checked_file.hpp"
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/io/png_io.hpp"
 
@@ -17,19 +17,12 @@ namespace {
 
 class CsvFile {
  public:
-  CsvFile(const fs::path& path, const char* header) : path_(path), out_(path, std::ios::binary) {
-    if (!out_) throw make_error("{}: cannot open for writing", path.string());
-    out_ << header << '\n';
-  }
-  void line(const std::string& text) { out_ << text << '\n'; }
-  void close() {
-    out_.close();
-    if (!out_) throw make_error("{}: cannot write", path_.string());
-  }
+  CsvFile(const fs::path& path, const char* header) : out_(path) { out_.write(std::string(header) + '\n'); }
+  void line(const std::string& text) { out_.write(text + '\n'); }
+  void close() { out_.close(); }  // checked: a full disk is an error naming the file
 
  private:
-  fs::path path_;
-  std::ofstream out_;
+  CheckedFile out_;
 };
 
 void write_image(const fs::path& path, const Image16& image) {
@@ -47,7 +40,8 @@ void write_image(const fs::path& path, const Image16& image) {
 }  // namespace
 
 AslWriteStats write_asl_dataset(const DatasetReader& dataset, const fs::path& out,
-                                const std::function<void(std::size_t, std::size_t)>& on_frame) {
+                                const std::function<void(std::size_t, std::size_t)>& on_frame,
+                                const std::atomic<bool>* stop) {
   const fs::path mav0 = out / "mav0";
   std::error_code ec;
   if (fs::exists(mav0, ec)) throw make_error("{}: already exists; give an empty or new output folder", mav0.string());
@@ -62,7 +56,14 @@ AslWriteStats write_asl_dataset(const DatasetReader& dataset, const fs::path& ou
   }
   AslWriteStats stats;
   FrameStream stream(dataset);
-  while (std::optional<FrameSet> frame = stream.next()) {
+  stats.frames_expected = stream.size();
+  while (true) {
+    if (stop != nullptr && stop->load()) {
+      stats.interrupted = true;
+      break;
+    }
+    std::optional<FrameSet> frame = stream.next();
+    if (!frame) break;
     const std::string name = fmt::format("{}.png", frame->t_ns);
     for (std::size_t cam = 0; cam < info.num_cameras; ++cam) {
       write_image(mav0 / fmt::format("cam{}", cam) / "data" / name, frame->images[cam]);

@@ -3,6 +3,7 @@
 // written folder gives the same images, timestamps and IMU samples bit for bit.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -15,6 +16,8 @@ struct AslWriteStats {
   std::size_t frames = 0;
   std::size_t imu_samples = 0;
   std::size_t ground_truth_poses = 0;
+  std::size_t frames_expected = 0;
+  bool interrupted = false;  ///< `stop` ended it early: the frame lists hold the frames written
 };
 
 /// Writes `out`/mav0/camK/{data.csv, data/<t_ns>.png}, imu0/data.csv and, when the dataset has
@@ -22,8 +25,10 @@ struct AslWriteStats {
 /// all multiples of 256 (8-bit input) is written as an 8-bit PNG, others as 16-bit. IMU values are
 /// written with the shortest text that reads back as the same double. `on_frame(done, total)` is
 /// called after each frame. Throws vkvio::Error naming the file that cannot be written; refuses
-/// an `out` that already holds mav0/.
+/// an `out` that already holds mav0/. `stop` (a signal handler's flag) set ends the frames early:
+/// what was written is a complete, shorter dataset.
 AslWriteStats write_asl_dataset(const DatasetReader& dataset, const std::filesystem::path& out,
-                                const std::function<void(std::size_t, std::size_t)>& on_frame = {});
+                                const std::function<void(std::size_t, std::size_t)>& on_frame = {},
+                                const std::atomic<bool>* stop = nullptr);
 
 }  // namespace vkvio::io

@@ -9,6 +9,8 @@
 #include <string>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/checked_file.hpp"
+#include "vkvio/io/output_folder.hpp"
 #include "vkvio/io/calibration_io.hpp"
 
 namespace vkvio::io {
@@ -143,6 +145,15 @@ camera::Calibration load_basalt_calibration_json(const fs::path& path) {
   if (!doc.is_object() || !doc.contains("value0")) {
     throw make_error("{}: missing field value0 (expected Basalt's calibration layout {{\"value0\": {{...}}}})", file);
   }
+  if (doc["value0"].is_object() && !doc["value0"].contains("T_imu_cam") && !doc["value0"].contains("intrinsics")) {
+    for (const auto& [key, value] : doc["value0"].items()) {
+      if (key.rfind("config.", 0) != 0) continue;
+      // A config given as --calib would fail on its first missing field; say what it is instead.
+      throw make_error("{}: this is a config (value0.\"{}\", ...), not a calibration (value0.T_imu_cam, "
+                       "value0.intrinsics): give it as --config",
+                       file, key);
+    }
+  }
   const Field root(doc["value0"], "value0", file);
 
   camera::Calibration calib;
@@ -241,17 +252,23 @@ void save_calibration_json(const camera::Calibration& calib, const fs::path& pat
                   {"mocap_to_imu_offset_ns", 0},
                   {"cam_time_offset_ns", calib.cam_time_offset_ns}};
   const ojson doc = {{"value0", value0}};
-  // Write to a temporary and rename, so a failed write never leaves half a calibration behind.
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw make_error("{}: cannot write calibration file", path.string());
-    out << doc.dump(4) << '\n';
-    if (!out) throw make_error("{}: write failed", path.string());
+  // Through a hidden temporary, every write checked, renamed into place: a failed write never
+  // leaves half a calibration behind, nor the temporary.
+  const fs::path tmp = temporary_path_of(path);
+  try {
+    write_file_checked(tmp, doc.dump(4) + '\n');
+  } catch (const Error&) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) throw make_error("{}: cannot write calibration file ({})", path.string(), ec.message());
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw make_error("{}: cannot rename {} into place: {}", path.string(), tmp.string(), ec.message());
+  }
 }
 
 }  // namespace vkvio::io

@@ -479,7 +479,7 @@ TEST_F(CalibrationIoTest, SaveThenLoadRoundTripsEveryModel) {
   EXPECT_EQ(doc["value0"]["intrinsics"][3]["intrinsics"]["xi"], -0.241);
   EXPECT_EQ(doc["value0"]["resolution"][2], nlohmann::json::array({960, 960}));
   EXPECT_EQ(doc["value0"]["calib_gyro_bias"].size(), 12u);
-  EXPECT_FALSE(fs::exists(file.string() + ".tmp"));
+  EXPECT_FALSE(fs::exists(dir_ / ".rig.json.tmp"));
 }
 
 /// A valid 2-camera Basalt JSON that each error case then breaks in one place.
@@ -527,6 +527,13 @@ TEST_F(BasaltJsonErrorTest, UnsupportedCameraType) {
   EXPECT_EQ(load_error(doc),
             "calib.json: value0.intrinsics[1].camera_type = \"fisheye62\" is not supported (expected one of: pinhole, "
             "pinhole-radtan8, kb4, ds, eucm, ucm)");
+}
+
+TEST_F(BasaltJsonErrorTest, AConfigIsRefusedNamingWhatItIs) {
+  // On 9cb03b6 a config given as --calib failed on its first missing field, value0.T_imu_cam.
+  EXPECT_EQ(load_error(nlohmann::json{{"value0", {{"config.optical_flow_levels", 3}}}}),
+            "calib.json: this is a config (value0.\"config.optical_flow_levels\", ...), not a calibration "
+            "(value0.T_imu_cam, value0.intrinsics): give it as --config");
 }
 
 TEST_F(BasaltJsonErrorTest, MissingFields) {

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/checked_file.hpp"
 
 namespace vkvio::io {
 namespace {
@@ -202,11 +203,21 @@ void write_any(const std::filesystem::path& path, int width, int height, int bit
     // libpng's row pointers are non-const but it does not modify rows when writing.
     rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(pixels + static_cast<std::size_t>(y) * row_bytes);
   }
+  errno = 0;
   if (!write_rows(writer.png(), writer.info(), file.get(), static_cast<png_uint_32>(width),
                   static_cast<png_uint_32>(height), bit_depth, color_type, rows.data(), encoding)) {
-    throw make_error("{}: cannot write PNG: {}", path.string(), writer.message());
+    // libpng says only "Write Error"; errno still holds why (a full disk, a file-size limit).
+    const int error_number = errno;
+    throw make_error("{}: cannot write PNG: {}{}", path.string(), writer.message(),
+                     error_number != 0 ? ": " + write_error_reason(error_number) : std::string());
   }
-  if (std::fflush(file.get()) != 0) throw make_error("{}: cannot write PNG: {}", path.string(), std::strerror(errno));
+  if (std::fflush(file.get()) != 0) {
+    throw make_error("{}: cannot write PNG: {}", path.string(), write_error_reason(errno));
+  }
+  // Closed here, checked: the destructor's fclose would drop a late write error.
+  if (std::fclose(file.release()) != 0) {
+    throw make_error("{}: cannot write PNG: {}", path.string(), write_error_reason(errno));
+  }
 }
 
 /// The first channel of every pixel as an Image<T>: 8-bit samples through `from_u8`, 16-bit ones

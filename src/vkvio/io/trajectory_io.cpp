@@ -12,6 +12,7 @@
 #include <string>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/checked_file.hpp"
 #include "vkvio/core/text_lines.hpp"
 
 namespace vkvio::io {
@@ -306,10 +307,7 @@ void write_trajectory(const std::filesystem::path& path, const std::vector<Stamp
       case TrajectoryFormat::Auto: break;
     }
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw make_error("{}: cannot open for writing", path.string());
-  out << text;
-  if (!out) throw make_error("{}: write failed", path.string());
+  write_file_checked(path, text);  // every write checked: a full disk is an error naming the file
 }
 
 }  // namespace vkvio::io

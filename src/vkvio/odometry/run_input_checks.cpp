@@ -74,11 +74,15 @@ RunInputs check_run_inputs(const io::DatasetReader& dataset, const camera::Calib
   RunInputs result;
   InputFindings& out = result.findings;
   result.covered = {0, dataset.info().num_frames};
+  // The most fundamental missing input first: a dataset without the IMU a run needs is named
+  // before any IMU field of the calibration, which then does not matter.
+  const bool imu_missing = options.needs_imu && dataset.imu().empty();
+  if (imu_missing) result.covered = io::check_imu_coverage(dataset, out);
   io::check_against_calibration(dataset, calibration, options.calibration, out);
-  camera::check_calibration(calibration, options.calibration, out);
+  camera::check_calibration(calibration, options.calibration, out, /*imu_fields=*/options.needs_imu && !imu_missing);
   frontend::check_frontend_config(frontend_config, calibration, options.config, out);
-  io::check_sensor_rates(dataset, calibration, options.calibration, out, options.needs_imu);
-  if (options.needs_imu) {
+  io::check_sensor_rates(dataset, calibration, options.calibration, out, options.needs_imu && !imu_missing);
+  if (options.needs_imu && !imu_missing) {
     result.covered = io::check_imu_coverage(dataset, out);
     io::check_imu_units(dataset, out);
   }

@@ -13,6 +13,7 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/version.hpp"
 #include "vkvio/eval/trajectory_metrics.hpp"
+#include "vkvio/io/checked_file.hpp"
 #include "vkvio/io/trajectory_io.hpp"
 #include "vkvio/odometry/frame_records.hpp"
 #include "vkvio/odometry/playback.hpp"
@@ -21,45 +22,6 @@ namespace vkvio::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Where `path` is written before it is renamed into place: hidden, in the same folder (a rename
-/// within one file system is atomic).
-fs::path temporary_name(const fs::path& path) {
-  return path.parent_path() / fmt::format(".{}.tmp", path.filename().string());
-}
-
-void rename_into_place(const fs::path& temporary, const fs::path& path) {
-  std::error_code ec;
-  fs::rename(temporary, path, ec);
-  if (ec) throw make_error("{}: cannot rename {} into place: {}", path.string(), temporary.string(), ec.message());
-}
-
-/// Files written under temporary names, renamed in the order they were added by commit().
-class StagedFiles {
- public:
-  explicit StagedFiles(fs::path dir) : dir_(std::move(dir)) {}
-  StagedFiles(const StagedFiles&) = delete;
-  StagedFiles& operator=(const StagedFiles&) = delete;
-  ~StagedFiles() {
-    for (const auto& [temporary, path] : staged_) {
-      std::error_code ec;
-      fs::remove(temporary, ec);  // a failed write leaves no temporary behind
-    }
-  }
-  /// The temporary path to write `name` to.
-  fs::path stage(const std::string& name) {
-    staged_.emplace_back(temporary_name(dir_ / name), dir_ / name);
-    return staged_.back().first;
-  }
-  void commit() {
-    for (const auto& [temporary, path] : staged_) rename_into_place(temporary, path);
-    staged_.clear();
-  }
-
- private:
-  fs::path dir_;
-  std::vector<std::pair<fs::path, fs::path>> staged_;
-};
 
 /// Puts a comment line before the first pose of each new trajectory segment (an estimator reset):
 /// readers skip '#' lines, so `vkvio eval` and other tools still read the file, and a person or
@@ -92,9 +54,7 @@ void mark_segments(const fs::path& path, const RunResult& result) {
     while (next_mark < marks.size() && i == marks[next_mark].first + 1) text += marks[next_mark++].second + "\n";
     text += lines[i] + "\n";
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  if (!out.flush()) throw make_error("{}: write failed", path.string());
+  io::write_file_checked(path, text);
 }
 
 }  // namespace
@@ -105,16 +65,17 @@ const std::vector<std::string>& run_file_names() {
   return names;
 }
 
-void prepare_run_directory(const fs::path& dir, bool overwrite) {
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw make_error("{}: the output path exists and is not a folder", dir.string());
+io::OutputFolder prepare_run_directory(const fs::path& dir, bool overwrite) {
+  io::OutputFolder folder(dir, "vkvio run");  // locked first: two runs cannot both pass the check below
+  // Under the lock, temporaries are what a killed writer left: never a run, removed (named by
+  // their hidden paths, which ls does not show).
+  for (const fs::path& stale : folder.remove_stale_temporaries(run_file_names())) {
+    folder.add_warning(fmt::format("{}: removed a temporary left by a vkvio that was stopped while writing", stale.string()));
   }
-  fs::create_directories(dir, ec);
-  if (ec) throw make_error("{}: cannot create the output folder: {}", dir.string(), ec.message());
+  std::error_code ec;
   std::vector<std::string> found;
   for (const std::string& name : run_file_names()) {
-    if (fs::exists(dir / name, ec) || fs::exists(temporary_name(dir / name), ec)) found.push_back(name);
+    if (fs::exists(dir / name, ec)) found.push_back(name);
   }
   if (!found.empty() && !overwrite) {
     std::string list;
@@ -129,19 +90,9 @@ void prepare_run_directory(const fs::path& dir, bool overwrite) {
   for (const std::string& name : found) {
     fs::remove(dir / name, ec);
     if (ec) throw make_error("{}: cannot remove the old run's {}: {}", dir.string(), name, ec.message());
-    fs::remove(temporary_name(dir / name), ec);
   }
-  // Checked now, not after every frame was processed.
-  const fs::path probe = dir / ".vkvio_write_probe";
-  {
-    std::ofstream out(probe, std::ios::trunc);
-    const int open_errno = errno;
-    if (!out || !(out << "probe") || !out.flush()) {
-      throw make_error("{}: the output folder is not writable ({})", dir.string(), std::strerror(open_errno));
-    }
-  }
-  fs::remove(probe, ec);
-  if (ec) throw make_error("{}: cannot remove the write probe {}: {}", dir.string(), probe.string(), ec.message());
+  folder.check_writable();  // now, not after every frame was processed
+  return folder;
 }
 
 std::string dataset_name_of(const fs::path& root) {
@@ -231,37 +182,47 @@ eval::RunSummary summarize_run(const RunResult& result, const io::DatasetReader&
   return summary;
 }
 
-eval::RunSummary write_run_directory(const fs::path& dir, const RunResult& result, const io::DatasetReader& dataset,
+eval::RunSummary write_run_directory(io::OutputFolder& files, const RunResult& result, const io::DatasetReader& dataset,
                                      const camera::Calibration& calib, const RunDescription& description) {
   const eval::RunSummary summary = summarize_run(result, dataset, calib, description);
   const std::vector<io::StampedPose> poses = result.trajectory();
-  StagedFiles files(dir);
-  for (const auto& [name, format] : {std::pair{"trajectory.txt", io::TrajectoryFormat::Tum},
-                                     std::pair{"trajectory.csv", io::TrajectoryFormat::Euroc}}) {
-    const fs::path path = files.stage(name);
-    io::write_trajectory(path, poses, format);
-    mark_segments(path, result);
+  try {
+    for (const auto& [name, format] : {std::pair{"trajectory.txt", io::TrajectoryFormat::Tum},
+                                       std::pair{"trajectory.csv", io::TrajectoryFormat::Euroc}}) {
+      const fs::path path = files.stage(name);
+      io::write_trajectory(path, poses, format);
+      mark_segments(path, result);
+    }
+    eval::write_frames_csv(files.stage("frames.csv"), odometry::timed_records(result.frames));
+    if (!dataset.ground_truth().empty()) {
+      std::vector<io::StampedPose> gt;
+      for (const auto& g : dataset.ground_truth()) gt.push_back({g.t_ns, g.T_world_imu});
+      io::write_trajectory(files.stage("groundtruth.csv"), gt, io::TrajectoryFormat::Euroc);
+    }
+    eval::write_run_summary(files.stage("summary.json"), summary);  // staged last: renamed last
+    files.commit();
+  } catch (...) {
+    files.discard();  // nothing half-written stays behind
+    throw;
   }
-  eval::write_frames_csv(files.stage("frames.csv"), odometry::timed_records(result.frames));
-  if (!dataset.ground_truth().empty()) {
-    std::vector<io::StampedPose> gt;
-    for (const auto& g : dataset.ground_truth()) gt.push_back({g.t_ns, g.T_world_imu});
-    io::write_trajectory(files.stage("groundtruth.csv"), gt, io::TrajectoryFormat::Euroc);
-  }
-  eval::write_run_summary(files.stage("summary.json"), summary);  // staged last: renamed last
-  files.commit();
   return summary;
 }
 
 void write_text_file_atomically(const fs::path& path, const std::string& text) {
-  const fs::path temporary = temporary_name(path);
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    if (!out) throw make_error("{}: cannot open for writing", temporary.string());
-    out << text;
-    if (!out.flush()) throw make_error("{}: write failed", temporary.string());
+  const fs::path temporary = io::temporary_path_of(path);
+  try {
+    io::write_file_checked(temporary, text);
+  } catch (const Error&) {
+    std::error_code ec;
+    fs::remove(temporary, ec);
+    throw;
   }
-  rename_into_place(temporary, path);
+  std::error_code ec;
+  fs::rename(temporary, path, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    throw make_error("{}: cannot rename {} into place: {}", path.string(), temporary.string(), ec.message());
+  }
 }
 
 }  // namespace vkvio::pipeline

@@ -13,6 +13,7 @@
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/eval/run_files.hpp"
 #include "vkvio/io/dataset_reader.hpp"
+#include "vkvio/io/output_folder.hpp"
 #include "vkvio/pipeline/run_session.hpp"
 
 namespace vkvio::pipeline {
@@ -20,10 +21,12 @@ namespace vkvio::pipeline {
 /// The files a run directory may hold (a folder holding any of them holds a run).
 [[nodiscard]] const std::vector<std::string>& run_file_names();
 
-/// Makes `dir` ready for a run before any work starts: creates it, refuses one that holds the
-/// files of another run unless `overwrite` (then removes them), and checks that a file can be
-/// created in it. Throws vkvio::Error naming the folder and the reason.
-void prepare_run_directory(const std::filesystem::path& dir, bool overwrite);
+/// Makes `dir` ready for a run before any work starts: creates and locks it (io::OutputFolder:
+/// another writer is refused naming its PID), removes the temporaries a killed run left (in the
+/// folder's warnings), refuses one that holds the files of another run unless `overwrite` (then
+/// removes them), and checks that a file can be created in it. Throws vkvio::Error naming the
+/// folder and the reason. Keep the folder until the run is written: it holds the lock.
+[[nodiscard]] io::OutputFolder prepare_run_directory(const std::filesystem::path& dir, bool overwrite);
 
 /// What summary.json says that the result does not know.
 struct RunDescription {
@@ -47,8 +50,10 @@ struct RunDescription {
 [[nodiscard]] eval::RunSummary summarize_run(const RunResult& result, const io::DatasetReader& dataset,
                                              const camera::Calibration& calib, const RunDescription& description);
 
-/// Writes the run directory `dir` (made ready with prepare_run_directory) and returns its summary.
-eval::RunSummary write_run_directory(const std::filesystem::path& dir, const RunResult& result,
+/// Writes the run directory `folder` (made ready with prepare_run_directory) and returns its
+/// summary. Every file is staged and checked (a full disk is an error naming the file, and no
+/// file is left under its final name half-written); summary.json is renamed into place last.
+eval::RunSummary write_run_directory(io::OutputFolder& folder, const RunResult& result,
                                      const io::DatasetReader& dataset, const camera::Calibration& calib,
                                      const RunDescription& description);
 

@@ -4,6 +4,7 @@
 #include "vkvio/pipeline/run_output.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -52,12 +53,12 @@ TEST_F(RunOutput, AFolderWithAnOlderRunIsRefusedUnlessOverwrite) {
   std::ofstream(out / "summary.json") << "{}";
   std::ofstream(out / "trajectory.txt") << "# old\n";
   std::ofstream(out / "notes.md") << "mine";
-  const std::string message = error_of([&] { prepare_run_directory(out, false); });
+  const std::string message = error_of([&] { (void)prepare_run_directory(out, false); });
   EXPECT_NE(message.find("holds the files of another run (trajectory.txt, summary.json)"), std::string::npos) << message;
   EXPECT_NE(message.find("--overwrite"), std::string::npos) << message;
   EXPECT_TRUE(fs::exists(out / "summary.json"));
 
-  prepare_run_directory(out, true);
+  (void)prepare_run_directory(out, true);
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "trajectory.txt"));
   EXPECT_TRUE(fs::exists(out / "notes.md"));  // not a run file: kept
@@ -66,18 +67,45 @@ TEST_F(RunOutput, AFolderWithAnOlderRunIsRefusedUnlessOverwrite) {
 
 TEST_F(RunOutput, AFolderWithOnlyOtherFilesOrNothingIsFine) {
   const fs::path out = dir_ / "a" / "b";
-  prepare_run_directory(out, false);  // created
+  (void)prepare_run_directory(out, false);  // created
   EXPECT_TRUE(fs::is_directory(out));
   std::ofstream(out / "notes.md") << "mine";
-  prepare_run_directory(out, false);
+  (void)prepare_run_directory(out, false);
+}
+
+TEST_F(RunOutput, TemporariesOfARunKilledWhileWritingAreRemovedNamingTheirHiddenPaths) {
+  // What a SIGKILL between staging and renaming leaves: on 9cb03b6 the folder was refused as
+  // holding "summary.json", a file ls does not show (only .summary.json.tmp is there).
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  std::ofstream(out / ".summary.json.tmp") << "{";
+  std::ofstream(out / ".trajectory.txt.tmp") << "# half";
+  const io::OutputFolder folder = prepare_run_directory(out, false);
+  ASSERT_EQ(folder.warnings().size(), 2u);
+  EXPECT_NE(folder.warnings()[0].find((out / ".trajectory.txt.tmp").string() + ": removed a temporary left by a vkvio"),
+            std::string::npos)
+      << folder.warnings()[0];
+  EXPECT_NE(folder.warnings()[1].find(".summary.json.tmp"), std::string::npos) << folder.warnings()[1];
+  EXPECT_FALSE(fs::exists(out / ".summary.json.tmp"));
+  EXPECT_FALSE(fs::exists(out / ".trajectory.txt.tmp"));
+}
+
+TEST_F(RunOutput, ASecondRunIntoTheSameFolderIsRefusedWhileTheFirstWrites) {
+  // On 9cb03b6 both passed the "holds another run" check and mixed their files.
+  const fs::path out = dir_ / "out";
+  const io::OutputFolder first = prepare_run_directory(out, false);
+  const std::string message = error_of([&] { (void)prepare_run_directory(out, true); });
+  EXPECT_NE(message.find("another vkvio is writing into this folder (PID " + std::to_string(getpid()) + ", vkvio run)"),
+            std::string::npos)
+      << message;
 }
 
 TEST_F(RunOutput, AnUnwritableFolderFailsBeforeAnyWork) {
   // /proc/self exists and is a folder, but nothing can be created in it (even as root).
-  const std::string message = error_of([] { prepare_run_directory("/proc/self", false); });
+  const std::string message = error_of([] { (void)prepare_run_directory("/proc/self", false); });
   EXPECT_NE(message.find("/proc/self: the output folder is not writable"), std::string::npos) << message;
   std::ofstream(dir_ / "file") << "x";
-  EXPECT_NE(error_of([&] { prepare_run_directory(dir_ / "file", false); }).find("not a folder"), std::string::npos);
+  EXPECT_NE(error_of([&] { (void)prepare_run_directory(dir_ / "file", false); }).find("not a folder"), std::string::npos);
 }
 
 TEST_F(RunOutput, TheDirectoryIsWrittenWholeWithSegmentsMarkedAndNoTemporaryFilesLeft) {
@@ -108,10 +136,10 @@ TEST_F(RunOutput, TheDirectoryIsWrittenWholeWithSegmentsMarkedAndNoTemporaryFile
   }
   result.health = summarize_health(result.frames, 1.0);
   const fs::path out = dir_ / "out";
-  prepare_run_directory(out, false);
+  io::OutputFolder folder = prepare_run_directory(out, false);
   RunDescription description;
   description.dataset_name = "synthetic";
-  const eval::RunSummary summary = write_run_directory(out, result, *dataset, calib, description);
+  const eval::RunSummary summary = write_run_directory(folder, result, *dataset, calib, description);
 
   for (const auto& entry : fs::directory_iterator(out)) {
     EXPECT_NE(entry.path().extension(), ".tmp") << "temporary file left: " << entry.path();

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/core/install_paths.hpp"
 
 #ifndef VKVIO_REPO_DATA_DIR
 #error "VKVIO_REPO_DATA_DIR must be defined by src/vkvio/sim/module.cmake"
@@ -13,6 +14,7 @@ namespace vkvio::sim {
 
 std::filesystem::path data_dir() {
   if (const char* env = std::getenv("VKVIO_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  if (const auto installed = installed_share_dir("data")) return *installed;  // an installed app
   return VKVIO_REPO_DATA_DIR;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/sim/faults.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -70,6 +71,12 @@ bool FrameSelection::contains(int frame) const {
     if (frame >= first && (last == -1 || frame <= last)) return true;
   }
   return false;
+}
+
+int FrameSelection::first_frame() const {
+  int first = ranges_.empty() ? 0 : ranges_.front().first;
+  for (const auto& range : ranges_) first = std::min(first, range.first);
+  return first;
 }
 
 std::string FrameSelection::to_string() const {

@@ -21,6 +21,8 @@ class FrameSelection {
   [[nodiscard]] bool contains(int frame) const;
   [[nodiscard]] bool empty() const { return ranges_.empty(); }
   [[nodiscard]] std::string to_string() const;
+  /// The smallest frame index selected (0 when empty).
+  [[nodiscard]] int first_frame() const;
 
  private:
   std::vector<std::pair<int, int>> ranges_;  ///< inclusive; second −1 = open end

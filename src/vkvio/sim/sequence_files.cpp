@@ -4,35 +4,27 @@
 #include <fmt/format.h>
 
 #include <charconv>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/text_lines.hpp"
 #include "vkvio/core/version.hpp"
+#include "vkvio/io/checked_file.hpp"
 
 namespace vkvio::sim {
 namespace {
 
 namespace fs = std::filesystem;
 
+/// A file of the sequence; every write checked (a full disk is an error naming the file).
 class OutFile {
  public:
-  explicit OutFile(const fs::path& path) : path_(path) {
-    fs::create_directories(path.parent_path());
-    out_.open(path, std::ios::binary);
-    if (!out_) throw make_error("{}: cannot be written", path.string());
-  }
-  void write(const std::string& s) { out_ << s; }
-  ~OutFile() = default;
-  void close() {
-    out_.close();
-    if (!out_) throw make_error("{}: writing failed", path_.string());
-  }
+  explicit OutFile(const fs::path& path) : out_((fs::create_directories(path.parent_path()), path)) {}
+  void write(const std::string& s) { out_.write(s); }
+  void close() { out_.close(); }
 
  private:
-  fs::path path_;
-  std::ofstream out_;
+  io::CheckedFile out_;
 };
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -147,6 +139,7 @@ void write_sequence_json(const SequenceDescription& d) {
                        {"still_s", o.procedural.still_s},
                        {"speed_scale", o.procedural.speed_scale}};
   }
+  if (d.report.interrupted) j["interrupted"] = true;  // by a signal: the frames so far (absent otherwise)
   j["frames"] = {{"count", d.stamps_ns.size()},
                  {"rate_hz", o.camera_rate_hz},
                  {"first_capture_ns", d.capture_ns.front()},

@@ -11,10 +11,12 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/version.hpp"
 #include "vkvio/io/calibration_io.hpp"
+#include "vkvio/io/output_folder.hpp"
 #include "vkvio/io/png_io.hpp"
 #include "vkvio/sim/imu_synthesis.hpp"
 #include "vkvio/sim/random.hpp"
 #include "vkvio/sim/sequence_files.hpp"
+#include "vkvio/sim/simulation_checks.hpp"
 
 namespace vkvio::sim {
 namespace {
@@ -43,19 +45,27 @@ camera::Calibration select_cameras(const camera::Calibration& all, const std::ve
   return out;
 }
 
-void prepare_output(const SimulationOptions& options) {
+/// What a simulation writes into its folder (and nothing else of the folder is touched).
+const std::vector<std::string>& sequence_file_names() {
+  static const std::vector<std::string> names{"mav0", "calib.json", "sequence.json"};
+  return names;
+}
+
+/// Locks the output folder and returns it with a staging tree to render into: the sequence
+/// (mav0/, calib.json, sequence.json) is moved into place only when complete, so an error, a full
+/// disk or a kill never leaves a partial sequence, and --overwrite keeps the old one until then.
+io::OutputFolder prepare_output(const SimulationOptions& options) {
   const fs::path& out = options.out_dir;
   if (out.empty()) throw make_error("no output folder given");
-  if (fs::exists(out / "mav0") || fs::exists(out / "sequence.json")) {
-    if (!options.overwrite) {
-      throw make_error("{}: holds a sequence already (pass --overwrite to replace it)", out.string());
-    }
-    // Only what a simulation writes, never the rest of a folder the user pointed us at.
-    fs::remove_all(out / "mav0");
-    fs::remove(out / "sequence.json");
-    fs::remove(out / "calib.json");
+  io::OutputFolder folder(out, "vkvio simulate");
+  for (const fs::path& stale : folder.remove_stale_temporaries(sequence_file_names())) {
+    folder.add_warning(fmt::format("{}: removed a temporary left by a vkvio that was stopped while writing", stale.string()));
   }
-  fs::create_directories(out / "mav0");
+  if ((fs::exists(out / "mav0") || fs::exists(out / "sequence.json")) && !options.overwrite) {
+    throw make_error("{}: holds a sequence already (pass --overwrite to replace it)", out.string());
+  }
+  folder.check_writable();
+  return folder;
 }
 
 /// Capture times of the frames inside [begin, end] at `rate`.
@@ -74,6 +84,7 @@ std::vector<int64_t> frame_times(int64_t begin_ns, int64_t end_ns, double rate_h
 
 SimulationReport simulate(const SimulationOptions& options, const SimulationProgress& progress) {
   const auto t_run = Clock::now();
+  check_simulation_values(options);
   SimulationReport report;
   const camera::Calibration calibration =
       select_cameras(io::load_calibration(options.calibration), options.cameras, options.calibration);
@@ -174,13 +185,14 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
     stamp_ns[i] = capture_ns[i] + offset_ns + jitter;
     if (i > 0 && stamp_ns[i] <= stamp_ns[i - 1]) stamp_ns[i] = stamp_ns[i - 1] + 1'000'000;
   }
-  for (const CameraFrames& c : faults.dropped_images) {
-    if (static_cast<std::size_t>(c.camera) >= calibration.num_cameras()) {
-      throw make_error("--drop-image: camera {} is not in the rig (cameras 0..{})", c.camera, calibration.num_cameras() - 1);
-    }
-  }
+  const double last_imu_s = imu.samples.empty() ? 0.0 : static_cast<double>(imu.samples.back().t_ns - capture_ns.front()) * 1e-9;
+  check_faults_apply(faults, {calibration.num_cameras(), capture_ns.size(),
+                              static_cast<double>(capture_ns.back() - capture_ns.front()) * 1e-9, last_imu_s});
 
-  prepare_output(options);
+  io::OutputFolder folder = prepare_output(options);
+  report.warnings = folder.warnings();
+  SimulationOptions staged = options;  // the same options, written into the staging tree
+  staged.out_dir = folder.stage_tree();
   std::vector<std::unique_ptr<CameraRays>> rays;
   for (std::size_t c = 0; c < calibration.num_cameras(); ++c) {
     rays.push_back(std::make_unique<CameraRays>(calibration.cameras[c], calibration.resolution[c].x(),
@@ -194,6 +206,13 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
   for (std::size_t i = 0; i < capture_ns.size(); ++i) {
     const int frame = static_cast<int>(i);
     if (progress) progress(i, capture_ns.size());
+    if (options.stop != nullptr && options.stop->load()) {
+      // Stopped by a signal: the frames so far make a complete, shorter sequence.
+      report.interrupted = true;
+      capture_ns.resize(i);
+      stamp_ns.resize(i);
+      break;
+    }
     if (faults.dropped_frames.contains(frame)) continue;
     written_frames.push_back(i);
     const double t_s = static_cast<double>(capture_ns[i] - capture_ns.front()) * 1e-9;
@@ -231,35 +250,37 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
     render_s += std::chrono::duration<double>(Clock::now() - t_frame).count();
     ++rendered;
     // PNGs are written while the next frame renders.
-    writers.run([&options, &faults, images, frame, stamp = stamp_ns[i]] {
+    writers.run([&staged, &faults, images, frame, stamp = stamp_ns[i]] {
       for (std::size_t c = 0; c < images->size(); ++c) {
         if (faults.image_dropped(static_cast<int>(c), frame)) continue;
-        io::write_png(camera_image_path(options.out_dir, c, stamp), (*images)[c], io::PngEncoding::fast);
+        io::write_png(camera_image_path(staged.out_dir, c, stamp), (*images)[c], io::PngEncoding::fast);
       }
     });
     if (rendered % 8 == 0) writers.wait();  // bounds the images held in memory
   }
   writers.wait();
-  if (progress) progress(capture_ns.size(), capture_ns.size());
+  if (capture_ns.empty()) throw make_error("stopped before the first frame: nothing written");
+  if (progress && !report.interrupted) progress(capture_ns.size(), capture_ns.size());
 
   // The IMU with its gaps, the ground truth, the frame lists, the calibration, how it was made.
   std::vector<ImuSample> imu_written;
   for (const ImuSample& s : imu.samples) {
     if (!faults.in_imu_gap(static_cast<double>(s.t_ns - capture_ns.front()) * 1e-9)) imu_written.push_back(s);
   }
-  write_imu_csv(options.out_dir, imu_written);
-  write_ground_truth_csv(options.out_dir, *spline, imu, real_imu, imu_begin, imu_end);
+  write_imu_csv(staged.out_dir, imu_written);
+  write_ground_truth_csv(staged.out_dir, *spline, imu, real_imu, imu_begin, imu_end);
   std::vector<int64_t> stamps;
   for (std::size_t i : written_frames) stamps.push_back(stamp_ns[i]);
-  for (std::size_t c = 0; c < calibration.num_cameras(); ++c) write_camera_csv(options.out_dir, c, stamps);
-  io::save_calibration_json(calibration, options.out_dir / "calib.json");
+  for (std::size_t c = 0; c < calibration.num_cameras(); ++c) write_camera_csv(staged.out_dir, c, stamps);
+  io::save_calibration_json(calibration, staged.out_dir / "calib.json");
 
   report.frames = written_frames.size();
   report.imu_samples = imu_written.size();
   report.render_ms_per_frame = rendered > 0 ? 1e3 * render_s / static_cast<double>(rendered) : 0.0;
   std::vector<double> valid;
   for (const auto& r : rays) valid.push_back(r->valid_fraction());
-  write_sequence_json(SequenceDescription{options, calibration, scene, capture_ns, stamps, report, real_imu, valid});
+  write_sequence_json(SequenceDescription{staged, calibration, scene, capture_ns, stamps, report, real_imu, valid});
+  folder.commit({"sequence.json"});  // sequence.json last: it says the rest is complete
   report.total_s = std::chrono::duration<double>(Clock::now() - t_run).count();
   return report;
 }

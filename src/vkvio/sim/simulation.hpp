@@ -3,6 +3,7 @@
 // EuRoC/ASL sequence (mav0/camK, imu0, state_groundtruth_estimate0, calib.json, sequence.json).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -49,6 +50,9 @@ struct SimulationOptions {
   Faults faults;
   std::string command_line;                ///< recorded in sequence.json
   bool overwrite = false;
+  /// Set (by a signal handler) to stop after the frame in hand: the frames so far are written as
+  /// a complete, shorter sequence with "interrupted": true in sequence.json.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct SimulationReport {
@@ -58,6 +62,8 @@ struct SimulationReport {
   double total_s = 0.0;                    ///< wall time of the whole run
   double min_clearance_m = 0.0;
   std::string nearest_object;
+  bool interrupted = false;                ///< `stop` ended it early
+  std::vector<std::string> warnings;       ///< for the user (temporaries of a killed run removed)
 };
 
 /// Progress callback: (frames done, frames in all).
