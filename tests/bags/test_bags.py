@@ -260,3 +260,55 @@ def test_opening_shows_progress_on_a_terminal(app, synthetic_ros1):
     assert b"rec.bag: reading 100%" in text
     # Not a terminal: no progress text in captured stderr.
     assert "reading" not in run_tool(app, "info", synthetic_ros1).stderr
+
+
+# Issue 24: every command takes bags, and bag misuse gets a message naming the option and what the
+# path is (on 9cb03b6: an option silently ignored, a topic used twice, "dataset folder not found").
+
+def test_a_topic_given_twice_is_refused(app, synthetic_ros1):
+    err = expect_error(app, "info", synthetic_ros1, "--topics", "/imu0,/cam0/image_raw,/cam0/image_raw")
+    assert "--topics names /cam0/image_raw twice" in err
+    err = expect_error(app, "info", synthetic_ros1, "--topics", "/imu0,/imu0,/cam0/image_raw")
+    assert "--topics names /imu0 twice" in err
+
+
+def test_a_format_that_does_not_fit_the_bag_is_refused(app, synthetic, synthetic_ros1, tmp_path):
+    make_bags(synthetic, ros2=tmp_path / "rec2")
+    err = expect_error(app, "info", tmp_path / "rec2", "--format", "ros1-bag")
+    assert "rec2: --format ros1-bag, but this is a ROS 2 bag folder (metadata.yaml) (give --format ros2-bag" in err
+    err = expect_error(app, "info", synthetic_ros1, "--format", "euroc")
+    assert "rec.bag: --format euroc reads a dataset folder, but this is a ROS 1 bag file" in err
+    err = expect_error(app, "info", synthetic_ros1, "--format", "ros2-bag")
+    assert "--format ros2-bag, but this is a ROS 1 bag file (give --format ros1-bag" in err
+
+
+def test_bag_options_for_a_folder_are_refused(app, synthetic):
+    err = expect_error(app, "info", synthetic, "--topics", "/imu0,/cam0/image_raw")
+    assert "--topics selects the topics of a ROS bag, but this is a dataset folder" in err
+    err = expect_error(app, "info", synthetic, "--stamps", "bag")
+    assert "--stamps bag picks a ROS bag's receive times, but this is a dataset folder" in err
+
+
+def test_header_stamps_going_backwards_are_named(app, synthetic, tmp_path):
+    make_bags(synthetic, ros2=tmp_path / "rec")
+    db = sqlite3.connect(tmp_path / "rec" / "rec_0.db3")
+    rows = db.execute("SELECT id, data FROM messages WHERE topic_id = 1 ORDER BY id LIMIT 2 OFFSET 10").fetchall()
+    (a, data_a), (b, data_b) = rows
+    db.execute("UPDATE messages SET data = ? WHERE id = ?", (data_b, a))
+    db.execute("UPDATE messages SET data = ? WHERE id = ?", (data_a, b))
+    db.commit()
+    db.close()
+    err = expect_error(app, "info", tmp_path / "rec")
+    assert re.search(r"rec: /imu0 goes back in time at its message 11: stamp \d+ ns is 0\.\d+ s before the previous "
+                     r"one's \(\d+ ns\); a sensor clock that jumped\? --stamps bag uses", err), err
+
+
+def test_track_and_bench_take_bags_with_their_options(app, synthetic_ros1, tmp_path):
+    help_text = run_tool(app, "track", "--help").stdout
+    assert "ROS bag" in help_text and "--topics" in help_text and "--stamps" in help_text
+    run_tool(app, "track", synthetic_ros1, "--calib", CALIB, "--topics", "/imu0,/cam0/image_raw,/cam1/image_raw",
+             "--stamps", "bag", "--max-frames", "5", "--out", tmp_path / "track")
+    assert os.path.isfile(tmp_path / "track" / "summary.json")
+    run_tool(app, "bench", synthetic_ros1, "--calib", CALIB, "--frontends", "cpu", "--max-frames", "10",
+             "--out", tmp_path / "bench")
+    assert os.path.isfile(tmp_path / "bench" / "bench.json")

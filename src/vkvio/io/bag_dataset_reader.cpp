@@ -13,6 +13,7 @@
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/bag_images.hpp"
+#include "vkvio/io/dataset_request_checks.hpp"
 #include "vkvio/io/dataset_files.hpp"
 #include "vkvio/io/ros1_bag_file.hpp"
 #include "vkvio/io/ros2_bag_db.hpp"
@@ -206,6 +207,9 @@ BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFor
                                         d.undecodable, d.first_undecodable));
       warn(info_.notes.back());
     }
+    std::vector<int64_t> stamps(d.imu.size());
+    for (std::size_t k = 0; k < d.imu.size(); ++k) stamps[k] = d.imu[k].t_ns;
+    check_stamps_in_order(bag, imu_topic_, stamps, header_stamps);  // sorting would hide a clock jump
     std::stable_sort(d.imu.begin(), d.imu.end(), [](const ImuSample& a, const ImuSample& b) { return a.t_ns < b.t_ns; });
     std::size_t repeated = 0;
     for (const ImuSample& s : d.imu) {
@@ -226,6 +230,9 @@ BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFor
     Camera camera;
     camera.topic = i;
     camera.kind = ros_message_kind(topics[i].type);
+    std::vector<int64_t> stamps;
+    for (const auto& [t_ns, ref] : data[i].images) stamps.push_back(t_ns);
+    check_stamps_in_order(bag, topics[i].name, stamps, header_stamps);
     for (const auto& [t_ns, ref] : data[i].images) camera.images.push_back({t_ns, ref});
     std::stable_sort(camera.images.begin(), camera.images.end(),
                      [](const ImageEntry& a, const ImageEntry& b) { return a.t_ns < b.t_ns; });

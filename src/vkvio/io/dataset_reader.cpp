@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/dataset_request_checks.hpp"
 #include "vkvio/io/asl_dataset_reader.hpp"
 #include "vkvio/io/bag_dataset_reader.hpp"
 #include "vkvio/io/dataset_files.hpp"
@@ -45,6 +46,7 @@ DatasetFormat dataset_format_from_name(std::string_view name) {
 
 std::unique_ptr<DatasetReader> open_dataset(const std::filesystem::path& root, DatasetFormat format,
                                             const BagOptions& bag_options) {
+  check_dataset_request(root, format, bag_options);  // a --format or bag option that cannot apply
   if (format == DatasetFormat::Ros1Bag || format == DatasetFormat::Ros2Bag ||
       (format == DatasetFormat::Auto && is_bag_path(root))) {
     return open_bag(root, bag_options);
