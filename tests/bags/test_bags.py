@@ -299,7 +299,7 @@ def test_header_stamps_going_backwards_are_named(app, synthetic, tmp_path):
     db.commit()
     db.close()
     err = expect_error(app, "info", tmp_path / "rec")
-    assert re.search(r"rec: /imu0 goes back in time at its message 11: stamp \d+ ns is 0\.\d+ s before the previous "
+    assert re.search(r"rec: /imu0 goes back in time at its message 11: stamp \d+ ns is 0\.\d+ s before an earlier "
                      r"one's \(\d+ ns\); a sensor clock that jumped\? --stamps bag uses", err), err
 
 

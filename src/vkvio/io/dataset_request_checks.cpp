@@ -5,6 +5,7 @@
 
 #include <set>
 #include <system_error>
+#include <unordered_set>
 
 #include "vkvio/core/error.hpp"
 
@@ -84,12 +85,21 @@ void check_dataset_request(const fs::path& root, DatasetFormat format, const Bag
 
 void check_stamps_in_order(const std::string& bag, const std::string& topic, const std::vector<int64_t>& stamps_ns,
                            bool header_stamps) {
+  // A stamp seen before is a message stored twice (dropped and reported by the reader), not time
+  // going back.
+  std::unordered_set<int64_t> seen;
+  seen.reserve(stamps_ns.size());
+  int64_t latest = stamps_ns.empty() ? 0 : stamps_ns.front();
+  if (!stamps_ns.empty()) seen.insert(latest);
   for (std::size_t i = 1; i < stamps_ns.size(); ++i) {
-    if (stamps_ns[i] >= stamps_ns[i - 1]) continue;
-    throw make_error("{}: {} goes back in time at its message {}: stamp {} ns is {:.6f} s before the previous one's "
+    if (!seen.insert(stamps_ns[i]).second) continue;
+    if (stamps_ns[i] >= latest) {
+      latest = stamps_ns[i];
+      continue;
+    }
+    throw make_error("{}: {} goes back in time at its message {}: stamp {} ns is {:.6f} s before an earlier one's "
                      "({} ns){}",
-                     bag, topic, i, stamps_ns[i], static_cast<double>(stamps_ns[i - 1] - stamps_ns[i]) * 1e-9,
-                     stamps_ns[i - 1],
+                     bag, topic, i, stamps_ns[i], static_cast<double>(latest - stamps_ns[i]) * 1e-9, latest,
                      header_stamps ? "; a sensor clock that jumped? --stamps bag uses the recorder's receive times" : "");
   }
 }
