@@ -19,6 +19,7 @@
 #include "child_process.hpp"
 #include "run_command.hpp"
 #include "synthetic_recording.hpp"
+#include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/io_test_fixtures.hpp"
 
 namespace vkvio {
@@ -207,9 +208,17 @@ TEST(LongCommandSignals, BenchWritesTheTableOfWhatRanAndMarksIt) {
   EXPECT_TRUE(summary["extra"]["interrupted"].get<bool>());
 }
 
-/// A KITTI raw drive without IMU data, with its camera-only calibration (imu_update_rate 0).
+/// A KITTI raw drive without IMU data, with a camera-only Basalt calibration beside it as the
+/// one shipped with ../shared's drive 0001: every IMU field 0 (imu_update_rate 0, no noise).
 fs::path kitti_drive(const fs::path& dir) {
   io::test_fixtures::write_kitti_drive_0001_layout(dir / "drive");
+  camera::Calibration calib = io::load_calibration(dir / "drive" / "calib_cam_to_cam.txt");
+  calib.imu.imu_update_rate_hz = 0.0;
+  calib.imu.accel_noise_std.setZero();
+  calib.imu.gyro_noise_std.setZero();
+  calib.imu.accel_bias_std.setZero();
+  calib.imu.gyro_bias_std.setZero();
+  io::save_calibration_json(calib, dir / "drive" / "basalt_calib.json");
   return dir / "drive";
 }
 
@@ -218,7 +227,7 @@ TEST(ChecksFitTheCommand, TrackRunsOnACameraOnlyKittiCalibration) {
   const fs::path dir = work_dir("kitti_track");
   const fs::path drive = kitti_drive(dir);
   const auto [status, output] = test::run_capture(fmt::format("{} track {} --calib {} --out {}", app(), quoted(drive),
-                                                              quoted(drive / "calib_cam_to_cam.txt"), quoted(dir / "out")));
+                                                              quoted(drive / "basalt_calib.json"), quoted(dir / "out")));
   EXPECT_EQ(status, 0) << output;
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.json")) << output;
 }
@@ -228,12 +237,13 @@ TEST(ChecksFitTheCommand, RunNamesTheMissingImuFirstAndInfoSaysRunWouldRefuse) {
   // of vkvio run pass.
   const fs::path dir = work_dir("kitti_run");
   const fs::path drive = kitti_drive(dir);
-  const std::string calib = quoted(drive / "calib_cam_to_cam.txt");
+  const std::string calib = quoted(drive / "basalt_calib.json");
   const auto [run_status, run_output] =
       test::run_capture(fmt::format("{} run {} --calib {} --out {}", app(), quoted(drive), calib, quoted(dir / "out")));
   EXPECT_EQ(run_status, 1) << run_output;
   EXPECT_EQ(run_output.rfind("error: " + drive.string() + ": the dataset has no IMU", 0), 0u) << run_output;
   EXPECT_FALSE(contains(run_output, "imu_update_rate")) << run_output;
+  EXPECT_FALSE(contains(run_output, "noise")) << run_output;
   const auto [info_status, info_output] = test::run_capture(fmt::format("{} info {} --calib {}", app(), quoted(drive), calib));
   EXPECT_EQ(info_status, 1) << info_output;
   EXPECT_TRUE(contains(info_output, "vkvio run: refused, 1 error(s)")) << info_output;
