@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -57,6 +58,11 @@ struct RunArgs {
 pipeline::RunOptions run_options(const RunArgs& args) {
   if (args.preset != "default" && args.preset != "lite") {
     throw make_error("--preset {}: expected default or lite", args.preset);
+  }
+  if (args.threads < 0) throw make_error("--threads {}: expected a thread count >= 0 (0 = all cores)", args.threads);
+  if (args.max_frames == 0) throw make_error("--max-frames 0: expected a frame count >= 1 (leave it out for every frame)");
+  if (!(args.playback.realtime_speed >= 0.0) || !std::isfinite(args.playback.realtime_speed)) {
+    throw make_error("--realtime {}: expected 0 (as fast as possible) or a speed factor > 0", args.playback.realtime_speed);
   }
   pipeline::RunOptions options;
   options.frontend = args.frontend;

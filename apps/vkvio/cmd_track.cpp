@@ -71,6 +71,9 @@ struct RunningStat {
 
 void run_track(const TrackOptions& opt) {
   if (opt.draw < 0) throw make_error("--draw {}: expected a number of drawings >= 0", opt.draw);
+  if (opt.threads < -1) {
+    throw make_error("--threads {}: expected a thread count >= 0 (0 = all cores; leave it out for the config's)", opt.threads);
+  }
   const auto reader = io::open_dataset(opt.dataset, io::DatasetFormat::Auto, opt.bag.to_bag_options());
   const camera::Calibration calib = io::load_calibration(opt.calib);
   if (calib.num_cameras() != reader->info().num_cameras) {

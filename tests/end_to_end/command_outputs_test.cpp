@@ -289,6 +289,27 @@ TEST(StaleTemporaries, ARunAfterASigkillWhileWritingRemovesThemNamingTheHiddenPa
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
 }
 
+TEST(ArgumentChecks, RunAndTrackNameTheOptionAndTheAllowedRange) {
+  // On 9cb03b6 these ran: --threads -3 as the default, --max-frames 0 as an empty run, and
+  // --realtime -1 failed naming "playback", not the option.
+  const fs::path dir = work_dir("arguments");
+  const fs::path data = recording(dir, 5);
+  const std::string run = fmt::format("{} run {} --calib {} --out {} ", app(), quoted(data), calibration(), quoted(dir / "out"));
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--threads -3", "error: --threads -3: expected a thread count >= 0 (0 = all cores)"},
+           {"--max-frames 0", "error: --max-frames 0: expected a frame count >= 1"},
+           {"--realtime -1", "error: --realtime -1: expected 0 (as fast as possible) or a speed factor > 0"}}) {
+    const auto [status, output] = test::run_capture(run + args);
+    EXPECT_EQ(status, 1) << args << ": " << output;
+    EXPECT_TRUE(contains(output, message)) << args << ": " << output;
+  }
+  const auto [status, output] = test::run_capture(fmt::format("{} track {} --calib {} --threads -3 --out {}", app(),
+                                                              quoted(data), calibration(), quoted(dir / "track")));
+  EXPECT_EQ(status, 1) << output;
+  EXPECT_TRUE(contains(output, "error: --threads -3: expected a thread count >= 0")) << output;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "checked before any output";
+}
+
 TEST(ExitCodes, EveryExitCodeIsDocumentedInTheHelp) {
   // On 9cb03b6 a missing option exited 106 and a bad value 105, documented nowhere.
   const auto [missing_status, missing_output] = test::run_capture(app() + " run");
