@@ -176,8 +176,10 @@ std::vector<std::pair<const char*, double>> phases_of(const backend::FramePhaseT
           {"triangulate", t.triangulate_ms},
           {"opt.linearize", t.optimize.linearize_ms},
           {"opt.reduce", t.optimize.reduce_ms},
+          {"opt.reduce_dense", t.optimize.reduce_dense_ms},
           {"opt.solve", t.optimize.solve_ms},
           {"opt.update", t.optimize.update_ms},
+          {"opt.backup", t.optimize.backup_ms},
           {"opt.cost", t.optimize.cost_ms},
           {"marg.linearize", t.marginalize_linearize_ms},
           {"marg.stack", t.marginalize_stack_ms},
@@ -186,10 +188,20 @@ std::vector<std::pair<const char*, double>> phases_of(const backend::FramePhaseT
           {"finish", t.finish_ms}};
 }
 
+/// What kind of frame it was, to explain the slow ones.
+struct FrameKind {
+  bool keyframe = false;
+  bool marginalized_keyframe = false;
+  int iterations = 0;
+  int marginalized_landmarks = 0;
+};
+
 struct RunResult {
   std::vector<double> add_frame_ms;           ///< frames after the warm-up
   std::vector<double> cpu_ms;                 ///< process CPU time of those add_frame calls
   std::vector<double> phase_sum_ms;           ///< per phase, summed over those frames
+  std::vector<std::vector<double>> phase_ms;  ///< per frame, per phase (the last one: untimed rest)
+  std::vector<FrameKind> kinds;               ///< per frame
   std::vector<io::StampedPose> poses;
   double iterations = 0;
   double landmarks = 0;
@@ -233,14 +245,105 @@ RunResult replay_once(const backend::BackendRecording& rec, const backend::Backe
       out.iterations += pose->num_iterations;
       out.landmarks += pose->num_landmarks;
       out.observations += pose->num_observations;
+      FrameKind kind;
+      kind.keyframe = pose->is_keyframe;
+      kind.iterations = pose->num_iterations;
       if (const backend::FramePhaseTimes* t = phase_times(*est)) {
         const auto phases = phases_of(*t);
-        out.phase_sum_ms.resize(phases.size(), 0.0);
-        for (std::size_t i = 0; i < phases.size(); ++i) out.phase_sum_ms[i] += phases[i].second;
+        std::vector<double> values;
+        double timed = 0;
+        for (const auto& [name, v] : phases) {
+          values.push_back(v);
+          timed += v;
+        }
+        values.push_back(std::max(0.0, ms - timed));
+        out.phase_sum_ms.resize(values.size(), 0.0);
+        for (std::size_t i = 0; i < values.size(); ++i) out.phase_sum_ms[i] += values[i];
+        out.phase_ms.push_back(std::move(values));
+        kind.marginalized_keyframe = t->marginalized_keyframe;
+        kind.marginalized_landmarks = t->marginalized_landmarks;
       }
+      out.kinds.push_back(kind);
     }
   }
   return out;
+}
+
+std::vector<std::string> phase_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, v] : phases_of(backend::FramePhaseTimes{})) names.emplace_back(name);
+  names.emplace_back("other");  // add_frame's time outside every timed phase
+  return names;
+}
+
+/// The frames at or above the p99 of add_frame: what they spend their time on, and what they are.
+nlohmann::json print_slowest_frames(const RunResult& run, const std::vector<std::string>& names, double p99_ms) {
+  std::vector<double> sum(names.size(), 0.0);
+  double total = 0, iterations = 0, landmarks = 0;
+  int count = 0, keyframes = 0, marg_keyframes = 0;
+  for (std::size_t f = 0; f < run.add_frame_ms.size() && f < run.phase_ms.size(); ++f) {
+    if (run.add_frame_ms[f] < p99_ms) continue;
+    ++count;
+    total += run.add_frame_ms[f];
+    for (std::size_t i = 0; i < names.size(); ++i) sum[i] += run.phase_ms[f][i];
+    keyframes += run.kinds[f].keyframe ? 1 : 0;
+    marg_keyframes += run.kinds[f].marginalized_keyframe ? 1 : 0;
+    iterations += run.kinds[f].iterations;
+    landmarks += run.kinds[f].marginalized_landmarks;
+  }
+  nlohmann::json j;
+  if (count == 0) return j;
+  const double c = count;
+  double all_iterations = 0, all_landmarks = 0;
+  for (const FrameKind& k : run.kinds) {
+    all_iterations += k.iterations;
+    all_landmarks += k.marginalized_landmarks;
+  }
+  const double all = static_cast<double>(std::max<std::size_t>(1, run.kinds.size()));
+  fmt::print("  slowest {} frames (>= p99): mean {:.3f} ms, {} keyframes, {} marginalised a keyframe, "
+             "{:.2f} iterations (all: {:.2f}), {:.0f} landmarks marginalised (all: {:.0f})\n    phases:",
+             count, total / c, keyframes, marg_keyframes, iterations / c, all_iterations / all, landmarks / c,
+             all_landmarks / all);
+  nlohmann::json pj;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    fmt::print(" {} {:.3f}", names[i], sum[i] / c);
+    pj[names[i]] = sum[i] / c;
+  }
+  fmt::print("\n");
+  j["frames"] = count;
+  j["mean_ms"] = total / c;
+  j["keyframes"] = keyframes;
+  j["marginalized_keyframes"] = marg_keyframes;
+  j["iterations"] = iterations / c;
+  j["marginalized_landmarks"] = landmarks / c;
+  j["phases_ms"] = pj;
+  return j;
+}
+
+/// Amdahl's serial part of each phase from the 1-thread and T-thread means: t(T) = s + p/T gives
+/// s = (T t(T) − t(1)) / (T − 1); its share of the T-thread frame time is what caps the scaling.
+nlohmann::json print_serial_shares(const std::vector<std::pair<int, std::vector<double>>>& means,
+                                   const std::vector<double>& totals) {
+  const std::vector<std::string> names = phase_names();
+  const std::vector<double>& one = means.front().second;
+  nlohmann::json j;
+  for (std::size_t k = 1; k < means.size(); ++k) {
+    const auto& [threads, m] = means[k];
+    const double T = threads;
+    if (threads <= 1) continue;
+    fmt::print("serial part at {} threads (ms per frame, share of the {:.3f} ms frame):", threads, totals[k]);
+    nlohmann::json tj;
+    double serial_sum = 0;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const double serial = (T * m[i] - one[i]) / (T - 1);
+      serial_sum += serial;
+      fmt::print(" {} {:.3f} ({:.0f}%)", names[i], serial, 100 * serial / totals[k]);
+      tj[names[i]] = serial;
+    }
+    fmt::print("; all {:.3f} ms ({:.0f}%)\n", serial_sum, 100 * serial_sum / totals[k]);
+    j[std::to_string(threads)] = tj;
+  }
+  return j;
 }
 
 void replay(const Options& o) {
@@ -260,6 +363,8 @@ void replay(const Options& o) {
   fmt::print("backend_replay  {}  {} frames  estimator={}  hardware_threads={}  warm-up {} frames\n", o.replay_file,
              rec.num_frames(), config.use_double ? "double" : "float", std::thread::hardware_concurrency(),
              o.warmup_frames);
+  std::vector<std::pair<int, std::vector<double>>> phase_means;  // per thread count, per phase
+  std::vector<double> phase_means_total;
   for (const int threads : o.threads) {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     std::vector<double> means, medians, p99s, maxes, cpu_means;
@@ -304,15 +409,20 @@ void replay(const Options& o) {
     fmt::print(")\n  window {:.0f} landmarks {:.0f} observations, {:.2f} iterations/frame, {} failures\n",
                rep.landmarks / n, rep.observations / n, rep.iterations / n, rep.failures);
     if (!rep.phase_sum_ms.empty()) {
-      const auto names = phases_of(backend::FramePhaseTimes{});
+      const std::vector<std::string> names = phase_names();
       fmt::print("  phases (ms per frame):");
       nlohmann::json pj;
+      std::vector<double> phase_mean;
       for (std::size_t i = 0; i < names.size(); ++i) {
-        fmt::print(" {} {:.3f}", names[i].first, rep.phase_sum_ms[i] / n);
-        pj[names[i].first] = rep.phase_sum_ms[i] / n;
+        phase_mean.push_back(rep.phase_sum_ms[i] / n);
+        fmt::print(" {} {:.3f}", names[i], phase_mean.back());
+        pj[names[i]] = phase_mean.back();
       }
       fmt::print("\n");
       j["phases_ms"] = pj;
+      phase_means.emplace_back(threads, phase_mean);
+      phase_means_total.push_back(s.mean);
+      j["slowest_frames"] = print_slowest_frames(rep, names, s.p99);
     }
     if (!rec.ground_truth.empty() && rep.poses.size() >= 2) {
       const eval::TrajectoryEvaluation ev = eval::evaluate_trajectory(to_trajectory(rep.poses), ground_truth_of(rec));
@@ -326,6 +436,9 @@ void replay(const Options& o) {
     if (!o.trajectory.empty()) {
       io::write_trajectory(fmt::format("{}.threads{}.txt", o.trajectory, threads), rep.poses, io::TrajectoryFormat::Tum);
     }
+  }
+  if (!phase_means.empty() && phase_means.front().first == 1 && phase_means.size() > 1) {
+    json["serial_ms"] = print_serial_shares(phase_means, phase_means_total);
   }
   if (!o.json.empty()) {
     std::ofstream out(o.json, std::ios::trunc);

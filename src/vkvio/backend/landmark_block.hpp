@@ -47,6 +47,19 @@ class LandmarkBlock {
   /// (the block is exactly symmetric, so the rest is the mirror image). Calling it for every slot
   /// adds to H's upper block triangle exactly what add_to_reduced_system() adds there.
   void add_slot_rows_to_reduced_system(int slot, MatX& H, VecX& b) const;
+  /// Slot i's 6 rows and slot j's 6 columns of the (Q₂ᵀJ)ᵀ(Q₂ᵀJ) add_to_reduced_system() adds.
+  [[nodiscard]] auto reduced_hessian_block(int i, int j) const {
+    return H_pose_.template block<kPoseSize, kPoseSize>(kPoseSize * i, kPoseSize * j);
+  }
+  /// Slot i's 6 entries of the (Q₂ᵀJ)ᵀ Q₂ᵀr add_to_reduced_system() adds.
+  [[nodiscard]] auto reduced_gradient(int i) const { return b_pose_.template segment<kPoseSize>(kPoseSize * i); }
+  /// Local slot of a global pose offset, or −1.
+  [[nodiscard]] int slot_of_offset(int offset) const {
+    for (std::size_t i = 0; i < pose_offsets_.size(); ++i) {
+      if (pose_offsets_[i] == offset) return static_cast<int>(i);
+    }
+    return -1;
+  }
   /// Whether add_to_reduced_system() adds anything.
   [[nodiscard]] bool contributes_to_reduced_system() const { return num_reduced_rows() > 0 && !pose_offsets_.empty(); }
 

@@ -42,6 +42,10 @@ class LandmarkDatabase {
     const auto it = landmarks_.find(id);
     return it == landmarks_.end() ? nullptr : &it->second;
   }
+  [[nodiscard]] Landmark<Scalar>* find(KeypointId id) {
+    const auto it = landmarks_.find(id);
+    return it == landmarks_.end() ? nullptr : &it->second;
+  }
   void add(KeypointId id, Landmark<Scalar> landmark) { landmarks_[id] = std::move(landmark); }
   void add_observation(KeypointId id, FrameCamId where, const Eigen::Matrix<Scalar, 2, 1>& px) {
     landmarks_.at(id).obs[where] = px;

@@ -7,50 +7,88 @@
 #include "vkvio/core/error.hpp"
 
 namespace vkvio::backend {
+namespace {
+
+struct SlotRef {
+  int block;
+  int local_slot;
+};
+
+/// Which blocks write which pose slot, rebuilt per call into buffers that keep their capacity
+/// (one per calling thread), so that a frame's reductions allocate nothing once warm.
+struct ReductionPlan {
+  std::vector<int> slot_of_offset;             ///< global offset → slot, or −1
+  std::vector<int> slot_offsets;               ///< slot → global offset
+  std::vector<std::vector<SlotRef>> writers;   ///< per slot, the (block, local slot) pairs in block order
+  std::vector<std::pair<int, int>> pairs;      ///< slot pairs (a, c) with offset(a) ≤ offset(c)
+  std::size_t num_slots = 0;
+};
 
 template <typename Scalar>
-void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks,
-                                  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& H,
-                                  Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
-  struct SlotRef {
-    int block;
-    int local_slot;
-  };
-  // Per global pose offset, the (block, local slot) pairs that write its rows, in block order.
-  std::vector<int> slot_of_offset(static_cast<std::size_t>(H.rows()), -1);
-  std::vector<std::vector<SlotRef>> writers;
+void plan_reduction(const std::vector<LandmarkBlock<Scalar>>& blocks, int rows, ReductionPlan& plan) {
+  plan.slot_of_offset.assign(static_cast<std::size_t>(rows), -1);
+  plan.slot_offsets.clear();
+  for (auto& w : plan.writers) w.clear();
+  plan.num_slots = 0;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const LandmarkBlock<Scalar>& block = blocks[i];
     if (!block.contributes_to_reduced_system()) continue;
     const std::vector<int>& offsets = block.pose_offsets();
     for (std::size_t s = 0; s < offsets.size(); ++s) {
-      VKVIO_ENSURE(offsets[s] >= 0 && offsets[s] + 6 <= H.rows(), "pose offset {} outside the {}-row system",
-                   offsets[s], H.rows());
-      int& slot = slot_of_offset[static_cast<std::size_t>(offsets[s])];
+      VKVIO_ENSURE(offsets[s] >= 0 && offsets[s] + 6 <= rows, "pose offset {} outside the {}-row system", offsets[s],
+                   rows);
+      int& slot = plan.slot_of_offset[static_cast<std::size_t>(offsets[s])];
       if (slot < 0) {
-        slot = static_cast<int>(writers.size());
-        writers.emplace_back();
+        slot = static_cast<int>(plan.num_slots++);
+        plan.slot_offsets.push_back(offsets[s]);
+        if (plan.writers.size() < plan.num_slots) plan.writers.emplace_back();
       }
-      writers[static_cast<std::size_t>(slot)].push_back({static_cast<int>(i), static_cast<int>(s)});
+      plan.writers[static_cast<std::size_t>(slot)].push_back({static_cast<int>(i), static_cast<int>(s)});
     }
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, writers.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t w = r.begin(); w != r.end(); ++w) {
-      for (const SlotRef& ref : writers[w]) {
-        blocks[static_cast<std::size_t>(ref.block)].add_slot_rows_to_reduced_system(ref.local_slot, H, b);
-      }
+  plan.pairs.clear();
+  for (std::size_t a = 0; a < plan.num_slots; ++a) {
+    for (std::size_t c = 0; c < plan.num_slots; ++c) {
+      if (plan.slot_offsets[c] >= plan.slot_offsets[a]) plan.pairs.emplace_back(static_cast<int>(a), static_cast<int>(c));
     }
-  });
+  }
+}
+
+}  // namespace
+
+template <typename Scalar>
+void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks,
+                                  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& H,
+                                  Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
+  // The caller's plan: a thread_local named inside the lambda would be each worker's own.
+  thread_local ReductionPlan caller_plan;
+  ReductionPlan& plan = caller_plan;
+  plan_reduction(blocks, static_cast<int>(H.rows()), plan);
+  // One task per 6×6 block of H's upper block triangle (a window of ~10 slots gives ~55): the
+  // rows of one slot alone would leave most threads idle behind the newest frames' slots, which
+  // every landmark touches. Each task adds its blocks in block order: bit-identical sums.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, plan.pairs.size(), 1),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t p = r.begin(); p != r.end(); ++p) {
+                        const auto [a, c] = plan.pairs[p];
+                        const int oa = plan.slot_offsets[static_cast<std::size_t>(a)];
+                        const int oc = plan.slot_offsets[static_cast<std::size_t>(c)];
+                        for (const SlotRef& ref : plan.writers[static_cast<std::size_t>(a)]) {
+                          const LandmarkBlock<Scalar>& block = blocks[static_cast<std::size_t>(ref.block)];
+                          const int j = a == c ? ref.local_slot : block.slot_of_offset(oc);
+                          if (j < 0) continue;
+                          H.template block<6, 6>(oa, oc) += block.reduced_hessian_block(ref.local_slot, j);
+                          if (a == c) b.template segment<6>(oa) += block.reduced_gradient(ref.local_slot);
+                        }
+                      }
+                    });
   // Lower block triangle = upper's mirror: every block's contribution is exactly symmetric, so the
   // serial loop's lower entries are these same sums.
-  std::vector<int> offsets;
-  for (std::size_t o = 0; o < slot_of_offset.size(); ++o) {
-    if (slot_of_offset[o] >= 0) offsets.push_back(static_cast<int>(o));
-  }
-  for (std::size_t i = 0; i < offsets.size(); ++i) {
-    for (std::size_t j = i + 1; j < offsets.size(); ++j) {
-      H.template block<6, 6>(offsets[j], offsets[i]) = H.template block<6, 6>(offsets[i], offsets[j]).transpose();
-    }
+  for (const auto& [a, c] : plan.pairs) {
+    if (a == c) continue;
+    const int oa = plan.slot_offsets[static_cast<std::size_t>(a)];
+    const int oc = plan.slot_offsets[static_cast<std::size_t>(c)];
+    H.template block<6, 6>(oc, oa) = H.template block<6, 6>(oa, oc).transpose();
   }
 }
 

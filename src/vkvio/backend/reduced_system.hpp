@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The landmark blocks' share of the reduced (pose-only) normal equations, summed in parallel
-// without giving up bit-identical results: each thread owns whole 6-row pose slots of H and b and
-// adds the blocks touching its slot in block order, so every entry is the same floating-point sum
-// as in the serial loop over blocks, for any thread count.
+// without giving up bit-identical results: each task owns one 6×6 block of H (and, on the
+// diagonal, 6 entries of b) and adds the blocks touching it in block order, so every entry is the
+// same floating-point sum as in the serial loop over blocks, for any thread count.
 #pragma once
 
 #include <Eigen/Core>

@@ -191,9 +191,9 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   int connected_all = 0, unconnected_all = 0;
   for (int cam = 0; cam < num_cams; ++cam) {
     for (const Keypoint& kp : frame.cams[cam]) {
-      if (window_.landmarks.contains(kp.id)) {
-        window_.landmarks.add_observation(kp.id, {t_ns, cam}, kp.px.template cast<Scalar>());
-        ++num_points_connected_[window_.landmarks.at(kp.id).host.t_ns];
+      if (Landmark<Scalar>* lm = window_.landmarks.find(kp.id)) {  // one look-up, not three
+        lm->obs[FrameCamId{t_ns, cam}] = kp.px.template cast<Scalar>();
+        ++num_points_connected_[lm->host.t_ns];
         ++connected_all;
         if (cam == 0) ++connected0;
       } else {
@@ -235,7 +235,7 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   if (window_.frame_states.size() > kMinStatesToOptimize) opt_started_ = true;
   last_stats_ = OptimizeStats{};
   if (opt_started_) {
-    last_stats_ = optimize_window(window_, config_);
+    last_stats_ = optimize_window(window_, config_, optimizer_workspace_);
     marg_input.num_points_connected = num_points_connected_;
     marg_input.num_points_kf = num_points_kf_;
     const MarginalizationResult marg = marginalize_window(window_, config_, marg_input);
@@ -245,6 +245,8 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
     last_times_.marginalize_stack_ms = marg.stack_ms;
     last_times_.marginalize_qr_ms = marg.qr_ms;
     last_times_.marginalize_update_ms = marg.update_ms;
+    last_times_.marginalized_landmarks = marg.num_landmarks;
+    last_times_.marginalized_keyframe = !marg.keyframes_removed.empty();
   }
   last_times_.optimize = last_stats_;
   phase.reset();

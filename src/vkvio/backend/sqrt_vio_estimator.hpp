@@ -25,6 +25,8 @@ struct FramePhaseTimes {
   double marginalize_qr_ms = 0;
   double marginalize_update_ms = 0;
   double finish_ms = 0;       ///< average depth and the estimate
+  int marginalized_landmarks = 0;   ///< landmarks whose blocks went into the new prior
+  bool marginalized_keyframe = false;  ///< a keyframe pose left the window
 };
 
 template <typename Scalar>
@@ -72,6 +74,7 @@ class SqrtVioEstimator final : public VioEstimator {
   double average_depth_m_;
   OptimizeStats last_stats_;
   FramePhaseTimes last_times_;
+  OptimizerWorkspace<Scalar> optimizer_workspace_;
 };
 
 }  // namespace vkvio::backend

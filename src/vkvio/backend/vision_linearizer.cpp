@@ -187,11 +187,43 @@ double vision_cost(const SlidingWindow<Scalar>& window) {
   return total;
 }
 
+template <typename Scalar>
+double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std::vector<Landmark<Scalar>*>& landmarks,
+                                 const std::vector<LandmarkBlock<Scalar>>& blocks,
+                                 const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& delta,
+                                 std::vector<Scalar>& q1_decrease, std::vector<Eigen::Matrix<Scalar, 3, 1>>& saved,
+                                 std::vector<double>& costs) {
+  const PoseCache<Scalar> poses(window);
+  const std::size_t n = landmarks.size();
+  q1_decrease.resize(n);
+  saved.resize(n);
+  costs.resize(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      Landmark<Scalar>& lm = *landmarks[i];
+      saved[i] = Eigen::Matrix<Scalar, 3, 1>(lm.u.x(), lm.u.y(), lm.inverse_distance);
+      const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease[i]);
+      lm.u += dl.template head<2>();
+      lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
+      costs[i] = cost_one(window, poses, lm);
+    }
+  });
+  double total = 0;
+  for (const double c : costs) total += c;
+  return total;
+}
+
 template double linearize_landmarks(const SlidingWindow<float>&, const VariableOrder&, const std::vector<KeypointId>&,
                                     std::vector<LandmarkBlock<float>>&);
 template double linearize_landmarks(const SlidingWindow<double>&, const VariableOrder&, const std::vector<KeypointId>&,
                                     std::vector<LandmarkBlock<double>>&);
 template double vision_cost(const SlidingWindow<float>&);
 template double vision_cost(const SlidingWindow<double>&);
+template double update_landmarks_and_cost(const SlidingWindow<float>&, const std::vector<Landmark<float>*>&,
+                                          const std::vector<LandmarkBlock<float>>&, const Eigen::VectorXf&,
+                                          std::vector<float>&, std::vector<Eigen::Vector3f>&, std::vector<double>&);
+template double update_landmarks_and_cost(const SlidingWindow<double>&, const std::vector<Landmark<double>*>&,
+                                          const std::vector<LandmarkBlock<double>>&, const Eigen::VectorXd&,
+                                          std::vector<double>&, std::vector<Eigen::Vector3d>&, std::vector<double>&);
 
 }  // namespace vkvio::backend

@@ -22,4 +22,17 @@ double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOr
 template <typename Scalar>
 double vision_cost(const SlidingWindow<Scalar>& window);
 
+/// The landmark half of an LM step and the vision cost after it, in one parallel pass: for every
+/// i, saves landmarks[i]'s (u, ρ) into saved[i], moves it by blocks[i]'s back-substitution of the
+/// pose increment `delta` (q1_decrease[i]: that block's model decrease beyond the reduced part),
+/// then evaluates its cost. The window's poses must already carry the step. `landmarks` must be
+/// every landmark of the window in database order: the result is then bit-identical to
+/// vision_cost() after the same update.
+template <typename Scalar>
+double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std::vector<Landmark<Scalar>*>& landmarks,
+                                 const std::vector<LandmarkBlock<Scalar>>& blocks,
+                                 const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& delta,
+                                 std::vector<Scalar>& q1_decrease, std::vector<Eigen::Matrix<Scalar, 3, 1>>& saved,
+                                 std::vector<double>& costs);
+
 }  // namespace vkvio::backend

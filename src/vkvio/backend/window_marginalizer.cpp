@@ -72,6 +72,7 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
     const bool lost = config.marg_lost_landmarks && input.lost_landmarks.count(id) != 0;
     if (host_removed || lost) lm_ids.push_back(id);
   }
+  result.num_landmarks = static_cast<int>(lm_ids.size());
   Stopwatch phase;
   std::vector<LandmarkBlock<Scalar>> blocks;
   linearize_landmarks(window, order, lm_ids, blocks);

@@ -1,10 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/window_optimizer.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
@@ -47,33 +43,6 @@ double imu_cost(const SlidingWindow<Scalar>& window) {
 }
 
 
-template <typename Scalar>
-struct WindowBackup {
-  std::map<int64_t, PoseVar<Scalar>> frame_poses;
-  std::map<int64_t, StateVar<Scalar>> frame_states;
-  std::vector<Eigen::Matrix<Scalar, 3, 1>> landmarks;  ///< (u, ρ) in database order
-
-  void save(const SlidingWindow<Scalar>& w) {
-    frame_poses = w.frame_poses;
-    frame_states = w.frame_states;
-    landmarks.clear();
-    landmarks.reserve(w.landmarks.size());
-    for (const auto& [id, lm] : w.landmarks.landmarks()) {
-      landmarks.emplace_back(lm.u.x(), lm.u.y(), lm.inverse_distance);
-    }
-  }
-  void restore(SlidingWindow<Scalar>& w) const {
-    w.frame_poses = frame_poses;
-    w.frame_states = frame_states;
-    std::size_t i = 0;
-    for (auto& [id, lm] : w.landmarks.landmarks()) {
-      lm.u = landmarks[i].template head<2>();
-      lm.inverse_distance = landmarks[i](2);
-      ++i;
-    }
-  }
-};
-
 }  // namespace
 
 template <typename Scalar>
@@ -87,24 +56,26 @@ double window_cost(const SlidingWindow<Scalar>& window) {
 }
 
 template <typename Scalar>
-OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig& config) {
+OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig& config,
+                              OptimizerWorkspace<Scalar>& ws) {
   OptimizeStats stats;
+  Stopwatch phase;
   const VariableOrder order = make_variable_order(window);
   const int n = order.total;
   VKVIO_ENSURE(window.prior.J.cols() == window.prior_dim(), "prior has {} columns, window expects {}",
                window.prior.J.cols(), window.prior_dim());
 
-  std::vector<KeypointId> ids;
-  std::vector<Landmark<Scalar>*> landmarks;  // landmarks[i] is ids[i]; the map does not change here
-  ids.reserve(window.landmarks.size());
-  landmarks.reserve(window.landmarks.size());
+  ws.ids.clear();
+  ws.landmarks.clear();  // landmarks[i] is ids[i]; the map does not change here
   for (auto& [id, lm] : window.landmarks.landmarks()) {
-    ids.push_back(id);
-    landmarks.push_back(&lm);
+    ws.ids.push_back(id);
+    ws.landmarks.push_back(&lm);
   }
-  std::vector<Scalar> q1_decrease(ids.size());
-  std::vector<LandmarkBlock<Scalar>> blocks;
-  WindowBackup<Scalar> backup;
+  std::vector<LandmarkBlock<Scalar>>& blocks = ws.blocks;
+  MatX<Scalar>& H = ws.H;
+  VecX<Scalar>& b = ws.b;
+  VecX<Scalar>& delta = ws.delta;
+  stats.backup_ms += phase.elapsed_ms();
 
   double lambda = config.lm_lambda_initial;
   double nu = 2.0;
@@ -114,13 +85,15 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
 
   while (it <= config.max_iterations && !terminated) {
     // Linearise at the current estimate.
-    Stopwatch phase;
-    double f_before = linearize_landmarks(window, order, ids, blocks);
+    phase.reset();
+    double f_before = linearize_landmarks(window, order, ws.ids, blocks);
     stats.linearize_ms += phase.elapsed_ms();
     phase.reset();
-    MatX<Scalar> H = MatX<Scalar>::Zero(n, n);
-    VecX<Scalar> b = VecX<Scalar>::Zero(n);
+    H.setZero(n, n);
+    b.setZero(n);
     add_blocks_to_reduced_system(blocks, H, b);
+    stats.reduce_ms += phase.elapsed_ms();
+    phase.reset();
 
     for (auto s = window.frame_states.begin(); s != window.frame_states.end(); ++s) {
       const auto next = std::next(s);
@@ -147,7 +120,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
       b.head(np) += window.prior.J.transpose() * r_prior;
       f_before += 0.5 * double(r_prior.squaredNorm());
     }
-    stats.reduce_ms += phase.elapsed_ms();
+    stats.reduce_dense_ms += phase.elapsed_ms();
     if (first) {
       stats.initial_cost = f_before;
       first = false;
@@ -157,14 +130,15 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     // Damped solves on this linearisation until a step is accepted.
     while (it <= config.max_iterations && !terminated) {
       phase.reset();
-      VecX<Scalar> delta;
       bool solved = false;
       for (int attempt = 0; attempt < 3 && !solved; ++attempt) {
-        MatX<Scalar> H_damped = H;
+        ws.H_damped = H;
         for (int i = 0; i < n; ++i) {
-          H_damped(i, i) += static_cast<Scalar>(std::max(lambda * double(H(i, i)), config.lm_lambda_min));
+          ws.H_damped(i, i) += static_cast<Scalar>(std::max(lambda * double(H(i, i)), config.lm_lambda_min));
         }
-        delta = -H_damped.ldlt().solve(b);
+        ws.ldlt.compute(ws.H_damped);
+        delta = ws.ldlt.solve(b);
+        delta = -delta;
         solved = delta.allFinite();
         if (!solved) {
           lambda *= nu;
@@ -175,30 +149,27 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
       stats.solve_ms += phase.elapsed_ms();
       phase.reset();
 
-      backup.save(window);
+      ws.saved_poses = window.frame_poses;  // node-reusing copies: no allocation once warm
+      ws.saved_states = window.frame_states;
       // Model decrease of the reduced (Gauss-Newton) model, undamped.
-      double l_diff = -double(delta.dot(b) + Scalar(0.5) * delta.dot(H * delta));
-      // Landmarks are independent; the decreases are summed afterwards in landmark order.
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, landmarks.size(), 32),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                            Landmark<Scalar>& lm = *landmarks[i];
-                            const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease[i]);
-                            lm.u += dl.template head<2>();
-                            lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
-                          }
-                        });
-      for (const Scalar q : q1_decrease) l_diff += double(q);
+      ws.H_delta.noalias() = H * delta;
+      double l_diff = -double(delta.dot(b) + Scalar(0.5) * delta.dot(ws.H_delta));
       for (auto& [t_ns, pose] : window.frame_poses) {
         pose.apply_increment(delta.template segment<6>(order.slots.at(t_ns).offset));
       }
       for (auto& [t_ns, state] : window.frame_states) {
         state.apply_increment(delta.template segment<15>(order.slots.at(t_ns).offset));
       }
-
+      stats.backup_ms += phase.elapsed_ms();
+      phase.reset();
+      // Landmarks are independent: back-substitution and their cost at the new estimate in one
+      // pass; the decreases and costs are summed afterwards in landmark order.
+      const double f_vision = update_landmarks_and_cost(window, ws.landmarks, blocks, delta, ws.q1_decrease,
+                                                        ws.saved_landmarks, ws.landmark_costs);
+      for (const Scalar q : ws.q1_decrease) l_diff += double(q);
       stats.update_ms += phase.elapsed_ms();
       phase.reset();
-      const double f_after = window_cost(window);
+      const double f_after = f_vision + imu_cost(window) + 0.5 * double(prior_residual(window).squaredNorm());
       stats.cost_ms += phase.elapsed_ms();
       phase.reset();
       const double f_diff = f_before - f_after;
@@ -215,8 +186,13 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
         if ((f_diff > 0 && f_diff < 1e-6) || max_inc < 1e-4) terminated = true;
         break;  // relinearise
       }
-      backup.restore(window);
-      stats.update_ms += phase.elapsed_ms();
+      window.frame_poses = ws.saved_poses;
+      window.frame_states = ws.saved_states;
+      for (std::size_t i = 0; i < ws.landmarks.size(); ++i) {
+        ws.landmarks[i]->u = ws.saved_landmarks[i].template head<2>();
+        ws.landmarks[i]->inverse_distance = ws.saved_landmarks[i](2);
+      }
+      stats.backup_ms += phase.elapsed_ms();
       lambda *= nu;
       nu *= 2;
       if (lambda > config.lm_lambda_max) terminated = true;
@@ -225,10 +201,18 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
   return stats;
 }
 
+template <typename Scalar>
+OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig& config) {
+  OptimizerWorkspace<Scalar> workspace;
+  return optimize_window(window, config, workspace);
+}
+
 template double window_cost(const SlidingWindow<float>&);
 template double window_cost(const SlidingWindow<double>&);
 template VecX<float> prior_residual(const SlidingWindow<float>&);
 template VecX<double> prior_residual(const SlidingWindow<double>&);
+template OptimizeStats optimize_window(SlidingWindow<float>&, const BackendConfig&, OptimizerWorkspace<float>&);
+template OptimizeStats optimize_window(SlidingWindow<double>&, const BackendConfig&, OptimizerWorkspace<double>&);
 template OptimizeStats optimize_window(SlidingWindow<float>&, const BackendConfig&);
 template OptimizeStats optimize_window(SlidingWindow<double>&, const BackendConfig&);
 

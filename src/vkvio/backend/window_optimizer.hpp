@@ -3,7 +3,12 @@
 // system (poses, states) solved by LDLT, landmarks back-substituted.
 #pragma once
 
+#include <Eigen/Cholesky>
+#include <map>
+#include <vector>
+
 #include "vkvio/backend/backend_config.hpp"
+#include "vkvio/backend/landmark_block.hpp"
 #include "vkvio/backend/sliding_window.hpp"
 
 namespace vkvio::backend {
@@ -13,10 +18,12 @@ struct OptimizeStats {
   double initial_cost = 0;
   double final_cost = 0;
   // Wall time of the phases, summed over the iterations (ms): where a frame's time goes.
-  double linearize_ms = 0;     ///< landmark blocks: Jacobians, QR of the landmark columns
-  double reduce_ms = 0;        ///< blocks, IMU factors and prior summed into the reduced system
-  double solve_ms = 0;         ///< damping and LDLT
-  double update_ms = 0;        ///< back-substitution, increments, backup/restore
+  double linearize_ms = 0;     ///< landmark blocks: Jacobians, QR of the landmark columns (parallel)
+  double reduce_ms = 0;        ///< landmark blocks summed into the reduced system (parallel)
+  double reduce_dense_ms = 0;  ///< IMU factors and prior added to it (serial)
+  double solve_ms = 0;         ///< damping and LDLT of the reduced system (serial)
+  double update_ms = 0;        ///< back-substitution and increments (parallel over landmarks)
+  double backup_ms = 0;        ///< saving and restoring the estimate around a step
   double cost_ms = 0;          ///< cost at the new estimate
 };
 
@@ -28,6 +35,33 @@ double window_cost(const SlidingWindow<Scalar>& window);
 template <typename Scalar>
 Eigen::Matrix<Scalar, Eigen::Dynamic, 1> prior_residual(const SlidingWindow<Scalar>& window);
 
+/// What optimize_window() keeps between LM iterations and frames: its buffers hold their capacity,
+/// so that once warm a frame allocates almost nothing. Contents between calls mean nothing.
+template <typename Scalar>
+struct OptimizerWorkspace {
+  using MatX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using VecX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  std::vector<KeypointId> ids;
+  std::vector<Landmark<Scalar>*> landmarks;  ///< landmarks[i] is ids[i]
+  std::vector<LandmarkBlock<Scalar>> blocks;
+  std::vector<Scalar> q1_decrease;
+  std::vector<double> landmark_costs;
+  std::vector<Eigen::Matrix<Scalar, 3, 1>> saved_landmarks;  ///< (u, ρ) before the step
+  std::map<int64_t, PoseVar<Scalar>> saved_poses;
+  std::map<int64_t, StateVar<Scalar>> saved_states;
+  MatX H;
+  MatX H_damped;
+  VecX b;
+  VecX delta;
+  VecX H_delta;
+  Eigen::LDLT<MatX> ldlt;
+};
+
+template <typename Scalar>
+OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig& config,
+                              OptimizerWorkspace<Scalar>& workspace);
+
+/// The same with buffers of its own (tests, one-off calls).
 template <typename Scalar>
 OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig& config);
 
