@@ -84,6 +84,17 @@ typename LandmarkBlock<Scalar>::MatX LandmarkBlock<Scalar>::reduced_rows() const
 }
 
 template <typename Scalar>
+void LandmarkBlock<Scalar>::copy_reduced_rows(MatX& out, int row, int residual_col_out) const {
+  const int n = num_reduced_rows();
+  if (n == 0) return;
+  for (std::size_t i = 0; i < pose_offsets_.size(); ++i) {
+    out.block(row, pose_offsets_[i], n, kPoseSize) =
+        storage_.block(kLandmarkSize, kPoseSize * static_cast<int>(i), n, kPoseSize);
+  }
+  out.col(residual_col_out).segment(row, n) = storage_.col(residual_col()).tail(n);
+}
+
+template <typename Scalar>
 void LandmarkBlock<Scalar>::add_to_reduced_system(MatX& H, VecX& b) const {
   if (num_reduced_rows() == 0 || pose_offsets_.empty()) return;
   const int k = static_cast<int>(pose_offsets_.size());

@@ -39,6 +39,9 @@ class LandmarkBlock {
   [[nodiscard]] int num_reduced_rows() const { return num_rows() > kLandmarkSize ? num_rows() - kLandmarkSize : 0; }
   /// Reduced (Q₂ᵀ) rows as [J_pose | r]: num_reduced_rows() × (num_pose_cols() + 1).
   [[nodiscard]] MatX reduced_rows() const;
+  /// Writes reduced_rows() into `out` from row `row` on: each slot's 6 columns at its global
+  /// offset, the residual into column `residual_col` (no temporary).
+  void copy_reduced_rows(MatX& out, int row, int residual_col) const;
 
   /// H += (Q₂ᵀJ)ᵀ(Q₂ᵀJ), b += (Q₂ᵀJ)ᵀ Q₂ᵀr at the global offsets (H is the full symmetric matrix).
   void add_to_reduced_system(MatX& H, VecX& b) const;

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/marginalization.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Householder>
 #include <algorithm>
 #include <cmath>
@@ -11,6 +14,12 @@
 namespace vkvio::backend {
 namespace {
 
+/// Columns per task when a reflection is applied to the columns right of it: fixed, so the
+/// arithmetic of every column is the same for any thread count.
+constexpr Eigen::Index kReflectionChunkCols = 8;
+/// Below this many entries (rows × columns) a reflection is applied on the calling thread alone.
+constexpr Eigen::Index kParallelReflectionEntries = 16384;
+
 /// In-place Householder elimination of columns [first, last) from row `rank` on; a column whose
 /// remaining norm is below the threshold is skipped (rank deficient). Returns the new rank.
 template <typename Scalar>
@@ -19,15 +28,31 @@ Eigen::Index householder_columns(Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dy
   using VecX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   const Eigen::Index rows = A.rows();
   const Eigen::Index cols = A.cols();
-  VecX workspace(cols);
+  VecX essential(rows);
   for (Eigen::Index c = first; c < last && rank < rows; ++c) {
     const Eigen::Index m = rows - rank;
     if (A.col(c).tail(m).norm() < threshold) continue;
     Scalar tau;
     Scalar beta;
-    VecX essential(m - 1);
-    A.col(c).tail(m).makeHouseholder(essential, tau, beta);
-    A.block(rank, c + 1, m, cols - c - 1).applyHouseholderOnTheLeft(essential, tau, workspace.data());
+    auto v = essential.head(m - 1);
+    A.col(c).tail(m).makeHouseholder(v, tau, beta);
+    // The reflection acts on each column alone: the columns right of c go in fixed chunks, in
+    // parallel when the block is large (a keyframe's marginalisation stacks thousands of rows).
+    const Eigen::Index right = cols - c - 1;
+    const Eigen::Index chunks = (right + kReflectionChunkCols - 1) / kReflectionChunkCols;
+    const auto apply = [&](Eigen::Index k) {
+      const Eigen::Index c0 = c + 1 + k * kReflectionChunkCols;
+      const Eigen::Index width = std::min(kReflectionChunkCols, cols - c0);
+      Scalar workspace[kReflectionChunkCols];
+      A.block(rank, c0, m, width).applyHouseholderOnTheLeft(v, tau, workspace);
+    };
+    if (m * right < kParallelReflectionEntries) {
+      for (Eigen::Index k = 0; k < chunks; ++k) apply(k);
+    } else {
+      tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, chunks, 1), [&](const tbb::blocked_range<Eigen::Index>& r) {
+        for (Eigen::Index k = r.begin(); k != r.end(); ++k) apply(k);
+      });
+    }
     A(rank, c) = beta;
     A.col(c).tail(m - 1).setZero();
     ++rank;

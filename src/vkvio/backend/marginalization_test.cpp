@@ -2,8 +2,11 @@
 #include "vkvio/backend/marginalization.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <Eigen/LU>
+#include <cstring>
 #include <random>
 
 namespace vkvio::backend {
@@ -62,6 +65,36 @@ TEST(Marginalization, RankDeficientMarginalisedBlockIsSkipped) {
   // Column 0 is empty, so this equals marginalising column 1 alone.
   const SqrtPrior<double> ref = marginalize_sqrt<double>(stacked, {1}, {2, 3, 4, 5});
   EXPECT_LT((prior.J.transpose() * prior.J - ref.J.transpose() * ref.J).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(Marginalization, LargeStackIsTheSameBitsForAnyThreadCount) {
+  // A keyframe's marginalisation stacks thousands of rows: its reflections run in parallel, in
+  // column chunks fixed independently of the thread count.
+  std::mt19937 rng(11);
+  std::normal_distribution<float> g(0.f, 1.f);
+  Eigen::MatrixXf stacked(1500, 79);
+  for (Eigen::Index i = 0; i < stacked.size(); ++i) stacked.data()[i] = g(rng);
+  std::vector<int> marg;
+  std::vector<int> keep;
+  for (int c = 0; c < 78; ++c) (c >= 30 && c < 45 ? marg : keep).push_back(c);
+  const auto run = [&](int threads) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
+    SqrtPrior<float> prior;
+    arena.execute([&] { prior = marginalize_sqrt<float>(stacked, marg, keep); });
+    return prior;
+  };
+  const SqrtPrior<float> serial = run(1);
+  ASSERT_EQ(serial.J.cols(), 63);
+  ASSERT_GT(serial.J.cwiseAbs().sum(), 0.f);
+  for (const int threads : {2, 5}) {
+    const SqrtPrior<float> parallel = run(threads);
+    ASSERT_EQ(parallel.J.rows(), serial.J.rows()) << threads << " threads";
+    EXPECT_EQ(std::memcmp(parallel.J.data(), serial.J.data(), sizeof(float) * static_cast<std::size_t>(serial.J.size())), 0)
+        << threads << " threads";
+    EXPECT_EQ(std::memcmp(parallel.r.data(), serial.r.data(), sizeof(float) * static_cast<std::size_t>(serial.r.size())), 0)
+        << threads << " threads";
+  }
 }
 
 }  // namespace

@@ -93,13 +93,8 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
   int row = 0;
   for (const LandmarkBlock<Scalar>& block : blocks) {
     if (block.num_pose_cols() == 0 || block.num_reduced_rows() == 0) continue;
-    const MatX<Scalar> reduced = block.reduced_rows();
-    const int m = static_cast<int>(reduced.rows());
-    for (std::size_t i = 0; i < block.pose_offsets().size(); ++i) {
-      stacked.block(row, block.pose_offsets()[i], m, 6) = reduced.middleCols(6 * static_cast<int>(i), 6);
-    }
-    stacked.col(n).segment(row, m) = reduced.col(reduced.cols() - 1);
-    row += m;
+    block.copy_reduced_rows(stacked, row, n);
+    row += block.num_reduced_rows();
   }
   for (const auto& [t0, t1] : imu_pairs) {
     const ImuFactor& f = window.imu_factors.at(t0);

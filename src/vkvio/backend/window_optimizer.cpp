@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/window_optimizer.hpp"
 
+#include <tbb/task_group.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -43,6 +45,35 @@ double imu_cost(const SlidingWindow<Scalar>& window) {
 }
 
 
+/// The IMU factors' and the prior's normal-equation terms and costs at the current estimate
+/// (each product evaluated exactly as when added into H directly).
+template <typename Scalar>
+void linearize_dense_terms(const SlidingWindow<Scalar>& window, const VariableOrder& order,
+                           OptimizerWorkspace<Scalar>& ws) {
+  ws.imu_offsets.clear();
+  ws.imu_costs.clear();
+  std::size_t i = 0;
+  for (auto s = window.frame_states.begin(); s != window.frame_states.end(); ++s, ++i) {
+    const auto next = std::next(s);
+    if (next == window.frame_states.end()) break;
+    const ImuFactor& f = window.imu_factors.at(s->first);
+    const ImuBlockLinearization<Scalar> imu =
+        linearize_imu_block(f.preint, f.sqrt_info, s->second, next->second, window.gravity_world, window.bias_walk);
+    ws.imu_offsets.emplace_back(order.slots.at(s->first).offset, order.slots.at(next->first).offset);
+    if (ws.imu_H.size() <= i) {
+      ws.imu_H.resize(i + 1);
+      ws.imu_b.resize(i + 1);
+    }
+    ws.imu_H[i] = imu.J.transpose() * imu.J;
+    ws.imu_b[i] = imu.J.transpose() * imu.r;
+    ws.imu_costs.push_back(0.5 * double(imu.r.squaredNorm()));
+  }
+  const VecX<Scalar> r_prior = prior_residual(window);
+  ws.prior_H = window.prior.J.transpose() * window.prior.J;
+  ws.prior_b = window.prior.J.transpose() * r_prior;
+  ws.prior_cost = 0.5 * double(r_prior.squaredNorm());
+}
+
 }  // namespace
 
 template <typename Scalar>
@@ -84,9 +115,13 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
   bool first = true;
 
   while (it <= config.max_iterations && !terminated) {
-    // Linearise at the current estimate.
+    // Linearise at the current estimate: the IMU factors and the prior (a few dense products,
+    // serial) as one task beside the landmarks' parallel pass; both only read the window.
     phase.reset();
+    tbb::task_group dense_task;
+    dense_task.run([&] { linearize_dense_terms(window, order, ws); });
     double f_before = linearize_landmarks(window, order, ws.ids, blocks);
+    dense_task.wait();
     stats.linearize_ms += phase.elapsed_ms();
     phase.reset();
     H.setZero(n, n);
@@ -94,31 +129,24 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     add_blocks_to_reduced_system(blocks, H, b);
     stats.reduce_ms += phase.elapsed_ms();
     phase.reset();
-
-    for (auto s = window.frame_states.begin(); s != window.frame_states.end(); ++s) {
-      const auto next = std::next(s);
-      if (next == window.frame_states.end()) break;
-      const ImuFactor& f = window.imu_factors.at(s->first);
-      const ImuBlockLinearization<Scalar> imu =
-          linearize_imu_block(f.preint, f.sqrt_info, s->second, next->second, window.gravity_world, window.bias_walk);
-      const int o0 = order.slots.at(s->first).offset;
-      const int o1 = order.slots.at(next->first).offset;
-      const Eigen::Matrix<Scalar, 30, 30> H_local = imu.J.transpose() * imu.J;
-      const Eigen::Matrix<Scalar, 30, 1> b_local = imu.J.transpose() * imu.r;
+    // Added in the serial order: landmark blocks, IMU factors oldest first, the prior.
+    for (std::size_t i = 0; i < ws.imu_offsets.size(); ++i) {
+      const auto [o0, o1] = ws.imu_offsets[i];
+      const Eigen::Matrix<Scalar, 30, 30>& H_local = ws.imu_H[i];
+      const Eigen::Matrix<Scalar, 30, 1>& b_local = ws.imu_b[i];
       H.template block<15, 15>(o0, o0) += H_local.template block<15, 15>(0, 0);
       H.template block<15, 15>(o0, o1) += H_local.template block<15, 15>(0, 15);
       H.template block<15, 15>(o1, o0) += H_local.template block<15, 15>(15, 0);
       H.template block<15, 15>(o1, o1) += H_local.template block<15, 15>(15, 15);
       b.template segment<15>(o0) += b_local.template head<15>();
       b.template segment<15>(o1) += b_local.template tail<15>();
-      f_before += 0.5 * double(imu.r.squaredNorm());
+      f_before += ws.imu_costs[i];
     }
     {
       const int np = window.prior_dim();
-      const VecX<Scalar> r_prior = prior_residual(window);
-      H.topLeftCorner(np, np) += window.prior.J.transpose() * window.prior.J;
-      b.head(np) += window.prior.J.transpose() * r_prior;
-      f_before += 0.5 * double(r_prior.squaredNorm());
+      H.topLeftCorner(np, np) += ws.prior_H;
+      b.head(np) += ws.prior_b;
+      f_before += ws.prior_cost;
     }
     stats.reduce_dense_ms += phase.elapsed_ms();
     if (first) {

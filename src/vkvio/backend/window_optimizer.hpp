@@ -49,6 +49,15 @@ struct OptimizerWorkspace {
   std::vector<Eigen::Matrix<Scalar, 3, 1>> saved_landmarks;  ///< (u, ρ) before the step
   std::map<int64_t, PoseVar<Scalar>> saved_poses;
   std::map<int64_t, StateVar<Scalar>> saved_states;
+  // IMU factors and prior, linearised beside the landmarks: their normal-equation terms, added
+  // into H after the landmark blocks in the serial order.
+  std::vector<std::pair<int, int>> imu_offsets;  ///< offsets of each factor's two states
+  std::vector<Eigen::Matrix<Scalar, 30, 30>> imu_H;
+  std::vector<Eigen::Matrix<Scalar, 30, 1>> imu_b;
+  std::vector<double> imu_costs;
+  MatX prior_H;
+  VecX prior_b;
+  double prior_cost = 0;
   MatX H;
   MatX H_damped;
   VecX b;
