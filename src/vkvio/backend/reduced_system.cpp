@@ -73,13 +73,19 @@ void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& bloc
                         const auto [a, c] = plan.pairs[p];
                         const int oa = plan.slot_offsets[static_cast<std::size_t>(a)];
                         const int oc = plan.slot_offsets[static_cast<std::size_t>(c)];
+                        // Summed in registers and stored once: neighbouring tasks' 6×6 blocks
+                        // share cache lines of H (false sharing made 16 threads slower than 1).
+                        Eigen::Matrix<Scalar, 6, 6> H_acc = H.template block<6, 6>(oa, oc);
+                        Eigen::Matrix<Scalar, 6, 1> b_acc = b.template segment<6>(oa);
                         for (const SlotRef& ref : plan.writers[static_cast<std::size_t>(a)]) {
                           const LandmarkBlock<Scalar>& block = blocks[static_cast<std::size_t>(ref.block)];
                           const int j = a == c ? ref.local_slot : block.slot_of_offset(oc);
                           if (j < 0) continue;
-                          H.template block<6, 6>(oa, oc) += block.reduced_hessian_block(ref.local_slot, j);
-                          if (a == c) b.template segment<6>(oa) += block.reduced_gradient(ref.local_slot);
+                          H_acc += block.reduced_hessian_block(ref.local_slot, j);
+                          if (a == c) b_acc += block.reduced_gradient(ref.local_slot);
                         }
+                        H.template block<6, 6>(oa, oc) = H_acc;
+                        if (a == c) b.template segment<6>(oa) = b_acc;
                       }
                     });
   // Lower block triangle = upper's mirror: every block's contribution is exactly symmetric, so the

@@ -12,6 +12,11 @@
 namespace vkvio::backend {
 namespace {
 
+/// Landmarks per task at least: a landmark costs a few µs, and a window holds ~200-400, so 16 left
+/// a 16-core machine with 12-25 tasks of uneven size (the per-landmark results, and so the sums,
+/// do not depend on it).
+constexpr std::size_t kLandmarkGrain = 4;
+
 template <typename Scalar>
 struct ObsRows {
   int host_slot = -1;
@@ -162,7 +167,7 @@ double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOr
   const PoseCache<Scalar> poses(window);
   blocks_out.resize(ids.size());
   std::vector<double> costs(ids.size(), 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), kLandmarkGrain), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       costs[i] = linearize_one(window, poses, order, window.landmarks.at(ids[i]), blocks_out[i]);
     }
@@ -179,7 +184,7 @@ double vision_cost(const SlidingWindow<Scalar>& window) {
   lms.reserve(window.landmarks.size());
   for (const auto& [id, lm] : window.landmarks.landmarks()) lms.push_back(&lm);
   std::vector<double> costs(lms.size(), 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lms.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lms.size(), kLandmarkGrain), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) costs[i] = cost_one(window, poses, *lms[i]);
   });
   double total = 0;
@@ -198,7 +203,7 @@ double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std:
   q1_decrease.resize(n);
   saved.resize(n);
   costs.resize(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& range) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kLandmarkGrain), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       Landmark<Scalar>& lm = *landmarks[i];
       saved[i] = Eigen::Matrix<Scalar, 3, 1>(lm.u.x(), lm.u.y(), lm.inverse_distance);
