@@ -165,7 +165,7 @@ for name in os.listdir(logs):
     if not m:
         continue
     for line in open(os.path.join(logs, name), errors="replace"):
-        mm = re.search(r"\bmeasure\b\D*?([0-9.]+)", line)
+        mm = re.search(r"\bmeasure\s*\(\s*\d+\):\s*([0-9.]+)", line)  # measure ( N): mean+-std [min, max]
         if mm:
             basalt[int(m.group(1))] = float(mm.group(1))
 for name in ("backend_replay", "backend_replay_base"):
