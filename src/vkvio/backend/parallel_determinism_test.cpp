@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The estimator's parallel passes (landmark linearisation, reduction, back-substitution, cost) keep
+// The estimator's parallel passes (landmark linearisation beside the IMU/prior terms, reduction,
+// back-substitution fused with the cost, the marginalisation QR's reflections) keep
 // a fixed summation order, so the trajectory must be the same bits for every thread count: what
 // makes `vkvio run --sync` reproducible on any machine.
 #include <gtest/gtest.h>

@@ -9,20 +9,7 @@
 namespace vkvio::backend {
 namespace {
 
-struct SlotRef {
-  int block;
-  int local_slot;
-};
-
-/// Which blocks write which pose slot, rebuilt per call into buffers that keep their capacity
-/// (one per calling thread), so that a frame's reductions allocate nothing once warm.
-struct ReductionPlan {
-  std::vector<int> slot_of_offset;             ///< global offset → slot, or −1
-  std::vector<int> slot_offsets;               ///< slot → global offset
-  std::vector<std::vector<SlotRef>> writers;   ///< per slot, the (block, local slot) pairs in block order
-  std::vector<std::pair<int, int>> pairs;      ///< slot pairs (a, c) with offset(a) ≤ offset(c)
-  std::size_t num_slots = 0;
-};
+using SlotRef = ReductionPlan::SlotRef;
 
 template <typename Scalar>
 void plan_reduction(const std::vector<LandmarkBlock<Scalar>>& blocks, int rows, ReductionPlan& plan) {
@@ -59,10 +46,7 @@ void plan_reduction(const std::vector<LandmarkBlock<Scalar>>& blocks, int rows, 
 template <typename Scalar>
 void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks,
                                   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& H,
-                                  Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
-  // The caller's plan: a thread_local named inside the lambda would be each worker's own.
-  thread_local ReductionPlan caller_plan;
-  ReductionPlan& plan = caller_plan;
+                                  Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b, ReductionPlan& plan) {
   plan_reduction(blocks, static_cast<int>(H.rows()), plan);
   // One task per 6×6 block of H's upper block triangle (a window of ~10 slots gives ~55): the
   // rows of one slot alone would leave most threads idle behind the newest frames' slots, which
@@ -98,6 +82,18 @@ void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& bloc
   }
 }
 
+template <typename Scalar>
+void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks,
+                                  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& H,
+                                  Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
+  ReductionPlan plan;
+  add_blocks_to_reduced_system(blocks, H, b, plan);
+}
+
+template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, Eigen::MatrixXf&, Eigen::VectorXf&,
+                                           ReductionPlan&);
+template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, Eigen::MatrixXd&, Eigen::VectorXd&,
+                                           ReductionPlan&);
 template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, Eigen::MatrixXf&, Eigen::VectorXf&);
 template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, Eigen::MatrixXd&, Eigen::VectorXd&);
 

@@ -126,7 +126,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     phase.reset();
     H.setZero(n, n);
     b.setZero(n);
-    add_blocks_to_reduced_system(blocks, H, b);
+    add_blocks_to_reduced_system(blocks, H, b, ws.reduction);
     stats.reduce_ms += phase.elapsed_ms();
     phase.reset();
     // Added in the serial order: landmark blocks, IMU factors oldest first, the prior.

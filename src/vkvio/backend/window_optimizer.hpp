@@ -9,6 +9,7 @@
 
 #include "vkvio/backend/backend_config.hpp"
 #include "vkvio/backend/landmark_block.hpp"
+#include "vkvio/backend/reduced_system.hpp"
 #include "vkvio/backend/sliding_window.hpp"
 
 namespace vkvio::backend {
@@ -58,6 +59,7 @@ struct OptimizerWorkspace {
   MatX prior_H;
   VecX prior_b;
   double prior_cost = 0;
+  ReductionPlan reduction;
   MatX H;
   MatX H_damped;
   VecX b;
