@@ -11,6 +11,7 @@ foreach(src ${bench_sources})
 endforeach()
 
 # The backend on recorded frontend output (record once, replay without images).
-add_executable(backend_replay ${CMAKE_CURRENT_SOURCE_DIR}/backend_replay.cpp)
+add_executable(backend_replay ${CMAKE_CURRENT_SOURCE_DIR}/backend_replay.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/backend_replay_report.cpp)
 target_link_libraries(backend_replay PRIVATE vkvio_lib CLI11::CLI11)
 vkvio_set_warnings(backend_replay)

@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "backend_replay_report.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/backend/input_recording.hpp"
 #include "vkvio/backend/sqrt_vio_estimator.hpp"
@@ -40,6 +41,13 @@
 namespace {
 
 using namespace vkvio;
+using bench::FrameKind;
+using bench::RunResult;
+using bench::Stat;
+using bench::phase_names;
+using bench::phases_of;
+using bench::print_serial_shares;
+using bench::print_slowest_frames;
 
 struct Options {
   std::string record_dataset;
@@ -156,59 +164,6 @@ double process_cpu_ms() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
-struct Stat {
-  double mean = 0, median = 0, p99 = 0, max = 0;
-  static Stat of(std::vector<double> v) {
-    Stat s;
-    if (v.empty()) return s;
-    std::sort(v.begin(), v.end());
-    s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-    s.median = v[v.size() / 2];
-    s.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
-    s.max = v.back();
-    return s;
-  }
-};
-
-/// Phase names and their values of one frame, in print order.
-std::vector<std::pair<const char*, double>> phases_of(const backend::FramePhaseTimes& t) {
-  return {{"prepare", t.prepare_ms},
-          {"triangulate", t.triangulate_ms},
-          {"opt.linearize", t.optimize.linearize_ms},
-          {"opt.reduce", t.optimize.reduce_ms},
-          {"opt.reduce_dense", t.optimize.reduce_dense_ms},
-          {"opt.solve", t.optimize.solve_ms},
-          {"opt.update", t.optimize.update_ms},
-          {"opt.backup", t.optimize.backup_ms},
-          {"opt.cost", t.optimize.cost_ms},
-          {"marg.linearize", t.marginalize_linearize_ms},
-          {"marg.stack", t.marginalize_stack_ms},
-          {"marg.qr", t.marginalize_qr_ms},
-          {"marg.update", t.marginalize_update_ms},
-          {"finish", t.finish_ms}};
-}
-
-/// What kind of frame it was, to explain the slow ones.
-struct FrameKind {
-  bool keyframe = false;
-  bool marginalized_keyframe = false;
-  int iterations = 0;
-  int marginalized_landmarks = 0;
-};
-
-struct RunResult {
-  std::vector<double> add_frame_ms;           ///< frames after the warm-up
-  std::vector<double> cpu_ms;                 ///< process CPU time of those add_frame calls
-  std::vector<double> phase_sum_ms;           ///< per phase, summed over those frames
-  std::vector<std::vector<double>> phase_ms;  ///< per frame, per phase (the last one: untimed rest)
-  std::vector<FrameKind> kinds;               ///< per frame
-  std::vector<io::StampedPose> poses;
-  double iterations = 0;
-  double landmarks = 0;
-  double observations = 0;
-  int failures = 0;
-};
-
 const backend::FramePhaseTimes* phase_times(const backend::VioEstimator& e) {
   if (const auto* f = dynamic_cast<const backend::SqrtVioEstimator<float>*>(&e)) return &f->last_phase_times();
   if (const auto* d = dynamic_cast<const backend::SqrtVioEstimator<double>*>(&e)) return &d->last_phase_times();
@@ -267,83 +222,6 @@ RunResult replay_once(const backend::BackendRecording& rec, const backend::Backe
     }
   }
   return out;
-}
-
-std::vector<std::string> phase_names() {
-  std::vector<std::string> names;
-  for (const auto& [name, v] : phases_of(backend::FramePhaseTimes{})) names.emplace_back(name);
-  names.emplace_back("other");  // add_frame's time outside every timed phase
-  return names;
-}
-
-/// The frames at or above the p99 of add_frame: what they spend their time on, and what they are.
-nlohmann::json print_slowest_frames(const RunResult& run, const std::vector<std::string>& names, double p99_ms) {
-  std::vector<double> sum(names.size(), 0.0);
-  double total = 0, iterations = 0, landmarks = 0;
-  int count = 0, keyframes = 0, marg_keyframes = 0;
-  for (std::size_t f = 0; f < run.add_frame_ms.size() && f < run.phase_ms.size(); ++f) {
-    if (run.add_frame_ms[f] < p99_ms) continue;
-    ++count;
-    total += run.add_frame_ms[f];
-    for (std::size_t i = 0; i < names.size(); ++i) sum[i] += run.phase_ms[f][i];
-    keyframes += run.kinds[f].keyframe ? 1 : 0;
-    marg_keyframes += run.kinds[f].marginalized_keyframe ? 1 : 0;
-    iterations += run.kinds[f].iterations;
-    landmarks += run.kinds[f].marginalized_landmarks;
-  }
-  nlohmann::json j;
-  if (count == 0) return j;
-  const double c = count;
-  double all_iterations = 0, all_landmarks = 0;
-  for (const FrameKind& k : run.kinds) {
-    all_iterations += k.iterations;
-    all_landmarks += k.marginalized_landmarks;
-  }
-  const double all = static_cast<double>(std::max<std::size_t>(1, run.kinds.size()));
-  fmt::print("  slowest {} frames (>= p99): mean {:.3f} ms, {} keyframes, {} marginalised a keyframe, "
-             "{:.2f} iterations (all: {:.2f}), {:.0f} landmarks marginalised (all: {:.0f})\n    phases:",
-             count, total / c, keyframes, marg_keyframes, iterations / c, all_iterations / all, landmarks / c,
-             all_landmarks / all);
-  nlohmann::json pj;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    fmt::print(" {} {:.3f}", names[i], sum[i] / c);
-    pj[names[i]] = sum[i] / c;
-  }
-  fmt::print("\n");
-  j["frames"] = count;
-  j["mean_ms"] = total / c;
-  j["keyframes"] = keyframes;
-  j["marginalized_keyframes"] = marg_keyframes;
-  j["iterations"] = iterations / c;
-  j["marginalized_landmarks"] = landmarks / c;
-  j["phases_ms"] = pj;
-  return j;
-}
-
-/// Amdahl's serial part of each phase from the 1-thread and T-thread means: t(T) = s + p/T gives
-/// s = (T t(T) − t(1)) / (T − 1); its share of the T-thread frame time is what caps the scaling.
-nlohmann::json print_serial_shares(const std::vector<std::pair<int, std::vector<double>>>& means,
-                                   const std::vector<double>& totals) {
-  const std::vector<std::string> names = phase_names();
-  const std::vector<double>& one = means.front().second;
-  nlohmann::json j;
-  for (std::size_t k = 1; k < means.size(); ++k) {
-    const auto& [threads, m] = means[k];
-    const double T = threads;
-    if (threads <= 1) continue;
-    fmt::print("serial part at {} threads (ms per frame, share of the {:.3f} ms frame):", threads, totals[k]);
-    nlohmann::json tj;
-    double serial_sum = 0;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      const double serial = (T * m[i] - one[i]) / (T - 1);
-      serial_sum += serial;
-      fmt::print(" {} {:.3f} ({:.0f}%)", names[i], serial, 100 * serial / totals[k]);
-      tj[names[i]] = serial;
-    }
-    fmt::print("; all {:.3f} ms ({:.0f}%)\n", serial_sum, 100 * serial_sum / totals[k]);
-    j[std::to_string(threads)] = tj;
-  }
-  return j;
 }
 
 void replay(const Options& o) {
