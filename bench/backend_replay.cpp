@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "backend_replay_report.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/backend/input_recording.hpp"
 #include "vkvio/backend/sqrt_vio_estimator.hpp"
@@ -40,6 +41,13 @@
 namespace {
 
 using namespace vkvio;
+using bench::FrameKind;
+using bench::RunResult;
+using bench::Stat;
+using bench::phase_names;
+using bench::phases_of;
+using bench::print_serial_shares;
+using bench::print_slowest_frames;
 
 struct Options {
   std::string record_dataset;
@@ -156,47 +164,6 @@ double process_cpu_ms() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
-struct Stat {
-  double mean = 0, median = 0, p99 = 0, max = 0;
-  static Stat of(std::vector<double> v) {
-    Stat s;
-    if (v.empty()) return s;
-    std::sort(v.begin(), v.end());
-    s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-    s.median = v[v.size() / 2];
-    s.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
-    s.max = v.back();
-    return s;
-  }
-};
-
-/// Phase names and their values of one frame, in print order.
-std::vector<std::pair<const char*, double>> phases_of(const backend::FramePhaseTimes& t) {
-  return {{"prepare", t.prepare_ms},
-          {"triangulate", t.triangulate_ms},
-          {"opt.linearize", t.optimize.linearize_ms},
-          {"opt.reduce", t.optimize.reduce_ms},
-          {"opt.solve", t.optimize.solve_ms},
-          {"opt.update", t.optimize.update_ms},
-          {"opt.cost", t.optimize.cost_ms},
-          {"marg.linearize", t.marginalize_linearize_ms},
-          {"marg.stack", t.marginalize_stack_ms},
-          {"marg.qr", t.marginalize_qr_ms},
-          {"marg.update", t.marginalize_update_ms},
-          {"finish", t.finish_ms}};
-}
-
-struct RunResult {
-  std::vector<double> add_frame_ms;           ///< frames after the warm-up
-  std::vector<double> cpu_ms;                 ///< process CPU time of those add_frame calls
-  std::vector<double> phase_sum_ms;           ///< per phase, summed over those frames
-  std::vector<io::StampedPose> poses;
-  double iterations = 0;
-  double landmarks = 0;
-  double observations = 0;
-  int failures = 0;
-};
-
 const backend::FramePhaseTimes* phase_times(const backend::VioEstimator& e) {
   if (const auto* f = dynamic_cast<const backend::SqrtVioEstimator<float>*>(&e)) return &f->last_phase_times();
   if (const auto* d = dynamic_cast<const backend::SqrtVioEstimator<double>*>(&e)) return &d->last_phase_times();
@@ -233,11 +200,25 @@ RunResult replay_once(const backend::BackendRecording& rec, const backend::Backe
       out.iterations += pose->num_iterations;
       out.landmarks += pose->num_landmarks;
       out.observations += pose->num_observations;
+      FrameKind kind;
+      kind.keyframe = pose->is_keyframe;
+      kind.iterations = pose->num_iterations;
       if (const backend::FramePhaseTimes* t = phase_times(*est)) {
         const auto phases = phases_of(*t);
-        out.phase_sum_ms.resize(phases.size(), 0.0);
-        for (std::size_t i = 0; i < phases.size(); ++i) out.phase_sum_ms[i] += phases[i].second;
+        std::vector<double> values;
+        double timed = 0;
+        for (const auto& [name, v] : phases) {
+          values.push_back(v);
+          timed += v;
+        }
+        values.push_back(std::max(0.0, ms - timed));
+        out.phase_sum_ms.resize(values.size(), 0.0);
+        for (std::size_t i = 0; i < values.size(); ++i) out.phase_sum_ms[i] += values[i];
+        out.phase_ms.push_back(std::move(values));
+        kind.marginalized_keyframe = t->marginalized_keyframe;
+        kind.marginalized_landmarks = t->marginalized_landmarks;
       }
+      out.kinds.push_back(kind);
     }
   }
   return out;
@@ -260,6 +241,8 @@ void replay(const Options& o) {
   fmt::print("backend_replay  {}  {} frames  estimator={}  hardware_threads={}  warm-up {} frames\n", o.replay_file,
              rec.num_frames(), config.use_double ? "double" : "float", std::thread::hardware_concurrency(),
              o.warmup_frames);
+  std::vector<std::pair<int, std::vector<double>>> phase_means;  // per thread count, per phase
+  std::vector<double> phase_means_total;
   for (const int threads : o.threads) {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     std::vector<double> means, medians, p99s, maxes, cpu_means;
@@ -304,15 +287,20 @@ void replay(const Options& o) {
     fmt::print(")\n  window {:.0f} landmarks {:.0f} observations, {:.2f} iterations/frame, {} failures\n",
                rep.landmarks / n, rep.observations / n, rep.iterations / n, rep.failures);
     if (!rep.phase_sum_ms.empty()) {
-      const auto names = phases_of(backend::FramePhaseTimes{});
+      const std::vector<std::string> names = phase_names();
       fmt::print("  phases (ms per frame):");
       nlohmann::json pj;
+      std::vector<double> phase_mean;
       for (std::size_t i = 0; i < names.size(); ++i) {
-        fmt::print(" {} {:.3f}", names[i].first, rep.phase_sum_ms[i] / n);
-        pj[names[i].first] = rep.phase_sum_ms[i] / n;
+        phase_mean.push_back(rep.phase_sum_ms[i] / n);
+        fmt::print(" {} {:.3f}", names[i], phase_mean.back());
+        pj[names[i]] = phase_mean.back();
       }
       fmt::print("\n");
       j["phases_ms"] = pj;
+      phase_means.emplace_back(threads, phase_mean);
+      phase_means_total.push_back(s.mean);
+      j["slowest_frames"] = print_slowest_frames(rep, names, s.p99);
     }
     if (!rec.ground_truth.empty() && rep.poses.size() >= 2) {
       const eval::TrajectoryEvaluation ev = eval::evaluate_trajectory(to_trajectory(rep.poses), ground_truth_of(rec));
@@ -326,6 +314,9 @@ void replay(const Options& o) {
     if (!o.trajectory.empty()) {
       io::write_trajectory(fmt::format("{}.threads{}.txt", o.trajectory, threads), rep.poses, io::TrajectoryFormat::Tum);
     }
+  }
+  if (!phase_means.empty() && phase_means.front().first == 1 && phase_means.size() > 1) {
+    json["serial_ms"] = print_serial_shares(phase_means, phase_means_total);
   }
   if (!o.json.empty()) {
     std::ofstream out(o.json, std::ios::trunc);

@@ -39,6 +39,9 @@ class LandmarkBlock {
   [[nodiscard]] int num_reduced_rows() const { return num_rows() > kLandmarkSize ? num_rows() - kLandmarkSize : 0; }
   /// Reduced (Q₂ᵀ) rows as [J_pose | r]: num_reduced_rows() × (num_pose_cols() + 1).
   [[nodiscard]] MatX reduced_rows() const;
+  /// Writes reduced_rows() into `out` from row `row` on: each slot's 6 columns at its global
+  /// offset, the residual into column `residual_col` (no temporary).
+  void copy_reduced_rows(MatX& out, int row, int residual_col) const;
 
   /// H += (Q₂ᵀJ)ᵀ(Q₂ᵀJ), b += (Q₂ᵀJ)ᵀ Q₂ᵀr at the global offsets (H is the full symmetric matrix).
   void add_to_reduced_system(MatX& H, VecX& b) const;
@@ -47,6 +50,19 @@ class LandmarkBlock {
   /// (the block is exactly symmetric, so the rest is the mirror image). Calling it for every slot
   /// adds to H's upper block triangle exactly what add_to_reduced_system() adds there.
   void add_slot_rows_to_reduced_system(int slot, MatX& H, VecX& b) const;
+  /// Slot i's 6 rows and slot j's 6 columns of the (Q₂ᵀJ)ᵀ(Q₂ᵀJ) add_to_reduced_system() adds.
+  [[nodiscard]] auto reduced_hessian_block(int i, int j) const {
+    return H_pose_.template block<kPoseSize, kPoseSize>(kPoseSize * i, kPoseSize * j);
+  }
+  /// Slot i's 6 entries of the (Q₂ᵀJ)ᵀ Q₂ᵀr add_to_reduced_system() adds.
+  [[nodiscard]] auto reduced_gradient(int i) const { return b_pose_.template segment<kPoseSize>(kPoseSize * i); }
+  /// Local slot of a global pose offset, or −1.
+  [[nodiscard]] int slot_of_offset(int offset) const {
+    for (std::size_t i = 0; i < pose_offsets_.size(); ++i) {
+      if (pose_offsets_[i] == offset) return static_cast<int>(i);
+    }
+    return -1;
+  }
   /// Whether add_to_reduced_system() adds anything.
   [[nodiscard]] bool contributes_to_reduced_system() const { return num_reduced_rows() > 0 && !pose_offsets_.empty(); }
 

@@ -12,6 +12,11 @@
 namespace vkvio::backend {
 namespace {
 
+/// Landmarks per task at least: a landmark costs a few µs, and a window holds ~200-400, so 16 left
+/// a 16-core machine with 12-25 tasks of uneven size (the per-landmark results, and so the sums,
+/// do not depend on it).
+constexpr std::size_t kLandmarkGrain = 4;
+
 template <typename Scalar>
 struct ObsRows {
   int host_slot = -1;
@@ -162,7 +167,7 @@ double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOr
   const PoseCache<Scalar> poses(window);
   blocks_out.resize(ids.size());
   std::vector<double> costs(ids.size(), 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), kLandmarkGrain), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       costs[i] = linearize_one(window, poses, order, window.landmarks.at(ids[i]), blocks_out[i]);
     }
@@ -179,8 +184,34 @@ double vision_cost(const SlidingWindow<Scalar>& window) {
   lms.reserve(window.landmarks.size());
   for (const auto& [id, lm] : window.landmarks.landmarks()) lms.push_back(&lm);
   std::vector<double> costs(lms.size(), 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lms.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lms.size(), kLandmarkGrain), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) costs[i] = cost_one(window, poses, *lms[i]);
+  });
+  double total = 0;
+  for (const double c : costs) total += c;
+  return total;
+}
+
+template <typename Scalar>
+double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std::vector<Landmark<Scalar>*>& landmarks,
+                                 const std::vector<LandmarkBlock<Scalar>>& blocks,
+                                 const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& delta,
+                                 std::vector<Scalar>& q1_decrease, std::vector<Eigen::Matrix<Scalar, 3, 1>>& saved,
+                                 std::vector<double>& costs) {
+  const PoseCache<Scalar> poses(window);
+  const std::size_t n = landmarks.size();
+  q1_decrease.resize(n);
+  saved.resize(n);
+  costs.resize(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kLandmarkGrain), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      Landmark<Scalar>& lm = *landmarks[i];
+      saved[i] = Eigen::Matrix<Scalar, 3, 1>(lm.u.x(), lm.u.y(), lm.inverse_distance);
+      const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease[i]);
+      lm.u += dl.template head<2>();
+      lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
+      costs[i] = cost_one(window, poses, lm);
+    }
   });
   double total = 0;
   for (const double c : costs) total += c;
@@ -193,5 +224,11 @@ template double linearize_landmarks(const SlidingWindow<double>&, const Variable
                                     std::vector<LandmarkBlock<double>>&);
 template double vision_cost(const SlidingWindow<float>&);
 template double vision_cost(const SlidingWindow<double>&);
+template double update_landmarks_and_cost(const SlidingWindow<float>&, const std::vector<Landmark<float>*>&,
+                                          const std::vector<LandmarkBlock<float>>&, const Eigen::VectorXf&,
+                                          std::vector<float>&, std::vector<Eigen::Vector3f>&, std::vector<double>&);
+template double update_landmarks_and_cost(const SlidingWindow<double>&, const std::vector<Landmark<double>*>&,
+                                          const std::vector<LandmarkBlock<double>>&, const Eigen::VectorXd&,
+                                          std::vector<double>&, std::vector<Eigen::Vector3d>&, std::vector<double>&);
 
 }  // namespace vkvio::backend
