@@ -45,6 +45,8 @@ struct RigRecipe {
 inline bool rig_recipe(const std::string& rig, RigRecipe& out) {
   static const std::map<std::string, RigRecipe> recipes = {
       {"euroc", {"basalt_euroc_ds_calib.json", "MH01_body.csv", "hall", ""}},
+      // MH_04_difficult: its cameras pass 0.20-0.25 m from pillar c1 near 59 s.
+      {"euroc_mh04", {"basalt_euroc_ds_calib.json", "MH04_body.csv", "hall", "--clearance 0.2"}},
       {"tumvi_512", {"basalt_tumvi_512_ds_calib.json", "V101_body.csv", "room", ""}},
       {"odysseyplus", {"monadofork_odysseyplus_kb4_calib.json", "V101_body.csv", "room", ""}},
       {"reverbg2", {"monadofork_reverbg2v2_calib.json", "V201_body.csv", "room", ""}},
