@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <string>
@@ -49,6 +50,7 @@ struct Options {
   std::string out;
   std::string json;
   std::string trajectory;
+  std::string states;
   std::vector<int> threads{1};
   int repeats = 3;
   int warmup_frames = 20;
@@ -191,11 +193,34 @@ struct RunResult {
   std::vector<double> cpu_ms;                 ///< process CPU time of those add_frame calls
   std::vector<double> phase_sum_ms;           ///< per phase, summed over those frames
   std::vector<io::StampedPose> poses;
+  std::vector<backend::PoseEstimate> states;  ///< every frame's estimate (velocity, biases), for --states
   double iterations = 0;
   double landmarks = 0;
   double observations = 0;
   int failures = 0;
 };
+
+/// Every frame's full estimate, for the drift analysis (tools/drift_analysis.py): EuRoC ground-truth
+/// column order, t_ns, p xyz, q wxyz, v xyz, gyro bias xyz, accel bias xyz (the estimator's biases,
+/// which are on top of the calibration's static ones). Staged and renamed: never half-written.
+void write_states(const std::string& path, const std::vector<backend::PoseEstimate>& states) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw make_error("--states {}: cannot open for writing", path);
+    out << "#t_ns,px,py,pz,qw,qx,qy,qz,vx,vy,vz,bgx,bgy,bgz,bax,bay,baz\n";
+    for (const backend::PoseEstimate& e : states) {
+      const Eigen::Vector3d p = e.T_world_imu.translation();
+      const Eigen::Quaterniond q = e.T_world_imu.unit_quaternion();
+      out << fmt::format("{},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                         e.t_ns, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), e.v_world_imu.x(), e.v_world_imu.y(),
+                         e.v_world_imu.z(), e.bias_gyro.x(), e.bias_gyro.y(), e.bias_gyro.z(), e.bias_accel.x(),
+                         e.bias_accel.y(), e.bias_accel.z());
+    }
+    if (!out.flush()) throw make_error("--states {}: write failed", path);
+  }
+  std::filesystem::rename(tmp, path);
+}
 
 const backend::FramePhaseTimes* phase_times(const backend::VioEstimator& e) {
   if (const auto* f = dynamic_cast<const backend::SqrtVioEstimator<float>*>(&e)) return &f->last_phase_times();
@@ -227,6 +252,7 @@ RunResult replay_once(const backend::BackendRecording& rec, const backend::Backe
       const double cpu = process_cpu_ms() - cpu_start;
       if (!pose) continue;
       out.poses.push_back({pose->t_ns, pose->T_world_imu});
+      out.states.push_back(*pose);
       if (frame++ < warmup_frames) continue;
       out.add_frame_ms.push_back(ms);
       out.cpu_ms.push_back(cpu);
@@ -326,6 +352,7 @@ void replay(const Options& o) {
     if (!o.trajectory.empty()) {
       io::write_trajectory(fmt::format("{}.threads{}.txt", o.trajectory, threads), rep.poses, io::TrajectoryFormat::Tum);
     }
+    if (!o.states.empty()) write_states(fmt::format("{}.threads{}.csv", o.states, threads), rep.states);
   }
   if (!o.json.empty()) {
     std::ofstream out(o.json, std::ios::trunc);
@@ -354,6 +381,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--json", o.json, "--replay: write the results here");
   app.add_option("--trajectory", o.trajectory, "--replay: write PREFIX.threadsN.txt (TUM) per thread count");
+  app.add_option("--states", o.states,
+                 "--replay: write PREFIX.threadsN.csv per thread count: every frame's pose, velocity and biases");
   CLI11_PARSE(app, argc, argv);
   try {
     if (!o.record_dataset.empty()) {
