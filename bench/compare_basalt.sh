@@ -18,12 +18,15 @@
 #                        (Basalt's own EuRoC config)
 #   --frontends LIST     vkvio frontends, comma-separated; default cpu
 #   --lite               also the lite preset (vkvio bench --lite)
-#   --threaded           vkvio threaded (frontend and backend on their own threads); default synchronous
+#   --modes LIST         vkvio playback modes, comma-separated: sync (E2E = FE + BE per frame) and/or
+#                        threaded (frontend and backend on their own threads); default sync. Basalt
+#                        runs once whatever the modes
+#   --threaded           the same as --modes threaded
 #   --threads N          Basalt's --num-threads; default all cores (nproc)
 #   --out DIR            default out/compare_basalt/<SEQ name>
 #   --no-gpu-clock       do not sample nvidia-smi even where it exists
 #   --skip-basalt-fe     leave out basalt_frontend_timing (its FE and E2E are then "-")
-# Writes to OUT: table.txt (what is printed), compare.json, vkvio_<frontend>/ (vkvio bench output),
+# Writes to OUT: table.txt (what is printed), compare.json, vkvio_<mode>_<frontend>/ (vkvio bench output),
 # basalt/ (trajectory.txt, vio.log, fe.log), clock_<run>.csv (nvidia-smi samples), eval_*.json.
 # Exit status: 0 when every run worked, 1 when a run failed (the table still has the others), 2 on
 # bad arguments or missing inputs.
@@ -40,7 +43,7 @@ calib=""
 config="$root/data/config/upstream/basalt_euroc_config.json"
 frontends="cpu"
 lite=0
-threaded=0
+modes="sync"
 threads=$(nproc)
 out=""
 gpu_clock=1
@@ -53,7 +56,8 @@ while [[ $# -gt 0 ]]; do
     --config) config="${2:?}"; shift 2 ;;
     --frontends) frontends="${2:?}"; shift 2 ;;
     --lite) lite=1; shift ;;
-    --threaded) threaded=1; shift ;;
+    --modes) modes="${2:?}"; shift 2 ;;
+    --threaded) modes="threaded"; shift ;;
     --threads) threads="${2:?}"; shift 2 ;;
     --out) out="${2:?}"; shift 2 ;;
     --no-gpu-clock) gpu_clock=0; shift ;;
@@ -104,20 +108,28 @@ stop_clock() {
 trap stop_clock EXIT
 
 failed=0
-# 1. vkvio bench, one process per frontend (so that each run has its own clock record).
+# 1. vkvio bench, one process per mode and frontend (so that each run has its own clock record).
 IFS=',' read -r -a fe_list <<<"$frontends"
-for fe in "${fe_list[@]}"; do
-  args=("$seq_dir" --calib "$calib" --config "$config" --frontends "$fe" --out "$out/vkvio_$fe")
-  [[ $lite == 1 ]] && args+=(--lite)
-  [[ $threaded == 1 ]] && args+=(--threaded)
-  echo "compare_basalt: vkvio bench $name --frontends $fe ..." >&2
-  start_clock "vkvio_$fe"
-  "$vkvio" bench "${args[@]}" >"$out/vkvio_$fe.log" 2>&1 || { echo "compare_basalt: vkvio bench ($fe) failed: $(tail -2 "$out/vkvio_$fe.log")" >&2; failed=1; }
-  stop_clock
-  for run in "$out/vkvio_$fe"/*/; do
-    [[ -f "$run/trajectory.csv" ]] || continue
-    "$vkvio" eval "$run" "$gt" --json >"$out/eval_vkvio_$(basename "$run").json" 2>"$out/eval.err" ||
-      echo "compare_basalt: vkvio eval of $run failed: $(tail -1 "$out/eval.err")" >&2
+IFS=',' read -r -a mode_list <<<"$modes"
+for mode in "${mode_list[@]}"; do
+  [[ "$mode" == sync || "$mode" == threaded ]] || die "--modes: '$mode' is neither sync nor threaded"
+done
+rm -rf "$out"/vkvio_*/ "$out"/eval_*.json "$out"/clock_*.csv
+for mode in "${mode_list[@]}"; do
+  for fe in "${fe_list[@]}"; do
+    tag="${mode}_$fe"
+    args=("$seq_dir" --calib "$calib" --config "$config" --frontends "$fe" --out "$out/vkvio_$tag")
+    [[ $lite == 1 ]] && args+=(--lite)
+    [[ $mode == threaded ]] && args+=(--threaded)
+    echo "compare_basalt: vkvio bench $name --frontends $fe ($mode) ..." >&2
+    start_clock "vkvio_$tag"
+    "$vkvio" bench "${args[@]}" >"$out/vkvio_$tag.log" 2>&1 || { echo "compare_basalt: vkvio bench ($fe, $mode) failed: $(tail -2 "$out/vkvio_$tag.log")" >&2; failed=1; }
+    stop_clock
+    for run in "$out/vkvio_$tag"/*/; do
+      [[ -f "$run/trajectory.csv" ]] || continue
+      "$vkvio" eval "$run" "$gt" --json >"$out/eval_vkvio_${mode}_$(basename "$run").json" 2>"$out/eval.err" ||
+        echo "compare_basalt: vkvio eval of $run failed: $(tail -1 "$out/eval.err")" >&2
+    done
   done
 done
 
@@ -146,9 +158,9 @@ if [[ $basalt_fe == 1 ]]; then
 fi
 rm -f "$out/eval.err"
 
-python3 - "$out" "$name" "$threads" "$threaded" "$config" <<'PY' || failed=1
+python3 - "$out" "$name" "$threads" "$modes" "$config" <<'PY' || failed=1
 import glob, json, math, os, re, statistics, sys
-out, name, threads, threaded, config = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4] == "1", sys.argv[5]
+out, name, threads, modes, config = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4].split(","), sys.argv[5]
 
 def load(path):
     try:
@@ -177,17 +189,19 @@ def clock(run):
             "power_w_mean": statistics.fmean(r[2] for r in rows), "samples": len(rows)}
 
 columns = []  # one per system run: label, fe, be, e2e, fps, ate, rte, frames, clock
-for bench in sorted(glob.glob(os.path.join(out, "vkvio_*", "bench.json"))):
-    fe_kind = os.path.basename(os.path.dirname(bench))[len("vkvio_"):]
+benches = [(m, b) for m in modes for b in sorted(glob.glob(os.path.join(out, f"vkvio_{m}_*", "bench.json")))]
+for mode, bench in benches:
+    tag = os.path.basename(os.path.dirname(bench))[len("vkvio_"):]
     for row in (load(bench) or {}).get("rows", []):
         t = row.get("timing_ms", {})
         run = f"{name}_{row['frontend']}" + ("_lite" if row.get("preset") == "lite" else "")
-        ev = load(os.path.join(out, f"eval_vkvio_{run}.json")) or {}
-        columns.append({"label": f"vkvio {row['frontend']}" + (" lite" if row.get("preset") == "lite" else ""),
+        ev = load(os.path.join(out, f"eval_vkvio_{mode}_{run}.json")) or {}
+        columns.append({"label": f"vkvio {row['frontend']}" + (" lite" if row.get("preset") == "lite" else "")
+                        + (f" {mode}" if len(modes) > 1 else ""), "mode": mode,
                         "fe_ms": t.get("frontend", {}).get("mean"), "be_ms": t.get("backend", {}).get("mean"),
                         "e2e_ms": t.get("e2e", {}).get("mean"), "e2e_p99_ms": t.get("e2e", {}).get("p99"),
                         "fps": row.get("fps"), "frames": row.get("frames"),
-                        "ate_m": ev.get("ate_rmse_m"), "rte_m": ev.get("rte_rmse_m"), "clock": clock(f"vkvio_{fe_kind}")})
+                        "ate_m": ev.get("ate_rmse_m"), "rte_m": ev.get("rte_rmse_m"), "clock": clock(f"vkvio_{tag}")})
 
 basalt = {"label": f"Basalt {threads}t", "fe_ms": None, "be_ms": None, "e2e_ms": None, "e2e_p99_ms": None, "fps": None,
           "frames": None, "ate_m": None, "rte_m": None, "clock": clock("basalt_vio")}
@@ -248,8 +262,9 @@ for c in columns:
     line += [fmt_cell("{}", c["frames"]), ""]
 lines.append(line)
 widths = [max(len(l[i]) for l in lines) for i in range(len(head))]
+mode_words = {"sync": "synchronous (E2E = FE + BE per frame)", "threaded": "threaded (E2E: latency, 2 frames in flight)"}
 text = [f"compare_basalt {name}: config {os.path.basename(config)}, Basalt --num-threads {threads}, vkvio "
-        + ("threaded" if threaded else "synchronous (E2E = FE + BE per frame)")]
+        + ", ".join(mode_words[m] for m in modes)]
 text += ["  ".join(cell.rjust(w) if i else cell.ljust(w) for i, (cell, w) in enumerate(zip(l, widths))) for l in lines]
 text.append("ratio: FE/BE/E2E = Basalt / vkvio (> 1: vkvio faster); FPS, ATE, RTE = vkvio / Basalt (ATE, RTE < 1: vkvio "
             "more accurate). Basalt: FE from basalt_frontend_timing, BE = basalt_vio 'measure', E2E = FE + BE, FPS = "
@@ -264,7 +279,7 @@ os.replace(tmp, os.path.join(out, "table.txt"))
 for c in columns:
     c["ratios"] = {k: ratio(k, c) for _, k, _ in metrics}
 tmp = os.path.join(out, ".compare.json.tmp")
-json.dump({"sequence": name, "config": config, "basalt_threads": int(threads), "threaded": threaded, "basalt": basalt,
+json.dump({"sequence": name, "config": config, "basalt_threads": int(threads), "modes": modes, "basalt": basalt,
            "vkvio": columns}, open(tmp, "w"), indent=2)
 os.replace(tmp, os.path.join(out, "compare.json"))
 sys.exit(0 if columns and ok(basalt["ate_m"]) and all(ok(c["ate_m"]) for c in columns) else 1)

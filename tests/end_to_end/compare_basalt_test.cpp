@@ -70,7 +70,7 @@ TEST(CompareBasalt, OneTableWithBothSystemsAndTheRatios) {
   EXPECT_NEAR(ours["ratios"]["ate_m"].get<double>(), ate_ours / ate_basalt, 1e-12);
   EXPECT_NEAR(ours["ratios"]["be_ms"].get<double>(), basalt["be_ms"].get<double>() / ours["be_ms"].get<double>(), 1e-12);
   // Our ATE is `vkvio eval`'s: the same figure the run wrote itself.
-  std::ifstream summary_in(out / "vkvio_cpu" / (seq.filename().string() + "_cpu") / "summary.json");
+  std::ifstream summary_in(out / "vkvio_sync_cpu" / (seq.filename().string() + "_cpu") / "summary.json");
   ASSERT_TRUE(summary_in.good());
   EXPECT_NEAR(nlohmann::json::parse(summary_in)["ate_rmse_m"].get<double>(), ate_ours, 1e-9);
   EXPECT_TRUE(fs::is_regular_file(out / "basalt" / "trajectory.txt"));
