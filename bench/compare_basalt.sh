@@ -22,6 +22,8 @@
 #                        threaded (frontend and backend on their own threads); default sync. Basalt
 #                        runs once whatever the modes
 #   --threaded           the same as --modes threaded
+#   --runs LIST          exactly these vkvio runs instead of every mode x frontend, MODE:FRONTEND
+#                        comma-separated, e.g. sync:cpu,threaded:vulkan
 #   --threads N          Basalt's --num-threads; default all cores (nproc)
 #   --out DIR            default out/compare_basalt/<SEQ name>
 #   --no-gpu-clock       do not sample nvidia-smi even where it exists
@@ -44,6 +46,7 @@ config="$root/data/config/upstream/basalt_euroc_config.json"
 frontends="cpu"
 lite=0
 modes="sync"
+runs_list=""
 threads=$(nproc)
 out=""
 gpu_clock=1
@@ -58,6 +61,7 @@ while [[ $# -gt 0 ]]; do
     --lite) lite=1; shift ;;
     --modes) modes="${2:?}"; shift 2 ;;
     --threaded) modes="threaded"; shift ;;
+    --runs) runs_list="${2:?}"; shift 2 ;;
     --threads) threads="${2:?}"; shift 2 ;;
     --out) out="${2:?}"; shift 2 ;;
     --no-gpu-clock) gpu_clock=0; shift ;;
@@ -111,12 +115,27 @@ failed=0
 # 1. vkvio bench, one process per mode and frontend (so that each run has its own clock record).
 IFS=',' read -r -a fe_list <<<"$frontends"
 IFS=',' read -r -a mode_list <<<"$modes"
+pairs=()
+if [[ -n "$runs_list" ]]; then
+  IFS=',' read -r -a pairs <<<"$runs_list"
+  mode_list=()
+  for pair in "${pairs[@]}"; do
+    [[ "$pair" == *:* ]] || die "--runs: '$pair' is not MODE:FRONTEND"
+    [[ " ${mode_list[*]} " == *" ${pair%%:*} "* ]] || mode_list+=("${pair%%:*}")
+  done
+else
+  for mode in "${mode_list[@]}"; do
+    for fe in "${fe_list[@]}"; do pairs+=("$mode:$fe"); done
+  done
+fi
+modes=$(IFS=','; echo "${mode_list[*]}")
 for mode in "${mode_list[@]}"; do
   [[ "$mode" == sync || "$mode" == threaded ]] || die "--modes: '$mode' is neither sync nor threaded"
 done
 rm -rf "$out"/vkvio_*/ "$out"/eval_*.json "$out"/clock_*.csv
-for mode in "${mode_list[@]}"; do
-  for fe in "${fe_list[@]}"; do
+for pair in "${pairs[@]}"; do
+  mode=${pair%%:*} fe=${pair#*:}
+  {
     tag="${mode}_$fe"
     args=("$seq_dir" --calib "$calib" --config "$config" --frontends "$fe" --out "$out/vkvio_$tag")
     [[ $lite == 1 ]] && args+=(--lite)
@@ -130,7 +149,7 @@ for mode in "${mode_list[@]}"; do
       "$vkvio" eval "$run" "$gt" --json >"$out/eval_vkvio_${mode}_$(basename "$run").json" 2>"$out/eval.err" ||
         echo "compare_basalt: vkvio eval of $run failed: $(tail -1 "$out/eval.err")" >&2
     done
-  done
+  }
 done
 
 # 2. Basalt's VIO (its stdout tables hold the backend time), in its own folder: it writes into the
