@@ -56,11 +56,13 @@ struct Options {
   int warmup_frames = 20;
   int frontend_threads = 0;
   std::size_t max_frames = SIZE_MAX;
+  bool use_double = false;
 };
 
 backend::BackendConfig backend_config(const Options& o) {
   backend::BackendConfig c;
   if (!o.config.empty()) c = backend::load_backend_config(o.config);
+  if (o.use_double) c.use_double = true;
   c.validate();
   return c;
 }
@@ -379,6 +381,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--warmup-frames", o.warmup_frames, "--replay: frames with a pose left out of the statistics")
       ->capture_default_str();
+  app.add_flag("--double", o.use_double, "double-precision estimator (default float, as Basalt)");
   app.add_option("--json", o.json, "--replay: write the results here");
   app.add_option("--trajectory", o.trajectory, "--replay: write PREFIX.threadsN.txt (TUM) per thread count");
   app.add_option("--states", o.states,
