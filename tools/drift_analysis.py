@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Long-span drift of estimated trajectories against ground truth (docs/accuracy.md).
 
-    drift_analysis.py --gt GT.csv [--calib CALIB.json] [--align-s 2] [--out DIR] LABEL=EST ...
+    drift_analysis.py --gt GT.csv [--calib CALIB.json] [--align-s 2] [--skip-s 0] [--out DIR] LABEL=EST ...
 
 GT: EuRoC ground truth (`vkvio simulate` writes 17 columns with the true biases). EST: a vkvio
 trajectory.csv (EuRoC), a TUM file (Basalt's trajectory.txt) or a backend_replay --states CSV (with
@@ -11,7 +11,8 @@ by yaw and translation only (the directions VIO cannot observe), so that what gr
 drift: yaw error, tilt error (roll/pitch: gravity direction) and position error over time. Also the
 SE(3)-aligned position error over the whole run (what ATE takes the RMS of). With --calib, the
 estimated biases are compared with the simulator's true ones minus the calibration's static biases
-(the estimator's biases are on top of those). Prints one line per estimate; with --out writes
+(the estimator's biases are on top of those). --skip-s leaves out the first seconds (a window that
+starts in motion: both systems start from zero velocity, and their first poses are off). Prints one line per estimate; with --out writes
 drift.png, biases.png (if any estimate has biases) and drift.json.
 """
 import argparse
@@ -105,8 +106,11 @@ def align_se3(p_est, p_gt):
     return R, mu_g - R @ mu_e
 
 
-def analyse(label, path, gt, align_s, calib_bias):
+def analyse(label, path, gt, align_s, calib_bias, skip_s=0.0):
     t, p, R, extra = read_trajectory(path)
+    keep = (t - t[0]) * 1e-9 >= skip_s
+    t, p, R = t[keep], p[keep], R[keep]
+    extra = extra[keep] if extra is not None else None
     t_gt, p_gt_all, R_gt_all, extra_gt = gt
     idx, ok = associate(t, t_gt)
     t, p, R = t[ok], p[ok], R[ok]
@@ -200,6 +204,7 @@ def main():
     ap.add_argument("--gt", required=True)
     ap.add_argument("--calib")
     ap.add_argument("--align-s", type=float, default=2.0)
+    ap.add_argument("--skip-s", type=float, default=0.0)
     ap.add_argument("--out")
     ap.add_argument("estimates", nargs="+", help="LABEL=PATH")
     a = ap.parse_args()
@@ -210,7 +215,7 @@ def main():
         label, _, path = e.partition("=")
         if not path:
             label, path = os.path.basename(e), e
-        r = analyse(label, path, gt, a.align_s, cb)
+        r = analyse(label, path, gt, a.align_s, cb, a.skip_s)
         results.append(r)
         line = (f"{label:24s} ATE {r['ate_se3_m']:.4f} m  yaw err end {r['yaw_err_end_deg']:+.3f} deg max "
                 f"{r['yaw_err_max_abs_deg']:.3f}  tilt rms {r['tilt_err_rms_deg']:.3f} deg  pos drift end "
