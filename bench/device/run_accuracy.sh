@@ -14,6 +14,9 @@
 #                                                        # .device/basalt.tgz (~10 MB)
 # On the lent machine, .device carried:
 #   bench/device/run_accuracy.sh
+# The same .device serves run_headline.sh (45 MB with both collected). About 6-8 minutes on 16
+# cores (renders ~2.5 min, MH01's 3640 frames the longest; runs ~4-5 min); should it not fit in one
+# call, ACC_SEQS="MH01 MH03 MH04" and ACC_SEQS="V101 V201 V202" split it in two.
 # Knobs: OUT (default out/accuracy), ACC_SEQS (names, default all six), ACC_RUNS (compare_basalt
 # --runs, default sync:cpu,threaded:vulkan), ACC_T_END (render only the first S seconds of each),
 # ACC_THREADS (Basalt's threads, 16), T_RENDER, T_RUNS (seconds each phase may take; 240, 330),

@@ -15,10 +15,11 @@
 # With RUN_E2E=1 also the older run_e2e.sh (semisynth render) and run_sim_vs_reference.sh.
 #
 # Here, where the build and ../shared are:
-#   bench/device/collect_libs.sh               # .device/bin, .device/lib, .device/shared (real frames
-#                                              # for the tests and the FE bench); empties .device first
+#   bench/device/collect_libs.sh --no-validation-layer   # .device/bin, lib, shared (real frames for
+#                                              # the tests and the FE bench); empties .device first;
+#                                              # the layer (22 MB) would not fit beside Basalt
 #   bench/device/run_headline.sh --collect     # adds .device/basalt.tgz (~10 MB: Basalt packed)
-#   du -sh .device                             # must stay under 64 MiB with everything carried
+#   du -sh --apparent-size .device             # 43 MB (2026-12-22); the carry limit is 64 MiB
 # On the lent machine, .device carried:
 #   bench/device/run_headline.sh
 # Knobs: OUT, HEAD_T_END (render only the first S seconds of V1_01; default all), HEAD_THREADS (16),
