@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <string>
@@ -57,16 +58,19 @@ struct Options {
   std::string out;
   std::string json;
   std::string trajectory;
+  std::string states;
   std::vector<int> threads{1};
   int repeats = 3;
   int warmup_frames = 20;
   int frontend_threads = 0;
   std::size_t max_frames = SIZE_MAX;
+  bool use_double = false;
 };
 
 backend::BackendConfig backend_config(const Options& o) {
   backend::BackendConfig c;
   if (!o.config.empty()) c = backend::load_backend_config(o.config);
+  if (o.use_double) c.use_double = true;
   c.validate();
   return c;
 }
@@ -164,6 +168,28 @@ double process_cpu_ms() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
+/// Every frame's full estimate, for the drift analysis (tools/drift_analysis.py): EuRoC ground-truth
+/// column order, t_ns, p xyz, q wxyz, v xyz, gyro bias xyz, accel bias xyz (the estimator's biases,
+/// which are on top of the calibration's static ones). Staged and renamed: never half-written.
+void write_states(const std::string& path, const std::vector<backend::PoseEstimate>& states) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw make_error("--states {}: cannot open for writing", path);
+    out << "#t_ns,px,py,pz,qw,qx,qy,qz,vx,vy,vz,bgx,bgy,bgz,bax,bay,baz\n";
+    for (const backend::PoseEstimate& e : states) {
+      const Eigen::Vector3d p = e.T_world_imu.translation();
+      const Eigen::Quaterniond q = e.T_world_imu.unit_quaternion();
+      out << fmt::format("{},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                         e.t_ns, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), e.v_world_imu.x(), e.v_world_imu.y(),
+                         e.v_world_imu.z(), e.bias_gyro.x(), e.bias_gyro.y(), e.bias_gyro.z(), e.bias_accel.x(),
+                         e.bias_accel.y(), e.bias_accel.z());
+    }
+    if (!out.flush()) throw make_error("--states {}: write failed", path);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 const backend::FramePhaseTimes* phase_times(const backend::VioEstimator& e) {
   if (const auto* f = dynamic_cast<const backend::SqrtVioEstimator<float>*>(&e)) return &f->last_phase_times();
   if (const auto* d = dynamic_cast<const backend::SqrtVioEstimator<double>*>(&e)) return &d->last_phase_times();
@@ -194,6 +220,7 @@ RunResult replay_once(const backend::BackendRecording& rec, const backend::Backe
       const double cpu = process_cpu_ms() - cpu_start;
       if (!pose) continue;
       out.poses.push_back({pose->t_ns, pose->T_world_imu});
+      out.states.push_back(*pose);
       if (frame++ < warmup_frames) continue;
       out.add_frame_ms.push_back(ms);
       out.cpu_ms.push_back(cpu);
@@ -314,6 +341,7 @@ void replay(const Options& o) {
     if (!o.trajectory.empty()) {
       io::write_trajectory(fmt::format("{}.threads{}.txt", o.trajectory, threads), rep.poses, io::TrajectoryFormat::Tum);
     }
+    if (!o.states.empty()) write_states(fmt::format("{}.threads{}.csv", o.states, threads), rep.states);
   }
   if (!phase_means.empty() && phase_means.front().first == 1 && phase_means.size() > 1) {
     json["serial_ms"] = print_serial_shares(phase_means, phase_means_total);
@@ -343,8 +371,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--warmup-frames", o.warmup_frames, "--replay: frames with a pose left out of the statistics")
       ->capture_default_str();
+  app.add_flag("--double", o.use_double, "double-precision estimator (default float, as Basalt)");
   app.add_option("--json", o.json, "--replay: write the results here");
   app.add_option("--trajectory", o.trajectory, "--replay: write PREFIX.threadsN.txt (TUM) per thread count");
+  app.add_option("--states", o.states,
+                 "--replay: write PREFIX.threadsN.csv per thread count: every frame's pose, velocity and biases");
   CLI11_PARSE(app, argc, argv);
   try {
     if (!o.record_dataset.empty()) {

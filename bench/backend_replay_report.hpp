@@ -35,6 +35,7 @@ struct RunResult {
   std::vector<std::vector<double>> phase_ms;  ///< per frame, per phase (the last one: untimed rest)
   std::vector<FrameKind> kinds;               ///< per frame
   std::vector<io::StampedPose> poses;
+  std::vector<backend::PoseEstimate> states;  ///< every frame's estimate (velocity, biases), for --states
   double iterations = 0;
   double landmarks = 0;
   double observations = 0;
