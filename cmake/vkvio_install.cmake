@@ -1,9 +1,15 @@
-# `cmake --install`: the headers, libvkvio.a, the vkvio app and a CMake package, so that another
-# project does find_package(vkvio) and links vkvio::vkvio (docs/integration.md).
+# `cmake --install`: the headers, the module libraries, the vkvio app and a CMake package,
+# so that another project does find_package(vkvio) and links vkvio::vkvio (docs/integration.md).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS vkvio_lib EXPORT vkvioTargets
+# vkvio::vkvio (an INTERFACE umbrella) and one static library per module, libvkvio_<module>.a.
+get_property(vkvio_modules GLOBAL PROPERTY VKVIO_MODULES)
+set(vkvio_module_targets)
+foreach(module ${vkvio_modules})
+  list(APPEND vkvio_module_targets vkvio_${module})
+endforeach()
+install(TARGETS vkvio_lib ${vkvio_module_targets} EXPORT vkvioTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS vkvio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

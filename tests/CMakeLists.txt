@@ -29,3 +29,8 @@ add_test(NAME integration_doc COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cachepr
          --basetemp=${CMAKE_BINARY_DIR}/test_work/integration_doc)
 set_tests_properties(integration_doc PROPERTIES TIMEOUT 600
   ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};VKVIO_BUILD_DIR=${CMAKE_BINARY_DIR};VKVIO_PYTHON=${VKVIO_PYTHON};${VKVIO_TEST_ENVIRONMENT}")
+# The build's layering check (cmake/vkvio_modules.cmake): a planted upward include fails a build.
+add_test(NAME layering_check COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/layering
+         --basetemp=${CMAKE_BINARY_DIR}/test_work/layering_check)
+set_tests_properties(layering_check PROPERTIES TIMEOUT 300
+  ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};VKVIO_CMAKE=${CMAKE_COMMAND}")

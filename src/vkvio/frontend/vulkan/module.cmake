@@ -1,6 +1,6 @@
 # The Vulkan frontend's kernels, compiled to SPIR-V at build time and embedded (cmake/vkvio_shaders.cmake).
 set(vkvio_vulkan_shader_dir ${CMAKE_CURRENT_LIST_DIR}/shaders)
-vkvio_add_shaders(TARGET vkvio_lib
+vkvio_add_shaders(TARGET ${vkvio_module_target}
   SOURCES
     ${vkvio_vulkan_shader_dir}/downsample_pyramid.comp
     ${vkvio_vulkan_shader_dir}/detect_fast.comp
