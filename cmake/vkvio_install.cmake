@@ -1,4 +1,4 @@
-# `cmake --install`: the headers, the module libraries, the vkvio app and a CMake package,
+# `cmake --install`: the public headers, the module libraries, the vkvio app and a CMake package,
 # so that another project does find_package(vkvio) and links vkvio::vkvio (docs/integration.md).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -13,11 +13,12 @@ install(TARGETS vkvio_lib ${vkvio_module_targets} EXPORT vkvioTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS vkvio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
-# Every module header: the public ones include internal ones. Test-only headers stay out.
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/vkvio DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev
-        FILES_MATCHING PATTERN "*.hpp"
-        PATTERN "*_test*" EXCLUDE PATTERN "gpu_test_support.hpp" EXCLUDE PATTERN "test_shaders" EXCLUDE
-        PATTERN "shaders" EXCLUDE)
+# The public headers (include/vkvio/*.hpp, docs/integration.md) and the module headers they
+# include, found when installing by following their includes (cmake/vkvio_install_headers.cmake):
+# nothing else of src/ is installed, so no test-only or Vulkan-internal header can leak out.
+install(CODE "set(VKVIO_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\")
+set(VKVIO_INCLUDE_DESTINATION \"${CMAKE_INSTALL_INCLUDEDIR}\")" COMPONENT dev)
+install(SCRIPT ${PROJECT_SOURCE_DIR}/cmake/vkvio_install_headers.cmake COMPONENT dev)
 
 set(VKVIO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vkvio)
 install(EXPORT vkvioTargets NAMESPACE vkvio:: DESTINATION ${VKVIO_CMAKE_DIR} COMPONENT dev)

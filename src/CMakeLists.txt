@@ -36,6 +36,8 @@ get_property(VKVIO_MODULES GLOBAL PROPERTY VKVIO_MODULES)
 add_library(vkvio_lib INTERFACE)
 add_library(vkvio::vkvio ALIAS vkvio_lib)
 set_target_properties(vkvio_lib PROPERTIES EXPORT_NAME vkvio)
+# The public API (include/vkvio/*.hpp) for those who link the umbrella; modules never include it.
+target_include_directories(vkvio_lib INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 foreach(module ${VKVIO_MODULES})
   target_link_libraries(vkvio_lib INTERFACE vkvio_${module})
 endforeach()

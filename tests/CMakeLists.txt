@@ -19,18 +19,19 @@ add_test(NAME bag_tests COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider
          --basetemp=${CMAKE_BINARY_DIR}/test_work/bag_tests)
 set_tests_properties(bag_tests PROPERTIES TIMEOUT 900
   ENVIRONMENT "VKVIO_APP=$<TARGET_FILE:vkvio>;VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-# The installed package (cmake/vkvio_install.cmake): examples/cpp builds against a fresh prefix.
+# The installed package (cmake/vkvio_install.cmake): each installed header compiles alone, and
+# examples/cpp builds against a fresh prefix and runs with every frontend of this build.
 add_test(NAME install_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_build_example.sh
          ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${VKVIO_PYTHON} ${CMAKE_BINARY_DIR}/test_work/install_example
-         $<IF:$<BOOL:${VKVIO_BUILD_PYTHON}>,ON,OFF>)
-set_tests_properties(install_example PROPERTIES TIMEOUT 600)
-# docs/integration.md: each of its command blocks runs as written.
-add_test(NAME integration_doc COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/docs
-         --basetemp=${CMAKE_BINARY_DIR}/test_work/integration_doc)
-set_tests_properties(integration_doc PROPERTIES TIMEOUT 600
-  ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};VKVIO_BUILD_DIR=${CMAKE_BINARY_DIR};VKVIO_PYTHON=${VKVIO_PYTHON};${VKVIO_TEST_ENVIRONMENT}")
+         $<IF:$<BOOL:${VKVIO_BUILD_PYTHON}>,ON,OFF> "cpu$<$<BOOL:${VKVIO_WITH_VULKAN}>: vulkan>")
+set_tests_properties(install_example PROPERTIES TIMEOUT 600 ENVIRONMENT "${VKVIO_TEST_ENVIRONMENT}")
 # The build's layering check (cmake/vkvio_modules.cmake): a planted upward include fails a build.
 add_test(NAME layering_check COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/layering
          --basetemp=${CMAKE_BINARY_DIR}/test_work/layering_check)
 set_tests_properties(layering_check PROPERTIES TIMEOUT 300
   ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};VKVIO_CMAKE=${CMAKE_COMMAND}")
+# docs/integration.md: each of its command blocks runs as written.
+add_test(NAME integration_doc COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/docs
+         --basetemp=${CMAKE_BINARY_DIR}/test_work/integration_doc)
+set_tests_properties(integration_doc PROPERTIES TIMEOUT 600
+  ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};VKVIO_BUILD_DIR=${CMAKE_BINARY_DIR};VKVIO_PYTHON=${VKVIO_PYTHON};${VKVIO_TEST_ENVIRONMENT}")

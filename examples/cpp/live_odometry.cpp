@@ -4,18 +4,19 @@
 // or ROS bag through the library's reader), the program pushes each one as it arrives and prints
 // every pose as soon as the pipeline has it.
 //
-//   live_odometry DATASET CALIB.json [MAX_FRAMES]
+//   live_odometry [--frontend cpu|vulkan] DATASET CALIB.json [MAX_FRAMES]
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <string_view>
 
-#include "vkvio/core/error.hpp"
-#include "vkvio/frontend/frontend_config.hpp"
-#include "vkvio/frontend/frontend_factory.hpp"
-#include "vkvio/io/calibration_io.hpp"
-#include "vkvio/io/dataset_reader.hpp"
-#include "vkvio/odometry/odometry.hpp"
+// The public API only (docs/integration.md); the install test checks that.
+#include "vkvio/calibration.hpp"
+#include "vkvio/dataset.hpp"
+#include "vkvio/error.hpp"
+#include "vkvio/frontend.hpp"
+#include "vkvio/odometry.hpp"
 
 namespace {
 
@@ -32,8 +33,14 @@ void print_ready(vkvio::odometry::Odometry& odometry, std::size_t& poses) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::string frontend_kind = "cpu";
+  if (argc > 2 && std::string_view(argv[1]) == "--frontend") {
+    frontend_kind = argv[2];
+    argc -= 2;
+    argv += 2;
+  }
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s DATASET CALIB [MAX_FRAMES]\n", argv[0]);
+    std::fprintf(stderr, "usage: live_odometry [--frontend cpu|vulkan] DATASET CALIB [MAX_FRAMES]\n");
     return 2;
   }
   try {
@@ -44,7 +51,7 @@ int main(int argc, char** argv) {
     const vkvio::frontend::FrontendConfig frontend_config;  // Basalt's defaults
     const vkvio::backend::BackendConfig backend_config;
     vkvio::odometry::OdometryConfig config = vkvio::odometry::OdometryConfig::from(frontend_config, backend_config);
-    vkvio::odometry::Odometry odometry(config, vkvio::frontend::make_frontend("cpu", frontend_config, calib), calib);
+    vkvio::odometry::Odometry odometry(config, vkvio::frontend::make_frontend(frontend_kind, frontend_config, calib), calib);
 
     // The driver's loop: every IMU sample up to the frame's time (and the first one past it, which
     // the backend needs to integrate up to the frame), then the frame.
