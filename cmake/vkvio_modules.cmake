@@ -1,5 +1,5 @@
 # vkvio_add_module(<name> [FOLDERS f ...] [VULKAN_FOLDERS f ...] [VULKAN_ONLY]
-#                  [DEPENDS m ...] [TEMPORARY_DEPENDS m ...])
+#                  [DEPENDS m ...] [TEMPORARY_DEPENDS m ...] [TEST_DEPENDS m ...])
 # One static library per module, vkvio_<name> (vkvio::<name>), made of the non-test *.cpp of its
 # folders under ${VKVIO_MODULE_ROOT}/vkvio/ (globbed, so new files need no CMake edit), linked
 # PUBLIC to the modules it DEPENDS on. Modules are declared bottom-up and may only depend on modules
@@ -16,9 +16,14 @@
 # left out of this build is dropped from the link, but still allowed by the include check (#if'd
 # includes are scanned too, so the layering holds in every configuration).
 #
-# Sets, for module.cmake/tests.cmake files: VKVIO_MODULE_<name>_FOLDERS (the folders built).
+# The module's test binaries link the module alone, so a test, too, cannot call into a module
+# above the one it tests without saying so: TEST_DEPENDS names what its tests use besides (they sit
+# above every module and may use any).
+#
+# Sets VKVIO_MODULE_<name>_FOLDERS (the folders built) and VKVIO_MODULE_<name>_TEST_LINKS (the
+# libraries its tests link).
 function(vkvio_add_module name)
-  cmake_parse_arguments(ARG "VULKAN_ONLY" "" "FOLDERS;VULKAN_FOLDERS;DEPENDS;TEMPORARY_DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "VULKAN_ONLY" "" "FOLDERS;VULKAN_FOLDERS;DEPENDS;TEMPORARY_DEPENDS;TEST_DEPENDS" ${ARGN})
   if(NOT ARG_FOLDERS)
     set(ARG_FOLDERS ${name})
   endif()
@@ -98,7 +103,14 @@ function(vkvio_add_module name)
     # Listed as a source (nothing compiles it): the check runs before the module's objects build.
     target_sources(${target} PRIVATE ${stamp})
   endif()
+  set(test_links ${target})
+  foreach(dep ${ARG_TEST_DEPENDS})
+    if(TARGET vkvio_${dep})
+      list(APPEND test_links vkvio_${dep})
+    endif()
+  endforeach()
   set(VKVIO_MODULE_${name}_FOLDERS ${folders} PARENT_SCOPE)
+  set(VKVIO_MODULE_${name}_TEST_LINKS ${test_links} PARENT_SCOPE)
 endfunction()
 
 set(VKVIO_LAYERING_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/check_layering.py)
