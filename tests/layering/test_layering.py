@@ -45,20 +45,32 @@ def build(root):
 TABLE = "vkvio_add_module(low)\nvkvio_add_module(high DEPENDS low)\n"
 
 
-@pytest.fixture
-def project(tmp_path):
-    modules = make_project(tmp_path, TABLE + "foreach(m low high)\n  target_include_directories(vkvio_${m} PUBLIC src)\nendforeach()\n")
-    configured = configure(tmp_path)
+@pytest.fixture(scope="module")
+def configured_project(tmp_path_factory):
+    """Configured once (a configure costs seconds); each test restores the files it plants into."""
+    root = tmp_path_factory.mktemp("layering")
+    modules = make_project(root, TABLE + "foreach(m low high)\n  target_include_directories(vkvio_${m} PUBLIC src)\nendforeach()\n")
+    configured = configure(root)
     assert configured.returncode == 0, configured.stdout + configured.stderr
-    return tmp_path, modules
+    return root, modules
+
+
+@pytest.fixture
+def project(configured_project):
+    root, modules = configured_project
+    files = {path: path.read_text() for path in modules.rglob("*") if path.is_file()}
+    yield root, modules
+    for path, text in files.items():
+        if path.read_text() != text:
+            path.write_text(text)
 
 
 def test_clean_layering_builds(project):
     root, _ = project
     code, output = build(root)
     assert code == 0, output
-    assert "Checking the includes of module low" in output
-    assert "Checking the includes of module high" in output
+    assert (root / "build" / "layering" / "low.checked").is_file()
+    assert (root / "build" / "layering" / "high.checked").is_file()
 
 
 def test_upward_include_in_a_source_fails_the_build_naming_file_and_line(project):
