@@ -12,7 +12,10 @@
 #                    (run_frontend_clock.sh: back to back and paced, keep-warm off and on, EuRoC,
 #                    2x1440x1080 and its 4x pixels);
 #   PART=all         both (about 10 min on a 16-core host: over one call's limit; use two calls on
-#                    the warm machine, which keeps /tmp between calls: the second reuses the render).
+#                    the warm machine, which keeps /tmp between calls: the second reuses the render);
+#   PART=one         both in one call of under 10 min when only one can be had: no
+#                    frontend_vulkan_bench in the headline (the clock runs cover the frontend), keep-warm
+#                    threaded only, and the backend replay of this build only (no older binary).
 # Here, where the build and ../shared are (the .device/ folder is emptied by collect_libs.sh):
 #   bench/device/collect_libs.sh --no-validation-layer && bench/device/run_headline.sh --collect
 #   cmake --build build --target backend_replay
@@ -26,6 +29,11 @@ cd "$root"
 dev=$root/.device
 O=${OUT:-$root/out/all}
 part=${PART:-all}
+if [[ $part == one ]]; then
+  export HEAD_SKIP_FE=1 KW_MODES=threaded
+  [[ -x $dev/backend/bin/backend_replay_base ]] && mv "$dev/backend/bin/backend_replay_base" /tmp/
+  part=all
+fi
 seq=/tmp/vkvio_headline/v101
 export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json}
 
@@ -33,7 +41,7 @@ export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/local/nvidia/share/vulkan/icd.d/n
 keep_warm_runs() {
   local kw=$O/headline/keep_warm
   mkdir -p "$kw"
-  for mode in sync threaded; do
+  for mode in ${KW_MODES:-sync threaded}; do
     local args=("$seq" --calib "$seq/calib.json" --config data/config/upstream/basalt_euroc_config.json
                 --frontends vulkan --gpu-keep-warm --out "/tmp/vkvio_kw_$mode")
     [[ $mode == threaded ]] && args+=(--threaded)

@@ -24,7 +24,7 @@
 #   bench/device/run_headline.sh
 # Knobs: OUT, HEAD_T_END (render only the first S seconds of V1_01; default all), HEAD_THREADS (16),
 # HEAD_MODES (sync,threaded), T_COMPARE, T_TESTS, T_FE (seconds each step may take), FE_N, FE_CPU,
-# RUN_E2E (0), VK_DRIVER_FILES (default: the NVIDIA ICD).
+# RUN_E2E (0), HEAD_SKIP_FE (1: no frontend_vulkan_bench), VK_DRIVER_FILES (default: the NVIDIA ICD).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -79,7 +79,7 @@ if [[ -x "$dev/bin/vkvio_frontend_vulkan_tests" ]]; then
   echo "vkvio_frontend_vulkan_tests rc=$? (source dir ${src_dir:-unknown})" >>"$summary"
   grep -E "^\[  (PASSED|FAILED|SKIPPED) " "$O/tests/frontend_vulkan_tests.log" | sort -u | head -20 >>"$summary"
 fi
-if [[ -x "$dev/bin/frontend_vulkan_bench" ]]; then
+if [[ -x "$dev/bin/frontend_vulkan_bench" && "${HEAD_SKIP_FE:-0}" != 1 ]]; then
   VKVIO_SHARED_DIR=$dev/shared timeout "${T_FE:-40}" "$dev/bin/frontend_vulkan_bench" \
     --frames "${FE_N:-500}" --warmup 50 --cpu-frames "${FE_CPU:-60}" --json "$O/fe/bench.json" >"$O/fe/bench.txt" 2>&1
   echo "frontend_vulkan_bench rc=$?" >>"$summary"
