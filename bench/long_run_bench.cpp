@@ -20,8 +20,8 @@
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_checks.hpp"
-#include "vkvio/odometry/long_run.hpp"
-#include "vkvio/odometry/playback.hpp"
+#include "vkvio/pipeline/long_run.hpp"
+#include "vkvio/pipeline/playback.hpp"
 
 namespace {
 
@@ -61,7 +61,7 @@ int run(int argc, char** argv) {
 
   odometry::OdometryConfig config = odometry::OdometryConfig::from(fe_config, be_config);
   config.imu_source = dataset.info().imu_path.string();
-  odometry::configure_for_playback(config, odometry::PlaybackOptions{});
+  pipeline::configure_for_playback(config, pipeline::PlaybackOptions{});
   std::atomic<std::size_t> warnings{0};
   config.on_warning = [&](const std::string& line) {
     if (warnings++ < 10) fmt::print(stderr, "warning: {}\n", line);
@@ -74,16 +74,16 @@ int run(int argc, char** argv) {
   fmt::print("{} laps of {} frames ({:.2f} s each, {:.1f} min of input), memory every {} s\n", laps,
              dataset.frames_per_lap(), static_cast<double>(dataset.lap_period_ns()) * 1e-9,
              static_cast<double>(dataset.lap_period_ns()) * 1e-9 * static_cast<double>(laps) / 60.0, sample_s);
-  odometry::LongRunOptions options;
+  pipeline::LongRunOptions options;
   options.sample_period_s = sample_s;
-  options.on_lap = [&](const odometry::LapReport& lap) {
+  options.on_lap = [&](const pipeline::LapReport& lap) {
     if (lap.lap % 25 == 0 || lap.lap + 1 == laps) {
       fmt::print("lap {:4d}  {:7.1f} s  RSS {:7.1f} MiB  ATE {:.4f} m  poses {}/{}  points {}\n", lap.lap, lap.elapsed_s,
                  lap.rss_mb, lap.ate_rmse_m, lap.poses, lap.frames, lap.max_tracked_points);
       std::fflush(stdout);
     }
   };
-  const odometry::LongRunReport report = odometry::run_long(dataset, odometry, options);
+  const pipeline::LongRunReport report = pipeline::run_long(dataset, odometry, options);
 
   fs::create_directories(out_dir);
   {

@@ -21,7 +21,7 @@
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_session.hpp"
-#include "vkvio/odometry/run_input_checks.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -47,7 +47,7 @@ struct BenchCase {
 /// One dataset through the whole pipeline (vkvio/pipeline), frames decoded ahead on a background thread.
 eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& dataset, const camera::Calibration& calib,
                           const std::string& dataset_name, const BenchCase& c, const std::filesystem::path& run_dir,
-                          const odometry::RunInputs& inputs) {
+                          const pipeline::RunInputs& inputs) {
   pipeline::RunOptions options;
   options.frontend = c.frontend;
   // --device picks the GPU of the GPU frontends' runs; the CPU baseline's runs beside them take none.
@@ -55,7 +55,7 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   pipeline::load_configs(options, args.config, c.lite);
   // Synchronous by default: the paper's Table III has E2E = FE + BE and FPS = 1000 / E2E, i.e.
   // per-frame processing time. Threaded, E2E is the latency from entering the pipeline with at
-  // most 2 frames in it (odometry/playback.hpp), a different quantity.
+  // most 2 frames in it (pipeline/playback.hpp), a different quantity.
   options.synchronous = !args.threaded;
   if (args.max_frames > 0) options.max_frames = args.max_frames;
   pipeline::run_only_covered_frames(options, inputs);
@@ -111,9 +111,9 @@ void run_bench(const BenchArgs& args) {
     const std::string& calib_path = args.calibs.size() == 1 ? args.calibs[0] : args.calibs[d];
     const camera::Calibration calib = io::load_calibration(calib_path);
     const backend::BackendConfig be_config = args.config.empty() ? backend::BackendConfig{} : backend::load_backend_config(args.config);
-    const odometry::RunInputs inputs = odometry::require_run_inputs(
+    const pipeline::RunInputs inputs = pipeline::require_run_inputs(
         *dataset, calib, args.config.empty() ? frontend::FrontendConfig{} : frontend::load_frontend_config(args.config),
-        &be_config, odometry::run_input_options(calib_path, args.config, args.force));
+        &be_config, pipeline::run_input_options(calib_path, args.config, args.force));
     std::string name = std::filesystem::path(args.datasets[d]).lexically_normal().filename().string();
     if (name.empty()) name = std::filesystem::path(args.datasets[d]).lexically_normal().parent_path().filename().string();
     for (const BenchCase& c : cases) {
@@ -158,7 +158,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")->delimiter(',')->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
-  cmd->add_flag("--force", args->force, odometry::force_help());
+  cmd->add_flag("--force", args->force, pipeline::force_help());
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the other frame); default: one after the other per frame");
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();

@@ -12,7 +12,7 @@
 #include "vkvio/io/dataset_checks.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/dataset_summary.hpp"
-#include "vkvio/odometry/run_input_checks.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -39,9 +39,9 @@ void run_info(const InfoOptions& options) {
     fmt::print("{:<14}{}: {} cameras, resolutions match\n", "calibration", options.calibration,
                calibration.num_cameras());
     // What `vkvio run` would say before its first frame (default config), without running.
-    const odometry::RunInputs inputs = odometry::require_run_inputs(
+    const pipeline::RunInputs inputs = pipeline::require_run_inputs(
         *reader, calibration, frontend::FrontendConfig{}, nullptr,
-        odometry::run_input_options(options.calibration, "", false, !reader->imu().empty()));
+        pipeline::run_input_options(options.calibration, "", false, !reader->imu().empty()));
     fmt::print("{:<14}the input checks of vkvio run pass ({} of {} frames inside the IMU's span)\n", "checks",
                inputs.covered.size(), reader->info().num_frames);
   }

@@ -23,9 +23,9 @@
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
-#include "vkvio/odometry/playback.hpp"
-#include "vkvio/odometry/run_input_checks.hpp"
-#include "vkvio/odometry/run_progress.hpp"
+#include "vkvio/pipeline/playback.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
+#include "vkvio/pipeline/run_progress.hpp"
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_session.hpp"
 
@@ -49,7 +49,7 @@ struct RunArgs {
   double watchdog_s = 60.0;
   bool overwrite = false;
   bool allow_degraded = false;
-  odometry::PlaybackOptions playback;
+  pipeline::PlaybackOptions playback;
   BagCliOptions bag;
 };
 
@@ -76,14 +76,14 @@ void run(const RunArgs& args) {
   pipeline::RunOptions options = run_options(args);
   const camera::Calibration calib = io::load_calibration(args.calib);
   const auto dataset = io::open_dataset(args.dataset, io::DatasetFormat::Auto, args.bag.to_bag_options());
-  const odometry::RunInputs inputs = odometry::require_run_inputs(
+  const pipeline::RunInputs inputs = pipeline::require_run_inputs(
       *dataset, calib, options.frontend_config, &options.backend_config,
-      odometry::run_input_options(args.calib, args.config, args.force));
+      pipeline::run_input_options(args.calib, args.config, args.force));
   pipeline::run_only_covered_frames(options, inputs);
   const fs::path out = args.out;
   pipeline::prepare_run_directory(out, args.overwrite);  // before any frame: a bad --out fails at once
 
-  odometry::RunProgress progress(std::min(options.max_frames, dataset->info().num_frames), stderr,
+  pipeline::RunProgress progress(std::min(options.max_frames, dataset->info().num_frames), stderr,
                                  isatty(STDERR_FILENO) != 0);
   std::mutex print_mutex;  // warnings come from the pipeline threads too
   pipeline::RunCallbacks callbacks;
@@ -111,7 +111,7 @@ void run(const RunArgs& args) {
     fmt::print(stderr, "warning: no ATE/RTE: {}\n", summary.accuracy["error"].get<std::string>());
   }
 
-  fmt::print("{}", odometry::format_timing_summary(summary.dataset, result.frames.size(), summary.extra["poses"].get<std::size_t>(),
+  fmt::print("{}", pipeline::format_timing_summary(summary.dataset, result.frames.size(), summary.extra["poses"].get<std::size_t>(),
                                                   summary.timing, result.odometry_config, result.playback));
   if (summary.ate_rmse_m) {
     fmt::print("ATE {:.4f} m (SE(3)-aligned RMSE){}\n", *summary.ate_rmse_m,
@@ -159,7 +159,7 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
   cmd->add_flag("--sync", args->sync, "frontend and backend on one thread: the same output bit for bit on every run");
   cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
-  cmd->add_flag("--force", args->force, odometry::force_help());
+  cmd->add_flag("--force", args->force, pipeline::force_help());
   cmd->add_option("--realtime", args->playback.realtime_speed,
                   "release frames at their timestamps, SPEED times the recorded rate (E2E = live latency); 0 = as fast as possible")
       ->capture_default_str();

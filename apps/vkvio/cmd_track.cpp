@@ -21,7 +21,7 @@
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
-#include "vkvio/odometry/run_input_checks.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -76,8 +76,8 @@ void run_track(const TrackOptions& opt) {
   if (opt.vulkan_variant == "shared") config.vulkan_variant = frontend::VulkanVariant::Shared;
   if (opt.vulkan_variant == "auto") config.vulkan_variant = frontend::VulkanVariant::Auto;
   config.validate();
-  const odometry::RunInputs inputs = odometry::require_run_inputs(
-      *reader, calib, config, nullptr, odometry::run_input_options(opt.calib, opt.config, opt.force, /*needs_imu=*/false));
+  const pipeline::RunInputs inputs = pipeline::require_run_inputs(
+      *reader, calib, config, nullptr, pipeline::run_input_options(opt.calib, opt.config, opt.force, /*needs_imu=*/false));
   const auto frontend = frontend::make_frontend(opt.frontend, config, calib);
 
   io::FrameStreamOptions stream_options;
@@ -193,7 +193,7 @@ void register_track_command(CLI::App& app) {
       ->check(CLI::IsMember({"subgroup", "shared", "auto"}));
   cmd->add_option("--threads", opt->threads, "Worker threads (0 = all cores, 1 = single thread)");
   cmd->add_option("--max-frames", opt->max_frames, "Process at most this many frames");
-  cmd->add_flag("--force", opt->force, odometry::force_help());
+  cmd->add_flag("--force", opt->force, pipeline::force_help());
   cmd->add_option("--out", opt->out, "Output folder")->required();
   cmd->add_option("--draw", opt->draw, "Write this many PNGs with the tracks drawn, spread over the run");
   cmd->callback([opt] { run_track(*opt); });

@@ -17,8 +17,8 @@
 #include "vkvio/frontend/cpu/cpu_frontend.hpp"
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
-#include "vkvio/odometry/long_run.hpp"
-#include "vkvio/odometry/playback.hpp"
+#include "vkvio/pipeline/long_run.hpp"
+#include "vkvio/pipeline/playback.hpp"
 
 namespace vkvio {
 namespace {
@@ -33,7 +33,7 @@ TEST(LongRun, TwelveLapsOfRealEurocFramesGiveTheSameAnswerWithFlatMemory) {
   const io::LoopedDataset dataset(io::open_dataset(test::real_euroc_dir()), kLaps);
 
   odometry::OdometryConfig config = odometry::OdometryConfig::from(fe_config, be_config);
-  odometry::configure_for_playback(config, odometry::PlaybackOptions{});  // threaded, 2 frames in flight
+  pipeline::configure_for_playback(config, pipeline::PlaybackOptions{});  // threaded, 2 frames in flight
   std::mutex warnings_mutex;  // warnings come from the pipeline's threads
   std::vector<std::string> warnings;
   config.on_warning = [&](const std::string& line) {
@@ -44,16 +44,16 @@ TEST(LongRun, TwelveLapsOfRealEurocFramesGiveTheSameAnswerWithFlatMemory) {
     if (auto* cpu = dynamic_cast<frontend::cpu::CpuFrontend*>(&fe)) cpu->set_depth_guess_m(depth_m);
   };
   odometry::Odometry odometry(config, frontend::make_frontend("cpu", fe_config, calib), calib);
-  odometry::LongRunOptions options;
+  pipeline::LongRunOptions options;
   options.sample_period_s = 0.5;
-  const odometry::LongRunReport report = odometry::run_long(dataset, odometry, options);
+  const pipeline::LongRunReport report = pipeline::run_long(dataset, odometry, options);
 
   ASSERT_EQ(report.laps.size(), kLaps);
-  for (const odometry::LapReport& lap : report.laps) {
+  for (const pipeline::LapReport& lap : report.laps) {
     std::printf("lap %zu: %zu frames, %zu poses, ATE %.4f m, RSS %.1f MiB\n", lap.lap, lap.frames, lap.poses,
                 lap.ate_rmse_m, lap.rss_mb);
   }
-  for (const odometry::LapReport& lap : report.laps) {
+  for (const pipeline::LapReport& lap : report.laps) {
     SCOPED_TRACE(testing::Message() << "lap " << lap.lap);
     EXPECT_EQ(lap.frames, dataset.frames_per_lap());
     EXPECT_EQ(lap.dropped, 0u);

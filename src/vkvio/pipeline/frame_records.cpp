@@ -1,17 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "vkvio/odometry/frame_records.hpp"
+#include "vkvio/pipeline/frame_records.hpp"
 
 #include <limits>
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 
-bool backend_ran(const FrameResult& r) {
-  return r.status == FrameStatus::Processed || r.status == FrameStatus::BackendFailed;
+bool backend_ran(const odometry::FrameResult& r) {
+  return r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::BackendFailed;
 }
 
-bool frontend_ran(const FrameResult& r) { return backend_ran(r) || r.status == FrameStatus::FrontendOnly; }
+bool frontend_ran(const odometry::FrameResult& r) { return backend_ran(r) || r.status == odometry::FrameStatus::FrontendOnly; }
 
-eval::FrameRecord to_frame_record(const FrameResult& r) {
+eval::FrameRecord to_frame_record(const odometry::FrameResult& r) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   eval::FrameRecord rec;
   rec.t_ns = r.t_ns;
@@ -29,13 +29,13 @@ eval::FrameRecord to_frame_record(const FrameResult& r) {
   return rec;
 }
 
-std::vector<eval::FrameRecord> timed_records(const std::vector<FrameResult>& results) {
+std::vector<eval::FrameRecord> timed_records(const std::vector<odometry::FrameResult>& results) {
   std::vector<eval::FrameRecord> records;
   records.reserve(results.size());
-  for (const FrameResult& r : results) {
+  for (const odometry::FrameResult& r : results) {
     if (frontend_ran(r)) records.push_back(to_frame_record(r));
   }
   return records;
 }
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -8,18 +8,18 @@
 #include "vkvio/eval/run_files.hpp"
 #include "vkvio/odometry/odometry.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 
 /// True for frames the backend ran on (processed, or failed and reset).
-[[nodiscard]] bool backend_ran(const FrameResult& result);
+[[nodiscard]] bool backend_ran(const odometry::FrameResult& result);
 /// True for frames the frontend tracked (dropped frames have no timing to report).
-[[nodiscard]] bool frontend_ran(const FrameResult& result);
+[[nodiscard]] bool frontend_ran(const odometry::FrameResult& result);
 
 /// FE and its stages always; BE and E2E only when the backend ran, NaN otherwise (a frame the
 /// backend skipped has no pose, so no frame-to-pose latency: counting its frontend-only time would
 /// pull E2E below BE).
-[[nodiscard]] eval::FrameRecord to_frame_record(const FrameResult& result);
+[[nodiscard]] eval::FrameRecord to_frame_record(const odometry::FrameResult& result);
 /// The records of the frames the frontend tracked, in result order.
-[[nodiscard]] std::vector<eval::FrameRecord> timed_records(const std::vector<FrameResult>& results);
+[[nodiscard]] std::vector<eval::FrameRecord> timed_records(const std::vector<odometry::FrameResult>& results);
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "vkvio/odometry/long_run.hpp"
+#include "vkvio/pipeline/long_run.hpp"
 
 #include <malloc.h>
 
@@ -19,7 +19,7 @@
 #include "vkvio/eval/trajectory_metrics.hpp"
 #include "vkvio/io/frame_stream.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -99,12 +99,12 @@ class LapAccounting {
     ground_truth_.poses.reserve(dataset.frames_per_lap() * 4);
   }
 
-  void add(const FrameResult& result) {
+  void add(const odometry::FrameResult& result) {
     const std::size_t lap = dataset_.lap_of(result.t_ns);
     if (lap != current_.lap) finish_lap();
     current_.lap = lap;
     ++current_.frames;
-    if (result.status != FrameStatus::Processed && result.status != FrameStatus::FrontendOnly) ++current_.dropped;
+    if (result.status != odometry::FrameStatus::Processed && result.status != odometry::FrameStatus::FrontendOnly) ++current_.dropped;
     current_.max_tracked_points = std::max(
         current_.max_tracked_points, std::accumulate(result.tracked_points.begin(), result.tracked_points.end(), std::size_t{0}));
     if (result.pose) {
@@ -186,7 +186,7 @@ double LongRunReport::slope_bytes_per_frame(double after_s, bool heap) const {
                   [&](const MemorySample& s) { return (heap ? s.heap_in_use_mb : s.rss_mb) * 1024.0 * 1024.0; });
 }
 
-LongRunReport run_long(const io::LoopedDataset& dataset, Odometry& odometry, const LongRunOptions& options) {
+LongRunReport run_long(const io::LoopedDataset& dataset, odometry::Odometry& odometry, const LongRunOptions& options) {
   LongRunReport report;
   report.laps.reserve(dataset.laps());
   const Clock::time_point start = Clock::now();
@@ -194,7 +194,7 @@ LongRunReport run_long(const io::LoopedDataset& dataset, Odometry& odometry, con
   std::atomic<std::size_t> results{0};
   LapAccounting accounting(dataset, start, options, report.laps);
   const auto collect = [&] {
-    for (const FrameResult& result : odometry.take_results()) {
+    for (const odometry::FrameResult& result : odometry.take_results()) {
       accounting.add(result);
       ++results;
     }
@@ -228,4 +228,4 @@ LongRunReport run_long(const io::LoopedDataset& dataset, Odometry& odometry, con
   return report;
 }
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

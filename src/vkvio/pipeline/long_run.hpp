@@ -13,7 +13,7 @@
 #include "vkvio/io/looped_dataset.hpp"
 #include "vkvio/odometry/odometry.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 
 struct MemorySample {
   double elapsed_s = 0.0;        ///< since the first frame was pushed
@@ -61,6 +61,6 @@ struct LongRunOptions {
 
 /// Feeds every frame of `dataset` (and the IMU before it) into `odometry`, taking results after
 /// each push, and finishes it. The odometry must be fresh; its results are consumed here.
-LongRunReport run_long(const io::LoopedDataset& dataset, Odometry& odometry, const LongRunOptions& options = {});
+LongRunReport run_long(const io::LoopedDataset& dataset, odometry::Odometry& odometry, const LongRunOptions& options = {});
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "vkvio/odometry/playback.hpp"
+#include "vkvio/pipeline/playback.hpp"
 
 #include <fmt/core.h>
 
@@ -8,7 +8,7 @@
 
 #include "vkvio/core/error.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 
 void PlaybackOptions::validate() const {
   if (!std::isfinite(realtime_speed) || realtime_speed < 0.0) {
@@ -17,7 +17,7 @@ void PlaybackOptions::validate() const {
   }
 }
 
-void configure_for_playback(OdometryConfig& config, const PlaybackOptions& playback) {
+void configure_for_playback(odometry::OdometryConfig& config, const PlaybackOptions& playback) {
   playback.validate();
   config.max_frames_in_flight = playback.realtime() || config.synchronous ? 0 : playback.max_frames_in_flight;
 }
@@ -45,7 +45,7 @@ std::chrono::steady_clock::time_point PlaybackClock::wait_until_due(int64_t t_ns
   return due;
 }
 
-std::string playback_mode_name(const OdometryConfig& config, const PlaybackOptions& playback) {
+std::string playback_mode_name(const odometry::OdometryConfig& config, const PlaybackOptions& playback) {
   const char* threads = config.synchronous ? "synchronous" : "threaded";
   if (playback.realtime()) return fmt::format("realtime x{:g}, {}", playback.realtime_speed, threads);
   if (config.synchronous || config.max_frames_in_flight == 0) return fmt::format("as fast as possible, {}", threads);
@@ -53,7 +53,7 @@ std::string playback_mode_name(const OdometryConfig& config, const PlaybackOptio
                      config.max_frames_in_flight == 1 ? "" : "s");
 }
 
-nlohmann::json timing_definition(const OdometryConfig& config, const PlaybackOptions& playback) {
+nlohmann::json timing_definition(const odometry::OdometryConfig& config, const PlaybackOptions& playback) {
   std::string e2e;
   if (playback.realtime()) {
     e2e = fmt::format(
@@ -81,7 +81,7 @@ nlohmann::json timing_definition(const OdometryConfig& config, const PlaybackOpt
 }
 
 std::string format_timing_summary(const std::string& dataset, std::size_t frames, std::size_t poses,
-                                  const eval::RunTiming& timing, const OdometryConfig& config,
+                                  const eval::RunTiming& timing, const odometry::OdometryConfig& config,
                                   const PlaybackOptions& playback) {
   const auto stats = [](const eval::TimingStats& s) {
     return s.count == 0 ? std::string("-") : fmt::format("{:.2f} ± {:.2f} ms (p99 {:.2f})", s.mean, s.std, s.p99);
@@ -91,4 +91,4 @@ std::string format_timing_summary(const std::string& dataset, std::size_t frames
                      playback_mode_name(config, playback), timing_definition(config, playback)["e2e"].get<std::string>());
 }
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -17,14 +17,14 @@
 #include "vkvio/eval/run_files.hpp"
 #include "vkvio/odometry/odometry.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 
 struct PlaybackOptions {
   /// 0: as fast as possible. s > 0: frames are released at their sensor timestamps, played s
   /// times faster than recorded (1 = the recording's own rate).
   double realtime_speed = 0.0;
   /// As fast as possible and threaded: at most this many frames between push and result
-  /// (OdometryConfig::max_frames_in_flight); 2 keeps frontend and backend busy at once.
+  /// (odometry::OdometryConfig::max_frames_in_flight); 2 keeps frontend and backend busy at once.
   std::size_t max_frames_in_flight = 2;
 
   [[nodiscard]] bool realtime() const { return realtime_speed > 0.0; }
@@ -34,7 +34,7 @@ struct PlaybackOptions {
 
 /// Sets the pipeline up for the playback: the in-flight limit as fast as possible (threaded); none
 /// in realtime, where a frame must not wait for room, as a live camera does not.
-void configure_for_playback(OdometryConfig& config, const PlaybackOptions& playback);
+void configure_for_playback(odometry::OdometryConfig& config, const PlaybackOptions& playback);
 
 /// Releases frames at their sensor timestamps (realtime) or at once.
 class PlaybackClock {
@@ -57,13 +57,13 @@ class PlaybackClock {
 
 /// {"mode", "realtime_speed", "max_frames_in_flight", "frontend", "backend", "e2e"}: the mode and
 /// one-sentence definitions of FE, BE and E2E, for summary.json ("extra.timing_definition").
-[[nodiscard]] nlohmann::json timing_definition(const OdometryConfig& config, const PlaybackOptions& playback);
+[[nodiscard]] nlohmann::json timing_definition(const odometry::OdometryConfig& config, const PlaybackOptions& playback);
 /// "realtime x1", "as fast as possible, threaded, 2 frames in flight", "as fast as possible, synchronous".
-[[nodiscard]] std::string playback_mode_name(const OdometryConfig& config, const PlaybackOptions& playback);
+[[nodiscard]] std::string playback_mode_name(const odometry::OdometryConfig& config, const PlaybackOptions& playback);
 
 /// The console lines of a run: counts, FPS, FE/BE/E2E mean ± std and p99, then what E2E means here.
 [[nodiscard]] std::string format_timing_summary(const std::string& dataset, std::size_t frames, std::size_t poses,
-                                                const eval::RunTiming& timing, const OdometryConfig& config,
+                                                const eval::RunTiming& timing, const odometry::OdometryConfig& config,
                                                 const PlaybackOptions& playback);
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Realtime playback, the timing definitions, the per-frame records and the progress line.
-#include "vkvio/odometry/playback.hpp"
+#include "vkvio/pipeline/playback.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,10 +14,10 @@
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
-#include "vkvio/odometry/frame_records.hpp"
-#include "vkvio/odometry/run_progress.hpp"
+#include "vkvio/pipeline/frame_records.hpp"
+#include "vkvio/pipeline/run_progress.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 namespace {
 
 using namespace std::chrono_literals;
@@ -54,7 +54,7 @@ TEST(PlaybackClock, AsFastAsPossibleNeverWaits) {
 }
 
 TEST(Playback, TheInFlightLimitAppliesOnlyAsFastAsPossibleAndThreaded) {
-  OdometryConfig config;
+  odometry::OdometryConfig config;
   configure_for_playback(config, {});
   EXPECT_EQ(config.max_frames_in_flight, 2u);
   configure_for_playback(config, {.realtime_speed = 1.0});
@@ -65,7 +65,7 @@ TEST(Playback, TheInFlightLimitAppliesOnlyAsFastAsPossibleAndThreaded) {
 }
 
 TEST(Playback, TheTimingDefinitionSaysWhatE2EMeasures) {
-  OdometryConfig config;
+  odometry::OdometryConfig config;
   configure_for_playback(config, {});
   nlohmann::json d = timing_definition(config, {});
   EXPECT_EQ(d["mode"], "as fast as possible, threaded, 2 frames in flight");
@@ -95,7 +95,7 @@ TEST(Playback, TheConsoleSummaryHasMeanStdAndP99OfEachTime) {
   b.backend_ms = std::nan("");  // a frame the backend skipped
   b.e2e_ms = std::nan("");
   const eval::RunTiming timing = eval::summarize_timing({a, b}, 1.0);
-  OdometryConfig config;
+  odometry::OdometryConfig config;
   config.synchronous = true;
   const std::string text = format_timing_summary("seq", 2, 1, timing, config, {});
   EXPECT_NE(text.find("seq: 2 frames, 1 poses, 2.0 FPS; FE 11.00 ± 1.00 ms (p99 11.98), BE 20.00 ± 0.00 ms (p99 "
@@ -105,8 +105,8 @@ TEST(Playback, TheConsoleSummaryHasMeanStdAndP99OfEachTime) {
   EXPECT_NE(text.find("E2E (as fast as possible, synchronous): "), std::string::npos) << text;
 }
 
-FrameResult result_with(FrameStatus status, double fe_ms, double be_ms, double e2e_ms) {
-  FrameResult r;
+odometry::FrameResult result_with(odometry::FrameStatus status, double fe_ms, double be_ms, double e2e_ms) {
+  odometry::FrameResult r;
   r.status = status;
   r.frontend_times.total_ms = fe_ms;
   r.backend_ms = be_ms;
@@ -116,9 +116,9 @@ FrameResult result_with(FrameStatus status, double fe_ms, double be_ms, double e
 }
 
 TEST(FrameRecords, BackendAndE2EOnlyForFramesTheBackendRan) {
-  const std::vector<FrameResult> results{
-      result_with(FrameStatus::Processed, 10, 20, 31), result_with(FrameStatus::FrontendOnly, 11, 0, 12),
-      result_with(FrameStatus::DroppedMissingImage, 0, 0, 1), result_with(FrameStatus::BackendFailed, 9, 5, 15)};
+  const std::vector<odometry::FrameResult> results{
+      result_with(odometry::FrameStatus::Processed, 10, 20, 31), result_with(odometry::FrameStatus::FrontendOnly, 11, 0, 12),
+      result_with(odometry::FrameStatus::DroppedMissingImage, 0, 0, 1), result_with(odometry::FrameStatus::BackendFailed, 9, 5, 15)};
   const auto records = timed_records(results);
   ASSERT_EQ(records.size(), 3u);  // the dropped frame has no timing
   EXPECT_EQ(records[0].backend_ms, 20);
@@ -135,12 +135,12 @@ TEST(FrameRecords, BackendAndE2EOnlyForFramesTheBackendRan) {
 }
 
 TEST(FrameRecords, TheAppPathAppliesOpticalFlowSkipFrames) {
-  // `vkvio run` and `bench` build their OdometryConfig from the loaded config file this way.
+  // `vkvio run` and `bench` build their odometry::OdometryConfig from the loaded config file this way.
   const auto path = std::filesystem::temp_directory_path() / "vkvio_odometry_skip_frames_config.json";
   std::ofstream(path) << R"({"value0": {"config.optical_flow_skip_frames": 3}})";
   const frontend::FrontendConfig fe = frontend::load_frontend_config(path);
   std::filesystem::remove(path);
-  EXPECT_EQ(OdometryConfig::from(fe, {}).skip_frames, 3);
+  EXPECT_EQ(odometry::OdometryConfig::from(fe, {}).skip_frames, 3);
 }
 
 std::string read_all(std::FILE* f) {
@@ -159,10 +159,10 @@ TEST(RunProgress, ALogGetsALineAfterASecondThenEveryTenSecondsAndTheLastFrame) {
   const auto t0 = Clock::now();
   RunProgress progress(1000, f, /*terminal=*/false, t0);
   for (int i = 0; i < 999; ++i) {
-    progress.record(result_with(FrameStatus::Processed, 10, 20, 30));
+    progress.record(result_with(odometry::FrameStatus::Processed, 10, 20, 30));
     progress.show(t0 + std::chrono::milliseconds(25 * i));  // 40 FPS for 25 s
   }
-  progress.record(result_with(FrameStatus::Processed, 10, 20, 30));
+  progress.record(result_with(odometry::FrameStatus::Processed, 10, 20, 30));
   progress.show(t0 + 25s);
   progress.done();
   const std::string text = read_all(f);
@@ -179,7 +179,7 @@ TEST(RunProgress, AShortRunLogsNoProgressAndATerminalIsRewrittenInPlace) {
   const auto t0 = Clock::now();
   RunProgress quiet(3, log, false, t0);
   for (int i = 1; i <= 3; ++i) {
-    quiet.record(result_with(FrameStatus::Processed, 1, 1, 2));
+    quiet.record(result_with(odometry::FrameStatus::Processed, 1, 1, 2));
     quiet.show(t0 + std::chrono::milliseconds(100 * i));
   }
   EXPECT_EQ(read_all(log), "");
@@ -188,7 +188,7 @@ TEST(RunProgress, AShortRunLogsNoProgressAndATerminalIsRewrittenInPlace) {
   std::FILE* tty = std::tmpfile();
   RunProgress live(100, tty, true, t0);
   for (int i = 1; i <= 100; ++i) {
-    live.record(result_with(FrameStatus::FrontendOnly, 1, 0, 1));
+    live.record(result_with(odometry::FrameStatus::FrontendOnly, 1, 0, 1));
     live.show(t0 + std::chrono::milliseconds(10 * i));  // 1 s: 5 updates + the last frame
   }
   live.done();
@@ -200,4 +200,4 @@ TEST(RunProgress, AShortRunLogsNoProgressAndATerminalIsRewrittenInPlace) {
 }
 
 }  // namespace
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "vkvio/odometry/run_input_checks.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/time.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 namespace {
 
 constexpr double kSameCentreM = 1e-3;  // camera/calibration_checks.cpp reports those
@@ -119,4 +119,4 @@ const char* force_help() {
          "cell, vio_max_iterations 0); these then print as warnings";
 }
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -17,7 +17,7 @@
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 
 struct RunInputOptions {
   std::string calibration = "calibration";  ///< the calibration's file, for messages
@@ -55,4 +55,4 @@ RunInputs require_run_inputs(const io::DatasetReader& dataset, const camera::Cal
 /// What --force accepts, for --help: the checks a user can have a reason to override.
 [[nodiscard]] const char* force_help();
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The one call `vkvio run`, `bench` and `track` make before the first frame: every input check,
 // --force, the error text and the frames left to run.
-#include "vkvio/odometry/run_input_checks.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "vkvio/io/calibration_io.hpp"
 #include "test_rigs.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -178,4 +178,4 @@ TEST(RunInputChecks, RealEurocFilesAndCalibrationPass) {
 }
 
 }  // namespace
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -14,8 +14,8 @@
 #include "vkvio/core/version.hpp"
 #include "vkvio/eval/trajectory_metrics.hpp"
 #include "vkvio/io/trajectory_io.hpp"
-#include "vkvio/odometry/frame_records.hpp"
-#include "vkvio/odometry/playback.hpp"
+#include "vkvio/pipeline/frame_records.hpp"
+#include "vkvio/pipeline/playback.hpp"
 
 namespace vkvio::pipeline {
 namespace {
@@ -155,7 +155,7 @@ nlohmann::json per_camera_counts(const std::vector<odometry::FrameResult>& resul
   std::vector<double> points(num_cameras, 0.0), observations(num_cameras, 0.0), hosted(num_cameras, 0.0);
   std::size_t tracked = 0, with_pose = 0;
   for (const odometry::FrameResult& r : results) {
-    if (odometry::frontend_ran(r)) {
+    if (pipeline::frontend_ran(r)) {
       ++tracked;
       for (std::size_t c = 0; c < std::min(num_cameras, r.tracked_points.size()); ++c) {
         points[c] += static_cast<double>(r.tracked_points[c]);
@@ -189,7 +189,7 @@ eval::RunSummary summarize_run(const RunResult& result, const io::DatasetReader&
   summary.preset = description.preset;
   summary.device = result.device;
   for (const auto& res : calib.resolution) summary.pixels_per_frame += static_cast<int64_t>(res.x()) * res.y();
-  summary.timing = eval::summarize_timing(odometry::timed_records(result.frames), result.wall_time_s);
+  summary.timing = eval::summarize_timing(pipeline::timed_records(result.frames), result.wall_time_s);
   if (!dataset.ground_truth().empty()) {
     std::vector<io::StampedPose> gt;
     for (const auto& g : dataset.ground_truth()) gt.push_back({g.t_ns, g.T_world_imu});
@@ -220,7 +220,7 @@ eval::RunSummary summarize_run(const RunResult& result, const io::DatasetReader&
                           {"imu_samples_rejected", result.imu_samples_rejected},
                           {"cameras", per_camera_counts(result.frames, calib.num_cameras())},
                           {"warnings", result.warnings},
-                          {"timing_definition", odometry::timing_definition(result.odometry_config, result.playback)},
+                          {"timing_definition", pipeline::timing_definition(result.odometry_config, result.playback)},
                           {"frames_released_late", result.frames_released_late},
                           {"dropped_frames", result.dropped_frames()},
                           {"health", to_json(result.health)}};
@@ -242,7 +242,7 @@ eval::RunSummary write_run_directory(const fs::path& dir, const RunResult& resul
     io::write_trajectory(path, poses, format);
     mark_segments(path, result);
   }
-  eval::write_frames_csv(files.stage("frames.csv"), odometry::timed_records(result.frames));
+  eval::write_frames_csv(files.stage("frames.csv"), pipeline::timed_records(result.frames));
   if (!dataset.ground_truth().empty()) {
     std::vector<io::StampedPose> gt;
     for (const auto& g : dataset.ground_truth()) gt.push_back({g.t_ns, g.T_world_imu});

@@ -1,18 +1,18 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "vkvio/odometry/run_progress.hpp"
+#include "vkvio/pipeline/run_progress.hpp"
 
 #include <fmt/core.h>
 
 #include <algorithm>
 
-#include "vkvio/odometry/frame_records.hpp"
+#include "vkvio/pipeline/frame_records.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 
 RunProgress::RunProgress(std::size_t total, std::FILE* out, bool terminal, Clock::time_point started)
     : total_(total), out_(out), terminal_(terminal), started_(started), last_shown_(started) {}
 
-void RunProgress::record(const FrameResult& result) {
+void RunProgress::record(const odometry::FrameResult& result) {
   ++done_;
   frontend_ms_sum_ += result.frontend_times.total_ms;
   if (backend_ran(result)) {
@@ -56,4 +56,4 @@ void RunProgress::done() {
   shown_ = false;
 }
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

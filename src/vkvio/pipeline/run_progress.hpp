@@ -10,7 +10,7 @@
 
 #include "vkvio/odometry/odometry.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 
 class RunProgress {
  public:
@@ -22,7 +22,7 @@ class RunProgress {
   /// `total` frames expected; `terminal`: `out` is a terminal (in-place line), else a log.
   RunProgress(std::size_t total, std::FILE* out, bool terminal, Clock::time_point started = Clock::now());
   /// Counts one published result into the running means.
-  void record(const FrameResult& result);
+  void record(const odometry::FrameResult& result);
   /// Prints the progress if its interval has passed since the last line (always at the last frame).
   void show(Clock::time_point now = Clock::now());
   /// Terminal: clears the line before other output (a warning); it comes back with the next show().
@@ -45,4 +45,4 @@ class RunProgress {
   int landmarks_ = 0;
 };
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -27,7 +27,7 @@ void load_configs(RunOptions& options, const std::string& config_path, bool lite
   }
 }
 
-void run_only_covered_frames(RunOptions& options, const odometry::RunInputs& inputs) {
+void run_only_covered_frames(RunOptions& options, const pipeline::RunInputs& inputs) {
   io::FrameStreamOptions frames_to_run;
   frames_to_run.first_frame = options.first_frame;
   frames_to_run.max_frames = options.max_frames;
@@ -42,7 +42,7 @@ bool stop_requested(const std::atomic<bool>* stop) { return stop != nullptr && s
 /// The feed loop of feed_dataset() over any source of frames.
 template <typename NextFrame>
 bool feed(const io::DatasetReader& dataset, NextFrame&& next_frame, odometry::Odometry& odometry,
-          const std::function<void()>& after_push, odometry::PlaybackClock* clock, const std::atomic<bool>* stop) {
+          const std::function<void()>& after_push, pipeline::PlaybackClock* clock, const std::atomic<bool>* stop) {
   const std::vector<ImuSample>& imu = dataset.imu();
   std::size_t next_imu = 0;
   while (!stop_requested(stop)) {
@@ -96,7 +96,7 @@ std::map<std::string, std::size_t> RunResult::dropped_frames() const {
 }
 
 bool feed_dataset(const io::DatasetReader& dataset, io::FrameStream& stream, odometry::Odometry& odometry,
-                  const std::function<void()>& after_push, odometry::PlaybackClock* clock,
+                  const std::function<void()>& after_push, pipeline::PlaybackClock* clock,
                   const std::atomic<bool>* stop) {
   return feed(dataset, [&] { return stream.next(); }, odometry, after_push, clock, stop);
 }
@@ -137,7 +137,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
   odometry::OdometryConfig od_config = odometry::OdometryConfig::from(options.frontend_config, options.backend_config);
   od_config.synchronous = options.synchronous;
   od_config.imu_source = info.imu_path.string();
-  odometry::configure_for_playback(od_config, options.playback);
+  pipeline::configure_for_playback(od_config, options.playback);
   od_config.on_warning = warn;
   od_config.watchdog_timeout = options.watchdog_timeout;
   od_config.health = options.health;
@@ -177,7 +177,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
     return std::nullopt;
   };
 
-  odometry::PlaybackClock clock(options.playback.realtime_speed);
+  pipeline::PlaybackClock clock(options.playback.realtime_speed);
   const auto started = std::chrono::steady_clock::now();
   const auto collect = [&] {
     for (auto& r : odo.take_results()) {

@@ -21,8 +21,8 @@
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/io/trajectory_io.hpp"
 #include "vkvio/odometry/odometry.hpp"
-#include "vkvio/odometry/playback.hpp"
-#include "vkvio/odometry/run_input_checks.hpp"
+#include "vkvio/pipeline/playback.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 #include "vkvio/pipeline/run_health.hpp"
 
 namespace vkvio::pipeline {
@@ -33,9 +33,9 @@ struct RunOptions {
   frontend::FrontendConfig frontend_config;
   backend::BackendConfig backend_config;
   bool synchronous = false;      ///< frontend and backend on the caller's thread: bit-identical runs
-  odometry::PlaybackOptions playback;
+  pipeline::PlaybackOptions playback;
   /// Frames before this index are not run (e.g. those before the IMU starts:
-  /// odometry::RunInputs::restrict decides both numbers).
+  /// pipeline::RunInputs::restrict decides both numbers).
   std::size_t first_frame = 0;
   std::size_t max_frames = std::numeric_limits<std::size_t>::max();  ///< at most this many from first_frame
   /// No progress for this long while the run waits on the pipeline: a vkvio::Error naming the
@@ -56,8 +56,8 @@ struct RunOptions {
 void load_configs(RunOptions& options, const std::string& config_path, bool lite);
 
 /// Narrows `options` (first_frame, max_frames) to the frames the input checks found inside the
-/// IMU's span (odometry::RunInputs::restrict).
-void run_only_covered_frames(RunOptions& options, const odometry::RunInputs& inputs);
+/// IMU's span (pipeline::RunInputs::restrict).
+void run_only_covered_frames(RunOptions& options, const pipeline::RunInputs& inputs);
 
 struct RunCallbacks {
   /// Every warning, one line without prefix; called from the pipeline's threads too. Empty:
@@ -83,7 +83,7 @@ struct RunResult {
   std::string frontend_name;
   std::string device;                         ///< CPU model or GPU name
   odometry::OdometryConfig odometry_config;   ///< as the pipeline ran (timing definitions)
-  odometry::PlaybackOptions playback;
+  pipeline::PlaybackOptions playback;
   bool synchronous = false;
   std::size_t frames_released_late = 0;
   std::size_t imu_samples_rejected = 0;
@@ -107,7 +107,7 @@ struct RunResult {
 /// is released at its timestamp and E2E counts from then. Returns false when `stop` ended it early
 /// (the pipeline is finished then too, without the IMU after the last frame).
 bool feed_dataset(const io::DatasetReader& dataset, io::FrameStream& stream, odometry::Odometry& odometry,
-                  const std::function<void()>& after_push = {}, odometry::PlaybackClock* clock = nullptr,
+                  const std::function<void()>& after_push = {}, pipeline::PlaybackClock* clock = nullptr,
                   const std::atomic<bool>* stop = nullptr);
 
 /// The whole run. Throws vkvio::Error for a dataset without IMU, a camera count that does not
