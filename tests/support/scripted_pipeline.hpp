@@ -36,6 +36,7 @@ class ScriptedFrontend final : public frontend::Frontend {
     std::mutex mutex;
     std::vector<bool> got_prediction;
     std::vector<std::size_t> featureless_frames;  ///< frames returned without keypoints
+    std::vector<double> depth_guesses_m;  ///< each set_depth_guess_m(), in order
     std::size_t throw_at_frame = SIZE_MAX;
     int sleep_ms = 0;
     std::size_t stall_at_frame = SIZE_MAX;  ///< sleeps stall_ms on this frame (a stuck stage)
@@ -61,8 +62,13 @@ class ScriptedFrontend final : public frontend::Frontend {
     times_.total_ms = 1.0;
     return obs;
   }
+  void set_depth_guess_m(double depth_m) override {
+    std::lock_guard lock(shared_->mutex);
+    shared_->depth_guesses_m.push_back(depth_m);
+  }
   [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
   [[nodiscard]] std::string name() const override { return "scripted"; }
+  [[nodiscard]] std::string device_name() const override { return "script"; }
 
  private:
   std::shared_ptr<Shared> shared_;

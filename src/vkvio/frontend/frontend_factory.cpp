@@ -21,12 +21,21 @@ std::vector<std::string_view> frontend_kinds() {
 }
 
 std::unique_ptr<Frontend> make_frontend(std::string_view kind, const FrontendConfig& config,
-                                        const camera::Calibration& calibration) {
-  if (kind == "cpu") return std::make_unique<cpu::CpuFrontend>(config, calibration);
+                                        const camera::Calibration& calibration, const std::string& device) {
+  if (kind == "vulkan") {
 #if VKVIO_WITH_VULKAN
-  // The device comes from config.vulkan_device; validation from VKVIO_VALIDATION.
-  if (kind == "vulkan") return std::make_unique<vulkan::VulkanFrontend>(config, calibration);
+    // Validation layers come from VKVIO_VALIDATION.
+    gpu::ContextOptions options;
+    options.device = device;
+    return std::make_unique<vulkan::VulkanFrontend>(config, calibration, options);
+#else
+    throw Error("--frontend vulkan: this build has no Vulkan frontend (VKVIO_WITH_VULKAN=OFF)");
 #endif
+  }
+  if (kind == "cpu") {
+    if (!device.empty()) throw make_error("--device {}: only the vulkan frontend runs on a device", device);
+    return std::make_unique<cpu::CpuFrontend>(config, calibration);
+  }
   throw make_error("frontend '{}' is not available (expected one of: {})", kind, fmt::join(frontend_kinds(), ", "));
 }
 

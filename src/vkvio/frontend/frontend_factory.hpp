@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Builds a frontend by name, so the app and benchmarks pick one with a flag.
+// The one way to build a frontend: by kind and device, so that the app, the Python module, the
+// examples and the benchmarks pick one with a flag and get the same frontend.
 #pragma once
 
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -15,9 +17,12 @@ namespace vkvio::frontend {
 /// The names make_frontend accepts in this build ("cpu", plus any GPU frontend compiled in).
 std::vector<std::string_view> frontend_kinds();
 
-/// Throws vkvio::Error naming the accepted kinds when `kind` is unknown, and whatever the
-/// frontend's constructor throws (bad config field, unusable calibration, missing GPU feature).
+/// `kind` "cpu" or "vulkan"; `device` picks the Vulkan device by index or part of its name
+/// (empty: config.vulkan_device, and when that is empty too, the best one; Frontend::device_name()
+/// says which it got). Throws vkvio::Error naming the accepted kinds when `kind` is unknown, for a
+/// device given to the CPU frontend, and whatever the frontend's constructor throws (bad config
+/// field, unusable calibration, missing GPU feature).
 std::unique_ptr<Frontend> make_frontend(std::string_view kind, const FrontendConfig& config,
-                                        const camera::Calibration& calibration);
+                                        const camera::Calibration& calibration, const std::string& device = {});
 
 }  // namespace vkvio::frontend

@@ -8,11 +8,11 @@
 #include <chrono>
 #include <utility>
 
+#include "vkvio/core/cpu_model.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/cpu/grid_detector.hpp"
 #include "vkvio/frontend/cpu/patch_tracker.hpp"
-#include "vkvio/frontend/duplicate_tracks.hpp"
-#include "vkvio/frontend/frame_start.hpp"
+#include "vkvio/frontend/frontend_contract.hpp"
 
 namespace vkvio::frontend::cpu {
 namespace {
@@ -40,25 +40,20 @@ CpuFrontend::CpuFrontend(FrontendConfig config, const camera::Calibration& calib
   calibrated_sizes_.resize(rig_.num_cameras(), Eigen::Vector2i::Zero());
 }
 
-void CpuFrontend::set_depth_guess_m(double depth_m) {
-  if (std::isfinite(depth_m) && depth_m > 0) depth_guess_m_ = depth_m;
-}
+void CpuFrontend::set_depth_guess_m(double depth_m) { depth_guess_.set(depth_m); }
 
-double CpuFrontend::matching_depth_m() const {
-  return depth_guess_m_ && config_.matching_guess == MatchingGuess::ReprojectAverageDepth ? *depth_guess_m_
-                                                                                          : config_.matching_default_depth_m;
-}
+std::string CpuFrontend::device_name() const { return cpu_model(); }
 
 bool CpuFrontend::masked(std::size_t cam, const Eigen::Vector2f& px) const { return is_masked(config_, cam, px); }
 
 const std::vector<uint8_t>& CpuFrontend::nonoverlap_cells(std::size_t cam) {
-  return nonoverlap_.cells(cam, depth_guess_m_.value_or(config_.matching_default_depth_m), rig_, grids_, image_sizes_[0]);
+  return nonoverlap_.cells(cam, depth_guess_.nonoverlap_depth_m(config_), rig_, grids_, image_sizes_[0]);
 }
 
 FrameObservations CpuFrontend::process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
   const auto frame_start = Clock::now();
   const std::size_t num_cams = rig_.num_cameras();
-  FrameStart frame = start_frame(frames, num_cams);
+  FrameStart frame = start_frame(frames, num_cams, calibrated_sizes_, image_sizes_);
   FrameObservations out = std::move(frame.observations);
   times_ = {};
   if (!frame.complete) {
@@ -66,24 +61,9 @@ FrameObservations CpuFrontend::process(const FrameSet& frames, const KeypointsPe
     return out;
   }
   if (image_sizes_.empty()) {
-    for (std::size_t cam = 0; cam < num_cams; ++cam) {
-      const Eigen::Vector2i& calibrated = calibrated_sizes_[cam];
-      const Image16& image = frames.images[cam];
-      if (calibrated != Eigen::Vector2i::Zero() && (calibrated.x() != image.width() || calibrated.y() != image.height())) {
-        throw make_error("frame {}: camera {} image is {}x{} but the calibration's resolution is {}x{} (wrong calibration?)",
-                         frames.frame_index, cam, image.width(), image.height(), calibrated.x(), calibrated.y());
-      }
-    }
     for (const Image16& image : frames.images) {
       image_sizes_.emplace_back(image.width(), image.height());
       grids_.push_back(make_cell_grid(image.width(), image.height(), config_.detection_grid_size_px));
-    }
-  }
-  for (std::size_t cam = 0; cam < num_cams; ++cam) {
-    if (frames.images[cam].width() != image_sizes_[cam].x() || frames.images[cam].height() != image_sizes_[cam].y()) {
-      throw make_error("frame {} (t_ns {}): camera {} image is {}x{}, the sequence started with {}x{}",
-                       frames.frame_index, frames.t_ns, cam, frames.images[cam].width(), frames.images[cam].height(),
-                       image_sizes_[cam].x(), image_sizes_[cam].y());
     }
   }
 
@@ -190,7 +170,7 @@ void CpuFrontend::match_new_points(std::size_t first_new_cam0) {
   const std::size_t num_items = num_new * (num_cams - 1);
   std::vector<std::optional<Eigen::Vector2f>> results(num_items);
   std::vector<PointTemplates> new_templates(num_items);
-  const double depth_m = matching_depth_m();
+  const double depth_m = depth_guess_.matching_depth_m(config_);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_items, 4), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t n = r.begin(); n != r.end(); ++n) {
       const std::size_t cam = 1 + n / num_new;
@@ -213,20 +193,8 @@ void CpuFrontend::match_new_points(std::size_t first_new_cam0) {
 }
 
 void CpuFrontend::filter_epipolar() {
-  const std::vector<Keypoint>& cam0 = keypoints_[0];
-  for (std::size_t cam = 1; cam < keypoints_.size(); ++cam) {
-    std::vector<Keypoint>& points = keypoints_[cam];
-    std::vector<uint8_t> drop(points.size(), 0);
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      // A cam-i-only track has nothing to be checked against.
-      if (const Keypoint* in_cam0 = find_by_id(cam0, points[i].id)) {
-        const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, points[i].px);
-        drop[i] = !error || *error > config_.epipolar_error;
-      }
-    }
-    remove_points(cam, drop);
-    remove_points(cam, duplicate_tracks(points, cam0, config_.duplicate_track_radius_px));
-  }
+  filter_against_cam0(keypoints_, rig_, config_,
+                      [this](std::size_t cam, const std::vector<uint8_t>& drop) { remove_points(cam, drop); });
 }
 
 void CpuFrontend::remove_points(std::size_t cam, const std::vector<uint8_t>& drop) {

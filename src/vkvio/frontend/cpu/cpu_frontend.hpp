@@ -18,6 +18,7 @@
 #include "vkvio/frontend/cpu/image_pyramid.hpp"
 #include "vkvio/frontend/cpu/patch_tracker.hpp"
 #include "vkvio/frontend/frontend.hpp"
+#include "vkvio/frontend/frontend_contract.hpp"
 #include "vkvio/frontend/keypoint_ids.hpp"
 #include "vkvio/frontend/nonoverlap_cells.hpp"
 #include "vkvio/frontend/rig_geometry.hpp"
@@ -37,9 +38,8 @@ class CpuFrontend final : public Frontend {
   [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
   [[nodiscard]] std::string name() const override { return "cpu"; }
 
-  /// The backend's average scene depth: the reprojection depth of REPROJ_AVG_DEPTH matching and
-  /// of the non-overlap masks (until set, matching_default_depth_m).
-  void set_depth_guess_m(double depth_m);
+  void set_depth_guess_m(double depth_m) override;
+  [[nodiscard]] std::string device_name() const override;
 
   [[nodiscard]] const FrontendConfig& config() const { return config_; }
   /// Pyramids of the last processed frame, one per camera (for parity tests).
@@ -54,7 +54,6 @@ class CpuFrontend final : public Frontend {
   /// Drops camera `cam`'s points (and their templates) where `drop` is 1.
   void remove_points(std::size_t cam, const std::vector<uint8_t>& drop);
   [[nodiscard]] bool masked(std::size_t cam, const Eigen::Vector2f& px) const;
-  [[nodiscard]] double matching_depth_m() const;
   const std::vector<uint8_t>& nonoverlap_cells(std::size_t cam);
 
   FrontendConfig config_;
@@ -70,7 +69,7 @@ class CpuFrontend final : public Frontend {
   std::vector<CellGrid> grids_;
   std::vector<Eigen::Vector2i> image_sizes_;
   std::vector<Eigen::Vector2i> calibrated_sizes_;  ///< from the calibration; 0×0 = not given
-  std::optional<double> depth_guess_m_;
+  DepthGuess depth_guess_;
   NonOverlapCells nonoverlap_;
   bool has_previous_ = false;
   FrontendStageTimes times_;

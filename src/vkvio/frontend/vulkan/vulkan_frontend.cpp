@@ -10,8 +10,7 @@
 #include <utility>
 
 #include "vkvio/core/error.hpp"
-#include "vkvio/frontend/duplicate_tracks.hpp"
-#include "vkvio/frontend/frame_start.hpp"
+#include "vkvio/frontend/frontend_contract.hpp"
 #include "vkvio/frontend/patch_pattern.hpp"
 #include "vkvio/frontend/vulkan/environment_remedy.hpp"
 #include "vkvio/gpu/buffer.hpp"
@@ -147,14 +146,12 @@ bool VulkanFrontend::cam0_slots_to_host(RecordPart part) const {
   return tuning_.results_to_host && !matched_from_slots;
 }
 
-void VulkanFrontend::set_depth_guess_m(double depth_m) {
-  if (std::isfinite(depth_m) && depth_m > 0) depth_guess_m_ = depth_m;
-}
+void VulkanFrontend::set_depth_guess_m(double depth_m) { depth_guess_.set(depth_m); }
 
 bool VulkanFrontend::masked(std::size_t cam, const Eigen::Vector2f& px) const { return is_masked(config_, cam, px); }
 
 const std::vector<uint8_t>& VulkanFrontend::nonoverlap_cells(std::size_t cam) {
-  return nonoverlap_.cells(cam, depth_guess_m_.value_or(config_.matching_default_depth_m), rig_, grids_, image_sizes_[0]);
+  return nonoverlap_.cells(cam, depth_guess_.nonoverlap_depth_m(config_), rig_, grids_, image_sizes_[0]);
 }
 
 void VulkanFrontend::allocate(const std::vector<Eigen::Vector2i>& image_sizes) {
@@ -606,18 +603,9 @@ void VulkanFrontend::read_results() {
     for (std::size_t cam = 1; cam < num_cams; ++cam) ids_.assign(fresh_of(cam), keypoints_[cam]);
   }
 
-  // Epipolar check against cam0 (spec A.10), on the host.
-  const std::vector<Keypoint>& cam0 = keypoints_[0];
-  for (std::size_t cam = 1; cam < num_cams; ++cam) {
-    std::erase_if(keypoints_[cam], [&](const Keypoint& kp) {
-      const Keypoint* in_cam0 = find_by_id(cam0, kp.id);
-      if (in_cam0 == nullptr) return false;
-      const std::optional<float> error = rig_.epipolar_error(in_cam0->px, cam, kp.px);
-      return !error || *error > config_.epipolar_error;
-    });
-    // Then its duplicate tracks, by the CPU frontend's rule (the same function).
-    erase_duplicate_tracks(keypoints_[cam], cam0, config_.duplicate_track_radius_px);
-  }
+  // Epipolar check against cam0 (spec A.10), then duplicate tracks, on the host.
+  filter_against_cam0(keypoints_, rig_, config_,
+                      [this](std::size_t cam, const std::vector<uint8_t>& drop) { erase_marked(keypoints_[cam], drop); });
 }
 
 void VulkanFrontend::write_match_inputs() {
@@ -625,9 +613,7 @@ void VulkanFrontend::write_match_inputs() {
   r.readback.invalidate();
   const auto* slots = reinterpret_cast<const DetectionSlot*>(r.readback.mapped().data() + r.results_detections);
   const uint32_t cells0 = static_cast<uint32_t>(grids_[0].num_cells());
-  const double depth_m = depth_guess_m_ && config_.matching_guess == MatchingGuess::ReprojectAverageDepth
-                             ? *depth_guess_m_
-                             : config_.matching_default_depth_m;
+  const double depth_m = depth_guess_.matching_depth_m(config_);
   match_sources_.assign(keypoints_.size(), {});
   for (std::size_t cam = 1; cam < keypoints_.size(); ++cam) {
     auto* inputs = reinterpret_cast<TrackInput*>(r.upload.mapped().data() + r.upload_inputs) + cam * r.points_capacity;
@@ -645,7 +631,7 @@ void VulkanFrontend::write_match_inputs() {
 FrameObservations VulkanFrontend::process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
   const auto frame_start = Clock::now();
   const std::size_t num_cams = rig_.num_cameras();
-  FrameStart frame = start_frame(frames, num_cams);
+  FrameStart frame = start_frame(frames, num_cams, calibrated_sizes_, image_sizes_);
   FrameObservations out = std::move(frame.observations);
   times_ = {};
   gpu_times_ = {};
@@ -657,13 +643,6 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
     std::vector<Eigen::Vector2i> sizes;
     for (const Image16& image : frames.images) sizes.emplace_back(image.width(), image.height());
     with_remedy(frames.frame_index, frames.t_ns, [&] { allocate(sizes); });
-  }
-  for (std::size_t cam = 0; cam < num_cams; ++cam) {
-    if (frames.images[cam].width() != image_sizes_[cam].x() || frames.images[cam].height() != image_sizes_[cam].y()) {
-      throw make_error("frame {} (t_ns {}): camera {} image is {}x{}, the sequence started with {}x{}",
-                       frames.frame_index, frames.t_ns, cam, frames.images[cam].width(), frames.images[cam].height(),
-                       image_sizes_[cam].x(), image_sizes_[cam].y());
-    }
   }
   frame_format_ = InputFormat::Gray16;
   with_remedy(frames.frame_index, frames.t_ns, [&] { run_frame(&frames, predicted_px); });

@@ -23,6 +23,7 @@
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/frontend/cell_grid.hpp"
 #include "vkvio/frontend/frontend.hpp"
+#include "vkvio/frontend/frontend_contract.hpp"
 #include "vkvio/frontend/keypoint_ids.hpp"
 #include "vkvio/frontend/nonoverlap_cells.hpp"
 #include "vkvio/frontend/rig_geometry.hpp"
@@ -120,8 +121,8 @@ class VulkanFrontend final : public Frontend {
   [[nodiscard]] const FrontendStageTimes& last_times() const override { return times_; }
   [[nodiscard]] std::string name() const override { return "vulkan"; }
 
-  /// As CpuFrontend::set_depth_guess_m: the depth of REPROJ_AVG_DEPTH matching and non-overlap cells.
-  void set_depth_guess_m(double depth_m);
+  void set_depth_guess_m(double depth_m) override;
+  [[nodiscard]] std::string device_name() const override { return device_info().name; }
   [[nodiscard]] const GpuStageTimes& last_gpu_times() const { return gpu_times_; }
   [[nodiscard]] const gpu::DeviceInfo& device_info() const { return context_->info(); }
   [[nodiscard]] TrackReduction reduction() const { return reduction_; }
@@ -174,7 +175,7 @@ class VulkanFrontend final : public Frontend {
   KeypointIdAllocator ids_;
   std::vector<CellGrid> grids_;
   std::vector<Eigen::Vector2i> image_sizes_;
-  std::optional<double> depth_guess_m_;
+  DepthGuess depth_guess_;
   NonOverlapCells nonoverlap_;
   bool has_previous_ = false;
   int parity_ = 0;  ///< which half of the atlas holds the current frame's pyramids
