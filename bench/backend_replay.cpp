@@ -29,7 +29,7 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/time.hpp"
 #include "vkvio/eval/trajectory_metrics.hpp"
-#include "vkvio/frontend/cpu/cpu_frontend.hpp"
+#include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
@@ -107,11 +107,8 @@ void record(const Options& o) {
   odometry::OdometryConfig od_config = odometry::OdometryConfig::from(fe_config, be_config);
   od_config.synchronous = true;  // the frontend sees the predictions of exactly this backend: reproducible
   od_config.imu_source = dataset->info().imu_path.string();
-  od_config.apply_depth_guess = [](frontend::Frontend& fe, double depth_m) {
-    if (auto* cpu = dynamic_cast<frontend::cpu::CpuFrontend*>(&fe)) cpu->set_depth_guess_m(depth_m);
-  };
-  auto fe = std::make_unique<frontend::cpu::CpuFrontend>(fe_config, calib);
-  odometry::Odometry odo(od_config, std::move(fe), [&] {
+  // The frontend of make_odometry(), with an estimator that records what it is given.
+  odometry::Odometry odo(od_config, frontend::make_frontend("cpu", fe_config, calib), [&] {
     return std::make_unique<backend::RecordingEstimator>(backend::make_vio_estimator(be_config, calib), rec);
   });
 

@@ -16,7 +16,6 @@
 
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
-#include "vkvio/frontend/cpu/cpu_frontend.hpp"
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_checks.hpp"
@@ -66,10 +65,8 @@ int run(int argc, char** argv) {
   config.on_warning = [&](const std::string& line) {
     if (warnings++ < 10) fmt::print(stderr, "warning: {}\n", line);
   };
-  config.apply_depth_guess = [](frontend::Frontend& fe, double depth_m) {
-    if (auto* cpu = dynamic_cast<frontend::cpu::CpuFrontend*>(&fe)) cpu->set_depth_guess_m(depth_m);
-  };
-  odometry::Odometry odometry(config, frontend::make_frontend("cpu", fe_config, calib), calib);
+  const std::unique_ptr<odometry::Odometry> pipeline = odometry::make_odometry(config, fe_config, calib, "cpu");
+  odometry::Odometry& odometry = *pipeline;
 
   fmt::print("{} laps of {} frames ({:.2f} s each, {:.1f} min of input), memory every {} s\n", laps,
              dataset.frames_per_lap(), static_cast<double>(dataset.lap_period_ns()) * 1e-9,

@@ -78,7 +78,7 @@ void run_track(const TrackOptions& opt) {
   config.validate();
   const pipeline::RunInputs inputs = pipeline::require_run_inputs(
       *reader, calib, config, nullptr, pipeline::run_input_options(opt.calib, opt.config, opt.force, /*needs_imu=*/false));
-  const auto frontend = frontend::make_frontend(opt.frontend, config, calib);
+  const auto frontend = frontend::make_frontend(opt.frontend, config, calib, opt.device);
 
   io::FrameStreamOptions stream_options;
   if (opt.max_frames > 0) stream_options.max_frames = opt.max_frames;

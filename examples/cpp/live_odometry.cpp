@@ -44,7 +44,9 @@ int main(int argc, char** argv) {
     const vkvio::frontend::FrontendConfig frontend_config;  // Basalt's defaults
     const vkvio::backend::BackendConfig backend_config;
     vkvio::odometry::OdometryConfig config = vkvio::odometry::OdometryConfig::from(frontend_config, backend_config);
-    vkvio::odometry::Odometry odometry(config, vkvio::frontend::make_frontend("cpu", frontend_config, calib), calib);
+    // The wiring `vkvio run` uses too (frontend kind "cpu" or "vulkan", optionally a device).
+    const auto pipeline = vkvio::odometry::make_odometry(config, frontend_config, calib, "cpu");
+    vkvio::odometry::Odometry& odometry = *pipeline;
 
     // The driver's loop: every IMU sample up to the frame's time (and the first one past it, which
     // the backend needs to integrate up to the frame), then the frame.

@@ -14,14 +14,10 @@
 #include "vkvio/backend/backend_config.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
-#include "vkvio/frontend/cpu/cpu_frontend.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/odometry/odometry.hpp"
-#if VKVIO_WITH_VULKAN
-#include "vkvio/frontend/vulkan/vulkan_frontend.hpp"
-#endif
 
 namespace vkvio::python {
 namespace {
@@ -68,18 +64,11 @@ class PyOdometry {
              bool sync, const std::string& preset, py::object on_result)
       : on_result_(std::move(on_result)) {
     const Configs c = load_configs(config, preset);
-    auto fe = frontend::make_frontend(kind, c.frontend, calib);
-    frontend_name_ = fe->name();
     odometry::OdometryConfig oc = odometry::OdometryConfig::from(c.frontend, c.backend);
     oc.synchronous = sync;
-    // As `vkvio run`: the backend's landmark depth guides the frontend's cross-camera matching.
-    oc.apply_depth_guess = [](frontend::Frontend& f, double depth_m) {
-      if (auto* cpu = dynamic_cast<frontend::cpu::CpuFrontend*>(&f)) cpu->set_depth_guess_m(depth_m);
-#if VKVIO_WITH_VULKAN
-      if (auto* gpu = dynamic_cast<frontend::vulkan::VulkanFrontend*>(&f)) gpu->set_depth_guess_m(depth_m);
-#endif
-    };
-    odometry_ = std::make_unique<odometry::Odometry>(std::move(oc), std::move(fe), calib);
+    // As `vkvio run` (the same wiring: the backend's depth guess reaches the frontend).
+    odometry_ = odometry::make_odometry(oc, c.frontend, calib, kind);
+    frontend_name_ = odometry_->frontend().name();
   }
 
   void push_imu(int64_t t_ns, const std::array<double, 3>& gyro, const std::array<double, 3>& accel) {

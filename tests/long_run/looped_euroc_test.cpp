@@ -14,7 +14,6 @@
 
 #include "test_data.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
-#include "vkvio/frontend/cpu/cpu_frontend.hpp"
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/pipeline/long_run.hpp"
@@ -40,10 +39,8 @@ TEST(LongRun, TwelveLapsOfRealEurocFramesGiveTheSameAnswerWithFlatMemory) {
     std::lock_guard lock(warnings_mutex);
     warnings.push_back(line);
   };
-  config.apply_depth_guess = [](frontend::Frontend& fe, double depth_m) {
-    if (auto* cpu = dynamic_cast<frontend::cpu::CpuFrontend*>(&fe)) cpu->set_depth_guess_m(depth_m);
-  };
-  odometry::Odometry odometry(config, frontend::make_frontend("cpu", fe_config, calib), calib);
+  const std::unique_ptr<odometry::Odometry> pipeline = odometry::make_odometry(config, fe_config, calib, "cpu");
+  odometry::Odometry& odometry = *pipeline;
   pipeline::LongRunOptions options;
   options.sample_period_s = 0.5;
   const pipeline::LongRunReport report = pipeline::run_long(dataset, odometry, options);

@@ -77,11 +77,7 @@ bool is_bag_path(const fs::path& path) {
 }
 
 void BagDatasetReader::warn(const std::string& message) const {
-  if (options_.on_warning) {
-    options_.on_warning(message);
-  } else {
-    std::fprintf(stderr, "warning: %s\n", message.c_str());
-  }
+  emit_warning(options_.on_warning, message);
 }
 
 BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFormat format, BagOptions options)

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "vkvio/core/warning_sink.hpp"
+
 namespace vkvio::io {
 
 enum class BagStamps {
@@ -27,7 +29,7 @@ struct BagOptions {
   /// the rest are counted as unmatched and reported.
   int64_t pair_tolerance_ns = 5'000'000;
   /// Receives warnings (a cut-off bag, unmatched images); stderr "warning: ..." when empty.
-  std::function<void(const std::string&)> on_warning;
+  WarningSink on_warning;
   /// Progress of the pass over the bag on opening (bytes of a ROS 1 bag, messages of a ROS 2 one):
   /// called now and then with (done, total). When empty, a percentage is shown on stderr if it is
   /// a terminal (opening a large recording takes a while).

@@ -1,22 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The embeddable VIO pipeline: one frontend and one backend estimator, either on two threads with
 // bounded queues between them (as Basalt, spec B.1) or synchronously on the caller's thread, where
-// the output is the same bit for bit on every run.
+// the output is the same bit for bit on every run. The class is a small front over parts with one
+// job each (odometry_impl.hpp): the input gate, the IMU gaps, the frontend step, the backend step,
+// the prediction mailbox and the watchdog.
 #pragma once
 
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <deque>
-#include <exception>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
+#include <string_view>
 #include <vector>
 
 #include "vkvio/backend/backend_config.hpp"
@@ -24,10 +21,9 @@
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/core/frame_set.hpp"
 #include "vkvio/core/imu_sample.hpp"
+#include "vkvio/core/warning_sink.hpp"
 #include "vkvio/frontend/frontend.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
-#include "vkvio/odometry/backend_inbox.hpp"
-#include "vkvio/odometry/bounded_queue.hpp"
 #include "vkvio/odometry/frame_health.hpp"
 
 namespace vkvio::odometry {
@@ -55,18 +51,13 @@ struct OdometryConfig {
   HealthConfig health;
   /// Where the IMU samples come from (e.g. the dataset's imu0/data.csv), named in IMU warnings.
   std::string imu_source;
-  /// Hands the backend's average landmark depth (VioEstimator::average_depth_m(), spec E.1 item 3)
-  /// to the frontend before each frame: the depth of reprojection matching guesses and of the
-  /// non-overlap masks. The Frontend interface has no such call, so the caller supplies it (e.g. a
-  /// cast to its concrete frontend); empty = not used.
-  std::function<void(frontend::Frontend&, double)> apply_depth_guess;
   /// Threaded: a caller waiting in push_imu(), push_frame_set() or finish() while the pipeline
   /// makes no progress for this long gets a vkvio::Error naming the stage that stopped and what it
   /// waits for (a stage stuck in its work, an input that never comes); 0 = wait forever.
   std::chrono::milliseconds watchdog_timeout{60'000};
   /// Receives every warning (one line, no prefix); stderr "warning: ..." when empty. Called from
   /// the thread that found the problem.
-  std::function<void(const std::string&)> on_warning;
+  WarningSink on_warning;
 
   /// Takes skip_frames and predict_keypoints from a frontend config.
   static OdometryConfig from(const frontend::FrontendConfig& frontend_config,
@@ -115,17 +106,6 @@ struct Health {
   std::string reason;
 };
 
-namespace detail {
-/// A frame on its way through the pipeline, with what its result needs.
-struct FrameWork {
-  FrameSet frames;                              ///< emptied once the frontend has run
-  FrameObservations observations;
-  FrameResult result;
-  std::chrono::steady_clock::time_point pushed_at;
-  bool to_backend = false;                      ///< false: dropped or skipped, only published
-};
-}  // namespace detail
-
 class Odometry {
  public:
   using EstimatorFactory = std::function<std::unique_ptr<backend::VioEstimator>()>;
@@ -156,121 +136,24 @@ class Odometry {
   /// Results ready so far, in frame order (moved out).
   std::vector<FrameResult> take_results();
   [[nodiscard]] Health health() const;
-  [[nodiscard]] std::size_t num_rejected_imu_samples() const { return rejected_imu_; }
+  [[nodiscard]] std::size_t num_rejected_imu_samples() const;
+  /// The frontend it runs, for its name() and device_name() (both safe while the pipeline runs).
+  [[nodiscard]] const frontend::Frontend& frontend() const;
 
  private:
-  using Work = detail::FrameWork;
-
-  void warn(const std::string& message) const;
-  void frontend_loop();
-  void backend_loop();
-  /// Checks the frame, runs the frontend on it (with `prediction` if not null).
-  void run_frontend(Work& work, const KeypointsPerCamera* prediction);
-  /// Runs the estimator on one frontend output whose IMU it already holds (or can never get:
-  /// then the frame is dropped) and publishes the result.
-  void run_backend(Work&& work);
-  void feed_estimator(const ImuSample& sample);
-  /// A new estimator, fed the IMU kept since the last frame; the next pose starts a new segment.
-  void reset_estimator(const std::string& why);
-  /// Backend: sets the frame's health, counts how long vision has been lost and resets the
-  /// estimator once it is too long.
-  void watch_vision(FrameResult& result);
-  /// Threaded: prediction for the next frame the frontend will start.
-  void publish_prediction(const FrameObservations& latest);
-  /// Threaded, backend thread: answers the frontend's request for the frame at `t_ns` (an empty
-  /// prediction when there is none to make).
-  void answer_prediction_request(int64_t t_ns);
-  /// Threaded, frontend thread: the prediction the backend published for `t_ns`, asking an idle
-  /// backend for one when none is there (realtime playback: nothing is queued ahead to predict for).
-  /// Also takes the frame off the queued times; `wanted` false: only that (a dropped frame).
-  std::optional<KeypointsPerCamera> take_prediction(int64_t t_ns, bool wanted);
-  void publish(Work&& work);
-  void fail_thread(std::exception_ptr error);
-  void push_frame_set(FrameSet frames, std::optional<std::chrono::steady_clock::time_point> available_at);
-  /// Threaded with max_frames_in_flight: waits for room; false when a thread failed.
-  bool wait_for_room_in_flight();
-  /// Calls `try_wait(slice)` (true: done) until done, raising the watchdog's error when the
-  /// pipeline makes no progress for config_.watchdog_timeout meanwhile. `what` says what the
-  /// caller waits for.
-  template <typename TryWait>
-  void wait_watched(const char* what, TryWait&& try_wait);
-  /// Stops the threads and throws the watchdog's error naming each stage's state.
-  [[noreturn]] void raise_watchdog(const char* what);
-  /// Joins both threads (they are told to stop first by closing their inputs).
-  void join_threads();
-  void mark_done(bool& done_flag);
-
-  OdometryConfig config_;
-  std::unique_ptr<frontend::Frontend> frontend_;
-  EstimatorFactory make_estimator_;
-  std::unique_ptr<backend::VioEstimator> estimator_;
-
-  // Input checks, on the caller's thread.
-  std::size_t imu_count_ = 0;
-  int64_t last_pushed_imu_t_ns_ = INT64_MIN;
-  int64_t last_pushed_frame_t_ns_ = INT64_MIN;
-  std::atomic<std::size_t> rejected_imu_{0};
-
-  // Frontend side.
-  std::size_t frontend_frames_ = 0;            ///< frames the frontend has tracked
-  std::optional<FrameObservations> last_frontend_output_;
-
-  // Backend side: the IMU the estimator holds, kept since the last processed frame so that a
-  // reset estimator can be fed again.
-  int64_t estimator_imu_t_ns_ = INT64_MIN;
-  int64_t first_imu_t_ns_ = INT64_MIN;
-  /// Newest frame the producer announced (FrameComing): every sample it will push before that
-  /// frame has been taken, so a frame up to this time that the IMU does not reach never will be.
-  int64_t imu_announced_t_ns_ = INT64_MIN;
-  std::deque<ImuSample> imu_since_last_frame_;
-  std::optional<FrameObservations> last_backend_observations_;
-  std::size_t frames_without_imu_ = 0;   ///< dropped as DroppedNoImu so far
-  int64_t lost_since_t_ns_ = INT64_MIN;  ///< first frame of the current run of lost frames
-  bool vision_started_ = false;           ///< a frame since the last (re)initialisation had vision
-  int segment_ = 0;
-
-  // Threads and queues.
-  std::unique_ptr<BoundedQueue<Work>> frame_queue_;
-  std::unique_ptr<BackendInbox<Work>> inbox_;
-  std::thread frontend_thread_;
-  std::thread backend_thread_;
-  bool started_ = false;
-  std::mutex flight_mutex_;
-  std::condition_variable flight_cv_;
-  std::size_t frames_in_flight_ = 0;  ///< pushed (threaded), result not published yet
-  bool threads_failed_ = false;       ///< under flight_mutex_: wakes a producer waiting for room
-  bool frontend_done_ = false;        ///< under flight_mutex_: the frontend thread has returned
-  bool backend_done_ = false;         ///< under flight_mutex_
-
-  // What the watchdog reports: a counter every stage bumps when it moves, and each stage's state.
-  enum class FrontendStage { WaitingForFrame, Tracking, HandingOver };
-  enum class BackendStage { WaitingForInput, WaitingForImu, Estimating };
-  std::atomic<uint64_t> progress_{0};
-  std::atomic<FrontendStage> frontend_stage_{FrontendStage::WaitingForFrame};
-  std::atomic<BackendStage> backend_stage_{BackendStage::WaitingForInput};
-  std::atomic<std::size_t> frontend_frame_index_{0};
-  std::atomic<std::size_t> backend_frame_index_{0};
-  std::atomic<int64_t> backend_frame_t_ns_{0};
-  std::atomic<int64_t> backend_imu_t_ns_{INT64_MIN};
-  bool finished_ = false;
-  std::mutex error_mutex_;
-  std::exception_ptr thread_error_;
-
-  // Backend → frontend prediction (threaded) and the times of frames the frontend has not started.
-  std::mutex prediction_mutex_;
-  int64_t prediction_target_t_ns_ = -1;
-  KeypointsPerCamera prediction_;
-  std::condition_variable prediction_cv_;
-  int64_t prediction_answered_t_ns_ = -1;  ///< newest request the backend answered
-  std::deque<int64_t> queued_frame_times_ns_;
-  std::atomic<double> depth_guess_m_{0.0};  ///< 0 = none yet
-  /// IMU gaps seen (last sample before, first after), newest last: no predictions across them.
-  std::deque<std::pair<int64_t, int64_t>> imu_gaps_ns_;
-  [[nodiscard]] bool gap_between(int64_t from_t_ns, int64_t to_t_ns);
-
-  mutable std::mutex results_mutex_;
-  std::vector<FrameResult> results_;
-  Health health_;
+  class Impl;  // the parts (odometry_impl.hpp)
+  std::unique_ptr<Impl> impl_;
 };
+
+/// The wiring every entry point shares (the vkvio app, the Python module, the examples, the
+/// benchmarks): the frontend of `frontend_kind` on `device` (frontend::make_frontend) and VkVIO's
+/// estimator for `calib` (backend::make_vio_estimator(config.backend, calib)). The backend's depth
+/// guess reaches the frontend through Frontend::set_depth_guess_m; warnings go to config.on_warning.
+/// Throws what make_frontend and the Odometry constructor throw.
+[[nodiscard]] std::unique_ptr<Odometry> make_odometry(const OdometryConfig& config,
+                                                      const frontend::FrontendConfig& frontend_config,
+                                                      const camera::Calibration& calib,
+                                                      std::string_view frontend_kind = "cpu",
+                                                      const std::string& device = {});
 
 }  // namespace vkvio::odometry

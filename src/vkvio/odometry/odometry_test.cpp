@@ -69,15 +69,10 @@ TEST(Odometry, SynchronousModeHandsPredictionsToTheFrontendUnlessSwitchedOff) {
 
 TEST(Odometry, TheBackendsAverageDepthReachesTheFrontend) {
   Harness h(true);
-  std::vector<double> depths;
-  h.config.apply_depth_guess = [&depths](frontend::Frontend& fe, double depth_m) {
-    EXPECT_EQ(fe.name(), "scripted");
-    depths.push_back(depth_m);
-  };
   auto odo = h.make();
   play(*odo, 6, regular_imu(kStart, kEnd));
   // Frames 0 and 1 come before the first pose; the scripted estimator's depth is 2 m.
-  EXPECT_EQ(depths, std::vector<double>(4, 2.0));
+  EXPECT_EQ(h.fe->depth_guesses_m, std::vector<double>(4, 2.0));
 }
 
 TEST(Odometry, ThreadedModeUsesPredictionsWhenTheBackendKeepsUp) {

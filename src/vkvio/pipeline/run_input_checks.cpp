@@ -90,13 +90,7 @@ RunInputs require_run_inputs(const io::DatasetReader& dataset, const camera::Cal
                              const frontend::FrontendConfig& frontend_config,
                              const backend::BackendConfig* backend_config, const RunInputOptions& options) {
   RunInputs result = check_run_inputs(dataset, calibration, frontend_config, backend_config, options);
-  for (const std::string& warning : result.findings.warnings(options.force)) {
-    if (options.on_warning) {
-      options.on_warning(warning);
-    } else {
-      fmt::print(stderr, "warning: {}\n", warning);
-    }
-  }
+  for (const std::string& warning : result.findings.warnings(options.force)) emit_warning(options.on_warning, warning);
   std::vector<std::string> errors;
   for (const InputFinding& f : result.findings.items()) {
     if (f.level != InputFinding::Level::Error || (options.force && f.forcible)) continue;

@@ -12,6 +12,7 @@
 #include "vkvio/backend/backend_config.hpp"
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/core/input_findings.hpp"
+#include "vkvio/core/warning_sink.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/io/dataset_checks.hpp"
 #include "vkvio/io/dataset_reader.hpp"
@@ -25,7 +26,7 @@ struct RunInputOptions {
   bool needs_imu = true;                    ///< false: the frontend alone (`vkvio track`)
   bool force = false;                       ///< forcible errors become warnings (--force)
   /// Gets each warning (one line). Empty: printed to stderr as "warning: …".
-  std::function<void(const std::string&)> on_warning;
+  WarningSink on_warning;
 };
 
 /// The options of a command line: the files' names, --force, and whether there is a backend.

@@ -12,7 +12,6 @@
 
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
-#include "vkvio/pipeline/frontend_setup.hpp"
 
 namespace vkvio::pipeline {
 
@@ -118,20 +117,13 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
   result.playback = options.playback;
   result.synchronous = options.synchronous;
   result.reader_drops.missing_image = info.num_dropped_frames;
-  auto fe = make_frontend_on_device(options.frontend, options.device, options.frontend_config, calib, result.device);
-  result.frontend_name = fe->name();
-
   // Warnings come from the pipeline threads too: counted under a lock.
   auto warning_mutex = std::make_shared<std::mutex>();
   std::size_t warnings = 0;
   const auto warn = [&, warning_mutex](const std::string& line) {
     std::lock_guard lock(*warning_mutex);
     ++warnings;
-    if (callbacks.on_warning) {
-      callbacks.on_warning(line);
-    } else {
-      fmt::print(stderr, "warning: {}\n", line);
-    }
+    emit_warning(callbacks.on_warning, line);
   };
 
   odometry::OdometryConfig od_config = odometry::OdometryConfig::from(options.frontend_config, options.backend_config);
@@ -141,10 +133,13 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
   od_config.on_warning = warn;
   od_config.watchdog_timeout = options.watchdog_timeout;
   od_config.health = options.health;
-  use_backend_depth_guess(od_config);
   result.odometry_config = od_config;
   result.odometry_config.on_warning = {};  // it refers to this call's locals
-  odometry::Odometry odo(od_config, std::move(fe), calib);
+  const std::unique_ptr<odometry::Odometry> odometry =
+      odometry::make_odometry(od_config, options.frontend_config, calib, options.frontend, options.device);
+  odometry::Odometry& odo = *odometry;
+  result.frontend_name = odo.frontend().name();
+  result.device = odo.frontend().device_name();
 
   const std::size_t num_frames = dataset.frame_timestamps_ns().size();
   const std::size_t first_frame = std::min(num_frames, options.first_frame);

@@ -16,6 +16,7 @@
 
 #include "vkvio/backend/backend_config.hpp"
 #include "vkvio/camera/calibration.hpp"
+#include "vkvio/core/warning_sink.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
@@ -62,7 +63,7 @@ void run_only_covered_frames(RunOptions& options, const pipeline::RunInputs& inp
 struct RunCallbacks {
   /// Every warning, one line without prefix; called from the pipeline's threads too. Empty:
   /// stderr "warning: ...".
-  std::function<void(const std::string&)> on_warning;
+  WarningSink on_warning;
   /// Each result as it comes out, in frame order, on the caller's thread (progress displays).
   std::function<void(const odometry::FrameResult&)> on_result;
   /// Set (e.g. by a signal handler) to stop feeding: what is in the pipeline is finished and the

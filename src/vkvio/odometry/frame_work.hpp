@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// A frame on its way through the pipeline (gate → frontend step → backend step → results), with
+// what its result needs.
+#pragma once
+
+#include <chrono>
+
+#include "vkvio/core/frame_set.hpp"
+#include "vkvio/core/observations.hpp"
+#include "vkvio/odometry/odometry.hpp"
+
+namespace vkvio::odometry {
+
+struct FrameWork {
+  FrameSet frames;                              ///< emptied once the frontend has run
+  FrameObservations observations;
+  FrameResult result;
+  std::chrono::steady_clock::time_point pushed_at;
+  bool to_backend = false;                      ///< false: dropped or skipped, only published
+};
+
+}  // namespace vkvio::odometry
