@@ -16,7 +16,7 @@
 #include "vkvio/io/dataset_checks.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/dataset_summary.hpp"
-#include "vkvio/odometry/run_input_checks.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -51,14 +51,14 @@ void run_info(const InfoOptions& options) {
       frontend_config = frontend::load_frontend_config(options.config);
       backend_config = backend::load_backend_config(options.config);
     }
-    const odometry::RunInputs run_checks = odometry::check_run_inputs(
+    const pipeline::RunInputs run_checks = pipeline::check_run_inputs(
         *reader, calibration, frontend_config, &backend_config,
-        odometry::run_input_options(options.calibration, options.config, false));
-    const odometry::RunInputs track_checks = odometry::check_run_inputs(
+        pipeline::run_input_options(options.calibration, options.config, false));
+    const pipeline::RunInputs track_checks = pipeline::check_run_inputs(
         *reader, calibration, frontend_config, nullptr,
-        odometry::run_input_options(options.calibration, options.config, false, /*needs_imu=*/false));
+        pipeline::run_input_options(options.calibration, options.config, false, /*needs_imu=*/false));
     for (const std::string& warning : run_checks.findings.warnings(false)) fmt::print(stderr, "warning: {}\n", warning);
-    const auto errors_of = [](const odometry::RunInputs& inputs) {
+    const auto errors_of = [](const pipeline::RunInputs& inputs) {
       std::vector<std::string> errors;
       for (const InputFinding& f : inputs.findings.items()) {
         if (f.level == InputFinding::Level::Error) errors.push_back(f.forcible ? f.message + " [--force accepts it]" : f.message);

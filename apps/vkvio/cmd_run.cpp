@@ -25,9 +25,9 @@
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
-#include "vkvio/odometry/playback.hpp"
-#include "vkvio/odometry/run_input_checks.hpp"
-#include "vkvio/odometry/run_progress.hpp"
+#include "vkvio/pipeline/playback.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
+#include "vkvio/pipeline/run_progress.hpp"
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_session.hpp"
 
@@ -52,7 +52,7 @@ struct RunArgs {
   double watchdog_s = 60.0;
   bool overwrite = false;
   bool allow_degraded = false;
-  odometry::PlaybackOptions playback;
+  pipeline::PlaybackOptions playback;
   BagCliOptions bag;
 };
 
@@ -85,16 +85,16 @@ void run(const RunArgs& args) {
   pipeline::RunOptions options = run_options(args);
   const camera::Calibration calib = io::load_calibration(args.calib);
   const auto dataset = io::open_dataset(args.dataset, io::DatasetFormat::Auto, args.bag.to_bag_options());
-  const odometry::RunInputs inputs = odometry::require_run_inputs(
+  const pipeline::RunInputs inputs = pipeline::require_run_inputs(
       *dataset, calib, options.frontend_config, &options.backend_config,
-      odometry::run_input_options(args.calib, args.config, args.force));
+      pipeline::run_input_options(args.calib, args.config, args.force));
   pipeline::run_only_covered_frames(options, inputs);
   const fs::path out = args.out;
   // Before any frame: a bad --out fails at once; the folder stays locked until the run is written.
   io::OutputFolder out_folder = pipeline::prepare_run_directory(out, args.overwrite);
   for (const std::string& line : out_folder.warnings()) fmt::print(stderr, "warning: {}\n", line);
 
-  odometry::RunProgress progress(std::min(options.max_frames, dataset->info().num_frames), stderr,
+  pipeline::RunProgress progress(std::min(options.max_frames, dataset->info().num_frames), stderr,
                                  isatty(STDERR_FILENO) != 0);
   std::mutex print_mutex;  // warnings come from the pipeline threads too
   pipeline::RunCallbacks callbacks;
@@ -122,7 +122,7 @@ void run(const RunArgs& args) {
     fmt::print(stderr, "warning: no ATE/RTE: {}\n", summary.accuracy["error"].get<std::string>());
   }
 
-  fmt::print("{}", odometry::format_timing_summary(summary.dataset, result.frames.size(), summary.extra["poses"].get<std::size_t>(),
+  fmt::print("{}", pipeline::format_timing_summary(summary.dataset, result.frames.size(), summary.extra["poses"].get<std::size_t>(),
                                                   summary.timing, result.odometry_config, result.playback));
   if (summary.ate_rmse_m) {
     fmt::print("ATE {:.4f} m (SE(3)-aligned RMSE){}\n", *summary.ate_rmse_m,
@@ -171,7 +171,7 @@ void register_run_command(CLI::App& app) {
                 "working clock (costs power; clocks are never changed; docs/vulkan_frontend.md)");
   cmd->add_flag("--sync", args->sync, "frontend and backend on one thread: the same output bit for bit on every run");
   cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
-  cmd->add_flag("--force", args->force, odometry::force_help());
+  cmd->add_flag("--force", args->force, pipeline::force_help());
   cmd->add_option("--realtime", args->playback.realtime_speed,
                   "release frames at their timestamps, SPEED times the recorded rate (E2E = live latency); 0 = as fast as possible")
       ->capture_default_str();

@@ -27,7 +27,7 @@
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
 #include "vkvio/io/output_folder.hpp"
-#include "vkvio/odometry/run_input_checks.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -95,9 +95,9 @@ void run_track(const TrackOptions& opt) {
   if (opt.vulkan_variant == "shared") config.vulkan_variant = frontend::VulkanVariant::Shared;
   if (opt.vulkan_variant == "auto") config.vulkan_variant = frontend::VulkanVariant::Auto;
   config.validate();
-  const odometry::RunInputs inputs = odometry::require_run_inputs(
-      *reader, calib, config, nullptr, odometry::run_input_options(opt.calib, opt.config, opt.force, /*needs_imu=*/false));
-  const auto frontend = frontend::make_frontend(opt.frontend, config, calib);
+  const pipeline::RunInputs inputs = pipeline::require_run_inputs(
+      *reader, calib, config, nullptr, pipeline::run_input_options(opt.calib, opt.config, opt.force, /*needs_imu=*/false));
+  const auto frontend = frontend::make_frontend(opt.frontend, config, calib, opt.device);
 
   // Locked and checked before the first frame; every file staged until the end.
   io::OutputFolder out(opt.out, "vkvio track");
@@ -232,7 +232,7 @@ void register_track_command(CLI::App& app) {
       ->check(CLI::IsMember({"subgroup", "shared", "auto"}));
   cmd->add_option("--threads", opt->threads, "Worker threads (0 = all cores, 1 = single thread)");
   cmd->add_option("--max-frames", opt->max_frames, "Process at most this many frames");
-  cmd->add_flag("--force", opt->force, odometry::force_help());
+  cmd->add_flag("--force", opt->force, pipeline::force_help());
   cmd->add_option("--out", opt->out, "Output folder")->required();
   cmd->add_option("--draw", opt->draw, "Write this many PNGs with the tracks drawn, spread over the run");
   opt->bag.add_to(cmd);

@@ -12,7 +12,6 @@
 
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
-#include "vkvio/pipeline/frontend_setup.hpp"
 
 namespace vkvio::pipeline {
 
@@ -27,7 +26,7 @@ void load_configs(RunOptions& options, const std::string& config_path, bool lite
   }
 }
 
-void run_only_covered_frames(RunOptions& options, const odometry::RunInputs& inputs) {
+void run_only_covered_frames(RunOptions& options, const pipeline::RunInputs& inputs) {
   io::FrameStreamOptions frames_to_run;
   frames_to_run.first_frame = options.first_frame;
   frames_to_run.max_frames = options.max_frames;
@@ -42,7 +41,7 @@ bool stop_requested(const std::atomic<bool>* stop) { return stop != nullptr && s
 /// The feed loop of feed_dataset() over any source of frames.
 template <typename NextFrame>
 bool feed(const io::DatasetReader& dataset, NextFrame&& next_frame, odometry::Odometry& odometry,
-          const std::function<void()>& after_push, odometry::PlaybackClock* clock, const std::atomic<bool>* stop) {
+          const std::function<void()>& after_push, pipeline::PlaybackClock* clock, const std::atomic<bool>* stop) {
   const std::vector<ImuSample>& imu = dataset.imu();
   std::size_t next_imu = 0;
   while (!stop_requested(stop)) {
@@ -96,7 +95,7 @@ std::map<std::string, std::size_t> RunResult::dropped_frames() const {
 }
 
 bool feed_dataset(const io::DatasetReader& dataset, io::FrameStream& stream, odometry::Odometry& odometry,
-                  const std::function<void()>& after_push, odometry::PlaybackClock* clock,
+                  const std::function<void()>& after_push, pipeline::PlaybackClock* clock,
                   const std::atomic<bool>* stop) {
   return feed(dataset, [&] { return stream.next(); }, odometry, after_push, clock, stop);
 }
@@ -118,33 +117,29 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
   result.playback = options.playback;
   result.synchronous = options.synchronous;
   result.reader_drops.missing_image = info.num_dropped_frames;
-  auto fe = make_frontend_on_device(options.frontend, options.device, options.frontend_config, calib, result.device);
-  result.frontend_name = fe->name();
-
   // Warnings come from the pipeline threads too: counted under a lock.
   auto warning_mutex = std::make_shared<std::mutex>();
   std::size_t warnings = 0;
   const auto warn = [&, warning_mutex](const std::string& line) {
     std::lock_guard lock(*warning_mutex);
     ++warnings;
-    if (callbacks.on_warning) {
-      callbacks.on_warning(line);
-    } else {
-      fmt::print(stderr, "warning: {}\n", line);
-    }
+    emit_warning(callbacks.on_warning, line);
   };
 
   odometry::OdometryConfig od_config = odometry::OdometryConfig::from(options.frontend_config, options.backend_config);
   od_config.synchronous = options.synchronous;
   od_config.imu_source = info.imu_path.string();
-  odometry::configure_for_playback(od_config, options.playback);
+  pipeline::configure_for_playback(od_config, options.playback);
   od_config.on_warning = warn;
   od_config.watchdog_timeout = options.watchdog_timeout;
   od_config.health = options.health;
-  use_backend_depth_guess(od_config);
   result.odometry_config = od_config;
   result.odometry_config.on_warning = {};  // it refers to this call's locals
-  odometry::Odometry odo(od_config, std::move(fe), calib);
+  const std::unique_ptr<odometry::Odometry> odometry =
+      odometry::make_odometry(od_config, options.frontend_config, calib, options.frontend, options.device);
+  odometry::Odometry& odo = *odometry;
+  result.frontend_name = odo.frontend().name();
+  result.device = odo.frontend().device_name();
 
   const std::size_t num_frames = dataset.frame_timestamps_ns().size();
   const std::size_t first_frame = std::min(num_frames, options.first_frame);
@@ -177,7 +172,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
     return std::nullopt;
   };
 
-  odometry::PlaybackClock clock(options.playback.realtime_speed);
+  pipeline::PlaybackClock clock(options.playback.realtime_speed);
   const auto started = std::chrono::steady_clock::now();
   const auto collect = [&] {
     for (auto& r : odo.take_results()) {

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <optional>
 
-#include "vkvio/frontend/duplicate_tracks.hpp"
+#include "vkvio/frontend/frontend_contract.hpp"
 #include "vkvio/frontend/vulkan/fast_detect_pass.hpp"
 #include "vkvio/frontend/vulkan/klt_track_pass.hpp"
 
@@ -108,18 +108,10 @@ void ResultReader::drop_matched_cells(std::vector<NewKeypoint>& fresh, std::size
 }
 
 void ResultReader::check_other_cameras(KeypointsPerCamera& keypoints) const {
-  // Epipolar check against cam0 (spec A.10), on the host.
-  const std::vector<Keypoint>& cam0 = keypoints[0];
-  for (std::size_t cam = 1; cam < keypoints.size(); ++cam) {
-    std::erase_if(keypoints[cam], [&](const Keypoint& kp) {
-      const Keypoint* in_cam0 = find_by_id(cam0, kp.id);
-      if (in_cam0 == nullptr) return false;
-      const std::optional<float> error = rig_->epipolar_error(in_cam0->px, cam, kp.px);
-      return !error || *error > config_->epipolar_error;
-    });
-    // Then its duplicate tracks, by the CPU frontend's rule (the same function).
-    erase_duplicate_tracks(keypoints[cam], cam0, config_->duplicate_track_radius_px);
-  }
+  // Epipolar check against cam0 (spec A.10), then duplicate tracks, on the host: the CPU frontend's
+  // rule, in the one place both frontends share (frontend_contract.hpp).
+  filter_against_cam0(keypoints, *rig_, *config_,
+                      [&](std::size_t cam, const std::vector<uint8_t>& drop) { erase_marked(keypoints[cam], drop); });
 }
 
 }  // namespace vkvio::frontend::vulkan

@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "vkvio/core/error.hpp"
-#include "vkvio/frontend/frame_start.hpp"
+#include "vkvio/frontend/frontend_contract.hpp"
 #include "vkvio/frontend/patch_pattern.hpp"
 #include "vkvio/frontend/vulkan/environment_remedy.hpp"
 #include "vkvio/frontend/vulkan/frame_layout.hpp"
@@ -125,12 +125,10 @@ VulkanFrontend::~VulkanFrontend() = default;
 
 uint64_t VulkanFrontend::keep_warm_dispatches() const { return keep_warm_ ? keep_warm_->dispatches() : 0; }
 
-void VulkanFrontend::set_depth_guess_m(double depth_m) {
-  if (std::isfinite(depth_m) && depth_m > 0) depth_guess_m_ = depth_m;
-}
+void VulkanFrontend::set_depth_guess_m(double depth_m) { depth_guess_.set(depth_m); }
 
 const std::vector<uint8_t>& VulkanFrontend::nonoverlap_cells(std::size_t cam) {
-  return nonoverlap_.cells(cam, depth_guess_m_.value_or(config_.matching_default_depth_m), rig_, layout_->grids,
+  return nonoverlap_.cells(cam, depth_guess_.nonoverlap_depth_m(config_), rig_, layout_->grids,
                            layout_->image_sizes[0]);
 }
 
@@ -186,7 +184,9 @@ void VulkanFrontend::prepare() {
 FrameObservations VulkanFrontend::process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) {
   const auto frame_start = Clock::now();
   const std::size_t num_cams = rig_.num_cameras();
-  FrameStart frame = start_frame(frames, num_cams);
+  // The shared contract (frontend_contract.hpp): the calibration's sizes on the first frame, the
+  // sequence's after it.
+  FrameStart frame = start_frame(frames, num_cams, calibrated_sizes_, sequence_sizes_);
   FrameObservations out = std::move(frame.observations);
   times_ = {};
   gpu_times_ = {};
@@ -199,13 +199,12 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
     for (const Image16& image : frames.images) sizes.emplace_back(image.width(), image.height());
     with_remedy(frames.frame_index, frames.t_ns, [&] { allocate(sizes); });
   }
-  for (std::size_t cam = 0; cam < num_cams; ++cam) {
-    const Eigen::Vector2i& size = layout_->image_sizes[cam];
-    if (frames.images[cam].width() != size.x() || frames.images[cam].height() != size.y()) {
-      throw make_error("frame {} (t_ns {}): camera {} image is {}x{}, the sequence started with {}x{}",
-                       frames.frame_index, frames.t_ns, cam, frames.images[cam].width(), frames.images[cam].height(),
-                       size.x(), size.y());
-    }
+  if (sequence_sizes_.empty()) sequence_sizes_ = layout_->image_sizes;
+  for (std::size_t cam = 0; cam < num_cams; ++cam) {  // resources sized from the calibration: the same
+    VKVIO_ENSURE(frames.images[cam].width() == layout_->image_sizes[cam].x() &&
+                     frames.images[cam].height() == layout_->image_sizes[cam].y(),
+                 "camera {} frame {}x{}, resources {}x{}", cam, frames.images[cam].width(), frames.images[cam].height(),
+                 layout_->image_sizes[cam].x(), layout_->image_sizes[cam].y());
   }
   state_.format = InputFormat::Gray16;
   with_remedy(frames.frame_index, frames.t_ns, [&] { run_frame(&frames, predicted_px); });
@@ -292,9 +291,7 @@ void VulkanFrontend::submit_split_frame() {
   gpu_times_.dispatches = recording.recorder->recorded_dispatches();
   gpu_times_.barriers = recording.recorder->recorded_barriers();
   recording.recorder->submit_and_wait();
-  const double depth_m = depth_guess_m_ && config_.matching_guess == MatchingGuess::ReprojectAverageDepth
-                             ? *depth_guess_m_
-                             : config_.matching_default_depth_m;
+  const double depth_m = depth_guess_.matching_depth_m(config_);
   writer_->write_match_inputs(resources_->readback, rig_, depth_m, state_);
   writer_->write_track_jobs(RecordPart::FromMatching, state_);
   recorder_->record(RecordPart::FromMatching, state_, *recording.recorder, *recording.timestamps,

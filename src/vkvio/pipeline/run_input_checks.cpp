@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "vkvio/odometry/run_input_checks.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/time.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 namespace {
 
 constexpr double kSameCentreM = 1e-3;  // camera/calibration_checks.cpp reports those
@@ -94,13 +94,7 @@ RunInputs require_run_inputs(const io::DatasetReader& dataset, const camera::Cal
                              const frontend::FrontendConfig& frontend_config,
                              const backend::BackendConfig* backend_config, const RunInputOptions& options) {
   RunInputs result = check_run_inputs(dataset, calibration, frontend_config, backend_config, options);
-  for (const std::string& warning : result.findings.warnings(options.force)) {
-    if (options.on_warning) {
-      options.on_warning(warning);
-    } else {
-      fmt::print(stderr, "warning: {}\n", warning);
-    }
-  }
+  for (const std::string& warning : result.findings.warnings(options.force)) emit_warning(options.on_warning, warning);
   std::vector<std::string> errors;
   for (const InputFinding& f : result.findings.items()) {
     if (f.level != InputFinding::Level::Error || (options.force && f.forcible)) continue;
@@ -123,4 +117,4 @@ const char* force_help() {
          "cell, vio_max_iterations 0); these then print as warnings";
 }
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline

@@ -12,12 +12,13 @@
 #include "vkvio/backend/backend_config.hpp"
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/core/input_findings.hpp"
+#include "vkvio/core/warning_sink.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
 #include "vkvio/io/dataset_checks.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
 
-namespace vkvio::odometry {
+namespace vkvio::pipeline {
 
 struct RunInputOptions {
   std::string calibration = "calibration";  ///< the calibration's file, for messages
@@ -25,7 +26,7 @@ struct RunInputOptions {
   bool needs_imu = true;                    ///< false: the frontend alone (`vkvio track`)
   bool force = false;                       ///< forcible errors become warnings (--force)
   /// Gets each warning (one line). Empty: printed to stderr as "warning: …".
-  std::function<void(const std::string&)> on_warning;
+  WarningSink on_warning;
 };
 
 /// The options of a command line: the files' names, --force, and whether there is a backend.
@@ -55,4 +56,4 @@ RunInputs require_run_inputs(const io::DatasetReader& dataset, const camera::Cal
 /// What --force accepts, for --help: the checks a user can have a reason to override.
 [[nodiscard]] const char* force_help();
 
-}  // namespace vkvio::odometry
+}  // namespace vkvio::pipeline
