@@ -46,12 +46,13 @@ find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
-# io/ reads ROS bags too: SQLite (ROS 2), bz2 and lz4 chunks (ROS 1), JPEG images.
+# io/ reads ROS bags too: SQLite (ROS 2), bz2 and lz4 chunks (ROS 1), zstd and lz4 chunks (MCAP), JPEG images.
 find_package(SQLite3 REQUIRED)
 find_package(BZip2 REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 set(src ${CMAKE_CURRENT_LIST_DIR}/../src)
 file(GLOB parser_sources CONFIGURE_DEPENDS ${src}/vkvio/core/*.cpp ${src}/vkvio/camera/*.cpp ${src}/vkvio/io/*.cpp)
@@ -65,7 +66,7 @@ set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-
 add_library(vkvio_parsers STATIC ${parser_sources} ${fuzz_support})
 target_include_directories(vkvio_parsers PUBLIC ${src})
 target_link_libraries(vkvio_parsers PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
-                      Threads::Threads PNG::PNG yaml-cpp SQLite::SQLite3 BZip2::BZip2 JPEG::JPEG PkgConfig::LZ4)
+                      Threads::Threads PNG::PNG yaml-cpp SQLite::SQLite3 BZip2::BZip2 JPEG::JPEG PkgConfig::LZ4 PkgConfig::ZSTD)
 target_compile_definitions(vkvio_parsers PUBLIC EIGEN_MPL2_ONLY PRIVATE VKVIO_VERSION="fuzz")
 target_compile_options(vkvio_parsers PUBLIC ${fuzz_sanitizers} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(vkvio_parsers PUBLIC -fsanitize=address,undefined)

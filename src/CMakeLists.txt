@@ -12,7 +12,7 @@ set_target_properties(vkvio_lib PROPERTIES OUTPUT_NAME vkvio POSITION_INDEPENDEN
 target_include_directories(vkvio_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(vkvio_lib
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
-  PRIVATE PNG::PNG yaml-cpp SQLite::SQLite3 BZip2::BZip2 JPEG::JPEG PkgConfig::LZ4)
+  PRIVATE PNG::PNG yaml-cpp SQLite::SQLite3 BZip2::BZip2 JPEG::JPEG PkgConfig::LZ4 PkgConfig::ZSTD)
 target_compile_definitions(vkvio_lib PUBLIC EIGEN_MPL2_ONLY PRIVATE VKVIO_VERSION="${PROJECT_VERSION}")
 if(VKVIO_WITH_VULKAN)
   target_link_libraries(vkvio_lib PUBLIC Vulkan::Vulkan)

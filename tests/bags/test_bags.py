@@ -197,16 +197,77 @@ def test_repeated_stamps_are_dropped_and_reported(app, synthetic, tmp_path):
     assert re.search(r"frames\s+30 ", out)
 
 
-def test_mcap_is_refused(app, tmp_path):
+# ---- MCAP (written by `vkvio convert ... FILE.mcap`, our own writer) -------------------------------
+@pytest.fixture(scope="session")
+def synthetic_mcap(app, synthetic, tmp_path_factory):
+    path = tmp_path_factory.mktemp("mcap") / "rec.mcap"
+    out = run_tool(app, "convert", synthetic, path).stdout
+    assert "30 frames x 2 cameras, 360 IMU samples" in out
+    return path
+
+
+@pytest.mark.parametrize("compression", ["zstd", "lz4", "none"])
+def test_mcap_gives_the_folder_trajectory_bit_for_bit(app, synthetic, folder_trajectory, tmp_path, compression):
     mcap = tmp_path / "rec.mcap"
-    mcap.write_bytes(b"\x89MCAP0\r\n")
-    assert "rec.mcap: MCAP bags are not supported" in expect_error(app, "info", mcap)
-    folder = tmp_path / "mcapbag"
+    run_tool(app, "convert", synthetic, mcap, "--compression", compression)
+    assert open(mcap, "rb").read(8) == b"\x89MCAP0\r\n"
+    assert trajectory(app, mcap, tmp_path / "run") == folder_trajectory
+
+
+def test_rosbag2_folder_with_mcap_storage_and_a_converted_ros2_bag(app, synthetic, synthetic_mcap, folder_trajectory,
+                                                                    tmp_path):
+    folder = tmp_path / "rec"
     folder.mkdir()
+    shutil.copy(synthetic_mcap, folder / "rec_0.mcap")
     (folder / "metadata.yaml").write_text(
         "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: mcap\n  relative_file_paths:\n"
         "    - rec_0.mcap\n")
-    assert "storage_identifier is mcap: MCAP bags are not supported" in expect_error(app, "info", folder)
+    out = run_tool(app, "info", folder).stdout
+    assert "/cam0/image_raw 752x480" in out and re.search(r"frames\s+30 ", out)
+    assert trajectory(app, folder, tmp_path / "run_folder") == folder_trajectory
+    # A sqlite3 bag (python-written CDR) converted to MCAP runs the same too.
+    make_bags(synthetic, ros2=tmp_path / "sqlite")
+    run_tool(app, "convert", tmp_path / "sqlite", tmp_path / "from_sqlite.mcap")
+    assert trajectory(app, tmp_path / "from_sqlite.mcap", tmp_path / "run_sqlite") == folder_trajectory
+
+
+def test_truncated_mcap_reads_what_is_there(app, synthetic, tmp_path):
+    mcap = tmp_path / "plain.mcap"
+    run_tool(app, "convert", synthetic, mcap, "--compression", "none")
+    data = open(mcap, "rb").read()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) * 6 // 10])
+    result = run_tool(app, "info", cut)
+    frames = int(re.search(r"frames\s+(\d+) ", result.stdout).group(1))
+    assert 5 < frames < 30
+    # A plain chunk cut off is read up to its last whole message.
+    assert re.search(r"cut\.mcap: Chunk at byte \d+, record at chunk offset \d+: file ends inside it \(cut off\?\)",
+                     result.stdout), result.stdout
+    assert "warning: " in result.stderr and "using the messages before it" in result.stderr
+    run_tool(app, "run", cut, "--calib", CALIB, "--frontend", "cpu", "--sync", "--out", tmp_path / "run")
+
+
+def test_corrupt_mcap_chunk_stops_there(app, synthetic_mcap, tmp_path):
+    data = bytearray(open(synthetic_mcap, "rb").read())
+    data[len(data) // 2] ^= 0xFF  # inside a zstd chunk of the data section
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(bytes(data))
+    out = run_tool(app, "info", bad).stdout
+    assert re.search(r"bad\.mcap: Chunk at byte \d+: (zstd chunk does not decompress|uncompressed_crc does not match)",
+                     out), out
+    assert 0 < int(re.search(r"frames\s+(\d+) ", out).group(1)) < 30
+
+
+def test_not_an_mcap_file(app, tmp_path):
+    fake = tmp_path / "fake.mcap"
+    fake.write_text("hello")
+    assert "fake.mcap: not an MCAP file" in expect_error(app, "info", fake)
+    folder = tmp_path / "compressed"
+    folder.mkdir()
+    (folder / "metadata.yaml").write_text(
+        "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: mcap\n  compression_format: zstd\n"
+        "  relative_file_paths:\n    - rec_0.mcap.zstd\n")
+    assert "compression_format 'zstd': compressed ROS 2 bags are not supported" in expect_error(app, "info", folder)
 
 
 def test_several_imu_topics_need_topics(app, synthetic, tmp_path):

@@ -14,6 +14,7 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/bag_images.hpp"
 #include "vkvio/io/dataset_files.hpp"
+#include "vkvio/io/mcap_file.hpp"
 #include "vkvio/io/ros1_bag_file.hpp"
 #include "vkvio/io/ros2_bag_db.hpp"
 
@@ -333,17 +334,23 @@ FrameSet BagDatasetReader::load_frame(std::size_t index) const {
 
 std::unique_ptr<DatasetReader> open_bag(const fs::path& path, const BagOptions& options) {
   const std::string ext = path.extension().string();
-  if (ext == ".mcap") {
-    throw make_error("{}: MCAP bags are not supported (no Debian package reads them); convert it to a ROS 2 sqlite3 "
-                     "bag (ros2 bag convert) or a ROS 1 .bag",
-                     path.string());
-  }
   if (!fs::exists(path)) throw make_error("{}: bag not found", path.string());
   if (ext == ".bag") {
     return std::make_unique<BagDatasetReader>(std::make_unique<Ros1BagFile>(path), DatasetFormat::Ros1Bag, options);
   }
   const fs::path folder = ext == ".db3" ? path.parent_path() : path;
-  return std::make_unique<BagDatasetReader>(std::make_unique<Ros2BagDb>(folder), DatasetFormat::Ros2Bag, options);
+  // A lone .mcap file (ros2 bag record's output holds one too, beside a metadata.yaml that adds nothing we read).
+  if (ext == ".mcap" && !is_file_noexcept(folder.parent_path() / "metadata.yaml")) {
+    return std::make_unique<BagDatasetReader>(std::make_unique<McapFile>(path), DatasetFormat::Ros2Bag, options);
+  }
+  const fs::path bag_folder = ext == ".mcap" ? path.parent_path() : folder;
+  const Ros2BagMetadata metadata = read_ros2_bag_metadata(bag_folder);
+  if (metadata.storage == "mcap") {
+    return std::make_unique<BagDatasetReader>(std::make_unique<McapFile>(metadata.files, bag_folder.string()),
+                                              DatasetFormat::Ros2Bag, options);
+  }
+  return std::make_unique<BagDatasetReader>(std::make_unique<Ros2BagDb>(bag_folder, metadata), DatasetFormat::Ros2Bag,
+                                            options);
 }
 
 }  // namespace vkvio::io

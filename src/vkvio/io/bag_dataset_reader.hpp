@@ -16,7 +16,7 @@
 namespace vkvio::io {
 
 /// A path that names a bag: a `.bag` file, a ROS 2 bag folder (metadata.yaml) or one of its `.db3`
-/// files, or an `.mcap` file (refused on opening).
+/// files, or an `.mcap` file (alone or in a rosbag2 folder).
 bool is_bag_path(const std::filesystem::path& path);
 
 class BagDatasetReader final : public DatasetReader {

@@ -39,42 +39,47 @@ std::string column_text(sqlite3_stmt* statement, int column) {
 
 }  // namespace
 
-Ros2BagDb::Ros2BagDb(const fs::path& folder) : folder_(folder), name_(folder.string()) {
-  read_metadata();
-  for (DbFile& file : files_) open_file(file);
-}
-
-Ros2BagDb::~Ros2BagDb() {
-  for (DbFile& file : files_) sqlite3_close(file.db);
-}
-
-void Ros2BagDb::read_metadata() {
-  const fs::path path = folder_ / "metadata.yaml";
-  if (!is_file_noexcept(path)) throw make_error("{}: not a ROS 2 bag: metadata.yaml not found", name_);
+Ros2BagMetadata read_ros2_bag_metadata(const fs::path& folder) {
+  const fs::path path = folder / "metadata.yaml";
+  if (!is_file_noexcept(path)) throw make_error("{}: not a ROS 2 bag: metadata.yaml not found", folder.string());
   const detail::YamlField root = detail::YamlField::load(path);
   const detail::YamlField info = root["rosbag2_bagfile_information"];
-  const std::string storage = info["storage_identifier"].string();
-  if (storage == "mcap") {
-    throw make_error(
-        "{}: storage_identifier is mcap: MCAP bags are not supported (no Debian package reads them); convert "
-        "with `ros2 bag convert` to sqlite3 storage",
-        path.string());
-  }
-  if (storage != "sqlite3") {
-    throw make_error("{}: storage_identifier '{}' is not supported (expected sqlite3)", path.string(), storage);
+  Ros2BagMetadata metadata;
+  metadata.storage = info["storage_identifier"].string();
+  if (metadata.storage != "sqlite3" && metadata.storage != "mcap") {
+    throw make_error("{}: storage_identifier '{}' is not supported (expected sqlite3 or mcap)", path.string(),
+                     metadata.storage);
   }
   if (info.has("compression_format") && !info["compression_format"].string().empty()) {
-    throw make_error("{}: compression_format '{}': compressed ROS 2 bags are not supported", path.string(),
-                     info["compression_format"].string());
+    throw make_error("{}: compression_format '{}': compressed ROS 2 bags are not supported (MCAP's own chunk "
+                     "compression is)", path.string(), info["compression_format"].string());
   }
   const detail::YamlField files = info["relative_file_paths"];
   const std::size_t n = files.sequence_size();
   if (n == 0) throw make_error("{}: relative_file_paths lists no file", path.string());
   for (std::size_t i = 0; i < n; ++i) {
+    const fs::path file = folder / files[i].string();
+    if (!is_file_noexcept(file)) throw make_error("{}: listed in {} but not found", file.string(), path.string());
+    metadata.files.push_back(file);
+  }
+  return metadata;
+}
+
+Ros2BagDb::Ros2BagDb(const fs::path& folder, const Ros2BagMetadata& metadata) : folder_(folder), name_(folder.string()) {
+  if (metadata.storage != "sqlite3") {
+    throw make_error("{}: storage_identifier is {}, not sqlite3 (open the folder with open_bag)", name_,
+                     metadata.storage);
+  }
+  for (const fs::path& path : metadata.files) {
     DbFile file;
-    file.path = folder_ / files[i].string();
+    file.path = path;
     files_.push_back(std::move(file));
   }
+  for (DbFile& file : files_) open_file(file);
+}
+
+Ros2BagDb::~Ros2BagDb() {
+  for (DbFile& file : files_) sqlite3_close(file.db);
 }
 
 void Ros2BagDb::open_file(DbFile& file) {

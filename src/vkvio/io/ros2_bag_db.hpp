@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // A ROS 2 bag: a folder with metadata.yaml and one or more SQLite .db3 files (rosbag2's sqlite3
 // storage: tables topics(id, name, type, serialization_format, …) and messages(id, topic_id,
-// timestamp, data) with CDR-serialized data). Read through libsqlite3; MCAP storage and
-// compressed bags are refused with a message saying so (no Debian package reads MCAP).
+// timestamp, data) with CDR-serialized data). Read through libsqlite3. A folder with MCAP storage
+// is read by McapFile (open_bag chooses); compressed bags are refused with a message saying so.
 #pragma once
 
 #include <sqlite3.h>
@@ -18,11 +18,22 @@
 
 namespace vkvio::io {
 
+/// What a rosbag2 folder's metadata.yaml says about its files.
+struct Ros2BagMetadata {
+  std::string storage;                      ///< storage_identifier: "sqlite3" or "mcap"
+  std::vector<std::filesystem::path> files;  ///< relative_file_paths, joined to the folder
+};
+
+/// Reads `folder`/metadata.yaml. Throws vkvio::Error naming the file and key when it is missing
+/// or malformed, lists no file, names a storage other than sqlite3 and mcap, or a compression.
+Ros2BagMetadata read_ros2_bag_metadata(const std::filesystem::path& folder);
+
 class Ros2BagDb final : public BagSource {
  public:
   /// `folder` holds metadata.yaml. Throws vkvio::Error naming the file and key when metadata.yaml
   /// is missing or malformed, its storage is not sqlite3, or a .db3 file cannot be opened.
-  explicit Ros2BagDb(const std::filesystem::path& folder);
+  explicit Ros2BagDb(const std::filesystem::path& folder) : Ros2BagDb(folder, read_ros2_bag_metadata(folder)) {}
+  Ros2BagDb(const std::filesystem::path& folder, const Ros2BagMetadata& metadata);
   ~Ros2BagDb() override;
   Ros2BagDb(const Ros2BagDb&) = delete;
   Ros2BagDb& operator=(const Ros2BagDb&) = delete;
@@ -41,7 +52,6 @@ class Ros2BagDb final : public BagSource {
     sqlite3* db = nullptr;
     std::map<int64_t, std::size_t> topic_of_id;  ///< the file's topics.id → index into topics_
   };
-  void read_metadata();
   void open_file(DbFile& file);
 
   std::filesystem::path folder_;
