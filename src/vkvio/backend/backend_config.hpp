@@ -39,6 +39,11 @@ struct BackendConfig {
   int64_t imu_gap_ns = 50'000'000;
   double imu_gap_accel_std_m_s2 = 10.0;    ///< std of the unmeasured acceleration in a gap
   double imu_gap_gyro_std_rad_s = 3.0;     ///< std of the unmeasured rotation rate in a gap
+  /// Estimates carry the newest state's covariance (one more linearisation per frame: off by default).
+  bool compute_covariance = false;
+  /// Estimates carry the window's landmarks in the world frame (and the odometry camera 0's
+  /// keypoints in FrameResult): what a viewer or an export draws.
+  bool report_landmarks = false;
 
   /// Throws vkvio::Error naming the bad field.
   void validate() const;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "vkvio/backend/reprojection.hpp"
+#include "vkvio/backend/state_covariance.hpp"
 #include "vkvio/backend/static_init.hpp"
 #include "vkvio/backend/keyframe_policy.hpp"
 #include "vkvio/backend/stereographic.hpp"
@@ -379,6 +380,8 @@ PoseEstimate SqrtVioEstimator<Scalar>::make_estimate(bool is_keyframe) const {
     for (const auto& [where, px] : lm.obs) ++e.observations_per_camera[static_cast<std::size_t>(where.cam)];
   }
   e.num_iterations = last_stats_.iterations;
+  if (config_.compute_covariance) e.covariance = newest_state_covariance(window_);
+  if (config_.report_landmarks) e.landmarks_world = landmarks_in_world(window_);
   return e;
 }
 

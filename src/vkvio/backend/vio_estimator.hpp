@@ -31,6 +31,11 @@ struct PoseEstimate {
   std::vector<int> observations_per_camera;
   std::vector<int> landmarks_hosted_per_camera;
   int num_iterations = 0;      ///< optimiser iterations of this frame
+  /// With BackendConfig::compute_covariance: the newest state's marginal covariance, tangent order
+  /// position, rotation (world-frame), velocity, gyro bias, accel bias (backend/state_covariance.hpp).
+  std::optional<Eigen::Matrix<double, 15, 15>> covariance;
+  /// With BackendConfig::report_landmarks: the window's landmarks in the world frame (m).
+  std::vector<Eigen::Vector3d> landmarks_world;
 };
 
 class VioEstimator {

@@ -259,6 +259,9 @@ void Odometry::run_frontend(Work& work, const KeypointsPerCamera* prediction) {
   work.result.used_prediction = prediction != nullptr;
   work.result.tracked_points.clear();
   for (const auto& cam : work.observations.cams) work.result.tracked_points.push_back(cam.size());
+  if (config_.backend.report_landmarks && !work.observations.cams.empty()) {
+    work.result.cam0_keypoints = work.observations.cams.front();
+  }
   last_frontend_output_ = work.observations;
   // Basalt's skip_frames: every frame is tracked, every n-th goes to the backend.
   work.to_backend = frontend_frames_ % static_cast<std::size_t>(config_.skip_frames) == 0;

@@ -107,6 +107,8 @@ struct FrameResult {
   /// Trajectory segment: 0, then one more after each estimator reset (a failure or lost vision);
   /// poses of different segments are in different world frames.
   int segment = 0;
+  /// With backend.report_landmarks: camera 0's keypoints of this frame (viewer, MCAP export).
+  std::vector<Keypoint> cam0_keypoints;
 };
 
 enum class HealthState { NotInitialised, Tracking, Reinitialising };
