@@ -1,7 +1,7 @@
 # One library, vkvio::vkvio, made of the module folders (the data flow: core → camera → io →
-# frontend → backend → odometry → eval → pipeline). Each folder's *.cpp are its sources and its *_test.cpp its
+# frontend → backend → odometry → eval → pipeline → viewer). Each folder's *.cpp are its sources and its *_test.cpp its
 # tests (one test binary per module, vkvio_<module>_tests). New files are picked up by the glob.
-set(VKVIO_MODULES core camera io frontend frontend/cpu backend odometry eval pipeline sim)
+set(VKVIO_MODULES core camera io frontend frontend/cpu backend odometry eval pipeline viewer sim)
 if(VKVIO_WITH_VULKAN)
   list(APPEND VKVIO_MODULES gpu frontend/vulkan)
 endif()

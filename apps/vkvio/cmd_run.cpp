@@ -5,6 +5,7 @@
 // finished but vision contributed nothing for too long (unless --allow-degraded); 130/143 stopped
 // by SIGINT/SIGTERM (the frames so far are written, summary.json says "interrupted": true).
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -14,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "bag_cli.hpp"
 #include "commands.hpp"
@@ -28,6 +30,7 @@
 #include "vkvio/odometry/run_progress.hpp"
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_session.hpp"
+#include "vkvio/viewer/run_mcap_export.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -51,7 +54,21 @@ struct RunArgs {
   bool allow_degraded = false;
   odometry::PlaybackOptions playback;
   BagCliOptions bag;
+  std::vector<std::string> export_to;  ///< --export FORMAT FILE
+  bool covariance = false;
 };
+
+/// --export mcap FILE: opened before the run, so that a bad path fails before any work.
+std::unique_ptr<viewer::RunMcapExporter> make_exporter(const RunArgs& args, const camera::Calibration& calib) {
+  if (args.export_to.empty()) return nullptr;
+  if (args.export_to.size() != 2 || args.export_to[0] != "mcap") {
+    throw make_error("--export {}: expected --export mcap FILE", fmt::join(args.export_to, " "));
+  }
+  if (fs::exists(args.export_to[1]) && !args.overwrite) {
+    throw make_error("--export: {} already exists (--overwrite replaces it)", args.export_to[1]);
+  }
+  return std::make_unique<viewer::RunMcapExporter>(args.export_to[1], calib);
+}
 
 pipeline::RunOptions run_options(const RunArgs& args) {
   if (args.preset != "default" && args.preset != "lite") {
@@ -80,6 +97,9 @@ void run(const RunArgs& args) {
       *dataset, calib, options.frontend_config, &options.backend_config,
       odometry::run_input_options(args.calib, args.config, args.force));
   pipeline::run_only_covered_frames(options, inputs);
+  const std::unique_ptr<viewer::RunMcapExporter> exporter = make_exporter(args, calib);
+  options.backend_config.report_landmarks = exporter != nullptr;
+  options.backend_config.compute_covariance = args.covariance;
   const fs::path out = args.out;
   pipeline::prepare_run_directory(out, args.overwrite);  // before any frame: a bad --out fails at once
 
@@ -127,6 +147,10 @@ void run(const RunArgs& args) {
   if (num_dropped > 0) fmt::print(stderr, "warning: {} frames dropped ({})\n", num_dropped, dropped);
   fmt::print("{}\n", pipeline::format_health_line(result.health));
   fmt::print("wrote {}{}\n", out.string(), result.interrupted ? " (interrupted: the frames so far)" : "");
+  if (exporter) {
+    viewer::export_run(*exporter, result.frames, *dataset);
+    fmt::print("wrote {} ({} messages)\n", args.export_to[1], exporter->message_count());
+  }
 
   if (result.interrupted) {
     fmt::print(stderr, "interrupted by signal {} after {} of {} frames\n", signals.signal_number(), result.frames.size(),
@@ -176,6 +200,13 @@ void register_run_command(CLI::App& app) {
   cmd->add_flag("--allow-degraded", args->allow_degraded,
                 "exit 0 (with a loud warning) when vision contributed nothing for more than 1 s or no frame got a pose");
   args->bag.add_to(cmd);
+  cmd->add_option("--export", args->export_to,
+                  "also write the run as FORMAT to FILE: mcap (ROS 2 odometry, tf, path, landmarks, cam0 with tracks, "
+                  "timing; docs/mcap_export.md)")
+      ->expected(2);
+  cmd->add_flag("--covariance", args->covariance,
+                "the backend computes the newest state's covariance every frame (Odometry messages, Python results; "
+                "costs about one more linearisation per frame)");
   cmd->callback([args] { run(*args); });
 }
 

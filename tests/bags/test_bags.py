@@ -270,6 +270,29 @@ def test_not_an_mcap_file(app, tmp_path):
     assert "compression_format 'zstd': compressed ROS 2 bags are not supported" in expect_error(app, "info", folder)
 
 
+def test_run_export_mcap_changes_no_pose_and_holds_every_channel(app, synthetic, folder_trajectory, tmp_path):
+    export = tmp_path / "run.mcap"
+    traj = trajectory(app, synthetic, tmp_path / "run", "--export", "mcap", export, "--covariance")
+    assert traj == folder_trajectory, "exporting (landmarks, covariance) must not change the estimate"
+    data = open(export, "rb").read()
+    assert data[:8] == b"\x89MCAP0\r\n" and data[-8:] == b"\x89MCAP0\r\n"
+    for topic, schema in [(b"/vkvio/odometry", b"nav_msgs/msg/Odometry"), (b"/tf", b"tf2_msgs/msg/TFMessage"),
+                          (b"/vkvio/path", b"nav_msgs/msg/Path"), (b"/vkvio/landmarks", b"sensor_msgs/msg/PointCloud2"),
+                          (b"/vkvio/cam0/tracks/compressed", b"sensor_msgs/msg/CompressedImage"),
+                          (b"/vkvio/timing/backend_ms", b"std_msgs/msg/Float64")]:
+        assert topic in data and schema in data, topic
+    assert not [p for p in os.listdir(tmp_path) if p.endswith(".tmp")], "no temporary left behind"
+    err = expect_error(app, "run", synthetic, "--calib", CALIB, "--sync", "--out", tmp_path / "run2",
+                       "--export", "mcap", tmp_path / "missing_dir" / "x.mcap")
+    assert "x.mcap: cannot create" in err
+    err = expect_error(app, "run", synthetic, "--calib", CALIB, "--sync", "--out", tmp_path / "run3",
+                       "--export", "mcap", export)
+    assert "run.mcap already exists (--overwrite replaces it)" in err
+    err = expect_error(app, "run", synthetic, "--calib", CALIB, "--sync", "--out", tmp_path / "run4",
+                       "--export", "rosbag", export)
+    assert "--export rosbag" in err and "expected --export mcap FILE" in err
+
+
 def test_several_imu_topics_need_topics(app, synthetic, tmp_path):
     make_bags(synthetic, ros2=tmp_path / "two")
     db = sqlite3.connect(tmp_path / "two" / "two_0.db3")
