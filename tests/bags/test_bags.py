@@ -258,6 +258,20 @@ def test_corrupt_mcap_chunk_stops_there(app, synthetic_mcap, tmp_path):
     assert 0 < int(re.search(r"frames\s+(\d+) ", out).group(1)) < 30
 
 
+def test_mcap_written_by_an_independent_writer_is_read(app, tmp_path):
+    # fuzz/make_mcap_seeds.py writes MCAP from the specification without our writer: plain and
+    # zstd chunks, messages outside chunks, a file cut inside its chunk.
+    import subprocess
+    import sys
+    subprocess.run([sys.executable, os.path.join(SOURCE_DIR, "fuzz", "make_mcap_seeds.py"), str(tmp_path)], check=True)
+    for name in ("plain_chunk", "zstd_chunk", "unchunked"):
+        out = run_tool(app, "info", tmp_path / f"{name}.mcap").stdout
+        assert re.search(r"frames\s+3 ", out) and "3 samples" in out, name
+    result = run_tool(app, "info", tmp_path / "cut_in_chunk.mcap")
+    assert re.search(r"frames\s+2 ", result.stdout)
+    assert "cut_in_chunk.mcap: Chunk at byte 226, record at chunk offset 888: file ends inside it" in result.stderr
+
+
 def test_not_an_mcap_file(app, tmp_path):
     fake = tmp_path / "fake.mcap"
     fake.write_text("hello")
