@@ -18,16 +18,17 @@ vkvio_add_module(frontend DEPENDS camera gpu FOLDERS frontend frontend/cpu VULKA
 vkvio_add_module(backend  DEPENDS camera)
 vkvio_add_module(eval     DEPENDS io)
 vkvio_add_module(sim      DEPENDS io)
-# TEMPORARY (issue 23 item 1): odometry/ still holds run tooling (playback, input checks, long run,
-# progress) that includes io/ and eval/. Once it has moved to pipeline/, delete TEMPORARY_DEPENDS.
-vkvio_add_module(odometry DEPENDS frontend backend TEMPORARY_DEPENDS io eval)
+# The embeddable core: no files, no evaluation (the run tooling is in pipeline/).
+vkvio_add_module(odometry DEPENDS frontend backend)
 vkvio_add_module(pipeline DEPENDS odometry io eval)
+# The MCAP export and the Foxglove WebSocket protocol of a run (above the pipeline).
+vkvio_add_module(viewer   DEPENDS odometry io)
 
 # Third-party libraries: PUBLIC where a module's headers include them.
 target_include_directories(vkvio_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(vkvio_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json TBB::tbb Threads::Threads)
 target_compile_definitions(vkvio_core PUBLIC EIGEN_MPL2_ONLY PRIVATE VKVIO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(vkvio_io PRIVATE PNG::PNG yaml-cpp SQLite::SQLite3 BZip2::BZip2 JPEG::JPEG PkgConfig::LZ4)
+target_link_libraries(vkvio_io PRIVATE PNG::PNG yaml-cpp SQLite::SQLite3 BZip2::BZip2 JPEG::JPEG PkgConfig::LZ4 PkgConfig::ZSTD)
 if(VKVIO_WITH_VULKAN)
   target_link_libraries(vkvio_gpu PUBLIC Vulkan::Vulkan)
   # Seen by every module and user: which frontends make_frontend offers, which tests run.

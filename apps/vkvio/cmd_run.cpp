@@ -6,6 +6,7 @@
 // stopped by SIGINT/SIGTERM/SIGHUP (the frames so far are written, summary.json says
 // "interrupted": true).
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -16,6 +17,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "bag_cli.hpp"
 #include "commands.hpp"
@@ -30,6 +32,7 @@
 #include "vkvio/pipeline/run_progress.hpp"
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_session.hpp"
+#include "vkvio/viewer/run_mcap_export.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -54,7 +57,21 @@ struct RunArgs {
   bool allow_degraded = false;
   pipeline::PlaybackOptions playback;
   BagCliOptions bag;
+  std::vector<std::string> export_to;  ///< --export FORMAT FILE
+  bool covariance = false;
 };
+
+/// --export mcap FILE: opened before the run, so that a bad path fails before any work.
+std::unique_ptr<viewer::RunMcapExporter> make_exporter(const RunArgs& args, const camera::Calibration& calib) {
+  if (args.export_to.empty()) return nullptr;
+  if (args.export_to.size() != 2 || args.export_to[0] != "mcap") {
+    throw make_error("--export {}: expected --export mcap FILE", fmt::join(args.export_to, " "));
+  }
+  if (fs::exists(args.export_to[1]) && !args.overwrite) {
+    throw make_error("--export: {} already exists (--overwrite replaces it)", args.export_to[1]);
+  }
+  return std::make_unique<viewer::RunMcapExporter>(args.export_to[1], calib);
+}
 
 pipeline::RunOptions run_options(const RunArgs& args) {
   if (args.preset != "default" && args.preset != "lite") {
@@ -89,6 +106,9 @@ void run(const RunArgs& args) {
       *dataset, calib, options.frontend_config, &options.backend_config,
       pipeline::run_input_options(args.calib, args.config, args.force));
   pipeline::run_only_covered_frames(options, inputs);
+  const std::unique_ptr<viewer::RunMcapExporter> exporter = make_exporter(args, calib);
+  options.backend_config.report_landmarks = exporter != nullptr;
+  options.backend_config.compute_covariance = args.covariance;
   const fs::path out = args.out;
   // Before any frame: a bad --out fails at once; the folder stays locked until the run is written.
   io::OutputFolder out_folder = pipeline::prepare_run_directory(out, args.overwrite);
@@ -138,6 +158,10 @@ void run(const RunArgs& args) {
   if (num_dropped > 0) fmt::print(stderr, "warning: {} frames dropped ({})\n", num_dropped, dropped);
   fmt::print("{}\n", pipeline::format_health_line(result.health));
   fmt::print("wrote {}{}\n", out.string(), result.interrupted ? " (interrupted: the frames so far)" : "");
+  if (exporter) {
+    viewer::export_run(*exporter, result.frames, *dataset);
+    fmt::print("wrote {} ({} messages)\n", args.export_to[1], exporter->message_count());
+  }
 
   if (result.interrupted) {
     signals.exit_interrupted(fmt::format("{} of {} frames", result.frames.size(), result.frames_expected));
@@ -188,6 +212,13 @@ void register_run_command(CLI::App& app) {
   cmd->add_flag("--allow-degraded", args->allow_degraded,
                 "exit 0 (with a loud warning) when vision contributed nothing for more than 1 s or no frame got a pose");
   args->bag.add_to(cmd);
+  cmd->add_option("--export", args->export_to,
+                  "also write the run as FORMAT to FILE: mcap (ROS 2 odometry, tf, path, landmarks, cam0 with tracks, "
+                  "timing; docs/mcap_export.md)")
+      ->expected(2);
+  cmd->add_flag("--covariance", args->covariance,
+                "the backend computes the newest state's covariance every frame (Odometry messages, Python results; "
+                "costs about one more linearisation per frame)");
   cmd->callback([args] { run(*args); });
 }
 

@@ -197,16 +197,114 @@ def test_repeated_stamps_are_dropped_and_reported(app, synthetic, tmp_path):
     assert re.search(r"frames\s+30 ", out)
 
 
-def test_mcap_is_refused(app, tmp_path):
+# ---- MCAP (written by `vkvio convert ... FILE.mcap`, our own writer) -------------------------------
+@pytest.fixture(scope="session")
+def synthetic_mcap(app, synthetic, tmp_path_factory):
+    path = tmp_path_factory.mktemp("mcap") / "rec.mcap"
+    out = run_tool(app, "convert", synthetic, path).stdout
+    assert "30 frames x 2 cameras, 360 IMU samples" in out
+    return path
+
+
+@pytest.mark.parametrize("compression", ["zstd", "lz4", "none"])
+def test_mcap_gives_the_folder_trajectory_bit_for_bit(app, synthetic, folder_trajectory, tmp_path, compression):
     mcap = tmp_path / "rec.mcap"
-    mcap.write_bytes(b"\x89MCAP0\r\n")
-    assert "rec.mcap: MCAP bags are not supported" in expect_error(app, "info", mcap)
-    folder = tmp_path / "mcapbag"
+    run_tool(app, "convert", synthetic, mcap, "--compression", compression)
+    assert open(mcap, "rb").read(8) == b"\x89MCAP0\r\n"
+    assert trajectory(app, mcap, tmp_path / "run") == folder_trajectory
+
+
+def test_rosbag2_folder_with_mcap_storage_and_a_converted_ros2_bag(app, synthetic, synthetic_mcap, folder_trajectory,
+                                                                    tmp_path):
+    folder = tmp_path / "rec"
     folder.mkdir()
+    shutil.copy(synthetic_mcap, folder / "rec_0.mcap")
     (folder / "metadata.yaml").write_text(
         "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: mcap\n  relative_file_paths:\n"
         "    - rec_0.mcap\n")
-    assert "storage_identifier is mcap: MCAP bags are not supported" in expect_error(app, "info", folder)
+    out = run_tool(app, "info", folder).stdout
+    assert "/cam0/image_raw 752x480" in out and re.search(r"frames\s+30 ", out)
+    assert trajectory(app, folder, tmp_path / "run_folder") == folder_trajectory
+    # A sqlite3 bag (python-written CDR) converted to MCAP runs the same too.
+    make_bags(synthetic, ros2=tmp_path / "sqlite")
+    run_tool(app, "convert", tmp_path / "sqlite", tmp_path / "from_sqlite.mcap")
+    assert trajectory(app, tmp_path / "from_sqlite.mcap", tmp_path / "run_sqlite") == folder_trajectory
+
+
+def test_truncated_mcap_reads_what_is_there(app, synthetic, tmp_path):
+    mcap = tmp_path / "plain.mcap"
+    run_tool(app, "convert", synthetic, mcap, "--compression", "none")
+    data = open(mcap, "rb").read()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) * 6 // 10])
+    result = run_tool(app, "info", cut)
+    frames = int(re.search(r"frames\s+(\d+) ", result.stdout).group(1))
+    assert 5 < frames < 30
+    # A plain chunk cut off is read up to its last whole message.
+    assert re.search(r"cut\.mcap: Chunk at byte \d+, record at chunk offset \d+: file ends inside it \(cut off\?\)",
+                     result.stdout), result.stdout
+    assert "warning: " in result.stderr and "using the messages before it" in result.stderr
+    run_tool(app, "run", cut, "--calib", CALIB, "--frontend", "cpu", "--sync", "--out", tmp_path / "run")
+
+
+def test_corrupt_mcap_chunk_stops_there(app, synthetic_mcap, tmp_path):
+    data = bytearray(open(synthetic_mcap, "rb").read())
+    data[len(data) // 2] ^= 0xFF  # inside a zstd chunk of the data section
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(bytes(data))
+    out = run_tool(app, "info", bad).stdout
+    assert re.search(r"bad\.mcap: Chunk at byte \d+: (zstd chunk does not decompress|uncompressed_crc does not match)",
+                     out), out
+    assert 0 < int(re.search(r"frames\s+(\d+) ", out).group(1)) < 30
+
+
+def test_mcap_written_by_an_independent_writer_is_read(app, tmp_path):
+    # fuzz/make_mcap_seeds.py writes MCAP from the specification without our writer: plain and
+    # zstd chunks, messages outside chunks, a file cut inside its chunk.
+    import subprocess
+    import sys
+    subprocess.run([sys.executable, os.path.join(SOURCE_DIR, "fuzz", "make_mcap_seeds.py"), str(tmp_path)], check=True)
+    for name in ("plain_chunk", "zstd_chunk", "unchunked"):
+        out = run_tool(app, "info", tmp_path / f"{name}.mcap").stdout
+        assert re.search(r"frames\s+3 ", out) and "3 samples" in out, name
+    result = run_tool(app, "info", tmp_path / "cut_in_chunk.mcap")
+    assert re.search(r"frames\s+2 ", result.stdout)
+    assert "cut_in_chunk.mcap: Chunk at byte 226, record at chunk offset 888: file ends inside it" in result.stderr
+
+
+def test_not_an_mcap_file(app, tmp_path):
+    fake = tmp_path / "fake.mcap"
+    fake.write_text("hello")
+    assert "fake.mcap: not an MCAP file" in expect_error(app, "info", fake)
+    folder = tmp_path / "compressed"
+    folder.mkdir()
+    (folder / "metadata.yaml").write_text(
+        "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: mcap\n  compression_format: zstd\n"
+        "  relative_file_paths:\n    - rec_0.mcap.zstd\n")
+    assert "compression_format 'zstd': compressed ROS 2 bags are not supported" in expect_error(app, "info", folder)
+
+
+def test_run_export_mcap_changes_no_pose_and_holds_every_channel(app, synthetic, folder_trajectory, tmp_path):
+    export = tmp_path / "run.mcap"
+    traj = trajectory(app, synthetic, tmp_path / "run", "--export", "mcap", export, "--covariance")
+    assert traj == folder_trajectory, "exporting (landmarks, covariance) must not change the estimate"
+    data = open(export, "rb").read()
+    assert data[:8] == b"\x89MCAP0\r\n" and data[-8:] == b"\x89MCAP0\r\n"
+    for topic, schema in [(b"/vkvio/odometry", b"nav_msgs/msg/Odometry"), (b"/tf", b"tf2_msgs/msg/TFMessage"),
+                          (b"/vkvio/path", b"nav_msgs/msg/Path"), (b"/vkvio/landmarks", b"sensor_msgs/msg/PointCloud2"),
+                          (b"/vkvio/cam0/tracks/compressed", b"sensor_msgs/msg/CompressedImage"),
+                          (b"/vkvio/timing/backend_ms", b"std_msgs/msg/Float64")]:
+        assert topic in data and schema in data, topic
+    assert not [p for p in os.listdir(tmp_path) if p.endswith(".tmp")], "no temporary left behind"
+    err = expect_error(app, "run", synthetic, "--calib", CALIB, "--sync", "--out", tmp_path / "run2",
+                       "--export", "mcap", tmp_path / "missing_dir" / "x.mcap")
+    assert "x.mcap: cannot create" in err
+    err = expect_error(app, "run", synthetic, "--calib", CALIB, "--sync", "--out", tmp_path / "run3",
+                       "--export", "mcap", export)
+    assert "run.mcap already exists (--overwrite replaces it)" in err
+    err = expect_error(app, "run", synthetic, "--calib", CALIB, "--sync", "--out", tmp_path / "run4",
+                       "--export", "rosbag", export)
+    assert "--export rosbag" in err and "expected --export mcap FILE" in err
 
 
 def test_several_imu_topics_need_topics(app, synthetic, tmp_path):

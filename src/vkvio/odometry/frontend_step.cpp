@@ -9,8 +9,12 @@
 
 namespace vkvio::odometry {
 
-FrontendStep::FrontendStep(std::unique_ptr<frontend::Frontend> frontend, int skip_frames, const WarningSink& warn)
-    : frontend_(std::move(frontend)), skip_frames_(static_cast<std::size_t>(skip_frames)), warn_(warn) {
+FrontendStep::FrontendStep(std::unique_ptr<frontend::Frontend> frontend, int skip_frames, const WarningSink& warn,
+                           bool keep_cam0_keypoints)
+    : frontend_(std::move(frontend)),
+      skip_frames_(static_cast<std::size_t>(skip_frames)),
+      warn_(warn),
+      keep_cam0_keypoints_(keep_cam0_keypoints) {
   VKVIO_ENSURE(frontend_ != nullptr, "odometry needs a frontend{}", "");
 }
 
@@ -41,6 +45,7 @@ void FrontendStep::run(FrameWork& work, const KeypointsPerCamera* prediction, do
   work.result.used_prediction = prediction != nullptr;
   work.result.tracked_points.clear();
   for (const auto& cam : work.observations.cams) work.result.tracked_points.push_back(cam.size());
+  if (keep_cam0_keypoints_ && !work.observations.cams.empty()) work.result.cam0_keypoints = work.observations.cams.front();
   last_output_ = work.observations;
   // Basalt's skip_frames: every frame is tracked, every n-th goes to the backend.
   work.to_backend = tracked_frames_ % skip_frames_ == 0;

@@ -18,7 +18,10 @@ namespace vkvio::odometry {
 class FrontendStep {
  public:
   /// Throws vkvio::Error when `frontend` is null. `warn` must outlive the step.
-  FrontendStep(std::unique_ptr<frontend::Frontend> frontend, int skip_frames, const WarningSink& warn);
+  /// `keep_cam0_keypoints`: copy camera 0's keypoints into the result (backend.report_landmarks:
+  /// the viewer and the MCAP export draw them).
+  FrontendStep(std::unique_ptr<frontend::Frontend> frontend, int skip_frames, const WarningSink& warn,
+               bool keep_cam0_keypoints = false);
 
   /// Runs the frontend on a frame that is still Processed (others pass untouched), with
   /// `prediction` if not null; `depth_guess_m` > 0 is handed to the frontend first. Throws what
@@ -33,6 +36,7 @@ class FrontendStep {
   std::unique_ptr<frontend::Frontend> frontend_;
   std::size_t skip_frames_;
   const WarningSink& warn_;
+  bool keep_cam0_keypoints_;
   std::size_t tracked_frames_ = 0;  ///< frames the frontend has tracked
   std::optional<FrameObservations> last_output_;
 };

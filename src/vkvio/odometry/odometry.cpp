@@ -36,7 +36,7 @@ Odometry::Impl::Impl(OdometryConfig config, std::unique_ptr<frontend::Frontend> 
     : config_(validated(std::move(config))),
       gate_(config_, gaps_),
       watchdog_(config_.watchdog_timeout),
-      frontend_(std::move(frontend), config_.skip_frames, config_.on_warning),
+      frontend_(std::move(frontend), config_.skip_frames, config_.on_warning, config_.backend.report_landmarks),
       backend_(config_, std::move(make_estimator), watchdog_) {}
 
 void Odometry::Impl::push_imu(const ImuSample& sample) {
