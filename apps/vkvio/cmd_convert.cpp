@@ -17,6 +17,7 @@
 #include "vkvio/io/asl_dataset_writer.hpp"
 #include "vkvio/io/checked_file.hpp"
 #include "vkvio/io/dataset_reader.hpp"
+#include "vkvio/io/mcap_dataset_writer.hpp"
 #include "vkvio/io/output_folder.hpp"
 
 namespace vkvio::app {
