@@ -33,7 +33,7 @@ struct RigFiles {
   int width, height;
   int grid_size_px;
   float safe_radius_px;
-  bool use_lm;               ///< only TUM-VI's config differs (spec E.3)
+  bool use_lm;               ///< only TUM-VI's config differs
 };
 
 void PrintTo(const RigFiles& r, std::ostream* os) { *os << r.rig; }
@@ -63,7 +63,7 @@ TEST_P(RigFilesTest, ConfigLoadsWithoutWarningsAndHoldsTheRigValues) {
 
   EXPECT_EQ(fe.detection_grid_size_px, r.grid_size_px);
   EXPECT_FLOAT_EQ(fe.image_safe_radius_px, r.safe_radius_px);
-  // The N-camera settings of the Monado fork (spec E.1, E.3), the same on every rig.
+  // The N-camera settings of the Monado fork (docs/rigs.md, Configs), the same on every rig.
   EXPECT_TRUE(fe.detection_nonoverlap);
   EXPECT_EQ(fe.matching_guess, frontend::MatchingGuess::ReprojectAverageDepth);
   EXPECT_DOUBLE_EQ(fe.matching_default_depth_m, 2.0);

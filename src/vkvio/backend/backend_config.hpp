@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Every backend parameter with Basalt's EuRoC defaults (spec B.10); the JSON reader accepts
+// Every backend parameter with Basalt's EuRoC defaults; the JSON reader accepts
 // Basalt's `config.vio_*` names.
 #pragma once
 
@@ -21,7 +21,7 @@ struct BackendConfig {
   double lm_lambda_min = 1e-6;
   double lm_lambda_max = 1e2;
   double init_pose_weight = 1e8;
-  double init_ba_weight = 1e1;              ///< placed on indices 9-11 (spec B.3 quirk)
+  double init_ba_weight = 1e1;              ///< placed on indices 9-11 (a quirk of Basalt's)
   double init_bg_weight = 1e2;              ///< placed on indices 12-14
   bool marg_lost_landmarks = true;
   double kf_marg_feature_ratio = 0.1;

@@ -25,7 +25,7 @@ BackendConfig load_backend_config(const std::filesystem::path& path, std::vector
     if (name == "vio_linearization_type") {
       const std::string type = field.as_string();
       if (type != "ABS_QR") {
-        throw Error(fmt::format("{} = \"{}\" is not supported (only \"ABS_QR\", spec B.8)", where, type));
+        throw Error(fmt::format("{} = \"{}\" is not supported (only \"ABS_QR\")", where, type));
       }
     } else if (name == "vio_sqrt_marg") {
       if (!field.as_bool()) warnings.push_back(fmt::format("{} = false: only the square-root prior is implemented, ignored", where));
@@ -80,11 +80,11 @@ BackendConfig load_backend_config(const std::filesystem::path& path, std::vector
       }
     } else if (name == "vio_use_lm" || name == "vio_scale_jacobian" || name == "vio_debug" ||
                name == "vio_extended_logging") {
-      (void)field.as_bool();  // type-checked; unused by Basalt's square-root VIO too (spec B.8, B.10)
+      (void)field.as_bool();  // type-checked; unused by Basalt's square-root VIO too
     } else if (name == "vio_outlier_threshold" || name == "vio_filter_iteration" ||
                name == "vio_lm_landmark_damping_variant" || name == "vio_lm_pose_damping_variant" ||
                name == "vio_covisibility_query_frequency") {
-      (void)field.as_number();  // type-checked; in Basalt's files but not read by its VIO (spec B.10, E.2)
+      (void)field.as_number();  // type-checked; in Basalt's files but not read by its VIO
     } else {
       warnings.push_back(fmt::format("{}: unknown vio key, ignored", where));
     }

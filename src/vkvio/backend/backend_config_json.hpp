@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Basalt's config JSON → BackendConfig: the "config.vio_*" keys of spec B.10 and E.2.
+// Basalt's config JSON → BackendConfig: the "config.vio_*" keys.
 #pragma once
 
 #include <filesystem>

@@ -48,7 +48,7 @@ TEST(BackendConfigJson, ReadsBasaltsEurocConfig) {
 TEST(BackendConfigJson, ReadsTheTumViAndMonadoForkConfigs) {
   std::vector<std::string> warnings;
   const BackendConfig tum = load_backend_config(upstream_config("basalt_tumvi_512_config.json"), &warnings);
-  EXPECT_DOUBLE_EQ(tum.lm_lambda_initial, 1e-7);  // spec B.10: TUM-VI differs here
+  EXPECT_DOUBLE_EQ(tum.lm_lambda_initial, 1e-7);  // TUM-VI differs here
   const BackendConfig msd = load_backend_config(upstream_config("monadofork_msdmi_config.json"), &warnings);
   EXPECT_TRUE(msd.triangulate_with_all_cams);
   EXPECT_TRUE(warnings.empty()) << warnings.front();

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The bias random-walk factor between two consecutive frame states (spec B.4, last paragraph).
+// The bias random-walk factor between two consecutive frame states.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,7 +15,7 @@ Eigen::Matrix<double, 6, 1> bias_random_walk_weights(double dt_s, const Eigen::V
                                                      const Eigen::Vector3d& accel_bias_std);
 
 /// Whitened residual W·(b_g,0 − b_g,1, b_a,0 − b_a,1) at the current values; the Jacobians w.r.t.
-/// the 15-D tangents of both states (spec B.2) are ±W on the bias columns when non-null.
+/// the 15-D tangents of both states are ±W on the bias columns when non-null.
 Eigen::Matrix<double, 6, 1> bias_random_walk_residual(const ImuState<double>& state0, const ImuState<double>& state1,
                                                       double dt_s, const Eigen::Vector3d& gyro_bias_std,
                                                       const Eigen::Vector3d& accel_bias_std,

@@ -23,7 +23,7 @@ TEST(BiasRandomWalk, ResidualIsTheWhitenedBiasDifference) {
   const Vec3 accel_std(1e-3, 2e-3, 3e-3);
   const double dt = 0.05;
   const Vec6 r = bias_random_walk_residual(s0, s1, dt, gyro_std, accel_std);
-  // Variance σ²·Δt per axis (spec B.4): whitening 1/(σ·√Δt).
+  // Variance σ²·Δt per axis: whitening 1/(σ·√Δt).
   EXPECT_NEAR(r(0), -0.001 / (1e-4 * std::sqrt(dt)), 1e-9);
   EXPECT_NEAR(r(1), -0.002 / (1e-4 * std::sqrt(dt)), 1e-9);
   EXPECT_NEAR(r(2), 0.0, 1e-12);

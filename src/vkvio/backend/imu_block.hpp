@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The inertial factor between two consecutive frame states: the whitened preintegration residual
-// (spec B.4) stacked with the bias random walk, as 15 rows over the two 15-D state tangents.
+// stacked with the bias random walk, as 15 rows over the two 15-D state tangents.
 #pragma once
 
 #include <Eigen/Core>

@@ -21,7 +21,7 @@ constexpr int kP = 0;
 constexpr int kR = 3;
 constexpr int kV = 6;
 
-// And of the 15-D tangent of a frame state (spec B.2): [p | R | v | b_g | b_a].
+// And of the 15-D tangent of a frame state: [p | R | v | b_g | b_a].
 constexpr int kStateP = 0;
 constexpr int kStateR = 3;
 constexpr int kStateV = 6;
@@ -76,7 +76,7 @@ void ImuPreintegration::integrate(int64_t t_ns, const Vec3& gyro_rad_s, const Ve
   const Vec3 accel = accel_m_s2 - bias_accel_lin_;
 
   // Each step uses the sample at the end of the interval for the whole interval, and rotates
-  // the acceleration with the rotation at the interval's midpoint (spec B.4).
+  // the acceleration with the rotation at the interval's midpoint.
   const Vec3 half_rotvec = 0.5 * dt * omega;
   const Vec3 full_rotvec = dt * omega;
   const SO3d R_half = delta_R_ * SO3d::exp(half_rotvec);
@@ -107,7 +107,7 @@ void ImuPreintegration::integrate(int64_t t_ns, const Vec3& gyro_rad_s, const Ve
   d_delta_d_ba_ = F * d_delta_d_ba_ - A;
   d_delta_d_bg_ = F * d_delta_d_bg_ - G;
 
-  // The position update uses the velocity before this step (spec B.4).
+  // The position update uses the velocity before this step.
   delta_p_ += delta_v_ * dt + 0.5 * dt * dt * accel_world;
   delta_v_ += accel_world * dt;
   delta_R_ = delta_R_next;
@@ -165,7 +165,7 @@ ImuPreintegration::Vec9 ImuPreintegration::residual(const ImuState<double>& stat
       J.block<3, 3>(kV, kStateV) = -R0_inv;
       J.block<9, 3>(0, kStateBg) = -d_delta_d_bg_;
       J.block<9, 3>(0, kStateBa) = -d_delta_d_ba_;
-      // The bias enters the rotation residual from the left of ΔR (spec B.4).
+      // The bias enters the rotation residual from the left of ΔR.
       J.block<3, 3>(kR, kStateBg) =
           SO3d::left_jacobian_inverse(r.segment<3>(kR)) * d_delta_d_bg_.block<3, 3>(kR, 0);
     }

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Basalt's IMU preintegration between two frames (spec B.4), in double precision: covariance
+// Basalt's IMU preintegration between two frames, in double precision: covariance
 // propagation, bias Jacobians, state prediction and the 9-D residual with analytic Jacobians.
 #pragma once
 
@@ -66,7 +66,7 @@ class ImuPreintegration {
   Mat93 d_delta_d_ba_ = Mat93::Zero();
 };
 
-/// Discrete-time white-noise variances of one IMU sample (spec B.4): σ_d² = (density·√rate)².
+/// Discrete-time white-noise variances of one IMU sample: σ_d² = (density·√rate)².
 struct ImuNoise {
   Eigen::Vector3d accel_var_d = Eigen::Vector3d::Zero();  ///< (m/s²)²
   Eigen::Vector3d gyro_var_d = Eigen::Vector3d::Zero();   ///< (rad/s)²
@@ -75,7 +75,7 @@ struct ImuNoise {
 };
 
 /// Preintegrates `samples` (statically calibrated, in time order) from `t0_ns` to `t1_ns` with
-/// Basalt's sample selection (spec B.4): samples with t ≤ t0 are skipped, every sample with
+/// Basalt's sample selection: samples with t ≤ t0 are skipped, every sample with
 /// t0 < t ≤ t1 is one step, and if they end before t1 one more step runs to t1 with the values of
 /// the first sample after t1. Throws vkvio::Error when no sample reaches t1 (the IMU must cover
 /// the interval) or when t1 < t0.
@@ -89,7 +89,7 @@ ImuPreintegration integrate_raw_between(const std::vector<ImuSample>& raw_sample
                                         const Eigen::Vector3d& bias_gyro_lin, const Eigen::Vector3d& bias_accel_lin,
                                         const camera::ImuCalibration& calib);
 
-/// A raw sample corrected by the static IMU calibration (spec C.4), time unchanged.
+/// A raw sample corrected by the static IMU calibration, time unchanged.
 ImuSample calibrate_sample(const camera::ImuCalibration& calib, const ImuSample& raw);
 
 }  // namespace vkvio::backend

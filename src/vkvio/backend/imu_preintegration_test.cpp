@@ -32,7 +32,7 @@ struct TrajectoryPoint {
 using Trajectory = std::function<TrajectoryPoint(double)>;
 
 /// Constant angular velocity ω and constant body specific force along ω: the world acceleration
-/// is then constant, so the one-sample-per-interval scheme of spec B.4 has no discretisation error.
+/// is then constant, so the one-sample-per-interval scheme has no discretisation error.
 Trajectory screw_motion() {
   const SO3d R0 = SO3d::exp(Vec3(0.4, -0.2, 1.3));
   const Vec3 p0(1.0, -2.0, 0.5);
@@ -110,7 +110,7 @@ double rotation_error_rad(const SO3d& a, const SO3d& b) { return (a * b.inverse(
 
 ImuNoise euroc_noise() {
   ImuNoise noise;
-  // Basalt's EuRoC calibration values at 200 Hz (spec B.4: σ_d = density·√rate).
+  // Basalt's EuRoC calibration values at 200 Hz (σ_d = density·√rate).
   noise.accel_var_d = Vec3::Constant(std::pow(0.016 * std::sqrt(200.0), 2));
   noise.gyro_var_d = Vec3::Constant(std::pow(0.000282 * std::sqrt(200.0), 2));
   return noise;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The raw-sample entry points of the preintegration: static calibration first (spec B.1, C.4).
+// The raw-sample entry points of the preintegration: static calibration first.
 #include <algorithm>
 
 #include "vkvio/backend/imu_preintegration.hpp"

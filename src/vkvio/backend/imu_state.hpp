@@ -8,7 +8,7 @@
 
 namespace vkvio::backend {
 
-/// Full 15-DoF frame state (spec B.2). Tangent order: p (0-2), R (3-5, left/world perturbation
+/// Full 15-DoF frame state. Tangent order: p (0-2), R (3-5, left/world perturbation
 /// R ← Exp(δφ)·R), v (6-8), gyro bias (9-11), accel bias (12-14).
 template <typename Scalar>
 struct ImuState {

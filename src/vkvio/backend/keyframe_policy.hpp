@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// When to take a keyframe (spec B.5 step 4) and which keyframes to marginalise (spec B.9 step 2).
+// When to take a keyframe and which keyframes to marginalise.
 #pragma once
 
 #include <Eigen/Core>

@@ -43,7 +43,7 @@ TEST(KeyframePolicy, NeverPicksTheNewestTwo) {
 }
 
 TEST(KeyframePolicy, DsoScoreDropsTheCandidateNearestTheNewestKeyframe) {
-  // Each candidate's own term 1/(0 + 1e-5) dominates the sum (spec B.9 step 2), so the score
+  // Each candidate's own term 1/(0 + 1e-5) dominates the sum, so the score
   // is ≈ 1e5·sqrt(distance to the newest keyframe): keyframe 2, moved next to keyframe 8, goes.
   KeyframeMarginalizationInput in = eight_keyframes();
   in.positions[2] = Eigen::Vector3d(7.5, 0.2, 0);

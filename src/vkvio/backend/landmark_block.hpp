@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // One landmark's linearised observations as a dense block [J_pose | J_landmark | r], and its
-// elimination by Householder QR (spec B.8, "ABS_QR"): the rows orthogonal to the landmark Jacobian
+// elimination by Householder QR ("ABS_QR"): the rows orthogonal to the landmark Jacobian
 // (Q₂ᵀ) constrain the poses alone; the top three (R, Q₁ᵀ) back-substitute the landmark increment.
 #pragma once
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Landmarks of the window (spec B.6): host keyframe camera, stereographic bearing, inverse distance
+// Landmarks of the window: host keyframe camera, stereographic bearing, inverse distance
 // and the observations that reference them. Ordered containers keep every pass deterministic.
 #pragma once
 

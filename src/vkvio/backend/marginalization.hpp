@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Square-root marginalisation (spec B.9 step 4): QR of the stacked whitened rows with the
+// Square-root marginalisation: QR of the stacked whitened rows with the
 // marginalised columns first; the rows left after their (rank-revealing) elimination, restricted
 // to the kept columns, are the new square-root prior.
 #pragma once

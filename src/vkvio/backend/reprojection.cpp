@@ -8,7 +8,7 @@ namespace vkvio::backend {
 // With b the host bearing, ρ the inverse distance and everything homogeneous (scaled by ρ):
 //   X   = R_w_ch b + ρ c_h             world point (c = camera centres)
 //   q_c = R_ct_w (X − ρ c_t)           in the target camera
-// The IMU poses are perturbed as p ← p + δp, R ← Exp(δφ) R (spec B.2); with M = R_ct_w:
+// The IMU poses are perturbed as p ← p + δp, R ← Exp(δφ) R; with M = R_ct_w:
 //   ∂q_c/∂δp_h = ρ M,   ∂q_c/∂δφ_h = −M [X − ρ p_wh]_×   (the host camera moves with its IMU)
 //   ∂q_c/∂δp_t = −ρ M,  ∂q_c/∂δφ_t = M [X − ρ p_wt]_×
 //   ∂q_c/∂u = M R_w_ch ∂b/∂u,  ∂q_c/∂ρ = M (c_h − c_t).

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Reprojection of a host-anchored landmark into a target camera (spec B.7), with analytic
-// Jacobians w.r.t. the host and target IMU poses (δp, δφ of spec B.2) and the landmark (u, ρ).
+// Reprojection of a host-anchored landmark into a target camera, with analytic
+// Jacobians w.r.t. the host and target IMU poses (δp, δφ) and the landmark (u, ρ).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Everything the optimiser and the marginaliser share: the window's variables (spec B.2), the IMU
+// Everything the optimiser and the marginaliser share: the window's variables, the IMU
 // factors between consecutive states, the landmarks and the square-root prior, plus the column
-// order of the linear system (spec B.8: keyframe poses ascending, then frame states ascending).
+// order of the linear system (keyframe poses ascending, then frame states ascending).
 #pragma once
 
 #include <Eigen/Core>

@@ -18,7 +18,7 @@
 namespace vkvio::backend {
 namespace {
 
-/// Optimisation starts once the window holds more than this many states (spec B.3).
+/// Optimisation starts once the window holds more than this many states.
 constexpr std::size_t kMinStatesToOptimize = 4;
 
 const Keypoint* find_keypoint(const std::vector<Keypoint>& kps, KeypointId id) {
@@ -114,7 +114,7 @@ template <typename Scalar>
 bool SqrtVioEstimator<Scalar>::initialize(int64_t t_ns) {
   const auto it = std::find_if(imu_.begin(), imu_.end(), [&](const ImuSample& s) { return s.t_ns >= t_ns; });
   if (it == imu_.end()) return false;
-  // Gravity-aligned start at rest at the origin, yaw whatever the minimal rotation gives (spec B.3).
+  // Gravity-aligned start at rest at the origin, yaw whatever the minimal rotation gives.
   // Basalt takes roll and pitch from the one sample at the frame; we average the samples of the
   // last kInitAccelWindowNs up to it (21 at 200 Hz), which cuts the accelerometer noise's tilt
   // error by √21 (ADIS16448: 2.9 → 0.6 mrad). Vision corrects that tilt only once landmarks exist;
@@ -139,7 +139,7 @@ bool SqrtVioEstimator<Scalar>::initialize(int64_t t_ns) {
   drop_imu_up_to(t_ns);
 
   // Initial square-root prior; the bias weights sit on the indices Basalt writes them to
-  // ("ba" on 9-11 = gyro bias, "bg" on 12-14 = accel bias; spec B.3 quirk).
+  // ("ba" on 9-11 = gyro bias, "bg" on 12-14 = accel bias; a quirk of Basalt's).
   using MatX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   window_.prior.J = MatX::Zero(15, 15);
   window_.prior.r = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(15);
@@ -203,7 +203,7 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
       }
     }
   }
-  // Basalt decides on camera 0 alone (spec B.5 step 4, E.2). When camera 0 sees nothing (covered,
+  // Basalt decides on camera 0 alone. When camera 0 sees nothing (covered,
   // blinded, black frames) that rule takes no keyframe at all, so the other cameras' new points
   // never become landmarks and the window starves; then the same ratio over all cameras decides.
   // With camera 0 seeing anything the decision is Basalt's.

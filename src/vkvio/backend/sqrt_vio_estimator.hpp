@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Basalt's SqrtKeypointVioEstimator (spec B.3-B.9, E.2): per frame, IMU prediction, landmark
+// Basalt's SqrtKeypointVioEstimator: per frame, IMU prediction, landmark
 // bookkeeping, keyframe decision and triangulation, then LM optimisation and marginalisation.
 #pragma once
 

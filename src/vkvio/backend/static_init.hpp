@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Basalt's static initialisation (spec B.3): the first frame state is at rest at the origin,
+// Basalt's static initialisation: the first frame state is at rest at the origin,
 // with roll and pitch from one accelerometer sample and whatever yaw that gives.
 #pragma once
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Stereographic parameterisation of unit bearings (spec B.6): a landmark's direction in its host
+// Stereographic parameterisation of unit bearings: a landmark's direction in its host
 // camera is stored as a 2-vector u, which has no singularity except straight behind the camera.
 #pragma once
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Two-view linear (DLT) triangulation of a landmark in the first camera's frame (spec B.5).
+// Two-view linear (DLT) triangulation of a landmark in the first camera's frame.
 #pragma once
 
 #include <Eigen/Core>

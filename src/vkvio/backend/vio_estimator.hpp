@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Basalt's square-root sliding-window VIO (spec B.3-B.9, E.2) behind a small interface.
+// Basalt's square-root sliding-window VIO behind a small interface.
 #pragma once
 
 #include <Eigen/Core>
@@ -48,7 +48,7 @@ class VioEstimator {
   /// Returns the newest state, or nothing while the estimator is not initialised.
   virtual std::optional<PoseEstimate> add_frame(const FrameObservations& observations) = 0;
   /// For the frontend: per camera, the predicted pixel at `t_next_ns` of every landmark-backed id
-  /// of `last` (IMU-predicted pose + landmark distance, spec E.1). Empty vectors when unknown.
+  /// of `last` (IMU-predicted pose + landmark distance). Empty vectors when unknown.
   [[nodiscard]] virtual KeypointsPerCamera predict_keypoints(const FrameObservations& last,
                                                              int64_t t_next_ns) const = 0;
   /// Harmonic mean distance of the newest frame's landmarks (m), or the default when none.

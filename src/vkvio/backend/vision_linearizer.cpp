@@ -108,7 +108,7 @@ double linearize_one(const SlidingWindow<Scalar>& window, const PoseCache<Scalar
     const int target = poses.find(where.t_ns);
     const camera::CameraModel<Scalar>& cam = window.cameras[where.cam];
     ObsRows<Scalar> o;
-    // First-estimate Jacobians; the residual moves with the current estimate (spec B.2).
+    // First-estimate Jacobians; the residual moves with the current estimate.
     if (!reprojection_residual(host_lin, poses.lin(target, where.cam), cam, lm.u, lm.inverse_distance, z, o.r, &o.jac)) {
       continue;
     }

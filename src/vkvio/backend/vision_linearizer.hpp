@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Linearises the landmarks of a window into QR-eliminated landmark blocks (spec B.7, B.8) and
+// Linearises the landmarks of a window into QR-eliminated landmark blocks and
 // evaluates the robust reprojection cost. Landmarks are independent, so both run in parallel
 // with results kept in landmark order (deterministic sums).
 #pragma once

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Square-root marginalisation of the oldest states and surplus keyframes (spec B.9).
+// Square-root marginalisation of the oldest states and surplus keyframes.
 #pragma once
 
 #include <map>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Levenberg–Marquardt over the whole window (spec B.8): landmarks eliminated by QR, dense reduced
+// Levenberg–Marquardt over the whole window: landmarks eliminated by QR, dense reduced
 // system (poses, states) solved by LDLT, landmarks back-substituted.
 #pragma once
 

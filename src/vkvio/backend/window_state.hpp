@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Window variables with first-estimate linearisation (spec B.2): once a variable is part of the
+// Window variables with first-estimate linearisation: once a variable is part of the
 // marginalisation prior its linearisation point is frozen and increments accumulate in `delta`.
 #pragma once
 

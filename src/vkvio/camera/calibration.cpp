@@ -6,7 +6,7 @@ namespace vkvio::camera {
 Eigen::Vector3d ImuCalibration::calibrate_accel(const Eigen::Vector3d& raw_m_s2) const {
   const auto& p = calib_accel_bias;
   // Lower-triangular: 6 numbers, because the accelerometer frame defines the IMU frame's axes up to
-  // a rotation that the camera extrinsics absorb (spec C.4).
+  // a rotation that the camera extrinsics absorb.
   Eigen::Matrix3d M;
   M << p[3], 0.0, 0.0,  //
       p[4], p[6], 0.0,  //

@@ -10,7 +10,7 @@
 
 namespace vkvio::camera {
 
-/// Static IMU calibration and noise (spec C.2, C.4).
+/// Static IMU calibration and noise.
 struct ImuCalibration {
   /// 9 numbers: bias (0-2), lower-triangular scale/misalignment M (col 0 = 3-5, M11 = 6, M21 = 7, M22 = 8).
   Eigen::Matrix<double, 9, 1> calib_accel_bias = Eigen::Matrix<double, 9, 1>::Zero();

@@ -19,7 +19,7 @@ TEST(ImuCalibration, DefaultsAreBasaltsCodeDefaults) {
 }
 
 TEST(ImuCalibration, EurocBiasIsSubtracted) {
-  // basalt_euroc_ds_calib.json: bias only, M = 0 (spec C.4).
+  // basalt_euroc_ds_calib.json: bias only, M = 0.
   ImuCalibration imu;
   imu.calib_accel_bias.head<3>() << -0.003025405479279035, 0.1200005286487319, 0.06708820471592454;
   imu.calib_gyro_bias.head<3>() << -0.002186848441668376, 0.020427823167917036, 0.07668367023977922;

@@ -73,7 +73,7 @@ CameraModel<Scalar>::CameraModel(CameraType type, const VecX& params, Scalar rpm
     }
   }
   if (type == CameraType::PinholeRadtan8) {
-    // Monado's files write rpmax = −1 for "estimate it from the distortion" (spec C.1).
+    // Monado's files write rpmax = −1 for "estimate it from the distortion".
     if (rpmax_ < Scalar(0)) rpmax_ = detail::estimate_rpmax_radtan8<Scalar>(params_);
   } else {
     rpmax_ = Scalar(0);

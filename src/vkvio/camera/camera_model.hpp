@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The camera models of Basalt (spec C.1): pinhole, pinhole-radtan8 (EuRoC's radtan is radtan8 with
+// The camera models of Basalt: pinhole, pinhole-radtan8 (EuRoC's radtan is radtan8 with
 // k3..k6 = 0), Kannala-Brandt 4, double sphere, EUCM, UCM. One class holds any of them so rigs can
 // mix models; the math of each model lives in its own .cpp.
 #pragma once

@@ -11,7 +11,7 @@
 
 namespace vkvio::camera::detail {
 
-/// Sophus' epsilonSqrt, the validity threshold of Basalt's models (spec C.1): sqrt(1e-5) in float,
+/// Sophus' epsilonSqrt, the validity threshold of Basalt's models: sqrt(1e-5) in float,
 /// 1e-5 in double.
 template <typename Scalar>
 inline Scalar eps_sqrt() {
@@ -41,7 +41,7 @@ inline Eigen::Matrix<Scalar, 3, 3> d_normalized_d_v(const Eigen::Matrix<Scalar, 
   return (Eigen::Matrix<Scalar, 3, 3>::Identity() - b * b.transpose()) / n;
 }
 
-/// The α-form fold limit of UCM, EUCM and double sphere (spec C.1): a point projects validly iff
+/// The α-form fold limit of UCM, EUCM and double sphere: a point projects validly iff
 /// z > −w·ρ, with w = (1−α)/α for α > 0.5 and α/(1−α) otherwise (ρ is the model's radius term).
 template <typename Scalar>
 inline Scalar alpha_fold_limit(Scalar alpha) {
@@ -109,7 +109,7 @@ VKVIO_DECLARE_CAMERA_MODEL(ucm)
                                          ModelTypes<Scalar>::Vec3&, ModelTypes<Scalar>::Mat32*);
 
 /// Radius in the z = 1 plane where the radial part of radtan8 (r·d(r)) stops increasing, times 0.85;
-/// 0 when it never folds back within r ≤ 100 (spec C.1: estimated when the file gives rpmax = −1).
+/// 0 when it never folds back within r ≤ 100 (estimated when the file gives rpmax = −1).
 template <typename Scalar>
 Scalar estimate_rpmax_radtan8(const typename ModelTypes<Scalar>::VecX& params);
 

@@ -361,7 +361,7 @@ TEST(CameraModelDomain, SphereModelsRejectPixelsBeyondTheirImageCircle) {
 }
 
 TEST(CameraModelDomain, DoubleSphereBoundaryFollowsW2) {
-  // The projection domain ends exactly at z = −w₂·‖p‖ (spec C.1).
+  // The projection domain ends exactly at z = −w₂·‖p‖.
   const ModelCase c = find_case("euroc_ds_cam0");
   const auto cam = make_model(c);
   const double xi = c.params[4], alpha = c.params[5];

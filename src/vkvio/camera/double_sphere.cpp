@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Double sphere (spec C.1; Usenko et al. 2018): d₁ = ‖p‖, k = ξd₁ + z, d₂ = ‖(x, y, k)‖,
+// Double sphere (Usenko et al. 2018): d₁ = ‖p‖, k = ξd₁ + z, d₂ = ‖(x, y, k)‖,
 // η = αd₂ + (1−α)k.
 #include "vkvio/camera/camera_model_detail.hpp"
 
 namespace vkvio::camera::detail {
 namespace {
 
-/// Projection is valid iff z > −w₂‖p‖ (spec C.1): beyond, the image folds back on itself.
+/// Projection is valid iff z > −w₂‖p‖: beyond, the image folds back on itself.
 template <typename Scalar>
 Scalar projection_limit_w2(Scalar xi, Scalar alpha) {
   const Scalar w1 = alpha_fold_limit(alpha);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Extended unified camera model (spec C.1): ρ = sqrt(β(x²+y²) + z²), η = αρ + (1−α)z.
+// Extended unified camera model: ρ = sqrt(β(x²+y²) + z²), η = αρ + (1−α)z.
 #include "vkvio/camera/camera_model_detail.hpp"
 
 namespace vkvio::camera::detail {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Kannala-Brandt 4 (spec C.1): d(θ) = θ(1 + k1θ² + k2θ⁴ + k3θ⁶ + k4θ⁸) with θ = atan2(r, z).
+// Kannala-Brandt 4: d(θ) = θ(1 + k1θ² + k2θ⁴ + k3θ⁶ + k4θ⁸) with θ = atan2(r, z).
 // Off the axis it is valid everywhere (points behind the camera included); on the axis it is the
 // pinhole. Unprojection inverts d(θ) by Newton from θ = θ_d: Basalt's 3 iterations, then more only
 // where those 3 have not converged, and a bracketed solve on [0, θ_max] where Newton from θ_d fails

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Pinhole (spec C.1): u = fx x/z + cx, valid iff z ≥ ε_s; unprojection is always valid.
+// Pinhole: u = fx x/z + cx, valid iff z ≥ ε_s; unprojection is always valid.
 #include "vkvio/camera/camera_model_detail.hpp"
 
 namespace vkvio::camera::detail {

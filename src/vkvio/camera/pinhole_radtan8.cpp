@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Pinhole with OpenCV's rational radial-tangential distortion, 8 coefficients (spec C.1, Monado's
+// Pinhole with OpenCV's rational radial-tangential distortion, 8 coefficients (Monado's
 // pinhole-radtan8). EuRoC's radtan4 is this model with k3..k6 = 0. rpmax bounds the radius in the
 // z = 1 plane where the polynomial is still invertible.
 #include <Eigen/LU>
@@ -106,7 +106,7 @@ bool unproject_radtan8(const typename ModelTypes<Scalar>::VecX& params, Scalar r
   const Scalar fx = params[0], fy = params[1], cx = params[2], cy = params[3];
   const Radtan8<Scalar> dist(params);
   const Vec2 target((px.x() - cx) / fx, (px.y() - cy) / fy);
-  // Newton from the distorted point (spec C.1): Basalt makes at most 5 iterations and stops once
+  // Newton from the distorted point: Basalt makes at most 5 iterations and stops once
   // ‖residual‖ < ε_s, which leaves up to ε_s·f ≈ 5e-3 px of error. We iterate to a residual of
   // 16ε (at most 20 iterations), so the round trip is exact; where Basalt converged the two agree
   // to ε_s. A pixel that does not converge has no preimage within reach of Newton: invalid.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Unified camera model in Basalt's α-form (spec C.1): η = αρ + (1−α)z with ρ = ‖p‖, ξ = α/(1−α).
+// Unified camera model in Basalt's α-form: η = αρ + (1−α)z with ρ = ‖p‖, ξ = α/(1−α).
 #include "vkvio/camera/camera_model_detail.hpp"
 
 namespace vkvio::camera::detail {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The detection grid shared by both frontends (spec A.9), so that cells, and hence keypoint ids,
+// The detection grid shared by both frontends, so that cells, and hence keypoint ids,
 // are the same on CPU and GPU.
 #pragma once
 

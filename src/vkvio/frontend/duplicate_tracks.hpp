@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Duplicate tracks in cameras other than cam0. Basalt keeps a camera-i track after its cam0 track
-// ends (spec A.2 step 6 checks only pairs); cam0 then re-detects the corner in the emptied cell and
+// ends (Basalt checks only pairs); cam0 then re-detects the corner in the emptied cell and
 // matches it into camera i, where KLT converges onto the corner the old track still follows. A
 // camera standing still keeps both forever, so camera i gains a track each time (EuRoC V1_01
 // looped: cam1 69 → 170 points in 60 laps, 74 of 90 orphans within 1 px of another point) and a

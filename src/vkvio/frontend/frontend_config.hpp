@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Every frontend parameter, with Basalt's EuRoC defaults (spec A.11, E.1). The JSON reader
+// Every frontend parameter, with Basalt's EuRoC defaults. The JSON reader
 // accepts Basalt's `config.optical_flow_*` names.
 #pragma once
 
@@ -35,7 +35,7 @@ struct FrontendConfig {
   float image_safe_radius_px = 0;           ///< 0 = off; else reject points this far from the centre
   bool detection_nonoverlap = true;         ///< detect in other cameras' cells cam0 does not see
   // Tracking
-  int patch_pattern = 51;                   ///< 24, 50, 51 or 52 (spec A.5)
+  int patch_pattern = 51;                   ///< 24, 50, 51 or 52
   int max_iterations = 5;                   ///< Gauss-Newton iterations per level
   float max_recovered_dist2_px2 = 0.04f;    ///< forward-backward check, level-0 px²
   // Matching
@@ -63,7 +63,7 @@ struct FrontendConfig {
 };
 
 /// Reads Basalt's config JSON (top-level "value0" with "config.optical_flow_*" keys; the
-/// Monado-fork keys of spec E.1 too). Keys it does not set keep their defaults; "config.vio_*",
+/// Monado-fork keys too, docs/rigs.md). Keys it does not set keep their defaults; "config.vio_*",
 /// "config.mapper_*" and other sections are ignored. Unknown or unsupported optical_flow keys are
 /// appended to `warnings_out` as one line each, or printed to stderr when it is null. Throws
 /// vkvio::Error naming the file and key for unreadable JSON, wrong types or invalid values.

@@ -14,7 +14,7 @@ namespace vkvio::frontend {
 /// True when `px` of camera `cam` lies in one of that camera's mask rectangles.
 [[nodiscard]] bool is_masked(const FrontendConfig& config, std::size_t cam, const Eigen::Vector2f& px);
 
-/// Per camera ≥ 1, the cells cam0 sees at the current depth guess (spec E.1 item 8), recomputed
+/// Per camera ≥ 1, the cells cam0 sees at the current depth guess, recomputed
 /// only when the depth guess changes: both frontends detect in the other cells only.
 class NonOverlapCells {
  public:

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The KLT sample patterns of spec A.5, the single source for the CPU tracker and for the table the
+// Basalt's KLT sample patterns, the single source for the CPU tracker and for the table the
 // Vulkan frontend uploads. Offsets are in pixels of the pyramid level being tracked, x right, y
 // down, in storage order: the order fixes the float summation order, so both frontends must
 // iterate the points in this order.
@@ -27,7 +27,7 @@ struct PatchPattern {
 namespace detail {
 
 /// Pattern52: the odd lattice points of [−7, 7]² with x² + y² ≤ 58, rows from y = 7 down to
-/// y = −7, x increasing within a row (spec A.5 table).
+/// y = −7, x increasing within a row (Basalt's table).
 inline constexpr std::array<PatternPoint, 52> kPattern52 = {{
     {-3, 7}, {-1, 7}, {1, 7}, {3, 7},                                          // y = 7
     {-5, 5}, {-3, 5}, {-1, 5}, {1, 5}, {3, 5}, {5, 5},                         // y = 5

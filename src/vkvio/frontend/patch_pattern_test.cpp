@@ -27,7 +27,7 @@ TEST(PatchPattern, Pattern51IsHalfScaleWith52Points) {
     EXPECT_EQ(kPattern51.offsets_px[i].x, 0.5f * kPattern52.offsets_px[i].x);
     EXPECT_EQ(kPattern51.offsets_px[i].y, 0.5f * kPattern52.offsets_px[i].y);
   }
-  EXPECT_EQ(kPattern51.offsets_px[0].x, -1.5f);  // spec A.5: index 0 of Pattern52 is (−3, 7)
+  EXPECT_EQ(kPattern51.offsets_px[0].x, -1.5f);  // index 0 of Pattern52 is (−3, 7)
   EXPECT_EQ(kPattern51.offsets_px[0].y, 3.5f);
 }
 

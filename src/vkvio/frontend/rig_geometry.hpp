@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The calibration-dependent parts of the frontend, shared by both implementations: epipolar
-// check against cam0 (spec A.10), reprojection at a depth guess for matching (E.1 item 3) and
-// the non-overlap cell masks (E.1 item 8).
+// check against cam0, reprojection at a depth guess for matching and
+// the non-overlap cell masks.
 #pragma once
 
 #include <Eigen/Core>

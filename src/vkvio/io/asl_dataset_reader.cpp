@@ -119,7 +119,7 @@ void AslDatasetReader::read_imu() {
 }
 
 void AslDatasetReader::read_ground_truth() {
-  // Basalt's order of preference (spec D.1).
+  // Basalt's order of preference.
   for (const char* folder : {"state_groundtruth_estimate0", "gt", "mocap0"}) {
     const fs::path path = mav0_ / folder / "data.csv";
     if (!is_file_noexcept(path)) continue;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Basalt's calibration JSON (spec C.2): cereal's layout, everything under "value0".
+// Basalt's calibration JSON: cereal's layout, everything under "value0".
 #include <fmt/format.h>
 
 #include <cmath>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Rig calibration files → camera::Calibration, and back to Basalt's JSON. Formats:
-//  - Basalt calibration JSON (cereal, top-level "value0"; spec C.2), any number of cameras, all
+//  - Basalt calibration JSON (cereal, top-level "value0"), any number of cameras, all
 //    models including Monado's "pinhole-radtan8";
 //  - an EuRoC/ASL folder (the dataset root or its mav0/): camN/sensor.yaml + imu0/sensor.yaml;
 //  - Kalibr camchain(-imucam) YAML, with the IMU noise from an imu*.yaml beside it;

@@ -121,7 +121,7 @@ TEST_F(CalibrationIoTest, LoadsEveryShippedBasaltCalibration) {
 TEST_F(CalibrationIoTest, EurocDoubleSphereKnownValues) {
   const auto calib = load_calibration(vkvio::test::repo_data_dir() / "calib" / "basalt_euroc_ds_calib.json");
   const auto& p = calib.cameras[0].params();
-  // spec C.2: fx 349.756, fy 348.725, cx 365.894, cy 249.330, ξ −0.24096, α 0.56700
+  // fx 349.756, fy 348.725, cx 365.894, cy 249.330, ξ −0.24096, α 0.56700
   EXPECT_EQ(p[0], 349.7560023050409);
   EXPECT_EQ(p[1], 348.72454229977035);
   EXPECT_EQ(p[2], 365.89440762590147);
@@ -133,7 +133,7 @@ TEST_F(CalibrationIoTest, EurocDoubleSphereKnownValues) {
   const Eigen::Quaterniond q = calib.T_imu_cam[0].unit_quaternion();
   EXPECT_NEAR(q.x(), -0.007239825785317818, 1e-15);
   EXPECT_NEAR(q.w(), 0.7123125505904486, 1e-15);
-  // spec C.4: accel bias (−0.00303, 0.12000, 0.06709), gyro bias (−0.00219, 0.02043, 0.07668), M = 0.
+  // accel bias (−0.00303, 0.12000, 0.06709), gyro bias (−0.00219, 0.02043, 0.07668), M = 0.
   EXPECT_EQ(calib.imu.calib_accel_bias.head<3>(), Eigen::Vector3d(-0.003025405479279035, 0.1200005286487319, 0.06708820471592454));
   EXPECT_EQ(calib.imu.calib_gyro_bias[2], 0.07668367023977922);
   EXPECT_EQ(calib.imu.calib_accel_bias.tail<6>(), (Eigen::Matrix<double, 6, 1>::Zero()));

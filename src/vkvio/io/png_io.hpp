@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// PNG reading and writing through libpng. Reading follows Basalt's conversion rules (spec D.1):
+// PNG reading and writing through libpng. Reading follows Basalt's conversion rules:
 // 8-bit grey is shifted to 16 bits, 8-bit colour keeps its first channel, 16-bit grey is copied.
 #pragma once
 

@@ -128,7 +128,7 @@ class BackendInbox {
     return s;
   }
 
-  /// Removes and returns all queued frames but the newest (spec B.1 vio_enforce_realtime).
+  /// Removes and returns all queued frames but the newest (Basalt's vio_enforce_realtime).
   std::deque<Frame> take_stale_frames() {
     std::lock_guard lock(mutex_);
     std::deque<Frame> stale;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The embeddable VIO pipeline: one frontend and one backend estimator, either on two threads with
-// bounded queues between them (as Basalt, spec B.1) or synchronously on the caller's thread, where
+// bounded queues between them (as Basalt) or synchronously on the caller's thread, where
 // the output is the same bit for bit on every run. The class is a small front over parts with one
 // job each (odometry_impl.hpp): the input gate, the IMU gaps, the frontend step, the backend step,
 // the prediction mailbox and the watchdog.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The CPU reference frontend (spec A.2 with the N-camera and non-overlap changes of E.1):
+// The CPU reference frontend (Basalt's frame-to-frame flow with the Monado fork's N-camera and non-overlap changes):
 // per frame, build pyramids → track every camera's points from the previous frame → detect in
 // cam0's empty cells → match the new cam0 points into every other camera → detect in the cells of
 // other cameras that cam0 does not see → epipolar filter against cam0. TBB parallelises cameras,

@@ -242,7 +242,7 @@ TEST_F(CpuFrontendOnEuRoC, MasksAndSafeRadiusKeepDetectionsOut) {
   }
 }
 
-// An opposite-facing rig (E.1 item 8): cam1 looks backwards, so cam0 sees none of its cells and it
+// An opposite-facing rig: cam1 looks backwards, so cam0 sees none of its cells and it
 // must detect and track on its own; without non-overlap detection it gets (almost) nothing.
 TEST_F(CpuFrontendOnEuRoC, OppositeFacingCameraDetectsAndTracksItsOwnPoints) {
   camera::Calibration calib = test::euroc_ds_calibration();
@@ -309,7 +309,7 @@ TEST_F(CpuFrontendOnEuRoC, ThreeCamerasMatchCam0IntoEveryOtherCamera) {
   }
 }
 
-// The caller's predicted positions (E.1 item 4): a 70 px jump is beyond the pyramid's reach from
+// The caller's predicted positions: a 70 px jump is beyond the pyramid's reach from
 // the same pixel, but tracks from the prediction; the backward check starts from the result minus
 // the predicted offset.
 TEST_F(CpuFrontendOnEuRoC, PredictedPositionsCarryTracksAcrossLargeMotion) {

@@ -17,7 +17,7 @@ struct CircleOffsets {
 };
 
 /// max(A, B) − 1 where A (B) is the best arc of 9 pixels for "darker" ("brighter"): the score of
-/// spec A.9 / OpenCV, from d_k = I − I_circle[k]. Sliding minima by doubling: m2 covers 2 pixels,
+/// Basalt / OpenCV, from d_k = I − I_circle[k]. Sliding minima by doubling: m2 covers 2 pixels,
 /// m4 covers 4, m8 covers 8, plus the ninth.
 inline int score_from_differences(const std::array<int, 16>& d) {
   std::array<int, 25> dd{};

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // FAST-9 on the 16-pixel Bresenham circle of radius 3, with the semantics of OpenCV's
-// cv::FAST(TYPE_9_16) that Basalt calls per grid cell (spec A.9):
+// cv::FAST(TYPE_9_16) that Basalt calls per grid cell:
 // * (x, y) is a corner at threshold t if 9 contiguous circle pixels are all > I + t or all < I − t;
 // * its score is the largest t for which it is a corner;
 // * only pixels at least 3 px inside the (sub-)image are candidates;

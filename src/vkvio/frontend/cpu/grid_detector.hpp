@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Grid-cell FAST detection (spec A.9, E.1 items 5–8): the image is cut into C×C cells, cells that
+// Grid-cell FAST detection: the image is cut into C×C cells, cells that
 // already hold a point are skipped, and each remaining cell gets its k best FAST corners.
 #pragma once
 
@@ -44,7 +44,7 @@ std::vector<FastCorner> cell_candidates(ImageView<const uint8_t> level0_u8, int 
 /// The k = detection_num_points_cell best accepted candidates of one cell. Equivalent to Basalt's
 /// threshold loop (a survivor at threshold t is a survivor at every lower one), except that with
 /// k > 1 a point found at a high threshold is not added again at a lower one (Basalt's duplicate
-/// quirk, spec A.9, is deliberately not reproduced).
+/// quirk is deliberately not reproduced).
 std::vector<FastCorner> detect_cell_keypoints(ImageView<const uint8_t> level0_u8, int cell_x, int cell_y,
                                               const FrontendConfig& config, const DetectionFilter& filter,
                                               Image<int16_t>& scratch);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Basalt's image pyramid on uint16 (spec A.3): each level is the previous one blurred with the
+// Basalt's image pyramid on uint16: each level is the previous one blurred with the
 // separable 5-tap binomial [1 4 6 4 1] and sampled at even positions, in integer arithmetic with
 // round-half-up, reflect-101 borders, level l of size (w0 >> l) × (h0 >> l).
 #pragma once

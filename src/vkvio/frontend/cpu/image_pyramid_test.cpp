@@ -11,7 +11,7 @@
 namespace vkvio::frontend::cpu {
 namespace {
 
-// The plain definition of spec A.3, written independently of the optimised code: the 2-D kernel
+// The plain definition of Basalt's pyramid, written independently of the optimised code: the 2-D kernel
 // w_i·w_j, reflect-101 by its closed form per axis, round half up.
 int reflect_plain(int i, int n) {
   if (n == 1) return 0;

@@ -12,7 +12,7 @@ namespace vkvio::frontend::cpu {
 namespace {
 
 constexpr float kEpsilon = std::numeric_limits<float>::epsilon();
-/// Steps at least this large (any component) mean the solve blew up (spec A.7).
+/// Steps at least this large (any component) mean the solve blew up.
 constexpr float kMaxIncrement = 1e6f;
 
 const PatchPattern& pattern_of(const FrontendConfig& config) {
@@ -170,7 +170,7 @@ std::optional<Eigen::Vector2f> track_point_one_way(const ImagePyramid& ref, cons
   const PatchPattern& pattern = pattern_of(config);
   const int top = std::min({config.pyramid_levels, ref.num_levels() - 1, target.num_levels() - 1});
   if (top < 0) return std::nullopt;
-  // The guess keeps only its translation (spec A.7 step 1); the rotation found on a coarse level
+  // The guess keeps only its translation; the rotation found on a coarse level
   // carries on to the finer ones. Between levels the translation is in level-0 pixels.
   SE2f warp(0.0f, guess_px);
   const bool use_cache = ref_templates != nullptr && ref_templates->center_px == ref_px &&

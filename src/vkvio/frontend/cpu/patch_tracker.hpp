@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Patch-based inverse-compositional SE(2) KLT with forward-backward check (spec A.6–A.8).
+// Patch-based inverse-compositional SE(2) KLT with forward-backward check.
 // Every step is float32 and iterates the pattern points in storage order; the Vulkan frontend
 // follows the same operation order (documented at each step in the .cpp) so that tracks agree
 // to float rounding.
@@ -33,7 +33,7 @@ float interpolate(const Image16& image, float x, float y);
 /// Value and central-difference gradient of the bilinear interpolant at (x, y): {v, ∂v/∂x, ∂v/∂y}.
 Eigen::Vector3f interpolate_with_gradient(const Image16& image, float x, float y);
 
-/// A template patch on one pyramid level (spec A.6): mean-normalised values (−1 = sample out of
+/// A template patch on one pyramid level: mean-normalised values (−1 = sample out of
 /// bounds) and the precomputed Gauss–Newton solver K = H⁻¹ Jᵀ of the normalised residual.
 struct PatchTemplate {
   std::array<float, kMaxPatternPoints> normalized{};
@@ -59,7 +59,7 @@ bool build_patch_template(const Image16& level, const Eigen::Vector2f& center_px
 
 /// Gauss–Newton on one level: exactly `max_iterations` inverse-compositional steps (no early
 /// exit, as Basalt) refining `warp_inout` (patch frame → target level pixels). Returns false when
-/// a step is invalid (spec A.7 c).
+/// a step is invalid.
 bool refine_on_level(const Image16& target_level, const PatchTemplate& patch, const PatchPattern& pattern,
                      int max_iterations, SE2f& warp_inout);
 
@@ -73,7 +73,7 @@ std::optional<Eigen::Vector2f> track_point_one_way(const ImagePyramid& ref, cons
                                                    const PointTemplates* ref_templates = nullptr,
                                                    PointTemplates* templates_out = nullptr);
 
-/// Forward–backward tracking (spec A.8, E.1 item 4): forward from `guess_px`; backward from the
+/// Forward–backward tracking: forward from `guess_px`; backward from the
 /// forward result shifted back by (guess − ref); accepted if the recovered position is within
 /// max_recovered_dist2_px2 (strict) of `ref_px`. The guess must lie in [0, w) × [0, h).
 /// `ref_templates`: the point's templates on `ref` from the previous call (optional);

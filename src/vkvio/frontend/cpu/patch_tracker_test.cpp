@@ -115,7 +115,7 @@ TEST_F(PatchTrackerOnEuRoC, RecoversIntegerTranslations) {
 // blurs the moved image by an amount that depends on the sub-pixel fraction while the reference
 // stays sharp: that alone added ~60 % to the median error (0.040 vs 0.025 px on EuRoC).
 //
-// What remains is the tracker's own model, Basalt's as specified (spec A.4–A.7), not a defect:
+// What remains is the tracker's own model, Basalt's as specified, not a defect:
 // templates and residuals are bilinear samples, and bilinear interpolation smooths and shifts
 // texture near the Nyquist frequency by amounts that depend on the sub-pixel fraction. So the
 // error is periodic in the shift: ~0.01 px at fractions 0.1/0.9, 0.02–0.033 px at 0.3–0.7, biased

@@ -108,7 +108,7 @@ void ResultReader::drop_matched_cells(std::vector<NewKeypoint>& fresh, std::size
 }
 
 void ResultReader::check_other_cameras(KeypointsPerCamera& keypoints) const {
-  // Epipolar check against cam0 (spec A.10), then duplicate tracks, on the host: the CPU frontend's
+  // Epipolar check against cam0, then duplicate tracks, on the host: the CPU frontend's
   // rule, in the one place both frontends share (frontend_contract.hpp).
   filter_against_cam0(keypoints, *rig_, *config_,
                       [&](std::size_t cam, const std::vector<uint8_t>& drop) { erase_marked(keypoints[cam], drop); });

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Grid-cell FAST detection (spec A.9), identical in keypoints, scores and order to the CPU
+// Grid-cell FAST detection, identical in keypoints, scores and order to the CPU
 // reference: one workgroup per cell. The cell's pixels (uint16 >> 8, as Basalt converts them) go to
 // shared memory; every interior pixel (3 px inside the cell, as cv::FAST on the cell sub-image)
 // gets its FAST-9 score (OpenCV's definition: the largest t at which 9 contiguous circle pixels are

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// One pyramid reduction step (spec A.3) of every camera at once, bit-exact with the CPU reference:
+// One pyramid reduction step of every camera at once, bit-exact with the CPU reference:
 // level l+1 (c, r) = (Σ_ij w_i w_j L_l(refl(2c+i), refl(2r+j)) + 128) >> 8, w = [1 4 6 4 1],
 // reflect-101 borders. A workgroup of S × R invocations writes an S × R output tile of camera
 // gl_WorkGroupID.z (the dispatch covers the largest camera; tiles outside a smaller one exit). It

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Patch KLT tracking (spec A.6–A.8): inverse-compositional SE(2) Gauss–Newton, coarse to fine,
+// Patch KLT tracking: inverse-compositional SE(2) Gauss–Newton, coarse to fine,
 // forward then backward, the CPU reference's operations in the same order (patch_tracker.cpp).
 // One workgroup of exactly one subgroup per point: invocation `lane` owns pattern points
 // lane, lane + S, …; every sum over the pattern (template mean and Jacobian sums, Hessian, target
@@ -205,7 +205,7 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
     t /= scale;
     const vec2 center = ref_px / scale;
 
-    // Template (spec A.6): values, raw Jacobian rows, their sums.
+    // Template: values, raw Jacobian rows, their sums.
     float value[kPointsPerLane];
     vec3 j_raw[kPointsPerLane];
     vec4 sums = vec4(0.0);  // Σv, n, ΣJx, ΣJy
@@ -258,7 +258,7 @@ bool track_one_way(bool backward, vec2 ref_px, vec2 guess_px, out vec2 result_px
     }
     if (reduce_sum(vec4(not_finite, 0.0, 0.0, 0.0)).x != 0.0) return false;
 
-    // Gauss–Newton (spec A.7 c): exactly max_iterations steps.
+    // Gauss–Newton: exactly max_iterations steps.
     for (uint iteration = 0; iteration < params.max_iterations; ++iteration) {
       float samples[kPointsPerLane];
       vec4 target_sums = vec4(0.0);  // Σw, n'
