@@ -8,7 +8,11 @@
 VKVIO_FUZZ_TARGET(ros_messages) {
   namespace fz = vkvio::fuzz;
   namespace io = vkvio::io;
-  const auto [choice, rest] = fz::select(data, 8);
+  // Named members, not a structured binding: the lambda below uses them, and clang before 16
+  // (the libFuzzer build's) refuses to capture a structured binding.
+  const fz::Selected selected = fz::select(data, 8);
+  const std::size_t choice = selected.choice;
+  const std::span<const uint8_t> rest = selected.rest;
   const io::RosWireFormat format = choice % 2 == 0 ? io::RosWireFormat::Ros1 : io::RosWireFormat::Cdr;
   const std::string where = "fuzz.bag: message 0 on /topic";
   fz::expect_clean_errors([&] {
