@@ -44,9 +44,7 @@ Ros2BagDb::Ros2BagDb(const fs::path& folder) : folder_(folder), name_(folder.str
   for (DbFile& file : files_) open_file(file);
 }
 
-Ros2BagDb::~Ros2BagDb() {
-  for (DbFile& file : files_) sqlite3_close(file.db);
-}
+Ros2BagDb::~Ros2BagDb() = default;
 
 void Ros2BagDb::read_metadata() {
   const fs::path path = folder_ / "metadata.yaml";
@@ -81,11 +79,14 @@ void Ros2BagDb::open_file(DbFile& file) {
   if (!is_file_noexcept(file.path)) {
     throw make_error("{}: listed in {} but not found", file.path.string(), (folder_ / "metadata.yaml").string());
   }
-  if (sqlite3_open_v2(file.path.c_str(), &file.db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
-    const std::string message = file.db != nullptr ? sqlite3_errmsg(file.db) : "out of memory";
+  sqlite3* db = nullptr;
+  const int opened = sqlite3_open_v2(file.path.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr);
+  file.db.reset(db);
+  if (opened != SQLITE_OK) {
+    const std::string message = db != nullptr ? sqlite3_errmsg(db) : "out of memory";
     throw make_error("{}: cannot open SQLite file: {}", file.path.string(), message);
   }
-  const Statement statement(file.db, "SELECT id, name, type, serialization_format FROM topics", file.path);
+  const Statement statement(db, "SELECT id, name, type, serialization_format FROM topics", file.path);
   int rc = SQLITE_OK;
   while ((rc = sqlite3_step(statement.get())) == SQLITE_ROW) {
     const int64_t id = sqlite3_column_int64(statement.get(), 0);
@@ -100,7 +101,7 @@ void Ros2BagDb::open_file(DbFile& file) {
     if (known == topics_.end()) topics_.push_back(std::move(topic));
   }
   if (rc != SQLITE_DONE) {
-    throw make_error("{}: cannot read the topics table: {}", file.path.string(), sqlite3_errmsg(file.db));
+    throw make_error("{}: cannot read the topics table: {}", file.path.string(), sqlite3_errmsg(db));
   }
 }
 
@@ -111,14 +112,14 @@ BagScanResult Ros2BagDb::scan(const std::function<bool(std::size_t)>& wanted,
   // Message ids grow from 1 in each file: the largest id is a count that costs no table scan.
   uint64_t total = 0;
   for (DbFile& file : files_) {
-    const Statement count(file.db, "SELECT MAX(id) FROM messages", file.path);
+    const Statement count(file.db.get(), "SELECT MAX(id) FROM messages", file.path);
     if (sqlite3_step(count.get()) == SQLITE_ROW) total += static_cast<uint64_t>(sqlite3_column_int64(count.get(), 0));
   }
   uint64_t done = 0;
   for (std::size_t f = 0; f < files_.size(); ++f) {
     DbFile& file = files_[f];
     // Row order is recording order; ORDER BY timestamp would make SQLite sort the blobs too.
-    const Statement statement(file.db, "SELECT id, topic_id, timestamp, data FROM messages ORDER BY id", file.path);
+    const Statement statement(file.db.get(), "SELECT id, topic_id, timestamp, data FROM messages ORDER BY id", file.path);
     int64_t last_id = -1;
     int rc = SQLITE_OK;
     while ((rc = sqlite3_step(statement.get())) == SQLITE_ROW) {
@@ -146,10 +147,10 @@ BagScanResult Ros2BagDb::scan(const std::function<bool(std::size_t)>& wanted,
     }
     if (rc != SQLITE_DONE) {
       result.complete = false;
+      const char* message = sqlite3_errmsg(file.db.get());
       result.stopped_reason =
-          last_id < 0 ? fmt::format("{}: cannot read the messages table: {}", file.path.string(), sqlite3_errmsg(file.db))
-                      : fmt::format("{}: stopped after message id {}: {}", file.path.string(), last_id,
-                                    sqlite3_errmsg(file.db));
+          last_id < 0 ? fmt::format("{}: cannot read the messages table: {}", file.path.string(), message)
+                      : fmt::format("{}: stopped after message id {}: {}", file.path.string(), last_id, message);
       return result;
     }
   }
@@ -162,10 +163,10 @@ std::vector<uint8_t> Ros2BagDb::read(const BagMessageRef& ref) const {
   const DbFile& file = files_[ref.a];
   // One connection per file, opened without SQLite's own mutex: reads are serialised here.
   const std::lock_guard lock(read_mutex_);
-  const Statement statement(file.db, "SELECT data FROM messages WHERE id = ?", file.path);
+  const Statement statement(file.db.get(), "SELECT data FROM messages WHERE id = ?", file.path);
   sqlite3_bind_int64(statement.get(), 1, static_cast<sqlite3_int64>(ref.b));
   if (sqlite3_step(statement.get()) != SQLITE_ROW) {
-    throw make_error("{}: cannot read message id {}: {}", file.path.string(), ref.b, sqlite3_errmsg(file.db));
+    throw make_error("{}: cannot read message id {}: {}", file.path.string(), ref.b, sqlite3_errmsg(file.db.get()));
   }
   const auto* data = static_cast<const uint8_t*>(sqlite3_column_blob(statement.get(), 0));
   const int bytes = sqlite3_column_bytes(statement.get(), 0);

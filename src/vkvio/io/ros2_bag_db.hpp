@@ -36,9 +36,15 @@ class Ros2BagDb final : public BagSource {
   [[nodiscard]] std::vector<uint8_t> read(const BagMessageRef& ref) const override;
 
  private:
+  /// Closes a connection (also one whose opening failed: SQLite allocates it even then).
+  struct CloseDb {
+    void operator()(sqlite3* db) const { sqlite3_close(db); }
+  };
   struct DbFile {
     std::filesystem::path path;
-    sqlite3* db = nullptr;
+    /// Owned, so that a constructor that throws half-way (a damaged .db3, a missing one after an
+    /// opened one) still closes the files it opened.
+    std::unique_ptr<sqlite3, CloseDb> db;
     std::map<int64_t, std::size_t> topic_of_id;  ///< the file's topics.id → index into topics_
   };
   void read_metadata();
