@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 
 #include <fmt/core.h>
@@ -21,10 +22,15 @@ static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_alw
 extern "C" void on_stop_signal(int signal_number) {
   if (stop_signal.exchange(signal_number) != 0) _exit(128 + signal_number);  // the second one: at once
   stop_flag.store(true);
+  // The interrupted code may be between a failed call and its read of errno (CheckedFile's
+  // write error, a reader's open): a failing write(2) here (stderr closed, a broken pipe) must
+  // not change the reason it reports.
+  const int saved_errno = errno;
   static const char kMessage[] =
       "\nvkvio: stopping: finishing the frames in the pipeline and writing what there is (again to quit at once)\n";
   const ssize_t ignored = write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
   (void)ignored;
+  errno = saved_errno;
 }
 
 void install(int signal_number, struct sigaction& previous) {
