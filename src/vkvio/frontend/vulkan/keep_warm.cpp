@@ -55,9 +55,20 @@ void KeepWarm::loop() {
       std::chrono::duration<double, std::milli>(options_.interval_ms));
   std::unique_lock lock(mutex_);
   while (!stop_) {
-    // Sleep until an interval after the last frame or dispatch (a frame wakes us to restart the wait).
-    if (wake_.wait_until(lock, last_activity_ + interval, [&] { return stop_; })) break;
-    if (frame_active_ || std::chrono::steady_clock::now() < last_activity_ + interval) continue;
+    // While a frame is on the queue, sleep until it ends (frame_ends() wakes us): a deadline
+    // here, already past once the frame outlasts the interval, made this loop spin on a core
+    // for the rest of every such frame.
+    if (frame_active_) {
+      wake_.wait(lock);
+      continue;
+    }
+    // Else until an interval after the last frame or dispatch; a wake-up before it (a frame
+    // ended, a spurious one) looks again.
+    const auto due = last_activity_ + interval;
+    if (std::chrono::steady_clock::now() < due) {
+      wake_.wait_until(lock, due);
+      continue;
+    }
     try {
       recorder_.submit();  // under the lock: no frame submits to the queue meanwhile
       ++dispatches_;
