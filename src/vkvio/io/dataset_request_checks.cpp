@@ -32,6 +32,12 @@ bool is_bag(PathKind kind) {
          kind == PathKind::Mcap;
 }
 
+/// later − earlier in seconds, in double: a ROS 2 bag's receive stamps are any int64 (SQLite),
+/// and their difference as int64 can overflow.
+double gap_s(int64_t later_ns, int64_t earlier_ns) {
+  return (static_cast<double>(later_ns) - static_cast<double>(earlier_ns)) * 1e-9;
+}
+
 }  // namespace
 
 std::string describe_dataset_path(const fs::path& path) {
@@ -99,7 +105,7 @@ void check_stamps_in_order(const std::string& bag, const std::string& topic, con
     }
     throw make_error("{}: {} goes back in time at its message {}: stamp {} ns is {:.6f} s before an earlier one's "
                      "({} ns){}",
-                     bag, topic, i, stamps_ns[i], static_cast<double>(latest - stamps_ns[i]) * 1e-9, latest,
+                     bag, topic, i, stamps_ns[i], gap_s(latest, stamps_ns[i]), latest,
                      header_stamps ? "; a sensor clock that jumped? --stamps bag uses the recorder's receive times" : "");
   }
 }
