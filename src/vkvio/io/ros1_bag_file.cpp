@@ -6,6 +6,7 @@
 #include <lz4frame.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <optional>
@@ -173,15 +174,36 @@ std::vector<uint8_t> Ros1BagFile::chunk_plain_bytes(const Chunk& chunk, uint64_t
   std::vector<uint8_t> stored(chunk.stored_bytes);
   read_at(chunk.data_offset, stored.data(), stored.size());
   if (chunk.compression == Compression::None) return stored;
-  std::vector<uint8_t> plain(chunk.plain_bytes);
+  // The output grows with what the stream really gives, up to the size the chunk header declares:
+  // allocated up front, a corrupt header's 4 GiB was taken (and zeroed) before the first byte
+  // failed to decompress (libFuzzer's out-of-memory finding on ros1_bag).
+  const std::size_t declared = chunk.plain_bytes;
+  std::vector<uint8_t> plain(std::min<std::size_t>(declared, std::max<std::size_t>(4 * stored.size(), 1 << 16)));
+  const auto grow = [&] { plain.resize(std::min<std::size_t>(declared, 2 * plain.size())); };
+  std::size_t out_pos = 0;
   if (chunk.compression == Compression::Bz2) {
-    auto plain_size = static_cast<unsigned int>(plain.size());
-    const int rc = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(plain.data()), &plain_size,
-                                              reinterpret_cast<char*>(stored.data()),
-                                              static_cast<unsigned int>(stored.size()), 0, 0);
-    if (rc != BZ_OK || plain_size != plain.size()) {
+    bz_stream stream{};
+    int rc = BZ2_bzDecompressInit(&stream, 0, 0);
+    if (rc != BZ_OK) throw make_error("{}: cannot start bz2 decompression (bzlib error {})", name_, rc);
+    stream.next_in = reinterpret_cast<char*>(stored.data());
+    stream.avail_in = static_cast<unsigned int>(stored.size());
+    while (true) {
+      stream.next_out = reinterpret_cast<char*>(plain.data() + out_pos);
+      stream.avail_out = static_cast<unsigned int>(plain.size() - out_pos);
+      rc = BZ2_bzDecompress(&stream);
+      out_pos = plain.size() - stream.avail_out;
+      if (rc != BZ_OK) break;  // the end (BZ_STREAM_END) or an error
+      // Named as BZ2_bzBuffToBuffDecompress() would: room left, so the input ended before the
+      // stream did; or full at the declared size while the stream goes on.
+      if (out_pos < plain.size()) rc = BZ_UNEXPECTED_EOF;
+      if (out_pos == declared) rc = BZ_OUTBUFF_FULL;
+      if (rc != BZ_OK) break;
+      grow();
+    }
+    BZ2_bzDecompressEnd(&stream);
+    if (rc != BZ_STREAM_END || out_pos != declared) {
       throw make_error("{}: bz2 chunk at byte {} does not decompress (bzlib error {}, {} of {} bytes)", name_,
-                       chunk_record_offset, rc, plain_size, plain.size());
+                       chunk_record_offset, rc == BZ_STREAM_END ? BZ_OK : rc, out_pos, declared);
     }
     return plain;
   }
@@ -191,9 +213,12 @@ std::vector<uint8_t> Ros1BagFile::chunk_plain_bytes(const Chunk& chunk, uint64_t
     throw make_error("{}: cannot create an LZ4 decompression context", name_);
   }
   std::size_t in_pos = 0;
-  std::size_t out_pos = 0;
   std::size_t hint = 1;
-  while (hint != 0 && in_pos < stored.size() && out_pos < plain.size()) {
+  while (hint != 0 && in_pos < stored.size()) {
+    if (out_pos == plain.size()) {
+      if (plain.size() == declared) break;
+      grow();
+    }
     std::size_t in_bytes = stored.size() - in_pos;
     std::size_t out_bytes = plain.size() - out_pos;
     hint = LZ4F_decompress(dctx, plain.data() + out_pos, &out_bytes, stored.data() + in_pos, &in_bytes, nullptr);
@@ -202,9 +227,9 @@ std::vector<uint8_t> Ros1BagFile::chunk_plain_bytes(const Chunk& chunk, uint64_t
     out_pos += out_bytes;
   }
   LZ4F_freeDecompressionContext(dctx);
-  if (LZ4F_isError(hint) || out_pos != plain.size()) {
+  if (LZ4F_isError(hint) || out_pos != declared) {
     throw make_error("{}: lz4 chunk at byte {} does not decompress ({} of {} bytes)", name_, chunk_record_offset,
-                     out_pos, plain.size());
+                     out_pos, declared);
   }
   return plain;
 }
