@@ -2,16 +2,16 @@
 // Backend benchmark on the simulated landmark world (no images): wall time of add_frame per frame
 // (mean / median / p99), with the window's landmark and observation counts beside it, and the ATE.
 // Reports only; never asserts.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <numeric>
 #include <thread>
-#include <ctime>
 #include <vector>
 
 #include "vkvio/backend/simulated_world.hpp"
@@ -85,15 +85,18 @@ int main(int argc, char** argv) {
   const auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
   std::vector<double> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
-  const auto pct = [&](double p) { return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(p * sorted.size()))]; };
+  const auto pct = [&](double p) {
+    return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(p * sorted.size()))];
+  };
   fmt::print("backend_bench  estimator={} threads={} frames={} warmup={} hardware_threads={}\n",
              use_double ? "double" : "float", threads, ms.size(), warmup_frames, std::thread::hardware_concurrency());
   fmt::print("  add_frame  mean {:.2f} ms  median {:.2f} ms  p99 {:.2f} ms  max {:.2f} ms\n", mean(ms), pct(0.5),
              pct(0.99), sorted.back());
   fmt::print("  cpu time   mean {:.2f} ms per frame (process CPU clock, all threads)\n", mean(cpu_ms));
-  fmt::print("  window     {:.0f} landmarks  {:.0f} observations  (means; max {:.0f} / {:.0f})  {:.1f} iterations/frame\n",
-             mean(landmarks), mean(observations), *std::max_element(landmarks.begin(), landmarks.end()),
-             *std::max_element(observations.begin(), observations.end()), mean(iterations));
+  fmt::print(
+      "  window     {:.0f} landmarks  {:.0f} observations  (means; max {:.0f} / {:.0f})  {:.1f} iterations/frame\n",
+      mean(landmarks), mean(observations), *std::max_element(landmarks.begin(), landmarks.end()),
+      *std::max_element(observations.begin(), observations.end()), mean(iterations));
   fmt::print("  ATE        {:.4f} m (SE(3)-aligned RMSE over {} frames)\n", ate, n);
   return 0;
 }

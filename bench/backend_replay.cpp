@@ -8,10 +8,10 @@
 //       plays the recording into fresh estimators and times every add_frame (mean, median, p99,
 //       max, per phase), with ATE/RTE and a hash of the trajectory (equal hashes: bit-identical).
 // Reports only; never asserts.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdint>
@@ -31,8 +31,8 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/core/time.hpp"
 #include "vkvio/eval/trajectory_metrics.hpp"
-#include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
+#include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
@@ -43,12 +43,12 @@ namespace {
 
 using namespace vkvio;
 using bench::FrameKind;
-using bench::RunResult;
-using bench::Stat;
 using bench::phase_names;
 using bench::phases_of;
 using bench::print_serial_shares;
 using bench::print_slowest_frames;
+using bench::RunResult;
+using bench::Stat;
 
 struct Options {
   std::string record_dataset;
@@ -177,10 +177,12 @@ void write_states(const std::string& path, const std::vector<backend::PoseEstima
     for (const backend::PoseEstimate& e : states) {
       const Eigen::Vector3d p = e.T_world_imu.translation();
       const Eigen::Quaterniond q = e.T_world_imu.unit_quaternion();
-      out << fmt::format("{},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
-                         e.t_ns, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), e.v_world_imu.x(), e.v_world_imu.y(),
-                         e.v_world_imu.z(), e.bias_gyro.x(), e.bias_gyro.y(), e.bias_gyro.z(), e.bias_accel.x(),
-                         e.bias_accel.y(), e.bias_accel.z());
+      out << fmt::format(
+          "{},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+          "{:.9g}\n",
+          e.t_ns, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), e.v_world_imu.x(), e.v_world_imu.y(),
+          e.v_world_imu.z(), e.bias_gyro.x(), e.bias_gyro.y(), e.bias_gyro.z(), e.bias_accel.x(), e.bias_accel.y(),
+          e.bias_accel.z());
     }
     if (!out.flush()) throw make_error("--states {}: write failed", path);
   }
@@ -336,7 +338,8 @@ void replay(const Options& o) {
                all_same ? ", every repeat identical" : ", REPEATS DIFFER");
     json["runs"].push_back(j);
     if (!o.trajectory.empty()) {
-      io::write_trajectory(fmt::format("{}.threads{}.txt", o.trajectory, threads), rep.poses, io::TrajectoryFormat::Tum);
+      io::write_trajectory(fmt::format("{}.threads{}.txt", o.trajectory, threads), rep.poses,
+                           io::TrajectoryFormat::Tum);
     }
     if (!o.states.empty()) write_states(fmt::format("{}.threads{}.csv", o.states, threads), rep.states);
   }

@@ -66,10 +66,11 @@ nlohmann::json print_slowest_frames(const RunResult& run, const std::vector<std:
     all_landmarks += k.marginalized_landmarks;
   }
   const double all = static_cast<double>(std::max<std::size_t>(1, run.kinds.size()));
-  fmt::print("  slowest {} frames (>= p99): mean {:.3f} ms, {} keyframes, {} marginalised a keyframe, "
-             "{:.2f} iterations (all: {:.2f}), {:.0f} landmarks marginalised (all: {:.0f})\n    phases:",
-             count, total / c, keyframes, marg_keyframes, iterations / c, all_iterations / all, landmarks / c,
-             all_landmarks / all);
+  fmt::print(
+      "  slowest {} frames (>= p99): mean {:.3f} ms, {} keyframes, {} marginalised a keyframe, "
+      "{:.2f} iterations (all: {:.2f}), {:.0f} landmarks marginalised (all: {:.0f})\n    phases:",
+      count, total / c, keyframes, marg_keyframes, iterations / c, all_iterations / all, landmarks / c,
+      all_landmarks / all);
   nlohmann::json pj;
   for (std::size_t i = 0; i < names.size(); ++i) {
     fmt::print(" {} {:.3f}", names[i], sum[i] / c);

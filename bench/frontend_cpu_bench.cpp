@@ -39,7 +39,8 @@ struct StageSamples {
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size() - 1) + 0.5));
+  const auto i = static_cast<std::size_t>(
+      std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size() - 1) + 0.5));
   return v[i];
 }
 double mean(const std::vector<double>& v) {
@@ -96,7 +97,9 @@ int main(int argc, char** argv) {
   try {
     fmt::print("frontend_cpu_bench  cpu=\"{}\" hardware_threads={} tbb_default_concurrency={} repeats={}\n", cpu_name(),
                std::thread::hardware_concurrency(), tbb::info::default_concurrency(), repeats);
-    fmt::print("| sequence | threads | frames | pyramid | tracking | detection | matching | total mean | total median | total p99 | CPU time | cam0 pts | load avg |\n");
+    fmt::print(
+        "| sequence | threads | frames | pyramid | tracking | detection | matching | total mean | total median | total "
+        "p99 | CPU time | cam0 pts | load avg |\n");
     fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const Sequence& seq : sequences) {
       if (!only.empty() && std::find(only.begin(), only.end(), seq.name) == only.end()) continue;
@@ -126,13 +129,14 @@ int main(int argc, char** argv) {
           }
           if (r >= 0) cpu_ms += process_cpu_ms() - cpu_start;
         }
-        fmt::print("| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} | {:.1f} |\n",
-                   seq.name,
-                   t == 0 ? fmt::format("all ({})", tbb::info::default_concurrency()) : std::to_string(t), frames.size(),
-                   mean(s.pyramid), mean(s.tracking), mean(s.detection), mean(s.matching), mean(s.total),
-                   percentile(s.total, 0.5), percentile(s.total, 0.99),
-                   cpu_ms / static_cast<double>(std::max<std::size_t>(1, s.total.size())),
-                   cam0_points / static_cast<double>(std::max<std::size_t>(1, s.total.size())), load_average_1min());
+        fmt::print(
+            "| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} | {:.1f} "
+            "|\n",
+            seq.name, t == 0 ? fmt::format("all ({})", tbb::info::default_concurrency()) : std::to_string(t),
+            frames.size(), mean(s.pyramid), mean(s.tracking), mean(s.detection), mean(s.matching), mean(s.total),
+            percentile(s.total, 0.5), percentile(s.total, 0.99),
+            cpu_ms / static_cast<double>(std::max<std::size_t>(1, s.total.size())),
+            cam0_points / static_cast<double>(std::max<std::size_t>(1, s.total.size())), load_average_1min());
       }
     }
   } catch (const Error& e) {

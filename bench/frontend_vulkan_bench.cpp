@@ -15,8 +15,8 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -54,7 +54,9 @@ Stats stats_of(std::vector<double> v) {
   double sq = 0;
   for (double x : v) sq += (x - s.mean) * (x - s.mean);
   s.std = std::sqrt(sq / static_cast<double>(v.size()));
-  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))]; };
+  auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+  };
   s.p50 = at(0.5);
   s.p99 = at(0.99);
   s.min = v.front();
@@ -63,7 +65,8 @@ Stats stats_of(std::vector<double> v) {
 }
 
 nlohmann::json to_json(const Stats& s) {
-  return {{"mean_ms", s.mean}, {"std_ms", s.std}, {"p50_ms", s.p50}, {"p99_ms", s.p99}, {"min_ms", s.min}, {"max_ms", s.max}};
+  return {{"mean_ms", s.mean}, {"std_ms", s.std}, {"p50_ms", s.p50},
+          {"p99_ms", s.p99},   {"min_ms", s.min}, {"max_ms", s.max}};
 }
 
 struct Case {
@@ -93,7 +96,9 @@ Image16 texture_mosaic(const fs::path& shared_dir, int min_width, int min_height
     if (photos.size() >= 12) break;
     photos.push_back(io::read_png_as_u16(p));
   }
-  if (photos.empty()) throw Error(fmt::format("{}: no texture PNGs found (pass --shared-dir)", (shared_dir / "data" / "textures").string()));
+  if (photos.empty())
+    throw Error(
+        fmt::format("{}: no texture PNGs found (pass --shared-dir)", (shared_dir / "data" / "textures").string()));
   Image16 mosaic(min_width, min_height);
   const int tile_h = 512;
   int x0 = 0, y0 = 0, index = 0;
@@ -208,8 +213,9 @@ Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int war
       const double write_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - write_start).count();
       if (static_cast<int>(f) >= warmup) t.in_place_write.push_back(write_ms);
-      obs = vk.process_in_place(frames[f].t_ns, frames[f].frame_index, nullptr,
-                                eight_bit ? frontend::vulkan::InputFormat::Gray8 : frontend::vulkan::InputFormat::Gray16);
+      obs =
+          vk.process_in_place(frames[f].t_ns, frames[f].frame_index, nullptr,
+                              eight_bit ? frontend::vulkan::InputFormat::Gray8 : frontend::vulkan::InputFormat::Gray16);
     } else {
       obs = fe.process(frames[f]);
     }
@@ -273,7 +279,8 @@ nlohmann::json timings_json(const Timings& t) {
   }
   if (!t.in_place_write.empty()) j["in_place_image_write_not_in_wall"] = to_json(stats_of(t.in_place_write));
   const double p50 = stats_of(t.wall).p50;
-  j["first_frame"] = {{"wall_ms", t.first_wall}, {"gpu_total_ms", t.first_gpu_total},
+  j["first_frame"] = {{"wall_ms", t.first_wall},
+                      {"gpu_total_ms", t.first_gpu_total},
                       {"wall_over_p50", p50 > 0 ? t.first_wall / p50 : 0.0}};
   if (!t.gpu_total.empty()) {
     j["dispatches_per_frame"] = t.dispatches;
@@ -307,7 +314,8 @@ int main(int argc, char** argv) {
   bool keep_warm = false, no_prepare = false, no_detect_before_matching = false;
 #if VKVIO_WITH_VULKAN
   frontend::vulkan::VulkanTuning tuning;
-  bool no_spin_wait = false, no_batch = false, no_direct_level0 = false, no_prerecord = false, no_results_to_host = false;
+  bool no_spin_wait = false, no_batch = false, no_direct_level0 = false, no_prerecord = false,
+       no_results_to_host = false;
   bool no_in_place = false, no_timestamps = false;
 #endif
   app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
@@ -315,7 +323,8 @@ int main(int argc, char** argv) {
   app.add_option("--cpu-frames", cpu_frames, "frames per case for the CPU frontend (same warm-up)");
   app.add_option("--cpu-threads", cpu_threads, "CPU frontend threads (0 = all cores)");
   app.add_option("--device", device, "Vulkan device index or name substring");
-  app.add_option("--vulkan-variant", variant, "subgroup | shared | auto")->check(CLI::IsMember({"subgroup", "shared", "auto"}));
+  app.add_option("--vulkan-variant", variant, "subgroup | shared | auto")
+      ->check(CLI::IsMember({"subgroup", "shared", "auto"}));
   app.add_option("--json", json_path, "output JSON file");
   app.add_option("--shared-dir", shared_dir, "folder holding data/ (EuRoC frames, textures)");
   app.add_option("--only", only, "run only these cases (names as printed)");
@@ -325,19 +334,23 @@ int main(int argc, char** argv) {
   app.add_option("--pace-ms", paces_ms,
                  "idle gap between frames in ms, one row set per value (0 = back to back; e.g. 5, or 50 = 20 Hz)")
       ->check(CLI::Range(0.0, 1000.0));
-  app.add_option("--paced-frames", paced_frames, "frames per paced row (the first 10 not measured)")->check(CLI::Range(12, 100000));
-  app.add_flag("--gpu-keep-warm", keep_warm, "Vulkan: a tiny dispatch every few ms between frames (FrontendConfig::vulkan_keep_warm)");
+  app.add_option("--paced-frames", paced_frames, "frames per paced row (the first 10 not measured)")
+      ->check(CLI::Range(12, 100000));
+  app.add_flag("--gpu-keep-warm", keep_warm,
+               "Vulkan: a tiny dispatch every few ms between frames (FrontendConfig::vulkan_keep_warm)");
 #if VKVIO_WITH_VULKAN
   app.add_option("--keep-warm-interval-ms", tuning.keep_warm.interval_ms, "keep-warm: idle ms before each dispatch")
       ->check(CLI::Range(0.1, 1000.0));
   app.add_option("--keep-warm-iterations", tuning.keep_warm.iterations,
-                 "keep-warm: dependent multiply-adds per invocation (its duration)")->check(CLI::Range(1, 1 << 24));
+                 "keep-warm: dependent multiply-adds per invocation (its duration)")
+      ->check(CLI::Range(1, 1 << 24));
   app.add_option("--keep-warm-workgroups", tuning.keep_warm.workgroups, "keep-warm: workgroups of 64 invocations")
       ->check(CLI::Range(1, 65535));
 #endif
   app.add_flag("--no-prepare", no_prepare, "Vulkan: allocate and record at the first frame, not at construction");
-  app.add_flag("--no-detect-before-matching", no_detect_before_matching,
-               "Vulkan: the other cameras' non-overlap detection after the matching (one more barrier), not beside cam0's");
+  app.add_flag(
+      "--no-detect-before-matching", no_detect_before_matching,
+      "Vulkan: the other cameras' non-overlap detection after the matching (one more barrier), not beside cam0's");
 #if VKVIO_WITH_VULKAN
   // Each speed switch of the Vulkan frontend can be turned off, to measure what it contributes.
   app.add_option("--spin-wait-ms", tuning.spin_wait_ms, "poll the frame's fence this long before blocking");
@@ -369,12 +382,18 @@ int main(int argc, char** argv) {
   (void)no_detect_before_matching;
 #endif
 
-  const std::vector<Case> cases = {{"euroc_2x752x480", 2, 752, 480, true}, {"synthetic_2x512x512", 2, 512, 512, false},
-                                   {"synthetic_2x640x480", 2, 640, 480, false}, {"synthetic_4x640x480", 4, 640, 480, false},
-                                   {"synthetic_2x960x960", 2, 960, 960, false}, {"synthetic_2x1440x1080", 2, 1440, 1080, false},
+  const std::vector<Case> cases = {{"euroc_2x752x480", 2, 752, 480, true},
+                                   {"synthetic_2x512x512", 2, 512, 512, false},
+                                   {"synthetic_2x640x480", 2, 640, 480, false},
+                                   {"synthetic_4x640x480", 4, 640, 480, false},
+                                   {"synthetic_2x960x960", 2, 960, 960, false},
+                                   {"synthetic_2x1440x1080", 2, 1440, 1080, false},
                                    // 4x the pixels of EuRoC and of 2x1440x1080: run only when named in --only.
-                                   {"synthetic_2x1504x960", 2, 1504, 960, false}, {"synthetic_2x2880x2160", 2, 2880, 2160, false}};
-  const auto named_only = [](const std::string& name) { return name == "synthetic_2x1504x960" || name == "synthetic_2x2880x2160"; };
+                                   {"synthetic_2x1504x960", 2, 1504, 960, false},
+                                   {"synthetic_2x2880x2160", 2, 2880, 2160, false}};
+  const auto named_only = [](const std::string& name) {
+    return name == "synthetic_2x1504x960" || name == "synthetic_2x2880x2160";
+  };
   try {
     nlohmann::json out;
     out["frames"] = frames;
@@ -385,22 +404,27 @@ int main(int argc, char** argv) {
     out["paces_ms"] = paces_ms;
     out["keep_warm"] = keep_warm;
 #if VKVIO_WITH_VULKAN
-    out["tuning"] = {{"spin_wait_ms", tuning.spin_wait_ms}, {"batch_cameras", tuning.batch_cameras},
+    out["tuning"] = {{"spin_wait_ms", tuning.spin_wait_ms},
+                     {"batch_cameras", tuning.batch_cameras},
                      {"level0_from_upload", tuning.level0_from_upload},
-                     {"level0_from_upload_16bit", tuning.level0_from_upload_16bit}, {"prerecord", tuning.prerecord},
-                     {"results_to_host", tuning.results_to_host}, {"gpu_timestamps", tuning.gpu_timestamps},
+                     {"level0_from_upload_16bit", tuning.level0_from_upload_16bit},
+                     {"prerecord", tuning.prerecord},
+                     {"results_to_host", tuning.results_to_host},
+                     {"gpu_timestamps", tuning.gpu_timestamps},
                      {"prepare_at_construction", tuning.prepare_at_construction},
                      {"detect_before_matching", tuning.detect_before_matching},
                      {"keep_warm_interval_ms", tuning.keep_warm.interval_ms},
                      {"keep_warm_iterations", tuning.keep_warm.iterations},
                      {"keep_warm_workgroups", tuning.keep_warm.workgroups}};
-    fmt::print("vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} (16-bit too: {}) | prerecord {} | "
-               "results to host {} | timestamps {}\n",
-               tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.level0_from_upload_16bit,
-               tuning.prerecord, tuning.results_to_host, tuning.gpu_timestamps);
-    fmt::print("rows: 'vk copy' = process(), images memcpy'd into upload memory inside the timed frame; 'vk in-place' =\n"
-               "      images already in upload memory (written before the frame, as a decoder would; not timed);\n"
-               "      'vk in-place8' = the same with 8-bit pixels (only for 8-bit content; GPU reads half the bytes)\n");
+    fmt::print(
+        "vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} (16-bit too: {}) | prerecord {} | "
+        "results to host {} | timestamps {}\n",
+        tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.level0_from_upload_16bit,
+        tuning.prerecord, tuning.results_to_host, tuning.gpu_timestamps);
+    fmt::print(
+        "rows: 'vk copy' = process(), images memcpy'd into upload memory inside the timed frame; 'vk in-place' =\n"
+        "      images already in upload memory (written before the frame, as a decoder would; not timed);\n"
+        "      'vk in-place8' = the same with 8-bit pixels (only for 8-bit content; GPU reads half the bytes)\n");
 #endif
     fmt::print("{:<24} {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8}\n", "case / frontend", "points",
                "wall mean", "wall std", "wall p99", "gpu total", "pyramid", "tracking", "detect", "speedup");
@@ -409,10 +433,11 @@ int main(int argc, char** argv) {
       if (only.empty() && named_only(c.name)) continue;
       const bool any_paced = std::any_of(paces_ms.begin(), paces_ms.end(), [](double p) { return p > 0; });
       const bool any_back_to_back = std::any_of(paces_ms.begin(), paces_ms.end(), [](double p) { return p <= 0; });
-      const std::vector<FrameSet> sequence =
-          make_frames(c, shared_dir,
-                      std::max({any_back_to_back ? frames : 0, skip_cpu ? 0 : cpu_frames, any_paced ? paced_frames : 0}));
-      const camera::Calibration calib = c.real_euroc ? vkvio::test::euroc_ds_calibration() : vkvio::test::pinhole_rig(c.cameras, c.width, c.height);
+      const std::vector<FrameSet> sequence = make_frames(
+          c, shared_dir,
+          std::max({any_back_to_back ? frames : 0, skip_cpu ? 0 : cpu_frames, any_paced ? paced_frames : 0}));
+      const camera::Calibration calib =
+          c.real_euroc ? vkvio::test::euroc_ds_calibration() : vkvio::test::pinhole_rig(c.cameras, c.width, c.height);
       frontend::FrontendConfig config;
       config.num_threads = cpu_threads;
       config.pyramid_levels = pyramid_levels;
@@ -422,7 +447,9 @@ int main(int argc, char** argv) {
       double cpu_mean = 0;
       if (!skip_cpu) {
         frontend::cpu::CpuFrontend cpu(config, calib);
-        const std::vector<FrameSet> part(sequence.begin(), sequence.begin() + std::min<std::size_t>(sequence.size(), static_cast<std::size_t>(cpu_frames)));
+        const std::vector<FrameSet> part(
+            sequence.begin(),
+            sequence.begin() + std::min<std::size_t>(sequence.size(), static_cast<std::size_t>(cpu_frames)));
         const Timings t = run(cpu, part, std::min(warmup, cpu_frames / 2), false);
         const Stats wall = stats_of(t.wall);
         cpu_mean = wall.mean;
@@ -463,16 +490,23 @@ int main(int argc, char** argv) {
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - construct_start).count();
           if (!out.contains("device")) {
             const gpu::DeviceInfo& info = vk.device_info();
-            out["device"] = {{"name", info.name}, {"driver", info.driver_name}, {"driver_version", info.driver_version_string()},
-                             {"driver_info", info.driver_info}, {"api_version", info.api_version_string()},
+            out["device"] = {{"name", info.name},
+                             {"driver", info.driver_name},
+                             {"driver_version", info.driver_version_string()},
+                             {"driver_info", info.driver_info},
+                             {"api_version", info.api_version_string()},
                              {"subgroup_size", info.subgroup_size}};
             fmt::print("device: {} | driver {} {} ({}) | Vulkan {} | subgroup {} | tracking variant {}\n", info.name,
                        info.driver_name, info.driver_version_string(), info.driver_info, info.api_version_string(),
-                       info.subgroup_size, vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
+                       info.subgroup_size,
+                       vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
           }
           const Timings t = run(vk, part, row_warmup, true, in_place, eight_bit, pace_ms);
           const Stats wall = stats_of(t.wall);
-          const std::string key = (eight_bit ? "vulkan_in_place_8bit" : in_place ? "vulkan_in_place" : "vulkan") + pace_key;
+          const std::string key = (eight_bit  ? "vulkan_in_place_8bit"
+                                   : in_place ? "vulkan_in_place"
+                                              : "vulkan") +
+                                  pace_key;
           jc[key] = timings_json(t);
           jc[key]["pace_ms"] = pace_ms;
           jc[key]["construct_ms"] = construct_ms;
@@ -481,17 +515,23 @@ int main(int argc, char** argv) {
                                   : in_place ? "in-place (image write into upload memory not timed)"
                                              : "copy (memcpy timed)";
           if (cpu_mean > 0) jc["speedup_wall_mean" + key.substr(6)] = cpu_mean / wall.mean;
-          fmt::print("{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f} ms (means){}\n", "",
-                     stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
-                     stats_of(t.host_results).mean,
-                     in_place ? fmt::format("; untimed in-place image write {:.3f}", stats_of(t.in_place_write).mean) : "");
-          fmt::print("{:<24} first frame {:.3f} ms (GPU {:.3f}; {:.2f}x the median) | construction {:.1f} ms | {} dispatches, "
-                     "{} barriers per frame{}\n",
-                     "", t.first_wall, t.first_gpu_total, wall.p50 > 0 ? t.first_wall / wall.p50 : 0.0, construct_ms,
-                     t.dispatches, t.barriers,
-                     keep_warm ? fmt::format(" | {} keep-warm dispatches", t.keep_warm_dispatches) : "");
+          fmt::print(
+              "{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f} ms (means){}\n", "",
+              stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
+              stats_of(t.host_results).mean,
+              in_place ? fmt::format("; untimed in-place image write {:.3f}", stats_of(t.in_place_write).mean) : "");
+          fmt::print(
+              "{:<24} first frame {:.3f} ms (GPU {:.3f}; {:.2f}x the median) | construction {:.1f} ms | {} dispatches, "
+              "{} barriers per frame{}\n",
+              "", t.first_wall, t.first_gpu_total, wall.p50 > 0 ? t.first_wall / wall.p50 : 0.0, construct_ms,
+              t.dispatches, t.barriers,
+              keep_warm ? fmt::format(" | {} keep-warm dispatches", t.keep_warm_dispatches) : "");
           fmt::print("{:<24} {:>8.0f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>8.1f}\n",
-                     c.name + (eight_bit ? " vk in-place8" : in_place ? " vk in-place" : " vk copy") + pace_label,
+                     c.name +
+                         (eight_bit  ? " vk in-place8"
+                          : in_place ? " vk in-place"
+                                     : " vk copy") +
+                         pace_label,
                      t.points_per_frame, wall.mean, wall.std, wall.p99, stats_of(t.gpu_total).mean,
                      stats_of(t.pyramid).mean, stats_of(t.tracking).mean, stats_of(t.detection).mean,
                      cpu_mean > 0 ? cpu_mean / wall.mean : 0.0);

@@ -4,9 +4,9 @@
 // with resident memory sampled every few seconds and the ATE of every lap. Reports the RSS slope
 // after warm-up (MiB/hour), the most frames ever in flight, and the spread of the per-lap ATE;
 // writes memory.csv and laps.csv. Reports only; never asserts. Figures: BENCHMARKS.md.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <fmt/os.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -75,8 +75,8 @@ int run(int argc, char** argv) {
   options.sample_period_s = sample_s;
   options.on_lap = [&](const pipeline::LapReport& lap) {
     if (lap.lap % 25 == 0 || lap.lap + 1 == laps) {
-      fmt::print("lap {:4d}  {:7.1f} s  RSS {:7.1f} MiB  ATE {:.4f} m  poses {}/{}  points {}\n", lap.lap, lap.elapsed_s,
-                 lap.rss_mb, lap.ate_rmse_m, lap.poses, lap.frames, lap.max_tracked_points);
+      fmt::print("lap {:4d}  {:7.1f} s  RSS {:7.1f} MiB  ATE {:.4f} m  poses {}/{}  points {}\n", lap.lap,
+                 lap.elapsed_s, lap.rss_mb, lap.ate_rmse_m, lap.poses, lap.frames, lap.max_tracked_points);
       std::fflush(stdout);
     }
   };
@@ -90,7 +90,8 @@ int run(int argc, char** argv) {
       memory.print("{:.3f},{},{},{:.3f},{:.3f}\n", s.elapsed_s, s.frames_pushed, s.results, s.rss_mb, s.heap_in_use_mb);
     }
     auto lap_file = fmt::output_file((out_dir / "laps.csv").string());
-    lap_file.print("lap,frames,poses,dropped,ate_rmse_m,last_x_m,last_y_m,last_z_m,elapsed_s,rss_mib,max_tracked_points\n");
+    lap_file.print(
+        "lap,frames,poses,dropped,ate_rmse_m,last_x_m,last_y_m,last_z_m,elapsed_s,rss_mib,max_tracked_points\n");
     for (const auto& l : report.laps) {
       lap_file.print("{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.3f},{:.3f},{}\n", l.lap, l.frames, l.poses, l.dropped,
                      l.ate_rmse_m, l.last_position_m.x(), l.last_position_m.y(), l.last_position_m.z(), l.elapsed_s,
@@ -113,9 +114,9 @@ int run(int argc, char** argv) {
     if (s.elapsed_s >= warmup_s && std::isnan(rss_after_warmup)) rss_after_warmup = s.rss_mb;
     rss_max = std::max(rss_max, s.rss_mb);
   }
-  const auto [ate_min, ate_max] = ate.empty() ? std::pair(std::nan(""), std::nan(""))
-                                              : std::pair(*std::min_element(ate.begin(), ate.end()),
-                                                          *std::max_element(ate.begin(), ate.end()));
+  const auto [ate_min, ate_max] =
+      ate.empty() ? std::pair(std::nan(""), std::nan(""))
+                  : std::pair(*std::min_element(ate.begin(), ate.end()), *std::max_element(ate.begin(), ate.end()));
   fmt::print("\nwall {:.1f} s for {} frames ({:.1f} fps), {} poses, {} dropped, {} warnings\n", report.wall_s, frames,
              static_cast<double>(frames) / report.wall_s, poses, dropped, warnings.load());
   fmt::print("RSS after warm-up ({} laps, {:.0f} s) {:.1f} MiB, at the end {:.1f} MiB, max {:.1f} MiB\n", warmup_laps,

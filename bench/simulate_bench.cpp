@@ -54,8 +54,8 @@ int main(int argc, char** argv) {
   t = Clock::now();
   std::vector<std::unique_ptr<sim::CameraRays>> rays;
   for (std::size_t c = 0; c < calib.num_cameras(); ++c) {
-    rays.push_back(std::make_unique<sim::CameraRays>(calib.cameras[c], calib.resolution[c].x(), calib.resolution[c].y(),
-                                                     quality));
+    rays.push_back(
+        std::make_unique<sim::CameraRays>(calib.cameras[c], calib.resolution[c].x(), calib.resolution[c].y(), quality));
   }
   const double rays_ms = ms_since(t);
   const sim::PoseSpline spline = sim::spline_from_ground_truth(sim::resolve_data_file(trajectory, "trajectories"));
@@ -81,16 +81,18 @@ int main(int argc, char** argv) {
     expose_ms += ms_since(t);
     t = Clock::now();
     tbb::parallel_for(std::size_t{0}, calib.num_cameras(), [&](std::size_t c) {
-      vkvio::io::write_png(dir / fmt::format("cam{}.png", c), images[c], vkvio::io::PngEncoding::fast);  // as vkvio simulate
+      vkvio::io::write_png(dir / fmt::format("cam{}.png", c), images[c],
+                           vkvio::io::PngEncoding::fast);  // as vkvio simulate
     });
     png_ms += ms_since(t);
   }
   std::filesystem::remove_all(dir);
   fmt::print("scene {} ({} textures): {:.0f} ms once; ray tables ({} cameras, ss {}): {:.0f} ms once\n", scene.name,
              scene.textures.size(), scene_ms, calib.num_cameras(), quality.supersample, rays_ms);
-  fmt::print("per frame ({} cameras, {} frames, {} threads, ss {}, edge-ss {}): ray casting {:.1f} ms, exposure {:.1f} ms, "
-             "PNG {:.1f} ms (wall); ray casting {:.1f} ms of CPU time\n",
-             calib.num_cameras(), frames, threads, quality.supersample, quality.edge_samples, render_ms / frames,
-             expose_ms / frames, png_ms / frames, render_cpu_ms / frames);
+  fmt::print(
+      "per frame ({} cameras, {} frames, {} threads, ss {}, edge-ss {}): ray casting {:.1f} ms, exposure {:.1f} ms, "
+      "PNG {:.1f} ms (wall); ray casting {:.1f} ms of CPU time\n",
+      calib.num_cameras(), frames, threads, quality.supersample, quality.edge_samples, render_ms / frames,
+      expose_ms / frames, png_ms / frames, render_cpu_ms / frames);
   return 0;
 }

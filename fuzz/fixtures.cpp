@@ -121,8 +121,8 @@ void write_asl_fixture(const fs::path& root) {
 
 void exercise_calibration(const camera::Calibration& calibration, const fs::path& scratch) {
   for (const auto& camera : calibration.cameras) {
-    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, -0.2, 1), Eigen::Vector3d(1, 1, 0.1),
-                                     Eigen::Vector3d(-2, 0.5, -1)}) {
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, -0.2, 1),
+                                     Eigen::Vector3d(1, 1, 0.1), Eigen::Vector3d(-2, 0.5, -1)}) {
       Eigen::Vector2d px;
       if (camera.project(p, px)) {
         Eigen::Vector3d bearing;
@@ -140,7 +140,8 @@ void exercise_calibration(const camera::Calibration& calibration, const fs::path
   try {
     (void)io::load_basalt_calibration_json(json);
   } catch (const vkvio::Error& error) {
-    throw ContractViolation(fmt::format("an accepted calibration does not read back from Basalt JSON: {}", error.what()));
+    throw ContractViolation(
+        fmt::format("an accepted calibration does not read back from Basalt JSON: {}", error.what()));
   }
 }
 

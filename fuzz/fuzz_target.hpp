@@ -63,16 +63,16 @@ Selected select(std::span<const uint8_t> data, std::size_t choices);
 }  // namespace vkvio::fuzz
 
 #if defined(VKVIO_FUZZ_LIBFUZZER)
-#define VKVIO_FUZZ_TARGET(name)                                                        \
-  static void vkvio_fuzz_##name(std::span<const uint8_t> data);                        \
-  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {            \
-    vkvio_fuzz_##name(std::span<const uint8_t>(data, size));                           \
-    return 0;                                                                          \
-  }                                                                                    \
+#define VKVIO_FUZZ_TARGET(name)                                             \
+  static void vkvio_fuzz_##name(std::span<const uint8_t> data);             \
+  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) { \
+    vkvio_fuzz_##name(std::span<const uint8_t>(data, size));                \
+    return 0;                                                               \
+  }                                                                         \
   static void vkvio_fuzz_##name(std::span<const uint8_t> data)
 #else
-#define VKVIO_FUZZ_TARGET(name)                                                        \
-  static void vkvio_fuzz_##name(std::span<const uint8_t> data);                        \
+#define VKVIO_FUZZ_TARGET(name)                                                                \
+  static void vkvio_fuzz_##name(std::span<const uint8_t> data);                                \
   static const ::vkvio::fuzz::Registrar vkvio_fuzz_registrar_##name(#name, vkvio_fuzz_##name); \
   static void vkvio_fuzz_##name(std::span<const uint8_t> data)
 #endif

@@ -32,10 +32,32 @@ Bytes read_bytes(const fs::path& path) {
 /// One mutation of `input`, chosen by `rng`; the selector byte of multi-file targets is kept most
 /// of the time so that each file of the target gets mutants.
 Bytes mutate(Bytes input, std::mt19937& rng) {
-  static const std::vector<std::string> kTokens = {
-      "0", "-", ".", ",", "e", "\n", "#", " ", "\"", "{", "}", "[", "]", ":", "nan", "inf", "-1",
-      "9223372036854775807", "-9223372036854775808", "99999999999999999999", "1e308", "0.5", "1403715273.262142976"};
-  auto pos = [&](std::size_t size) { return size == 0 ? 0 : std::uniform_int_distribution<std::size_t>(0, size - 1)(rng); };
+  static const std::vector<std::string> kTokens = {"0",
+                                                   "-",
+                                                   ".",
+                                                   ",",
+                                                   "e",
+                                                   "\n",
+                                                   "#",
+                                                   " ",
+                                                   "\"",
+                                                   "{",
+                                                   "}",
+                                                   "[",
+                                                   "]",
+                                                   ":",
+                                                   "nan",
+                                                   "inf",
+                                                   "-1",
+                                                   "9223372036854775807",
+                                                   "-9223372036854775808",
+                                                   "99999999999999999999",
+                                                   "1e308",
+                                                   "0.5",
+                                                   "1403715273.262142976"};
+  auto pos = [&](std::size_t size) {
+    return size == 0 ? 0 : std::uniform_int_distribution<std::size_t>(0, size - 1)(rng);
+  };
   const std::size_t first = input.size() > 1 ? 1 : 0;  // keep the selector byte
   switch (std::uniform_int_distribution<int>(0, 5)(rng)) {
     case 0:  // flip a bit
@@ -50,7 +72,8 @@ Bytes mutate(Bytes input, std::mt19937& rng) {
     case 2: {  // overwrite a span with a token
       const std::string& token = kTokens[pos(kTokens.size())];
       const std::size_t at = first + pos(input.size() - first + 1);
-      for (std::size_t i = 0; i < token.size() && at + i < input.size(); ++i) input[at + i] = static_cast<uint8_t>(token[i]);
+      for (std::size_t i = 0; i < token.size() && at + i < input.size(); ++i)
+        input[at + i] = static_cast<uint8_t>(token[i]);
       break;
     }
     case 3: {  // delete a span
@@ -64,7 +87,8 @@ Bytes mutate(Bytes input, std::mt19937& rng) {
       if (input.size() <= first) break;
       const std::size_t at = first + pos(input.size() - first);
       const std::size_t n = std::min<std::size_t>(input.size() - at, 1 + pos(64));
-      const Bytes span(input.begin() + static_cast<std::ptrdiff_t>(at), input.begin() + static_cast<std::ptrdiff_t>(at + n));
+      const Bytes span(input.begin() + static_cast<std::ptrdiff_t>(at),
+                       input.begin() + static_cast<std::ptrdiff_t>(at + n));
       input.insert(input.begin() + static_cast<std::ptrdiff_t>(at), span.begin(), span.end());
       break;
     }

@@ -47,8 +47,10 @@ void exec_bench_on_dask(const std::vector<std::string>& batch_args) {
   for (std::string& s : argv_strings) argv.push_back(s.data());
   argv.push_back(nullptr);
   ::execvp(argv[0], argv.data());
-  throw make_error("--dask: cannot start '{}': {} (set VKVIO_PYTHON to a python3 with the vkvio package and Dask "
-                   "distributed)", argv_strings[0], std::strerror(errno));
+  throw make_error(
+      "--dask: cannot start '{}': {} (set VKVIO_PYTHON to a python3 with the vkvio package and Dask "
+      "distributed)",
+      argv_strings[0], std::strerror(errno));
 }
 
 }  // namespace vkvio::app

@@ -26,9 +26,9 @@
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/output_folder.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_session.hpp"
-#include "vkvio/pipeline/run_input_checks.hpp"
 
 namespace vkvio::app {
 namespace {
@@ -80,7 +80,8 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   pipeline::RunCallbacks callbacks;
   callbacks.on_result = [&](const odometry::FrameResult&) {
     ++done;
-    progress.show(done, total, fmt::format("  {} {}{}: {}/{} frames", dataset_name, c.frontend, c.lite ? " lite" : "", done, total));
+    progress.show(done, total,
+                  fmt::format("  {} {}{}: {}/{} frames", dataset_name, c.frontend, c.lite ? " lite" : "", done, total));
   };
   callbacks.stop = signals.flag();  // a signal ends this run with the frames so far, marked
   const pipeline::RunResult result = pipeline::run_dataset(dataset, calib, options, callbacks);
@@ -113,13 +114,15 @@ void run_bench(const BenchArgs& args) {
     const std::size_t plain = cases.size();
     for (std::size_t i = 0; i < plain; ++i) cases.push_back({cases[i].frontend, true});
   }
-  if (cases.empty()) throw make_error("no frontend to run (asked for {}; this build has none of them)", args.frontends.size());
+  if (cases.empty())
+    throw make_error("no frontend to run (asked for {}; this build has none of them)", args.frontends.size());
 
   // The bench folder is locked for the whole bench (each run folder in it too, by its run).
   io::OutputFolder bench_folder(args.out, "vkvio bench");
   for (const std::filesystem::path& stale :
        bench_folder.remove_stale_temporaries({"bench.json", "table.txt", "cameras.txt", "failed.txt"})) {
-    fmt::print(stderr, "warning: {}: removed a temporary left by a vkvio that was stopped while writing\n", stale.string());
+    fmt::print(stderr, "warning: {}: removed a temporary left by a vkvio that was stopped while writing\n",
+               stale.string());
   }
   bench_folder.check_writable();
   const StopSignals signals;
@@ -132,18 +135,21 @@ void run_bench(const BenchArgs& args) {
     const auto dataset = io::open_dataset(args.datasets[d], io::DatasetFormat::Auto, args.bag.to_bag_options());
     const std::string& calib_path = args.calibs.size() == 1 ? args.calibs[0] : args.calibs[d];
     const camera::Calibration calib = io::load_calibration(calib_path);
-    const backend::BackendConfig be_config = args.config.empty() ? backend::BackendConfig{} : backend::load_backend_config(args.config);
+    const backend::BackendConfig be_config =
+        args.config.empty() ? backend::BackendConfig{} : backend::load_backend_config(args.config);
     const pipeline::RunInputs inputs = pipeline::require_run_inputs(
         *dataset, calib, args.config.empty() ? frontend::FrontendConfig{} : frontend::load_frontend_config(args.config),
         &be_config, pipeline::run_input_options(calib_path, args.config, args.force));
     std::string name = std::filesystem::path(args.datasets[d]).lexically_normal().filename().string();
-    if (name.empty()) name = std::filesystem::path(args.datasets[d]).lexically_normal().parent_path().filename().string();
+    if (name.empty())
+      name = std::filesystem::path(args.datasets[d]).lexically_normal().parent_path().filename().string();
     for (const BenchCase& c : cases) {
       if (signals.stop_requested()) break;
       const std::string run_name = fmt::format("{}_{}{}", name, c.frontend, c.lite ? "_lite" : "");
       fmt::print(stderr, "running {} ...\n", run_name);
       try {
-        summaries.push_back(run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name, inputs, signals));
+        summaries.push_back(
+            run_case(args, *dataset, calib, name, c, std::filesystem::path(args.out) / run_name, inputs, signals));
       } catch (const Error& e) {
         fmt::print(stderr, "error: run {} failed: {}\n", run_name, e.what());
         failures.push_back(fmt::format("{}: {}", run_name, e.what()));
@@ -160,16 +166,18 @@ void run_bench(const BenchArgs& args) {
   std::string failed_lines;
   for (const std::string& f : failures) failed_lines += fmt::format("failed: {}\n", f);
   if (signals.stop_requested()) {
-    failed_lines += fmt::format("interrupted: stopped by signal {} after {} runs; the last one's summary.json says "
-                                "\"interrupted\": true\n",
-                                signals.signal_number(), summaries.size());
+    failed_lines += fmt::format(
+        "interrupted: stopped by signal {} after {} runs; the last one's summary.json says "
+        "\"interrupted\": true\n",
+        signals.signal_number(), summaries.size());
   }
   fmt::print("{}", failed_lines);
   eval::write_bench_outputs(args.out, rows);
   write_text_file(std::filesystem::path(args.out) / "cameras.txt", cameras);
   write_text_file(std::filesystem::path(args.out) / "failed.txt", failed_lines);
   fmt::print("wrote {} runs, bench.json, table.txt and cameras.txt to {}\n", summaries.size(), args.out);
-  if (signals.stop_requested()) signals.exit_interrupted(fmt::format("{} runs (marked in failed.txt)", summaries.size()));
+  if (signals.stop_requested())
+    signals.exit_interrupted(fmt::format("{} runs (marked in failed.txt)", summaries.size()));
   if (!failures.empty()) {
     throw make_error("{} of {} runs failed (listed in {}): {}", failures.size(), failures.size() + summaries.size(),
                      (std::filesystem::path(args.out) / "failed.txt").string(), failures.front());
@@ -202,15 +210,21 @@ std::vector<std::string> dask_batch_args(const BenchArgs& args) {
 
 void register_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
-  auto* cmd = app.add_subcommand("bench", "Each dataset with the CPU then the Vulkan frontend; the paper's runtime table");
+  auto* cmd =
+      app.add_subcommand("bench", "Each dataset with the CPU then the Vulkan frontend; the paper's runtime table");
   cmd->add_option("DATASET", args->datasets,
                   "datasets: folders (EuRoC/ASL, TUM-VI, MSD, KITTI) or ROS bags (.bag file, ROS 2 folder)")
       ->required()
       ->check(CLI::ExistingPath);
-  cmd->add_option("--calib", args->calibs, "calibration (one for all datasets, or one per dataset)")->required()->check(CLI::ExistingPath);
-  cmd->add_option("--config", args->config, "Basalt-style config JSON (optical_flow_* and vio_* keys)")->check(CLI::ExistingFile);
+  cmd->add_option("--calib", args->calibs, "calibration (one for all datasets, or one per dataset)")
+      ->required()
+      ->check(CLI::ExistingPath);
+  cmd->add_option("--config", args->config, "Basalt-style config JSON (optical_flow_* and vio_* keys)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--lite", args->lite, "also run every frontend with the lite preset");
-  cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")->delimiter(',')->capture_default_str();
+  cmd->add_option("--frontends", args->frontends, "frontends to compare, baseline first")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "process at most this many frames per run (0: all)");
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
   cmd->add_flag("--gpu-keep-warm", args->gpu_keep_warm,
@@ -218,7 +232,8 @@ void register_bench_command(CLI::App& app) {
                 "working clock (costs power; clocks are never changed; docs/vulkan_frontend.md)");
   cmd->add_flag("--force", args->force, pipeline::force_help());
   cmd->add_flag("--threaded", args->threaded,
-                "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the other frame); default: one after the other per frame");
+                "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the "
+                "other frame); default: one after the other per frame");
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();
   cmd->add_option("--dask", args->dask,
                   "run each (dataset, frontend, preset) as a Dask task: a scheduler address (tcp://host:8786), or "

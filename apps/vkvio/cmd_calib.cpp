@@ -25,9 +25,10 @@ std::string camera_summary(const camera::Calibration& calib, std::size_t i) {
   const Eigen::Vector3d t = calib.T_imu_cam[i].translation();
   // Where the optical axis points in the IMU frame says more at a glance than a quaternion.
   const Eigen::Vector3d axis = calib.T_imu_cam[i].so3() * Eigen::Vector3d::UnitZ();
-  return fmt::format("cam{}: {} {}x{} {}; position in IMU ({:.4f}, {:.4f}, {:.4f}) m, optical axis ({:.3f}, {:.3f}, {:.3f})", i,
-                     camera::camera_type_name(cam.type()), calib.resolution[i].x(), calib.resolution[i].y(), params, t.x(),
-                     t.y(), t.z(), axis.x(), axis.y(), axis.z());
+  return fmt::format(
+      "cam{}: {} {}x{} {}; position in IMU ({:.4f}, {:.4f}, {:.4f}) m, optical axis ({:.3f}, {:.3f}, {:.3f})", i,
+      camera::camera_type_name(cam.type()), calib.resolution[i].x(), calib.resolution[i].y(), params, t.x(), t.y(),
+      t.z(), axis.x(), axis.y(), axis.z());
 }
 
 }  // namespace
@@ -36,7 +37,8 @@ void register_calib_command(CLI::App& app) {
   auto* calib = app.add_subcommand("calib", "Calibration files: convert between formats");
   calib->require_subcommand(1);
   auto* convert = calib->add_subcommand(
-      "convert", "Read a Basalt JSON, EuRoC folder, Kalibr camchain YAML or KITTI calib txt; write Basalt's JSON layout");
+      "convert",
+      "Read a Basalt JSON, EuRoC folder, Kalibr camchain YAML or KITTI calib txt; write Basalt's JSON layout");
   auto input = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
   convert->add_option("input", *input, "Calibration to read (file or EuRoC dataset folder)")->required();
@@ -46,11 +48,14 @@ void register_calib_command(CLI::App& app) {
     const camera::Calibration calibration = io::load_calibration(*input);
     for (std::size_t i = 0; i < calibration.num_cameras(); ++i) fmt::print("{}\n", camera_summary(calibration, i));
     const auto& imu = calibration.imu;
-    fmt::print("imu: {:g} Hz, accel noise {:.3g} m/s²/√Hz, gyro noise {:.3g} rad/s/√Hz, accel bias walk {:.3g}, gyro bias walk {:.3g}\n",
-               imu.imu_update_rate_hz, imu.accel_noise_std.x(), imu.gyro_noise_std.x(), imu.accel_bias_std.x(),
-               imu.gyro_bias_std.x());
+    fmt::print(
+        "imu: {:g} Hz, accel noise {:.3g} m/s²/√Hz, gyro noise {:.3g} rad/s/√Hz, accel bias walk {:.3g}, gyro bias "
+        "walk {:.3g}\n",
+        imu.imu_update_rate_hz, imu.accel_noise_std.x(), imu.gyro_noise_std.x(), imu.accel_bias_std.x(),
+        imu.gyro_bias_std.x());
     io::save_calibration_json(calibration, *output);
-    fmt::print("wrote {} ({} cameras, read as {})\n", *output, calibration.num_cameras(), io::calibration_format_name(format));
+    fmt::print("wrote {} ({} cameras, read as {})\n", *output, calibration.num_cameras(),
+               io::calibration_format_name(format));
   });
 }
 

@@ -55,7 +55,8 @@ void convert_to_mcap(const io::DatasetReader& reader, const ConvertOptions& opti
     });
   } catch (const StopRequested&) {
     progress.done();
-    signals.exit_interrupted(fmt::format("writing {}: no file written (an MCAP file is complete or absent)", options.output));
+    signals.exit_interrupted(
+        fmt::format("writing {}: no file written (an MCAP file is complete or absent)", options.output));
   }
   progress.done();
   fmt::print("wrote {}: {} frames x {} cameras, {} IMU samples, {} bytes ({} chunks)\n", options.output, stats.frames,
@@ -76,7 +77,8 @@ void run_convert(const ConvertOptions& options) {
   // kill never leaves a partial mav0/ under OUTPUT.
   io::OutputFolder out(options.output, "vkvio convert");
   for (const fs::path& stale : out.remove_stale_temporaries({"mav0", kInterruptedFile})) {
-    fmt::print(stderr, "warning: {}: removed a temporary left by a vkvio that was stopped while writing\n", stale.string());
+    fmt::print(stderr, "warning: {}: removed a temporary left by a vkvio that was stopped while writing\n",
+               stale.string());
   }
   std::error_code ec;
   if (fs::exists(out.dir() / "mav0", ec)) {
@@ -88,7 +90,9 @@ void run_convert(const ConvertOptions& options) {
   ProgressLine progress(stderr, 100);
   const io::AslWriteStats stats = io::write_asl_dataset(
       *reader, staging,
-      [&](std::size_t done, std::size_t total) { progress.show(done, total, fmt::format("convert: {}/{} frames", done, total)); },
+      [&](std::size_t done, std::size_t total) {
+        progress.show(done, total, fmt::format("convert: {}/{} frames", done, total));
+      },
       signals.flag());
   progress.done();
   if (stats.interrupted) {
@@ -113,7 +117,8 @@ void register_convert_command(CLI::App& app) {
   cmd->add_option("input", options->input, "ROS 1 .bag, ROS 2 bag folder (metadata.yaml), .mcap, or dataset folder")
       ->required();
   cmd->add_option("output", options->output, "Output folder (gets mav0/), or FILE.mcap")->required();
-  cmd->add_option("--compression", options->compression, "MCAP output chunks: zstd, lz4 or none")->capture_default_str();
+  cmd->add_option("--compression", options->compression, "MCAP output chunks: zstd, lz4 or none")
+      ->capture_default_str();
   cmd->add_option("--format", options->format, "Input layout: auto, ros1-bag, ros2-bag, euroc, tumvi, msd, ...")
       ->capture_default_str();
   options->bag.add_to(cmd);

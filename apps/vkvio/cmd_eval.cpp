@@ -28,7 +28,8 @@ struct EvalArgs {
   bool json = false;
 };
 
-void print_text(const eval::TrajectoryEvaluation& e, const std::filesystem::path& est, const std::filesystem::path& gt) {
+void print_text(const eval::TrajectoryEvaluation& e, const std::filesystem::path& est,
+                const std::filesystem::path& gt) {
   fmt::print("estimate     {}\n", est.string());
   fmt::print("ground truth {}\n", gt.string());
   fmt::print("ATE ({}-aligned, {} of {} poses; {} outside ground truth, {} in gaps > {:.0f} ms)\n",
@@ -53,8 +54,10 @@ void run_eval(const EvalArgs& args) {
   const auto times = [](const std::string& s) {
     return s.empty() ? std::optional<std::filesystem::path>() : std::filesystem::path(s);
   };
-  const io::Trajectory estimate = io::read_trajectory(est_path, io::parse_trajectory_format(args.est_format), times(args.est_times));
-  const io::Trajectory ground_truth = io::read_trajectory(gt_path, io::parse_trajectory_format(args.gt_format), times(args.gt_times));
+  const io::Trajectory estimate =
+      io::read_trajectory(est_path, io::parse_trajectory_format(args.est_format), times(args.est_times));
+  const io::Trajectory ground_truth =
+      io::read_trajectory(gt_path, io::parse_trajectory_format(args.gt_format), times(args.gt_times));
 
   eval::TrajectoryEvalOptions options;
   options.alignment = eval::parse_alignment_mode(args.align);
@@ -77,7 +80,8 @@ void run_eval(const EvalArgs& args) {
 void register_eval_command(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
   auto* cmd = app.add_subcommand("eval", "ATE and RTE of an estimated trajectory against ground truth");
-  cmd->add_option("EST", args->estimate, "estimated trajectory (TUM, EuRoC CSV or KITTI; a run folder: its trajectory.csv)")
+  cmd->add_option("EST", args->estimate,
+                  "estimated trajectory (TUM, EuRoC CSV or KITTI; a run folder: its trajectory.csv)")
       ->required();
   cmd->add_option("GT", args->ground_truth,
                   "ground truth file, or a EuRoC dataset folder (mav0/state_groundtruth_estimate0/data.csv)")
@@ -85,7 +89,9 @@ void register_eval_command(CLI::App& app) {
   cmd->add_option("--align", args->align, "alignment before ATE")
       ->check(CLI::IsMember({"se3", "sim3", "none"}))
       ->capture_default_str();
-  cmd->add_option("--rte-delta", args->rte_delta, "RTE frame distance")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--rte-delta", args->rte_delta, "RTE frame distance")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--max-gt-gap-ms", args->max_gt_gap_ms, "do not interpolate ground truth across longer gaps")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -95,8 +101,10 @@ void register_eval_command(CLI::App& app) {
   cmd->add_option("--gt-format", args->gt_format, "format of GT")
       ->check(CLI::IsMember({"auto", "tum", "euroc", "kitti"}))
       ->capture_default_str();
-  cmd->add_option("--est-times", args->est_times, "times file (seconds per line) for a KITTI EST")->check(CLI::ExistingFile);
-  cmd->add_option("--gt-times", args->gt_times, "times file (seconds per line) for a KITTI GT")->check(CLI::ExistingFile);
+  cmd->add_option("--est-times", args->est_times, "times file (seconds per line) for a KITTI EST")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--gt-times", args->gt_times, "times file (seconds per line) for a KITTI GT")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", args->json, "print one JSON object instead of text");
   cmd->callback([args] { run_eval(*args); });
 }

@@ -46,7 +46,8 @@ void run_report(const ReportArgs& args) {
 void register_report_command(CLI::App& app) {
   auto args = std::make_shared<ReportArgs>();
   auto* cmd = app.add_subcommand("report", "Plots and an HTML table (paper Table III, Figs. 6, 7, 9) for run folders");
-  cmd->add_option("RUN_DIR", args->run_dirs, "folders written by `vkvio run` (summary.json, frames.csv, trajectory.csv)")
+  cmd->add_option("RUN_DIR", args->run_dirs,
+                  "folders written by `vkvio run` (summary.json, frames.csv, trajectory.csv)")
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--out", args->out, "output folder for the PNGs and report.html")->capture_default_str();

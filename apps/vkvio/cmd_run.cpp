@@ -29,8 +29,8 @@
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/pipeline/playback.hpp"
 #include "vkvio/pipeline/run_input_checks.hpp"
-#include "vkvio/pipeline/run_progress.hpp"
 #include "vkvio/pipeline/run_output.hpp"
+#include "vkvio/pipeline/run_progress.hpp"
 #include "vkvio/pipeline/run_session.hpp"
 #include "vkvio/viewer/run_mcap_export.hpp"
 
@@ -78,9 +78,11 @@ pipeline::RunOptions run_options(const RunArgs& args) {
     throw make_error("--preset {}: expected default or lite", args.preset);
   }
   if (args.threads < 0) throw make_error("--threads {}: expected a thread count >= 0 (0 = all cores)", args.threads);
-  if (args.max_frames == 0) throw make_error("--max-frames 0: expected a frame count >= 1 (leave it out for every frame)");
+  if (args.max_frames == 0)
+    throw make_error("--max-frames 0: expected a frame count >= 1 (leave it out for every frame)");
   if (!(args.playback.realtime_speed >= 0.0) || !std::isfinite(args.playback.realtime_speed)) {
-    throw make_error("--realtime {}: expected 0 (as fast as possible) or a speed factor > 0", args.playback.realtime_speed);
+    throw make_error("--realtime {}: expected 0 (as fast as possible) or a speed factor > 0",
+                     args.playback.realtime_speed);
   }
   pipeline::RunOptions options;
   options.frontend = args.frontend;
@@ -102,9 +104,9 @@ void run(const RunArgs& args) {
   pipeline::RunOptions options = run_options(args);
   const camera::Calibration calib = io::load_calibration(args.calib);
   const auto dataset = io::open_dataset(args.dataset, io::DatasetFormat::Auto, args.bag.to_bag_options());
-  const pipeline::RunInputs inputs = pipeline::require_run_inputs(
-      *dataset, calib, options.frontend_config, &options.backend_config,
-      pipeline::run_input_options(args.calib, args.config, args.force));
+  const pipeline::RunInputs inputs =
+      pipeline::require_run_inputs(*dataset, calib, options.frontend_config, &options.backend_config,
+                                   pipeline::run_input_options(args.calib, args.config, args.force));
   pipeline::run_only_covered_frames(options, inputs);
   const std::unique_ptr<viewer::RunMcapExporter> exporter = make_exporter(args, calib);
   options.backend_config.report_landmarks = exporter != nullptr;
@@ -142,8 +144,9 @@ void run(const RunArgs& args) {
     fmt::print(stderr, "warning: no ATE/RTE: {}\n", summary.accuracy["error"].get<std::string>());
   }
 
-  fmt::print("{}", pipeline::format_timing_summary(summary.dataset, result.frames.size(), summary.extra["poses"].get<std::size_t>(),
-                                                  summary.timing, result.odometry_config, result.playback));
+  fmt::print("{}", pipeline::format_timing_summary(summary.dataset, result.frames.size(),
+                                                   summary.extra["poses"].get<std::size_t>(), summary.timing,
+                                                   result.odometry_config, result.playback));
   if (summary.ate_rmse_m) {
     fmt::print("ATE {:.4f} m (SE(3)-aligned RMSE){}\n", *summary.ate_rmse_m,
                summary.rte_rmse_m ? fmt::format(", RTE {:.4f} m (delta 6 frames)", *summary.rte_rmse_m) : "");
@@ -183,10 +186,13 @@ void run(const RunArgs& args) {
 void register_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Run visual-inertial odometry on a dataset and write a run directory");
-  cmd->add_option("dataset", args->dataset, "dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI) or ROS bag (.bag file, ROS 2 folder)")->required();
+  cmd->add_option("dataset", args->dataset,
+                  "dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI) or ROS bag (.bag file, ROS 2 folder)")
+      ->required();
   cmd->add_option("--calib", args->calib, "calibration (Basalt JSON, EuRoC sensor.yaml, ...)")->required();
   cmd->add_option("--config", args->config, "Basalt config JSON (config.optical_flow_* and config.vio_* keys)");
-  cmd->add_option("--preset", args->preset, "default or lite (FAST min threshold 20, 82 px cells, 3 iterations, 6 keyframes)")
+  cmd->add_option("--preset", args->preset,
+                  "default or lite (FAST min threshold 20, 82 px cells, 3 iterations, 6 keyframes)")
       ->capture_default_str();
   cmd->add_option("--frontend", args->frontend, "cpu or vulkan")->capture_default_str();
   cmd->add_option("--device", args->device, "Vulkan device: index or part of its name (default: the best one)");
@@ -197,20 +203,24 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
   cmd->add_flag("--force", args->force, pipeline::force_help());
   cmd->add_option("--realtime", args->playback.realtime_speed,
-                  "release frames at their timestamps, SPEED times the recorded rate (E2E = live latency); 0 = as fast as possible")
+                  "release frames at their timestamps, SPEED times the recorded rate (E2E = live latency); 0 = as fast "
+                  "as possible")
       ->capture_default_str();
   cmd->add_option("--in-flight", args->playback.max_frames_in_flight,
                   "as fast as possible, threaded: frames between entering the pipeline and their pose (0 = no limit; "
                   "E2E then includes queue waits)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "frontend threads (0 = all cores)")->capture_default_str();
-  cmd->add_option("--watchdog", args->watchdog_s,
-                  "seconds without progress in the pipeline before the run stops with an error naming the stuck stage (0 = off)")
+  cmd->add_option(
+         "--watchdog", args->watchdog_s,
+         "seconds without progress in the pipeline before the run stops with an error naming the stuck stage (0 = off)")
       ->capture_default_str();
-  cmd->add_option("--out", args->out, "run directory to write (trajectory.txt/.csv, frames.csv, summary.json)")->required();
+  cmd->add_option("--out", args->out, "run directory to write (trajectory.txt/.csv, frames.csv, summary.json)")
+      ->required();
   cmd->add_flag("--overwrite", args->overwrite, "replace the files of an earlier run in --out (default: refuse)");
-  cmd->add_flag("--allow-degraded", args->allow_degraded,
-                "exit 0 (with a loud warning) when vision contributed nothing for more than 1 s or no frame got a pose");
+  cmd->add_flag(
+      "--allow-degraded", args->allow_degraded,
+      "exit 0 (with a loud warning) when vision contributed nothing for more than 1 s or no frame got a pose");
   args->bag.add_to(cmd);
   cmd->add_option("--export", args->export_to,
                   "also write the run as FORMAT to FILE: mcap (ROS 2 odometry, tf, path, landmarks, cam0 with tracks, "

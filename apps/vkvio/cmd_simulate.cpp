@@ -91,8 +91,9 @@ void run_simulate(SimulateArgs& a) {
   for (const std::string& line : r.warnings) fmt::print(stderr, "warning: {}\n", line);
   fmt::print("simulate: {} frames, {} IMU samples -> {}{}\n", r.frames, r.imu_samples, a.out,
              r.interrupted ? " (interrupted: the frames so far, \"interrupted\": true in sequence.json)" : "");
-  fmt::print("simulate: render {:.1f} ms per frame (all cameras, wall), {:.1f} s in all; nearest object {} at {:.2f} m\n",
-             r.render_ms_per_frame, r.total_s, r.nearest_object.empty() ? "-" : r.nearest_object, r.min_clearance_m);
+  fmt::print(
+      "simulate: render {:.1f} ms per frame (all cameras, wall), {:.1f} s in all; nearest object {} at {:.2f} m\n",
+      r.render_ms_per_frame, r.total_s, r.nearest_object.empty() ? "-" : r.nearest_object, r.min_clearance_m);
   if (r.interrupted) signals.exit_interrupted(fmt::format("{} frames", r.frames));
 }
 
@@ -132,13 +133,15 @@ void register_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-imu-noise{false}", o.imu_noise,
                 "Synthesise an exact IMU (no white noise, constant bias = the calibration's)");
-  cmd->add_option("--gyro-noise", o.gyro_noise_density,
-                  "True gyro white noise [rad/s/sqrt(Hz)] when it differs from the calibration's (-1: the calibration's)")
+  cmd->add_option(
+         "--gyro-noise", o.gyro_noise_density,
+         "True gyro white noise [rad/s/sqrt(Hz)] when it differs from the calibration's (-1: the calibration's)")
       ->capture_default_str();
   cmd->add_option("--accel-noise", o.accel_noise_density,
                   "True accelerometer white noise [m/s^2/sqrt(Hz)] (-1: the calibration's)")
       ->capture_default_str();
-  cmd->add_option("--gyro-walk", o.gyro_bias_walk, "True gyro bias random walk [rad/s^2/sqrt(Hz)] (-1: the calibration's)")
+  cmd->add_option("--gyro-walk", o.gyro_bias_walk,
+                  "True gyro bias random walk [rad/s^2/sqrt(Hz)] (-1: the calibration's)")
       ->capture_default_str();
   cmd->add_option("--accel-walk", o.accel_bias_walk,
                   "True accelerometer bias random walk [m/s^3/sqrt(Hz)] (-1: the calibration's)")
@@ -161,9 +164,10 @@ void register_simulate_command(CLI::App& app) {
   cmd->add_flag("--overwrite", o.overwrite, "Replace a sequence already in the output folder");
   cmd->add_flag("--quiet", a->quiet, "No progress lines");
   // Faults.
-  cmd->add_option("--drop-frames", a->drop_frames,
-                  "Fault: frames missing from every camera (no image, no data.csv line). FRAMES (here and below): 0-based "
-                  "indices of the window's frames, comma separated, A-B a range, A- to the end; e.g. 30,50-52")
+  cmd->add_option(
+         "--drop-frames", a->drop_frames,
+         "Fault: frames missing from every camera (no image, no data.csv line). FRAMES (here and below): 0-based "
+         "indices of the window's frames, comma separated, A-B a range, A- to the end; e.g. 30,50-52")
       ->group("Faults");
   cmd->add_option("--drop-image", a->drop_images,
                   "Fault: CAM:FRAMES listed in camK/data.csv but the PNG is missing (repeatable), e.g. 1:30")
@@ -174,7 +178,8 @@ void register_simulate_command(CLI::App& app) {
                   "Fault: CAM:FROM_S the camera goes blind (lens covered: dark, sensor noise only) from FROM_S "
                   "seconds after the first frame (repeatable)")
       ->group("Faults");
-  cmd->add_option("--exposure", a->exposure, "Fault: FRAMES:GAIN exposure change, radiance x GAIN (repeatable), e.g. 40-60:0.4")
+  cmd->add_option("--exposure", a->exposure,
+                  "Fault: FRAMES:GAIN exposure change, radiance x GAIN (repeatable), e.g. 40-60:0.4")
       ->group("Faults");
   cmd->add_option("--motion-blur", o.faults.motion_blur_ms,
                   "Fault: integrate each image over this exposure time [ms] (0: off)")
@@ -201,7 +206,8 @@ void register_simulate_command(CLI::App& app) {
     std::istringstream given(cmd->config_to_str(false, false));
     a->options.command_line.clear();
     for (std::string line; std::getline(given, line);) {
-      const bool recorded = line.rfind("out=", 0) != 0 && line.rfind("quiet=", 0) != 0 && line.rfind("threads=", 0) != 0;
+      const bool recorded =
+          line.rfind("out=", 0) != 0 && line.rfind("quiet=", 0) != 0 && line.rfind("threads=", 0) != 0;
       if (recorded) a->options.command_line += line + "\n";
     }
     run_simulate(*a);

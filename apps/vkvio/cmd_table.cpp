@@ -23,7 +23,8 @@ struct TableArgs {
 
 void run_table(const TableArgs& args) {
   std::vector<eval::RunSummary> runs;
-  for (const std::string& dir : args.run_dirs) runs.push_back(eval::read_run_summary(std::filesystem::path(dir) / "summary.json"));
+  for (const std::string& dir : args.run_dirs)
+    runs.push_back(eval::read_run_summary(std::filesystem::path(dir) / "summary.json"));
   sort_by_pixels_per_frame(runs);
   const auto rows = eval::make_bench_rows(runs);
   fmt::print("{}", eval::format_bench_table(rows, args.markdown ? eval::TableStyle::Markdown : eval::TableStyle::Text));

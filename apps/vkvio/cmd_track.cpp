@@ -73,7 +73,8 @@ struct RunningStat {
 void run_track(const TrackOptions& opt) {
   if (opt.draw < 0) throw make_error("--draw {}: expected a number of drawings >= 0", opt.draw);
   if (opt.threads < -1) {
-    throw make_error("--threads {}: expected a thread count >= 0 (0 = all cores; leave it out for the config's)", opt.threads);
+    throw make_error("--threads {}: expected a thread count >= 0 (0 = all cores; leave it out for the config's)",
+                     opt.threads);
   }
   const auto reader = io::open_dataset(opt.dataset, io::DatasetFormat::Auto, opt.bag.to_bag_options());
   const camera::Calibration calib = io::load_calibration(opt.calib);
@@ -95,14 +96,16 @@ void run_track(const TrackOptions& opt) {
   if (opt.vulkan_variant == "shared") config.vulkan_variant = frontend::VulkanVariant::Shared;
   if (opt.vulkan_variant == "auto") config.vulkan_variant = frontend::VulkanVariant::Auto;
   config.validate();
-  const pipeline::RunInputs inputs = pipeline::require_run_inputs(
-      *reader, calib, config, nullptr, pipeline::run_input_options(opt.calib, opt.config, opt.force, /*needs_imu=*/false));
+  const pipeline::RunInputs inputs =
+      pipeline::require_run_inputs(*reader, calib, config, nullptr,
+                                   pipeline::run_input_options(opt.calib, opt.config, opt.force, /*needs_imu=*/false));
   const auto frontend = frontend::make_frontend(opt.frontend, config, calib, opt.device);
 
   // Locked and checked before the first frame; every file staged until the end.
   io::OutputFolder out(opt.out, "vkvio track");
   for (const fs::path& stale : out.remove_stale_temporaries(track_file_names())) {
-    fmt::print(stderr, "warning: {}: removed a temporary left by a vkvio that was stopped while writing\n", stale.string());
+    fmt::print(stderr, "warning: {}: removed a temporary left by a vkvio that was stopped while writing\n",
+               stale.string());
   }
   out.check_writable();
   for (const std::string& line : out.warnings()) fmt::print(stderr, "warning: {}\n", line);
@@ -124,8 +127,8 @@ void run_track(const TrackOptions& opt) {
   RunningStat pyramid, tracking, detection, matching, total_ms;
   int drawn = 0;
   std::vector<std::string> drawings;
-  fmt::print(stderr, "track: {} frames of {} with the {} frontend ({} threads)\n", total, opt.dataset,
-             frontend->name(), config.num_threads == 0 ? std::string("all") : std::to_string(config.num_threads));
+  fmt::print(stderr, "track: {} frames of {} with the {} frontend ({} threads)\n", total, opt.dataset, frontend->name(),
+             config.num_threads == 0 ? std::string("all") : std::to_string(config.num_threads));
   const StopSignals signals;
   ProgressLine progress(stderr, 100);
   std::size_t count = 0;
@@ -175,8 +178,11 @@ void run_track(const TrackOptions& opt) {
   summary["frames_expected"] = total;
   summary["interrupted"] = signals.stop_requested();
   auto stage = [](const RunningStat& s) { return nlohmann::json{{"mean_ms", s.mean}, {"std_ms", s.stddev()}}; };
-  summary["stages"] = {{"pyramid", stage(pyramid)},     {"tracking", stage(tracking)}, {"detection", stage(detection)},
-                       {"matching", stage(matching)}, {"total", stage(total_ms)}};
+  summary["stages"] = {{"pyramid", stage(pyramid)},
+                       {"tracking", stage(tracking)},
+                       {"detection", stage(detection)},
+                       {"matching", stage(matching)},
+                       {"total", stage(total_ms)}};
   nlohmann::json cams = nlohmann::json::array();
   for (std::size_t cam = 0; cam < stats.num_cameras(); ++cam) {
     const std::vector<int> points = stats.points_per_frame(cam);
@@ -203,10 +209,11 @@ void run_track(const TrackOptions& opt) {
   summary["drawings"] = drawings;
   io::write_file_checked(out.stage("summary.json"), summary.dump(2) + "\n");
   out.commit();  // summary.json last: it says the rest is complete
-  fmt::print("stage ms per frame (mean ± std): pyramid {:.3f} ± {:.3f}, tracking {:.3f} ± {:.3f}, detection {:.3f} ± "
-             "{:.3f}, matching {:.3f} ± {:.3f}, total {:.3f} ± {:.3f}\n",
-             pyramid.mean, pyramid.stddev(), tracking.mean, tracking.stddev(), detection.mean, detection.stddev(),
-             matching.mean, matching.stddev(), total_ms.mean, total_ms.stddev());
+  fmt::print(
+      "stage ms per frame (mean ± std): pyramid {:.3f} ± {:.3f}, tracking {:.3f} ± {:.3f}, detection {:.3f} ± "
+      "{:.3f}, matching {:.3f} ± {:.3f}, total {:.3f} ± {:.3f}\n",
+      pyramid.mean, pyramid.stddev(), tracking.mean, tracking.stddev(), detection.mean, detection.stddev(),
+      matching.mean, matching.stddev(), total_ms.mean, total_ms.stddev());
   fmt::print("wrote {}{}\n", out.dir().string(), signals.stop_requested() ? " (interrupted: the frames so far)" : "");
   if (signals.stop_requested()) signals.exit_interrupted(fmt::format("{} of {} frames", count, total));
 }
@@ -215,11 +222,14 @@ void run_track(const TrackOptions& opt) {
 
 void register_track_command(CLI::App& app) {
   auto opt = std::make_shared<TrackOptions>();
-  auto* cmd = app.add_subcommand("track", "Run the frontend alone over a dataset: keypoints, stage times, track statistics");
+  auto* cmd =
+      app.add_subcommand("track", "Run the frontend alone over a dataset: keypoints, stage times, track statistics");
   cmd->add_option("dataset", opt->dataset,
                   "Dataset folder (EuRoC/ASL, TUM-VI, MSD, KITTI) or ROS bag (.bag file, ROS 2 folder)")
       ->required();
-  cmd->add_option("--calib", opt->calib, "Calibration: Basalt JSON, EuRoC folder, Kalibr YAML or KITTI calib_cam_to_cam.txt")->required();
+  cmd->add_option("--calib", opt->calib,
+                  "Calibration: Basalt JSON, EuRoC folder, Kalibr YAML or KITTI calib_cam_to_cam.txt")
+      ->required();
   cmd->add_option("--config", opt->config, "Basalt config JSON (config.optical_flow_* keys)");
   cmd->add_option("--preset", opt->preset, "Preset applied after the config: lite");
   cmd->add_option("--frontend", opt->frontend, "Frontend implementation: cpu or vulkan (when built with Vulkan)")

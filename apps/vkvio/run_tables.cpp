@@ -28,7 +28,8 @@ std::string format_camera_table(const std::vector<eval::RunSummary>& runs) {
   for (std::size_t c = 0; c < max_cams; ++c) header.push_back(fmt::format("cam{} pts/obs/host", c));
   cells.push_back(header);
   for (const eval::RunSummary& r : runs) {
-    std::vector<std::string> line{r.dataset, r.frontend, fmt::format("{:.2f}", static_cast<double>(r.pixels_per_frame) * 1e-6)};
+    std::vector<std::string> line{r.dataset, r.frontend,
+                                  fmt::format("{:.2f}", static_cast<double>(r.pixels_per_frame) * 1e-6)};
     const bool has = r.extra.is_object();
     line.push_back(has && r.extra.contains("poses") && r.extra.contains("frames_pushed")
                        ? fmt::format("{}/{}", r.extra["poses"].get<long>(), r.extra["frames_pushed"].get<long>())

@@ -65,7 +65,10 @@ int StopSignals::signal_number() const { return stop_signal.load(); }
 
 void StopSignals::exit_interrupted(const std::string& what) const {
   const int number = signal_number();
-  const char* name = number == SIGINT ? "SIGINT" : number == SIGTERM ? "SIGTERM" : number == SIGHUP ? "SIGHUP" : "signal";
+  const char* name = number == SIGINT    ? "SIGINT"
+                     : number == SIGTERM ? "SIGTERM"
+                     : number == SIGHUP  ? "SIGHUP"
+                                         : "signal";
   fmt::print(stderr, "interrupted by signal {} ({}) after {}\n", number, name, what);
   throw ExitStatus{128 + number};
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// SIGINT/SIGTERM/SIGHUP (a closed terminal or ssh session) during a long command: the first asks the run to stop cleanly (the pipeline finishes the
-// frames it holds, the partial results are written and marked interrupted); a second one ends the
-// process at once. The handler only sets flags: everything else happens on the feeding thread.
+// SIGINT/SIGTERM/SIGHUP (a closed terminal or ssh session) during a long command: the first asks the run to stop
+// cleanly (the pipeline finishes the frames it holds, the partial results are written and marked interrupted); a second
+// one ends the process at once. The handler only sets flags: everything else happens on the feeding thread.
 #pragma once
 
 #include <atomic>

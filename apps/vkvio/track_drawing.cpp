@@ -51,7 +51,8 @@ void TrackDrawer::update(const FrameObservations& observations) {
     std::unordered_map<KeypointId, std::deque<Eigen::Vector2f>> next;
     for (const Keypoint& kp : observations.cams[cam]) {
       auto it = history_[cam].find(kp.id);
-      std::deque<Eigen::Vector2f> trail = it != history_[cam].end() ? std::move(it->second) : std::deque<Eigen::Vector2f>{};
+      std::deque<Eigen::Vector2f> trail =
+          it != history_[cam].end() ? std::move(it->second) : std::deque<Eigen::Vector2f>{};
       trail.push_back(kp.px);
       if (trail.size() > kHistory) trail.pop_front();
       next.emplace(kp.id, std::move(trail));
@@ -89,7 +90,8 @@ void TrackDrawer::draw(const FrameSet& frames, const FrameObservations& observat
       const auto it = cam < history_.size() ? history_[cam].find(kp.id) : decltype(history_[cam].end()){};
       const bool has_trail = cam < history_.size() && it != history_[cam].end() && it->second.size() > 1;
       if (has_trail) {
-        for (std::size_t i = 1; i < it->second.size(); ++i) canvas.line(it->second[i - 1] + offset, it->second[i] + offset, kTrail);
+        for (std::size_t i = 1; i < it->second.size(); ++i)
+          canvas.line(it->second[i - 1] + offset, it->second[i] + offset, kTrail);
       }
       const Rgb& colour = !has_trail ? kNew : (cam > 0 && in_cam0.count(kp.id) ? kStereo : kTracked);
       canvas.marker(kp.px + offset, colour);

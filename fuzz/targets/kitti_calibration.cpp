@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // KITTI's calib_cam_to_cam.txt (raw drives: P_rect_0X, S_rect_0X) and calib.txt (odometry: P0,
 // P1). The first byte picks the file name, and so the layout the reader expects.
+#include "vkvio/io/kitti_calibration.hpp"
 #include "../fixtures.hpp"
 #include "../fuzz_target.hpp"
-#include "vkvio/io/kitti_calibration.hpp"
 
 VKVIO_FUZZ_TARGET(kitti_calibration) {
   namespace fz = vkvio::fuzz;

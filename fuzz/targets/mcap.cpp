@@ -17,7 +17,9 @@ VKVIO_FUZZ_TARGET(mcap) {
     vkvio::io::McapFile file(path);
     std::vector<std::pair<vkvio::io::BagMessageRef, std::vector<uint8_t>>> seen;
     (void)file.scan([](std::size_t) { return true; },
-                    [&](const vkvio::io::BagMessage& m) { seen.emplace_back(m.ref, std::vector<uint8_t>(m.bytes.begin(), m.bytes.end())); },
+                    [&](const vkvio::io::BagMessage& m) {
+                      seen.emplace_back(m.ref, std::vector<uint8_t>(m.bytes.begin(), m.bytes.end()));
+                    },
                     [](uint64_t, uint64_t) {});
     for (const auto& [ref, bytes] : seen) {
       if (file.read(ref) != bytes) throw fz::ContractViolation("read() gave other bytes than scan() for a message");

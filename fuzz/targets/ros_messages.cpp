@@ -2,8 +2,8 @@
 // The ROS message decoders (sensor_msgs Image, CompressedImage, Imu and the header stamp) on the
 // bytes of one message, in ROS 1 serialisation or CDR (ROS 2). The first byte picks the decoder
 // and the wire format; the rest is the message.
-#include "../fuzz_target.hpp"
 #include "vkvio/io/ros_messages.hpp"
+#include "../fuzz_target.hpp"
 
 VKVIO_FUZZ_TARGET(ros_messages) {
   namespace fz = vkvio::fuzz;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The files of a run directory that `vkvio report`, `table` and `bench` read back: frames.csv
 // (first byte 0) and summary.json (first byte 1).
-#include "../fuzz_target.hpp"
 #include "vkvio/eval/run_files.hpp"
+#include "../fuzz_target.hpp"
 
 VKVIO_FUZZ_TARGET(run_files) {
   namespace fz = vkvio::fuzz;

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Datasets and bags as Python sequences of frames, and trajectory evaluation.
-#include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <memory>
@@ -152,7 +152,8 @@ io::Trajectory trajectory_from(const py::object& value, const char* what) {
   auto v = a.unchecked<2>();
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
     const Eigen::Quaterniond q(v(i, 4), v(i, 5), v(i, 6), v(i, 7));
-    if (std::abs(q.norm() - 1.0) > 1e-2) throw make_error("{}: row {} has a quaternion of norm {:.4f}", what, i, q.norm());
+    if (std::abs(q.norm() - 1.0) > 1e-2)
+      throw make_error("{}: row {} has a quaternion of norm {:.4f}", what, i, q.norm());
     t.poses.push_back({static_cast<int64_t>(std::llround(v(i, 0))), SE3d(q.normalized(), {v(i, 1), v(i, 2), v(i, 3)})});
   }
   return t;

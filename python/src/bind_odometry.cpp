@@ -105,9 +105,9 @@ class PyOdometry {
   [[nodiscard]] const std::string& frontend_name() const { return frontend_name_; }
   [[nodiscard]] std::string health() const {
     const odometry::Health h = odometry_->health();
-    const char* state = h.state == odometry::HealthState::Tracking          ? "tracking"
+    const char* state = h.state == odometry::HealthState::Tracking         ? "tracking"
                         : h.state == odometry::HealthState::Reinitialising ? "reinitialising"
-                                                                            : "not initialised";
+                                                                           : "not initialised";
     return h.reason.empty() ? state : fmt::format("{}: {}", state, h.reason);
   }
 
@@ -209,8 +209,10 @@ void bind_odometry(py::module_& m) {
 
   py::class_<backend::PoseEstimate>(m, "Pose", "Estimated IMU (body) pose in the world")
       .def_readonly("t_ns", &backend::PoseEstimate::t_ns)
-      .def_property_readonly("T_world_imu", [](const backend::PoseEstimate& p) { return matrix_to_numpy(p.T_world_imu.matrix()); })
-      .def_property_readonly("position", [](const backend::PoseEstimate& p) { return to_numpy(p.T_world_imu.translation()); })
+      .def_property_readonly("T_world_imu",
+                             [](const backend::PoseEstimate& p) { return matrix_to_numpy(p.T_world_imu.matrix()); })
+      .def_property_readonly("position",
+                             [](const backend::PoseEstimate& p) { return to_numpy(p.T_world_imu.translation()); })
       .def_property_readonly("quaternion_wxyz",
                              [](const backend::PoseEstimate& p) {
                                const Eigen::Quaterniond& q = p.T_world_imu.unit_quaternion();
@@ -225,7 +227,8 @@ void bind_odometry(py::module_& m) {
   py::class_<odometry::FrameResult>(m, "FrameResult", "What the pipeline did with one pushed frame")
       .def_readonly("frame_index", &odometry::FrameResult::frame_index)
       .def_readonly("t_ns", &odometry::FrameResult::t_ns)
-      .def_property_readonly("status", [](const odometry::FrameResult& r) { return odometry::frame_status_name(r.status); })
+      .def_property_readonly("status",
+                             [](const odometry::FrameResult& r) { return odometry::frame_status_name(r.status); })
       .def_readonly("pose", &odometry::FrameResult::pose, "Pose or None (not initialised, dropped, skipped)")
       .def_readonly("tracked_points", &odometry::FrameResult::tracked_points)
       .def_readonly("num_landmarks", &odometry::FrameResult::num_landmarks)

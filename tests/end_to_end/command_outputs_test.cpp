@@ -79,7 +79,8 @@ TEST(FullDisk, TrackFailsNamingTheFileAndLeavesNoCutFile) {
   const auto [status, output] = run_with_file_size_limit(
       16, fmt::format("track {} --calib {} --out {}", quoted(data), calibration(), quoted(dir / "out")));
   EXPECT_EQ(status, 1) << output;
-  EXPECT_TRUE(contains(output, (dir / "out" / "keypoints.csv").string() + " (staged as .keypoints.csv.tmp): write failed"))
+  EXPECT_TRUE(
+      contains(output, (dir / "out" / "keypoints.csv").string() + " (staged as .keypoints.csv.tmp): write failed"))
       << output;
   EXPECT_TRUE(contains(output, "over the file-size limit")) << output;
   EXPECT_EQ(leftovers(dir / "out", {"keypoints.csv", "timing.csv", "summary.json"}), std::vector<std::string>{});
@@ -88,8 +89,9 @@ TEST(FullDisk, TrackFailsNamingTheFileAndLeavesNoCutFile) {
 TEST(FullDisk, RunFailsNamingTheFileAndLeavesNoCutFile) {
   const fs::path dir = work_dir("run");
   const fs::path data = recording(dir, 20);
-  const auto [status, output] = run_with_file_size_limit(
-      1, fmt::format("run {} --calib {} --sync --allow-degraded --out {}", quoted(data), calibration(), quoted(dir / "out")));
+  const auto [status, output] =
+      run_with_file_size_limit(1, fmt::format("run {} --calib {} --sync --allow-degraded --out {}", quoted(data),
+                                              calibration(), quoted(dir / "out")));
   EXPECT_EQ(status, 1) << output;
   EXPECT_TRUE(contains(output, ": write failed")) << output;
   EXPECT_EQ(leftovers(dir / "out", {"trajectory.txt", "trajectory.csv", "frames.csv", "summary.json"}),
@@ -109,7 +111,8 @@ TEST(FullDisk, SimulateLeavesNoPartialSequence) {
 TEST(FullDisk, ConvertLeavesNoPartialDataset) {
   const fs::path dir = work_dir("convert");
   const fs::path data = recording(dir, 4);
-  const auto [status, output] = run_with_file_size_limit(8, fmt::format("convert {} {}", quoted(data), quoted(dir / "out")));
+  const auto [status, output] =
+      run_with_file_size_limit(8, fmt::format("convert {} {}", quoted(data), quoted(dir / "out")));
   EXPECT_EQ(status, 1) << output;
   EXPECT_TRUE(contains(output, ".png")) << output;
   EXPECT_EQ(leftovers(dir / "out", {"mav0"}), std::vector<std::string>{});
@@ -156,10 +159,10 @@ TEST(LongCommandSignals, TrackWritesTheFramesSoFarMarkedInterrupted) {
   const fs::path dir = work_dir("track_signal");
   const fs::path data = recording(dir, 300);
   std::string output;
-  const int status = interrupt({VKVIO_APP_PATH, "track", data.string(), "--calib",
-                                test::synthetic_recording_calibration().string(), "--threads", "1", "--out",
-                                (dir / "out").string()},
-                               dir / "track.log", "track: 300 frames", SIGTERM, &output);
+  const int status =
+      interrupt({VKVIO_APP_PATH, "track", data.string(), "--calib", test::synthetic_recording_calibration().string(),
+                 "--threads", "1", "--out", (dir / "out").string()},
+                dir / "track.log", "track: 300 frames", SIGTERM, &output);
   ASSERT_EQ(status, 143) << output;
   EXPECT_TRUE(contains(output, "interrupted by signal 15 (SIGTERM) after")) << output;
   const nlohmann::json summary = nlohmann::json::parse(read_text(dir / "out" / "summary.json"));
@@ -185,9 +188,9 @@ TEST(LongCommandSignals, ConvertWritesACompleteShorterDatasetMarkedInterrupted) 
 TEST(LongCommandSignals, SimulateWritesTheFramesSoFarMarkedInterrupted) {
   const fs::path dir = work_dir("simulate_signal");
   std::string output;
-  const int status = interrupt({VKVIO_APP_PATH, "simulate", (dir / "out").string(), "--ss", "1", "--edge-ss", "1",
-                                "--max-frames", "400"},
-                               dir / "simulate.log", "simulate: 0/", SIGINT, &output);
+  const int status = interrupt(
+      {VKVIO_APP_PATH, "simulate", (dir / "out").string(), "--ss", "1", "--edge-ss", "1", "--max-frames", "400"},
+      dir / "simulate.log", "simulate: 0/", SIGINT, &output);
   ASSERT_EQ(status, 130) << output;
   const nlohmann::json sequence = nlohmann::json::parse(read_text(dir / "out" / "sequence.json"));
   EXPECT_TRUE(sequence["interrupted"].get<bool>());
@@ -198,10 +201,10 @@ TEST(LongCommandSignals, BenchWritesTheTableOfWhatRanAndMarksIt) {
   const fs::path dir = work_dir("bench_signal");
   const fs::path data = recording(dir, 200);
   std::string output;
-  const int status = interrupt({VKVIO_APP_PATH, "bench", data.string(), "--calib",
-                                test::synthetic_recording_calibration().string(), "--frontends", "cpu", "--threaded",
-                                "--out", (dir / "out").string()},
-                               dir / "bench.log", "running recording_cpu", SIGTERM, &output);
+  const int status =
+      interrupt({VKVIO_APP_PATH, "bench", data.string(), "--calib", test::synthetic_recording_calibration().string(),
+                 "--frontends", "cpu", "--threaded", "--out", (dir / "out").string()},
+                dir / "bench.log", "running recording_cpu", SIGTERM, &output);
   ASSERT_EQ(status, 143) << output;
   EXPECT_TRUE(contains(read_text(dir / "out" / "failed.txt"), "interrupted: stopped by signal 15")) << output;
   const nlohmann::json summary = nlohmann::json::parse(read_text(dir / "out" / "recording_cpu" / "summary.json"));
@@ -226,8 +229,9 @@ TEST(ChecksFitTheCommand, TrackRunsOnACameraOnlyKittiCalibration) {
   // On 9cb03b6: "value0.imu_update_rate = 0 Hz must be > 0", exit 1, for a command without IMU.
   const fs::path dir = work_dir("kitti_track");
   const fs::path drive = kitti_drive(dir);
-  const auto [status, output] = test::run_capture(fmt::format("{} track {} --calib {} --out {}", app(), quoted(drive),
-                                                              quoted(drive / "basalt_calib.json"), quoted(dir / "out")));
+  const auto [status, output] =
+      test::run_capture(fmt::format("{} track {} --calib {} --out {}", app(), quoted(drive),
+                                    quoted(drive / "basalt_calib.json"), quoted(dir / "out")));
   EXPECT_EQ(status, 0) << output;
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.json")) << output;
 }
@@ -244,7 +248,8 @@ TEST(ChecksFitTheCommand, RunNamesTheMissingImuFirstAndInfoSaysRunWouldRefuse) {
   EXPECT_EQ(run_output.rfind("error: " + drive.string() + ": the dataset has no IMU", 0), 0u) << run_output;
   EXPECT_FALSE(contains(run_output, "imu_update_rate")) << run_output;
   EXPECT_FALSE(contains(run_output, "noise")) << run_output;
-  const auto [info_status, info_output] = test::run_capture(fmt::format("{} info {} --calib {}", app(), quoted(drive), calib));
+  const auto [info_status, info_output] =
+      test::run_capture(fmt::format("{} info {} --calib {}", app(), quoted(drive), calib));
   EXPECT_EQ(info_status, 1) << info_output;
   EXPECT_TRUE(contains(info_output, "vkvio run: refused, 1 error(s)")) << info_output;
   EXPECT_TRUE(contains(info_output, "vkvio track (the frontend alone): the input checks pass")) << info_output;
@@ -255,11 +260,12 @@ TEST(WrongKindOfFile, ACalibrationGivenAsConfigIsRefusedNamingWhatItIs) {
   // On 9cb03b6: it ran silently on the default config.
   const fs::path dir = work_dir("wrong_kind");
   const fs::path data = recording(dir, 5);
-  const auto [status, output] = test::run_capture(fmt::format("{} run {} --calib {} --config {} --out {}", app(),
-                                                              quoted(data), calibration(), calibration(),
-                                                              quoted(dir / "out")));
+  const auto [status, output] =
+      test::run_capture(fmt::format("{} run {} --calib {} --config {} --out {}", app(), quoted(data), calibration(),
+                                    calibration(), quoted(dir / "out")));
   EXPECT_EQ(status, 1) << output;
-  EXPECT_TRUE(contains(output, "this is a camera calibration (value0.intrinsics, value0.T_imu_cam), not a config")) << output;
+  EXPECT_TRUE(contains(output, "this is a camera calibration (value0.intrinsics, value0.T_imu_cam), not a config"))
+      << output;
   EXPECT_TRUE(contains(output, "give it as --calib")) << output;
 }
 
@@ -294,7 +300,8 @@ TEST(ArgumentChecks, RunAndTrackNameTheOptionAndTheAllowedRange) {
   // --realtime -1 failed naming "playback", not the option.
   const fs::path dir = work_dir("arguments");
   const fs::path data = recording(dir, 5);
-  const std::string run = fmt::format("{} run {} --calib {} --out {} ", app(), quoted(data), calibration(), quoted(dir / "out"));
+  const std::string run =
+      fmt::format("{} run {} --calib {} --out {} ", app(), quoted(data), calibration(), quoted(dir / "out"));
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
            {"--threads -3", "error: --threads -3: expected a thread count >= 0 (0 = all cores)"},
            {"--max-frames 0", "error: --max-frames 0: expected a frame count >= 1"},
@@ -316,7 +323,8 @@ TEST(ExitCodes, EveryExitCodeIsDocumentedInTheHelp) {
   EXPECT_EQ(missing_status, 106) << missing_output;
   const auto [help_status, help] = test::run_capture(app() + " --help");
   EXPECT_EQ(help_status, 0) << help;
-  for (const char* code : {"1 an error", "2 run", "128+N", "129 SIGHUP", "130", "143", "105 a value", "106 a required"}) {
+  for (const char* code :
+       {"1 an error", "2 run", "128+N", "129 SIGHUP", "130", "143", "105 a value", "106 a required"}) {
     EXPECT_TRUE(contains(help, code)) << code << " in " << help;
   }
 }

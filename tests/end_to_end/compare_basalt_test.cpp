@@ -44,7 +44,8 @@ TEST(CompareBasalt, OneTableWithBothSystemsAndTheRatios) {
   }
   EXPECT_NE(output.find("vkvio cpu"), std::string::npos) << output;
   EXPECT_NE(output.find("Basalt 2t"), std::string::npos) << output;
-  EXPECT_EQ(test::read_text_file(out / "table.txt"), output.substr(output.find("compare_basalt " + seq.filename().string())));
+  EXPECT_EQ(test::read_text_file(out / "table.txt"),
+            output.substr(output.find("compare_basalt " + seq.filename().string())));
 
   std::ifstream in(out / "compare.json");
   ASSERT_TRUE(in.good()) << output;
@@ -68,7 +69,8 @@ TEST(CompareBasalt, OneTableWithBothSystemsAndTheRatios) {
   EXPECT_GT(ate_ours, 0.0);
   EXPECT_LT(ate_ours, 0.05);
   EXPECT_NEAR(ours["ratios"]["ate_m"].get<double>(), ate_ours / ate_basalt, 1e-12);
-  EXPECT_NEAR(ours["ratios"]["be_ms"].get<double>(), basalt["be_ms"].get<double>() / ours["be_ms"].get<double>(), 1e-12);
+  EXPECT_NEAR(ours["ratios"]["be_ms"].get<double>(), basalt["be_ms"].get<double>() / ours["be_ms"].get<double>(),
+              1e-12);
   // Our ATE is `vkvio eval`'s: the same figure the run wrote itself.
   std::ifstream summary_in(out / "vkvio_sync_cpu" / (seq.filename().string() + "_cpu") / "summary.json");
   ASSERT_TRUE(summary_in.good());
@@ -80,16 +82,17 @@ TEST(CompareBasalt, OneTableWithBothSystemsAndTheRatios) {
 TEST(CompareBasalt, BadArgumentsFailWithAMessage) {
   const fs::path out = test::make_temp_dir("compare_basalt_args");
   {
-    const auto [status, output] = run_capture(fmt::format("bash '{}' '{}' --vkvio '{}' --out '{}'", script().string(),
-                                                          (out / "no_such_sequence").string(), VKVIO_APP_PATH, out.string()));
+    const auto [status, output] =
+        run_capture(fmt::format("bash '{}' '{}' --vkvio '{}' --out '{}'", script().string(),
+                                (out / "no_such_sequence").string(), VKVIO_APP_PATH, out.string()));
     EXPECT_EQ(status, 2) << output;
     EXPECT_NE(output.find("no_such_sequence: no mav0/ folder"), std::string::npos) << output;
   }
   {
     fs::create_directories(out / "seq" / "mav0");
-    const auto [status, output] = run_capture(fmt::format("bash '{}' '{}' --vkvio '{}' --basalt '{}' --out '{}'",
-                                                          script().string(), (out / "seq").string(), VKVIO_APP_PATH,
-                                                          (out / "no_basalt").string(), out.string()));
+    const auto [status, output] =
+        run_capture(fmt::format("bash '{}' '{}' --vkvio '{}' --basalt '{}' --out '{}'", script().string(),
+                                (out / "seq").string(), VKVIO_APP_PATH, (out / "no_basalt").string(), out.string()));
     EXPECT_EQ(status, 2) << output;
     EXPECT_NE(output.find("state_groundtruth_estimate0/data.csv: missing"), std::string::npos) << output;
   }

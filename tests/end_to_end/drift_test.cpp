@@ -106,11 +106,11 @@ TEST(Drift, DifficultMachineHallWindowStaysWithinTheMeasuredBounds) {
   const fs::path seq = test::render_rig("euroc_mh04", "56,76", 400, why);
   ASSERT_FALSE(seq.empty()) << why;
   const fs::path out = test::make_temp_dir("drift_mh04");
-  const std::string command = fmt::format(
-      "'{}' run '{}' --calib '{}' --config '{}' --frontend cpu --sync --out '{}'", VKVIO_APP_PATH, seq.string(),
-      (seq / "calib.json").string(),
-      (fs::path(VKVIO_SOURCE_DIR) / "data" / "config" / "upstream" / "basalt_euroc_config.json").string(),
-      (out / "run").string());
+  const std::string command =
+      fmt::format("'{}' run '{}' --calib '{}' --config '{}' --frontend cpu --sync --out '{}'", VKVIO_APP_PATH,
+                  seq.string(), (seq / "calib.json").string(),
+                  (fs::path(VKVIO_SOURCE_DIR) / "data" / "config" / "upstream" / "basalt_euroc_config.json").string(),
+                  (out / "run").string());
   const auto [status, output] = test::run_capture(command);
   ASSERT_EQ(status, 0) << output;
 

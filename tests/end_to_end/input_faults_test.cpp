@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `vkvio run` on copies of the real EuRoC frames (data/euroc_v101_frames: 12 frames, 0.55 s, IMU to
-// 0.5 s after the last) with one input fault each: the checks before the first frame stop a run that cannot work with the reason, and
-// narrow one whose IMU covers only part of the images. Every run has a time limit: on the main of
+// 0.5 s after the last) with one input fault each: the checks before the first frame stop a run that cannot work with
+// the reason, and narrow one whose IMU covers only part of the images. Every run has a time limit: on the main of
 // before these checks, an IMU ending early hung the threaded pipeline.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -234,8 +234,9 @@ TEST(EnvironmentFaults, DevicesWithoutADriverSaysWhatToInstall) {
   const int status = std::system(command.c_str());
   const std::string output = read_text(log);
   EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << output;
-  EXPECT_TRUE(contains(output, "error: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER: no usable Vulkan driver "
-                               "(install one, e.g. Debian's mesa-vulkan-drivers"))
+  EXPECT_TRUE(contains(output,
+                       "error: vkCreateInstance failed: VK_ERROR_INCOMPATIBLE_DRIVER: no usable Vulkan driver "
+                       "(install one, e.g. Debian's mesa-vulkan-drivers"))
       << output;
   EXPECT_EQ(std::count(output.begin(), output.end(), '\n'), 1) << output;
 }

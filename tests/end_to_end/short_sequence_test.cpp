@@ -69,12 +69,12 @@ fs::path data_file(const std::string& relative) { return fs::path(VKVIO_SOURCE_D
 /// The main sequence: the first 15 s of V1_01 (the still start, then flight).
 fs::path sequence(std::string& why) {
   static std::string error;
-  static const fs::path path = simulate(
-      "v101_sim_0_15",
-      "--trajectory '" + data_file("trajectories/V101_body.csv").string() + "' --calib '" +
-          data_file("calib/basalt_euroc_ds_calib.json").string() + "' --scene '" +
-          data_file("scenes/room.json").string() + "' --t-start 0 --t-end 15 --seed 1 --threads 2",
-      error);
+  static const fs::path path =
+      simulate("v101_sim_0_15",
+               "--trajectory '" + data_file("trajectories/V101_body.csv").string() + "' --calib '" +
+                   data_file("calib/basalt_euroc_ds_calib.json").string() + "' --scene '" +
+                   data_file("scenes/room.json").string() + "' --t-start 0 --t-end 15 --seed 1 --threads 2",
+               error);
   why = error;
   return path;
 }
@@ -93,9 +93,8 @@ RunOutput run_vkvio(const fs::path& dataset, const fs::path& out, const std::str
   const fs::path log = out.string() + ".log";
   const std::string command = std::string("'") + VKVIO_APP_PATH + "' run '" + dataset.string() + "' --calib '" +
                               (dataset / "calib.json").string() + "' --config '" +
-                              data_file("config/euroc.json").string() +
-                              "' --frontend cpu --out '" + out.string() + "' " + extra_args + " > '" + log.string() +
-                              "' 2>&1";
+                              data_file("config/euroc.json").string() + "' --frontend cpu --out '" + out.string() +
+                              "' " + extra_args + " > '" + log.string() + "' 2>&1";
   const int status = std::system(command.c_str());
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.output = read_text(log);
@@ -104,9 +103,9 @@ RunOutput run_vkvio(const fs::path& dataset, const fs::path& out, const std::str
 
 nlohmann::json summary_of(const RunOutput& r) { return nlohmann::json::parse(read_text(r.dir / "summary.json")); }
 
-#define VKVIO_REQUIRE_SEQUENCE(var)                                      \
-  std::string why_##var;                                                 \
-  const fs::path var = sequence(why_##var);                              \
+#define VKVIO_REQUIRE_SEQUENCE(var)         \
+  std::string why_##var;                    \
+  const fs::path var = sequence(why_##var); \
   ASSERT_FALSE(var.empty()) << why_##var
 
 /// A copy of the sequence whose files are hard links (cheap); edit by replacing files, never in place.
@@ -218,7 +217,8 @@ TEST(EndToEnd, ADroppedImageDropsItsFrameOnly) {
   const fs::path data = linked_copy(seq, "bad_dropped_frame");
   const auto names = frame_files(data, 1);
   fs::remove(data / "mav0" / "cam1" / "data" / names[30]);
-  const RunOutput r = run_vkvio(data, fs::path(VKVIO_TEST_WORK_DIR) / "bad_dropped_frame_out", "--sync --max-frames 60");
+  const RunOutput r =
+      run_vkvio(data, fs::path(VKVIO_TEST_WORK_DIR) / "bad_dropped_frame_out", "--sync --max-frames 60");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(count_data_lines(r.dir / "frames.csv"), 60u + 1u);  // the next frame takes its place
   EXPECT_GE(count_data_lines(r.dir / "trajectory.csv"), 59u);
@@ -253,18 +253,19 @@ TEST(EndToEnd, SimulatedFaultsDoNotStopTheRunAndKeepTheEstimateClose) {
   // moving part: an exposure drop, two saturated frames, two dropped frames, 1 ms timestamp jitter
   // and a 3 ms camera-IMU clock offset.
   std::string why;
-  const fs::path seq = simulate(
-      "v101_sim_faults_0_9",
-      "--trajectory '" + data_file("trajectories/V101_body.csv").string() + "' --calib '" +
-          data_file("calib/basalt_euroc_ds_calib.json").string() + "' --scene '" +
-          data_file("scenes/room.json").string() +
-          "' --t-start 0 --t-end 9 --seed 2 --threads 2 --exposure 100-115:0.4 --saturate 0:120-121 "
-          "--drop-frames 130-131 --jitter 1 --time-offset 3",
-      why);
+  const fs::path seq =
+      simulate("v101_sim_faults_0_9",
+               "--trajectory '" + data_file("trajectories/V101_body.csv").string() + "' --calib '" +
+                   data_file("calib/basalt_euroc_ds_calib.json").string() + "' --scene '" +
+                   data_file("scenes/room.json").string() +
+                   "' --t-start 0 --t-end 9 --seed 2 --threads 2 --exposure 100-115:0.4 --saturate 0:120-121 "
+                   "--drop-frames 130-131 --jitter 1 --time-offset 3",
+               why);
   ASSERT_FALSE(seq.empty()) << why;
   const std::size_t frames = frame_files(seq, 0).size();
   const nlohmann::json made = nlohmann::json::parse(read_text(seq / "sequence.json"));
-  const int64_t span_ns = made["frames"]["last_capture_ns"].get<int64_t>() - made["frames"]["first_capture_ns"].get<int64_t>();
+  const int64_t span_ns =
+      made["frames"]["last_capture_ns"].get<int64_t>() - made["frames"]["first_capture_ns"].get<int64_t>();
   ASSERT_EQ(frames, static_cast<std::size_t>(span_ns / 50'000'000 + 1 - 2));  // 20 Hz, 2 dropped
   const RunOutput r = run_vkvio(seq, fs::path(VKVIO_TEST_WORK_DIR) / "e2e_sim_faults", "--sync");
   ASSERT_EQ(r.exit_code, 0) << r.output;

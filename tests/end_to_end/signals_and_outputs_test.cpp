@@ -2,8 +2,8 @@
 // The real `vkvio run` as a child process on a recording the test writes (no ../shared needed):
 // SIGINT/SIGTERM stop it cleanly with the frames so far written and marked interrupted; an output
 // folder holding another run, or one that cannot be written, is refused before any frame.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -52,8 +52,9 @@ class Child : public test::ChildProcess {
  private:
   static std::vector<std::string> arguments(const fs::path& dataset, const fs::path& out,
                                             const std::vector<std::string>& extra) {
-    std::vector<std::string> args{VKVIO_APP_PATH, "run", dataset.string(), "--calib",
-                                  test::synthetic_recording_calibration().string(), "--out", out.string()};
+    std::vector<std::string> args{
+        VKVIO_APP_PATH, "run",       dataset.string(), "--calib", test::synthetic_recording_calibration().string(),
+        "--out",        out.string()};
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   }
@@ -172,7 +173,8 @@ TEST(Outputs, ARunWithoutVisionExits2UnlessAllowDegraded) {
     const nlohmann::json summary = nlohmann::json::parse(read_text(dir / "out" / "summary.json"));
     EXPECT_TRUE(summary["extra"]["health"]["vision_failed"].get<bool>());
   }
-  Child child(dir / "recording", dir / "out", {"--config", blind_config.string(), "--overwrite", "--allow-degraded"}, dir);
+  Child child(dir / "recording", dir / "out", {"--config", blind_config.string(), "--overwrite", "--allow-degraded"},
+              dir);
   ASSERT_TRUE(child.started());
   EXPECT_EQ(child.wait_exit(), 0) << child.output();
   EXPECT_NE(child.output().find("********"), std::string::npos) << child.output();

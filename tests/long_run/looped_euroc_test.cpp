@@ -33,7 +33,7 @@ TEST(LongRun, TwelveLapsOfRealEurocFramesGiveTheSameAnswerWithFlatMemory) {
 
   odometry::OdometryConfig config = odometry::OdometryConfig::from(fe_config, be_config);
   pipeline::configure_for_playback(config, pipeline::PlaybackOptions{});  // threaded, 2 frames in flight
-  std::mutex warnings_mutex;  // warnings come from the pipeline's threads
+  std::mutex warnings_mutex;                                              // warnings come from the pipeline's threads
   std::vector<std::string> warnings;
   config.on_warning = [&](const std::string& line) {
     std::lock_guard lock(warnings_mutex);

@@ -98,8 +98,8 @@ std::vector<std::pair<float, float>> positions(const FrameObservations& o, std::
 }
 
 struct RigCase {
-  std::string rig;           ///< rig_render.hpp recipe and data/config name
-  std::string window;        ///< trajectory window "S,E" (seconds after its first sample)
+  std::string rig;     ///< rig_render.hpp recipe and data/config name
+  std::string window;  ///< trajectory window "S,E" (seconds after its first sample)
   std::size_t num_cameras;
   int min_points_per_frame;  ///< every camera, every frame
   double min_median_survival;
@@ -128,9 +128,10 @@ TEST_P(MultiCameraFrontendTest, EveryCameraGetsKeypointsAndTracks) {
   ASSERT_EQ(counts.size(), c.num_cameras);
   for (std::size_t cam = 0; cam < counts.size(); ++cam) {
     const CameraCounts& k = counts[cam];
-    std::cout << fmt::format("{} cam{}: points per frame min {} mean {}, median survival {:.3f}, {} tracks over all "
-                             "{} frames\n",
-                             c.rig, cam, k.min_points, k.mean_points, k.median_survival, k.full_length_tracks, kFrames);
+    std::cout << fmt::format(
+        "{} cam{}: points per frame min {} mean {}, median survival {:.3f}, {} tracks over all "
+        "{} frames\n",
+        c.rig, cam, k.min_points, k.mean_points, k.median_survival, k.full_length_tracks, kFrames);
     EXPECT_GE(k.min_points, c.min_points_per_frame) << "camera " << cam;
     EXPECT_GE(k.median_survival, c.min_median_survival) << "camera " << cam;
     EXPECT_GE(k.full_length_tracks, c.min_full_length_tracks) << "camera " << cam;

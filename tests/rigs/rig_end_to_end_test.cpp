@@ -8,9 +8,9 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -62,19 +62,20 @@ RunOutput run_vkvio(const fs::path& dataset, const std::string& config, const st
   fs::create_directories(work_dir());
   const fs::path log = r.dir.string() + ".log";
   const std::string command =
-      fmt::format("'{}' run '{}' --calib '{}' --config '{}' --sync --threads 2 {} --out '{}' > '{}' 2>&1", VKVIO_APP_PATH,
-                  dataset.string(), (dataset / "calib.json").string(),
+      fmt::format("'{}' run '{}' --calib '{}' --config '{}' --sync --threads 2 {} --out '{}' > '{}' 2>&1",
+                  VKVIO_APP_PATH, dataset.string(), (dataset / "calib.json").string(),
                   (fs::path(VKVIO_SOURCE_DIR) / "data" / "config" / (config + ".json")).string(), extra_args,
                   r.dir.string(), log.string());
   const int status = std::system(command.c_str());
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.output = test::read_text_file(log);
-  if (fs::exists(r.dir / "summary.json")) r.summary = nlohmann::json::parse(test::read_text_file(r.dir / "summary.json"));
+  if (fs::exists(r.dir / "summary.json"))
+    r.summary = nlohmann::json::parse(test::read_text_file(r.dir / "summary.json"));
   return r;
 }
 
-#define VKVIO_REQUIRE_RIG_RENDER(var, rig, window)                 \
-  std::string why_##var;                                           \
+#define VKVIO_REQUIRE_RIG_RENDER(var, rig, window)                        \
+  std::string why_##var;                                                  \
   const fs::path var = test::render_rig(rig, window, kFrames, why_##var); \
   ASSERT_FALSE(var.empty()) << why_##var
 
@@ -187,7 +188,8 @@ TEST(RigEndToEnd, ACameraBlackForTwoSecondsDoesNotBreakTrackingInTheOthers) {
     }
   }
   ASSERT_EQ(cam0_points.size(), static_cast<std::size_t>(kFrames));
-  for (int i = kFirstBlack; i <= kLastBlack; ++i) EXPECT_EQ(cam0_points[static_cast<std::size_t>(i)], 0) << "frame " << i;
+  for (int i = kFirstBlack; i <= kLastBlack; ++i)
+    EXPECT_EQ(cam0_points[static_cast<std::size_t>(i)], 0) << "frame " << i;
   EXPECT_GT(cam0_points[kLastBlack + 1], 50) << "camera 0 detects again after the black frames";
   const nlohmann::json& cams = extra["cameras"];
   ASSERT_EQ(cams.size(), 4u);

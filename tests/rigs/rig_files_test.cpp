@@ -26,14 +26,14 @@ namespace fs = std::filesystem;
 fs::path repo_data() { return fs::path(VKVIO_SOURCE_DIR) / "data"; }
 
 struct RigFiles {
-  std::string rig;           ///< data/config/<rig>.json
-  std::string calib;         ///< data/calib/<calib>
+  std::string rig;    ///< data/config/<rig>.json
+  std::string calib;  ///< data/calib/<calib>
   std::size_t num_cameras;
   camera::CameraType model;
   int width, height;
   int grid_size_px;
   float safe_radius_px;
-  bool use_lm;               ///< only TUM-VI's config differs
+  bool use_lm;  ///< only TUM-VI's config differs
 };
 
 void PrintTo(const RigFiles& r, std::ostream* os) { *os << r.rig; }
@@ -142,8 +142,8 @@ TEST_P(RigFilesTest, SafeRadiusKeepsDetectionInsideTheLensDomain) {
     } else {
       // No circle: then the lens model must cover every pixel detection can use.
       for (const Eigen::Vector2d& b : boundary) {
-        const bool inside_detectable = b.x() >= border && b.x() < r.width - border && b.y() >= border &&
-                                       b.y() < r.height - border;
+        const bool inside_detectable =
+            b.x() >= border && b.x() < r.width - border && b.y() >= border && b.y() < r.height - border;
         ASSERT_FALSE(inside_detectable) << "camera " << cam << ": lens domain ends at (" << b.transpose()
                                         << "), inside the detectable image";
       }
@@ -207,7 +207,8 @@ TEST(RigFiles, HeadsetSafeRadiiAreTight) {
         nearest = std::min(nearest, (b - centre).norm());
       }
     }
-    EXPECT_LT(nearest, r->safe_radius_px + 40.0) << rig << ": safe radius " << r->safe_radius_px << " px could be larger";
+    EXPECT_LT(nearest, r->safe_radius_px + 40.0)
+        << rig << ": safe radius " << r->safe_radius_px << " px could be larger";
   }
 }
 

@@ -82,16 +82,17 @@ inline std::filesystem::path render_rig(const std::string& rig, const std::strin
       error = "window '" + window + "' is not S,E";
     } else {
       const fs::path data = fs::path(VKVIO_SOURCE_DIR) / "data";
-      const fs::path seq = out / fmt::format("{}_w{}-{}_f{}", rig, window.substr(0, comma), window.substr(comma + 1),
-                                             max_frames);
+      const fs::path seq =
+          out / fmt::format("{}_w{}-{}_f{}", rig, window.substr(0, comma), window.substr(comma + 1), max_frames);
       const fs::path listing = seq.string() + ".out";
       const std::string command = fmt::format(
           "bash '{}' '{}' '{}' --calib '{}' --trajectory '{}' --scene '{}' {} --t-start {} --t-end {} --max-frames {} "
           "--seed 1 --threads 2 > '{}' 2>&1",
           (fs::path(VKVIO_SOURCE_DIR) / "tests" / "support" / "simulate_cached.sh").string(), VKVIO_APP_PATH,
           seq.string(), (data / "calib" / recipe.calibration).string(),
-          (data / "trajectories" / recipe.trajectory).string(), (data / "scenes" / (std::string(recipe.scene) + ".json")).string(),
-          recipe.extra, window.substr(0, comma), window.substr(comma + 1), max_frames, listing.string());
+          (data / "trajectories" / recipe.trajectory).string(),
+          (data / "scenes" / (std::string(recipe.scene) + ".json")).string(), recipe.extra, window.substr(0, comma),
+          window.substr(comma + 1), max_frames, listing.string());
       if (std::system(command.c_str()) != 0) {
         error = "simulate_cached.sh failed: " + read_text_file(listing);
       } else {

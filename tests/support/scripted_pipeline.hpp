@@ -36,7 +36,7 @@ class ScriptedFrontend final : public frontend::Frontend {
     std::mutex mutex;
     std::vector<bool> got_prediction;
     std::vector<std::size_t> featureless_frames;  ///< frames returned without keypoints
-    std::vector<double> depth_guesses_m;  ///< each set_depth_guess_m(), in order
+    std::vector<double> depth_guesses_m;          ///< each set_depth_guess_m(), in order
     std::size_t throw_at_frame = SIZE_MAX;
     int sleep_ms = 0;
     std::size_t stall_at_frame = SIZE_MAX;  ///< sleeps stall_ms on this frame (a stuck stage)
@@ -48,7 +48,8 @@ class ScriptedFrontend final : public frontend::Frontend {
     std::lock_guard lock(shared_->mutex);
     if (shared_->sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(shared_->sleep_ms));
     if (frames.frame_index == shared_->throw_at_frame) throw Error("frontend: image 3 has the wrong size");
-    if (frames.frame_index == shared_->stall_at_frame) std::this_thread::sleep_for(std::chrono::milliseconds(shared_->stall_ms));
+    if (frames.frame_index == shared_->stall_at_frame)
+      std::this_thread::sleep_for(std::chrono::milliseconds(shared_->stall_ms));
     shared_->got_prediction.push_back(predicted_px != nullptr);
     FrameObservations obs;
     obs.t_ns = frames.t_ns;
@@ -85,7 +86,7 @@ class ScriptedEstimator final : public backend::VioEstimator {
     std::vector<int64_t> fail_at_t_ns;
     int64_t throw_std_at_t_ns = -1;  ///< a non-vkvio exception (a bug, not a numerical failure)
     int sleep_ms = 0;
-    int64_t stall_at_t_ns = -1;      ///< sleeps stall_ms on this frame (a stuck stage)
+    int64_t stall_at_t_ns = -1;  ///< sleeps stall_ms on this frame (a stuck stage)
     int stall_ms = 0;
     std::vector<std::size_t> no_landmark_frames;  ///< poses with 0 landmarks (vision gave nothing)
   };
@@ -103,7 +104,8 @@ class ScriptedEstimator final : public backend::VioEstimator {
       if (t == observations.t_ns) throw Error("numerical failure");
     }
     if (observations.t_ns == shared_->throw_std_at_t_ns) throw std::logic_error("estimator bug");
-    if (observations.t_ns == shared_->stall_at_t_ns) std::this_thread::sleep_for(std::chrono::milliseconds(shared_->stall_ms));
+    if (observations.t_ns == shared_->stall_at_t_ns)
+      std::this_thread::sleep_for(std::chrono::milliseconds(shared_->stall_ms));
     ++shared_->frames;
     if (shared_->sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(shared_->sleep_ms));
     if (!initialised_) {  // like Basalt, the first frame only initialises
@@ -184,7 +186,7 @@ struct Harness {
 /// Plays `num_frames` frames with the IMU pushed up to the first sample at or after each frame
 /// (the contract) and returns every result.
 inline std::vector<FrameResult> play(Odometry& odo, std::size_t num_frames, std::vector<ImuSample> imu,
-                              const std::function<void(FrameSet&)>& edit = {}) {
+                                     const std::function<void(FrameSet&)>& edit = {}) {
   std::size_t next_imu = 0;
   for (std::size_t i = 0; i < num_frames; ++i) {
     FrameSet frames = make_frames(i);

@@ -52,7 +52,8 @@ inline Image8 synthetic_scene(int width, int height, int shift_px, unsigned seed
     for (int x = 0; x < width; ++x) {
       const int sx = x + shift_px;
       const int bx = std::clamp(sx / kBlockPx, 0, blocks_x - 1), by = std::clamp(y / kBlockPx, 0, blocks_y - 1);
-      image(x, y) = static_cast<uint8_t>(std::clamp(block[static_cast<std::size_t>(by * blocks_x + bx)] + (sx + y) % 7, 0, 255));
+      image(x, y) =
+          static_cast<uint8_t>(std::clamp(block[static_cast<std::size_t>(by * blocks_x + bx)] + (sx + y) % 7, 0, 255));
     }
   }
   return image;

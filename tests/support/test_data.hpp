@@ -8,11 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstddef>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 namespace vkvio::test {
 
@@ -43,21 +43,21 @@ inline std::filesystem::path make_temp_dir(const std::string& name) {
 }  // namespace vkvio::test
 
 /// Skips the current test, naming the data, when `folder` (a path under ../shared/data) is not there.
-#define VKVIO_REQUIRE_SHARED(folder, what)                                                         \
-  do {                                                                                             \
-    if (!std::filesystem::exists(::vkvio::test::shared_data_dir() / (folder))) {                   \
-      GTEST_SKIP() << "needs " << (what) << ": " << (::vkvio::test::shared_data_dir() / (folder))  \
+#define VKVIO_REQUIRE_SHARED(folder, what)                                                        \
+  do {                                                                                            \
+    if (!std::filesystem::exists(::vkvio::test::shared_data_dir() / (folder))) {                  \
+      GTEST_SKIP() << "needs " << (what) << ": " << (::vkvio::test::shared_data_dir() / (folder)) \
                    << " not found (set VKVIO_SHARED_DIR to the folder holding data/)";            \
-    }                                                                                              \
+    }                                                                                             \
   } while (false)
 
 /// Skips the current test when the real KITTI drive of ../shared is not there.
-#define VKVIO_REQUIRE_REAL_KITTI()                                                                 \
-  VKVIO_REQUIRE_SHARED("kitti_raw_0001",                                                           \
+#define VKVIO_REQUIRE_REAL_KITTI()       \
+  VKVIO_REQUIRE_SHARED("kitti_raw_0001", \
                        "the real KITTI raw drive 0001 images (CC BY-NC-SA 3.0, so not shipped in data/)")
 
 /// Skips the current test when the 95 real EuRoC V1_01 frames of ../shared are not there (the
 /// repository ships 12 of them: tests that need more frames than that).
-#define VKVIO_REQUIRE_EUROC_95_FRAMES()                                                            \
-  VKVIO_REQUIRE_SHARED("euroc_v101_first95",                                                       \
+#define VKVIO_REQUIRE_EUROC_95_FRAMES()      \
+  VKVIO_REQUIRE_SHARED("euroc_v101_first95", \
                        "all 95 real EuRoC V1_01 frames (the repository ships 12 in data/euroc_v101_frames)")

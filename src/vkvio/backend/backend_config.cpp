@@ -26,8 +26,8 @@ void BackendConfig::validate() const {
   require(init_pose_weight >= 0, "vio_init_pose_weight", init_pose_weight, ">= 0");
   require(init_ba_weight >= 0, "vio_init_ba_weight", init_ba_weight, ">= 0");
   require(init_bg_weight >= 0, "vio_init_bg_weight", init_bg_weight, ">= 0");
-  require(kf_marg_feature_ratio >= 0 && kf_marg_feature_ratio <= 1, "vio_kf_marg_feature_ratio",
-          kf_marg_feature_ratio, "in [0, 1]");
+  require(kf_marg_feature_ratio >= 0 && kf_marg_feature_ratio <= 1, "vio_kf_marg_feature_ratio", kf_marg_feature_ratio,
+          "in [0, 1]");
   require(gravity_m_s2 > 0, "gravity_m_s2", gravity_m_s2, "> 0");
   require(default_depth_m > 0, "optical_flow_matching_default_depth", default_depth_m, "> 0");
   require(imu_gap_ns > 0, "vio_imu_gap_ms", static_cast<double>(imu_gap_ns) * 1e-6, "> 0");

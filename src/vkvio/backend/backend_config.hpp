@@ -8,11 +8,11 @@
 namespace vkvio::backend {
 
 struct BackendConfig {
-  int max_states = 3;                       ///< vio_max_states
-  int max_kfs = 7;                          ///< vio_max_kfs
-  int min_frames_after_kf = 5;              ///< strict ">"
-  double new_kf_keypoints_thresh = 0.7;     ///< connected ratio in cam0
-  int max_iterations = 7;                   ///< "≤"
+  int max_states = 3;                    ///< vio_max_states
+  int max_kfs = 7;                       ///< vio_max_kfs
+  int min_frames_after_kf = 5;           ///< strict ">"
+  double new_kf_keypoints_thresh = 0.7;  ///< connected ratio in cam0
+  int max_iterations = 7;                ///< "≤"
   double obs_std_dev_px = 0.5;
   double obs_huber_thresh_px = 1.0;
   double min_triangulation_dist_m = 0.05;
@@ -21,14 +21,14 @@ struct BackendConfig {
   double lm_lambda_min = 1e-6;
   double lm_lambda_max = 1e2;
   double init_pose_weight = 1e8;
-  double init_ba_weight = 1e1;              ///< placed on indices 9-11 (a quirk of Basalt's)
-  double init_bg_weight = 1e2;              ///< placed on indices 12-14
+  double init_ba_weight = 1e1;  ///< placed on indices 9-11 (a quirk of Basalt's)
+  double init_bg_weight = 1e2;  ///< placed on indices 12-14
   bool marg_lost_landmarks = true;
   double kf_marg_feature_ratio = 0.1;
-  bool triangulate_with_all_cams = true;    ///< host landmarks in every camera (Monado fork)
-  bool use_double = false;                  ///< float estimator by default, as Basalt
+  bool triangulate_with_all_cams = true;  ///< host landmarks in every camera (Monado fork)
+  bool use_double = false;                ///< float estimator by default, as Basalt
   double gravity_m_s2 = 9.81;
-  double default_depth_m = 2.0;            ///< average_depth_m() without landmarks (optical_flow_matching_default_depth)
+  double default_depth_m = 2.0;  ///< average_depth_m() without landmarks (optical_flow_matching_default_depth)
   /// An IMU gap: real samples further apart than this. A preintegration step inside one has no
   /// measurement (it holds the sample after the gap), so its noise is the platform's motion, below,
   /// not the sensor's: the IMU factor then bridges the gap loosely and vision carries the pose.
@@ -37,8 +37,8 @@ struct BackendConfig {
   /// Config JSON (VkVIO's own keys): config.vio_imu_gap_ms, config.vio_imu_gap_accel_std (m/s²),
   /// config.vio_imu_gap_gyro_std (rad/s).
   int64_t imu_gap_ns = 50'000'000;
-  double imu_gap_accel_std_m_s2 = 10.0;    ///< std of the unmeasured acceleration in a gap
-  double imu_gap_gyro_std_rad_s = 3.0;     ///< std of the unmeasured rotation rate in a gap
+  double imu_gap_accel_std_m_s2 = 10.0;  ///< std of the unmeasured acceleration in a gap
+  double imu_gap_gyro_std_rad_s = 3.0;   ///< std of the unmeasured rotation rate in a gap
   /// Estimates carry the newest state's covariance (one more linearisation per frame: off by default).
   bool compute_covariance = false;
   /// Estimates carry the window's landmarks in the world frame (and the odometry camera 0's

@@ -28,7 +28,8 @@ BackendConfig load_backend_config(const std::filesystem::path& path, std::vector
         throw Error(fmt::format("{} = \"{}\" is not supported (only \"ABS_QR\")", where, type));
       }
     } else if (name == "vio_sqrt_marg") {
-      if (!field.as_bool()) warnings.push_back(fmt::format("{} = false: only the square-root prior is implemented, ignored", where));
+      if (!field.as_bool())
+        warnings.push_back(fmt::format("{} = false: only the square-root prior is implemented, ignored", where));
     } else if (name == "vio_max_states") {
       config.max_states = field.as_int();
     } else if (name == "vio_max_kfs") {

@@ -8,9 +8,10 @@ namespace {
 
 double delta_t_s(const ImuPreintegration& preint) { return static_cast<double>(preint.delta_t_ns()) * 1e-9; }
 
-Eigen::Matrix<double, 15, 1> whitened_residual(const ImuPreintegration& preint, const Eigen::Matrix<double, 9, 9>& sqrt_info,
-                                               const ImuState<double>& a, const ImuState<double>& b,
-                                               const Eigen::Vector3d& g, const BiasRandomWalk& walk) {
+Eigen::Matrix<double, 15, 1> whitened_residual(const ImuPreintegration& preint,
+                                               const Eigen::Matrix<double, 9, 9>& sqrt_info, const ImuState<double>& a,
+                                               const ImuState<double>& b, const Eigen::Vector3d& g,
+                                               const BiasRandomWalk& walk) {
   Eigen::Matrix<double, 15, 1> r;
   r.head<9>() = sqrt_info * preint.residual(a, b, g);
   r.tail<6>() = bias_random_walk_residual(a, b, delta_t_s(preint), walk.gyro_bias_std, walk.accel_bias_std);
@@ -20,7 +21,8 @@ Eigen::Matrix<double, 15, 1> whitened_residual(const ImuPreintegration& preint, 
 }  // namespace
 
 template <typename Scalar>
-ImuBlockLinearization<Scalar> linearize_imu_block(const ImuPreintegration& preint, const Eigen::Matrix<double, 9, 9>& sqrt_info,
+ImuBlockLinearization<Scalar> linearize_imu_block(const ImuPreintegration& preint,
+                                                  const Eigen::Matrix<double, 9, 9>& sqrt_info,
                                                   const StateVar<Scalar>& s0, const StateVar<Scalar>& s1,
                                                   const Eigen::Vector3d& gravity_world, const BiasRandomWalk& walk) {
   const ImuState<double> lin0 = to_double(s0.lin);
@@ -48,17 +50,17 @@ template <typename Scalar>
 double imu_block_cost(const ImuPreintegration& preint, const Eigen::Matrix<double, 9, 9>& sqrt_info,
                       const StateVar<Scalar>& s0, const StateVar<Scalar>& s1, const Eigen::Vector3d& gravity_world,
                       const BiasRandomWalk& walk) {
-  return 0.5 * whitened_residual(preint, sqrt_info, to_double(s0.current()), to_double(s1.current()), gravity_world, walk)
-                   .squaredNorm();
+  return 0.5 *
+         whitened_residual(preint, sqrt_info, to_double(s0.current()), to_double(s1.current()), gravity_world, walk)
+             .squaredNorm();
 }
 
-#define VKVIO_INSTANTIATE_IMU_BLOCK(Scalar)                                                                     \
-  template ImuBlockLinearization<Scalar> linearize_imu_block(const ImuPreintegration&,                        \
-                                                             const Eigen::Matrix<double, 9, 9>&,              \
-                                                             const StateVar<Scalar>&, const StateVar<Scalar>&, \
-                                                             const Eigen::Vector3d&, const BiasRandomWalk&);  \
-  template double imu_block_cost(const ImuPreintegration&, const Eigen::Matrix<double, 9, 9>&,                 \
-                                 const StateVar<Scalar>&, const StateVar<Scalar>&, const Eigen::Vector3d&,     \
+#define VKVIO_INSTANTIATE_IMU_BLOCK(Scalar)                                                                           \
+  template ImuBlockLinearization<Scalar> linearize_imu_block(                                                         \
+      const ImuPreintegration&, const Eigen::Matrix<double, 9, 9>&, const StateVar<Scalar>&, const StateVar<Scalar>&, \
+      const Eigen::Vector3d&, const BiasRandomWalk&);                                                                 \
+  template double imu_block_cost(const ImuPreintegration&, const Eigen::Matrix<double, 9, 9>&,                        \
+                                 const StateVar<Scalar>&, const StateVar<Scalar>&, const Eigen::Vector3d&,            \
                                  const BiasRandomWalk&);
 VKVIO_INSTANTIATE_IMU_BLOCK(float)
 VKVIO_INSTANTIATE_IMU_BLOCK(double)

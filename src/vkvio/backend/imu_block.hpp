@@ -11,8 +11,8 @@
 namespace vkvio::backend {
 
 struct BiasRandomWalk {
-  Eigen::Vector3d gyro_bias_std = Eigen::Vector3d::Constant(0.0001);   ///< rad/s²/√Hz
-  Eigen::Vector3d accel_bias_std = Eigen::Vector3d::Constant(0.001);   ///< m/s³/√Hz
+  Eigen::Vector3d gyro_bias_std = Eigen::Vector3d::Constant(0.0001);  ///< rad/s²/√Hz
+  Eigen::Vector3d accel_bias_std = Eigen::Vector3d::Constant(0.001);  ///< m/s³/√Hz
 };
 
 template <typename Scalar>
@@ -23,7 +23,8 @@ struct ImuBlockLinearization {
 
 /// Jacobians at the states' linearisation points (first-estimate), residual at their current values.
 template <typename Scalar>
-ImuBlockLinearization<Scalar> linearize_imu_block(const ImuPreintegration& preint, const Eigen::Matrix<double, 9, 9>& sqrt_info,
+ImuBlockLinearization<Scalar> linearize_imu_block(const ImuPreintegration& preint,
+                                                  const Eigen::Matrix<double, 9, 9>& sqrt_info,
                                                   const StateVar<Scalar>& s0, const StateVar<Scalar>& s1,
                                                   const Eigen::Vector3d& gravity_world, const BiasRandomWalk& walk);
 

@@ -36,8 +36,8 @@ ImuPreintegration integrate_between(const std::vector<ImuSample>& samples, int64
     throw make_error("IMU preintegration: end time {} ns precedes start time {} ns", t1_ns, t0_ns);
   }
   ImuPreintegration preint(t0_ns, bias_gyro_lin, bias_accel_lin);
-  auto it = std::upper_bound(samples.begin(), samples.end(), t0_ns,
-                             [](int64_t t, const ImuSample& s) { return t < s.t_ns; });
+  auto it =
+      std::upper_bound(samples.begin(), samples.end(), t0_ns, [](int64_t t, const ImuSample& s) { return t < s.t_ns; });
   for (; it != samples.end() && it->t_ns <= t1_ns; ++it) {
     preint.integrate(it->t_ns, it->gyro_rad_s, it->accel_m_s2, noise.accel_var_d, noise.gyro_var_d);
   }
@@ -63,11 +63,10 @@ ImuNoise ImuNoise::from_calibration(const camera::ImuCalibration& calib) {
 ImuPreintegration::ImuPreintegration(int64_t start_t_ns, const Vec3& bias_gyro_lin, const Vec3& bias_accel_lin)
     : start_t_ns_(start_t_ns), bias_gyro_lin_(bias_gyro_lin), bias_accel_lin_(bias_accel_lin) {}
 
-void ImuPreintegration::integrate(int64_t t_ns, const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
-                                  const Vec3& accel_var_d, const Vec3& gyro_var_d) {
+void ImuPreintegration::integrate(int64_t t_ns, const Vec3& gyro_rad_s, const Vec3& accel_m_s2, const Vec3& accel_var_d,
+                                  const Vec3& gyro_var_d) {
   const int64_t dt_ns = t_ns - (start_t_ns_ + delta_t_ns_);
-  VKVIO_ENSURE(dt_ns >= 0, "IMU sample at t_ns {} precedes the preintegration end {}", t_ns,
-               start_t_ns_ + delta_t_ns_);
+  VKVIO_ENSURE(dt_ns >= 0, "IMU sample at t_ns {} precedes the preintegration end {}", t_ns, start_t_ns_ + delta_t_ns_);
   VKVIO_ENSURE(gyro_rad_s.allFinite() && accel_m_s2.allFinite(), "non-finite IMU sample at t_ns {}", t_ns);
   if (dt_ns == 0) return;  // a zero-length step changes nothing (F = I, A = G = 0)
 
@@ -166,8 +165,7 @@ ImuPreintegration::Vec9 ImuPreintegration::residual(const ImuState<double>& stat
       J.block<9, 3>(0, kStateBg) = -d_delta_d_bg_;
       J.block<9, 3>(0, kStateBa) = -d_delta_d_ba_;
       // The bias enters the rotation residual from the left of ΔR.
-      J.block<3, 3>(kR, kStateBg) =
-          SO3d::left_jacobian_inverse(r.segment<3>(kR)) * d_delta_d_bg_.block<3, 3>(kR, 0);
+      J.block<3, 3>(kR, kStateBg) = SO3d::left_jacobian_inverse(r.segment<3>(kR)) * d_delta_d_bg_.block<3, 3>(kR, 0);
     }
     if (d_r_d_state1 != nullptr) {
       Mat9x15& J = *d_r_d_state1;

@@ -124,17 +124,18 @@ TEST(ImuPreintegrationEuroc, RealV101WindowsStayWithinTheGroundTruthMismatch) {
           integrate_between(imu, s0.t_ns, s1.t_ns, Vec3::Zero(), Vec3::Zero(), noise).predict(s0, gravity);
       position_err.push_back((predicted.T_world_imu.translation() - s1.T_world_imu.translation()).norm());
       velocity_err.push_back((predicted.v_world_imu - s1.v_world_imu).norm());
-      rotation_err_deg.push_back((predicted.T_world_imu.so3() * s1.T_world_imu.so3().inverse()).log().norm() *
-                                 180.0 / M_PI);
+      rotation_err_deg.push_back((predicted.T_world_imu.so3() * s1.T_world_imu.so3().inverse()).log().norm() * 180.0 /
+                                 M_PI);
     }
     ASSERT_GT(position_err.size(), 250u);
     const Percentiles p = percentiles(position_err);
     const Percentiles v = percentiles(velocity_err);
     const Percentiles r = percentiles(rotation_err_deg);
-    std::printf("V1_01 %.1f s windows (%zu): position median %.3f p90 %.3f max %.3f m | velocity median %.3f p90 "
-                "%.3f max %.3f m/s | rotation median %.2f p90 %.2f max %.2f deg\n",
-                window_steps * 0.05, position_err.size(), p.median, p.p90, p.max, v.median, v.p90, v.max, r.median,
-                r.p90, r.max);
+    std::printf(
+        "V1_01 %.1f s windows (%zu): position median %.3f p90 %.3f max %.3f m | velocity median %.3f p90 "
+        "%.3f max %.3f m/s | rotation median %.2f p90 %.2f max %.2f deg\n",
+        window_steps * 0.05, position_err.size(), p.median, p.p90, p.max, v.median, v.p90, v.max, r.median, r.p90,
+        r.max);
     const double T = window_steps * 0.05;
     EXPECT_LT(p.median, 0.5 * kMedianAccelError * T * T);
     EXPECT_LT(p.max, 0.5 * kWorstAccelError * T * T);

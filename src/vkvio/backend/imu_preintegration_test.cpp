@@ -90,10 +90,11 @@ std::vector<ImuSample> sample_imu(const Trajectory& traj, double t0_s, double t1
   return samples;
 }
 
-ImuPreintegration integrate_all(const std::vector<ImuSample>& samples, int64_t t0_ns, const Vec3& bg,
-                                const Vec3& ba, const ImuNoise& noise = {}) {
+ImuPreintegration integrate_all(const std::vector<ImuSample>& samples, int64_t t0_ns, const Vec3& bg, const Vec3& ba,
+                                const ImuNoise& noise = {}) {
   ImuPreintegration preint(t0_ns, bg, ba);
-  for (const auto& s : samples) preint.integrate(s.t_ns, s.gyro_rad_s, s.accel_m_s2, noise.accel_var_d, noise.gyro_var_d);
+  for (const auto& s : samples)
+    preint.integrate(s.t_ns, s.gyro_rad_s, s.accel_m_s2, noise.accel_var_d, noise.gyro_var_d);
   return preint;
 }
 
@@ -298,8 +299,9 @@ TEST(ImuPreintegration, CovarianceMatchesNumericallyPropagatedSampleNoise) {
       for (int i = 3; i < 6; ++i) expected(i, i) = propagated(i, i) = 1.0;  // keeps the normalisation finite
     }
     // Exact up to the difference quotients (relative ~1e-8 of each standard deviation product).
-    EXPECT_LT(max_normalised_difference(propagated, expected), 1e-6)
-        << "propagated\n" << propagated << "\nnumerical\n" << expected;
+    EXPECT_LT(max_normalised_difference(propagated, expected), 1e-6) << "propagated\n"
+                                                                     << propagated << "\nnumerical\n"
+                                                                     << expected;
   }
 }
 
@@ -357,7 +359,8 @@ TEST(ImuPreintegration, BiasJacobiansMatchReintegrationWithPerturbedBiases) {
                     (2 * kStep);
   }
   EXPECT_LT((nominal.d_delta_d_bias_gyro() - num_bg).cwiseAbs().maxCoeff(), 1e-7)
-      << nominal.d_delta_d_bias_gyro() << "\n\n" << num_bg;
+      << nominal.d_delta_d_bias_gyro() << "\n\n"
+      << num_bg;
   EXPECT_LT((nominal.d_delta_d_bias_accel() - num_ba).cwiseAbs().maxCoeff(), 1e-7);
   // A finite bias change: the first-order correction leaves only a second-order remainder.
   const Vec3 d_bg(0.003, -0.002, 0.004);
@@ -397,7 +400,8 @@ TEST(ImuPreintegration, IntegrateBetweenSelectsSamplesAsBasalt) {
   EXPECT_EQ(got.delta_v(), manual.delta_v());
   EXPECT_EQ(got.covariance(), manual.covariance());
   // A window ending on a sample needs no extra step.
-  const ImuPreintegration aligned = integrate_between(samples, 10'000'000, 30'000'000, Vec3::Zero(), Vec3::Zero(), noise);
+  const ImuPreintegration aligned =
+      integrate_between(samples, 10'000'000, 30'000'000, Vec3::Zero(), Vec3::Zero(), noise);
   ImuPreintegration manual_aligned(10'000'000, Vec3::Zero(), Vec3::Zero());
   for (int k = 2; k <= 5; ++k) {
     manual_aligned.integrate(samples[k].t_ns, samples[k].gyro_rad_s, samples[k].accel_m_s2, noise.accel_var_d,

@@ -116,8 +116,7 @@ void write_recording(const std::filesystem::path& path, const BackendRecording& 
           }
         }
         break;
-      case RecordedEvent::Kind::Reset:
-        break;
+      case RecordedEvent::Kind::Reset: break;
     }
   }
   w.put(kEnd);
@@ -130,7 +129,8 @@ BackendRecording read_recording(const std::filesystem::path& path) {
     if (r.get<char>("the header") != c) throw make_error("{}: not a VkVIO backend recording (bad magic)", r.path());
   }
   const auto version = r.get<uint32_t>("the version");
-  if (version != kVersion) throw make_error("{}: recording version {}, this build reads {}", r.path(), version, kVersion);
+  if (version != kVersion)
+    throw make_error("{}: recording version {}, this build reads {}", r.path(), version, kVersion);
   BackendRecording rec;
   const auto cams = r.get<uint32_t>("the camera count");
   if (cams == 0 || cams > kMaxCameras) throw make_error("{}: camera count {} is out of range", r.path(), cams);
@@ -178,11 +178,8 @@ BackendRecording read_recording(const std::filesystem::path& path) {
         }
         break;
       }
-      case static_cast<uint8_t>(RecordedEvent::Kind::Reset):
-        e.kind = RecordedEvent::Kind::Reset;
-        break;
-      default:
-        throw make_error("{}: unknown event kind {} (corrupt recording)", r.path(), kind);
+      case static_cast<uint8_t>(RecordedEvent::Kind::Reset): e.kind = RecordedEvent::Kind::Reset; break;
+      default: throw make_error("{}: unknown event kind {} (corrupt recording)", r.path(), kind);
     }
     rec.events.push_back(std::move(e));
   }

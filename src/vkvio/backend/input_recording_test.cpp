@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
+#include "test_data.hpp"
 #include "vkvio/backend/simulated_world.hpp"
 #include "vkvio/core/error.hpp"
-#include "test_data.hpp"
 
 namespace vkvio::backend {
 namespace {

@@ -14,11 +14,11 @@ bool should_take_keyframe(int connected_cam0, int unconnected_cam0, int frames_a
                           int min_frames_after_kf);
 
 struct KeyframeMarginalizationInput {
-  std::set<int64_t> kf_ids;                         ///< every keyframe of the window
-  std::set<int64_t> removable;                      ///< keyframes whose pose may be dropped now
-  std::map<int64_t, Eigen::Vector3d> positions;     ///< p_world_imu of each keyframe
-  std::map<int64_t, int> num_points_connected;      ///< this frame's observations per host keyframe
-  std::map<int64_t, int> num_points_kf;             ///< landmarks created in each keyframe
+  std::set<int64_t> kf_ids;                      ///< every keyframe of the window
+  std::set<int64_t> removable;                   ///< keyframes whose pose may be dropped now
+  std::map<int64_t, Eigen::Vector3d> positions;  ///< p_world_imu of each keyframe
+  std::map<int64_t, int> num_points_connected;   ///< this frame's observations per host keyframe
+  std::map<int64_t, int> num_points_kf;          ///< landmarks created in each keyframe
   int max_kfs = 7;
   double kf_marg_feature_ratio = 0.1;
 };

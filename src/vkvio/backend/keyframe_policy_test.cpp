@@ -7,10 +7,10 @@ namespace vkvio::backend {
 namespace {
 
 TEST(KeyframePolicy, NeedsLowConnectedRatioAndEnoughFrames) {
-  EXPECT_TRUE(should_take_keyframe(60, 40, 6, 0.7, 5));    // 0.6 < 0.7, 6 > 5
-  EXPECT_FALSE(should_take_keyframe(60, 40, 5, 0.7, 5));   // "> 5" is strict
-  EXPECT_FALSE(should_take_keyframe(70, 30, 9, 0.7, 5));   // 0.7 is not < 0.7
-  EXPECT_FALSE(should_take_keyframe(0, 0, 9, 0.7, 5));     // nothing tracked: ratio undefined
+  EXPECT_TRUE(should_take_keyframe(60, 40, 6, 0.7, 5));   // 0.6 < 0.7, 6 > 5
+  EXPECT_FALSE(should_take_keyframe(60, 40, 5, 0.7, 5));  // "> 5" is strict
+  EXPECT_FALSE(should_take_keyframe(70, 30, 9, 0.7, 5));  // 0.7 is not < 0.7
+  EXPECT_FALSE(should_take_keyframe(0, 0, 9, 0.7, 5));    // nothing tracked: ratio undefined
 }
 
 KeyframeMarginalizationInput eight_keyframes() {
@@ -28,7 +28,7 @@ KeyframeMarginalizationInput eight_keyframes() {
 
 TEST(KeyframePolicy, PrefersOldestWeaklyConnectedKeyframe) {
   KeyframeMarginalizationInput in = eight_keyframes();
-  in.num_points_connected[3] = 5;   // 5 % < 10 %
+  in.num_points_connected[3] = 5;  // 5 % < 10 %
   in.num_points_connected[5] = 0;
   EXPECT_EQ(select_keyframes_to_marginalize(in), std::set<int64_t>{3});
 }

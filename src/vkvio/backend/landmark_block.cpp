@@ -121,15 +121,15 @@ void LandmarkBlock<Scalar>::add_slot_rows_to_reduced_system(int slot, MatX& H, V
 
 template <typename Scalar>
 typename LandmarkBlock<Scalar>::Vec3 LandmarkBlock<Scalar>::back_substitute(const VecX& delta,
-                                                                             Scalar* model_decrease_q1_out) const {
+                                                                            Scalar* model_decrease_q1_out) const {
   if (model_decrease_q1_out != nullptr) *model_decrease_q1_out = 0;
   // Fewer than three rows cannot constrain the landmark: leave it where it is.
   if (num_rows() < kLandmarkSize) return Vec3::Zero();
   const Vec3 r_top = storage_.col(residual_col()).template head<3>();
   Vec3 rhs = r_top;
   for (std::size_t i = 0; i < pose_offsets_.size(); ++i) {
-    rhs += storage_.template block<3, 6>(0, kPoseSize * static_cast<int>(i)) *
-           delta.template segment<6>(pose_offsets_[i]);
+    rhs +=
+        storage_.template block<3, 6>(0, kPoseSize * static_cast<int>(i)) * delta.template segment<6>(pose_offsets_[i]);
   }
   // Solve R δl = −rhs; a zero pivot (direction the observations do not constrain) keeps δl = 0 there.
   const Eigen::Matrix<Scalar, 3, 3> R = storage_.template block<3, 3>(0, landmark_col());

@@ -12,7 +12,7 @@ namespace vkvio::backend {
 template <typename Scalar>
 struct SqrtPrior {
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> J;  ///< rows × kept columns
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> r;              ///< cost ½|J δ + r|²
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> r;               ///< cost ½|J δ + r|²
 };
 
 /// `stacked` is [J | r] (last column the residual). `marg_cols` and `keep_cols` index J's columns;

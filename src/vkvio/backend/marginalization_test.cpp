@@ -90,9 +90,11 @@ TEST(Marginalization, LargeStackIsTheSameBitsForAnyThreadCount) {
   for (const int threads : {2, 5}) {
     const SqrtPrior<float> parallel = run(threads);
     ASSERT_EQ(parallel.J.rows(), serial.J.rows()) << threads << " threads";
-    EXPECT_EQ(std::memcmp(parallel.J.data(), serial.J.data(), sizeof(float) * static_cast<std::size_t>(serial.J.size())), 0)
+    EXPECT_EQ(
+        std::memcmp(parallel.J.data(), serial.J.data(), sizeof(float) * static_cast<std::size_t>(serial.J.size())), 0)
         << threads << " threads";
-    EXPECT_EQ(std::memcmp(parallel.r.data(), serial.r.data(), sizeof(float) * static_cast<std::size_t>(serial.r.size())), 0)
+    EXPECT_EQ(
+        std::memcmp(parallel.r.data(), serial.r.data(), sizeof(float) * static_cast<std::size_t>(serial.r.size())), 0)
         << threads << " threads";
   }
 }

@@ -21,7 +21,8 @@ std::vector<PoseEstimate> run_with_threads(const SimulatedWorld& world, const Ba
     std::unique_ptr<VioEstimator> estimator = make_vio_estimator(config, world.calib);
     std::size_t next_imu = 0;
     for (const FrameObservations& f : world.frames) {
-      while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= f.t_ns) estimator->add_imu(world.imu[next_imu++]);
+      while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= f.t_ns)
+        estimator->add_imu(world.imu[next_imu++]);
       if (next_imu < world.imu.size()) estimator->add_imu(world.imu[next_imu++]);
       if (auto e = estimator->add_frame(f)) out.push_back(*e);
     }

@@ -36,7 +36,8 @@ void plan_reduction(const std::vector<LandmarkBlock<Scalar>>& blocks, int rows, 
   plan.pairs.clear();
   for (std::size_t a = 0; a < plan.num_slots; ++a) {
     for (std::size_t c = 0; c < plan.num_slots; ++c) {
-      if (plan.slot_offsets[c] >= plan.slot_offsets[a]) plan.pairs.emplace_back(static_cast<int>(a), static_cast<int>(c));
+      if (plan.slot_offsets[c] >= plan.slot_offsets[a])
+        plan.pairs.emplace_back(static_cast<int>(a), static_cast<int>(c));
     }
   }
 }
@@ -92,9 +93,11 @@ void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& bloc
 
 template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, Eigen::MatrixXf&, Eigen::VectorXf&,
                                            ReductionPlan&);
-template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, Eigen::MatrixXd&, Eigen::VectorXd&,
-                                           ReductionPlan&);
-template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, Eigen::MatrixXf&, Eigen::VectorXf&);
-template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, Eigen::MatrixXd&, Eigen::VectorXd&);
+template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, Eigen::MatrixXd&,
+                                           Eigen::VectorXd&, ReductionPlan&);
+template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, Eigen::MatrixXf&,
+                                           Eigen::VectorXf&);
+template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, Eigen::MatrixXd&,
+                                           Eigen::VectorXd&);
 
 }  // namespace vkvio::backend

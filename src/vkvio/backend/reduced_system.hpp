@@ -21,10 +21,10 @@ struct ReductionPlan {
     int block;
     int local_slot;
   };
-  std::vector<int> slot_of_offset;                ///< global offset → slot, or −1
-  std::vector<int> slot_offsets;                  ///< slot → global offset
-  std::vector<std::vector<SlotRef>> writers;      ///< per slot, (block, local slot) in block order
-  std::vector<std::pair<int, int>> pairs;         ///< slot pairs (a, c) with offset(a) ≤ offset(c)
+  std::vector<int> slot_of_offset;            ///< global offset → slot, or −1
+  std::vector<int> slot_offsets;              ///< slot → global offset
+  std::vector<std::vector<SlotRef>> writers;  ///< per slot, (block, local slot) in block order
+  std::vector<std::pair<int, int>> pairs;     ///< slot pairs (a, c) with offset(a) ≤ offset(c)
   std::size_t num_slots = 0;
 };
 

@@ -55,8 +55,8 @@ bool reprojection_residual(const CameraPose<Scalar>& host, const CameraPose<Scal
 }
 
 template <typename Scalar>
-Eigen::Matrix<Scalar, 3, 1> landmark_in_target(const ObservationGeometry<Scalar>& g, const Eigen::Matrix<Scalar, 2, 1>& u,
-                                               Scalar inverse_distance) {
+Eigen::Matrix<Scalar, 3, 1> landmark_in_target(const ObservationGeometry<Scalar>& g,
+                                               const Eigen::Matrix<Scalar, 2, 1>& u, Scalar inverse_distance) {
   return landmark_in_target(CameraPose<Scalar>::make(g.T_w_i_host, g.T_i_c_host),
                             CameraPose<Scalar>::make(g.T_w_i_target, g.T_i_c_target), u, inverse_distance);
 }
@@ -71,18 +71,17 @@ bool reprojection_residual(const ObservationGeometry<Scalar>& g, const camera::C
                                inverse_distance, z_px, r_out, jacobians);
 }
 
-#define VKVIO_INSTANTIATE_REPROJECTION(Scalar)                                                                   \
-  template Eigen::Matrix<Scalar, 3, 1> landmark_in_target(const ObservationGeometry<Scalar>&,                   \
-                                                          const Eigen::Matrix<Scalar, 2, 1>&, Scalar);          \
-  template bool reprojection_residual(const ObservationGeometry<Scalar>&, const camera::CameraModel<Scalar>&,   \
-                                      const Eigen::Matrix<Scalar, 2, 1>&, Scalar,                               \
-                                      const Eigen::Matrix<Scalar, 2, 1>&, Eigen::Matrix<Scalar, 2, 1>&,         \
-                                      ReprojectionJacobians<Scalar>*);                                          \
-  template Eigen::Matrix<Scalar, 3, 1> landmark_in_target(const CameraPose<Scalar>&, const CameraPose<Scalar>&,  \
-                                                          const Eigen::Matrix<Scalar, 2, 1>&, Scalar);          \
-  template bool reprojection_residual(const CameraPose<Scalar>&, const CameraPose<Scalar>&,                     \
-                                      const camera::CameraModel<Scalar>&, const Eigen::Matrix<Scalar, 2, 1>&,   \
-                                      Scalar, const Eigen::Matrix<Scalar, 2, 1>&, Eigen::Matrix<Scalar, 2, 1>&, \
+#define VKVIO_INSTANTIATE_REPROJECTION(Scalar)                                                                        \
+  template Eigen::Matrix<Scalar, 3, 1> landmark_in_target(const ObservationGeometry<Scalar>&,                         \
+                                                          const Eigen::Matrix<Scalar, 2, 1>&, Scalar);                \
+  template bool reprojection_residual(const ObservationGeometry<Scalar>&, const camera::CameraModel<Scalar>&,         \
+                                      const Eigen::Matrix<Scalar, 2, 1>&, Scalar, const Eigen::Matrix<Scalar, 2, 1>&, \
+                                      Eigen::Matrix<Scalar, 2, 1>&, ReprojectionJacobians<Scalar>*);                  \
+  template Eigen::Matrix<Scalar, 3, 1> landmark_in_target(const CameraPose<Scalar>&, const CameraPose<Scalar>&,       \
+                                                          const Eigen::Matrix<Scalar, 2, 1>&, Scalar);                \
+  template bool reprojection_residual(const CameraPose<Scalar>&, const CameraPose<Scalar>&,                           \
+                                      const camera::CameraModel<Scalar>&, const Eigen::Matrix<Scalar, 2, 1>&, Scalar, \
+                                      const Eigen::Matrix<Scalar, 2, 1>&, Eigen::Matrix<Scalar, 2, 1>&,               \
                                       ReprojectionJacobians<Scalar>*);
 VKVIO_INSTANTIATE_REPROJECTION(float)
 VKVIO_INSTANTIATE_REPROJECTION(double)

@@ -60,8 +60,8 @@ Eigen::Matrix<Scalar, 3, 1> landmark_in_target(const CameraPose<Scalar>& host, c
 /// The landmark as homogeneous point (bearing, ρ) expressed in the target camera: scaled by ρ, so
 /// it is finite for points at infinity. Projection only uses its direction.
 template <typename Scalar>
-Eigen::Matrix<Scalar, 3, 1> landmark_in_target(const ObservationGeometry<Scalar>& g, const Eigen::Matrix<Scalar, 2, 1>& u,
-                                               Scalar inverse_distance);
+Eigen::Matrix<Scalar, 3, 1> landmark_in_target(const ObservationGeometry<Scalar>& g,
+                                               const Eigen::Matrix<Scalar, 2, 1>& u, Scalar inverse_distance);
 
 /// r = π(landmark in target camera) − z in pixels. Returns false where the projection is invalid
 /// (camera model domain or non-finite); r and the Jacobians are then unspecified.

@@ -134,8 +134,8 @@ TEST(Reprojection, FloatMatchesDouble) {
                                 s.g.T_w_i_target.cast<float>(), s.g.T_i_c_target.cast<float>()};
   Eigen::Vector2f rf;
   ReprojectionJacobians<float> Jf;
-  ASSERT_TRUE(reprojection_residual(gf, cam.cast<float>(), Eigen::Vector2f(s.u.cast<float>()), static_cast<float>(s.rho),
-                                    Eigen::Vector2f(300, 200), rf, &Jf));
+  ASSERT_TRUE(reprojection_residual(gf, cam.cast<float>(), Eigen::Vector2f(s.u.cast<float>()),
+                                    static_cast<float>(s.rho), Eigen::Vector2f(300, 200), rf, &Jf));
   EXPECT_NEAR((rf.cast<double>() - rd).norm(), 0, 1e-3);  // float: ~1e-7 relative on ~500 px
   EXPECT_NEAR((Jf.d_r_d_host.cast<double>() - Jd.d_r_d_host).norm(), 0, 1e-4 * Jd.d_r_d_host.norm());
 }

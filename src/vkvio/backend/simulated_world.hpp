@@ -19,25 +19,25 @@ struct SimulatedWorldConfig {
   double duration_s = 24.0;
   double frame_rate_hz = 20.0;
   double imu_rate_hz = 200.0;
-  double loop_radius_m = 1.5;       ///< horizontal circle, one turn per loop_period_s
+  double loop_radius_m = 1.5;  ///< horizontal circle, one turn per loop_period_s
   double loop_period_s = 20.0;
-  double ramp_s = 2.0;              ///< smooth start from rest (static initialisation needs it)
-  int num_points = 1500;            ///< in a room around the loop
+  double ramp_s = 2.0;    ///< smooth start from rest (static initialisation needs it)
+  int num_points = 1500;  ///< in a room around the loop
   double pixel_noise_std_px = 0.5;
-  bool side_camera = false;         ///< a third camera looking sideways (no overlap with the pair)
-  double outlier_fraction = 0.0;    ///< observations moved by outlier_offset_px (bad tracks)
+  bool side_camera = false;       ///< a third camera looking sideways (no overlap with the pair)
+  double outlier_fraction = 0.0;  ///< observations moved by outlier_offset_px (bad tracks)
   double outlier_offset_px = 15.0;
-  bool imu_noise = true;            ///< white noise with the calibration's densities
+  bool imu_noise = true;  ///< white noise with the calibration's densities
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d(0.002, -0.001, 0.0015);
   Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d(0.03, -0.02, 0.04);
   unsigned seed = 42;
 };
 
 struct SimulatedWorld {
-  camera::Calibration calib;                 ///< 2 pinhole cameras 0.11 m apart (+ side camera), 752×480
-  std::vector<ImuSample> imu;                ///< raw samples (the static calibration is identity)
+  camera::Calibration calib;   ///< 2 pinhole cameras 0.11 m apart (+ side camera), 752×480
+  std::vector<ImuSample> imu;  ///< raw samples (the static calibration is identity)
   std::vector<FrameObservations> frames;
-  std::vector<SE3d> T_world_imu_true;        ///< per frame
+  std::vector<SE3d> T_world_imu_true;  ///< per frame
   std::vector<Eigen::Vector3d> points_world;
 };
 

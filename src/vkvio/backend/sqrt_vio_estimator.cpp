@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vkvio/backend/keyframe_policy.hpp"
 #include "vkvio/backend/reprojection.hpp"
 #include "vkvio/backend/state_covariance.hpp"
 #include "vkvio/backend/static_init.hpp"
-#include "vkvio/backend/keyframe_policy.hpp"
 #include "vkvio/backend/stereographic.hpp"
 #include "vkvio/backend/triangulation.hpp"
 #include "vkvio/backend/window_marginalizer.hpp"
@@ -22,7 +22,8 @@ namespace {
 constexpr std::size_t kMinStatesToOptimize = 4;
 
 const Keypoint* find_keypoint(const std::vector<Keypoint>& kps, KeypointId id) {
-  const auto it = std::lower_bound(kps.begin(), kps.end(), id, [](const Keypoint& k, KeypointId v) { return k.id < v; });
+  const auto it =
+      std::lower_bound(kps.begin(), kps.end(), id, [](const Keypoint& k, KeypointId v) { return k.id < v; });
   return it != kps.end() && it->id == id ? &*it : nullptr;
 }
 
@@ -70,10 +71,10 @@ std::optional<ImuPreintegration> SqrtVioEstimator<Scalar>::integrate_imu(int64_t
   ImuPreintegration preint(t0_ns, bias_gyro, bias_accel);
   // A step ending on sample s holds s over (previous sample, s]: measured only if the two real
   // samples are close; inside a gap the variance is the unmeasured motion's (BackendConfig::imu_gap_ns).
-  const Eigen::Vector3d gap_accel_var = Eigen::Vector3d::Constant(config_.imu_gap_accel_std_m_s2 *
-                                                                  config_.imu_gap_accel_std_m_s2);
-  const Eigen::Vector3d gap_gyro_var = Eigen::Vector3d::Constant(config_.imu_gap_gyro_std_rad_s *
-                                                                 config_.imu_gap_gyro_std_rad_s);
+  const Eigen::Vector3d gap_accel_var =
+      Eigen::Vector3d::Constant(config_.imu_gap_accel_std_m_s2 * config_.imu_gap_accel_std_m_s2);
+  const Eigen::Vector3d gap_gyro_var =
+      Eigen::Vector3d::Constant(config_.imu_gap_gyro_std_rad_s * config_.imu_gap_gyro_std_rad_s);
   int64_t previous_t_ns = consumed_imu_t_ns_;
   const auto step = [&](int64_t end_t_ns, const ImuSample& s) {
     const bool gap = previous_t_ns != INT64_MIN && s.t_ns - previous_t_ns > config_.imu_gap_ns;

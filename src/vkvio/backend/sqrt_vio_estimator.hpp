@@ -24,8 +24,8 @@ struct FramePhaseTimes {
   double marginalize_stack_ms = 0;
   double marginalize_qr_ms = 0;
   double marginalize_update_ms = 0;
-  double finish_ms = 0;       ///< average depth and the estimate
-  int marginalized_landmarks = 0;   ///< landmarks whose blocks went into the new prior
+  double finish_ms = 0;                ///< average depth and the estimate
+  int marginalized_landmarks = 0;      ///< landmarks whose blocks went into the new prior
   bool marginalized_keyframe = false;  ///< a keyframe pose left the window
 };
 

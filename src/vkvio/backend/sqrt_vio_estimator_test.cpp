@@ -113,7 +113,8 @@ TEST(SqrtVioEstimator, ThreeCameraRigWithNonOverlappingCamera) {
   std::vector<Eigen::Vector3d> truth;
   for (std::size_t f = 0; f < world.frames.size(); ++f) {
     const FrameObservations& frame = world.frames[f];
-    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= frame.t_ns) estimator.add_imu(world.imu[next_imu++]);
+    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= frame.t_ns)
+      estimator.add_imu(world.imu[next_imu++]);
     if (next_imu < world.imu.size()) estimator.add_imu(world.imu[next_imu++]);
     const std::optional<PoseEstimate> e = estimator.add_frame(frame);
     ASSERT_TRUE(e.has_value());
@@ -207,7 +208,8 @@ TEST(SqrtVioEstimator, WindowKeepsBasaltSizes) {
   SqrtVioEstimator<float> estimator(config, world.calib);
   std::size_t next_imu = 0;
   for (const FrameObservations& frame : world.frames) {
-    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= frame.t_ns) estimator.add_imu(world.imu[next_imu++]);
+    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= frame.t_ns)
+      estimator.add_imu(world.imu[next_imu++]);
     if (next_imu < world.imu.size()) estimator.add_imu(world.imu[next_imu++]);
     estimator.add_frame(frame);
     EXPECT_LE(estimator.window().frame_states.size(), 5u);

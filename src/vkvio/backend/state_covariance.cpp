@@ -25,7 +25,8 @@ std::optional<Eigen::Matrix<double, 15, 15>> newest_state_covariance(const Slidi
   for (const auto& [id, lm] : window.landmarks.landmarks()) ids.push_back(id);
   std::vector<LandmarkBlock<Scalar>> blocks;
   (void)linearize_landmarks(window, order, ids, blocks);
-  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> H_s = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, n);
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> H_s =
+      Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, n);
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_s = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(n);
   add_blocks_to_reduced_system(blocks, H_s, b_s);
   // Accumulated in double: the float estimator's H is ill-conditioned enough (prior weights of

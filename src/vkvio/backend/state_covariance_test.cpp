@@ -20,7 +20,8 @@ std::vector<PoseEstimate> run(const SimulatedWorld& world, const BackendConfig& 
   std::vector<PoseEstimate> out;
   std::size_t next_imu = 0;
   for (const FrameObservations& frame : world.frames) {
-    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= frame.t_ns) estimator->add_imu(world.imu[next_imu++]);
+    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= frame.t_ns)
+      estimator->add_imu(world.imu[next_imu++]);
     if (next_imu < world.imu.size()) estimator->add_imu(world.imu[next_imu++]);
     if (std::optional<PoseEstimate> e = estimator->add_frame(frame)) out.push_back(std::move(*e));
   }
@@ -82,7 +83,8 @@ TEST(StateCovariance, LandmarksLieOnTheSimulatedPointsAndPosesDoNotChange) {
   // Compared in the newest IMU frame, where the unobservable yaw and position of the estimator's
   // world do not enter.
   const PoseEstimate& last = full.back();
-  const auto frame = std::find_if(w.frames.begin(), w.frames.end(), [&](const FrameObservations& f) { return f.t_ns == last.t_ns; });
+  const auto frame =
+      std::find_if(w.frames.begin(), w.frames.end(), [&](const FrameObservations& f) { return f.t_ns == last.t_ns; });
   ASSERT_NE(frame, w.frames.end());
   const SE3d T_imu_world_true = w.T_world_imu_true[static_cast<std::size_t>(frame - w.frames.begin())].inverse();
   const SE3d T_imu_world_est = last.T_world_imu.inverse();
@@ -97,7 +99,8 @@ TEST(StateCovariance, LandmarksLieOnTheSimulatedPointsAndPosesDoNotChange) {
     nearest.push_back(best);
   }
   std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2), nearest.end());
-  EXPECT_LT(nearest[nearest.size() / 2], 0.1) << "median distance to the nearest simulated point (m; they are ~0.6 m apart)";
+  EXPECT_LT(nearest[nearest.size() / 2], 0.1)
+      << "median distance to the nearest simulated point (m; they are ~0.6 m apart)";
 }
 
 }  // namespace

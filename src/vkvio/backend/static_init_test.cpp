@@ -43,7 +43,7 @@ TEST(StaticInit, FirstStateUsesTheFirstSampleAtOrAfterTheFrame) {
   calib.calib_accel_bias.head<3>() = Vec3(0.1, -0.2, 0.05);  // calibrated = raw − b (M = 0)
   std::vector<ImuSample> samples;
   samples.push_back({100, Vec3::Zero(), Vec3(9.81, 0, 0)});
-  samples.push_back({200, Vec3::Zero(), Vec3(0.1, 9.81 - 0.2, 0.05)});  // → (0, 9.81, 0) calibrated
+  samples.push_back({200, Vec3::Zero(), Vec3(0.1, 9.81 - 0.2, 0.05)});   // → (0, 9.81, 0) calibrated
   samples.push_back({300, Vec3::Zero(), Vec3(0.1, -0.2, 9.81 + 0.05)});  // → (0, 0, 9.81)
   const auto state = static_initial_state(samples, 150, calib, Vec3(0.01, 0, 0), Vec3(0, 0.02, 0));
   ASSERT_TRUE(state.has_value());
@@ -54,7 +54,8 @@ TEST(StaticInit, FirstStateUsesTheFirstSampleAtOrAfterTheFrame) {
   EXPECT_EQ(state->bias_gyro, Vec3(0.01, 0, 0));
   EXPECT_EQ(state->bias_accel, Vec3(0, 0.02, 0));
   // A sample exactly at the frame time is taken; none after it means "not yet".
-  EXPECT_LT((static_initial_state(samples, 300, calib)->T_world_imu.so3() * Vec3::UnitZ() - Vec3::UnitZ()).norm(), 1e-9);
+  EXPECT_LT((static_initial_state(samples, 300, calib)->T_world_imu.so3() * Vec3::UnitZ() - Vec3::UnitZ()).norm(),
+            1e-9);
   EXPECT_FALSE(static_initial_state(samples, 301, calib).has_value());
 }
 

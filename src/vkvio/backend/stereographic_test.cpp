@@ -30,7 +30,8 @@ TEST(Stereographic, JacobiansMatchCentralDifferences) {
     for (int k = 0; k < 3; ++k) {
       Eigen::Vector3d dp = Eigen::Vector3d::Zero();
       dp(k) = h;
-      const Eigen::Vector2d num = (stereographic_project<double>(p + dp) - stereographic_project<double>(p - dp)) / (2 * h);
+      const Eigen::Vector2d num =
+          (stereographic_project<double>(p + dp) - stereographic_project<double>(p - dp)) / (2 * h);
       EXPECT_NEAR((num - J.col(k)).norm(), 0, 1e-8) << "project, column " << k;  // O(h²) + rounding
     }
     const Eigen::Vector2d u(n(rng), n(rng));
@@ -39,7 +40,8 @@ TEST(Stereographic, JacobiansMatchCentralDifferences) {
     for (int k = 0; k < 2; ++k) {
       Eigen::Vector2d du = Eigen::Vector2d::Zero();
       du(k) = h;
-      const Eigen::Vector3d num = (stereographic_unproject<double>(u + du) - stereographic_unproject<double>(u - du)) / (2 * h);
+      const Eigen::Vector3d num =
+          (stereographic_unproject<double>(u + du) - stereographic_unproject<double>(u - du)) / (2 * h);
       EXPECT_NEAR((num - Ju.col(k)).norm(), 0, 1e-8) << "unproject, column " << k;
     }
   }

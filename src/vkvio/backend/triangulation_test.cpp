@@ -20,8 +20,8 @@ TEST(Triangulation, FloatAgreesWithDouble) {
   const SE3d T_0_1(SO3d::exp(Eigen::Vector3d(0.1, 0.05, -0.1)), Eigen::Vector3d(-0.3, 0.1, 0.2));
   const Eigen::Vector3d p0(-1.0, 0.5, 4.0);
   const Eigen::Vector3d p1 = T_0_1.inverse() * p0;
-  const TriangulatedPoint<float> t = triangulate_dlt<float>(p0.normalized().cast<float>(),
-                                                            p1.normalized().cast<float>(), T_0_1.cast<float>());
+  const TriangulatedPoint<float> t =
+      triangulate_dlt<float>(p0.normalized().cast<float>(), p1.normalized().cast<float>(), T_0_1.cast<float>());
   EXPECT_NEAR(t.inverse_distance, 1.0 / p0.norm(), 1e-5);  // float inputs: ~1e-7 relative on bearings
 }
 

@@ -24,13 +24,13 @@ struct PoseEstimate {
   Eigen::Vector3d bias_gyro = Eigen::Vector3d::Zero();
   Eigen::Vector3d bias_accel = Eigen::Vector3d::Zero();
   bool is_keyframe = false;
-  int num_landmarks = 0;       ///< landmarks in the window
-  int num_observations = 0;    ///< observations in the window
+  int num_landmarks = 0;     ///< landmarks in the window
+  int num_observations = 0;  ///< observations in the window
   /// Per camera: observations in the window made by it, and landmarks it hosts (a rig whose camera
   /// contributes nothing shows 0 there).
   std::vector<int> observations_per_camera;
   std::vector<int> landmarks_hosted_per_camera;
-  int num_iterations = 0;      ///< optimiser iterations of this frame
+  int num_iterations = 0;  ///< optimiser iterations of this frame
   /// With BackendConfig::compute_covariance: the newest state's marginal covariance, tangent order
   /// position, rotation (world-frame), velocity, gyro bias, accel bias (backend/state_covariance.hpp).
   std::optional<Eigen::Matrix<double, 15, 15>> covariance;

@@ -55,7 +55,9 @@ class PoseCache {
     return it != t_ns_.end() && *it == t_ns ? static_cast<int>(it - t_ns_.begin()) : -1;
   }
   [[nodiscard]] const CameraPose<Scalar>& lin(int frame, int cam) const { return lin_[frame * num_cams_ + cam]; }
-  [[nodiscard]] const CameraPose<Scalar>& current(int frame, int cam) const { return current_[frame * num_cams_ + cam]; }
+  [[nodiscard]] const CameraPose<Scalar>& current(int frame, int cam) const {
+    return current_[frame * num_cams_ + cam];
+  }
   [[nodiscard]] bool linearized(int frame) const { return linearized_[frame]; }
 
  private:
@@ -109,7 +111,8 @@ double linearize_one(const SlidingWindow<Scalar>& window, const PoseCache<Scalar
     const camera::CameraModel<Scalar>& cam = window.cameras[where.cam];
     ObsRows<Scalar> o;
     // First-estimate Jacobians; the residual moves with the current estimate.
-    if (!reprojection_residual(host_lin, poses.lin(target, where.cam), cam, lm.u, lm.inverse_distance, z, o.r, &o.jac)) {
+    if (!reprojection_residual(host_lin, poses.lin(target, where.cam), cam, lm.u, lm.inverse_distance, z, o.r,
+                               &o.jac)) {
       continue;
     }
     if (poses.linearized(host) || poses.linearized(target)) {
@@ -167,11 +170,12 @@ double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOr
   const PoseCache<Scalar> poses(window);
   blocks_out.resize(ids.size());
   std::vector<double> costs(ids.size(), 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), kLandmarkGrain), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      costs[i] = linearize_one(window, poses, order, window.landmarks.at(ids[i]), blocks_out[i]);
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), kLandmarkGrain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        costs[i] = linearize_one(window, poses, order, window.landmarks.at(ids[i]), blocks_out[i]);
+                      }
+                    });
   double total = 0;
   for (const double c : costs) total += c;
   return total;
@@ -184,9 +188,11 @@ double vision_cost(const SlidingWindow<Scalar>& window) {
   lms.reserve(window.landmarks.size());
   for (const auto& [id, lm] : window.landmarks.landmarks()) lms.push_back(&lm);
   std::vector<double> costs(lms.size(), 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lms.size(), kLandmarkGrain), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t i = range.begin(); i != range.end(); ++i) costs[i] = cost_one(window, poses, *lms[i]);
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lms.size(), kLandmarkGrain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i)
+                        costs[i] = cost_one(window, poses, *lms[i]);
+                    });
   double total = 0;
   for (const double c : costs) total += c;
   return total;
@@ -203,16 +209,17 @@ double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std:
   q1_decrease.resize(n);
   saved.resize(n);
   costs.resize(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kLandmarkGrain), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      Landmark<Scalar>& lm = *landmarks[i];
-      saved[i] = Eigen::Matrix<Scalar, 3, 1>(lm.u.x(), lm.u.y(), lm.inverse_distance);
-      const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease[i]);
-      lm.u += dl.template head<2>();
-      lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
-      costs[i] = cost_one(window, poses, lm);
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kLandmarkGrain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        Landmark<Scalar>& lm = *landmarks[i];
+                        saved[i] = Eigen::Matrix<Scalar, 3, 1>(lm.u.x(), lm.u.y(), lm.inverse_distance);
+                        const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease[i]);
+                        lm.u += dl.template head<2>();
+                        lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
+                        costs[i] = cost_one(window, poses, lm);
+                      }
+                    });
   double total = 0;
   for (const double c : costs) total += c;
   return total;

@@ -98,9 +98,9 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
   }
   for (const auto& [t0, t1] : imu_pairs) {
     const ImuFactor& f = window.imu_factors.at(t0);
-    const ImuBlockLinearization<Scalar> imu = linearize_imu_block(
-        f.preint, f.sqrt_info, window.frame_states.at(t0), window.frame_states.at(t1), window.gravity_world,
-        window.bias_walk);
+    const ImuBlockLinearization<Scalar> imu =
+        linearize_imu_block(f.preint, f.sqrt_info, window.frame_states.at(t0), window.frame_states.at(t1),
+                            window.gravity_world, window.bias_walk);
     stacked.block(row, order.slots.at(t0).offset, 15, 15) = imu.J.template leftCols<15>();
     stacked.block(row, order.slots.at(t1).offset, 15, 15) = imu.J.template rightCols<15>();
     stacked.col(n).segment(row, 15) = imu.r;
@@ -188,7 +188,9 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
   return result;
 }
 
-template MarginalizationResult marginalize_window(SlidingWindow<float>&, const BackendConfig&, const MarginalizationInput&);
-template MarginalizationResult marginalize_window(SlidingWindow<double>&, const BackendConfig&, const MarginalizationInput&);
+template MarginalizationResult marginalize_window(SlidingWindow<float>&, const BackendConfig&,
+                                                  const MarginalizationInput&);
+template MarginalizationResult marginalize_window(SlidingWindow<double>&, const BackendConfig&,
+                                                  const MarginalizationInput&);
 
 }  // namespace vkvio::backend

@@ -44,7 +44,6 @@ double imu_cost(const SlidingWindow<Scalar>& window) {
   return cost;
 }
 
-
 /// The IMU factors' and the prior's normal-equation terms and costs at the current estimate
 /// (each product evaluated exactly as when added into H directly).
 template <typename Scalar>

@@ -15,7 +15,7 @@
 namespace vkvio::backend {
 
 struct OptimizeStats {
-  int iterations = 0;          ///< solves, rejected steps included
+  int iterations = 0;  ///< solves, rejected steps included
   double initial_cost = 0;
   double final_cost = 0;
   // Wall time of the phases, summed over the iterations (ms): where a frame's time goes.

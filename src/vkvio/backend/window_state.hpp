@@ -21,8 +21,8 @@ void apply_pose_increment(SE3<Scalar>& T, const Eigen::Matrix<Scalar, 6, 1>& inc
 template <typename Scalar>
 struct PoseVar {
   using Vec6 = Eigen::Matrix<Scalar, 6, 1>;
-  SE3<Scalar> T_lin;               ///< linearisation point (= current value while not linearised)
-  Vec6 delta = Vec6::Zero();       ///< accumulated increment since linearisation
+  SE3<Scalar> T_lin;          ///< linearisation point (= current value while not linearised)
+  Vec6 delta = Vec6::Zero();  ///< accumulated increment since linearisation
   bool linearized = false;
 
   [[nodiscard]] SE3<Scalar> current() const {
@@ -44,7 +44,7 @@ struct PoseVar {
 template <typename Scalar>
 struct StateVar {
   using Vec15 = Eigen::Matrix<Scalar, 15, 1>;
-  ImuState<Scalar> lin;            ///< linearisation point (= current value while not linearised)
+  ImuState<Scalar> lin;  ///< linearisation point (= current value while not linearised)
   Vec15 delta = Vec15::Zero();
   bool linearized = false;
 

@@ -29,11 +29,11 @@ struct ImuCalibration {
 
 /// A rig: N cameras with their poses in the IMU frame, plus the IMU.
 struct Calibration {
-  std::vector<SE3d> T_imu_cam;                  ///< p_imu = T_imu_cam[i] * p_cam_i
+  std::vector<SE3d> T_imu_cam;  ///< p_imu = T_imu_cam[i] * p_cam_i
   std::vector<CameraModel<double>> cameras;
-  std::vector<Eigen::Vector2i> resolution;      ///< [width, height] per camera, pixels
+  std::vector<Eigen::Vector2i> resolution;  ///< [width, height] per camera, pixels
   ImuCalibration imu;
-  int64_t cam_time_offset_ns = 0;               ///< read and kept; not applied (as Basalt)
+  int64_t cam_time_offset_ns = 0;  ///< read and kept; not applied (as Basalt)
 
   [[nodiscard]] std::size_t num_cameras() const { return cameras.size(); }
 };

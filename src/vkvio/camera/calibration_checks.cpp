@@ -58,8 +58,7 @@ void check_camera(const Calibration& calib, std::size_t i, std::string_view sour
     case CameraType::Ucm:
       if (!(p[4] >= 0.0 && p[4] <= 1.0)) out.error(fmt::format("{}.alpha = {} is outside [0, 1] (UCM)", where, p[4]));
       break;
-    default:
-      break;
+    default: break;
   }
 }
 

@@ -9,9 +9,9 @@
 namespace vkvio::camera {
 namespace {
 
-constexpr std::array<CameraType, 6> kAllTypes = {CameraType::Pinhole,      CameraType::PinholeRadtan8,
+constexpr std::array<CameraType, 6> kAllTypes = {CameraType::Pinhole,        CameraType::PinholeRadtan8,
                                                  CameraType::KannalaBrandt4, CameraType::DoubleSphere,
-                                                 CameraType::Eucm,         CameraType::Ucm};
+                                                 CameraType::Eucm,           CameraType::Ucm};
 
 }  // namespace
 
@@ -84,10 +84,14 @@ template <typename Scalar>
 bool CameraModel<Scalar>::project(const Vec3& p_cam, Vec2& px_out, Mat23* d_px_d_p, Mat2X* d_px_d_params) const {
   if (d_px_d_params != nullptr) d_px_d_params->setZero(2, params_.size());
   switch (type_) {
-    case CameraType::Pinhole: return detail::project_pinhole<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
-    case CameraType::PinholeRadtan8: return detail::project_radtan8<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
-    case CameraType::KannalaBrandt4: return detail::project_kb4<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
-    case CameraType::DoubleSphere: return detail::project_ds<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
+    case CameraType::Pinhole:
+      return detail::project_pinhole<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
+    case CameraType::PinholeRadtan8:
+      return detail::project_radtan8<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
+    case CameraType::KannalaBrandt4:
+      return detail::project_kb4<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
+    case CameraType::DoubleSphere:
+      return detail::project_ds<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
     case CameraType::Eucm: return detail::project_eucm<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
     case CameraType::Ucm: return detail::project_ucm<Scalar>(params_, rpmax_, p_cam, px_out, d_px_d_p, d_px_d_params);
   }
@@ -97,10 +101,14 @@ bool CameraModel<Scalar>::project(const Vec3& p_cam, Vec2& px_out, Mat23* d_px_d
 template <typename Scalar>
 bool CameraModel<Scalar>::unproject(const Vec2& px, Vec3& bearing_out, Mat32* d_bearing_d_px) const {
   switch (type_) {
-    case CameraType::Pinhole: return detail::unproject_pinhole<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
-    case CameraType::PinholeRadtan8: return detail::unproject_radtan8<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
-    case CameraType::KannalaBrandt4: return detail::unproject_kb4<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
-    case CameraType::DoubleSphere: return detail::unproject_ds<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
+    case CameraType::Pinhole:
+      return detail::unproject_pinhole<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
+    case CameraType::PinholeRadtan8:
+      return detail::unproject_radtan8<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
+    case CameraType::KannalaBrandt4:
+      return detail::unproject_kb4<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
+    case CameraType::DoubleSphere:
+      return detail::unproject_ds<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
     case CameraType::Eucm: return detail::unproject_eucm<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
     case CameraType::Ucm: return detail::unproject_ucm<Scalar>(params_, rpmax_, px, bearing_out, d_bearing_d_px);
   }

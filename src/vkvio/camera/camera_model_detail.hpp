@@ -51,8 +51,9 @@ inline Scalar alpha_fold_limit(Scalar alpha) {
 /// The projections u = fx·x/η + cx, v = fy·y/η + cy that UCM, EUCM and double sphere share (they
 /// differ only in η): the pixel, and its Jacobian by the chain rule through η given ∂η/∂p.
 template <typename Scalar>
-inline void project_over_eta(const typename ModelTypes<Scalar>::VecX& params, const typename ModelTypes<Scalar>::Vec3& p,
-                             Scalar eta, const typename ModelTypes<Scalar>::Vec3& d_eta_d_p,
+inline void project_over_eta(const typename ModelTypes<Scalar>::VecX& params,
+                             const typename ModelTypes<Scalar>::Vec3& p, Scalar eta,
+                             const typename ModelTypes<Scalar>::Vec3& d_eta_d_p,
                              typename ModelTypes<Scalar>::Vec2& px_out, typename ModelTypes<Scalar>::Mat23* d_px_d_p) {
   using Vec3 = typename ModelTypes<Scalar>::Vec3;
   const Scalar fx = params[0], fy = params[1], cx = params[2], cy = params[3];
@@ -82,14 +83,14 @@ inline void d_px_d_params_over_eta(const typename ModelTypes<Scalar>::VecX& para
   }
 }
 
-#define VKVIO_DECLARE_CAMERA_MODEL(name)                                                                     \
-  template <typename Scalar>                                                                                 \
-  bool project_##name(const typename ModelTypes<Scalar>::VecX& params, Scalar rpmax,                         \
-                      const typename ModelTypes<Scalar>::Vec3& p, typename ModelTypes<Scalar>::Vec2& px_out, \
-                      typename ModelTypes<Scalar>::Mat23* d_px_d_p,                                         \
-                      typename ModelTypes<Scalar>::Mat2X* d_px_d_params);                                    \
-  template <typename Scalar>                                                                                 \
-  bool unproject_##name(const typename ModelTypes<Scalar>::VecX& params, Scalar rpmax,                       \
+#define VKVIO_DECLARE_CAMERA_MODEL(name)                                                                       \
+  template <typename Scalar>                                                                                   \
+  bool project_##name(const typename ModelTypes<Scalar>::VecX& params, Scalar rpmax,                           \
+                      const typename ModelTypes<Scalar>::Vec3& p, typename ModelTypes<Scalar>::Vec2& px_out,   \
+                      typename ModelTypes<Scalar>::Mat23* d_px_d_p,                                            \
+                      typename ModelTypes<Scalar>::Mat2X* d_px_d_params);                                      \
+  template <typename Scalar>                                                                                   \
+  bool unproject_##name(const typename ModelTypes<Scalar>::VecX& params, Scalar rpmax,                         \
                         const typename ModelTypes<Scalar>::Vec2& px, typename ModelTypes<Scalar>::Vec3& b_out, \
                         typename ModelTypes<Scalar>::Mat32* d_b_d_px);
 
@@ -101,10 +102,10 @@ VKVIO_DECLARE_CAMERA_MODEL(eucm)
 VKVIO_DECLARE_CAMERA_MODEL(ucm)
 #undef VKVIO_DECLARE_CAMERA_MODEL
 
-#define VKVIO_INSTANTIATE_CAMERA_MODEL(name, Scalar)                                                       \
-  template bool project_##name<Scalar>(const ModelTypes<Scalar>::VecX&, Scalar, const ModelTypes<Scalar>::Vec3&, \
-                                       ModelTypes<Scalar>::Vec2&, ModelTypes<Scalar>::Mat23*,                \
-                                       ModelTypes<Scalar>::Mat2X*);                                          \
+#define VKVIO_INSTANTIATE_CAMERA_MODEL(name, Scalar)                                                               \
+  template bool project_##name<Scalar>(const ModelTypes<Scalar>::VecX&, Scalar, const ModelTypes<Scalar>::Vec3&,   \
+                                       ModelTypes<Scalar>::Vec2&, ModelTypes<Scalar>::Mat23*,                      \
+                                       ModelTypes<Scalar>::Mat2X*);                                                \
   template bool unproject_##name<Scalar>(const ModelTypes<Scalar>::VecX&, Scalar, const ModelTypes<Scalar>::Vec2&, \
                                          ModelTypes<Scalar>::Vec3&, ModelTypes<Scalar>::Mat32*);
 

@@ -74,7 +74,7 @@ bool unproject_ds(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpma
     const Scalar dkx = d_k * Scalar(2) * mx, dky = d_k * Scalar(2) * my;
     const Scalar d_kmz = d_k * mz + k * d_mz;
     *d_b_d_px << (k + mx * dkx) / fx, mx * dky / fy,  //
-        my * dkx / fx, (k + my * dky) / fy,             //
+        my * dkx / fx, (k + my * dky) / fy,           //
         d_kmz * Scalar(2) * mx / fx, d_kmz * Scalar(2) * my / fy;
   }
   return valid;

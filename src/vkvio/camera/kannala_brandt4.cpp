@@ -183,9 +183,9 @@ bool unproject_kb4(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpm
     // Implicit derivative of the solved θ: dθ/dθ_d = 1/d'(θ).
     const Scalar d_theta = Scalar(1) / poly.derivative(theta);
     const Scalar d_g = (cos_t * d_theta * theta_d - sin_t) / (theta_d * theta_d);
-    const Scalar ux = mx / theta_d, uy = my / theta_d;  // dθ_d/dm
+    const Scalar ux = mx / theta_d, uy = my / theta_d;          // dθ_d/dm
     *d_b_d_px << (g + mx * d_g * ux) / fx, mx * d_g * uy / fy,  //
-        my * d_g * ux / fx, (g + my * d_g * uy) / fy,            //
+        my * d_g * ux / fx, (g + my * d_g * uy) / fy,           //
         -sin_t * d_theta * ux / fx, -sin_t * d_theta * uy / fy;
   }
   return valid;

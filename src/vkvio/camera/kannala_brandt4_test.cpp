@@ -53,8 +53,7 @@ void expect_ring_round_trips(const Eigen::VectorXd& params, double tolerance_px)
   for (int a = 0; a < 8; ++a) {
     const double phi = a * M_PI / 4.0;
     for (double r = 1.0; r < edge_px - 0.5; r += 0.25) {
-      const Eigen::Vector2d px_d(params[2] + r * std::cos(phi),
-                                 params[3] + r * std::sin(phi) * params[1] / params[0]);
+      const Eigen::Vector2d px_d(params[2] + r * std::cos(phi), params[3] + r * std::sin(phi) * params[1] / params[0]);
       const typename CameraModel<Scalar>::Vec2 px = px_d.cast<Scalar>();
       typename CameraModel<Scalar>::Vec3 bearing;
       ASSERT_TRUE(cam.unproject(px, bearing)) << "r " << r << " px, azimuth " << phi;

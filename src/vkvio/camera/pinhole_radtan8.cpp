@@ -16,8 +16,14 @@ struct Radtan8 {
   Scalar k1, k2, p1, p2, k3, k4, k5, k6;
 
   explicit Radtan8(const typename ModelTypes<Scalar>::VecX& params)
-      : k1(params[4]), k2(params[5]), p1(params[6]), p2(params[7]),
-        k3(params[8]), k4(params[9]), k5(params[10]), k6(params[11]) {}
+      : k1(params[4]),
+        k2(params[5]),
+        p1(params[6]),
+        p2(params[7]),
+        k3(params[8]),
+        k4(params[9]),
+        k5(params[10]),
+        k6(params[11]) {}
 
   Scalar numerator(Scalar r2) const { return Scalar(1) + r2 * (k1 + r2 * (k2 + r2 * k3)); }
   Scalar denominator(Scalar r2) const { return Scalar(1) + r2 * (k4 + r2 * (k5 + r2 * k6)); }

@@ -41,14 +41,14 @@ bool unproject_ucm(const typename ModelTypes<Scalar>::VecX& params, Scalar /*rpm
   b_out << k * mx, k * my, k - xi;
   if (d_b_d_px != nullptr) {
     // k(r²): dk/dr² = [(1−ξ²)/(2s)·(1+r²) − (ξ + s)] / (1+r²)²
-    const Scalar d_k_d_r2 = ((Scalar(1) - xi * xi) / (Scalar(2) * s) * (Scalar(1) + r2) - (xi + s)) /
-                            ((Scalar(1) + r2) * (Scalar(1) + r2));
+    const Scalar d_k_d_r2 =
+        ((Scalar(1) - xi * xi) / (Scalar(2) * s) * (Scalar(1) + r2) - (xi + s)) / ((Scalar(1) + r2) * (Scalar(1) + r2));
     const Scalar dkx = d_k_d_r2 * Scalar(2) * mx;
     const Scalar dky = d_k_d_r2 * Scalar(2) * my;
     const Scalar dmx = one_minus_alpha / fx;
     const Scalar dmy = one_minus_alpha / fy;
     *d_b_d_px << (k + mx * dkx) * dmx, mx * dky * dmy,  //
-        my * dkx * dmx, (k + my * dky) * dmy,             //
+        my * dkx * dmx, (k + my * dky) * dmy,           //
         dkx * dmx, dky * dmy;
   }
   return valid;

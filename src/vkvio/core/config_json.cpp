@@ -31,9 +31,10 @@ nlohmann::json read_basalt_config_values(const std::filesystem::path& path, std:
   bool has_config_key = false;
   for (const auto& [key, value] : values.items()) has_config_key = has_config_key || key.rfind("config.", 0) == 0;
   if (!has_config_key && (values.contains("intrinsics") || values.contains("T_imu_cam"))) {
-    throw make_error("{}: this is a camera calibration (value0.intrinsics, value0.T_imu_cam), not a config of "
-                     "\"config.*\" keys: give it as --calib",
-                     file);
+    throw make_error(
+        "{}: this is a camera calibration (value0.intrinsics, value0.T_imu_cam), not a config of "
+        "\"config.*\" keys: give it as --calib",
+        file);
   }
   return std::move(root["value0"]);
 }

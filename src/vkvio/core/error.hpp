@@ -24,10 +24,10 @@ template <typename... Args>
 }  // namespace vkvio
 
 /// Checks a programmer invariant (never user input) and prints the values involved.
-#define VKVIO_ENSURE(condition, ...)                                                    \
-  do {                                                                                  \
-    if (!(condition)) {                                                                 \
-      throw ::vkvio::Error(fmt::format("{}:{}: invariant '{}' violated: {}", __FILE__, \
-                                       __LINE__, #condition, fmt::format(__VA_ARGS__))); \
-    }                                                                                   \
+#define VKVIO_ENSURE(condition, ...)                                                                         \
+  do {                                                                                                       \
+    if (!(condition)) {                                                                                      \
+      throw ::vkvio::Error(fmt::format("{}:{}: invariant '{}' violated: {}", __FILE__, __LINE__, #condition, \
+                                       fmt::format(__VA_ARGS__)));                                           \
+    }                                                                                                        \
   } while (false)

@@ -62,8 +62,8 @@ template <typename G>
 std::vector<Eigen::Matrix<double, GroupTraits<G>::kDof, 1>> sample_tangents() {
   constexpr int kDof = GroupTraits<G>::kDof;
   using Tangent = Eigen::Matrix<double, kDof, 1>;
-  const std::vector<double> angles = {0.0, 1e-9, 1e-6, 3e-4, 1e-3, 0.05, 0.099, 0.101, 0.4,
-                                      1.3, 2.5, 3.0, std::numbers::pi - 1e-3};
+  const std::vector<double> angles = {
+      0.0, 1e-9, 1e-6, 3e-4, 1e-3, 0.05, 0.099, 0.101, 0.4, 1.3, 2.5, 3.0, std::numbers::pi - 1e-3};
   const Eigen::Vector3d axes[] = {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.3, -0.5, 0.8).normalized(),
                                   Eigen::Vector3d(-0.7, 0.1, 0.2).normalized()};
   std::vector<Tangent> out;
@@ -199,7 +199,8 @@ TYPED_TEST(LieGroupTest, ActsOnPointsLikeItsMatrix) {
     const TypeParam g = Fix::exp(xi);
     if constexpr (kPointDim == Fix::kMatDim) {
       // SO3 acts linearly: its matrix is 3×3.
-      EXPECT_LT(((g * p).template cast<double>() - Fix::mat(g) * p.template cast<double>()).norm(), 10 * Fix::tol() * 3);
+      EXPECT_LT(((g * p).template cast<double>() - Fix::mat(g) * p.template cast<double>()).norm(),
+                10 * Fix::tol() * 3);
     } else {
       Eigen::Matrix<double, Fix::kMatDim, 1> ph;
       ph << p.template cast<double>(), 1.0;
@@ -328,7 +329,8 @@ TEST(Se3, ExpOfScrewAboutZ) {
   xi << 1, 0, 0, 0, 0, std::numbers::pi / 2;
   const SE3d T = SE3d::exp(xi);
   EXPECT_LT((T.translation() - Eigen::Vector3d(2 / std::numbers::pi, 2 / std::numbers::pi, 0)).norm(), 1e-15);
-  EXPECT_LT((T * Eigen::Vector3d(1, 0, 0) - Eigen::Vector3d(2 / std::numbers::pi, 1 + 2 / std::numbers::pi, 0)).norm(), 1e-15);
+  EXPECT_LT((T * Eigen::Vector3d(1, 0, 0) - Eigen::Vector3d(2 / std::numbers::pi, 1 + 2 / std::numbers::pi, 0)).norm(),
+            1e-15);
 }
 
 TEST(Se3, InverseMapsBack) {
@@ -342,7 +344,8 @@ TEST(Se2, ExpOfQuarterTurn) {
   const SE2d T = SE2d::exp(Eigen::Vector3d(1, 0, std::numbers::pi / 2));
   EXPECT_NEAR(T.angle(), std::numbers::pi / 2, 1e-15);
   EXPECT_LT((T.translation() - Eigen::Vector2d(2 / std::numbers::pi, 2 / std::numbers::pi)).norm(), 1e-15);
-  EXPECT_LT((T * Eigen::Vector2d(1, 0) - Eigen::Vector2d(2 / std::numbers::pi, 1 + 2 / std::numbers::pi)).norm(), 1e-15);
+  EXPECT_LT((T * Eigen::Vector2d(1, 0) - Eigen::Vector2d(2 / std::numbers::pi, 1 + 2 / std::numbers::pi)).norm(),
+            1e-15);
 }
 
 TEST(Se2, ConstructorFromAngleMatchesExp) {

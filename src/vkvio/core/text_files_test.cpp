@@ -71,8 +71,9 @@ TEST(ConfigJson, ACalibrationIsRefusedNamingWhatItIs) {
     (void)read_basalt_config_values(path, "test config");
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), path.string() + ": this is a camera calibration (value0.intrinsics, "
-                                                     "value0.T_imu_cam), not a config of \"config.*\" keys: give it as --calib");
+    EXPECT_EQ(std::string(e.what()), path.string() +
+                                         ": this is a camera calibration (value0.intrinsics, "
+                                         "value0.T_imu_cam), not a config of \"config.*\" keys: give it as --calib");
   }
   // A config that also carries other keys is still a config.
   EXPECT_NO_THROW((void)read_basalt_config_values(

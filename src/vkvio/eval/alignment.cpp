@@ -58,7 +58,8 @@ Alignment align_points(const std::vector<Eigen::Vector3d>& p_est, const std::vec
   const Eigen::Matrix3d R = svd.matrixU() * sign.asDiagonal() * svd.matrixV().transpose();
 
   if (mode == AlignmentMode::Sim3) {
-    if (var_est <= 1e-24) throw make_error("sim3 alignment: the {} estimated positions coincide, no scale is defined", n);
+    if (var_est <= 1e-24)
+      throw make_error("sim3 alignment: the {} estimated positions coincide, no scale is defined", n);
     result.scale = svd.singularValues().dot(sign) / var_est;
   }
   result.T_gt_est = SE3d(SO3d(R), mean_gt - result.scale * (R * mean_est));

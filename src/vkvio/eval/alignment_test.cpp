@@ -8,9 +8,7 @@
 namespace vkvio::eval {
 namespace {
 
-std::vector<Eigen::Vector3d> cloud() {
-  return {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {0, 0, 3}, {1, 1, 1}, {-2, 0.5, 1}};
-}
+std::vector<Eigen::Vector3d> cloud() { return {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {0, 0, 3}, {1, 1, 1}, {-2, 0.5, 1}}; }
 
 TEST(Alignment, Se3RecoversAKnownRigidTransform) {
   const SE3d T(SO3d::exp(Eigen::Vector3d(0.3, -1.2, 2.0)), Eigen::Vector3d(5, -3, 0.7));

@@ -17,10 +17,10 @@ inline constexpr int64_t kDefaultMaxGroundTruthGapNs = 110'000'000;
 struct AssociatedPoses {
   std::vector<int64_t> t_ns;
   std::vector<std::size_t> estimate_index;  ///< index of the pose in the estimated trajectory
-  std::vector<SE3d> T_world_est;             ///< estimate, in its own world frame
-  std::vector<SE3d> T_world_gt;              ///< ground truth, interpolated
-  std::size_t skipped_outside = 0;           ///< estimates before the first or at/after the last GT sample
-  std::size_t skipped_gap = 0;               ///< estimates inside a GT gap longer than the limit
+  std::vector<SE3d> T_world_est;            ///< estimate, in its own world frame
+  std::vector<SE3d> T_world_gt;             ///< ground truth, interpolated
+  std::size_t skipped_outside = 0;          ///< estimates before the first or at/after the last GT sample
+  std::size_t skipped_gap = 0;              ///< estimates inside a GT gap longer than the limit
 
   [[nodiscard]] std::size_t size() const { return t_ns.size(); }
 };

@@ -37,8 +37,8 @@ TEST(Associate, SkipsOutsideSpanAndAcrossLongGaps) {
   constexpr int64_t ms = 1'000'000;
   // GT at 0, 100, 200 ms, then a 300 ms gap to 500 ms.
   const auto gt = trajectory({at(0, 0), at(100 * ms, 1), at(200 * ms, 2), at(500 * ms, 5)});
-  const auto est = trajectory({at(-1 * ms, 0), at(0, 0), at(150 * ms, 1.5), at(300 * ms, 3), at(500 * ms, 5),
-                               at(600 * ms, 6)});
+  const auto est =
+      trajectory({at(-1 * ms, 0), at(0, 0), at(150 * ms, 1.5), at(300 * ms, 3), at(500 * ms, 5), at(600 * ms, 6)});
   const AssociatedPoses pairs = associate(est, gt);
   ASSERT_EQ(pairs.size(), 2u);
   EXPECT_EQ(pairs.estimate_index, (std::vector<std::size_t>{1, 2}));

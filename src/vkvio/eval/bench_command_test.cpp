@@ -44,9 +44,9 @@ TEST(BenchCommand, RunsTheCpuFrontendOnRealEurocFramesAndWritesTheTable) {
 TEST(BenchCommand, RejectsMismatchedCalibrationCount) {
   const std::string ds = test::real_euroc_dir().string();
   const std::string calib = (test::repo_data_dir() / "calib" / "basalt_euroc_ds_calib.json").string();
-  const auto [status, output] = run_capture(std::string("'") + VKVIO_APP_PATH + "' bench '" + ds + "' '" + ds +
-                                            "' --calib '" + calib + "' --calib '" + calib + "' --calib '" + calib +
-                                            "' --out /tmp/vkvio_bench_never");
+  const auto [status, output] =
+      run_capture(std::string("'") + VKVIO_APP_PATH + "' bench '" + ds + "' '" + ds + "' --calib '" + calib +
+                  "' --calib '" + calib + "' --calib '" + calib + "' --out /tmp/vkvio_bench_never");
   EXPECT_EQ(status, 1);
   EXPECT_NE(output.find("2 datasets, 3 calibrations"), std::string::npos) << output;
 }

@@ -29,7 +29,9 @@ std::optional<double> ratio(const TimingStats& baseline, const TimingStats& run)
   return baseline.mean / run.mean;
 }
 
-std::string mean_std(const TimingStats& s) { return s.count == 0 ? "-" : fmt::format("{:.2f} ± {:.2f}", s.mean, s.std); }
+std::string mean_std(const TimingStats& s) {
+  return s.count == 0 ? "-" : fmt::format("{:.2f} ± {:.2f}", s.mean, s.std);
+}
 std::string speedup(const std::optional<double>& x) { return x ? fmt::format("{:.1f}x", *x) : "-"; }
 /// To 0.1 mm: short runs differ below a millimetre.
 std::string metres(const std::optional<double>& x) { return x ? fmt::format("{:.4f}", *x) : "-"; }
@@ -58,8 +60,8 @@ std::vector<BenchRow> make_bench_rows(const std::vector<RunSummary>& runs) {
 }
 
 std::string format_bench_table(const std::vector<BenchRow>& rows, TableStyle style) {
-  const std::vector<std::string> header{"Seq.",     "Frontend", "Preset",   "FPS",  "FE [ms]", "FE spd.",
-                                        "BE [ms]",  "E2E [ms]", "E2E spd.", "p99 [ms]", "ATE [m]", "RTE [m]"};
+  const std::vector<std::string> header{"Seq.",    "Frontend", "Preset",   "FPS",      "FE [ms]", "FE spd.",
+                                        "BE [ms]", "E2E [ms]", "E2E spd.", "p99 [ms]", "ATE [m]", "RTE [m]"};
   std::vector<std::vector<std::string>> cells{header};
   for (const BenchRow& r : rows) {
     const RunTiming& t = r.run.timing;
@@ -78,7 +80,7 @@ std::string format_bench_table(const std::vector<BenchRow>& rows, TableStyle sty
     const std::size_t fill = width[c] - display_width(s);
     if (c >= 3) out.append(fill, ' ');  // numbers right-aligned
     out.append(s);
-    if (c < 3) out.append(fill, ' ');   // names left-aligned
+    if (c < 3) out.append(fill, ' ');  // names left-aligned
   };
   for (std::size_t l = 0; l < cells.size(); ++l) {
     const auto& line = cells[l];
@@ -121,8 +123,8 @@ void write_bench_outputs(const std::filesystem::path& dir, const std::vector<Ben
   std::filesystem::create_directories(dir, ec);
   if (ec) throw make_error("{}: cannot create folder: {}", dir.string(), ec.message());
   // Through temporaries: a bench stopped or failing here leaves no file cut short.
-  for (const auto& [name, text] : {std::pair{"bench.json", bench_json(rows).dump(2) + '\n'},
-                                   std::pair{"table.txt", format_bench_table(rows)}}) {
+  for (const auto& [name, text] :
+       {std::pair{"bench.json", bench_json(rows).dump(2) + '\n'}, std::pair{"table.txt", format_bench_table(rows)}}) {
     const std::filesystem::path temporary = io::temporary_path_of(dir / name);
     try {
       io::write_file_checked(temporary, text);

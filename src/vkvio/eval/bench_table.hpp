@@ -3,8 +3,8 @@
 // built from run summaries; used by `vkvio bench` and `vkvio table`.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>

@@ -35,7 +35,7 @@ TEST(BenchTable, SpeedupsAgainstTheCpuRunOfTheSameDatasetAndPreset) {
   EXPECT_FALSE(rows[0].fe_speedup.has_value());  // the baseline itself
   EXPECT_NEAR(*rows[1].fe_speedup, 5.45 / 0.58, 1e-12);
   EXPECT_NEAR(*rows[1].e2e_speedup, 8.98 / 3.49, 1e-12);
-  EXPECT_NEAR(*rows[2].fe_speedup, 2.42 / 0.5, 1e-12);  // baseline listed after it
+  EXPECT_NEAR(*rows[2].fe_speedup, 2.42 / 0.5, 1e-12);   // baseline listed after it
   EXPECT_NEAR(*rows[4].fe_speedup, 2.42 / 0.25, 1e-12);  // no lite CPU run: the default one
 }
 

@@ -30,9 +30,10 @@ std::filesystem::path tools_dir() {
   if (const auto installed = installed_share_dir("tools")) return *installed;  // an installed app
   const std::filesystem::path compiled = VKVIO_REPO_TOOLS_DIR;
   if (std::filesystem::is_directory(compiled)) return compiled;
-  throw make_error("the tools folder {} (from the build) is gone; set VKVIO_TOOLS_DIR to the folder holding "
-                   "plot_report.py",
-                   compiled.string());
+  throw make_error(
+      "the tools folder {} (from the build) is gone; set VKVIO_TOOLS_DIR to the folder holding "
+      "plot_report.py",
+      compiled.string());
 }
 
 std::string python_interpreter() {
@@ -43,7 +44,8 @@ std::string python_interpreter() {
 int run_python_tool(const std::string& script, const std::vector<std::string>& args) {
   const std::filesystem::path script_path = tools_dir() / script;
   if (!std::filesystem::is_regular_file(script_path)) {
-    throw make_error("{}: tool script not found (set VKVIO_TOOLS_DIR to the repository's tools/)", script_path.string());
+    throw make_error("{}: tool script not found (set VKVIO_TOOLS_DIR to the repository's tools/)",
+                     script_path.string());
   }
   std::vector<std::string> argv_strings{python_interpreter(), script_path.string()};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());

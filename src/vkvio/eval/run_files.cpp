@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "vkvio/core/error.hpp"
-#include "vkvio/io/checked_file.hpp"
 #include "vkvio/core/text_lines.hpp"
+#include "vkvio/io/checked_file.hpp"
 
 namespace vkvio::eval {
 namespace {
@@ -72,10 +72,10 @@ void write_frames_csv(const std::filesystem::path& path, const std::vector<Frame
   io::CheckedFile out(path);  // every write checked: a full disk is an error naming the file
   out.write(frames_csv_header() + '\n');
   for (const FrameRecord& f : frames) {
-    out.write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.t_ns, format_ms(f.pyramid_ms), format_ms(f.tracking_ms),
-                       format_ms(f.detection_ms), format_ms(f.matching_ms), format_ms(f.frontend_ms),
-                       format_ms(f.backend_ms), format_ms(f.e2e_ms), f.tracked_points, f.landmarks,
-                       f.keyframe ? 1 : 0, f.state));
+    out.write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.t_ns, format_ms(f.pyramid_ms),
+                          format_ms(f.tracking_ms), format_ms(f.detection_ms), format_ms(f.matching_ms),
+                          format_ms(f.frontend_ms), format_ms(f.backend_ms), format_ms(f.e2e_ms), f.tracked_points,
+                          f.landmarks, f.keyframe ? 1 : 0, f.state));
   }
   out.close();
 }
@@ -142,9 +142,9 @@ nlohmann::json to_json(const RunSummary& s) {
   j["fps"] = s.timing.fps;
   j["ate_rmse_m"] = s.ate_rmse_m ? nlohmann::json(*s.ate_rmse_m) : nlohmann::json(nullptr);
   j["rte_rmse_m"] = s.rte_rmse_m ? nlohmann::json(*s.rte_rmse_m) : nlohmann::json(nullptr);
-  j["timing_ms"] = {{"frontend", to_json(s.timing.frontend_ms)},   {"backend", to_json(s.timing.backend_ms)},
-                    {"e2e", to_json(s.timing.e2e_ms)},             {"pyramid", to_json(s.timing.pyramid_ms)},
-                    {"tracking", to_json(s.timing.tracking_ms)},   {"detection", to_json(s.timing.detection_ms)},
+  j["timing_ms"] = {{"frontend", to_json(s.timing.frontend_ms)}, {"backend", to_json(s.timing.backend_ms)},
+                    {"e2e", to_json(s.timing.e2e_ms)},           {"pyramid", to_json(s.timing.pyramid_ms)},
+                    {"tracking", to_json(s.timing.tracking_ms)}, {"detection", to_json(s.timing.detection_ms)},
                     {"matching", to_json(s.timing.matching_ms)}};
   j["accuracy"] = s.accuracy;
   j["extra"] = s.extra;
@@ -167,7 +167,8 @@ RunSummary run_summary_from_json(const nlohmann::json& j, const std::string& whe
   if (j.contains("timing_ms")) {
     const auto& t = j["timing_ms"];
     const auto stats = [&](const char* key) {
-      return t.contains(key) ? timing_stats_from_json(t[key], fmt::format("{}: timing_ms.{}", where, key)) : TimingStats{};
+      return t.contains(key) ? timing_stats_from_json(t[key], fmt::format("{}: timing_ms.{}", where, key))
+                             : TimingStats{};
     };
     s.timing.frontend_ms = stats("frontend");
     s.timing.backend_ms = stats("backend");

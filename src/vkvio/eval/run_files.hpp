@@ -3,10 +3,10 @@
 // frames.csv (per-frame timing) and summary.json. Layouts: docs/file_formats.md.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,7 +39,8 @@ struct FrameRecord {
 /// The header line of frames.csv, without a trailing newline.
 [[nodiscard]] const std::string& frames_csv_header();
 void write_frames_csv(const std::filesystem::path& path, const std::vector<FrameRecord>& frames);
-/// Reads frames.csv (also the older layout without the `state` column); throws vkvio::Error "<file>:<line>: ..." naming the column on bad input.
+/// Reads frames.csv (also the older layout without the `state` column); throws vkvio::Error "<file>:<line>: ..." naming
+/// the column on bad input.
 [[nodiscard]] std::vector<FrameRecord> read_frames_csv(const std::filesystem::path& path);
 
 /// Per-frame timing summarised the paper's way.
@@ -55,16 +56,16 @@ struct RunTiming {
 
 /// summary.json of one run.
 struct RunSummary {
-  std::string dataset;        ///< short sequence name, e.g. "V1_01" (the table's row key)
-  std::string frontend;       ///< "cpu" or "vulkan"
+  std::string dataset;             ///< short sequence name, e.g. "V1_01" (the table's row key)
+  std::string frontend;            ///< "cpu" or "vulkan"
   std::string preset = "default";  ///< "default" or "lite"
-  std::string device;         ///< CPU model or GPU name
-  int64_t pixels_per_frame = 0;  ///< sum over cameras of width × height (Fig. 6 ordering)
+  std::string device;              ///< CPU model or GPU name
+  int64_t pixels_per_frame = 0;    ///< sum over cameras of width × height (Fig. 6 ordering)
   RunTiming timing;
   std::optional<double> ate_rmse_m;  ///< absent without ground truth
   std::optional<double> rte_rmse_m;
-  nlohmann::json accuracy;    ///< the full `vkvio eval --json` object, or null
-  nlohmann::json extra;       ///< anything else the writer wants to keep (config, versions), or null
+  nlohmann::json accuracy;  ///< the full `vkvio eval --json` object, or null
+  nlohmann::json extra;     ///< anything else the writer wants to keep (config, versions), or null
 };
 
 [[nodiscard]] nlohmann::json to_json(const RunSummary& summary);

@@ -29,7 +29,8 @@ std::string error_of(const std::function<void()>& call) {
 TEST(RunFilesOnAFullDisk, AFrameListCutShortIsAnErrorNamingTheFile) {
   const std::filesystem::path dir = test::make_temp_dir("run_files_full_disk");
   std::vector<FrameRecord> frames(60);
-  for (std::size_t i = 0; i < frames.size(); ++i) frames[i].t_ns = 1'000'000'000'000 + static_cast<int64_t>(i) * 50'000'000;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    frames[i].t_ns = 1'000'000'000'000 + static_cast<int64_t>(i) * 50'000'000;
   std::string frames_error, summary_error;
   {
     const io::FileSizeLimit limit(1024);

@@ -69,8 +69,9 @@ TEST_F(RunFiles, FramesCsvKeepsTheStateAndReadsTheLayoutBeforeIt) {
   EXPECT_EQ(read[2].state, "lost");
   EXPECT_EQ(read[4].state, "degraded");
   // A run directory written before the state column: 11 columns, no state.
-  std::ofstream(dir_ / "old.csv") << "t_ns,pyramid_ms,tracking_ms,detection_ms,matching_ms,frontend_ms,backend_ms,e2e_ms,"
-                                     "tracked_points,landmarks,keyframe\n1,0.1,0.2,0.3,0.4,1,1,1,3,4,0\n";
+  std::ofstream(dir_ / "old.csv")
+      << "t_ns,pyramid_ms,tracking_ms,detection_ms,matching_ms,frontend_ms,backend_ms,e2e_ms,"
+         "tracked_points,landmarks,keyframe\n1,0.1,0.2,0.3,0.4,1,1,1,3,4,0\n";
   const auto old = read_frames_csv(dir_ / "old.csv");
   ASSERT_EQ(old.size(), 1u);
   EXPECT_EQ(old[0].landmarks, 4);

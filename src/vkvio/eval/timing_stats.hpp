@@ -2,8 +2,8 @@
 // Summary statistics of per-frame times, with the definitions the paper's tables use.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
 #include <cstddef>
+#include <nlohmann/json_fwd.hpp>
 #include <span>
 #include <string>
 

@@ -18,7 +18,7 @@ TEST(TimingStats, HandComputedFourValues) {
   EXPECT_DOUBLE_EQ(s.mean, 2.5);
   EXPECT_DOUBLE_EQ(s.std, std::sqrt(1.25));  // population: (2.25+0.25+0.25+2.25)/4
   EXPECT_DOUBLE_EQ(s.median, 2.5);
-  EXPECT_DOUBLE_EQ(s.p99, 3.97);             // rank 0.99·3 = 2.97 → 3 + 0.97·(4 − 3)
+  EXPECT_DOUBLE_EQ(s.p99, 3.97);  // rank 0.99·3 = 2.97 → 3 + 0.97·(4 − 3)
   EXPECT_DOUBLE_EQ(s.min, 1.0);
   EXPECT_DOUBLE_EQ(s.max, 4.0);
 }

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -165,8 +165,8 @@ TEST_F(Tools, EvalAcceptsAEurocDatasetFolderAsGroundTruth) {
   std::filesystem::create_directories(dir_ / "seq/mav0/state_groundtruth_estimate0");
   io::write_trajectory(dir_ / "seq/mav0/state_groundtruth_estimate0/data.csv", gt, io::TrajectoryFormat::Euroc);
   io::write_trajectory(dir_ / "est.txt", gt, io::TrajectoryFormat::Tum);
-  const CommandResult r =
-      run_command(quoted(VKVIO_APP_PATH) + " eval " + quoted((dir_ / "est.txt").string()) + " " + quoted((dir_ / "seq").string()));
+  const CommandResult r = run_command(quoted(VKVIO_APP_PATH) + " eval " + quoted((dir_ / "est.txt").string()) + " " +
+                                      quoted((dir_ / "seq").string()));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("rmse 0.0000 m"), std::string::npos) << r.output;
 }
@@ -221,7 +221,8 @@ TEST_F(Tools, ReportWritesFiguresAndHtml) {
       << html;
 
   // The same runs as a text table, and a run folder as both EST and GT of `vkvio eval`.
-  const CommandResult table = run_command(quoted(VKVIO_APP_PATH) + " table" + dirs + " --out " + quoted((dir_ / "table").string()));
+  const CommandResult table =
+      run_command(quoted(VKVIO_APP_PATH) + " table" + dirs + " --out " + quoted((dir_ / "table").string()));
   ASSERT_EQ(table.status, 0) << table.output;
   EXPECT_EQ(std::count(table.output.begin(), table.output.end(), '\n'), 5) << table.output;  // header + 4 runs
   EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "table" / "bench.json"));

@@ -28,10 +28,10 @@ std::filesystem::path find_estimate_file(const std::filesystem::path& path) {
 }
 
 std::filesystem::path find_ground_truth_file(const std::filesystem::path& path) {
-  return first_existing(path,
-                        {"mav0/state_groundtruth_estimate0/data.csv", "mav0/gt/data.csv", "mav0/mocap0/data.csv",
-                         "groundtruth.csv"},
-                        "ground truth");
+  return first_existing(
+      path,
+      {"mav0/state_groundtruth_estimate0/data.csv", "mav0/gt/data.csv", "mav0/mocap0/data.csv", "groundtruth.csv"},
+      "ground truth");
 }
 
 }  // namespace vkvio::eval

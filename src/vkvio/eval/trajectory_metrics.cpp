@@ -108,9 +108,10 @@ nlohmann::json to_json(const TrajectoryEvaluation& e) {
   j["scale"] = e.alignment.scale;
   const Eigen::Matrix3d R = e.alignment.T_gt_est.so3().matrix();
   const Eigen::Vector3d& t = e.alignment.T_gt_est.translation();
-  j["alignment"] = {{"R_gt_est", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
-                    {"t_gt_est_m", {t.x(), t.y(), t.z()}},
-                    {"scale", e.alignment.scale}};
+  j["alignment"] = {
+      {"R_gt_est", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
+      {"t_gt_est_m", {t.x(), t.y(), t.z()}},
+      {"scale", e.alignment.scale}};
   return j;
 }
 

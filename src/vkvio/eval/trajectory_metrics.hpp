@@ -2,8 +2,8 @@
 // Absolute and relative trajectory error, as the paper reports them (ATE SE(3)-aligned, RTE Δ = 6).
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
 #include <cstddef>
+#include <nlohmann/json_fwd.hpp>
 #include <vector>
 
 #include "vkvio/eval/alignment.hpp"
@@ -31,10 +31,10 @@ struct ErrorStats {
 struct TrajectoryEvaluation {
   TrajectoryEvalOptions options;
   Alignment alignment;
-  ErrorStats ate;                    ///< |p_gt − align(p_est)| over all associated poses
-  ErrorStats rte;                    ///< relative translation error over Δ estimate frames
-  std::size_t num_estimated = 0;     ///< poses in the estimate file
-  std::size_t skipped_outside = 0;   ///< see AssociatedPoses
+  ErrorStats ate;                   ///< |p_gt − align(p_est)| over all associated poses
+  ErrorStats rte;                   ///< relative translation error over Δ estimate frames
+  std::size_t num_estimated = 0;    ///< poses in the estimate file
+  std::size_t skipped_outside = 0;  ///< see AssociatedPoses
   std::size_t skipped_gap = 0;
   std::vector<double> ate_errors_m;  ///< per associated pose, in estimate order
 };

@@ -107,7 +107,7 @@ TEST(TrajectoryMetrics, Sim3RecoversScaleAndZeroError) {
   const TrajectoryEvaluation e = evaluate_trajectory(est, gt, sim3);
   EXPECT_NEAR(e.alignment.scale, 2.5, 1e-9);
   EXPECT_LT(e.ate.rmse, 1e-9);
-  EXPECT_LT(e.rte.rmse, 1e-9);  // RTE uses the recovered scale
+  EXPECT_LT(e.rte.rmse, 1e-9);                            // RTE uses the recovered scale
   EXPECT_GT(evaluate_trajectory(est, gt).ate.rmse, 0.1);  // SE(3) cannot fix scale
 }
 
@@ -171,7 +171,8 @@ TEST(TrajectoryMetrics, TooFewAssociatedPosesIsAnError) {
 TEST(TrajectoryMetrics, JsonHasTheDocumentedKeys) {
   const auto gt = synthetic_ground_truth(40);
   const nlohmann::json j = to_json(evaluate_trajectory(gt, gt));
-  for (const char* key : {"ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_max_m", "rte_rmse_m", "n", "scale", "align"}) {
+  for (const char* key :
+       {"ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_max_m", "rte_rmse_m", "n", "scale", "align"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["n"], 39);

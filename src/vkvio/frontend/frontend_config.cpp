@@ -45,8 +45,9 @@ void FrontendConfig::validate() const {
   // between frames (measured on EuRoC: 0 landmarks in every frame).
   require(pyramid_levels >= 1 && pyramid_levels <= 8, "optical_flow_levels",
           fmt::format("= {} is outside [1, 8]", pyramid_levels));
-  require(detection_grid_size_px >= 8, "optical_flow_detection_grid_size",
-          fmt::format("= {} must be at least 8 px (FAST needs a 3 px margin inside each cell)", detection_grid_size_px));
+  require(
+      detection_grid_size_px >= 8, "optical_flow_detection_grid_size",
+      fmt::format("= {} must be at least 8 px (FAST needs a 3 px margin inside each cell)", detection_grid_size_px));
   require(detection_num_points_cell >= 1 && detection_num_points_cell <= 1024, "optical_flow_detection_num_points_cell",
           fmt::format("= {} is outside [1, 1024]", detection_num_points_cell));
   require(detection_min_threshold >= 1 && detection_min_threshold <= 255, "optical_flow_detection_min_threshold",
@@ -65,19 +66,19 @@ void FrontendConfig::validate() const {
           fmt::format("= {} must be > 0", max_recovered_dist2_px2));
   require(std::isfinite(epipolar_error) && epipolar_error > 0, "optical_flow_epipolar_error",
           fmt::format("= {} must be > 0", epipolar_error));
-  require(std::isfinite(duplicate_track_radius_px) && duplicate_track_radius_px >= 0, "optical_flow_duplicate_track_radius",
-          fmt::format("= {} must be >= 0 (0 = off)", duplicate_track_radius_px));
-  require(std::isfinite(matching_default_depth_m) && matching_default_depth_m > 0, "optical_flow_matching_default_depth",
-          fmt::format("= {} m must be > 0", matching_default_depth_m));
+  require(std::isfinite(duplicate_track_radius_px) && duplicate_track_radius_px >= 0,
+          "optical_flow_duplicate_track_radius", fmt::format("= {} must be >= 0 (0 = off)", duplicate_track_radius_px));
+  require(std::isfinite(matching_default_depth_m) && matching_default_depth_m > 0,
+          "optical_flow_matching_default_depth", fmt::format("= {} m must be > 0", matching_default_depth_m));
   require(skip_frames >= 1, "optical_flow_skip_frames", fmt::format("= {} must be >= 1", skip_frames));
   require(num_threads >= 0, "num_threads", fmt::format("= {} must be >= 0 (0 = all cores)", num_threads));
   for (std::size_t cam = 0; cam < masks.size(); ++cam) {
     for (std::size_t i = 0; i < masks[cam].size(); ++i) {
       const MaskRect& m = masks[cam][i];
-      require(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.w) && std::isfinite(m.h) && m.w >= 0 &&
-                  m.h >= 0,
-              fmt::format("masks[{}][{}]", cam, i), fmt::format("= ({}, {}, {}, {}) needs finite x, y and w, h >= 0",
-                                                                m.x, m.y, m.w, m.h));
+      require(
+          std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.w) && std::isfinite(m.h) && m.w >= 0 && m.h >= 0,
+          fmt::format("masks[{}][{}]", cam, i),
+          fmt::format("= ({}, {}, {}, {}) needs finite x, y and w, h >= 0", m.x, m.y, m.w, m.h));
     }
   }
 }
@@ -131,7 +132,8 @@ FrontendConfig load_frontend_config(const std::filesystem::path& path, std::vect
     } else if (name == "optical_flow_predict_with_imu") {
       config.predict_with_imu = field.as_bool();
     } else if (name == "optical_flow_recall_enable") {
-      if (field.as_bool()) warnings.push_back(fmt::format("{} = true: landmark recall is not implemented, ignored", where));
+      if (field.as_bool())
+        warnings.push_back(fmt::format("{} = true: landmark recall is not implemented, ignored", where));
     } else if (name.rfind("optical_flow_recall_", 0) == 0) {
       // Parameters of the (unimplemented) recall; meaningless while recall is off.
     } else {
@@ -143,17 +145,18 @@ FrontendConfig load_frontend_config(const std::filesystem::path& path, std::vect
   return config;
 }
 
-void check_frontend_config(const FrontendConfig& config, const camera::Calibration& calibration, std::string_view source,
-                           InputFindings& out) {
+void check_frontend_config(const FrontendConfig& config, const camera::Calibration& calibration,
+                           std::string_view source, InputFindings& out) {
   const std::string file = source.empty() ? std::string("frontend config") : std::string(source);
   for (std::size_t cam = 0; cam < calibration.resolution.size(); ++cam) {
     const int w = calibration.resolution[cam].x(), h = calibration.resolution[cam].y();
     if (w <= 0 || h <= 0) continue;  // the calibration check reports it
     const CellGrid grid = make_cell_grid(w, h, config.detection_grid_size_px);
     if (grid.num_cells() == 0) {
-      out.error(fmt::format("{}: value0.config.optical_flow_detection_grid_size = {} px is larger than camera {}'s {}x{} "
-                            "image: no detection cell fits, nothing is ever detected",
-                            file, config.detection_grid_size_px, cam, w, h));
+      out.error(
+          fmt::format("{}: value0.config.optical_flow_detection_grid_size = {} px is larger than camera {}'s {}x{} "
+                      "image: no detection cell fits, nothing is ever detected",
+                      file, config.detection_grid_size_px, cam, w, h));
     }
     if (2 * config.detection_border_px >= std::min(w, h)) {
       out.error(fmt::format("{}: detection border {} px leaves nothing of camera {}'s {}x{} image", file,
@@ -163,23 +166,27 @@ void check_frontend_config(const FrontendConfig& config, const camera::Calibrati
     constexpr int kMinTopLevelPx = 16;
     const int top_px = std::min(w, h) >> std::clamp(config.pyramid_levels, 0, 30);
     if (top_px < kMinTopLevelPx) {
-      out.forcible_error(fmt::format("{}: value0.config.optical_flow_levels = {} shrinks camera {}'s {}x{} image to {} px "
-                                     "at the top level (< {} px: too small to track a patch)",
-                                     file, config.pyramid_levels, cam, w, h, top_px, kMinTopLevelPx));
+      out.forcible_error(
+          fmt::format("{}: value0.config.optical_flow_levels = {} shrinks camera {}'s {}x{} image to {} px "
+                      "at the top level (< {} px: too small to track a patch)",
+                      file, config.pyramid_levels, cam, w, h, top_px, kMinTopLevelPx));
     }
     if (cam < config.masks.size()) {
       for (const MaskRect& m : config.masks[cam]) {
         if (m.x <= 0 && m.y <= 0 && m.x + m.w >= static_cast<float>(w) && m.y + m.h >= static_cast<float>(h)) {
-          out.forcible_error(fmt::format("{}: a mask ({}, {}, {}, {}) covers all of camera {}'s {}x{} image: it is blind",
-                                         file, m.x, m.y, m.w, m.h, cam, w, h));
+          out.forcible_error(
+              fmt::format("{}: a mask ({}, {}, {}, {}) covers all of camera {}'s {}x{} image: it is blind", file, m.x,
+                          m.y, m.w, m.h, cam, w, h));
         }
       }
     }
   }
-  if (config.image_safe_radius_px > 0 && config.image_safe_radius_px < 0.5f * static_cast<float>(config.detection_grid_size_px)) {
-    out.forcible_error(fmt::format("{}: value0.config.optical_flow_image_safe_radius = {} px is less than half a {} px "
-                                   "detection cell: almost nothing of the image is kept",
-                                   file, config.image_safe_radius_px, config.detection_grid_size_px));
+  if (config.image_safe_radius_px > 0 &&
+      config.image_safe_radius_px < 0.5f * static_cast<float>(config.detection_grid_size_px)) {
+    out.forcible_error(
+        fmt::format("{}: value0.config.optical_flow_image_safe_radius = {} px is less than half a {} px "
+                    "detection cell: almost nothing of the image is kept",
+                    file, config.image_safe_radius_px, config.detection_grid_size_px));
   }
 }
 

@@ -6,9 +6,9 @@
 #include <fstream>
 
 #include "test_data.hpp"
+#include "test_rigs.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/keypoint_ids.hpp"
-#include "test_rigs.hpp"
 
 namespace vkvio::frontend {
 namespace {
@@ -93,12 +93,14 @@ TEST(FrontendConfig, BadFilesAndValuesNameTheFileAndKey) {
   const std::string type = error_of(write_json("type.json", R"({"value0": {"config.optical_flow_levels": "three"}})"));
   EXPECT_NE(type.find("config.optical_flow_levels"), std::string::npos) << type;
   EXPECT_NE(type.find("integer"), std::string::npos) << type;
-  const std::string pattern = error_of(write_json("pattern.json", R"({"value0": {"config.optical_flow_pattern": 53}})"));
+  const std::string pattern =
+      error_of(write_json("pattern.json", R"({"value0": {"config.optical_flow_pattern": 53}})"));
   EXPECT_NE(pattern.find("optical_flow_pattern"), std::string::npos) << pattern;
   EXPECT_NE(pattern.find("pattern.json"), std::string::npos) << pattern;
   const std::string flow = error_of(write_json("flow.json", R"({"value0": {"config.optical_flow_type": "patch"}})"));
   EXPECT_NE(flow.find("frame_to_frame"), std::string::npos) << flow;
-  const std::string guess = error_of(write_json("guess.json", R"({"value0": {"config.optical_flow_matching_guess_type": "X"}})"));
+  const std::string guess =
+      error_of(write_json("guess.json", R"({"value0": {"config.optical_flow_matching_guess_type": "X"}})"));
   EXPECT_NE(guess.find("SAME_PIXEL"), std::string::npos) << guess;
 }
 
@@ -164,9 +166,10 @@ TEST(FrontendConfigChecks, ACellLargerThanTheImageIsAnError) {
   config.detection_grid_size_px = 1000;
   const auto errors = errors_against_rig(config, /*force=*/true);
   ASSERT_EQ(errors.size(), 2u);  // one per camera, not forcible
-  EXPECT_NE(errors[0].find("cfg.json: value0.config.optical_flow_detection_grid_size = 1000 px is larger than camera 0's "
-                           "752x480 image"),
-            std::string::npos)
+  EXPECT_NE(
+      errors[0].find("cfg.json: value0.config.optical_flow_detection_grid_size = 1000 px is larger than camera 0's "
+                     "752x480 image"),
+      std::string::npos)
       << errors[0];
 }
 
@@ -175,7 +178,8 @@ TEST(FrontendConfigChecks, APyramidDeeperThanTheImageIsAForcibleError) {
   config.pyramid_levels = 6;  // 480 >> 6 = 7 px at the top
   const auto errors = errors_against_rig(config);
   ASSERT_EQ(errors.size(), 2u);
-  EXPECT_NE(errors[0].find("optical_flow_levels = 6 shrinks camera 0's 752x480 image to 7 px"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[0].find("optical_flow_levels = 6 shrinks camera 0's 752x480 image to 7 px"), std::string::npos)
+      << errors[0];
   EXPECT_TRUE(errors_against_rig(config, /*force=*/true).empty());
 }
 

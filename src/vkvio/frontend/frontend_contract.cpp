@@ -21,7 +21,8 @@ FrameStart start_frame(const FrameSet& frames, std::size_t num_cameras,
   start.observations.t_ns = frames.t_ns;
   start.observations.frame_index = frames.frame_index;
   start.observations.cams.resize(num_cameras);
-  start.complete = std::none_of(frames.images.begin(), frames.images.end(), [](const Image16& im) { return im.empty(); });
+  start.complete =
+      std::none_of(frames.images.begin(), frames.images.end(), [](const Image16& im) { return im.empty(); });
   if (!start.complete) return start;
   for (std::size_t cam = 0; cam < num_cameras; ++cam) {
     const Image16& image = frames.images[cam];
@@ -31,8 +32,9 @@ FrameStart start_frame(const FrameSet& frames, std::size_t num_cameras,
       if (cam >= calibrated_sizes.size() || calibrated_sizes[cam] == Eigen::Vector2i::Zero()) continue;
       const Eigen::Vector2i& calibrated = calibrated_sizes[cam];
       if (calibrated.x() != image.width() || calibrated.y() != image.height()) {
-        throw make_error("frame {}: camera {} image is {}x{} but the calibration's resolution is {}x{} (wrong calibration?)",
-                         frames.frame_index, cam, image.width(), image.height(), calibrated.x(), calibrated.y());
+        throw make_error(
+            "frame {}: camera {} image is {}x{} but the calibration's resolution is {}x{} (wrong calibration?)",
+            frames.frame_index, cam, image.width(), image.height(), calibrated.x(), calibrated.y());
       }
     } else if (image.width() != sequence_sizes[cam].x() || image.height() != sequence_sizes[cam].y()) {
       throw make_error("frame {} (t_ns {}): camera {} image is {}x{}, the sequence started with {}x{}",
@@ -49,7 +51,7 @@ void DepthGuess::set(double depth_m) {
 
 double DepthGuess::matching_depth_m(const FrontendConfig& config) const {
   return depth_m_ && config.matching_guess == MatchingGuess::ReprojectAverageDepth ? *depth_m_
-                                                                                    : config.matching_default_depth_m;
+                                                                                   : config.matching_default_depth_m;
 }
 
 double DepthGuess::nonoverlap_depth_m(const FrontendConfig& config) const {

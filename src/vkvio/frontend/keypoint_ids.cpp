@@ -22,7 +22,8 @@ void KeypointIdAllocator::assign(std::vector<NewKeypoint> fresh, std::vector<Key
   std::sort(fresh.begin(), fresh.end(), precedes_in_id_order);
   out.reserve(out.size() + fresh.size());
   for (const NewKeypoint& k : fresh) {
-    out.push_back({next_++, Eigen::Vector2f(static_cast<float>(k.x), static_cast<float>(k.y)), static_cast<float>(k.score)});
+    out.push_back(
+        {next_++, Eigen::Vector2f(static_cast<float>(k.x), static_cast<float>(k.y)), static_cast<float>(k.score)});
   }
 }
 

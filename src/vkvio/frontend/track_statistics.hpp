@@ -26,10 +26,10 @@ class TrackStatistics {
   [[nodiscard]] std::vector<int> track_lengths(std::size_t cam) const;
 
  private:
-  std::vector<std::vector<int>> points_;                      ///< [frame][cam]
-  std::vector<std::unordered_map<KeypointId, int>> active_;   ///< per camera: id → length so far
-  std::vector<std::vector<int>> ended_;                       ///< per camera
-  std::vector<std::vector<double>> survival_;                 ///< per camera
+  std::vector<std::vector<int>> points_;                     ///< [frame][cam]
+  std::vector<std::unordered_map<KeypointId, int>> active_;  ///< per camera: id → length so far
+  std::vector<std::vector<int>> ended_;                      ///< per camera
+  std::vector<std::vector<double>> survival_;                ///< per camera
 };
 
 /// The median of `values` (0 for none); takes a copy because it partially sorts.

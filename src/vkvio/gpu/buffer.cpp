@@ -32,10 +32,9 @@ Buffer::Buffer(const Context& context, VkDeviceSize size_bytes, MemoryDomain dom
         break;
       case MemoryDomain::Upload:
         // Host-cached system memory when there is one: the CPU's memcpy into it runs at cache speed.
-        type = context.find_memory_type(requirements.memoryTypeBits,
-                                        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                                        VK_MEMORY_PROPERTY_HOST_CACHED_BIT, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
-                                        purpose.c_str());
+        type = context.find_memory_type(
+            requirements.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+            VK_MEMORY_PROPERTY_HOST_CACHED_BIT, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, purpose.c_str());
         break;
       case MemoryDomain::Readback:
         // Host-cached is required: uncached (and device-local BAR) memory is catastrophically slow to read.

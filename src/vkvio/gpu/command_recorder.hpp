@@ -82,8 +82,8 @@ class CommandRecorder {
 
  private:
   void bind(const ComputePipeline& pipeline, const DescriptorSet& set, std::span<const std::byte> push_constants);
-  void memory_barrier(VkPipelineStageFlags source_stage, VkAccessFlags source_access, VkPipelineStageFlags destination_stage,
-                      VkAccessFlags destination_access);
+  void memory_barrier(VkPipelineStageFlags source_stage, VkAccessFlags source_access,
+                      VkPipelineStageFlags destination_stage, VkAccessFlags destination_access);
   VkDevice device_ = VK_NULL_HANDLE;
   VkQueue queue_ = VK_NULL_HANDLE;
   VkCommandPool pool_ = VK_NULL_HANDLE;

@@ -103,7 +103,8 @@ TEST(ComputePipeline, ReusableIndirectDispatchReadsTheCountAtEachSubmit) {
     recorder.submit_and_wait();
     readback.invalidate();
     const auto out = readback.mapped_as<uint32_t>();
-    for (uint32_t i = 0; i < kWords; ++i) ASSERT_EQ(out[i], i < groups * kWidth ? 1u : 0u) << groups << " groups, word " << i;
+    for (uint32_t i = 0; i < kWords; ++i)
+      ASSERT_EQ(out[i], i < groups * kWidth ? 1u : 0u) << groups << " groups, word " << i;
   }
   EXPECT_EQ(context->validation_message_count(), 0);
 }

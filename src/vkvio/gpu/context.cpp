@@ -54,9 +54,10 @@ std::string device_list(const std::vector<DeviceInfo>& devices) {
 uint32_t select_device(const std::vector<DeviceInfo>& devices, const std::string& selector) {
   if (devices.empty()) {
     const char* icd = std::getenv("VK_DRIVER_FILES");
-    throw Error(fmt::format("no Vulkan device found (VK_DRIVER_FILES={}); install a Vulkan driver "
-                            "(e.g. mesa-vulkan-drivers for lavapipe)",
-                            icd != nullptr ? icd : "unset"));
+    throw Error(
+        fmt::format("no Vulkan device found (VK_DRIVER_FILES={}); install a Vulkan driver "
+                    "(e.g. mesa-vulkan-drivers for lavapipe)",
+                    icd != nullptr ? icd : "unset"));
   }
   if (selector.empty()) {
     const auto best = std::min_element(devices.begin(), devices.end(), [](const DeviceInfo& a, const DeviceInfo& b) {
@@ -75,15 +76,16 @@ uint32_t select_device(const std::vector<DeviceInfo>& devices, const std::string
   for (const auto& d : devices) {
     if (lower(d.name).find(lower(selector)) != std::string::npos) return d.index;
   }
-  throw Error(fmt::format("--device '{}': no device name contains it (devices: {}; `vkvio devices` lists them)", selector,
-                          device_list(devices)));
+  throw Error(fmt::format("--device '{}': no device name contains it (devices: {}; `vkvio devices` lists them)",
+                          selector, device_list(devices)));
 }
 
 Context::Context(const ContextOptions& options) {
   Instance& instance = Instance::get(options.validation);
   if (options.validation && !instance.validation_enabled()) {
-    throw Error("validation was requested after the process's Vulkan instance was created without it; "
-                "set VKVIO_VALIDATION=1 or ask for validation on the first Context");
+    throw Error(
+        "validation was requested after the process's Vulkan instance was created without it; "
+        "set VKVIO_VALIDATION=1 or ask for validation on the first Context");
   }
   const std::vector<DeviceInfo> devices = enumerate_devices();
   const uint32_t index = select_device(devices, options.device);

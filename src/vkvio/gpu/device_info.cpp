@@ -88,7 +88,8 @@ DeviceInfo query_device_info(VkPhysicalDevice physical_device, uint32_t index) {
   VkPhysicalDeviceProperties basic{};
   vkGetPhysicalDeviceProperties(physical_device, &basic);
   const bool has_1_2 = basic.apiVersion >= VK_API_VERSION_1_2;
-  const bool has_1_3 = basic.apiVersion >= VK_API_VERSION_1_3 && Instance::get(false).api_version() >= VK_API_VERSION_1_3;
+  const bool has_1_3 =
+      basic.apiVersion >= VK_API_VERSION_1_3 && Instance::get(false).api_version() >= VK_API_VERSION_1_3;
 
   VkPhysicalDeviceSubgroupProperties subgroup{};
   subgroup.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES;
@@ -180,9 +181,11 @@ std::string unmet_requirements(const DeviceInfo& info, const DeviceRequirements&
                     VK_API_VERSION_MINOR(required.min_api_version), info.api_version_string()));
   }
   if (info.compute_queue_family == UINT32_MAX) add("a compute queue");
-  if (required.storage_buffer_16bit && !info.storage_buffer_16bit) add("storageBuffer16BitAccess (16-bit pyramid storage)");
+  if (required.storage_buffer_16bit && !info.storage_buffer_16bit)
+    add("storageBuffer16BitAccess (16-bit pyramid storage)");
   if (info.shared_memory_bytes < required.min_shared_memory_bytes) {
-    add(fmt::format("maxComputeSharedMemorySize {} B (it has {} B)", required.min_shared_memory_bytes, info.shared_memory_bytes));
+    add(fmt::format("maxComputeSharedMemorySize {} B (it has {} B)", required.min_shared_memory_bytes,
+                    info.shared_memory_bytes));
   }
   if (info.max_workgroup_invocations < required.min_workgroup_invocations) {
     add(fmt::format("maxComputeWorkGroupInvocations {} (it has {})", required.min_workgroup_invocations,
@@ -190,9 +193,10 @@ std::string unmet_requirements(const DeviceInfo& info, const DeviceRequirements&
   }
   if (required.subgroup_arithmetic && !info.has_subgroup_arithmetic()) add("subgroup arithmetic in compute shaders");
   if (missing.empty()) return "";
-  return fmt::format("GPU [{}] '{}' lacks what VkVIO needs: {}; `vkvio devices` lists every device's features and limits, "
-                     "--device picks another",
-                     info.index, info.name, missing);
+  return fmt::format(
+      "GPU [{}] '{}' lacks what VkVIO needs: {}; `vkvio devices` lists every device's features and limits, "
+      "--device picks another",
+      info.index, info.name, missing);
 }
 
 }  // namespace vkvio::gpu

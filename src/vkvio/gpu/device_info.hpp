@@ -18,21 +18,21 @@ struct QueueFamilyInfo {
 
 /// What the passes need to know about a physical device (and what `vkvio devices` prints).
 struct DeviceInfo {
-  uint32_t index = 0;                 ///< position in vkEnumeratePhysicalDevices
+  uint32_t index = 0;  ///< position in vkEnumeratePhysicalDevices
   std::string name;
   VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
   uint32_t vendor_id = 0;
   uint32_t device_id = 0;
   uint32_t api_version = 0;
   uint32_t driver_version = 0;
-  std::string driver_name;            ///< VkPhysicalDeviceDriverProperties (Vulkan 1.2), else ""
+  std::string driver_name;  ///< VkPhysicalDeviceDriverProperties (Vulkan 1.2), else ""
   std::string driver_info;
   uint32_t subgroup_size = 0;
-  uint32_t min_subgroup_size = 0;     ///< subgroup size control (Vulkan 1.3), else = subgroup_size
+  uint32_t min_subgroup_size = 0;  ///< subgroup size control (Vulkan 1.3), else = subgroup_size
   uint32_t max_subgroup_size = 0;
   VkSubgroupFeatureFlags subgroup_operations = 0;
   VkShaderStageFlags subgroup_stages = 0;
-  uint32_t shared_memory_bytes = 0;   ///< maxComputeSharedMemorySize
+  uint32_t shared_memory_bytes = 0;  ///< maxComputeSharedMemorySize
   uint32_t max_workgroup_invocations = 0;
   uint32_t max_workgroup_size[3] = {0, 0, 0};
   float timestamp_period_ns = 0;
@@ -59,10 +59,10 @@ struct DeviceInfo {
 /// needs; a caller adds its own limits (a shared-memory size, subgroup arithmetic).
 struct DeviceRequirements {
   uint32_t min_api_version = VK_API_VERSION_1_1;
-  bool storage_buffer_16bit = true;       ///< the 16-bit pyramid storage
-  uint32_t min_shared_memory_bytes = 0;   ///< maxComputeSharedMemorySize
-  uint32_t min_workgroup_invocations = 0; ///< maxComputeWorkGroupInvocations
-  bool subgroup_arithmetic = false;       ///< subgroup reductions in compute shaders
+  bool storage_buffer_16bit = true;        ///< the 16-bit pyramid storage
+  uint32_t min_shared_memory_bytes = 0;    ///< maxComputeSharedMemorySize
+  uint32_t min_workgroup_invocations = 0;  ///< maxComputeWorkGroupInvocations
+  bool subgroup_arithmetic = false;        ///< subgroup reductions in compute shaders
 };
 
 /// "" when `info` meets `required`; else one line naming the device, each missing feature or limit

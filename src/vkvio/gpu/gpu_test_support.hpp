@@ -56,8 +56,8 @@ inline void finish_with_readback(CommandRecorder& recorder, const Buffer& device
 }  // namespace vkvio::gpu::test
 
 /// Skips the current test when there is no Vulkan device.
-#define VKVIO_REQUIRE_VULKAN()                                                   \
-  do {                                                                           \
-    const std::string vkvio_why_ = ::vkvio::gpu::test::why_no_vulkan_device();  \
-    if (!vkvio_why_.empty()) GTEST_SKIP() << vkvio_why_;                         \
+#define VKVIO_REQUIRE_VULKAN()                                                 \
+  do {                                                                         \
+    const std::string vkvio_why_ = ::vkvio::gpu::test::why_no_vulkan_device(); \
+    if (!vkvio_why_.empty()) GTEST_SKIP() << vkvio_why_;                       \
   } while (false)

@@ -62,8 +62,8 @@ Instance::Instance(bool validation) {
                               kValidationLayer));
     }
     if (!has_extension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME)) {
-      throw Error(fmt::format("validation requested but instance extension {} is missing",
-                              VK_EXT_DEBUG_UTILS_EXTENSION_NAME));
+      throw Error(
+          fmt::format("validation requested but instance extension {} is missing", VK_EXT_DEBUG_UTILS_EXTENSION_NAME));
     }
     layers.push_back(kValidationLayer);
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);

@@ -6,8 +6,7 @@ namespace vkvio::gpu {
 std::string vk_result_name(VkResult result) {
   switch (result) {
 #define VKVIO_RESULT_CASE(name) \
-  case name:                    \
-    return #name;
+  case name: return #name;
     VKVIO_RESULT_CASE(VK_SUCCESS)
     VKVIO_RESULT_CASE(VK_NOT_READY)
     VKVIO_RESULT_CASE(VK_TIMEOUT)
@@ -32,8 +31,7 @@ std::string vk_result_name(VkResult result) {
     VKVIO_RESULT_CASE(VK_ERROR_FRAGMENTATION)
     VKVIO_RESULT_CASE(VK_ERROR_INVALID_OPAQUE_CAPTURE_ADDRESS)
 #undef VKVIO_RESULT_CASE
-    default:
-      return "VkResult(" + std::to_string(static_cast<int>(result)) + ")";
+    default: return "VkResult(" + std::to_string(static_cast<int>(result)) + ")";
   }
 }
 
@@ -47,17 +45,14 @@ std::string vk_result_meaning(VkResult result) {
       return "the GPU device was lost (driver reset, GPU hang or the GPU went away): nothing more can run on it";
     case VK_ERROR_OUT_OF_DEVICE_MEMORY:
       return "the GPU is out of memory (free it from other programs, or use smaller images or fewer cameras)";
-    case VK_ERROR_OUT_OF_HOST_MEMORY:
-      return "out of host memory";
+    case VK_ERROR_OUT_OF_HOST_MEMORY: return "out of host memory";
     case VK_ERROR_FEATURE_NOT_PRESENT:
     case VK_ERROR_EXTENSION_NOT_PRESENT:
       return "the device lacks a feature VkVIO needs (`vkvio devices` lists what each device has)";
     case VK_ERROR_LAYER_NOT_PRESENT:
       return "a requested layer is not installed (validation: Debian's vulkan-validationlayers)";
-    case VK_TIMEOUT:
-      return "the GPU did not finish in time (hung?)";
-    default:
-      return "";
+    case VK_TIMEOUT: return "the GPU did not finish in time (hung?)";
+    default: return "";
   }
 }
 

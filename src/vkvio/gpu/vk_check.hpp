@@ -37,8 +37,8 @@ std::string vk_error_message(const char* call_text, VkResult result);
 }  // namespace vkvio::gpu
 
 /// Checks a Vulkan call; on failure throws vkvio::Error naming the call and the VkResult.
-#define VKVIO_VK_CHECK(call)                                                       \
-  do {                                                                             \
-    const VkResult vkvio_vk_result_ = (call);                                      \
+#define VKVIO_VK_CHECK(call)                                                                   \
+  do {                                                                                         \
+    const VkResult vkvio_vk_result_ = (call);                                                  \
     if (vkvio_vk_result_ != VK_SUCCESS) ::vkvio::gpu::throw_vk_error(#call, vkvio_vk_result_); \
   } while (false)

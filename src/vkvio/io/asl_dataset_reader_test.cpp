@@ -179,8 +179,8 @@ TEST_F(AslReader, DuplicateFrameTimestampsAreRejected) {
 
 TEST_F(AslReader, FrameTimestampsInSecondsAreRejectedNamingTheLine) {
   write_asl_dataset(root_);
-  write_text(mav0_ / "cam0" / "data.csv", fmt::format("#timestamp [ns],filename\n{0},{0}.png\n1000.05,{1}.png\n",
-                                                      frame_t_ns(0), frame_t_ns(1)));
+  write_text(mav0_ / "cam0" / "data.csv",
+             fmt::format("#timestamp [ns],filename\n{0},{0}.png\n1000.05,{1}.png\n", frame_t_ns(0), frame_t_ns(1)));
   EXPECT_CONTAINS(open_error(), "cam0/data.csv:3: field 1 (timestamp [ns]) = '1000.05' has a fraction");
 }
 
@@ -288,9 +288,10 @@ TEST_F(AslReader, CalibrationResolutionMismatchNamesTheImage) {
   calibration.T_imu_cam.resize(2);
   calibration.resolution = {Eigen::Vector2i(16, 12), Eigen::Vector2i(752, 480)};
   const std::string text = error_text([&] { check_against_calibration(*reader, calibration, "euroc.json"); });
-  EXPECT_CONTAINS(text, fmt::format("cam1/data/{}.png: image of camera 1 (cam1) is 16x12 but calibration euroc.json has "
-                                    "resolution 752x480",
-                                    frame_t_ns(0)));
+  EXPECT_CONTAINS(text,
+                  fmt::format("cam1/data/{}.png: image of camera 1 (cam1) is 16x12 but calibration euroc.json has "
+                              "resolution 752x480",
+                              frame_t_ns(0)));
   calibration.resolution[1] = Eigen::Vector2i(16, 12);
   EXPECT_NO_THROW(check_against_calibration(*reader, calibration, "euroc.json"));
 }

@@ -26,7 +26,8 @@ class CsvFile {
 };
 
 void write_image(const fs::path& path, const Image16& image) {
-  const bool eight_bit = std::all_of(image.pixels().begin(), image.pixels().end(), [](uint16_t v) { return (v & 0xFF) == 0; });
+  const bool eight_bit =
+      std::all_of(image.pixels().begin(), image.pixels().end(), [](uint16_t v) { return (v & 0xFF) == 0; });
   if (!eight_bit) {
     write_png_u16(path, image);
     return;

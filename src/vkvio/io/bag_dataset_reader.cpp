@@ -13,8 +13,8 @@
 
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/bag_images.hpp"
-#include "vkvio/io/dataset_request_checks.hpp"
 #include "vkvio/io/dataset_files.hpp"
+#include "vkvio/io/dataset_request_checks.hpp"
 #include "vkvio/io/mcap_file.hpp"
 #include "vkvio/io/ros1_bag_file.hpp"
 #include "vkvio/io/ros2_bag_db.hpp"
@@ -36,7 +36,7 @@ std::string list_topics(const std::vector<BagTopic>& topics) {
 struct TopicData {
   std::vector<std::pair<int64_t, BagMessageRef>> images;  ///< stamp, where
   std::vector<ImuSample> imu;
-  std::string bad_encoding;    ///< the first raw encoding not handled
+  std::string bad_encoding;  ///< the first raw encoding not handled
   std::size_t undecodable = 0;
   std::string first_undecodable;
 };
@@ -78,9 +78,7 @@ bool is_bag_path(const fs::path& path) {
   return is_directory_noexcept(path) && is_file_noexcept(path / "metadata.yaml");
 }
 
-void BagDatasetReader::warn(const std::string& message) const {
-  emit_warning(options_.on_warning, message);
-}
+void BagDatasetReader::warn(const std::string& message) const { emit_warning(options_.on_warning, message); }
 
 BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFormat format, BagOptions options)
     : source_(std::move(source)), options_(std::move(options)) {
@@ -95,40 +93,43 @@ BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFor
   auto progress_line = std::make_unique<ProgressLine>(bag);
   const RosWireFormat wire = source_->wire_format();
   const bool header_stamps = options_.stamps == BagStamps::Header;
-  const BagScanResult scan = source_->scan(wanted, [&](const BagMessage& m) {
-    const BagTopic& topic = source_->topics()[m.topic];
-    TopicData& d = data[m.topic];
-    const std::string where = fmt::format("{}: {} message at bag time {} ns", bag, topic.name, m.receive_t_ns);
-    try {
-      switch (ros_message_kind(topic.type)) {
-        case RosMessageKind::Imu: {
-          const RosImuMessage imu = decode_ros_imu(m.bytes, wire, where);
-          d.imu.push_back({header_stamps ? imu.header_t_ns : m.receive_t_ns, imu.gyro_rad_s, imu.accel_m_s2});
-          break;
+  const BagScanResult scan = source_->scan(
+      wanted,
+      [&](const BagMessage& m) {
+        const BagTopic& topic = source_->topics()[m.topic];
+        TopicData& d = data[m.topic];
+        const std::string where = fmt::format("{}: {} message at bag time {} ns", bag, topic.name, m.receive_t_ns);
+        try {
+          switch (ros_message_kind(topic.type)) {
+            case RosMessageKind::Imu: {
+              const RosImuMessage imu = decode_ros_imu(m.bytes, wire, where);
+              d.imu.push_back({header_stamps ? imu.header_t_ns : m.receive_t_ns, imu.gyro_rad_s, imu.accel_m_s2});
+              break;
+            }
+            case RosMessageKind::Image: {
+              const RosImageMessage image = decode_ros_image(m.bytes, wire, where);
+              if (d.bad_encoding.empty() && !is_handled_image_encoding(image.encoding)) d.bad_encoding = image.encoding;
+              d.images.emplace_back(header_stamps ? image.header_t_ns : m.receive_t_ns, m.ref);
+              break;
+            }
+            case RosMessageKind::CompressedImage: {
+              const int64_t stamp = decode_ros_header_stamp_ns(m.bytes, wire, where);
+              d.images.emplace_back(header_stamps ? stamp : m.receive_t_ns, m.ref);
+              break;
+            }
+            case RosMessageKind::Other: break;
+          }
+        } catch (const Error& e) {
+          if (d.undecodable++ == 0) d.first_undecodable = e.what();
         }
-        case RosMessageKind::Image: {
-          const RosImageMessage image = decode_ros_image(m.bytes, wire, where);
-          if (d.bad_encoding.empty() && !is_handled_image_encoding(image.encoding)) d.bad_encoding = image.encoding;
-          d.images.emplace_back(header_stamps ? image.header_t_ns : m.receive_t_ns, m.ref);
-          break;
+      },
+      [&](uint64_t done, uint64_t total) {
+        if (options_.on_progress) {
+          options_.on_progress(done, total);
+        } else {
+          progress_line->update(done, total);
         }
-        case RosMessageKind::CompressedImage: {
-          const int64_t stamp = decode_ros_header_stamp_ns(m.bytes, wire, where);
-          d.images.emplace_back(header_stamps ? stamp : m.receive_t_ns, m.ref);
-          break;
-        }
-        case RosMessageKind::Other: break;
-      }
-    } catch (const Error& e) {
-      if (d.undecodable++ == 0) d.first_undecodable = e.what();
-    }
-  }, [&](uint64_t done, uint64_t total) {
-    if (options_.on_progress) {
-      options_.on_progress(done, total);
-    } else {
-      progress_line->update(done, total);
-    }
-  });
+      });
   progress_line.reset();  // ends the line before any warning
   const std::vector<BagTopic>& topics = source_->topics();
   if (!scan.complete) {
@@ -182,8 +183,8 @@ BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFor
   }
   for (std::size_t i : image_topics) {
     if (!data[i].bad_encoding.empty()) {
-      throw make_error("{}: topic {} has image encoding '{}', which is not handled (handled: {})", bag,
-                       topics[i].name, data[i].bad_encoding, handled_image_encodings());
+      throw make_error("{}: topic {} has image encoding '{}', which is not handled (handled: {})", bag, topics[i].name,
+                       data[i].bad_encoding, handled_image_encodings());
     }
   }
   for (std::size_t i : image_topics) {
@@ -207,7 +208,8 @@ BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFor
     std::vector<int64_t> stamps(d.imu.size());
     for (std::size_t k = 0; k < d.imu.size(); ++k) stamps[k] = d.imu[k].t_ns;
     check_stamps_in_order(bag, imu_topic_, stamps, header_stamps);  // sorting would hide a clock jump
-    std::stable_sort(d.imu.begin(), d.imu.end(), [](const ImuSample& a, const ImuSample& b) { return a.t_ns < b.t_ns; });
+    std::stable_sort(d.imu.begin(), d.imu.end(),
+                     [](const ImuSample& a, const ImuSample& b) { return a.t_ns < b.t_ns; });
     std::size_t repeated = 0;
     for (const ImuSample& s : d.imu) {
       if (!imu_.empty() && s.t_ns == imu_.back().t_ns) {
@@ -291,10 +293,11 @@ void BagDatasetReader::pair_cameras() {
   for (std::size_t cam = 0; cam < n; ++cam) {
     unmatched_[cam] = static_cast<std::size_t>(std::count(used[cam].begin(), used[cam].end(), false));
     if (unmatched_[cam] == 0) continue;
-    info_.notes.push_back(fmt::format("{}: {} of {} images unmatched (no image of every other camera within {:.3f} ms, "
-                                      "or a repeated stamp)",
-                                      info_.camera_names[cam], unmatched_[cam], cameras_[cam].images.size(),
-                                      static_cast<double>(options_.pair_tolerance_ns) * 1e-6));
+    info_.notes.push_back(
+        fmt::format("{}: {} of {} images unmatched (no image of every other camera within {:.3f} ms, "
+                    "or a repeated stamp)",
+                    info_.camera_names[cam], unmatched_[cam], cameras_[cam].images.size(),
+                    static_cast<double>(options_.pair_tolerance_ns) * 1e-6));
     warn(info_.notes.back());
   }
   if (frame_t_ns_.empty()) {
@@ -305,8 +308,7 @@ void BagDatasetReader::pair_cameras() {
 }
 
 Image16 BagDatasetReader::decode(std::size_t cam, const ImageEntry& entry) const {
-  const std::string where =
-      fmt::format("{}: {} image at {} ns", source_->name(), info_.camera_names[cam], entry.t_ns);
+  const std::string where = fmt::format("{}: {} image at {} ns", source_->name(), info_.camera_names[cam], entry.t_ns);
   const std::vector<uint8_t> bytes = source_->read(entry.ref);
   if (cameras_[cam].kind == RosMessageKind::CompressedImage) {
     return decode_compressed_image(decode_ros_compressed_image(bytes, source_->wire_format(), where), where);

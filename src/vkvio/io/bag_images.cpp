@@ -100,9 +100,10 @@ Image16 decode_raw_image(const RosImageMessage& m, const std::string& where) {
     throw make_error("{}: image encoding '{}' is not handled (handled: {})", where, m.encoding,
                      handled_image_encodings());
   }
-  const std::size_t bytes_per_pixel = layout == Layout::Grey8 ? 1 : layout == Layout::Grey16 ? 2
-                                      : (layout == Layout::Rgb || layout == Layout::Bgr)   ? 3
-                                                                                           : 4;
+  const std::size_t bytes_per_pixel = layout == Layout::Grey8                            ? 1
+                                      : layout == Layout::Grey16                         ? 2
+                                      : (layout == Layout::Rgb || layout == Layout::Bgr) ? 3
+                                                                                         : 4;
   if (m.width == 0 || m.height == 0 || m.width > (1u << 16) || m.height > (1u << 16)) {
     throw make_error("{}: image size {}x{} is not plausible", where, m.width, m.height);
   }
@@ -119,7 +120,8 @@ Image16 decode_raw_image(const RosImageMessage& m, const std::string& where) {
       switch (layout) {
         case Layout::Grey8: out[x] = static_cast<uint16_t>(p[0] << 8); break;
         case Layout::Grey16:
-          out[x] = m.is_bigendian ? static_cast<uint16_t>((p[0] << 8) | p[1]) : static_cast<uint16_t>(p[0] | (p[1] << 8));
+          out[x] =
+              m.is_bigendian ? static_cast<uint16_t>((p[0] << 8) | p[1]) : static_cast<uint16_t>(p[0] | (p[1] << 8));
           break;
         case Layout::Rgb:
         case Layout::Rgba: out[x] = luma_u16(p[0], p[1], p[2]); break;
@@ -135,7 +137,8 @@ Image16 decode_raw_image(const RosImageMessage& m, const std::string& where) {
 Image16 decode_compressed_image(const RosCompressedImageMessage& m, const std::string& where) {
   static constexpr uint8_t kPngSignature[4] = {0x89, 'P', 'N', 'G'};
   if (m.data.size() >= 8 && std::memcmp(m.data.data(), kPngSignature, 4) == 0) return decode_png_as_u16(m.data, where);
-  if (m.data.size() >= 3 && m.data[0] == 0xFF && m.data[1] == 0xD8 && m.data[2] == 0xFF) return decode_jpeg(m.data, where);
+  if (m.data.size() >= 3 && m.data[0] == 0xFF && m.data[1] == 0xD8 && m.data[2] == 0xFF)
+    return decode_jpeg(m.data, where);
   throw make_error("{}: compressed image format '{}' is not handled (its data is neither PNG nor JPEG)", where,
                    m.format);
 }

@@ -61,7 +61,8 @@ TEST(BagImages, CompressedThatIsNeitherPngNorJpegIsAnError) {
     (void)decode_compressed_image(m, "bag: /cam0");
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "bag: /cam0: compressed image format 'gif' is not handled (its data is neither PNG nor JPEG)");
+    EXPECT_STREQ(e.what(),
+                 "bag: /cam0: compressed image format 'gif' is not handled (its data is neither PNG nor JPEG)");
   }
 }
 

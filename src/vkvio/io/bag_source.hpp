@@ -27,8 +27,8 @@ struct BagMessageRef {
 };
 
 struct BagMessage {
-  std::size_t topic = 0;       ///< index into topics()
-  int64_t receive_t_ns = 0;    ///< when the recorder got it (the bag's time)
+  std::size_t topic = 0;     ///< index into topics()
+  int64_t receive_t_ns = 0;  ///< when the recorder got it (the bag's time)
   BagMessageRef ref;
   std::span<const uint8_t> bytes;  ///< valid during the callback only
 };

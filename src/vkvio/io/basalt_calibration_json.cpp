@@ -9,9 +9,9 @@
 #include <string>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/checked_file.hpp"
 #include "vkvio/io/output_folder.hpp"
-#include "vkvio/io/calibration_io.hpp"
 
 namespace vkvio::io {
 namespace fs = std::filesystem;
@@ -31,14 +31,16 @@ std::string json_type_name(const json& j) {
 /// One JSON value and where it sits ("value0.intrinsics[1]"), so every error names file and field.
 class Field {
  public:
-  Field(const json& value, std::string where, const std::string& file) : value_(value), where_(std::move(where)), file_(file) {}
+  Field(const json& value, std::string where, const std::string& file)
+      : value_(value), where_(std::move(where)), file_(file) {}
 
   [[nodiscard]] bool has(const std::string& key) const { return value_.is_object() && value_.contains(key); }
   [[nodiscard]] const std::string& where() const { return where_; }
   [[nodiscard]] const json& value() const { return value_; }
 
   [[nodiscard]] Field operator[](const std::string& key) const {
-    if (!value_.is_object()) fail(fmt::format("is {} (expected an object with field \"{}\")", json_type_name(value_), key));
+    if (!value_.is_object())
+      fail(fmt::format("is {} (expected an object with field \"{}\")", json_type_name(value_), key));
     const auto it = value_.find(key);
     if (it == value_.end()) throw make_error("{}: missing field {}.{}", file_, where_, key);
     return Field(*it, where_ + "." + key, file_);
@@ -121,7 +123,8 @@ camera::CameraModel<double> read_camera(const Field& f) {
   Eigen::VectorXd params(static_cast<Eigen::Index>(names.size()));
   for (std::size_t i = 0; i < names.size(); ++i) params[static_cast<Eigen::Index>(i)] = params_field[names[i]].number();
   double rpmax = 0.0;
-  if (type == camera::CameraType::PinholeRadtan8) rpmax = params_field.has("rpmax") ? params_field["rpmax"].number() : -1.0;
+  if (type == camera::CameraType::PinholeRadtan8)
+    rpmax = params_field.has("rpmax") ? params_field["rpmax"].number() : -1.0;
   if (!(params[0] > 0.0) || !(params[1] > 0.0)) {
     params_field.fail(fmt::format("has fx = {}, fy = {} (expected both > 0)", params[0], params[1]));
   }
@@ -133,7 +136,8 @@ camera::CameraModel<double> read_camera(const Field& f) {
 camera::Calibration load_basalt_calibration_json(const fs::path& path) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw make_error("{}: cannot open calibration file ({})", file, fs::exists(path) ? "not readable" : "no such file");
+  if (!in)
+    throw make_error("{}: cannot open calibration file ({})", file, fs::exists(path) ? "not readable" : "no such file");
   json doc;
   try {
     doc = json::parse(in);
@@ -149,9 +153,10 @@ camera::Calibration load_basalt_calibration_json(const fs::path& path) {
     for (const auto& [key, value] : doc["value0"].items()) {
       if (key.rfind("config.", 0) != 0) continue;
       // A config given as --calib would fail on its first missing field; say what it is instead.
-      throw make_error("{}: this is a config (value0.\"{}\", ...), not a calibration (value0.T_imu_cam, "
-                       "value0.intrinsics): give it as --config",
-                       file, key);
+      throw make_error(
+          "{}: this is a config (value0.\"{}\", ...), not a calibration (value0.T_imu_cam, "
+          "value0.intrinsics): give it as --config",
+          file, key);
     }
   }
   const Field root(doc["value0"], "value0", file);
@@ -163,11 +168,12 @@ camera::Calibration load_basalt_calibration_json(const fs::path& path) {
   const std::size_t num_cams = intrinsics.array_size();
   if (num_cams == 0) intrinsics.fail("is empty (expected one entry per camera)");
   if (poses.array_size() != num_cams) {
-    poses.fail(fmt::format("has {} entries but value0.intrinsics has {} (expected one per camera)", poses.array_size(), num_cams));
+    poses.fail(fmt::format("has {} entries but value0.intrinsics has {} (expected one per camera)", poses.array_size(),
+                           num_cams));
   }
   if (resolution.array_size() != num_cams) {
-    resolution.fail(
-        fmt::format("has {} entries but value0.intrinsics has {} (expected one per camera)", resolution.array_size(), num_cams));
+    resolution.fail(fmt::format("has {} entries but value0.intrinsics has {} (expected one per camera)",
+                                resolution.array_size(), num_cams));
   }
   for (std::size_t i = 0; i < num_cams; ++i) {
     calib.T_imu_cam.push_back(read_pose(poses[i]));
@@ -211,13 +217,14 @@ nlohmann::ordered_json vector_json(const Eigen::Matrix<double, N, 1>& v) {
 void save_calibration_json(const camera::Calibration& calib, const fs::path& path) {
   const std::size_t n = calib.num_cameras();
   VKVIO_ENSURE(calib.T_imu_cam.size() == n && calib.resolution.size() == n,
-               "calibration has {} cameras, {} poses, {} resolutions", n, calib.T_imu_cam.size(), calib.resolution.size());
+               "calibration has {} cameras, {} poses, {} resolutions", n, calib.T_imu_cam.size(),
+               calib.resolution.size());
   for (std::size_t i = 0; i < n; ++i) {
     // 0x0 is the in-memory "unknown" (e.g. a KITTI calib.txt without images beside it); Basalt's
     // layout needs a real size, and a file we could not read back must not be written.
     if (calib.resolution[i].x() <= 0 || calib.resolution[i].y() <= 0) {
-      throw make_error("{}: camera {} has no known image size ({}x{}); Basalt's calibration JSON needs one", path.string(),
-                       i, calib.resolution[i].x(), calib.resolution[i].y());
+      throw make_error("{}: camera {} has no known image size ({}x{}); Basalt's calibration JSON needs one",
+                       path.string(), i, calib.resolution[i].x(), calib.resolution[i].y());
     }
   }
   using ojson = nlohmann::ordered_json;

@@ -58,7 +58,8 @@ CalibrationFormat detect_calibration_format(const fs::path& path) {
     if (path.filename() == "sensor.yaml") return CalibrationFormat::Euroc;
     return CalibrationFormat::Kalibr;
   }
-  throw make_error("{}: unknown calibration format (expected Basalt .json, Kalibr .yaml, KITTI .txt or an EuRoC folder)", file);
+  throw make_error(
+      "{}: unknown calibration format (expected Basalt .json, Kalibr .yaml, KITTI .txt or an EuRoC folder)", file);
 }
 
 camera::Calibration load_calibration(const fs::path& path) {

@@ -81,7 +81,8 @@ void expect_same_calibration(const camera::Calibration& a, const camera::Calibra
     EXPECT_EQ(a.resolution[i], b.resolution[i]) << what;
     EXPECT_EQ(a.T_imu_cam[i].translation(), b.T_imu_cam[i].translation()) << what;
     // Normalising an already normalised quaternion may move its last bit.
-    EXPECT_LT((a.T_imu_cam[i].unit_quaternion().coeffs() - b.T_imu_cam[i].unit_quaternion().coeffs()).norm(), 1e-15) << what;
+    EXPECT_LT((a.T_imu_cam[i].unit_quaternion().coeffs() - b.T_imu_cam[i].unit_quaternion().coeffs()).norm(), 1e-15)
+        << what;
   }
   EXPECT_EQ(a.imu.calib_accel_bias, b.imu.calib_accel_bias) << what;
   EXPECT_EQ(a.imu.calib_gyro_bias, b.imu.calib_gyro_bias) << what;
@@ -134,7 +135,8 @@ TEST_F(CalibrationIoTest, EurocDoubleSphereKnownValues) {
   EXPECT_NEAR(q.x(), -0.007239825785317818, 1e-15);
   EXPECT_NEAR(q.w(), 0.7123125505904486, 1e-15);
   // accel bias (−0.00303, 0.12000, 0.06709), gyro bias (−0.00219, 0.02043, 0.07668), M = 0.
-  EXPECT_EQ(calib.imu.calib_accel_bias.head<3>(), Eigen::Vector3d(-0.003025405479279035, 0.1200005286487319, 0.06708820471592454));
+  EXPECT_EQ(calib.imu.calib_accel_bias.head<3>(),
+            Eigen::Vector3d(-0.003025405479279035, 0.1200005286487319, 0.06708820471592454));
   EXPECT_EQ(calib.imu.calib_gyro_bias[2], 0.07668367023977922);
   EXPECT_EQ(calib.imu.calib_accel_bias.tail<6>(), (Eigen::Matrix<double, 6, 1>::Zero()));
   EXPECT_EQ(calib.imu.imu_update_rate_hz, 200.0);
@@ -148,7 +150,8 @@ TEST_F(CalibrationIoTest, EurocDoubleSphereKnownValues) {
 }
 
 TEST_F(CalibrationIoTest, Radtan8RpmaxIsReadOrEstimated) {
-  const auto odyssey = load_calibration(vkvio::test::repo_data_dir() / "calib" / "monadofork_odysseyplus_rt8_calib.json");
+  const auto odyssey =
+      load_calibration(vkvio::test::repo_data_dir() / "calib" / "monadofork_odysseyplus_rt8_calib.json");
   EXPECT_EQ(odyssey.cameras[0].rpmax(), 2.794111490249634);
   EXPECT_EQ(odyssey.cameras[0].params()[9], 0.8943193554878235);  // k4
   EXPECT_EQ(odyssey.imu.imu_update_rate_hz, 250.0);
@@ -170,11 +173,13 @@ TEST_F(CalibrationIoTest, HiltiHasFiveCameras) {
 // ../shared's kitti_raw_0001/basalt_calib.json (drive 0001's rectified pair in Basalt's layout, no
 // IMU: every IMU field zero), written out here with the same values as the real file.
 TEST_F(CalibrationIoTest, KittiBasaltCalibration) {
-  const nlohmann::json pose0 = {{"px", 0.0}, {"py", 0.0}, {"pz", 0.0}, {"qx", 0.0}, {"qy", 0.0}, {"qz", 0.0}, {"qw", 1.0}};
+  const nlohmann::json pose0 = {{"px", 0.0}, {"py", 0.0}, {"pz", 0.0}, {"qx", 0.0},
+                                {"qy", 0.0}, {"qz", 0.0}, {"qw", 1.0}};
   nlohmann::json pose1 = pose0;
   pose1["px"] = 0.5371505882506209;
-  const nlohmann::json pinhole = {{"camera_type", "pinhole"},
-                                  {"intrinsics", {{"fx", 721.5377}, {"fy", 721.5377}, {"cx", 609.5593}, {"cy", 172.854}}}};
+  const nlohmann::json pinhole = {
+      {"camera_type", "pinhole"},
+      {"intrinsics", {{"fx", 721.5377}, {"fy", 721.5377}, {"cx", 609.5593}, {"cy", 172.854}}}};
   const nlohmann::json doc = {{"value0",
                                {{"T_imu_cam", {pose0, pose1}},
                                 {"intrinsics", {pinhole, pinhole}},
@@ -285,12 +290,14 @@ TEST_F(CalibrationIoTest, EurocCameraPoseIsRelativeToTheImu) {
 TEST_F(CalibrationIoTest, EurocErrorsNameFileAndField) {
   write_text(dir_ / "mav0/cam0/sensor.yaml", euroc_cam_yaml("radial-tangential", kIdentityData));
   EXPECT_EQ(error_of([&] { load_calibration(dir_); }),
-            fmt::format("{}: missing (the IMU's calibration of this EuRoC folder)", (dir_ / "mav0/imu0/sensor.yaml").string()));
+            fmt::format("{}: missing (the IMU's calibration of this EuRoC folder)",
+                        (dir_ / "mav0/imu0/sensor.yaml").string()));
   write_text(dir_ / "mav0/imu0/sensor.yaml", kEurocImuYaml);
   write_text(dir_ / "mav0/cam0/sensor.yaml", euroc_cam_yaml("fov", kIdentityData));
   const std::string cam0 = (dir_ / "mav0/cam0/sensor.yaml").string();
-  EXPECT_EQ(error_of([&] { load_calibration(dir_); }),
-            cam0 + ": distortion_model = \"fov\" is not supported (expected one of: radial-tangential, equidistant, none)");
+  EXPECT_EQ(
+      error_of([&] { load_calibration(dir_); }),
+      cam0 + ": distortion_model = \"fov\" is not supported (expected one of: radial-tangential, equidistant, none)");
   write_text(dir_ / "mav0/cam0/sensor.yaml", euroc_cam_yaml("none", "1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0"));
   EXPECT_EQ(error_of([&] { load_calibration(dir_); }), cam0 + ": T_BS.data has 12 entries (expected 16)");
   write_text(dir_ / "mav0/cam0/sensor.yaml", euroc_cam_yaml("none", "1, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1"));
@@ -366,7 +373,8 @@ TEST_F(CalibrationIoTest, KalibrCamchainWithImuBeside) {
   EXPECT_EQ(calib.cameras[0].type(), CameraType::PinholeRadtan8);
   EXPECT_EQ(calib.cameras[0].params()[6], 0.0002);  // r1 → p1
   EXPECT_EQ(calib.cameras[1].type(), CameraType::DoubleSphere);
-  EXPECT_EQ(calib.cameras[1].params(), (Eigen::Matrix<double, 6, 1>() << 349.8, 348.7, 365.9, 249.3, -0.24, 0.57).finished());
+  EXPECT_EQ(calib.cameras[1].params(),
+            (Eigen::Matrix<double, 6, 1>() << 349.8, 348.7, 365.9, 249.3, -0.24, 0.57).finished());
   EXPECT_EQ(calib.cameras[2].type(), CameraType::Eucm);
   EXPECT_EQ(calib.cameras[2].params()[5], 1.13);
   EXPECT_EQ(calib.cameras[3].type(), CameraType::Ucm);
@@ -390,7 +398,8 @@ TEST_F(CalibrationIoTest, KalibrOmniBecomesTheSameUnifiedProjection) {
   // Without an imu*.yaml beside it the IMU keeps Basalt's defaults.
   EXPECT_EQ(calib.imu.accel_noise_std, Eigen::Vector3d::Constant(0.016));
   const auto& ucm = calib.cameras[3];
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, -0.2, 1.0), Eigen::Vector3d(1.0, 0.5, 0.2), Eigen::Vector3d(0.1, 0.1, -0.2)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0.3, -0.2, 1.0), Eigen::Vector3d(1.0, 0.5, 0.2), Eigen::Vector3d(0.1, 0.1, -0.2)}) {
     // Mei: u = fu·x/(z + ξ‖p‖) + pu with ξ = 0.9, fu = 700, fv = 701, pu = 320, pv = 240.
     const double denom = p.z() + 0.9 * p.norm();
     const Eigen::Vector2d mei(700.0 * p.x() / denom + 320.0, 701.0 * p.y() / denom + 240.0);
@@ -445,10 +454,12 @@ camera::Calibration synthetic_rig() {
     c.cameras.emplace_back(type, p, rpmax);
     c.resolution.emplace_back(w, h);
     const double k = static_cast<double>(c.T_imu_cam.size());
-    c.T_imu_cam.push_back(SE3d(SO3d::exp(Eigen::Vector3d(0.1 * k, -0.2, 1.0 / 3.0)), Eigen::Vector3d(k / 7.0, -0.01, 0.02)));
+    c.T_imu_cam.push_back(
+        SE3d(SO3d::exp(Eigen::Vector3d(0.1 * k, -0.2, 1.0 / 3.0)), Eigen::Vector3d(k / 7.0, -0.01, 0.02)));
   };
   add(CameraType::Pinhole, {500.1, 500.2, 320.3, 240.4}, 0, 640, 480);
-  add(CameraType::PinholeRadtan8, {269.06, 269.17, 324.33, 245.23, 0.6257, 0.4661, -1.85e-4, -4.29e-5, 0.00418, 0.8943, 0.5425, 0.0662},
+  add(CameraType::PinholeRadtan8,
+      {269.06, 269.17, 324.33, 245.23, 0.6257, 0.4661, -1.85e-4, -4.29e-5, 0.00418, 0.8943, 0.5425, 0.0662},
       2.794111490249634, 640, 480);
   add(CameraType::KannalaBrandt4, {420.5, 420.7, 469.5, 479.1, 0.193, 0.042, -0.233, 0.095}, 0, 960, 960);
   add(CameraType::DoubleSphere, {349.756, 348.725, 365.894, 249.330, -0.241, 0.567}, 0, 752, 480);
@@ -485,8 +496,9 @@ TEST_F(CalibrationIoTest, SaveThenLoadRoundTripsEveryModel) {
 /// A valid 2-camera Basalt JSON that each error case then breaks in one place.
 nlohmann::json basalt_doc() {
   nlohmann::json pose = {{"px", 0.1}, {"py", 0.0}, {"pz", 0.0}, {"qx", 0.0}, {"qy", 0.0}, {"qz", 0.0}, {"qw", 1.0}};
-  nlohmann::json ds = {{"camera_type", "ds"},
-                       {"intrinsics", {{"fx", 349.7}, {"fy", 348.7}, {"cx", 365.9}, {"cy", 249.3}, {"xi", -0.24}, {"alpha", 0.57}}}};
+  nlohmann::json ds = {
+      {"camera_type", "ds"},
+      {"intrinsics", {{"fx", 349.7}, {"fy", 348.7}, {"cx", 365.9}, {"cy", 249.3}, {"xi", -0.24}, {"alpha", 0.57}}}};
   return {{"value0",
            {{"T_imu_cam", {pose, pose}},
             {"intrinsics", {ds, ds}},
@@ -553,10 +565,12 @@ TEST_F(BasaltJsonErrorTest, MissingFields) {
 TEST_F(BasaltJsonErrorTest, CountsMustAgree) {
   auto doc = basalt_doc();
   doc["value0"]["T_imu_cam"].erase(1);
-  EXPECT_EQ(load_error(doc), "calib.json: value0.T_imu_cam has 1 entries but value0.intrinsics has 2 (expected one per camera)");
+  EXPECT_EQ(load_error(doc),
+            "calib.json: value0.T_imu_cam has 1 entries but value0.intrinsics has 2 (expected one per camera)");
   doc = basalt_doc();
   doc["value0"]["resolution"].push_back({752, 480});
-  EXPECT_EQ(load_error(doc), "calib.json: value0.resolution has 3 entries but value0.intrinsics has 2 (expected one per camera)");
+  EXPECT_EQ(load_error(doc),
+            "calib.json: value0.resolution has 3 entries but value0.intrinsics has 2 (expected one per camera)");
   doc = basalt_doc();
   doc["value0"]["resolution"][0] = {752};
   EXPECT_EQ(load_error(doc), "calib.json: value0.resolution[0] has 1 entries (expected 2)");
@@ -586,7 +600,8 @@ TEST_F(BasaltJsonErrorTest, BadQuaternions) {
 TEST_F(BasaltJsonErrorTest, WrongTypesAndValues) {
   auto doc = basalt_doc();
   doc["value0"]["intrinsics"][0]["intrinsics"]["fx"] = "349.7";
-  EXPECT_EQ(load_error(doc), "calib.json: value0.intrinsics[0].intrinsics.fx is the string \"349.7\" (expected a number)");
+  EXPECT_EQ(load_error(doc),
+            "calib.json: value0.intrinsics[0].intrinsics.fx is the string \"349.7\" (expected a number)");
   doc = basalt_doc();
   doc["value0"]["intrinsics"][0]["intrinsics"]["fx"] = -1.0;
   EXPECT_EQ(load_error(doc), "calib.json: value0.intrinsics[0].intrinsics has fx = -1, fy = 348.7 (expected both > 0)");
@@ -608,7 +623,8 @@ TEST_F(CalibrationIoTest, MissingFileAndUnknownFormat) {
             (dir_ / "calib.xml").string() +
                 ": unknown calibration format (expected Basalt .json, Kalibr .yaml, KITTI .txt or an EuRoC folder)");
   fs::create_directories(dir_ / "empty");
-  EXPECT_NE(error_of([&] { load_calibration(dir_ / "empty"); }).find(": no calibration found in this folder"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_calibration(dir_ / "empty"); }).find(": no calibration found in this folder"),
+            std::string::npos);
   // A JSON without the .json extension is still recognised by its first character.
   write_text(dir_ / "calib.cfg", basalt_doc().dump());
   EXPECT_EQ(detect_calibration_format(dir_ / "calib.cfg"), CalibrationFormat::BasaltJson);

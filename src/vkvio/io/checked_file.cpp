@@ -21,8 +21,8 @@ std::string display_name(const std::filesystem::path& path) {
   const std::string name = path.filename().string();
   const std::string suffix = ".tmp";
   if (name.size() > 1 + suffix.size() && name.front() == '.' && name.ends_with(suffix)) {
-    return fmt::format("{} (staged as {})", (path.parent_path() / name.substr(1, name.size() - 1 - suffix.size())).string(),
-                       name);
+    return fmt::format("{} (staged as {})",
+                       (path.parent_path() / name.substr(1, name.size() - 1 - suffix.size())).string(), name);
   }
   return path.string();
 }

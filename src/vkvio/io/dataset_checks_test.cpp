@@ -7,9 +7,9 @@
 
 #include "io_test_fixtures.hpp"
 #include "test_data.hpp"
+#include "test_rigs.hpp"
 #include "vkvio/camera/calibration_checks.hpp"
 #include "vkvio/io/calibration_io.hpp"
-#include "test_rigs.hpp"
 
 namespace vkvio::io {
 namespace {

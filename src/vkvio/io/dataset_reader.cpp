@@ -5,10 +5,10 @@
 #include <utility>
 
 #include "vkvio/core/error.hpp"
-#include "vkvio/io/dataset_request_checks.hpp"
 #include "vkvio/io/asl_dataset_reader.hpp"
 #include "vkvio/io/bag_dataset_reader.hpp"
 #include "vkvio/io/dataset_files.hpp"
+#include "vkvio/io/dataset_request_checks.hpp"
 #include "vkvio/io/kitti_dataset_reader.hpp"
 
 namespace vkvio::io {
@@ -57,15 +57,12 @@ std::unique_ptr<DatasetReader> open_dataset(const std::filesystem::path& root, D
   switch (format) {
     case DatasetFormat::Euroc:
     case DatasetFormat::TumVi:
-    case DatasetFormat::Msd:
-      return std::make_unique<AslDatasetReader>(root, format);
+    case DatasetFormat::Msd: return std::make_unique<AslDatasetReader>(root, format);
     case DatasetFormat::KittiRaw:
-    case DatasetFormat::KittiOdometry:
-      return std::make_unique<KittiDatasetReader>(root, format);
+    case DatasetFormat::KittiOdometry: return std::make_unique<KittiDatasetReader>(root, format);
     case DatasetFormat::Auto:
     case DatasetFormat::Ros1Bag:
-    case DatasetFormat::Ros2Bag:
-      break;
+    case DatasetFormat::Ros2Bag: break;
   }
   if (!find_mav0(root).empty()) return std::make_unique<AslDatasetReader>(root, DatasetFormat::Auto);
   if (is_directory_noexcept(root / "image_00"))

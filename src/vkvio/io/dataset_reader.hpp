@@ -37,7 +37,7 @@ struct DatasetInfo {
   std::size_t num_cameras = 0;
   std::vector<Eigen::Vector2i> resolution;  ///< per camera, from the first frame's images
   std::size_t num_frames = 0;
-  std::vector<std::string> camera_names;    ///< per camera: "cam0", "image_00", …
+  std::vector<std::string> camera_names;  ///< per camera: "cam0", "image_00", …
   /// Frames listed by the dataset but skipped because an image is missing in at least one camera
   /// (Basalt skips such frames too); `first_dropped_image` names the first missing file.
   std::size_t num_dropped_frames = 0;

@@ -20,7 +20,8 @@ PathKind kind_of(const fs::path& path) {
   std::error_code ec;
   const std::string ext = path.extension().string();
   if (!fs::exists(path, ec)) return PathKind::Missing;
-  if (fs::is_directory(path, ec)) return fs::is_regular_file(path / "metadata.yaml", ec) ? PathKind::Ros2Folder : PathKind::Folder;
+  if (fs::is_directory(path, ec))
+    return fs::is_regular_file(path / "metadata.yaml", ec) ? PathKind::Ros2Folder : PathKind::Folder;
   if (ext == ".bag") return PathKind::Ros1Bag;
   if (ext == ".db3") return PathKind::Ros2Database;
   if (ext == ".mcap") return PathKind::Mcap;
@@ -60,14 +61,16 @@ void check_dataset_request(const fs::path& root, DatasetFormat format, const Bag
   const std::string name(dataset_format_name(format));
   if (format == DatasetFormat::Ros1Bag && kind != PathKind::Ros1Bag) {
     throw make_error("{}: --format ros1-bag, but this is {} ({})", root.string(), what,
-                     kind == PathKind::Ros2Folder || kind == PathKind::Ros2Database ? "give --format ros2-bag or leave --format out"
-                                                                                   : "leave --format out");
+                     kind == PathKind::Ros2Folder || kind == PathKind::Ros2Database
+                         ? "give --format ros2-bag or leave --format out"
+                         : "leave --format out");
   }
   if (format == DatasetFormat::Ros2Bag && kind != PathKind::Ros2Folder && kind != PathKind::Ros2Database) {
     throw make_error("{}: --format ros2-bag, but this is {} ({})", root.string(), what,
                      kind == PathKind::Ros1Bag ? "give --format ros1-bag or leave --format out" : "leave --format out");
   }
-  const bool folder_format = format != DatasetFormat::Auto && format != DatasetFormat::Ros1Bag && format != DatasetFormat::Ros2Bag;
+  const bool folder_format =
+      format != DatasetFormat::Auto && format != DatasetFormat::Ros1Bag && format != DatasetFormat::Ros2Bag;
   if (folder_format && is_bag(kind)) {
     throw make_error("{}: --format {} reads a dataset folder, but this is {} (leave --format out for a bag)",
                      root.string(), name, what);
@@ -103,10 +106,11 @@ void check_stamps_in_order(const std::string& bag, const std::string& topic, con
       latest = stamps_ns[i];
       continue;
     }
-    throw make_error("{}: {} goes back in time at its message {}: stamp {} ns is {:.6f} s before an earlier one's "
-                     "({} ns){}",
-                     bag, topic, i, stamps_ns[i], gap_s(latest, stamps_ns[i]), latest,
-                     header_stamps ? "; a sensor clock that jumped? --stamps bag uses the recorder's receive times" : "");
+    throw make_error(
+        "{}: {} goes back in time at its message {}: stamp {} ns is {:.6f} s before an earlier one's "
+        "({} ns){}",
+        bag, topic, i, stamps_ns[i], gap_s(latest, stamps_ns[i]), latest,
+        header_stamps ? "; a sensor clock that jumped? --stamps bag uses the recorder's receive times" : "");
   }
 }
 

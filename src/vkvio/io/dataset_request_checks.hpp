@@ -24,8 +24,8 @@ namespace vkvio::io {
 void check_dataset_request(const std::filesystem::path& root, DatasetFormat format, const BagOptions& options);
 
 /// Throws naming the bag, the topic and both stamps at the first message whose stamp is before
-/// the previous one's (file order) and not a repeat of an earlier stamp. `header_stamps`: the stamps are header.stamp (--stamps bag
-/// then suggested).
+/// the previous one's (file order) and not a repeat of an earlier stamp. `header_stamps`: the stamps are header.stamp
+/// (--stamps bag then suggested).
 void check_stamps_in_order(const std::string& bag, const std::string& topic, const std::vector<int64_t>& stamps_ns,
                            bool header_stamps);
 

@@ -18,7 +18,8 @@ fs::path find_mav0(const fs::path& path) {
   std::error_code ec;
   if (fs::is_directory(path / "mav0", ec)) return path / "mav0";
   if (fs::is_regular_file(path / "cam0" / "sensor.yaml", ec)) return path;
-  throw make_error("{}: not an EuRoC/ASL folder (expected mav0/cam0/sensor.yaml or cam0/sensor.yaml in it)", path.string());
+  throw make_error("{}: not an EuRoC/ASL folder (expected mav0/cam0/sensor.yaml or cam0/sensor.yaml in it)",
+                   path.string());
 }
 
 /// Pinhole intrinsics + the distortion model name → one of our models.
@@ -54,7 +55,8 @@ camera::Calibration load_euroc_calibration(const fs::path& path) {
   const fs::path mav0 = find_mav0(path);
   const fs::path imu_file = mav0 / "imu0" / "sensor.yaml";
   std::error_code ec;
-  if (!fs::is_regular_file(imu_file, ec)) throw make_error("{}: missing (the IMU's calibration of this EuRoC folder)", imu_file.string());
+  if (!fs::is_regular_file(imu_file, ec))
+    throw make_error("{}: missing (the IMU's calibration of this EuRoC folder)", imu_file.string());
   const YamlField imu_yaml = YamlField::load(imu_file);
   const SE3d T_body_imu = imu_yaml["T_BS"].transform();
 
@@ -74,7 +76,8 @@ camera::Calibration load_euroc_calibration(const fs::path& path) {
     calib.T_imu_cam.push_back(T_imu_body * yaml["T_BS"].transform());
     calib.cameras.push_back(euroc_camera(yaml));
     const auto res = yaml["resolution"].numbers(2);
-    if (!(res[0] >= 1 && res[1] >= 1)) yaml["resolution"].fail(fmt::format("= [{}, {}] is not a valid image size", res[0], res[1]));
+    if (!(res[0] >= 1 && res[1] >= 1))
+      yaml["resolution"].fail(fmt::format("= [{}, {}] is not a valid image size", res[0], res[1]));
     calib.resolution.emplace_back(static_cast<int>(res[0]), static_cast<int>(res[1]));
   }
   if (calib.cameras.empty()) throw make_error("{}: no cam0/sensor.yaml", mav0.string());

@@ -121,8 +121,8 @@ inline constexpr std::array<const char*, 6> kKitti0001Times01 = {
     "2011-09-26 13:02:25.967791872", "2011-09-26 13:02:26.070921728", "2011-09-26 13:02:26.175269120",
     "2011-09-26 13:02:26.277057024", "2011-09-26 13:02:26.380189696", "2011-09-26 13:02:26.483196416"};
 inline constexpr std::array<int64_t, 6> kKitti0001Times00Ns = {1317042145967790592, 1317042146070920448,
-                                                                1317042146174361088, 1317042146277073920,
-                                                                1317042146380190208, 1317042146483196928};
+                                                               1317042146174361088, 1317042146277073920,
+                                                               1317042146380190208, 1317042146483196928};
 
 /// A KITTI raw drive folder as drive 0001 lays it out: calib_cam_to_cam.txt (kKitti0926CamToCam),
 /// image_0X/timestamps.txt (the real first 6 lines) and image_0X/data/000000000N.png, 6 synthetic

@@ -38,7 +38,8 @@ bool encode(jpeg_compress_struct* jpeg, JpegErrors* errors, int width, int heigh
   jpeg_set_quality(jpeg, quality, TRUE);
   jpeg_start_compress(jpeg, TRUE);
   while (jpeg->next_scanline < jpeg->image_height) {
-    auto* row = const_cast<JSAMPROW>(rgb + static_cast<std::size_t>(jpeg->next_scanline) * 3 * static_cast<std::size_t>(width));
+    auto* row =
+        const_cast<JSAMPROW>(rgb + static_cast<std::size_t>(jpeg->next_scanline) * 3 * static_cast<std::size_t>(width));
     jpeg_write_scanlines(jpeg, &row, 1);
   }
   jpeg_finish_compress(jpeg);
@@ -48,7 +49,8 @@ bool encode(jpeg_compress_struct* jpeg, JpegErrors* errors, int width, int heigh
 }  // namespace
 
 std::vector<uint8_t> encode_jpeg_rgb(int width, int height, std::span<const uint8_t> rgb, int quality) {
-  if (width <= 0 || height <= 0 || rgb.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3) {
+  if (width <= 0 || height <= 0 ||
+      rgb.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3) {
     throw make_error("JPEG encoding: {} bytes for a {}x{} RGB image", rgb.size(), width, height);
   }
   jpeg_compress_struct jpeg{};

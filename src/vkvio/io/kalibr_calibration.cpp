@@ -23,7 +23,8 @@ camera::CameraModel<double> kalibr_camera(const YamlField& cam) {
   const auto coeffs = [&](std::size_t n) { return cam["distortion_coeffs"].numbers(n); };
   const auto no_distortion = [&] {
     if (distortion != "none") {
-      cam["distortion_model"].fail(fmt::format("= \"{}\" cannot be combined with camera_model {} (expected none)", distortion, model));
+      cam["distortion_model"].fail(
+          fmt::format("= \"{}\" cannot be combined with camera_model {} (expected none)", distortion, model));
     }
   };
   if (model == "pinhole") {
@@ -40,7 +41,8 @@ camera::CameraModel<double> kalibr_camera(const YamlField& cam) {
       p << k[0], k[1], k[2], k[3], d[0], d[1], d[2], d[3];
       return camera::CameraModel<double>(CameraType::KannalaBrandt4, p);
     }
-    if (distortion == "none") return camera::CameraModel<double>(CameraType::Pinhole, Eigen::Vector4d(k[0], k[1], k[2], k[3]));
+    if (distortion == "none")
+      return camera::CameraModel<double>(CameraType::Pinhole, Eigen::Vector4d(k[0], k[1], k[2], k[3]));
     cam["distortion_model"].fail(
         fmt::format("= \"{}\" is not supported with pinhole (expected one of: radtan, equidistant, none)", distortion));
   }
@@ -102,7 +104,9 @@ void read_kalibr_imu(const fs::path& path, camera::ImuCalibration& imu) {
 
 camera::Calibration load_kalibr_calibration(const fs::path& camchain_yaml, const fs::path& imu_yaml) {
   const YamlField doc = YamlField::load(camchain_yaml);
-  if (!doc.has("cam0")) throw make_error("{}: missing field cam0 (expected a Kalibr camchain with cam0, cam1, ...)", camchain_yaml.string());
+  if (!doc.has("cam0"))
+    throw make_error("{}: missing field cam0 (expected a Kalibr camchain with cam0, cam1, ...)",
+                     camchain_yaml.string());
   camera::Calibration calib;
   for (int i = 0;; ++i) {
     const std::string key = fmt::format("cam{}", i);
@@ -115,7 +119,8 @@ camera::Calibration load_kalibr_calibration(const fs::path& camchain_yaml, const
     calib.T_imu_cam.push_back(cam["T_cam_imu"].transform().inverse());
     calib.cameras.push_back(kalibr_camera(cam));
     const auto res = cam["resolution"].numbers(2);
-    if (!(res[0] >= 1 && res[1] >= 1)) cam["resolution"].fail(fmt::format("= [{}, {}] is not a valid image size", res[0], res[1]));
+    if (!(res[0] >= 1 && res[1] >= 1))
+      cam["resolution"].fail(fmt::format("= [{}, {}] is not a valid image size", res[0], res[1]));
     calib.resolution.emplace_back(static_cast<int>(res[0]), static_cast<int>(res[1]));
     // Kalibr: t_imu = t_cam + timeshift_cam_imu (seconds). Kept like Basalt's cam_time_offset_ns, not applied.
     if (i == 0 && cam.has("timeshift_cam_imu")) {

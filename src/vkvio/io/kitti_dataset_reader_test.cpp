@@ -159,7 +159,8 @@ TEST_F(KittiReader, RealDrive0001LayoutAndTimestamps) {
   EXPECT_TRUE(reader->imu().empty());
   EXPECT_TRUE(reader->ground_truth().empty());
   // image_00's times (image_01's differ by up to 0.9 ms) agree with the independently derived ns.
-  EXPECT_EQ(reader->frame_timestamps_ns(), std::vector<int64_t>(kKitti0001Times00Ns.begin(), kKitti0001Times00Ns.end()));
+  EXPECT_EQ(reader->frame_timestamps_ns(),
+            std::vector<int64_t>(kKitti0001Times00Ns.begin(), kKitti0001Times00Ns.end()));
   const auto& t = reader->frame_timestamps_ns();
   const double rate_hz = 5.0 / (1e-9 * static_cast<double>(t.back() - t.front()));
   EXPECT_NEAR(rate_hz, 9.7, 0.05);

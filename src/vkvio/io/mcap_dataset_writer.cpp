@@ -62,8 +62,10 @@ McapWriteStats write_mcap_dataset(const DatasetReader& dataset, const fs::path& 
   if (fs::exists(out, ec)) throw make_error("{}: already exists; give a new output file", out.string());
   const DatasetInfo& info = dataset.info();
   McapWriter writer(out, options);
-  const uint16_t image_schema = writer.add_schema("sensor_msgs/msg/Image", "ros2msg", ros2msg_schema("sensor_msgs/msg/Image"));
-  const uint16_t imu_schema = writer.add_schema("sensor_msgs/msg/Imu", "ros2msg", ros2msg_schema("sensor_msgs/msg/Imu"));
+  const uint16_t image_schema =
+      writer.add_schema("sensor_msgs/msg/Image", "ros2msg", ros2msg_schema("sensor_msgs/msg/Image"));
+  const uint16_t imu_schema =
+      writer.add_schema("sensor_msgs/msg/Imu", "ros2msg", ros2msg_schema("sensor_msgs/msg/Imu"));
   std::vector<uint16_t> cameras;
   for (std::size_t cam = 0; cam < info.num_cameras; ++cam) {
     cameras.push_back(writer.add_channel(fmt::format("/cam{}/image_raw", cam), "cdr", image_schema));
@@ -76,13 +78,15 @@ McapWriteStats write_mcap_dataset(const DatasetReader& dataset, const fs::path& 
     while (stats.imu_samples < imu.size() &&
            (imu[stats.imu_samples].t_ns < t_ns || (inclusive && imu[stats.imu_samples].t_ns == t_ns))) {
       const ImuSample& s = imu[stats.imu_samples++];
-      if (s.t_ns < 0) throw make_error("{}: IMU sample {} has a negative time {} ns", out.string(), stats.imu_samples - 1, s.t_ns);
+      if (s.t_ns < 0)
+        throw make_error("{}: IMU sample {} has a negative time {} ns", out.string(), stats.imu_samples - 1, s.t_ns);
       writer.write(imu_channel, static_cast<uint64_t>(s.t_ns), static_cast<uint64_t>(s.t_ns), cdr_imu(s));
     }
   };
   FrameStream stream(dataset);
   while (std::optional<FrameSet> frame = stream.next()) {
-    if (frame->t_ns < 0) throw make_error("{}: frame {} has a negative time {} ns", out.string(), frame->frame_index, frame->t_ns);
+    if (frame->t_ns < 0)
+      throw make_error("{}: frame {} has a negative time {} ns", out.string(), frame->frame_index, frame->t_ns);
     write_imu_until(frame->t_ns, true);
     for (std::size_t cam = 0; cam < info.num_cameras; ++cam) {
       writer.write(cameras[cam], static_cast<uint64_t>(frame->t_ns), static_cast<uint64_t>(frame->t_ns),

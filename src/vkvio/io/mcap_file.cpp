@@ -76,8 +76,7 @@ McapFile::McapFile(std::vector<fs::path> paths, std::string name) : name_(std::m
     std::array<uint8_t, 8> magic{};
     if (files_.back().size >= magic.size()) read_at(files_.back(), 0, magic.data(), magic.size());
     if (files_.back().size < magic.size() || magic != mcap::kMagic) {
-      throw make_error("{}: not an MCAP file (expected it to start with the bytes 0x89 'MCAP0' CR LF)",
-                       path.string());
+      throw make_error("{}: not an MCAP file (expected it to start with the bytes 0x89 'MCAP0' CR LF)", path.string());
     }
   }
 }
@@ -115,7 +114,7 @@ std::string McapFile::handle_record(Op op, std::span<const uint8_t> content, std
   if (op == Op::Schema) {
     const auto id = in.get<uint16_t>();
     std::string schema_name = printable(in.str());
-    (void)in.str();                      // encoding: ros2msg or ros2idl; only the type name matters here
+    (void)in.str();                     // encoding: ros2msg or ros2idl; only the type name matters here
     (void)in.take(in.get<uint32_t>());  // the definition
     if (!in.ok()) return "Schema record cut short";
     schema_names_[{file, id}] = std::move(schema_name);
@@ -186,13 +185,15 @@ std::string McapFile::scan_chunk(std::size_t file_index, uint64_t record_offset,
   const auto crc = in.get<uint32_t>();
   const std::string compression_name = in.str();
   const auto records_bytes = in.get<uint64_t>();
-  if (!in.ok()) return fmt::format("{}: {}", where, cut_off ? "file ends inside its header (cut off?)" : "header cut short");
+  if (!in.ok())
+    return fmt::format("{}: {}", where, cut_off ? "file ends inside its header (cut off?)" : "header cut short");
   const auto compression = mcap::compression_from_record_name(compression_name);
   if (!compression) {
     return fmt::format("{}: compression '{}' is not known (expected none, zstd or lz4)", where, compression_name);
   }
   const uint64_t available = content.size() - in.pos();
-  if (records_bytes > available && !cut_off) return fmt::format("{}: records length {} past its end", where, records_bytes);
+  if (records_bytes > available && !cut_off)
+    return fmt::format("{}: records length {} past its end", where, records_bytes);
   if (records_bytes > available && *compression != mcap::Compression::None) {
     return fmt::format("{}: file ends inside this {} chunk (cut off?)", where, compression_name);
   }
@@ -225,16 +226,17 @@ std::string McapFile::scan_chunk(std::size_t file_index, uint64_t record_offset,
     const auto op = static_cast<Op>(plain[pos]);
     const uint64_t length = load_u64(plain.data() + pos + 1);
     if (length > plain.size() - pos - mcap::kRecordPrefixBytes) {
-      return fmt::format("{}: {}", record_where(), partial ? "file ends inside it (cut off?)" : "length past the chunk's end");
+      return fmt::format("{}: {}", record_where(),
+                         partial ? "file ends inside it (cut off?)" : "length past the chunk's end");
     }
     if (op != Op::Schema && op != Op::Channel && op != Op::Message) {
       return fmt::format("{}: opcode 0x{:02x} is not allowed inside a chunk (corrupt?)", record_where(),
                          static_cast<unsigned>(op));
     }
     const std::size_t content_pos = pos + mcap::kRecordPrefixBytes;
-    const std::string why = handle_record(
-        op, std::span<const uint8_t>(plain).subspan(content_pos, static_cast<std::size_t>(length)), block_index,
-        content_pos, context);
+    const std::string why =
+        handle_record(op, std::span<const uint8_t>(plain).subspan(content_pos, static_cast<std::size_t>(length)),
+                      block_index, content_pos, context);
     if (!why.empty()) return fmt::format("{}: {}", record_where(), why);
     pos = content_pos + static_cast<std::size_t>(length);
   }
@@ -263,9 +265,7 @@ std::string McapFile::scan_file(std::size_t file_index, ScanContext& context) {
     const uint64_t length = load_u64(prefix + 1);
     const uint64_t content_offset = pos + mcap::kRecordPrefixBytes;
     const bool cut_off = length > file.size - content_offset;
-    const auto where = [&] {
-      return fmt::format("{}: {} record at byte {}", context.file_name, op_name(op), pos);
-    };
+    const auto where = [&] { return fmt::format("{}: {} record at byte {}", context.file_name, op_name(op), pos); };
     if (first && op != Op::Header) return fmt::format("{}: does not start with a Header record (corrupt?)", where());
     first = false;
     if (op == Op::Chunk) {

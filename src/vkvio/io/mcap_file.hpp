@@ -51,7 +51,7 @@ class McapFile final : public BagSource {
   /// A run of plain bytes that messages point into: a whole file (messages outside chunks) or a chunk.
   struct Block {
     std::size_t file = 0;
-    uint64_t data_offset = 0;   ///< of the stored bytes in the file
+    uint64_t data_offset = 0;  ///< of the stored bytes in the file
     uint64_t stored_bytes = 0;
     uint64_t plain_bytes = 0;
     mcap::Compression compression = mcap::Compression::None;

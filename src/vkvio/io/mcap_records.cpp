@@ -45,12 +45,9 @@ Compression compression_from_name(std::string_view name) {
 
 std::string_view compression_record_name(Compression compression) {
   switch (compression) {
-    case Compression::Zstd:
-      return "zstd";
-    case Compression::Lz4:
-      return "lz4";
-    case Compression::None:
-      break;
+    case Compression::Zstd: return "zstd";
+    case Compression::Lz4: return "lz4";
+    case Compression::None: break;
   }
   return "";
 }

@@ -31,8 +31,8 @@ std::vector<uint8_t> read_file(const fs::path& path) {
 }
 
 void write_file(const fs::path& path, std::span<const uint8_t> bytes) {
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                              static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
 uint64_t u64_at(const std::vector<uint8_t>& b, std::size_t at) {
@@ -50,11 +50,12 @@ struct Seen {
 
 std::vector<Seen> scan_all(McapFile& file, BagScanResult* result = nullptr) {
   std::vector<Seen> seen;
-  const BagScanResult r = file.scan([](std::size_t) { return true; },
-                                    [&](const BagMessage& m) {
-                                      seen.push_back({m.topic, m.receive_t_ns, {m.bytes.begin(), m.bytes.end()}, m.ref});
-                                    },
-                                    [](uint64_t, uint64_t) {});
+  const BagScanResult r =
+      file.scan([](std::size_t) { return true; },
+                [&](const BagMessage& m) {
+                  seen.push_back({m.topic, m.receive_t_ns, {m.bytes.begin(), m.bytes.end()}, m.ref});
+                },
+                [](uint64_t, uint64_t) {});
   if (result != nullptr) *result = r;
   return seen;
 }
@@ -78,7 +79,8 @@ class Mcap : public ::testing::TestWithParam<Compression> {
   fs::path write_sample(Compression compression, std::size_t chunk_bytes = 1024) {
     const fs::path path = root_ / "sample.mcap";
     McapWriter writer(path, {compression, chunk_bytes});
-    const uint16_t imu_schema = writer.add_schema("sensor_msgs/msg/Imu", "ros2msg", ros2msg_schema("sensor_msgs/msg/Imu"));
+    const uint16_t imu_schema =
+        writer.add_schema("sensor_msgs/msg/Imu", "ros2msg", ros2msg_schema("sensor_msgs/msg/Imu"));
     const uint16_t image_schema =
         writer.add_schema("sensor_msgs/msg/Image", "ros2msg", ros2msg_schema("sensor_msgs/msg/Image"));
     const uint16_t imu = writer.add_channel("/imu0", "cdr", imu_schema);
@@ -232,7 +234,7 @@ INSTANTIATE_TEST_SUITE_P(Compressions, Mcap, ::testing::Values(Compression::None
                          [](const ::testing::TestParamInfo<Compression>& param_info) {
                            return std::string(param_info.param == Compression::None   ? "None"
                                               : param_info.param == Compression::Zstd ? "Zstd"
-                                                                                : "Lz4");
+                                                                                      : "Lz4");
                          });
 
 class McapFiles : public ::testing::Test {
@@ -272,8 +274,9 @@ TEST_F(McapFiles, AWriterNotFinishedLeavesNoFile) {
 TEST_F(McapFiles, SchemasListEachUsedTypeOnce) {
   const std::string odometry = ros2msg_schema("nav_msgs/msg/Odometry");
   EXPECT_EQ(odometry.rfind("std_msgs/Header header\nstring child_frame_id\n", 0), 0u);
-  for (const char* used : {"MSG: std_msgs/Header\n", "MSG: builtin_interfaces/Time\n", "MSG: geometry_msgs/Pose\n",
-                           "MSG: geometry_msgs/Point\n", "MSG: geometry_msgs/Twist\n", "MSG: geometry_msgs/Vector3\n"}) {
+  for (const char* used :
+       {"MSG: std_msgs/Header\n", "MSG: builtin_interfaces/Time\n", "MSG: geometry_msgs/Pose\n",
+        "MSG: geometry_msgs/Point\n", "MSG: geometry_msgs/Twist\n", "MSG: geometry_msgs/Vector3\n"}) {
     const std::size_t at = odometry.find(used);
     EXPECT_NE(at, std::string::npos) << used;
     EXPECT_EQ(odometry.find(used, at + 1), std::string::npos) << used << " twice";
@@ -312,8 +315,8 @@ TEST_F(McapFiles, ADatasetWrittenAsMcapReadsBackBitForBit) {
       for (std::size_t cam = 0; cam < 2; ++cam) EXPECT_EQ(a.images[cam], b.images[cam]);
     }
   }
-  EXPECT_TRUE(text_contains(error_text([&] { (void)write_mcap_dataset(*folder, root_ / "rec.mcap", {}); }),
-                            "already exists"));
+  EXPECT_TRUE(
+      text_contains(error_text([&] { (void)write_mcap_dataset(*folder, root_ / "rec.mcap", {}); }), "already exists"));
 }
 
 }  // namespace

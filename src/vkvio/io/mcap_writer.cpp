@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 using mcap::ByteWriter;
 using mcap::Op;
 
-McapWriter::McapWriter(fs::path path, McapWriterOptions options) : path_(std::move(path)), options_(std::move(options)) {
+McapWriter::McapWriter(fs::path path, McapWriterOptions options)
+    : path_(std::move(path)), options_(std::move(options)) {
   temporary_ = path_.parent_path() / fmt::format(".{}.{}.tmp", path_.filename().string(), ::getpid());
   file_ = std::fopen(temporary_.c_str(), "wb");
   if (file_ == nullptr) {
@@ -242,7 +243,8 @@ void McapWriter::finish() {
   }
   const int closed = std::fclose(file_);
   file_ = nullptr;
-  if (closed != 0) throw make_error("{}: cannot write {}: {}", path_.string(), temporary_.string(), std::strerror(errno));
+  if (closed != 0)
+    throw make_error("{}: cannot write {}: {}", path_.string(), temporary_.string(), std::strerror(errno));
   std::error_code ec;
   fs::rename(temporary_, path_, ec);
   if (ec) throw make_error("{}: cannot rename {} into place: {}", path_.string(), temporary_.string(), ec.message());

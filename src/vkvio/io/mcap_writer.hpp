@@ -68,8 +68,8 @@ class McapWriter {
   std::filesystem::path temporary_;
   McapWriterOptions options_;
   std::FILE* file_ = nullptr;
-  uint64_t offset_ = 0;     ///< bytes written so far
-  uint32_t data_crc_ = 0;   ///< of everything written before the Data End record
+  uint64_t offset_ = 0;    ///< bytes written so far
+  uint32_t data_crc_ = 0;  ///< of everything written before the Data End record
   bool finished_ = false;
 
   mcap::ByteWriter schemas_;   ///< the Schema records, repeated in the summary

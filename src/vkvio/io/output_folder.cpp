@@ -40,7 +40,8 @@ void rename_into_place(const fs::path& temporary, const fs::path& path) {
     const fs::path old = set_aside_path_of(path);
     remove_quietly(old);
     fs::rename(path, old, ec);
-    if (ec) throw make_error("{}: cannot move the older folder aside to {}: {}", path.string(), old.string(), ec.message());
+    if (ec)
+      throw make_error("{}: cannot move the older folder aside to {}: {}", path.string(), old.string(), ec.message());
     fs::rename(temporary, path, ec);
     if (ec) {
       std::error_code back;
@@ -62,7 +63,8 @@ std::string read_lock_holder(const fs::path& lock_file) {
   const bool numeric = !pid.empty() && std::all_of(pid.begin(), pid.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (!numeric) return "its PID is not known yet";
   const auto first = command.find_first_not_of(' ');
-  return first == std::string::npos ? fmt::format("PID {}", pid) : fmt::format("PID {}, {}", pid, command.substr(first));
+  return first == std::string::npos ? fmt::format("PID {}", pid)
+                                    : fmt::format("PID {}, {}", pid, command.substr(first));
 }
 
 }  // namespace
@@ -88,14 +90,16 @@ void OutputFolder::lock(const std::string& command) {
     const int error_number = errno;
     if (error_number == EWOULDBLOCK) {
       ::close(std::exchange(dir_fd_, -1));
-      throw make_error("{}: another vkvio is writing into this folder ({}); wait for it to end or choose another "
-                       "output folder",
-                       dir_.string(), read_lock_holder(dir_ / kLockFileName));
+      throw make_error(
+          "{}: another vkvio is writing into this folder ({}); wait for it to end or choose another "
+          "output folder",
+          dir_.string(), read_lock_holder(dir_ / kLockFileName));
     }
     // A file system without locks (some network mounts): the outputs are still staged.
-    warnings_.push_back(fmt::format("{}: cannot lock the output folder ({}); two writers into it at once are not "
-                                    "detected",
-                                    dir_.string(), std::strerror(error_number)));
+    warnings_.push_back(
+        fmt::format("{}: cannot lock the output folder ({}); two writers into it at once are not "
+                    "detected",
+                    dir_.string(), std::strerror(error_number)));
     return;
   }
   try {
@@ -152,7 +156,8 @@ void OutputFolder::check_writable() const {
   ::close(fd);
   std::error_code ec;
   fs::remove(probe, ec);
-  if (!wrote) throw make_error("{}: the output folder is not writable ({})", dir_.string(), write_error_reason(error_number));
+  if (!wrote)
+    throw make_error("{}: the output folder is not writable ({})", dir_.string(), write_error_reason(error_number));
   if (ec) throw make_error("{}: cannot remove the write probe {}: {}", dir_.string(), probe.string(), ec.message());
 }
 

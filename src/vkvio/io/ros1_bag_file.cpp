@@ -242,8 +242,9 @@ std::string Ros1BagFile::scan_chunk(std::size_t chunk_index, uint64_t chunk_reco
   while (pos < plain.size()) {
     std::string why;
     const auto record = record_at(plain, pos, &why);
-    const auto where = [&] { return fmt::format("{}: chunk at byte {}, record at chunk offset {}", name_,
-                                                chunk_record_offset, pos); };
+    const auto where = [&] {
+      return fmt::format("{}: chunk at byte {}, record at chunk offset {}", name_, chunk_record_offset, pos);
+    };
     if (!record) return fmt::format("{}: {}", where(), cut_off ? "file ends inside it" : why);
     const auto header = RecordHeader::parse(record->header);
     if (!header || !header->op()) return fmt::format("{}: corrupt record header", where());

@@ -38,9 +38,9 @@ class Ros1BagFile final : public BagSource {
  private:
   enum class Compression { None, Bz2, Lz4 };
   struct Chunk {
-    uint64_t data_offset = 0;       ///< in the file
-    uint64_t stored_bytes = 0;      ///< as stored (compressed); for a cut-off plain chunk, what the file holds
-    uint64_t plain_bytes = 0;       ///< uncompressed size
+    uint64_t data_offset = 0;   ///< in the file
+    uint64_t stored_bytes = 0;  ///< as stored (compressed); for a cut-off plain chunk, what the file holds
+    uint64_t plain_bytes = 0;   ///< uncompressed size
     Compression compression = Compression::None;
   };
 

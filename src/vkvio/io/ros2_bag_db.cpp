@@ -19,8 +19,8 @@ class Statement {
     if (sqlite3_prepare_v2(db, sql, -1, &statement_, nullptr) != SQLITE_OK) {
       const std::string message = sqlite3_errmsg(db);
       sqlite3_finalize(statement_);
-      throw make_error("{}: cannot query it ({}): {} (a damaged file, or not a rosbag2 SQLite file)", file.string(), sql,
-                       message);
+      throw make_error("{}: cannot query it ({}): {} (a damaged file, or not a rosbag2 SQLite file)", file.string(),
+                       sql, message);
     }
   }
   ~Statement() { sqlite3_finalize(statement_); }
@@ -51,8 +51,10 @@ Ros2BagMetadata read_ros2_bag_metadata(const fs::path& folder) {
                      metadata.storage);
   }
   if (info.has("compression_format") && !info["compression_format"].string().empty()) {
-    throw make_error("{}: compression_format '{}': compressed ROS 2 bags are not supported (MCAP's own chunk "
-                     "compression is)", path.string(), info["compression_format"].string());
+    throw make_error(
+        "{}: compression_format '{}': compressed ROS 2 bags are not supported (MCAP's own chunk "
+        "compression is)",
+        path.string(), info["compression_format"].string());
   }
   const detail::YamlField files = info["relative_file_paths"];
   const std::size_t n = files.sequence_size();
@@ -65,7 +67,8 @@ Ros2BagMetadata read_ros2_bag_metadata(const fs::path& folder) {
   return metadata;
 }
 
-Ros2BagDb::Ros2BagDb(const fs::path& folder, const Ros2BagMetadata& metadata) : folder_(folder), name_(folder.string()) {
+Ros2BagDb::Ros2BagDb(const fs::path& folder, const Ros2BagMetadata& metadata)
+    : folder_(folder), name_(folder.string()) {
   if (metadata.storage != "sqlite3") {
     throw make_error("{}: storage_identifier is {}, not sqlite3 (open the folder with open_bag)", name_,
                      metadata.storage);
@@ -101,7 +104,8 @@ void Ros2BagDb::open_file(DbFile& file) {
       throw make_error("{}: topic {} has serialization_format '{}' (expected cdr)", file.path.string(), topic.name,
                        serialization);
     }
-    const auto known = std::find_if(topics_.begin(), topics_.end(), [&](const BagTopic& t) { return t.name == topic.name; });
+    const auto known =
+        std::find_if(topics_.begin(), topics_.end(), [&](const BagTopic& t) { return t.name == topic.name; });
     file.topic_of_id[id] = static_cast<std::size_t>(known - topics_.begin());
     if (known == topics_.end()) topics_.push_back(std::move(topic));
   }
@@ -124,7 +128,8 @@ BagScanResult Ros2BagDb::scan(const std::function<bool(std::size_t)>& wanted,
   for (std::size_t f = 0; f < files_.size(); ++f) {
     DbFile& file = files_[f];
     // Row order is recording order; ORDER BY timestamp would make SQLite sort the blobs too.
-    const Statement statement(file.db.get(), "SELECT id, topic_id, timestamp, data FROM messages ORDER BY id", file.path);
+    const Statement statement(file.db.get(), "SELECT id, topic_id, timestamp, data FROM messages ORDER BY id",
+                              file.path);
     int64_t last_id = -1;
     int rc = SQLITE_OK;
     while ((rc = sqlite3_step(statement.get())) == SQLITE_ROW) {
@@ -152,10 +157,10 @@ BagScanResult Ros2BagDb::scan(const std::function<bool(std::size_t)>& wanted,
     }
     if (rc != SQLITE_DONE) {
       result.complete = false;
-      result.stopped_reason =
-          last_id < 0 ? fmt::format("{}: cannot read the messages table: {}", file.path.string(), sqlite3_errmsg(file.db.get()))
-                      : fmt::format("{}: stopped after message id {}: {}", file.path.string(), last_id,
-                                    sqlite3_errmsg(file.db.get()));
+      result.stopped_reason = last_id < 0 ? fmt::format("{}: cannot read the messages table: {}", file.path.string(),
+                                                        sqlite3_errmsg(file.db.get()))
+                                          : fmt::format("{}: stopped after message id {}: {}", file.path.string(),
+                                                        last_id, sqlite3_errmsg(file.db.get()));
       return result;
     }
   }

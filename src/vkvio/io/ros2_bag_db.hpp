@@ -20,7 +20,7 @@ namespace vkvio::io {
 
 /// What a rosbag2 folder's metadata.yaml says about its files.
 struct Ros2BagMetadata {
-  std::string storage;                      ///< storage_identifier: "sqlite3" or "mcap"
+  std::string storage;                       ///< storage_identifier: "sqlite3" or "mcap"
   std::vector<std::filesystem::path> files;  ///< relative_file_paths, joined to the folder
 };
 

@@ -32,7 +32,8 @@ void write_db(const fs::path& path, const std::string& serialization) {
   const std::string sql =
       "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT, type TEXT, serialization_format TEXT);"
       "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER, timestamp INTEGER, data BLOB);"
-      "INSERT INTO topics VALUES(1, '/imu0', 'sensor_msgs/msg/Imu', '" + serialization + "');";
+      "INSERT INTO topics VALUES(1, '/imu0', 'sensor_msgs/msg/Imu', '" +
+      serialization + "');";
   char* error = nullptr;
   const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error);
   sqlite3_free(error);

@@ -21,7 +21,8 @@ class Writer {
   template <typename T>
   Writer& put(T value) {
     if (format_ == RosWireFormat::Cdr) {
-      while ((bytes_.size() - 4) % sizeof(T) != 0) bytes_.push_back(0xEE);  // padding must be skipped, whatever it holds
+      while ((bytes_.size() - 4) % sizeof(T) != 0)
+        bytes_.push_back(0xEE);  // padding must be skipped, whatever it holds
     }
     const auto* p = reinterpret_cast<const uint8_t*>(&value);
     bytes_.insert(bytes_.end(), p, p + sizeof(T));

@@ -12,7 +12,7 @@
 namespace vkvio::io {
 namespace {
 
-constexpr std::size_t kMaxQuotedChars = 120;  // keeps the one-line error readable
+constexpr std::size_t kMaxQuotedChars = 120;                    // keeps the one-line error readable
 constexpr int64_t kMaxTimestampStepNs = 1'000'000'000'000'000;  // 11.6 days
 
 std::string_view trim(std::string_view s) {
@@ -117,7 +117,8 @@ int64_t TextLine::as_timestamp_ns(std::size_t index) const {
     fail(fmt::format("{} = '{}' has a fraction: timestamps must be integer nanoseconds (in seconds? multiply by 1e9)",
                      column_name(index), field));
   }
-  if (value < 0) fail(fmt::format("{} = '{}' is negative: timestamps must be nanoseconds >= 0", column_name(index), field));
+  if (value < 0)
+    fail(fmt::format("{} = '{}' is negative: timestamps must be nanoseconds >= 0", column_name(index), field));
   return value;
 }
 
@@ -165,9 +166,10 @@ void check_strictly_increasing(const TextLine& line, std::string_view what, int6
     // No recording pauses for 11 days between two lines: such a jump is a line in other units
     // (seconds or µs among nanoseconds) that happens to keep the order.
     if (t_ns - previous_t_ns > kMaxTimestampStepNs) {
-      line.fail(fmt::format("{} timestamp {} is {:.3g} s after the previous one {} (line {}): the lines mix time units "
-                            "(timestamps must be integer nanoseconds)",
-                            what, t_ns, static_cast<double>(t_ns - previous_t_ns) * 1e-9, previous_t_ns, previous_line));
+      line.fail(
+          fmt::format("{} timestamp {} is {:.3g} s after the previous one {} (line {}): the lines mix time units "
+                      "(timestamps must be integer nanoseconds)",
+                      what, t_ns, static_cast<double>(t_ns - previous_t_ns) * 1e-9, previous_t_ns, previous_line));
     }
     return;
   }

@@ -41,11 +41,11 @@ TEST_F(TextTable, TimestampsMayCarryAZeroFraction) {
 TEST_F(TextTable, TimestampsInSecondsAreAnErrorNamingTheLine) {
   // Seconds read as ns would be 1.4 s instead of 44 years: the fraction gives them away.
   write_text(dir_ / "s.csv", "#timestamp [ns],filename\n1403715273262142976,a.png\n1403715273.312143104,b.png\n");
-  const std::string text = error_text([&] {
-    for_each_line(dir_ / "s.csv", ',', [&](const TextLine& line) { (void)line.as_timestamp_ns(0); });
-  });
-  EXPECT_CONTAINS(text, "s.csv:3: field 1 (timestamp [ns]) = '1403715273.312143104' has a fraction: timestamps must be "
-                        "integer nanoseconds (in seconds? multiply by 1e9)");
+  const std::string text = error_text(
+      [&] { for_each_line(dir_ / "s.csv", ',', [&](const TextLine& line) { (void)line.as_timestamp_ns(0); }); });
+  EXPECT_CONTAINS(text,
+                  "s.csv:3: field 1 (timestamp [ns]) = '1403715273.312143104' has a fraction: timestamps must be "
+                  "integer nanoseconds (in seconds? multiply by 1e9)");
 }
 
 TEST_F(TextTable, NegativeTimestampsAreAnError) {
@@ -69,8 +69,9 @@ TEST_F(TextTable, AJumpOfYearsBetweenLinesIsMixedUnits) {
       previous_line = line.line_number;
     });
   });
-  EXPECT_CONTAINS(text, "m.csv:2: frame timestamp 1403715273312143104 is 1.4e+09 s after the previous one 1403715273 "
-                        "(line 1): the lines mix time units");
+  EXPECT_CONTAINS(text,
+                  "m.csv:2: frame timestamp 1403715273312143104 is 1.4e+09 s after the previous one 1403715273 "
+                  "(line 1): the lines mix time units");
 }
 
 TEST_F(TextTable, SpaceSeparatedFields) {

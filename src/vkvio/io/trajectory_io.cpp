@@ -12,8 +12,8 @@
 #include <string>
 
 #include "vkvio/core/error.hpp"
-#include "vkvio/io/checked_file.hpp"
 #include "vkvio/core/text_lines.hpp"
+#include "vkvio/io/checked_file.hpp"
 
 namespace vkvio::io {
 namespace {
@@ -75,18 +75,18 @@ TrajectoryFormat detect_from_line(const std::filesystem::path& path, const DataL
       path.string(), line.number, n);
 }
 
-double number_at(const std::filesystem::path& path, const DataLine& line, std::string_view token,
-                 std::size_t column, std::string_view what) {
+double number_at(const std::filesystem::path& path, const DataLine& line, std::string_view token, std::size_t column,
+                 std::string_view what) {
   const auto value = parse_double(token);
   if (!value) {
-    throw make_error("{}:{}: column {} ({}) = '{}' is not a finite number", path.string(), line.number,
-                     column + 1, what, token);
+    throw make_error("{}:{}: column {} ({}) = '{}' is not a finite number", path.string(), line.number, column + 1,
+                     what, token);
   }
   return *value;
 }
 
-SO3d rotation_from_quaternion(const std::filesystem::path& path, const DataLine& line, double w, double x,
-                              double y, double z) {
+SO3d rotation_from_quaternion(const std::filesystem::path& path, const DataLine& line, double w, double x, double y,
+                              double z) {
   const double norm = std::sqrt(w * w + x * x + y * y + z * z);
   if (std::abs(norm - 1.0) > kMaxQuaternionNormError) {
     throw make_error("{}:{}: quaternion (w {}, x {}, y {}, z {}) has norm {:.6f}, expected 1", path.string(),
@@ -98,11 +98,12 @@ SO3d rotation_from_quaternion(const std::filesystem::path& path, const DataLine&
 StampedPose parse_tum(const std::filesystem::path& path, const DataLine& line) {
   const auto tokens = split_whitespace(line.text);
   if (tokens.size() != 8) {
-    throw make_error("{}:{}: TUM line has {} values, expected 8 (t tx ty tz qx qy qz qw)", path.string(),
-                     line.number, tokens.size());
+    throw make_error("{}:{}: TUM line has {} values, expected 8 (t tx ty tz qx qy qz qw)", path.string(), line.number,
+                     tokens.size());
   }
   const auto t_ns = parse_seconds_to_ns(tokens[0]);
-  if (!t_ns) throw make_error("{}:{}: timestamp '{}' is not a number of seconds", path.string(), line.number, tokens[0]);
+  if (!t_ns)
+    throw make_error("{}:{}: timestamp '{}' is not a number of seconds", path.string(), line.number, tokens[0]);
   static constexpr std::string_view kNames[] = {"t", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
   double v[8];
   for (std::size_t i = 1; i < 8; ++i) v[i] = number_at(path, line, tokens[i], i, kNames[i]);
@@ -112,8 +113,8 @@ StampedPose parse_tum(const std::filesystem::path& path, const DataLine& line) {
 StampedPose parse_euroc(const std::filesystem::path& path, const DataLine& line) {
   const auto tokens = split_commas(line.text);
   if (tokens.size() < 8) {
-    throw make_error("{}:{}: EuRoC line has {} columns, expected at least 8 (t_ns,px,py,pz,qw,qx,qy,qz)",
-                     path.string(), line.number, tokens.size());
+    throw make_error("{}:{}: EuRoC line has {} columns, expected at least 8 (t_ns,px,py,pz,qw,qx,qy,qz)", path.string(),
+                     line.number, tokens.size());
   }
   std::optional<int64_t> t_ns = parse_int64(tokens[0]);
   if (!t_ns) {
@@ -121,14 +122,16 @@ StampedPose parse_euroc(const std::filesystem::path& path, const DataLine& line)
     // ("1403715273.262142976") is seconds, not ns: read as ns it would be off by 1e9.
     if (const auto d = parse_double(tokens[0])) {
       if (*d != std::floor(*d)) {
-        throw make_error("{}:{}: timestamp '{}' has a fraction: EuRoC timestamps are integer nanoseconds (in seconds? "
-                         "multiply by 1e9, or write the TUM format)",
-                         path.string(), line.number, tokens[0]);
+        throw make_error(
+            "{}:{}: timestamp '{}' has a fraction: EuRoC timestamps are integer nanoseconds (in seconds? "
+            "multiply by 1e9, or write the TUM format)",
+            path.string(), line.number, tokens[0]);
       }
       t_ns = static_cast<int64_t>(std::llround(*d));
     }
   }
-  if (!t_ns) throw make_error("{}:{}: timestamp '{}' is not an integer of nanoseconds", path.string(), line.number, tokens[0]);
+  if (!t_ns)
+    throw make_error("{}:{}: timestamp '{}' is not an integer of nanoseconds", path.string(), line.number, tokens[0]);
   static constexpr std::string_view kNames[] = {"t_ns", "px", "py", "pz", "qw", "qx", "qy", "qz"};
   double v[8];
   for (std::size_t i = 1; i < 8; ++i) v[i] = number_at(path, line, tokens[i], i, kNames[i]);
@@ -138,8 +141,8 @@ StampedPose parse_euroc(const std::filesystem::path& path, const DataLine& line)
 SE3d parse_kitti(const std::filesystem::path& path, const DataLine& line) {
   const auto tokens = split_whitespace(line.text);
   if (tokens.size() != 12) {
-    throw make_error("{}:{}: KITTI line has {} values, expected 12 (3x4 pose, row-major)", path.string(),
-                     line.number, tokens.size());
+    throw make_error("{}:{}: KITTI line has {} values, expected 12 (3x4 pose, row-major)", path.string(), line.number,
+                     tokens.size());
   }
   Eigen::Matrix<double, 3, 4> m;
   for (std::size_t i = 0; i < 12; ++i) {
@@ -163,7 +166,8 @@ std::vector<int64_t> read_kitti_times(const std::filesystem::path& path) {
   for (const DataLine& line : read_data_lines(path)) {
     const auto tokens = split_whitespace(line.text);
     const auto t_ns = tokens.size() == 1 ? parse_seconds_to_ns(tokens[0]) : std::nullopt;
-    if (!t_ns) throw make_error("{}:{}: expected one time in seconds, found '{}'", path.string(), line.number, line.text);
+    if (!t_ns)
+      throw make_error("{}:{}: expected one time in seconds, found '{}'", path.string(), line.number, line.text);
     times.push_back(*t_ns);
   }
   return times;
@@ -189,7 +193,8 @@ std::string_view to_string(TrajectoryFormat format) {
 }
 
 TrajectoryFormat parse_trajectory_format(std::string_view name) {
-  for (const auto f : {TrajectoryFormat::Auto, TrajectoryFormat::Tum, TrajectoryFormat::Euroc, TrajectoryFormat::Kitti}) {
+  for (const auto f :
+       {TrajectoryFormat::Auto, TrajectoryFormat::Tum, TrajectoryFormat::Euroc, TrajectoryFormat::Kitti}) {
     if (name == to_string(f)) return f;
   }
   throw make_error("trajectory format '{}' is not known (expected auto, tum, euroc or kitti)", name);
@@ -269,12 +274,12 @@ Trajectory read_trajectory(const std::filesystem::path& path, TrajectoryFormat f
         trajectory.time_base = TrajectoryTimeBase::FrameIndex;
       }
       for (std::size_t i = 0; i < lines.size(); ++i) {
-        trajectory.poses.push_back({kitti_times_path ? times[i] : static_cast<int64_t>(i), parse_kitti(path, lines[i])});
+        trajectory.poses.push_back(
+            {kitti_times_path ? times[i] : static_cast<int64_t>(i), parse_kitti(path, lines[i])});
       }
       break;
     }
-    case TrajectoryFormat::Auto:
-      VKVIO_ENSURE(false, "format detection returned Auto");
+    case TrajectoryFormat::Auto: VKVIO_ENSURE(false, "format detection returned Auto");
   }
   return trajectory;
 }

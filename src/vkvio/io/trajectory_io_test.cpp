@@ -75,10 +75,11 @@ TEST_F(TrajectoryIo, KittiRoundTripsWithAndWithoutTimes) {
 }
 
 TEST_F(TrajectoryIo, ReadsEurocGroundTruthWithExtraColumnsAndHeader) {
-  const auto path = write_file(dir_, "data.csv",
-                               "#timestamp,p_x,p_y,p_z,q_w,q_x,q_y,q_z,v_x,v_y,v_z,bw_x,bw_y,bw_z,ba_x,ba_y,ba_z\n"
-                               "1403636579758555392, 4.688319,-1.786938,0.783338,0.534108,-0.153029,-0.827383,-0.082152,"
-                               "-0.027876,0.033207,0.800006,-0.003172,0.021267,0.078502,-0.025266,0.136696,0.075593\n");
+  const auto path =
+      write_file(dir_, "data.csv",
+                 "#timestamp,p_x,p_y,p_z,q_w,q_x,q_y,q_z,v_x,v_y,v_z,bw_x,bw_y,bw_z,ba_x,ba_y,ba_z\n"
+                 "1403636579758555392, 4.688319,-1.786938,0.783338,0.534108,-0.153029,-0.827383,-0.082152,"
+                 "-0.027876,0.033207,0.800006,-0.003172,0.021267,0.078502,-0.025266,0.136696,0.075593\n");
   const Trajectory t = read_trajectory(path);
   ASSERT_EQ(t.poses.size(), 1u);
   EXPECT_EQ(t.poses[0].t_ns, 1403636579758555392LL);

@@ -68,7 +68,8 @@ YamlField YamlField::operator[](std::size_t index) const {
 
 std::size_t YamlField::sequence_size(std::size_t expected) const {
   if (!node_.IsSequence()) fail("is not a sequence");
-  if (expected != 0 && node_.size() != expected) fail(fmt::format("has {} entries (expected {})", node_.size(), expected));
+  if (expected != 0 && node_.size() != expected)
+    fail(fmt::format("has {} entries (expected {})", node_.size(), expected));
   return node_.size();
 }
 
@@ -119,7 +120,8 @@ SE3d YamlField::transform() const {
   const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
   const double orth_err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(orth_err < 1e-4) || !(R.determinant() > 0)) {
-    fail(fmt::format("is not a rigid transform (rotation off orthonormal by {:.2g}, det {:.6g})", orth_err, R.determinant()));
+    fail(fmt::format("is not a rigid transform (rotation off orthonormal by {:.2g}, det {:.6g})", orth_err,
+                     R.determinant()));
   }
   // The nearest rotation (SVD), so printed matrices with ~9 digits give an exact rotation.
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);

@@ -45,8 +45,8 @@ class BackendInbox {
 
   BackendInbox(std::size_t imu_capacity, std::size_t observation_capacity)
       : imu_capacity_(imu_capacity), observation_capacity_(observation_capacity) {
-    VKVIO_ENSURE(imu_capacity > 0 && observation_capacity > 0, "capacities must be positive ({}, {})",
-                 imu_capacity, observation_capacity);
+    VKVIO_ENSURE(imu_capacity > 0 && observation_capacity > 0, "capacities must be positive ({}, {})", imu_capacity,
+                 observation_capacity);
   }
 
   /// Waits while the IMU queue is full; false once closed.
@@ -170,7 +170,7 @@ class BackendInbox {
   std::deque<Sensor> imu_;  ///< IMU samples and frame announcements, in push order
   std::deque<Frame> observations_;
   std::optional<PredictionRequest> request_;
-  int waiting_ = 0;  ///< consumers blocked in pop() for lack of input
+  int waiting_ = 0;             ///< consumers blocked in pop() for lack of input
   bool frame_in_hand_ = false;  ///< the last pop() returned a frame and its consumer has not come back
   bool closed_ = false;
 };

@@ -52,9 +52,10 @@ void BackendStep::run(FrameWork& work) {
     // the results (and summary.json) anyway.
     constexpr std::size_t kListed = 5;
     if (++frames_without_imu_ <= kListed) {
-      emit_warning(config_.on_warning,
-                   fmt::format("frame #{} (t_ns {}): {}: frame dropped{}", work.result.frame_index, t_ns, no_imu,
-                               frames_without_imu_ == kListed ? " (further frames without IMU are counted, not listed)" : ""));
+      emit_warning(
+          config_.on_warning,
+          fmt::format("frame #{} (t_ns {}): {}: frame dropped{}", work.result.frame_index, t_ns, no_imu,
+                      frames_without_imu_ == kListed ? " (further frames without IMU are counted, not listed)" : ""));
     }
     work.result.status = FrameStatus::DroppedNoImu;
     return;
@@ -145,8 +146,8 @@ void BackendStep::watch_vision(FrameResult& result) {
                fmt::format("frame #{} (t_ns {}): vision lost for {:.3f} s ({}): the estimator is re-initialised, "
                            "trajectory segment {} starts at the next pose",
                            result.frame_index, result.t_ns, ns_to_s(lost_ns), reason, segment_ + 1));
-  reset(fmt::format("re-initialised at t_ns {} after vision was lost for {:.3f} s ({})", result.t_ns,
-                    ns_to_s(lost_ns), reason));
+  reset(fmt::format("re-initialised at t_ns {} after vision was lost for {:.3f} s ({})", result.t_ns, ns_to_s(lost_ns),
+                    reason));
 }
 
 }  // namespace vkvio::odometry

@@ -82,9 +82,9 @@ class BackendStep {
   int64_t imu_announced_t_ns_ = INT64_MIN;
   std::deque<ImuSample> imu_since_last_frame_;
   std::optional<FrameObservations> last_observations_;  ///< of the last frame processed
-  std::size_t frames_without_imu_ = 0;   ///< dropped as DroppedNoImu so far
-  int64_t lost_since_t_ns_ = INT64_MIN;  ///< first frame of the current run of lost frames
-  bool vision_started_ = false;          ///< a frame since the last (re)initialisation had vision
+  std::size_t frames_without_imu_ = 0;                  ///< dropped as DroppedNoImu so far
+  int64_t lost_since_t_ns_ = INT64_MIN;                 ///< first frame of the current run of lost frames
+  bool vision_started_ = false;                         ///< a frame since the last (re)initialisation had vision
   int segment_ = 0;
   std::atomic<double> depth_guess_m_{0.0};
 

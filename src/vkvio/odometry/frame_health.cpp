@@ -20,8 +20,7 @@ const char* frame_health_name(FrameHealth health) {
   return "unknown";
 }
 
-FrameHealth classify_frame(const FrameResult& r, const HealthConfig& config, bool vision_started,
-                           std::string& reason) {
+FrameHealth classify_frame(const FrameResult& r, const HealthConfig& config, bool vision_started, std::string& reason) {
   reason.clear();
   switch (r.status) {
     case FrameStatus::DroppedMissingImage: reason = "missing image"; return FrameHealth::Dropped;

@@ -23,8 +23,8 @@ enum class FrameHealth {
 const char* frame_health_name(FrameHealth health);
 
 struct HealthConfig {
-  int min_landmarks = 15;                        ///< fewer landmarks in the window: degraded
-  std::size_t min_tracked_points = 20;           ///< fewer frontend points (all cameras): degraded
+  int min_landmarks = 15;               ///< fewer landmarks in the window: degraded
+  std::size_t min_tracked_points = 20;  ///< fewer frontend points (all cameras): degraded
   /// Vision lost this long (sensor time): the estimator is re-initialised and a new trajectory
   /// segment starts, as after an estimator failure. 0 = never.
   int64_t reinit_after_lost_ns = 1'000'000'000;

@@ -12,11 +12,11 @@
 namespace vkvio::odometry {
 
 struct FrameWork {
-  FrameSet frames;                              ///< emptied once the frontend has run
+  FrameSet frames;  ///< emptied once the frontend has run
   FrameObservations observations;
   FrameResult result;
   std::chrono::steady_clock::time_point pushed_at;
-  bool to_backend = false;                      ///< false: dropped or skipped, only published
+  bool to_backend = false;  ///< false: dropped or skipped, only published
 };
 
 }  // namespace vkvio::odometry

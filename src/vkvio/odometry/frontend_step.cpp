@@ -33,7 +33,8 @@ void FrontendStep::run(FrameWork& work, const KeypointsPerCamera* prediction, do
   }
   if (missing) {
     if (frames.images.empty()) {
-      emit_warning(warn_, fmt::format("frame #{} (t_ns {}) has no images: frame dropped", frames.frame_index, frames.t_ns));
+      emit_warning(warn_,
+                   fmt::format("frame #{} (t_ns {}) has no images: frame dropped", frames.frame_index, frames.t_ns));
     }
     work.result.status = FrameStatus::DroppedMissingImage;
     return;
@@ -45,7 +46,8 @@ void FrontendStep::run(FrameWork& work, const KeypointsPerCamera* prediction, do
   work.result.used_prediction = prediction != nullptr;
   work.result.tracked_points.clear();
   for (const auto& cam : work.observations.cams) work.result.tracked_points.push_back(cam.size());
-  if (keep_cam0_keypoints_ && !work.observations.cams.empty()) work.result.cam0_keypoints = work.observations.cams.front();
+  if (keep_cam0_keypoints_ && !work.observations.cams.empty())
+    work.result.cam0_keypoints = work.observations.cams.front();
   last_output_ = work.observations;
   // Basalt's skip_frames: every frame is tracked, every n-th goes to the backend.
   work.to_backend = tracked_frames_ % skip_frames_ == 0;

@@ -20,10 +20,11 @@ bool InputGate::accept_imu(const ImuSample& sample) {
   const std::string source = source_suffix(config_.imu_source);
   if (!sample.gyro_rad_s.allFinite() || !sample.accel_m_s2.allFinite()) {
     ++rejected_imu_;
-    emit_warning(config_.on_warning,
-                 fmt::format("IMU sample #{}{} (t_ns {}) is not finite (gyro {} {} {}, accel {} {} {}): rejected", index,
-                             source, sample.t_ns, sample.gyro_rad_s.x(), sample.gyro_rad_s.y(), sample.gyro_rad_s.z(),
-                             sample.accel_m_s2.x(), sample.accel_m_s2.y(), sample.accel_m_s2.z()));
+    emit_warning(
+        config_.on_warning,
+        fmt::format("IMU sample #{}{} (t_ns {}) is not finite (gyro {} {} {}, accel {} {} {}): rejected", index, source,
+                    sample.t_ns, sample.gyro_rad_s.x(), sample.gyro_rad_s.y(), sample.gyro_rad_s.z(),
+                    sample.accel_m_s2.x(), sample.accel_m_s2.y(), sample.accel_m_s2.z()));
     return false;
   }
   if (last_imu_t_ns_ != INT64_MIN && sample.t_ns <= last_imu_t_ns_) {
@@ -46,8 +47,9 @@ bool InputGate::accept_imu(const ImuSample& sample) {
 
 bool InputGate::accept_frame(const FrameSet& frames) {
   if (last_frame_t_ns_ != INT64_MIN && frames.t_ns <= last_frame_t_ns_) {
-    emit_warning(config_.on_warning, fmt::format("frame #{} (t_ns {}) is not after the previous frame (t_ns {}): dropped",
-                                                 frames.frame_index, frames.t_ns, last_frame_t_ns_));
+    emit_warning(config_.on_warning,
+                 fmt::format("frame #{} (t_ns {}) is not after the previous frame (t_ns {}): dropped",
+                             frames.frame_index, frames.t_ns, last_frame_t_ns_));
     return false;
   }
   last_frame_t_ns_ = frames.t_ns;

@@ -55,7 +55,8 @@ void Odometry::Impl::push_imu(const ImuSample& sample) {
   if (pushed != PushResult::Pushed) finish();  // a thread failed: rethrows its error
 }
 
-void Odometry::Impl::push_frame_set(FrameSet frames, std::optional<std::chrono::steady_clock::time_point> available_at) {
+void Odometry::Impl::push_frame_set(FrameSet frames,
+                                    std::optional<std::chrono::steady_clock::time_point> available_at) {
   VKVIO_ENSURE(!finished_, "push_frame_set after finish{}", "");
   start();
   const bool limited = !config_.synchronous && config_.max_frames_in_flight > 0;

@@ -67,13 +67,13 @@ struct OdometryConfig {
 };
 
 enum class FrameStatus {
-  Processed,         ///< frontend and backend ran; `pose` is set once the backend is initialised
-  FrontendOnly,      ///< tracked but not handed to the backend (skip_frames)
+  Processed,     ///< frontend and backend ran; `pose` is set once the backend is initialised
+  FrontendOnly,  ///< tracked but not handed to the backend (skip_frames)
   DroppedMissingImage,
-  DroppedOutOfOrder, ///< not after the previous frame
-  DroppedNoImu,      ///< the IMU does not cover the frame's time (ends before it or starts after it)
-  DroppedRealtime,   ///< backend fell behind with enforce_realtime on
-  BackendFailed,     ///< the estimator threw; it was reset and starts again at the next frame
+  DroppedOutOfOrder,  ///< not after the previous frame
+  DroppedNoImu,       ///< the IMU does not cover the frame's time (ends before it or starts after it)
+  DroppedRealtime,    ///< backend fell behind with enforce_realtime on
+  BackendFailed,      ///< the estimator threw; it was reset and starts again at the next frame
 };
 const char* frame_status_name(FrameStatus status);
 
@@ -92,9 +92,9 @@ struct FrameResult {
   std::vector<std::size_t> tracked_points;  ///< per camera
   int num_landmarks = 0;
   bool is_keyframe = false;
-  bool used_prediction = false;     ///< the frontend got IMU-predicted positions for this frame
+  bool used_prediction = false;  ///< the frontend got IMU-predicted positions for this frame
   FrameHealth health = FrameHealth::Ok;
-  std::string health_reason;        ///< why it is not ok (classify_frame)
+  std::string health_reason;  ///< why it is not ok (classify_frame)
   /// Trajectory segment: 0, then one more after each estimator reset (a failure or lost vision);
   /// poses of different segments are in different world frames.
   int segment = 0;

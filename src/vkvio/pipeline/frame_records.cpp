@@ -9,7 +9,9 @@ bool backend_ran(const odometry::FrameResult& r) {
   return r.status == odometry::FrameStatus::Processed || r.status == odometry::FrameStatus::BackendFailed;
 }
 
-bool frontend_ran(const odometry::FrameResult& r) { return backend_ran(r) || r.status == odometry::FrameStatus::FrontendOnly; }
+bool frontend_ran(const odometry::FrameResult& r) {
+  return backend_ran(r) || r.status == odometry::FrameStatus::FrontendOnly;
+}
 
 eval::FrameRecord to_frame_record(const odometry::FrameResult& r) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

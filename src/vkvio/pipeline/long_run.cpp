@@ -104,9 +104,11 @@ class LapAccounting {
     if (lap != current_.lap) finish_lap();
     current_.lap = lap;
     ++current_.frames;
-    if (result.status != odometry::FrameStatus::Processed && result.status != odometry::FrameStatus::FrontendOnly) ++current_.dropped;
-    current_.max_tracked_points = std::max(
-        current_.max_tracked_points, std::accumulate(result.tracked_points.begin(), result.tracked_points.end(), std::size_t{0}));
+    if (result.status != odometry::FrameStatus::Processed && result.status != odometry::FrameStatus::FrontendOnly)
+      ++current_.dropped;
+    current_.max_tracked_points =
+        std::max(current_.max_tracked_points,
+                 std::accumulate(result.tracked_points.begin(), result.tracked_points.end(), std::size_t{0}));
     if (result.pose) {
       ++current_.poses;
       estimate_.poses.push_back({result.t_ns, result.pose->T_world_imu});
@@ -128,7 +130,8 @@ class LapAccounting {
 
  private:
   double lap_ate_m(std::size_t lap) {
-    const int64_t begin_ns = dataset_.frame_timestamps_ns().front() + static_cast<int64_t>(lap) * dataset_.lap_period_ns();
+    const int64_t begin_ns =
+        dataset_.frame_timestamps_ns().front() + static_cast<int64_t>(lap) * dataset_.lap_period_ns();
     const int64_t end_ns = begin_ns + dataset_.lap_period_ns();
     ground_truth_.poses.clear();
     const auto& gt = dataset_.ground_truth();
@@ -177,13 +180,15 @@ double slope_of(const std::vector<MemorySample>& samples, double after_s, X x_of
 }  // namespace
 
 double LongRunReport::rss_slope_mb_per_hour(double after_s) const {
-  return slope_of(samples, after_s, [](const MemorySample& s) { return s.elapsed_s / 3600.0; },
-                  [](const MemorySample& s) { return s.rss_mb; });
+  return slope_of(
+      samples, after_s, [](const MemorySample& s) { return s.elapsed_s / 3600.0; },
+      [](const MemorySample& s) { return s.rss_mb; });
 }
 
 double LongRunReport::slope_bytes_per_frame(double after_s, bool heap) const {
-  return slope_of(samples, after_s, [](const MemorySample& s) { return static_cast<double>(s.frames_pushed); },
-                  [&](const MemorySample& s) { return (heap ? s.heap_in_use_mb : s.rss_mb) * 1024.0 * 1024.0; });
+  return slope_of(
+      samples, after_s, [](const MemorySample& s) { return static_cast<double>(s.frames_pushed); },
+      [&](const MemorySample& s) { return (heap ? s.heap_in_use_mb : s.rss_mb) * 1024.0 * 1024.0; });
 }
 
 LongRunReport run_long(const io::LoopedDataset& dataset, odometry::Odometry& odometry, const LongRunOptions& options) {

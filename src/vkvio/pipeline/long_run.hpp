@@ -16,10 +16,10 @@
 namespace vkvio::pipeline {
 
 struct MemorySample {
-  double elapsed_s = 0.0;        ///< since the first frame was pushed
+  double elapsed_s = 0.0;  ///< since the first frame was pushed
   std::size_t frames_pushed = 0;
-  std::size_t results = 0;       ///< results taken out of the pipeline so far
-  double rss_mb = 0.0;           ///< resident set size, MiB
+  std::size_t results = 0;  ///< results taken out of the pipeline so far
+  double rss_mb = 0.0;      ///< resident set size, MiB
   /// Bytes malloc has handed out and not got back, MiB (glibc; NaN elsewhere): growing RSS with a
   /// flat heap is fragmentation, with a growing heap it is live data.
   double heap_in_use_mb = 0.0;
@@ -27,16 +27,16 @@ struct MemorySample {
 
 struct LapReport {
   std::size_t lap = 0;
-  std::size_t frames = 0;        ///< results of this lap
-  std::size_t poses = 0;         ///< results with a pose
-  std::size_t dropped = 0;       ///< results neither Processed nor FrontendOnly
+  std::size_t frames = 0;   ///< results of this lap
+  std::size_t poses = 0;    ///< results with a pose
+  std::size_t dropped = 0;  ///< results neither Processed nor FrontendOnly
   /// Most points the frontend tracked in one frame of the lap, all cameras: state the frontend
   /// carries per track, which must not grow lap by lap on a looped recording.
   std::size_t max_tracked_points = 0;
-  double ate_rmse_m = 0.0;       ///< SE(3)-aligned against the lap's ground truth; NaN without 2 matches
+  double ate_rmse_m = 0.0;  ///< SE(3)-aligned against the lap's ground truth; NaN without 2 matches
   Eigen::Vector3d last_position_m = Eigen::Vector3d::Zero();  ///< the lap's last estimated position
-  double elapsed_s = 0.0;        ///< when the lap's last result came out
-  double rss_mb = 0.0;           ///< resident memory then
+  double elapsed_s = 0.0;                                     ///< when the lap's last result came out
+  double rss_mb = 0.0;                                        ///< resident memory then
 };
 
 struct LongRunReport {
@@ -61,6 +61,7 @@ struct LongRunOptions {
 
 /// Feeds every frame of `dataset` (and the IMU before it) into `odometry`, taking results after
 /// each push, and finishes it. The odometry must be fresh; its results are consumed here.
-LongRunReport run_long(const io::LoopedDataset& dataset, odometry::Odometry& odometry, const LongRunOptions& options = {});
+LongRunReport run_long(const io::LoopedDataset& dataset, odometry::Odometry& odometry,
+                       const LongRunOptions& options = {});
 
 }  // namespace vkvio::pipeline

@@ -61,14 +61,18 @@ nlohmann::json timing_definition(const odometry::OdometryConfig& config, const P
         "live system sees, waiting in the queues included",
         playback.realtime_speed);
   } else if (config.synchronous) {
-    e2e = "host wall-clock from push to result with the frontend then the backend on one thread: FE + BE + "
-          "bookkeeping, the paper's per-frame time";
+    e2e =
+        "host wall-clock from push to result with the frontend then the backend on one thread: FE + BE + "
+        "bookkeeping, the paper's per-frame time";
   } else if (config.max_frames_in_flight > 0) {
     const std::size_t n = config.max_frames_in_flight;
     e2e = fmt::format(
         "host wall-clock from the frame entering the pipeline to its result, with at most {} frame{} in the pipeline "
         "(the producer waits outside it before that): frontend, backend{}",
-        n, n == 1 ? "" : "s", n == 1 ? "" : n == 2 ? " and the wait for the other frame" : " and the wait for the others");
+        n, n == 1 ? "" : "s",
+        n == 1   ? ""
+        : n == 2 ? " and the wait for the other frame"
+                 : " and the wait for the others");
   } else {
     e2e = "host wall-clock from push to result, including the time the frame sat in full queues";
   }
@@ -88,7 +92,8 @@ std::string format_timing_summary(const std::string& dataset, std::size_t frames
   };
   return fmt::format("{}: {} frames, {} poses, {:.1f} FPS; FE {}, BE {}, E2E {}\nE2E ({}): {}\n", dataset, frames,
                      poses, timing.fps, stats(timing.frontend_ms), stats(timing.backend_ms), stats(timing.e2e_ms),
-                     playback_mode_name(config, playback), timing_definition(config, playback)["e2e"].get<std::string>());
+                     playback_mode_name(config, playback),
+                     timing_definition(config, playback)["e2e"].get<std::string>());
 }
 
 }  // namespace vkvio::pipeline

@@ -7,10 +7,10 @@
 // case: the queues stay nearly empty) and realtime playback measures from the release time.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 

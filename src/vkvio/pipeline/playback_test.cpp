@@ -116,9 +116,10 @@ odometry::FrameResult result_with(odometry::FrameStatus status, double fe_ms, do
 }
 
 TEST(FrameRecords, BackendAndE2EOnlyForFramesTheBackendRan) {
-  const std::vector<odometry::FrameResult> results{
-      result_with(odometry::FrameStatus::Processed, 10, 20, 31), result_with(odometry::FrameStatus::FrontendOnly, 11, 0, 12),
-      result_with(odometry::FrameStatus::DroppedMissingImage, 0, 0, 1), result_with(odometry::FrameStatus::BackendFailed, 9, 5, 15)};
+  const std::vector<odometry::FrameResult> results{result_with(odometry::FrameStatus::Processed, 10, 20, 31),
+                                                   result_with(odometry::FrameStatus::FrontendOnly, 11, 0, 12),
+                                                   result_with(odometry::FrameStatus::DroppedMissingImage, 0, 0, 1),
+                                                   result_with(odometry::FrameStatus::BackendFailed, 9, 5, 15)};
   const auto records = timed_records(results);
   ASSERT_EQ(records.size(), 3u);  // the dropped frame has no timing
   EXPECT_EQ(records[0].backend_ms, 20);
@@ -151,7 +152,9 @@ std::string read_all(std::FILE* f) {
   return text;
 }
 
-std::size_t count_lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+std::size_t count_lines(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
 
 TEST(RunProgress, ALogGetsALineAfterASecondThenEveryTenSecondsAndTheLastFrame) {
   std::FILE* f = std::tmpfile();
@@ -169,7 +172,8 @@ TEST(RunProgress, ALogGetsALineAfterASecondThenEveryTenSecondsAndTheLastFrame) {
   std::fclose(f);
   EXPECT_EQ(count_lines(text), 4u) << text;  // at 1 s (the run is under way), 11 s, 21 s and the end
   EXPECT_NE(text.find("progress [41/1000] 41.0 FPS"), std::string::npos) << text;
-  EXPECT_NE(text.find("progress [441/1000] 40.1 FPS  FE 10.00 ms  BE 20.00 ms  0 landmarks\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("progress [441/1000] 40.1 FPS  FE 10.00 ms  BE 20.00 ms  0 landmarks\n"), std::string::npos)
+      << text;
   EXPECT_NE(text.find("progress [1000/1000]"), std::string::npos) << text;
   EXPECT_EQ(text.find('\r'), std::string::npos);  // no terminal control in a log
 }

@@ -29,7 +29,8 @@ RunHealth summarize_health(const std::vector<odometry::FrameResult>& results, do
   RunHealth health;
   health.max_vision_gap_s = max_vision_gap_s;
   health.max_vision_start_s = max_vision_start_s;
-  for (const odometry::FrameHealth state : all_states()) health.frames_per_state[odometry::frame_health_name(state)] = 0;
+  for (const odometry::FrameHealth state : all_states())
+    health.frames_per_state[odometry::frame_health_name(state)] = 0;
   std::set<int> segments;
   for (const odometry::FrameResult& r : results) {
     const std::string state = odometry::frame_health_name(r.health);
@@ -79,7 +80,8 @@ RunHealth summarize_health(const std::vector<odometry::FrameResult>& results, do
   } else if (health.longest_vision_gap_s > max_vision_gap_s) {
     health.vision_failed = true;
     health.failure = fmt::format(
-        "vision contributed nothing for {:.2f} s (t_ns {} to {}; allowed {:g} s): the poses there are IMU-only or missing",
+        "vision contributed nothing for {:.2f} s (t_ns {} to {}; allowed {:g} s): the poses there are IMU-only or "
+        "missing",
         health.longest_vision_gap_s, health.vision_gap_from_t_ns, health.vision_gap_to_t_ns, max_vision_gap_s);
   }
   return health;

@@ -22,20 +22,20 @@ struct RunHealth {
   std::map<std::string, std::size_t> frames_per_state;
   std::map<std::string, std::map<std::string, std::size_t>> reasons_per_state;
   std::size_t poses = 0;
-  int segments = 0;                      ///< trajectory segments with poses (0 without poses)
+  int segments = 0;  ///< trajectory segments with poses (0 without poses)
   /// From the first frame to the first that vision contributed to (ok or degraded): the
   /// estimator initialising, and a rig without stereo overlap waiting for motion to triangulate.
   double vision_start_s = 0.0;
-  double max_vision_start_s = 5.0;       ///< the limit it was checked against
+  double max_vision_start_s = 5.0;  ///< the limit it was checked against
   /// After vision started: the longest sensor-time span with no frame vision contributed to,
   /// from the last such frame before to the next one after (or the last frame).
   double longest_vision_gap_s = 0.0;
   int64_t vision_gap_from_t_ns = 0;
   int64_t vision_gap_to_t_ns = 0;
-  double max_vision_gap_s = 1.0;         ///< the limit it was checked against
+  double max_vision_gap_s = 1.0;  ///< the limit it was checked against
   /// A limit exceeded, or no frame got a pose: vision contributed too little.
   bool vision_failed = false;
-  std::string failure;                   ///< one line: why, with the numbers; empty when fine
+  std::string failure;  ///< one line: why, with the numbers; empty when fine
 };
 
 /// `results` in frame order; `max_vision_gap_s` the allowed span without vision once it started,

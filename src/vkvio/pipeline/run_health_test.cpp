@@ -78,13 +78,15 @@ TEST(RunHealth, TheStartHasItsOwnLongerLimit) {
   EXPECT_NEAR(health.vision_start_s, 1.5, 1e-9);
   health = summarize_health(frames(h), 1.0, 1.0);
   EXPECT_TRUE(health.vision_failed);
-  EXPECT_NE(health.failure.find("vision contributed nothing for the first 1.50 s"), std::string::npos) << health.failure;
+  EXPECT_NE(health.failure.find("vision contributed nothing for the first 1.50 s"), std::string::npos)
+      << health.failure;
 }
 
 TEST(RunHealth, DegradedFramesCountAsVision) {
   const RunHealth h = summarize_health(frames(run_of(2, 40, 2, FrameHealth::Degraded)), 1.0);
   EXPECT_FALSE(h.vision_failed);
-  EXPECT_EQ(format_health_line(h).rfind("health: 4 ok, 40 degraded, 0 lost, 0 not_initialised, 0 dropped; 1 segment; vision from 0.00 s", 0),
+  EXPECT_EQ(format_health_line(h).rfind(
+                "health: 4 ok, 40 degraded, 0 lost, 0 not_initialised, 0 dropped; 1 segment; vision from 0.00 s", 0),
             0u)
       << format_health_line(h);
 }

@@ -9,9 +9,9 @@
 #include <fstream>
 
 #include "test_data.hpp"
+#include "test_rigs.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/calibration_io.hpp"
-#include "test_rigs.hpp"
 
 namespace vkvio::pipeline {
 namespace {
@@ -65,7 +65,8 @@ TEST(RunInputChecks, CleanInputsPassSilentlyAndRunEveryFrame) {
   const FakeDataset d(40, FakeDataset::kT0, 500);
   const backend::BackendConfig be;
   std::vector<std::string> warnings;
-  const RunInputs inputs = require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be, quiet(&warnings));
+  const RunInputs inputs =
+      require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be, quiet(&warnings));
   EXPECT_TRUE(warnings.empty());
   io::FrameStreamOptions stream;
   inputs.restrict(stream);
@@ -114,7 +115,8 @@ TEST(RunInputChecks, PartialImuNarrowsTheFramesToRun) {
   const FakeDataset d(40, FakeDataset::kT0 + 10 * 50'000'000, 201);
   const backend::BackendConfig be;
   std::vector<std::string> warnings;
-  const RunInputs inputs = require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be, quiet(&warnings));
+  const RunInputs inputs =
+      require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be, quiet(&warnings));
   ASSERT_EQ(warnings.size(), 2u);
   EXPECT_NE(warnings[0].find("the first 10 frames"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[1].find("the last 9 frames"), std::string::npos) << warnings[1];
@@ -134,7 +136,8 @@ TEST(RunInputChecks, TheFrontendAloneNeedsNoImu) {
   std::vector<std::string> warnings;
   RunInputOptions options = quiet(&warnings);
   options.needs_imu = false;
-  const RunInputs inputs = require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, nullptr, options);
+  const RunInputs inputs =
+      require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, nullptr, options);
   EXPECT_EQ(inputs.covered.size(), 40u);
   options.needs_imu = true;
   EXPECT_NE(error_of([&] {
@@ -161,7 +164,8 @@ TEST(RunInputChecks, BackendSettingsThatDefeatTheRigWarnOrFail) {
   be = backend::BackendConfig{};
   be.max_iterations = 0;
   EXPECT_NE(error_of([&] {
-              (void)require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be, quiet(&warnings));
+              (void)require_run_inputs(d, test::pinhole_stereo_752x480(), frontend::FrontendConfig{}, &be,
+                                       quiet(&warnings));
             }).find("vio_max_iterations = 0"),
             std::string::npos);
 }

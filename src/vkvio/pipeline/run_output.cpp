@@ -34,9 +34,10 @@ void mark_segments(const fs::path& path, const RunResult& result) {
   for (const odometry::FrameResult& r : result.frames) {
     if (!r.pose) continue;
     if (segment >= 0 && r.segment != segment) {
-      marks.emplace_back(pose_index, fmt::format("# segment {} from t_ns {}: the estimator was re-initialised; the poses "
-                                                 "from here on are in a new world frame",
-                                                 r.segment, r.t_ns));
+      marks.emplace_back(pose_index,
+                         fmt::format("# segment {} from t_ns {}: the estimator was re-initialised; the poses "
+                                     "from here on are in a new world frame",
+                                     r.segment, r.t_ns));
     }
     segment = r.segment;
     ++pose_index;
@@ -70,7 +71,8 @@ io::OutputFolder prepare_run_directory(const fs::path& dir, bool overwrite) {
   // Under the lock, temporaries are what a killed writer left: never a run, removed (named by
   // their hidden paths, which ls does not show).
   for (const fs::path& stale : folder.remove_stale_temporaries(run_file_names())) {
-    folder.add_warning(fmt::format("{}: removed a temporary left by a vkvio that was stopped while writing", stale.string()));
+    folder.add_warning(
+        fmt::format("{}: removed a temporary left by a vkvio that was stopped while writing", stale.string()));
   }
   std::error_code ec;
   std::vector<std::string> found;
@@ -83,9 +85,10 @@ io::OutputFolder prepare_run_directory(const fs::path& dir, bool overwrite) {
       if (!list.empty()) list.append(", ");
       list.append(name);
     }
-    throw make_error("{}: holds the files of another run ({}); this run would mix its files with them "
-                     "(--overwrite replaces them, or choose another output folder)",
-                     dir.string(), list);
+    throw make_error(
+        "{}: holds the files of another run ({}); this run would mix its files with them "
+        "(--overwrite replaces them, or choose another output folder)",
+        dir.string(), list);
   }
   for (const std::string& name : found) {
     fs::remove(dir / name, ec);
@@ -145,8 +148,9 @@ eval::RunSummary summarize_run(const RunResult& result, const io::DatasetReader&
     std::vector<io::StampedPose> gt;
     for (const auto& g : dataset.ground_truth()) gt.push_back({g.t_ns, g.T_world_imu});
     try {
-      const eval::TrajectoryEvaluation evaluation = eval::evaluate_trajectory(
-          io::Trajectory{poses, io::TrajectoryTimeBase::Nanoseconds}, io::Trajectory{gt, io::TrajectoryTimeBase::Nanoseconds});
+      const eval::TrajectoryEvaluation evaluation =
+          eval::evaluate_trajectory(io::Trajectory{poses, io::TrajectoryTimeBase::Nanoseconds},
+                                    io::Trajectory{gt, io::TrajectoryTimeBase::Nanoseconds});
       summary.ate_rmse_m = evaluation.ate.rmse;
       if (evaluation.rte.count > 0) summary.rte_rmse_m = evaluation.rte.rmse;
       summary.accuracy = eval::to_json(evaluation);

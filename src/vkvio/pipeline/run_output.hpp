@@ -30,7 +30,7 @@ namespace vkvio::pipeline {
 
 /// What summary.json says that the result does not know.
 struct RunDescription {
-  std::string dataset_name;          ///< the table's row key, e.g. "V1_01_easy"
+  std::string dataset_name;  ///< the table's row key, e.g. "V1_01_easy"
   std::string preset = "default";
   nlohmann::json extra = nlohmann::json::object();  ///< merged into summary "extra" (paths, version)
 };

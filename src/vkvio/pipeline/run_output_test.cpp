@@ -54,7 +54,8 @@ TEST_F(RunOutput, AFolderWithAnOlderRunIsRefusedUnlessOverwrite) {
   std::ofstream(out / "trajectory.txt") << "# old\n";
   std::ofstream(out / "notes.md") << "mine";
   const std::string message = error_of([&] { (void)prepare_run_directory(out, false); });
-  EXPECT_NE(message.find("holds the files of another run (trajectory.txt, summary.json)"), std::string::npos) << message;
+  EXPECT_NE(message.find("holds the files of another run (trajectory.txt, summary.json)"), std::string::npos)
+      << message;
   EXPECT_NE(message.find("--overwrite"), std::string::npos) << message;
   EXPECT_TRUE(fs::exists(out / "summary.json"));
 
@@ -105,7 +106,8 @@ TEST_F(RunOutput, AnUnwritableFolderFailsBeforeAnyWork) {
   const std::string message = error_of([] { (void)prepare_run_directory("/proc/self", false); });
   EXPECT_NE(message.find("/proc/self: the output folder is not writable"), std::string::npos) << message;
   std::ofstream(dir_ / "file") << "x";
-  EXPECT_NE(error_of([&] { (void)prepare_run_directory(dir_ / "file", false); }).find("not a folder"), std::string::npos);
+  EXPECT_NE(error_of([&] { (void)prepare_run_directory(dir_ / "file", false); }).find("not a folder"),
+            std::string::npos);
 }
 
 TEST_F(RunOutput, TheDirectoryIsWrittenWholeWithSegmentsMarkedAndNoTemporaryFilesLeft) {

@@ -24,18 +24,18 @@ void RunProgress::record(const odometry::FrameResult& result) {
 
 void RunProgress::show(Clock::time_point now) {
   if (done_ == 0) return;
-  const auto interval = terminal_ ? Clock::duration(kTerminalInterval)
-                                  : Clock::duration(any_line_ ? kLogInterval : kFirstLogInterval);
+  const auto interval =
+      terminal_ ? Clock::duration(kTerminalInterval) : Clock::duration(any_line_ ? kLogInterval : kFirstLogInterval);
   const bool last = done_ >= total_;
   if (!last && now - last_shown_ < interval) return;
   // A log gets no line for a run that ends before the first interval: the summary says it all.
   if (last && !terminal_ && !any_line_) return;
   last_shown_ = now;
   const double elapsed_s = std::max(std::chrono::duration<double>(now - started_).count(), 1e-9);
-  const std::string line = fmt::format(
-      "[{}/{}] {:.1f} FPS  FE {:.2f} ms  BE {:.2f} ms  {} landmarks", done_, total_, static_cast<double>(done_) / elapsed_s,
-      frontend_ms_sum_ / static_cast<double>(done_),
-      backend_frames_ > 0 ? backend_ms_sum_ / static_cast<double>(backend_frames_) : 0.0, landmarks_);
+  const std::string line =
+      fmt::format("[{}/{}] {:.1f} FPS  FE {:.2f} ms  BE {:.2f} ms  {} landmarks", done_, total_,
+                  static_cast<double>(done_) / elapsed_s, frontend_ms_sum_ / static_cast<double>(done_),
+                  backend_frames_ > 0 ? backend_ms_sum_ / static_cast<double>(backend_frames_) : 0.0, landmarks_);
   if (terminal_) {
     fmt::print(out_, "\r\033[K{}", line);
     shown_ = true;

@@ -36,8 +36,8 @@ class RunProgress {
   bool terminal_;
   Clock::time_point started_;
   Clock::time_point last_shown_;
-  bool shown_ = false;      ///< a terminal line is on screen
-  bool any_line_ = false;   ///< printed at least once
+  bool shown_ = false;     ///< a terminal line is on screen
+  bool any_line_ = false;  ///< printed at least once
   std::size_t done_ = 0;
   std::size_t backend_frames_ = 0;
   double frontend_ms_sum_ = 0.0;

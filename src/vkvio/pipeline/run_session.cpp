@@ -97,7 +97,8 @@ std::map<std::string, std::size_t> RunResult::dropped_frames() const {
 bool feed_dataset(const io::DatasetReader& dataset, io::FrameStream& stream, odometry::Odometry& odometry,
                   const std::function<void()>& after_push, pipeline::PlaybackClock* clock,
                   const std::atomic<bool>* stop) {
-  return feed(dataset, [&] { return stream.next(); }, odometry, after_push, clock, stop);
+  return feed(
+      dataset, [&] { return stream.next(); }, odometry, after_push, clock, stop);
 }
 
 RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibration& calib, const RunOptions& options,

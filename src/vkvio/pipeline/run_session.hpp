@@ -23,8 +23,8 @@
 #include "vkvio/io/trajectory_io.hpp"
 #include "vkvio/odometry/odometry.hpp"
 #include "vkvio/pipeline/playback.hpp"
-#include "vkvio/pipeline/run_input_checks.hpp"
 #include "vkvio/pipeline/run_health.hpp"
+#include "vkvio/pipeline/run_input_checks.hpp"
 
 namespace vkvio::pipeline {
 
@@ -33,7 +33,7 @@ struct RunOptions {
   std::string device;            ///< Vulkan device index or name part; empty: the best
   frontend::FrontendConfig frontend_config;
   backend::BackendConfig backend_config;
-  bool synchronous = false;      ///< frontend and backend on the caller's thread: bit-identical runs
+  bool synchronous = false;  ///< frontend and backend on the caller's thread: bit-identical runs
   pipeline::PlaybackOptions playback;
   /// Frames before this index are not run (e.g. those before the IMU starts:
   /// pipeline::RunInputs::restrict decides both numbers).
@@ -82,16 +82,16 @@ struct RunResult {
   std::size_t frames_expected = 0;            ///< frames the run would push without stop or errors
   double wall_time_s = 0.0;                   ///< first frame in to last result out
   std::string frontend_name;
-  std::string device;                         ///< CPU model or GPU name
-  odometry::OdometryConfig odometry_config;   ///< as the pipeline ran (timing definitions)
+  std::string device;                        ///< CPU model or GPU name
+  odometry::OdometryConfig odometry_config;  ///< as the pipeline ran (timing definitions)
   pipeline::PlaybackOptions playback;
   bool synchronous = false;
   std::size_t frames_released_late = 0;
   std::size_t imu_samples_rejected = 0;
   std::size_t warnings = 0;
   ReaderDrops reader_drops;
-  bool interrupted = false;                   ///< stopped through RunCallbacks::stop
-  RunHealth health;                           ///< the frames' health added up
+  bool interrupted = false;  ///< stopped through RunCallbacks::stop
+  RunHealth health;          ///< the frames' health added up
 
   /// Frames dropped, by reason: the reader's (missing_image, decode_error) and the pipeline's
   /// (missing_image, no_imu, out_of_order, realtime) together.

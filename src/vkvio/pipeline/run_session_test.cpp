@@ -62,7 +62,8 @@ class RunSession : public ::testing::Test {
       };
       callbacks.stop = &stop;
       const auto dataset = io::open_dataset(root);
-      r.result = run_dataset(*dataset, io::load_calibration(test::synthetic_recording_calibration()), options, callbacks);
+      r.result =
+          run_dataset(*dataset, io::load_calibration(test::synthetic_recording_calibration()), options, callbacks);
       return r;
     });
     std::future<Outcome> done = task->get_future();

@@ -83,7 +83,8 @@ std::string FrameSelection::to_string() const {
   std::string s;
   for (const auto& [first, last] : ranges_) {
     if (!s.empty()) s += ",";
-    s += first == last ? fmt::format("{}", first) : (last == -1 ? fmt::format("{}-", first) : fmt::format("{}-{}", first, last));
+    s += first == last ? fmt::format("{}", first)
+                       : (last == -1 ? fmt::format("{}-", first) : fmt::format("{}-{}", first, last));
   }
   return s;
 }

@@ -42,29 +42,29 @@ struct ExposureChange {
 };
 
 struct TimeSpan {
-  double start_s = 0.0;     ///< after the first frame
+  double start_s = 0.0;  ///< after the first frame
   double duration_s = 0.0;
   static TimeSpan parse(std::string_view text, std::string_view option);  ///< "START_S:DURATION_S"
 };
 
 struct BlindCamera {
   int camera = 0;
-  double from_s = 0.0;      ///< after the first frame
+  double from_s = 0.0;                                                       ///< after the first frame
   static BlindCamera parse(std::string_view text, std::string_view option);  ///< "CAM:FROM_S"
 };
 
 struct Faults {
-  FrameSelection dropped_frames;           ///< no image of any camera, no data.csv line
+  FrameSelection dropped_frames;             ///< no image of any camera, no data.csv line
   std::vector<CameraFrames> dropped_images;  ///< listed in camK/data.csv but the PNG is missing
-  std::vector<CameraFrames> black;         ///< every pixel 0
-  std::vector<CameraFrames> saturated;     ///< every pixel 255
-  std::vector<BlindCamera> blind;          ///< lens covered: dark grey plus sensor noise from then on
-  std::vector<ExposureChange> exposure;    ///< radiance × gain
-  double motion_blur_ms = 0.0;             ///< exposure time the image is integrated over
+  std::vector<CameraFrames> black;           ///< every pixel 0
+  std::vector<CameraFrames> saturated;       ///< every pixel 255
+  std::vector<BlindCamera> blind;            ///< lens covered: dark grey plus sensor noise from then on
+  std::vector<ExposureChange> exposure;      ///< radiance × gain
+  double motion_blur_ms = 0.0;               ///< exposure time the image is integrated over
   int motion_blur_samples = 8;
-  std::vector<TimeSpan> imu_gaps;          ///< IMU samples left out
-  double timestamp_jitter_ms = 0.0;        ///< σ of the written camera timestamps' error
-  double time_offset_ms = 0.0;             ///< written camera time = capture time + offset
+  std::vector<TimeSpan> imu_gaps;    ///< IMU samples left out
+  double timestamp_jitter_ms = 0.0;  ///< σ of the written camera timestamps' error
+  double time_offset_ms = 0.0;       ///< written camera time = capture time + offset
 
   [[nodiscard]] bool image_dropped(int camera, int frame) const;
   [[nodiscard]] bool black_image(int camera, int frame) const;

@@ -19,14 +19,14 @@ namespace vkvio::sim {
 inline const Eigen::Vector3d kGravityWorld(0.0, 0.0, -9.81);
 
 struct SynthesisedImu {
-  std::vector<ImuSample> samples;              ///< raw, as the sensor would write them
-  std::vector<Eigen::Vector3d> gyro_bias;      ///< true bias at each sample (calibration's included)
+  std::vector<ImuSample> samples;          ///< raw, as the sensor would write them
+  std::vector<Eigen::Vector3d> gyro_bias;  ///< true bias at each sample (calibration's included)
   std::vector<Eigen::Vector3d> accel_bias;
 };
 
 struct ImuSynthesisOptions {
   double rate_hz = 200.0;
-  bool noise = true;      ///< white noise and bias walks; off: exact values and constant bias
+  bool noise = true;  ///< white noise and bias walks; off: exact values and constant bias
   uint64_t seed = 1;
 };
 

@@ -14,9 +14,9 @@ namespace vkvio::sim {
 
 struct SplineState {
   SE3d T_world_body;
-  Eigen::Vector3d v_world = Eigen::Vector3d::Zero();      ///< m/s
-  Eigen::Vector3d a_world = Eigen::Vector3d::Zero();      ///< m/s², without gravity
-  Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();   ///< rad/s, in the body frame
+  Eigen::Vector3d v_world = Eigen::Vector3d::Zero();     ///< m/s
+  Eigen::Vector3d a_world = Eigen::Vector3d::Zero();     ///< m/s², without gravity
+  Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();  ///< rad/s, in the body frame
 };
 
 class PoseSpline {

@@ -126,7 +126,8 @@ CentroidErrors measure(const camera::CameraModel<double>& model, const camera::C
   for (const Target& t : targets) {
     const int r = 20;
     double sum = 0, sx = 0, sy = 0;
-    const int cx = static_cast<int>(std::lround(t.predicted_px.x())), cy = static_cast<int>(std::lround(t.predicted_px.y()));
+    const int cx = static_cast<int>(std::lround(t.predicted_px.x())),
+              cy = static_cast<int>(std::lround(t.predicted_px.y()));
     for (int y = std::max(0, cy - r); y <= std::min(height - 1, cy + r); ++y) {
       for (int x = std::max(0, cx - r); x <= std::min(width - 1, cx + r); ++x) {
         const double w = radiance[static_cast<std::size_t>(y) * width + x];
@@ -151,8 +152,7 @@ void expect_targets_land_on_their_projection(const camera::CameraModel<double>& 
   // 3×3 rays per pixel measure one target's centroid to ~0.03 px (the samples along its outline
   // fall in or out at random); a geometric error (a pixel-centre or pose convention, a bearing
   // table off by a sub-pixel step) is the same for every target and shows in the mean.
-  std::printf("%s: centroid - model, mean (%.4f, %.4f) px, max %.4f px\n", what.c_str(), e.mean.x(), e.mean.y(),
-              e.max);
+  std::printf("%s: centroid - model, mean (%.4f, %.4f) px, max %.4f px\n", what.c_str(), e.mean.x(), e.mean.y(), e.max);
   EXPECT_LT(e.mean.norm(), 0.02);
   EXPECT_LT(e.max, 0.12);
 }
@@ -178,7 +178,8 @@ TEST(SimProjection, PinholeEucmAndUcmPutTargetsWhereTheirModelProjects) {
   ucm << 500, 499, 318, 241, 0.7;
   expect_targets_land_on_their_projection(camera::CameraModel<double>(camera::CameraType::Pinhole, pinhole), 640, 480,
                                           "pinhole");
-  expect_targets_land_on_their_projection(camera::CameraModel<double>(camera::CameraType::Eucm, eucm), 640, 480, "eucm");
+  expect_targets_land_on_their_projection(camera::CameraModel<double>(camera::CameraType::Eucm, eucm), 640, 480,
+                                          "eucm");
   expect_targets_land_on_their_projection(camera::CameraModel<double>(camera::CameraType::Ucm, ucm), 640, 480, "ucm");
 }
 

@@ -18,8 +18,8 @@
 namespace vkvio::sim {
 
 struct RenderQuality {
-  int supersample = 1;    ///< N×N rays in every pixel (1: one ray at the pixel centre)
-  int edge_samples = 3;   ///< N×N rays in edge pixels when supersample is 1 (1: no edge pass)
+  int supersample = 1;   ///< N×N rays in every pixel (1: one ray at the pixel centre)
+  int edge_samples = 3;  ///< N×N rays in edge pixels when supersample is 1 (1: no edge pass)
 };
 
 /// The rays of one camera, made once (the costly part: the model's unprojection per sub-pixel).
@@ -51,7 +51,7 @@ class CameraRays {
   std::vector<Eigen::Vector3f> bearings_;  ///< samples_per_pixel_ per pixel, row-major; 0 = no ray
   std::vector<float> footprint_rad_;       ///< per pixel: angle one sample covers
   std::vector<uint8_t> valid_;
-  bool forward_only_ = true;               ///< every ray has z > 0: boxes behind the camera are culled
+  bool forward_only_ = true;  ///< every ray has z > 0: boxes behind the camera are culled
 };
 
 /// Exposure: grey = clamp(round(radiance·gain + σ·n)), n approximately normal from a hash of

@@ -102,8 +102,7 @@ Box read_box(const SceneFile& file, const json& obj, const std::string& where) {
 }
 
 /// Slab test of a ray against a box: entry distance and the axis it enters through.
-inline bool slab_entry(const Box& b, const Eigen::Vector3f& o, const Eigen::Vector3f& inv_d, float& t_near,
-                       int& axis) {
+inline bool slab_entry(const Box& b, const Eigen::Vector3f& o, const Eigen::Vector3f& inv_d, float& t_near, int& axis) {
   float t0 = -std::numeric_limits<float>::infinity(), t1 = std::numeric_limits<float>::infinity();
   axis = 0;
   for (int a = 0; a < 3; ++a) {
@@ -190,7 +189,9 @@ double Scene::clearance_m(const Eigen::Vector3d& p, std::string* nearest) const 
     if (dist == 0.0) dist = -(p - lo).cwiseMin(hi - p).minCoeff();
     if (dist < best) {
       best = dist;
-      if (nearest != nullptr) *nearest = object_names[static_cast<std::size_t>(surfaces[static_cast<std::size_t>(boxes[i].first_surface)].object)];
+      if (nearest != nullptr)
+        *nearest =
+            object_names[static_cast<std::size_t>(surfaces[static_cast<std::size_t>(boxes[i].first_surface)].object)];
     }
   }
   for (const Plane& pl : planes) {
@@ -201,7 +202,8 @@ double Scene::clearance_m(const Eigen::Vector3d& p, std::string* nearest) const 
     const double dist = (p - q).norm();
     if (dist < best) {
       best = dist;
-      if (nearest != nullptr) *nearest = object_names[static_cast<std::size_t>(surfaces[static_cast<std::size_t>(pl.surface)].object)];
+      if (nearest != nullptr)
+        *nearest = object_names[static_cast<std::size_t>(surfaces[static_cast<std::size_t>(pl.surface)].object)];
     }
   }
   return best;
@@ -281,7 +283,8 @@ Scene load_scene(const std::filesystem::path& path) {
   for (std::size_t i = 0; i < planes.size(); ++i) {
     const std::string where = fmt::format("planes[{}]", i);
     const json& p = planes[i];
-    if (!p.contains("origin") || !p.contains("u") || !p.contains("v")) file.fail(where, "needs \"origin\", \"u\", \"v\"");
+    if (!p.contains("origin") || !p.contains("u") || !p.contains("v"))
+      file.fail(where, "needs \"origin\", \"u\", \"v\"");
     Plane pl;
     pl.origin = file.vec3(p["origin"], where + ".origin");
     pl.u_axis = file.vec3(p["u"], where + ".u");

@@ -19,15 +19,15 @@ namespace vkvio::sim {
 struct Surface {
   int texture = 0;
   float texels_per_m = 150.0f;
-  float u_offset = 0.0f;       ///< texels, per-face so that equal textures do not line up
+  float u_offset = 0.0f;  ///< texels, per-face so that equal textures do not line up
   float v_offset = 0.0f;
-  float brightness = 1.0f;     ///< albedo factor
-  int object = 0;              ///< index into Scene::object_names
+  float brightness = 1.0f;  ///< albedo factor
+  int object = 0;           ///< index into Scene::object_names
 };
 
 struct Box {
   Eigen::Vector3f min, max;
-  int first_surface = 0;       ///< six faces: -x, +x, -y, +y, -z, +z
+  int first_surface = 0;  ///< six faces: -x, +x, -y, +y, -z, +z
 };
 
 struct Plane {
@@ -47,8 +47,8 @@ struct RayHit {
 
 struct Scene {
   std::string name;
-  Box room;                    ///< seen from inside; surfaces 0-5
-  std::vector<Box> boxes;      ///< boxes and pillars, seen from outside
+  Box room;                ///< seen from inside; surfaces 0-5
+  std::vector<Box> boxes;  ///< boxes and pillars, seen from outside
   std::vector<Plane> planes;
   std::vector<Surface> surfaces;
   std::vector<std::string> object_names;  ///< "room", then each box / pillar / plane

@@ -42,7 +42,8 @@ std::vector<ImuSample> read_imu_csv(const fs::path& path) {
   for (const NumberedLine& line : read_content_lines(path, "an IMU CSV (t_ns, w xyz, a xyz)")) {
     const std::vector<std::string_view> cells = split_commas(line.text);
     if (cells.size() < 7) {
-      throw make_error("{}:{}: has {} fields, expected 7 (t_ns, w xyz, a xyz)", path.string(), line.number, cells.size());
+      throw make_error("{}:{}: has {} fields, expected 7 (t_ns, w xyz, a xyz)", path.string(), line.number,
+                       cells.size());
     }
     ImuSample s;
     const auto [end, ec] = std::from_chars(cells[0].data(), cells[0].data() + cells[0].size(), s.t_ns);
@@ -148,14 +149,19 @@ void write_sequence_json(const SequenceDescription& d) {
   if (d.real_imu) {
     j["imu"] = {{"source", o.imu_file.string()}};
   } else {
-    j["imu"] = {{"source", "synthesised"},
-                {"rate_hz", o.imu_rate_hz > 0.0 ? o.imu_rate_hz : imu.imu_update_rate_hz},
-                {"noise", o.imu_noise},
-                {"gyro_noise_density", o.gyro_noise_density >= 0 ? vec(Eigen::Vector3d::Constant(o.gyro_noise_density)) : vec(imu.gyro_noise_std)},
-                {"accel_noise_density", o.accel_noise_density >= 0 ? vec(Eigen::Vector3d::Constant(o.accel_noise_density)) : vec(imu.accel_noise_std)},
-                {"gyro_bias_random_walk", o.gyro_bias_walk >= 0 ? vec(Eigen::Vector3d::Constant(o.gyro_bias_walk)) : vec(imu.gyro_bias_std)},
-                {"accel_bias_random_walk", o.accel_bias_walk >= 0 ? vec(Eigen::Vector3d::Constant(o.accel_bias_walk)) : vec(imu.accel_bias_std)},
-                {"gravity_world", vec(kGravityWorld)}};
+    j["imu"] = {
+        {"source", "synthesised"},
+        {"rate_hz", o.imu_rate_hz > 0.0 ? o.imu_rate_hz : imu.imu_update_rate_hz},
+        {"noise", o.imu_noise},
+        {"gyro_noise_density",
+         o.gyro_noise_density >= 0 ? vec(Eigen::Vector3d::Constant(o.gyro_noise_density)) : vec(imu.gyro_noise_std)},
+        {"accel_noise_density",
+         o.accel_noise_density >= 0 ? vec(Eigen::Vector3d::Constant(o.accel_noise_density)) : vec(imu.accel_noise_std)},
+        {"gyro_bias_random_walk",
+         o.gyro_bias_walk >= 0 ? vec(Eigen::Vector3d::Constant(o.gyro_bias_walk)) : vec(imu.gyro_bias_std)},
+        {"accel_bias_random_walk",
+         o.accel_bias_walk >= 0 ? vec(Eigen::Vector3d::Constant(o.accel_bias_walk)) : vec(imu.accel_bias_std)},
+        {"gravity_world", vec(kGravityWorld)}};
   }
   nlohmann::json cams = nlohmann::json::array();
   for (std::size_t c = 0; c < d.calibration.num_cameras(); ++c) {
@@ -185,9 +191,12 @@ void write_sequence_json(const SequenceDescription& d) {
   if (!f.black.empty()) faults["black"] = cam_list(f.black);
   if (!f.saturated.empty()) faults["saturated"] = cam_list(f.saturated);
   for (const BlindCamera& b : f.blind) faults["blind"].push_back({{"camera", b.camera}, {"from_s", b.from_s}});
-  for (const ExposureChange& e : f.exposure) faults["exposure"].push_back({{"frames", e.frames.to_string()}, {"gain", e.gain}});
-  if (f.motion_blur_ms > 0.0) faults["motion_blur"] = {{"exposure_ms", f.motion_blur_ms}, {"samples", f.motion_blur_samples}};
-  for (const TimeSpan& g : f.imu_gaps) faults["imu_gaps"].push_back({{"start_s", g.start_s}, {"duration_s", g.duration_s}});
+  for (const ExposureChange& e : f.exposure)
+    faults["exposure"].push_back({{"frames", e.frames.to_string()}, {"gain", e.gain}});
+  if (f.motion_blur_ms > 0.0)
+    faults["motion_blur"] = {{"exposure_ms", f.motion_blur_ms}, {"samples", f.motion_blur_samples}};
+  for (const TimeSpan& g : f.imu_gaps)
+    faults["imu_gaps"].push_back({{"start_s", g.start_s}, {"duration_s", g.duration_s}});
   if (f.timestamp_jitter_ms > 0.0) faults["timestamp_jitter_ms"] = f.timestamp_jitter_ms;
   if (f.time_offset_ms != 0.0) faults["camera_time_offset_ms"] = f.time_offset_ms;
   j["faults"] = faults;

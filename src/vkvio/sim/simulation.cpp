@@ -36,7 +36,8 @@ camera::Calibration select_cameras(const camera::Calibration& all, const std::ve
   out.resolution.clear();
   for (int c : cameras) {
     if (c < 0 || static_cast<std::size_t>(c) >= all.num_cameras()) {
-      throw make_error("--cams: camera {} is not in {} (it has cameras 0..{})", c, path.string(), all.num_cameras() - 1);
+      throw make_error("--cams: camera {} is not in {} (it has cameras 0..{})", c, path.string(),
+                       all.num_cameras() - 1);
     }
     out.T_imu_cam.push_back(all.T_imu_cam[static_cast<std::size_t>(c)]);
     out.cameras.push_back(all.cameras[static_cast<std::size_t>(c)]);
@@ -59,7 +60,8 @@ io::OutputFolder prepare_output(const SimulationOptions& options) {
   if (out.empty()) throw make_error("no output folder given");
   io::OutputFolder folder(out, "vkvio simulate");
   for (const fs::path& stale : folder.remove_stale_temporaries(sequence_file_names())) {
-    folder.add_warning(fmt::format("{}: removed a temporary left by a vkvio that was stopped while writing", stale.string()));
+    folder.add_warning(
+        fmt::format("{}: removed a temporary left by a vkvio that was stopped while writing", stale.string()));
   }
   if ((fs::exists(out / "mav0") || fs::exists(out / "sequence.json")) && !options.overwrite) {
     throw make_error("{}: holds a sequence already (pass --overwrite to replace it)", out.string());
@@ -103,13 +105,15 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
     const int64_t t0 = spline->first_knot_ns();  // the file's first sample
     begin_ns = std::max(spline->begin_ns() + pad_ns, t0 + static_cast<int64_t>(std::llround(options.t_start_s * 1e9)));
     end_ns = spline->end_ns() - pad_ns;
-    if (options.t_end_s >= 0.0) end_ns = std::min(end_ns, t0 + static_cast<int64_t>(std::llround(options.t_end_s * 1e9)));
+    if (options.t_end_s >= 0.0)
+      end_ns = std::min(end_ns, t0 + static_cast<int64_t>(std::llround(options.t_end_s * 1e9)));
   } else {
     spline.emplace(procedural_trajectory(options.procedural, scene, head_mount(calibration)));
     const int64_t t0 = options.procedural.t0_ns;
     begin_ns = std::max(t0 + pad_ns, t0 + static_cast<int64_t>(std::llround(options.t_start_s * 1e9)));
     end_ns = t0 + static_cast<int64_t>(std::llround(options.procedural.duration_s * 1e9)) - pad_ns;
-    if (options.t_end_s >= 0.0) end_ns = std::min(end_ns, t0 + static_cast<int64_t>(std::llround(options.t_end_s * 1e9)));
+    if (options.t_end_s >= 0.0)
+      end_ns = std::min(end_ns, t0 + static_cast<int64_t>(std::llround(options.t_end_s * 1e9)));
   }
 
   // The IMU: synthesised, or the real file's samples in the span.
@@ -154,16 +158,17 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
       const double t_s = static_cast<double>(t - capture_ns.front()) * 1e-9;
       const double margin = scene.room_margin_m(centre);
       if (margin < options.room_margin_m) {
-        throw make_error("{}: camera {} is {:.2f} m from the room's walls at {:.2f} s (at [{:.2f}, {:.2f}, {:.2f}]); "
-                         "the scene needs at least --room-margin {} m",
-                         options.scene.string(), c, margin, t_s, centre.x(), centre.y(), centre.z(),
-                         options.room_margin_m);
+        throw make_error(
+            "{}: camera {} is {:.2f} m from the room's walls at {:.2f} s (at [{:.2f}, {:.2f}, {:.2f}]); "
+            "the scene needs at least --room-margin {} m",
+            options.scene.string(), c, margin, t_s, centre.x(), centre.y(), centre.z(), options.room_margin_m);
       }
       std::string nearest;
       const double clearance = scene.clearance_m(centre, &nearest);
       if (clearance < options.clearance_m) {
-        throw make_error("{}: camera {} passes {:.2f} m from '{}' at {:.2f} s; the scene needs at least --clearance {} m",
-                         options.scene.string(), c, clearance, nearest, t_s, options.clearance_m);
+        throw make_error(
+            "{}: camera {} passes {:.2f} m from '{}' at {:.2f} s; the scene needs at least --clearance {} m",
+            options.scene.string(), c, clearance, nearest, t_s, options.clearance_m);
       }
       if (clearance < report.min_clearance_m) {
         report.min_clearance_m = clearance;
@@ -185,7 +190,8 @@ SimulationReport simulate(const SimulationOptions& options, const SimulationProg
     stamp_ns[i] = capture_ns[i] + offset_ns + jitter;
     if (i > 0 && stamp_ns[i] <= stamp_ns[i - 1]) stamp_ns[i] = stamp_ns[i - 1] + 1'000'000;
   }
-  const double last_imu_s = imu.samples.empty() ? 0.0 : static_cast<double>(imu.samples.back().t_ns - capture_ns.front()) * 1e-9;
+  const double last_imu_s =
+      imu.samples.empty() ? 0.0 : static_cast<double>(imu.samples.back().t_ns - capture_ns.front()) * 1e-9;
   check_faults_apply(faults, {calibration.num_cameras(), capture_ns.size(),
                               static_cast<double>(capture_ns.back() - capture_ns.front()) * 1e-9, last_imu_s});
 

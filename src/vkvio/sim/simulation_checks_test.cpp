@@ -42,10 +42,12 @@ TEST(SimulationChecks, BadNumbersNameTheOptionAndTheRange) {
   EXPECT_EQ(message([](SimulationOptions& o) { o.procedural.duration_s = -5; }),
             "--duration -5: expected seconds in (0, 3600]");
   EXPECT_TRUE(contains(message([](SimulationOptions& o) { o.procedural.duration_s = NAN; }), "--duration nan"));
-  EXPECT_TRUE(contains(message([](SimulationOptions& o) { o.pixel_noise = -2; }), "--noise -2: expected grey levels in [0, 255]"));
+  EXPECT_TRUE(contains(message([](SimulationOptions& o) { o.pixel_noise = -2; }),
+                       "--noise -2: expected grey levels in [0, 255]"));
   EXPECT_TRUE(contains(message([](SimulationOptions& o) { o.faults.timestamp_jitter_ms = NAN; }), "--jitter nan"));
   EXPECT_TRUE(contains(message([](SimulationOptions& o) { o.faults.time_offset_ms = INFINITY; }), "--time-offset inf"));
-  EXPECT_TRUE(contains(message([](SimulationOptions& o) { o.camera_rate_hz = 0; }), "--cam-rate 0: expected Hz in (0, 1000]"));
+  EXPECT_TRUE(
+      contains(message([](SimulationOptions& o) { o.camera_rate_hz = 0; }), "--cam-rate 0: expected Hz in (0, 1000]"));
   EXPECT_TRUE(contains(message([](SimulationOptions& o) { o.gyro_noise_density = -3; }),
                        "--gyro-noise -3: expected -1 (the calibration's) or a density"));
   EXPECT_TRUE(contains(message([](SimulationOptions& o) { o.quality.supersample = 0; }), "--ss 0"));

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "test_data.hpp"
-#include "vkvio/core/error.hpp"
 #include "test_rigs.hpp"
+#include "vkvio/core/error.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/png_io.hpp"
@@ -211,7 +211,7 @@ TEST_F(SimulationTest, ImuGapsJitterAndTimeOffsetShiftOnlyWhatTheyShould) {
     if (t_s >= 1.5 && t_s < 1.9) ++in_gap;
   }
   EXPECT_EQ(in_gap, 0u);
-  EXPECT_EQ(imu.size(), 801u - 80u);  // 0.4 s at 200 Hz
+  EXPECT_EQ(imu.size(), 801u - 80u);                       // 0.4 s at 200 Hz
   EXPECT_EQ(imu.front().t_ns, first_frame - 100'000'000);  // the IMU clock is not shifted
   const std::vector<int64_t> t = stamps(o.out_dir, 0);
   for (std::size_t k = 0; k < t.size(); ++k) EXPECT_EQ(t[k], nominal_ns(o, static_cast<int>(k)) + 7'000'000);

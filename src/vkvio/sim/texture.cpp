@@ -123,9 +123,7 @@ Texture::Texture(const TextureSpec& spec) : size_(spec.size_texels) {
   }
   std::vector<float> base(static_cast<std::size_t>(size_) * size_);
   switch (spec.kind) {
-    case TextureKind::Mix:
-      base = make_mix(spec);
-      break;
+    case TextureKind::Mix: base = make_mix(spec); break;
     case TextureKind::Checker:
       if (spec.square_texels <= 0 || size_ % (2 * spec.square_texels) != 0) {
         throw make_error("checker texture: square {} texels does not tile a {} texture", spec.square_texels, size_);
@@ -137,9 +135,7 @@ Texture::Texture(const TextureSpec& spec) : size_(spec.size_texels) {
         }
       }
       break;
-    case TextureKind::Constant:
-      std::fill(base.begin(), base.end(), spec.value);
-      break;
+    case TextureKind::Constant: std::fill(base.begin(), base.end(), spec.value); break;
   }
   levels_.push_back(quantise(base));
   // Mips from float averages of the float level above (keeps grey levels unbiased by rounding).

@@ -14,11 +14,11 @@ enum class TextureKind { Mix, Checker, Constant };
 
 struct TextureSpec {
   TextureKind kind = TextureKind::Mix;
-  int size_texels = 1024;     ///< power of two; the texture repeats with this period
-  uint64_t seed = 1;          ///< Mix: which pattern
-  int square_texels = 32;     ///< Checker: the side of one square
-  int shapes = 2500;          ///< Mix: number of rectangles and discs
-  float value = 128.0f;       ///< Constant: the grey level
+  int size_texels = 1024;  ///< power of two; the texture repeats with this period
+  uint64_t seed = 1;       ///< Mix: which pattern
+  int square_texels = 32;  ///< Checker: the side of one square
+  int shapes = 2500;       ///< Mix: number of rectangles and discs
+  float value = 128.0f;    ///< Constant: the grey level
 };
 
 /// A tiling texture and its mip levels (level k is size/2^k square, box-filtered from level k-1).

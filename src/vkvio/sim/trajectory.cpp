@@ -39,8 +39,8 @@ SE3d head_pose(ProceduralMotion motion, double tau, const Eigen::Vector3d& c, do
       // A lemniscate-like Lissajous 2:1 curve, 24 s per loop at radius 1.5 m, with the head
       // looking along the way, bobbing in height, pitching and rolling a little (IMU excitation).
       const double w = 2.0 * kPi / 24.0;
-      const Eigen::Vector3d p = c + Eigen::Vector3d(r * std::sin(w * tau), 0.5 * r * std::sin(2 * w * tau),
-                                                    0.25 * std::sin(3 * w * tau));
+      const Eigen::Vector3d p =
+          c + Eigen::Vector3d(r * std::sin(w * tau), 0.5 * r * std::sin(2 * w * tau), 0.25 * std::sin(3 * w * tau));
       const double vx = r * w * std::cos(w * tau), vy = r * w * std::cos(2 * w * tau);
       const double yaw = std::atan2(vy, vx) + 0.35 * std::sin(0.9 * tau);
       return SE3d(head_rotation(yaw, 0.12 * std::sin(0.7 * tau), 0.10 * std::sin(1.1 * tau + 0.4)), p);
@@ -51,9 +51,9 @@ SE3d head_pose(ProceduralMotion motion, double tau, const Eigen::Vector3d& c, do
       const double rx = r, ry = 0.7 * r;
       const double w = 1.1 / (0.5 * (rx + ry));
       const double th = w * tau;
-      const Eigen::Vector3d p = c + Eigen::Vector3d(rx * std::cos(th), ry * std::sin(th),
-                                                    0.03 * std::sin(2 * kPi * 2.0 * tau)) +
-                                0.02 * std::sin(2 * kPi * 1.0 * tau) * Eigen::Vector3d(std::cos(th), std::sin(th), 0);
+      const Eigen::Vector3d p =
+          c + Eigen::Vector3d(rx * std::cos(th), ry * std::sin(th), 0.03 * std::sin(2 * kPi * 2.0 * tau)) +
+          0.02 * std::sin(2 * kPi * 1.0 * tau) * Eigen::Vector3d(std::cos(th), std::sin(th), 0);
       const double heading = std::atan2(ry * std::cos(th), -rx * std::sin(th));
       const double yaw = heading + 0.45 * std::sin(2 * kPi * 0.2 * tau);
       return SE3d(head_rotation(yaw, 0.14 * std::sin(2 * kPi * 0.13 * tau), 0.03 * std::sin(2 * kPi * 1.0 * tau)), p);
@@ -67,7 +67,8 @@ SE3d head_pose(ProceduralMotion motion, double tau, const Eigen::Vector3d& c, do
       const double dth = w + 0.125 * w * std::cos(0.5 * w * tau);
       const Eigen::Vector3d p = c + Eigen::Vector3d(rx * std::cos(th), ry * std::sin(th), 0.0);
       const double heading = std::atan2(ry * std::cos(th) * dth, -rx * std::sin(th) * dth);
-      return SE3d(head_rotation(heading, 0.015 * std::sin(2 * kPi * 0.7 * tau), 0.02 * std::sin(2 * kPi * 0.4 * tau)), p);
+      return SE3d(head_rotation(heading, 0.015 * std::sin(2 * kPi * 0.7 * tau), 0.02 * std::sin(2 * kPi * 0.4 * tau)),
+                  p);
     }
   }
   return SE3d();
@@ -84,12 +85,9 @@ ProceduralMotion procedural_motion_from_name(std::string_view name) {
 
 std::string_view procedural_motion_name(ProceduralMotion motion) {
   switch (motion) {
-    case ProceduralMotion::FigureEight:
-      return "figure8";
-    case ProceduralMotion::Walk:
-      return "walk";
-    case ProceduralMotion::Drive:
-      return "drive";
+    case ProceduralMotion::FigureEight: return "figure8";
+    case ProceduralMotion::Walk: return "walk";
+    case ProceduralMotion::Drive: return "drive";
   }
   return "?";
 }
@@ -97,7 +95,8 @@ std::string_view procedural_motion_name(ProceduralMotion motion) {
 PoseSpline spline_from_ground_truth(const std::filesystem::path& path) {
   const io::Trajectory trajectory = io::read_trajectory(path);
   const auto& poses = trajectory.poses;
-  if (poses.size() < 8) throw make_error("{}: has {} poses, a trajectory needs at least 8", path.string(), poses.size());
+  if (poses.size() < 8)
+    throw make_error("{}: has {} poses, a trajectory needs at least 8", path.string(), poses.size());
   std::vector<int64_t> steps;
   for (std::size_t i = 1; i < poses.size(); ++i) {
     const int64_t dt = poses[i].t_ns - poses[i - 1].t_ns;
@@ -130,8 +129,8 @@ PoseSpline spline_from_ground_truth(const std::filesystem::path& path) {
 SE3d head_mount(const camera::Calibration& calibration) {
   if (calibration.num_cameras() == 0) throw make_error("the calibration has no camera");
   const Eigen::Matrix3d R_imu_cam = calibration.T_imu_cam[0].rotation_matrix();
-  const Eigen::Vector3d forward = R_imu_cam.col(2);       // optical axis
-  Eigen::Vector3d up = -R_imu_cam.col(1);                  // image up
+  const Eigen::Vector3d forward = R_imu_cam.col(2);  // optical axis
+  Eigen::Vector3d up = -R_imu_cam.col(1);            // image up
   up = (up - up.dot(forward) * forward).normalized();
   Eigen::Matrix3d R_imu_head;
   R_imu_head.col(0) = forward;
@@ -151,7 +150,8 @@ PoseSpline procedural_trajectory(const ProceduralOptions& options, const Scene& 
   std::vector<SE3d> control;
   // Two knots before the start and after the end, so the spline covers [t0, t0 + duration].
   for (int64_t t = -kDtNs; t <= span_ns + 2 * kDtNs; t += kDtNs) {
-    const double tau = warped_time(static_cast<double>(t) * 1e-9, options.still_s, options.ramp_s) * options.speed_scale;
+    const double tau =
+        warped_time(static_cast<double>(t) * 1e-9, options.still_s, options.ramp_s) * options.speed_scale;
     control.push_back(head_pose(options.motion, tau, scene.path_center, scene.path_radius_m) * T_head_imu);
   }
   return PoseSpline(options.t0_ns - kDtNs, kDtNs, std::move(control));

@@ -32,10 +32,10 @@ SE3d head_mount(const camera::Calibration& calibration);
 
 struct ProceduralOptions {
   ProceduralMotion motion = ProceduralMotion::FigureEight;
-  double duration_s = 20.0;   ///< whole span, the still start included
-  double still_s = 2.0;       ///< standing still first (for a static initialisation)
-  double ramp_s = 1.5;        ///< easing from still into full speed
-  double speed_scale = 1.0;   ///< multiplies the motion's pace
+  double duration_s = 20.0;                   ///< whole span, the still start included
+  double still_s = 2.0;                       ///< standing still first (for a static initialisation)
+  double ramp_s = 1.5;                        ///< easing from still into full speed
+  double speed_scale = 1.0;                   ///< multiplies the motion's pace
   int64_t t0_ns = 1'000'000'000'000'000'000;  ///< first timestamp (a plausible epoch in ns)
 };
 

@@ -79,7 +79,7 @@ TEST(SimTrajectory, ProceduralCameraZeroLooksForwardAndUpright) {
   const camera::Calibration calib = euroc();
   const SE3d T_head_imu = head_mount(calib);
   const Eigen::Matrix3d R_head_cam = (T_head_imu * calib.T_imu_cam[0]).rotation_matrix();
-  EXPECT_GT(R_head_cam.col(2).dot(Eigen::Vector3d::UnitX()), 0.999);   // optical axis forward
+  EXPECT_GT(R_head_cam.col(2).dot(Eigen::Vector3d::UnitX()), 0.999);    // optical axis forward
   EXPECT_GT((-R_head_cam.col(1)).dot(Eigen::Vector3d::UnitZ()), 0.99);  // image up is up
 }
 
@@ -125,7 +125,8 @@ TEST(SimImu, NoiseFreeImuIntegratesBackToTheProceduralTrajectory) {
 
 TEST(SimImu, NoiseFreeImuIntegratesBackToTheRealV101Trajectory) {
   const PoseSpline spline = spline_from_ground_truth(kData / "trajectories" / "V101_body.csv");
-  expect_imu_integrates_back(spline, euroc().imu, spline.begin_ns() + 20'000'000'000, spline.begin_ns() + 30'000'000'000);
+  expect_imu_integrates_back(spline, euroc().imu, spline.begin_ns() + 20'000'000'000,
+                             spline.begin_ns() + 30'000'000'000);
 }
 
 TEST(SimImu, NoiseAndBiasWalksFollowTheCalibrationsDensities) {

@@ -72,7 +72,8 @@ std::string FoxgloveSession::handle(std::string_view text) {
       if (std::find(channel_ids_.begin(), channel_ids_.end(), channel) == channel_ids_.end()) {
         return status(fmt::format("subscribe: channel {} is not advertised", channel));
       }
-      if (channel_of_subscription_.count(id) != 0) return status(fmt::format("subscribe: subscription id {} is in use", id));
+      if (channel_of_subscription_.count(id) != 0)
+        return status(fmt::format("subscribe: subscription id {} is in use", id));
       channel_of_subscription_[id] = channel;
     }
     return {};

@@ -47,20 +47,23 @@ TEST(FoxgloveProtocol, MessageDataFrameDecodes) {
 
 TEST(FoxgloveProtocol, SubscribeUnsubscribeAndBadRequestsGetAStatus) {
   FoxgloveSession session(channels());
-  EXPECT_EQ(session.handle(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":1},{"id":5,"channelId":1}]})"), "");
+  EXPECT_EQ(session.handle(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":1},{"id":5,"channelId":1}]})"),
+            "");
   EXPECT_EQ(session.subscriptions_of(1), (std::vector<uint32_t>{0, 5}));
   EXPECT_TRUE(session.subscriptions_of(2).empty());
   EXPECT_EQ(session.handle(R"({"op":"unsubscribe","subscriptionIds":[0]})"), "");
   EXPECT_EQ(session.subscriptions_of(1), (std::vector<uint32_t>{5}));
-  for (const char* bad : {"not json", "[1]", R"({"op":"subscribe"})", R"({"op":"subscribe","subscriptions":[{"id":-1,"channelId":1}]})",
-                          R"({"op":"subscribe","subscriptions":[{"id":9,"channelId":99}]})",
-                          R"({"op":"subscribe","subscriptions":[{"id":5,"channelId":2}]})", R"({"op":"clientAdvertise"})"}) {
+  for (const char* bad :
+       {"not json", "[1]", R"({"op":"subscribe"})", R"({"op":"subscribe","subscriptions":[{"id":-1,"channelId":1}]})",
+        R"({"op":"subscribe","subscriptions":[{"id":9,"channelId":99}]})",
+        R"({"op":"subscribe","subscriptions":[{"id":5,"channelId":2}]})", R"({"op":"clientAdvertise"})"}) {
     const auto reply = nlohmann::json::parse(session.handle(bad));
     EXPECT_EQ(reply["op"], "status") << bad;
     EXPECT_EQ(reply["level"], 2) << bad;
     EXPECT_FALSE(reply["message"].get<std::string>().empty()) << bad;
   }
-  EXPECT_NE(nlohmann::json::parse(session.handle(R"({"op":"subscribe","subscriptions":[{"id":9,"channelId":99}]})"))["message"]
+  EXPECT_NE(nlohmann::json::parse(
+                session.handle(R"({"op":"subscribe","subscriptions":[{"id":9,"channelId":99}]})"))["message"]
                 .get<std::string>()
                 .find("channel 99 is not advertised"),
             std::string::npos);

@@ -48,7 +48,8 @@ void RunMcapExporter::add(const odometry::FrameResult& result, const Image16* ca
   if (result.pose) {
     const backend::PoseEstimate& pose = *result.pose;
     writer_.write(odometry_, t, t, odometry_message(pose));
-    writer_.write(tf_, t, t, tf_message(result.t_ns, {{std::string(kWorldFrame), std::string(kBodyFrame), pose.T_world_imu}}));
+    writer_.write(tf_, t, t,
+                  tf_message(result.t_ns, {{std::string(kWorldFrame), std::string(kBodyFrame), pose.T_world_imu}}));
     writer_.write(landmarks_, t, t, point_cloud_message(result.t_ns, pose.landmarks_world));
     poses_.emplace_back(result.t_ns, pose.T_world_imu);
     if (last_path_t_ns_ == INT64_MIN || result.t_ns - last_path_t_ns_ >= options_.path_period_ns) {

@@ -43,7 +43,8 @@ TEST(RunMcapExport, WritesEveryChannelAndTheMessagesDecode) {
       r.frame_index = static_cast<std::size_t>(f);
       r.t_ns = 1'000'000'000 + int64_t{f} * 50'000'000;
       r.backend_ms = 2.5;
-      r.cam0_keypoints = {Keypoint{1, Eigen::Vector2f(10.0f + f, 20), 1}, Keypoint{static_cast<KeypointId>(100 + f), Eigen::Vector2f(30, 30), 1}};
+      r.cam0_keypoints = {Keypoint{1, Eigen::Vector2f(10.0f + f, 20), 1},
+                          Keypoint{static_cast<KeypointId>(100 + f), Eigen::Vector2f(30, 30), 1}};
       if (f >= 2) {
         backend::PoseEstimate pose;
         pose.t_ns = r.t_ns;
@@ -61,11 +62,12 @@ TEST(RunMcapExport, WritesEveryChannelAndTheMessagesDecode) {
   }
   io::McapFile file(dir / "run.mcap");
   std::map<std::string, std::vector<std::vector<uint8_t>>> by_topic;
-  const io::BagScanResult scan = file.scan([](std::size_t) { return true; },
-                                           [&](const io::BagMessage& m) {
-                                             by_topic[file.topics()[m.topic].name].emplace_back(m.bytes.begin(), m.bytes.end());
-                                           },
-                                           [](uint64_t, uint64_t) {});
+  const io::BagScanResult scan =
+      file.scan([](std::size_t) { return true; },
+                [&](const io::BagMessage& m) {
+                  by_topic[file.topics()[m.topic].name].emplace_back(m.bytes.begin(), m.bytes.end());
+                },
+                [](uint64_t, uint64_t) {});
   ASSERT_TRUE(scan.complete) << scan.stopped_reason;
   std::map<std::string, std::string> types;
   for (const io::BagTopic& t : file.topics()) types[t.name] = t.type;

@@ -13,7 +13,8 @@ using Colour = std::array<uint8_t, 3>;
 
 void put(RgbImage& out, int x, int y, const Colour& c) {
   if (x < 0 || y < 0 || x >= out.width || y >= out.height) return;
-  const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width) + static_cast<std::size_t>(x)) * 3;
+  const std::size_t i =
+      (static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width) + static_cast<std::size_t>(x)) * 3;
   out.rgb[i] = c[0];
   out.rgb[i + 1] = c[1];
   out.rgb[i + 2] = c[2];

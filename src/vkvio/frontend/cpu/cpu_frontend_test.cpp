@@ -54,7 +54,8 @@ void expect_plausible_stereo(const camera::Calibration& calib, const std::vector
   int pairs = 0, plausible = 0;
   for (const FrameObservations& obs : observations) {
     for (const Keypoint& k1 : obs.cams[1]) {
-      const auto it = std::find_if(obs.cams[0].begin(), obs.cams[0].end(), [&](const Keypoint& k) { return k.id == k1.id; });
+      const auto it =
+          std::find_if(obs.cams[0].begin(), obs.cams[0].end(), [&](const Keypoint& k) { return k.id == k1.id; });
       if (it == obs.cams[0].end()) continue;
       ++pairs;
       const std::optional<float> error = rig.epipolar_error(it->px, 1, k1.px);
@@ -73,7 +74,8 @@ void expect_plausible_stereo(const camera::Calibration& calib, const std::vector
       plausible += s.x() > min_depth_m && s.x() < max_depth_m && s.y() > 0;
     }
   }
-  std::printf("stereo: %d cam0-cam1 pairs, %d with depth in [%.1f, %.1f] m\n", pairs, plausible, min_depth_m, max_depth_m);
+  std::printf("stereo: %d cam0-cam1 pairs, %d with depth in [%.1f, %.1f] m\n", pairs, plausible, min_depth_m,
+              max_depth_m);
   ASSERT_GT(pairs, 100);
   EXPECT_GE(plausible, pairs * 9 / 10);
 }
@@ -106,9 +108,10 @@ TEST_F(CpuFrontendOnEuRoC, TracksTheStaticSequenceLikeBasalt) {
   const double survival0 = median(r.stats.survival(0));
   const double track_median = median_of(r.stats.track_lengths(0));
   const double persistence = first_frame_persistence(r.observations);
-  std::printf("EuRoC: cam0 %.1f, cam1 %.1f points per frame; cam0 survival median %.3f; median track length %.0f; "
-              "%.2f of the first frame's points tracked to the end\n",
-              cam0, cam1, survival0, track_median, persistence);
+  std::printf(
+      "EuRoC: cam0 %.1f, cam1 %.1f points per frame; cam0 survival median %.3f; median track length %.0f; "
+      "%.2f of the first frame's points tracked to the end\n",
+      cam0, cam1, survival0, track_median, persistence);
   EXPECT_GE(cam0, 112);
   EXPECT_LE(cam0, 170);
   EXPECT_GE(cam1, 55);
@@ -151,8 +154,8 @@ TEST_F(CpuFrontendOnEuRoC, StillCameraCollectsNoDuplicateTracksInCam1) {
   const int basalt_pairs = run_passes(0.0f, basalt_counts);
   const int pairs = run_passes(FrontendConfig{}.duplicate_track_radius_px, counts);
   std::printf("cam1 after each pass: Basalt's rule %zu %zu %zu %zu (%d pairs < 1 px), VkVIO %zu %zu %zu %zu (%d)\n",
-              basalt_counts[0], basalt_counts[1], basalt_counts[2], basalt_counts[3], basalt_pairs, counts[0], counts[1],
-              counts[2], counts[3], pairs);
+              basalt_counts[0], basalt_counts[1], basalt_counts[2], basalt_counts[3], basalt_pairs, counts[0],
+              counts[1], counts[2], counts[3], pairs);
   EXPECT_GE(basalt_pairs, 2);  // the mechanism is there to remove (3 pairs on these frames)
   EXPECT_EQ(pairs, 0);
   EXPECT_LE(counts[3], counts[0] + 3);  // a few cells' worth of noise, not a growth
@@ -299,7 +302,8 @@ TEST_F(CpuFrontendOnEuRoC, ThreeCamerasMatchCam0IntoEveryOtherCamera) {
     for (const Keypoint& k : obs.cams[1]) cam1[k.id] = k.px;
     int shared_with_cam0 = 0;
     for (const Keypoint& k : obs.cams[2]) {
-      const bool in_cam0 = std::any_of(obs.cams[0].begin(), obs.cams[0].end(), [&](const Keypoint& k0) { return k0.id == k.id; });
+      const bool in_cam0 =
+          std::any_of(obs.cams[0].begin(), obs.cams[0].end(), [&](const Keypoint& k0) { return k0.id == k.id; });
       if (!in_cam0) continue;
       ++shared_with_cam0;
       ASSERT_TRUE(cam1.count(k.id)) << "id " << k.id;
@@ -338,7 +342,8 @@ TEST_F(CpuFrontendOnEuRoC, PredictedPositionsCarryTracksAcrossLargeMotion) {
     for (const Keypoint& k : obs0.cams[0]) {
       if (k.px.x() + kShift >= 730) continue;  // pushed out of the image
       ++candidates;
-      const auto it = std::find_if(obs1.cams[0].begin(), obs1.cams[0].end(), [&](const Keypoint& k1) { return k1.id == k.id; });
+      const auto it =
+          std::find_if(obs1.cams[0].begin(), obs1.cams[0].end(), [&](const Keypoint& k1) { return k1.id == k.id; });
       ok += it != obs1.cams[0].end() && (it->px - k.px - Eigen::Vector2f(kShift, 0)).norm() < 0.05f;
     }
     return static_cast<double>(ok) / std::max(candidates, 1);
@@ -373,9 +378,10 @@ TEST_F(CpuFrontendOnKitti, TracksTheDriveLikeBasalt) {
   const double survival0 = median(r.stats.survival(0));
   const double survival1 = median(r.stats.survival(1));
   const double track_median = median_of(r.stats.track_lengths(0));
-  std::printf("KITTI: cam0 %.1f, cam1 %.1f points per frame; survival median cam0 %.3f cam1 %.3f; median track "
-              "length %.0f\n",
-              cam0, cam1, survival0, survival1, track_median);
+  std::printf(
+      "KITTI: cam0 %.1f, cam1 %.1f points per frame; survival median cam0 %.3f cam1 %.3f; median track "
+      "length %.0f\n",
+      cam0, cam1, survival0, survival1, track_median);
   EXPECT_GE(cam0, 420);
   EXPECT_LE(cam0, 640);
   EXPECT_GE(cam1, 200);

@@ -71,9 +71,9 @@ bool is_corner(const uint8_t* center, const CircleOffsets& circle, int threshold
 }  // namespace
 
 int fast_score(ImageView<const uint8_t> image, int x, int y) {
-  VKVIO_ENSURE(x >= kFastMarginPx && y >= kFastMarginPx && x < image.width - kFastMarginPx &&
-                   y < image.height - kFastMarginPx,
-               "pixel ({}, {}) is closer than 3 px to the border of a {}x{} image", x, y, image.width, image.height);
+  VKVIO_ENSURE(
+      x >= kFastMarginPx && y >= kFastMarginPx && x < image.width - kFastMarginPx && y < image.height - kFastMarginPx,
+      "pixel ({}, {}) is closer than 3 px to the border of a {}x{} image", x, y, image.width, image.height);
   return score_at(&image(x, y), CircleOffsets(image.stride_px));
 }
 

@@ -26,10 +26,9 @@ bool DetectionFilter::accepts(float x, float y) const {
 
 std::vector<FastCorner> cell_candidates(ImageView<const uint8_t> level0_u8, int cell_x, int cell_y, int cell_px,
                                         int min_threshold, Image<int16_t>& scratch) {
-  VKVIO_ENSURE(cell_x >= 0 && cell_y >= 0 && cell_x + cell_px <= level0_u8.width &&
-                   cell_y + cell_px <= level0_u8.height,
-               "cell ({}, {}) of {} px outside a {}x{} image", cell_x, cell_y, cell_px, level0_u8.width,
-               level0_u8.height);
+  VKVIO_ENSURE(
+      cell_x >= 0 && cell_y >= 0 && cell_x + cell_px <= level0_u8.width && cell_y + cell_px <= level0_u8.height,
+      "cell ({}, {}) of {} px outside a {}x{} image", cell_x, cell_y, cell_px, level0_u8.width, level0_u8.height);
   fast_score_map(level0_u8.sub(cell_x, cell_y, cell_px, cell_px), min_threshold, scratch);
   std::vector<FastCorner> corners = nonmax_survivors(scratch);
   for (FastCorner& c : corners) {
@@ -58,7 +57,8 @@ std::vector<FastCorner> detect_cell_keypoints(ImageView<const uint8_t> level0_u8
   // 40 discards nearly every pixel of a textured cell.
   for (int threshold : thresholds) {
     selected.clear();
-    for (const FastCorner& c : cell_candidates(level0_u8, cell_x, cell_y, config.detection_grid_size_px, threshold, scratch)) {
+    for (const FastCorner& c :
+         cell_candidates(level0_u8, cell_x, cell_y, config.detection_grid_size_px, threshold, scratch)) {
       if (static_cast<int>(selected.size()) >= config.detection_num_points_cell) break;
       if (filter.accepts(static_cast<float>(c.x), static_cast<float>(c.y))) selected.push_back(c);
     }
@@ -77,8 +77,8 @@ void shift_to_u8(ImageView<const uint16_t> image, Image8& out) {
 }
 
 std::vector<NewKeypoint> detect_grid(const Image16& level0, const std::vector<Eigen::Vector2f>& existing_px,
-                                      const FrontendConfig& config, std::span<const MaskRect> masks,
-                                      const std::vector<uint8_t>& skip_cell) {
+                                     const FrontendConfig& config, std::span<const MaskRect> masks,
+                                     const std::vector<uint8_t>& skip_cell) {
   const CellGrid grid = make_cell_grid(level0.width(), level0.height(), config.detection_grid_size_px);
   const int num_cells = grid.num_cells();
   VKVIO_ENSURE(skip_cell.empty() || static_cast<int>(skip_cell.size()) == num_cells,
@@ -90,7 +90,8 @@ std::vector<NewKeypoint> detect_grid(const Image16& level0, const std::vector<Ei
   }
   std::vector<int> todo;
   for (int cell = 0; cell < num_cells; ++cell) {
-    if (!occupied[static_cast<std::size_t>(cell)] && (skip_cell.empty() || !skip_cell[static_cast<std::size_t>(cell)])) {
+    if (!occupied[static_cast<std::size_t>(cell)] &&
+        (skip_cell.empty() || !skip_cell[static_cast<std::size_t>(cell)])) {
       todo.push_back(cell);
     }
   }

@@ -11,8 +11,8 @@
 #include "vkvio/core/image.hpp"
 #include "vkvio/frontend/cell_grid.hpp"
 #include "vkvio/frontend/cpu/fast_detector.hpp"
-#include "vkvio/frontend/keypoint_ids.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
+#include "vkvio/frontend/keypoint_ids.hpp"
 
 namespace vkvio::frontend::cpu {
 
@@ -58,7 +58,7 @@ void shift_to_u8(ImageView<const uint16_t> image, Image8& out);
 /// cell order (column-major), then descending score, ties by y then x, so ids assigned in this
 /// order are deterministic.
 std::vector<NewKeypoint> detect_grid(const Image16& level0, const std::vector<Eigen::Vector2f>& existing_px,
-                                      const FrontendConfig& config, std::span<const MaskRect> masks = {},
-                                      const std::vector<uint8_t>& skip_cell = {});
+                                     const FrontendConfig& config, std::span<const MaskRect> masks = {},
+                                     const std::vector<uint8_t>& skip_cell = {});
 
 }  // namespace vkvio::frontend::cpu

@@ -53,8 +53,8 @@ Image16 random_image(int w, int h, uint32_t seed) {
 }
 
 TEST(ImagePyramid, MatchesThePlainDefinitionOnRandomImagesOfOddAndEvenSizes) {
-  const std::vector<std::pair<int, int>> sizes = {{752, 480}, {751, 479}, {1242, 375}, {65, 33}, {13, 7},
-                                                  {6, 6},     {5, 3},     {4, 4},      {3, 2},  {2, 2}, {1, 1}};
+  const std::vector<std::pair<int, int>> sizes = {{752, 480}, {751, 479}, {1242, 375}, {65, 33}, {13, 7}, {6, 6},
+                                                  {5, 3},     {4, 4},     {3, 2},      {2, 2},   {1, 1}};
   uint32_t seed = 1;
   for (const auto& [w, h] : sizes) {
     const Image16 image = random_image(w, h, seed++);

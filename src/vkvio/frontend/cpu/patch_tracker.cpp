@@ -107,7 +107,8 @@ bool build_patch_template(const Image16& level, const Eigen::Vector2f& center_px
   // degenerate direction (an edge) stays put instead of exploding: kept for behavioural parity.
   const Eigen::Matrix3f hessian_inv = hessian.ldlt().solve(Eigen::Matrix3f::Identity());
   out.solver = hessian_inv * jac;
-  for (int i = n_points; i < static_cast<int>(kMaxPatternPoints); ++i) out.normalized[static_cast<std::size_t>(i)] = -1.0f;
+  for (int i = n_points; i < static_cast<int>(kMaxPatternPoints); ++i)
+    out.normalized[static_cast<std::size_t>(i)] = -1.0f;
   out.mean = mean;
   out.num_valid = num_valid;
   if (!out.solver.allFinite()) return false;
@@ -209,7 +210,8 @@ std::optional<Eigen::Vector2f> track_point(const ImagePyramid& ref, const ImageP
         guess_px.y() < static_cast<float>(target0.height()))) {
     return std::nullopt;
   }
-  const std::optional<Eigen::Vector2f> forward = track_point_one_way(ref, target, ref_px, guess_px, config, ref_templates);
+  const std::optional<Eigen::Vector2f> forward =
+      track_point_one_way(ref, target, ref_px, guess_px, config, ref_templates);
   if (!forward) return std::nullopt;
   const Eigen::Vector2f offset = guess_px - ref_px;
   const std::optional<Eigen::Vector2f> backward =

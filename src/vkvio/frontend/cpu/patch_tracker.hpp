@@ -80,8 +80,7 @@ std::optional<Eigen::Vector2f> track_point_one_way(const ImagePyramid& ref, cons
 /// `target_templates_out`: receives the backward pass's templates on `target` at the result.
 std::optional<Eigen::Vector2f> track_point(const ImagePyramid& ref, const ImagePyramid& target,
                                            const Eigen::Vector2f& ref_px, const Eigen::Vector2f& guess_px,
-                                           const FrontendConfig& config,
-                                           const PointTemplates* ref_templates = nullptr,
+                                           const FrontendConfig& config, const PointTemplates* ref_templates = nullptr,
                                            PointTemplates* target_templates_out = nullptr);
 
 }  // namespace vkvio::frontend::cpu

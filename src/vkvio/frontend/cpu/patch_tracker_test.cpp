@@ -16,7 +16,6 @@
 namespace vkvio::frontend::cpu {
 namespace {
 
-
 /// target(p') = source(p) with p' = R(θ)(p − c) + c + t, i.e. content moved by the rigid motion
 /// (band-limited, see subpixel_synthesis.hpp: integer shifts are exact copies inside the image).
 Image16 warp_rigid(const Image16& source, double theta, const Eigen::Vector2d& center, const Eigen::Vector2d& t) {
@@ -25,7 +24,8 @@ Image16 warp_rigid(const Image16& source, double theta, const Eigen::Vector2d& c
 
 Eigen::Vector2f moved(const Eigen::Vector2f& p, double theta, const Eigen::Vector2d& center, const Eigen::Vector2d& t) {
   const Eigen::Vector2d q = p.cast<double>() - center;
-  const Eigen::Vector2d r(std::cos(theta) * q.x() - std::sin(theta) * q.y(), std::sin(theta) * q.x() + std::cos(theta) * q.y());
+  const Eigen::Vector2d r(std::cos(theta) * q.x() - std::sin(theta) * q.y(),
+                          std::sin(theta) * q.x() + std::cos(theta) * q.y());
   return (r + center + t).cast<float>();
 }
 
@@ -38,7 +38,8 @@ std::vector<Eigen::Vector2f> detect_corners(const Image16& image, const Frontend
   const DetectionFilter filter{image.width(), image.height(), border_px, 0, {}};
   std::vector<Eigen::Vector2f> corners;
   for (int cell = 0; cell < grid.num_cells(); ++cell) {
-    for (const FastCorner& c : detect_cell_keypoints(u8.view(), grid.cell_x(cell), grid.cell_y(cell), config, filter, scratch)) {
+    for (const FastCorner& c :
+         detect_cell_keypoints(u8.view(), grid.cell_x(cell), grid.cell_y(cell), config, filter, scratch)) {
       corners.emplace_back(static_cast<float>(c.x), static_cast<float>(c.y));
     }
   }
@@ -237,10 +238,11 @@ TEST_F(PatchTrackerSubPixel, RecoversSubPixelTranslationsAndRotationsOfRealTextu
       const ErrorStats& s = stats[lens][m];
       const int n = static_cast<int>(s.errors.size());
       const bool axis_shift = motions[m].theta_rad == 0 && (motions[m].t_px.x() == 0 || motions[m].t_px.y() == 0);
-      std::printf("lens %.1f px  rotation %+.0f deg  t (%5.2f, %5.2f): %3d tracked %2d failed  median %.4f  p90 %.4f%s\n",
-                  kLensSigmaPx[lens], motions[m].theta_rad * 180 / M_PI, motions[m].t_px.x(), motions[m].t_px.y(), n,
-                  s.failed, s.quantile(0.5), s.quantile(0.9),
-                  axis_shift && n > 0 ? fmt::format("  mean signed {:+.4f} px", s.signed_sum_px / n).c_str() : "");
+      std::printf(
+          "lens %.1f px  rotation %+.0f deg  t (%5.2f, %5.2f): %3d tracked %2d failed  median %.4f  p90 %.4f%s\n",
+          kLensSigmaPx[lens], motions[m].theta_rad * 180 / M_PI, motions[m].t_px.x(), motions[m].t_px.y(), n, s.failed,
+          s.quantile(0.5), s.quantile(0.9),
+          axis_shift && n > 0 ? fmt::format("  mean signed {:+.4f} px", s.signed_sum_px / n).c_str() : "");
       // Failures: tracks the forward-backward check drops under a ±5° turn (up to 10 %).
       EXPECT_LE(s.failed, (n + s.failed) / 8) << "lens " << kLensSigmaPx[lens] << " motion " << m;
       worst_median = std::max(worst_median, s.quantile(0.5));
@@ -309,8 +311,10 @@ TEST_F(PatchTrackerOnEuRoC, RejectsOccludedPoints) {
 // bit-identical tracks.
 TEST_F(PatchTrackerOnEuRoC, ReusedTemplatesGiveIdenticalTracks) {
   const ImagePyramid a = build_pyramid(image_, config_.pyramid_levels);
-  const ImagePyramid b = build_pyramid(warp_rigid(image_, 0, Eigen::Vector2d::Zero(), {1.3, 0.4}), config_.pyramid_levels);
-  const ImagePyramid c = build_pyramid(warp_rigid(image_, 0, Eigen::Vector2d::Zero(), {2.5, -0.7}), config_.pyramid_levels);
+  const ImagePyramid b =
+      build_pyramid(warp_rigid(image_, 0, Eigen::Vector2d::Zero(), {1.3, 0.4}), config_.pyramid_levels);
+  const ImagePyramid c =
+      build_pyramid(warp_rigid(image_, 0, Eigen::Vector2d::Zero(), {2.5, -0.7}), config_.pyramid_levels);
   int compared = 0;
   for (const Eigen::Vector2f& p : points_) {
     PointTemplates on_b;
@@ -332,12 +336,14 @@ TEST_F(PatchTrackerOnEuRoC, ReusedTemplatesGiveIdenticalTracks) {
 TEST(PatchTracker, IdenticalImagesGiveTheSamePosition) {
   Image16 image(64, 64);
   for (int y = 0; y < 64; ++y) {
-    for (int x = 0; x < 64; ++x) image(x, y) = static_cast<uint16_t>(20000 + 8000 * std::sin(x * 0.4) * std::cos(y * 0.3));
+    for (int x = 0; x < 64; ++x)
+      image(x, y) = static_cast<uint16_t>(20000 + 8000 * std::sin(x * 0.4) * std::cos(y * 0.3));
   }
   FrontendConfig config;
   config.pyramid_levels = 2;
   const ImagePyramid pyramid = build_pyramid(image, 2);
-  const auto result = track_point(pyramid, pyramid, Eigen::Vector2f(31.5f, 30.25f), Eigen::Vector2f(31.5f, 30.25f), config);
+  const auto result =
+      track_point(pyramid, pyramid, Eigen::Vector2f(31.5f, 30.25f), Eigen::Vector2f(31.5f, 30.25f), config);
   ASSERT_TRUE(result.has_value());
   EXPECT_NEAR(result->x(), 31.5f, 1e-3f);
   EXPECT_NEAR(result->y(), 30.25f, 1e-3f);

@@ -27,7 +27,7 @@ struct StageReport {
   std::string name;
   int compared = 0;
   int mismatches = 0;
-  int gpu_equals_cpu_score = 0;  ///< tile stages: mismatching GPU tile values equal to the score at that pixel
+  int gpu_equals_cpu_score = 0;     ///< tile stages: mismatching GPU tile values equal to the score at that pixel
   int gpu_zero = 0, gpu_lower = 0;  ///< mismatches where the GPU value is 0 / below the CPU's
   void check(int cell, int x, int y, uint32_t gpu, int cpu, int cpu_score = -1) {
     ++compared;
@@ -58,7 +58,8 @@ void run_diagnostics(const gpu::SpirvBlob& shader, const char* layout, bool pack
   const auto n = static_cast<uint32_t>(c * c);
   const DetectionGrid grid = make_detection_grid(image.width(), image.height(), c);
   const auto num_cells = static_cast<uint32_t>(grid.num_cells());
-  const int min_threshold = fast_threshold_sequence(config.detection_max_threshold, config.detection_min_threshold).back();
+  const int min_threshold =
+      fast_threshold_sequence(config.detection_max_threshold, config.detection_min_threshold).back();
 
   gpu::Buffer atlas(*context, image.size() * 2, gpu::MemoryDomain::Upload, "atlas");
   std::memcpy(atlas.mapped().data(), image.data(), image.size() * 2);

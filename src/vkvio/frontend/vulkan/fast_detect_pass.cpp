@@ -38,9 +38,10 @@ struct PipelineChoice {
 PipelineChoice make_pipeline(const gpu::Context& context, int cell_px, int points_per_cell, uint32_t workgroup_size,
                              bool force_bitonic, bool force_packed) {
   if (cell_px < 7 || cell_px > 255) {
-    throw Error(fmt::format("config.optical_flow_detection_grid_size {} px is outside the Vulkan detector's range "
-                            "7..255 (the CPU frontend has no upper bound: --frontend cpu)",
-                            cell_px));
+    throw Error(
+        fmt::format("config.optical_flow_detection_grid_size {} px is outside the Vulkan detector's range "
+                    "7..255 (the CPU frontend has no upper bound: --frontend cpu)",
+                    cell_px));
   }
   VKVIO_ENSURE(points_per_cell >= 1, "points per cell {}", points_per_cell);
   const uint32_t capacity = candidate_capacity(cell_px);
@@ -52,16 +53,19 @@ PipelineChoice make_pipeline(const gpu::Context& context, int cell_px, int point
   if (shared_bytes > info.shared_memory_bytes) {
     int fits = cell_px;
     while (fits > 8 && shared_bytes_for(fits, true) > info.shared_memory_bytes) --fits;
-    throw Error(fmt::format("GPU '{}' lacks shared memory for {} px detection cells ({} B needed with 8-bit "
-                            "pixels and scores, {} B available): config.optical_flow_detection_grid_size {} px "
-                            "fits it; the CPU frontend needs no GPU: --frontend cpu",
-                            info.name, cell_px, shared_bytes, info.shared_memory_bytes, fits));
+    throw Error(
+        fmt::format("GPU '{}' lacks shared memory for {} px detection cells ({} B needed with 8-bit "
+                    "pixels and scores, {} B available): config.optical_flow_detection_grid_size {} px "
+                    "fits it; the CPU frontend needs no GPU: --frontend cpu",
+                    info.name, cell_px, shared_bytes, info.shared_memory_bytes, fits));
   }
   workgroup_size = std::min(workgroup_size, info.max_workgroup_invocations);
-  return {gpu::ComputePipeline(context, {shaders::detect_fast(), 4, sizeof(DetectParams),
-                                         {workgroup_size, static_cast<uint32_t>(cell_px),
-                                          static_cast<uint32_t>(points_per_cell), force_bitonic ? 1u : 0u, capacity,
-                                          packed ? 1u : 0u}}),
+  return {gpu::ComputePipeline(context,
+                               {shaders::detect_fast(),
+                                4,
+                                sizeof(DetectParams),
+                                {workgroup_size, static_cast<uint32_t>(cell_px), static_cast<uint32_t>(points_per_cell),
+                                 force_bitonic ? 1u : 0u, capacity, packed ? 1u : 0u}}),
           packed};
 }
 
@@ -95,8 +99,8 @@ gpu::DescriptorSet FastDetectPass::make_set(const gpu::Buffer& atlas, const gpu:
   return gpu::DescriptorSet(*context_, pipeline_, {atlas, occupancy, masks, detections});
 }
 
-void FastDetectPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set,
-                            const DetectParams& params, uint32_t num_cameras) const {
+void FastDetectPass::record(gpu::CommandRecorder& recorder, const gpu::DescriptorSet& set, const DetectParams& params,
+                            uint32_t num_cameras) const {
   recorder.dispatch(pipeline_, set, params, params.num_cells, num_cameras);
 }
 

@@ -28,8 +28,8 @@ void PrintTo(const DetectCase& c, std::ostream* os) {
 /// Runs the GPU detector on `image` with the given cells occupied and returns the keypoints in
 /// the CPU reference's order (cell order, then rank).
 std::vector<NewKeypoint> gpu_detect(const gpu::Context& context, const Image16& image,
-                                          const std::vector<uint8_t>& occupied, const FrontendConfig& config,
-                                          const std::vector<MaskRect>& masks, const DetectCase& detect_case) {
+                                    const std::vector<uint8_t>& occupied, const FrontendConfig& config,
+                                    const std::vector<MaskRect>& masks, const DetectCase& detect_case) {
   const DetectionGrid grid = make_detection_grid(image.width(), image.height(), config.detection_grid_size_px);
   const int k = config.detection_num_points_cell;
   const auto num_cells = static_cast<uint32_t>(grid.num_cells());
@@ -90,8 +90,8 @@ void expect_same_detections(const gpu::Context& context, const Image16& image, c
   const std::vector<NewKeypoint> expected = cpu::detect_grid(image, existing, config, masks);
   const std::vector<NewKeypoint> actual = gpu_detect(context, image, occupied, config, masks, c);
   ASSERT_FALSE(expected.empty());
-  ASSERT_EQ(actual.size(), expected.size()) << "k=" << c.points_per_cell << " bitonic=" << c.force_bitonic
-                                            << " cell " << c.cell_px << " px, packed forced=" << c.force_packed;
+  ASSERT_EQ(actual.size(), expected.size()) << "k=" << c.points_per_cell << " bitonic=" << c.force_bitonic << " cell "
+                                            << c.cell_px << " px, packed forced=" << c.force_packed;
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(actual[i].cell, expected[i].cell) << "keypoint " << i;
     EXPECT_EQ(actual[i].x, expected[i].x) << "keypoint " << i << " cell " << expected[i].cell;
@@ -156,7 +156,8 @@ TEST(FastDetectPass, RealEurocFramesGiveTheCpuKeypointsInPackedCells) {
   VKVIO_REQUIRE_VULKAN();
   auto context = gpu::test::make_test_context();
   const std::vector<MaskRect> masks = {{0, 400, 752, 80}, {300.5f, 50, 90, 120}};
-  for (int i : {0, 5, 11}) expect_same_detections(*context, test::euroc_frame(0, i), DetectCase{1, false, 82}, {}, 0, 6);
+  for (int i : {0, 5, 11})
+    expect_same_detections(*context, test::euroc_frame(0, i), DetectCase{1, false, 82}, {}, 0, 6);
   expect_same_detections(*context, test::euroc_frame(1, 2), DetectCase{1, true, 82}, masks, 0, 7);
   expect_same_detections(*context, test::euroc_frame(1, 9), DetectCase{3, false, 82}, masks, 330, 8);
   expect_same_detections(*context, test::euroc_frame(0, 7), DetectCase{4, false, 50, true}, masks, 0, 9);

@@ -20,7 +20,7 @@ struct FrameLayout {
   std::vector<Eigen::Vector2i> image_sizes;  ///< per camera, level 0
   std::vector<CellGrid> grids;               ///< per camera, the detection cells
   PyramidAtlas atlas;
-  uint32_t atlas_half_elements = 0;  ///< where the second frame's pyramids start
+  uint32_t atlas_half_elements = 0;   ///< where the second frame's pyramids start
   std::vector<uint32_t> cell_offset;  ///< per camera, first cell in the occupancy buffer
   uint32_t total_cells = 0;
   uint32_t points_capacity = 0;  ///< tracked points per camera
@@ -54,7 +54,8 @@ struct FrameLayout {
 };
 
 /// The layout of a sequence of `image_sizes` (per camera, level 0) under `config`.
-[[nodiscard]] FrameLayout make_frame_layout(const std::vector<Eigen::Vector2i>& image_sizes, const FrontendConfig& config);
+[[nodiscard]] FrameLayout make_frame_layout(const std::vector<Eigen::Vector2i>& image_sizes,
+                                            const FrontendConfig& config);
 
 /// The tracking job of points of camera `ref_cam` (pyramids at atlas element `ref_base`) into camera
 /// `tgt_cam` (at `tgt_base`); the caller sets the points, inputs and outputs.

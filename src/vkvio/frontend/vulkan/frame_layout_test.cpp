@@ -74,9 +74,9 @@ TEST(FrameLayout, MaskListsArePaddedToOneLength) {
   EXPECT_EQ(l.mask_stride, 2u);
   EXPECT_EQ(l.num_masks, (std::vector<uint32_t>{2, 0, 1}));
   EXPECT_EQ(l.mask_offset, (std::vector<uint32_t>{0, 2, 4}));
-  const std::vector<float> expected = {0, 0, 10, 20, 100, 50, 5, 5,  // camera 0
-                                       0, 0, 0, 0, 0, 0, 0, 0,       // camera 1: empty rects
-                                       1, 2, 3, 4, 0, 0, 0, 0};      // camera 2, padded
+  const std::vector<float> expected = {0, 0, 10, 20, 100, 50, 5, 5,   // camera 0
+                                       0, 0, 0,  0,  0,   0,  0, 0,   // camera 1: empty rects
+                                       1, 2, 3,  4,  0,   0,  0, 0};  // camera 2, padded
   EXPECT_EQ(l.mask_rects, expected);
   const DetectParams batched = batched_nonoverlap_job(l, config, 0);
   EXPECT_EQ(batched.num_masks, 2u);  // the padded length: empty rects contain nothing

@@ -10,7 +10,8 @@ FrameRecorder::FrameRecorder(const FrameLayout& layout, FrameResources& resource
     : layout_(&layout), resources_(&resources), config_(&config), tuning_(&tuning) {}
 
 bool FrameRecorder::level0_from_upload(InputFormat format) const {
-  const bool wanted = tuning_->level0_from_upload && (format == InputFormat::Gray8 || tuning_->level0_from_upload_16bit);
+  const bool wanted =
+      tuning_->level0_from_upload && (format == InputFormat::Gray8 || tuning_->level0_from_upload_16bit);
   return wanted && PyramidPass::can_read_level0_from_upload(layout_->atlas);
 }
 
@@ -75,7 +76,8 @@ void FrameRecorder::record_upload_copy(const Frame& f) const {
   const uint32_t current = f.state.current_base(l.atlas_half_elements);
   std::vector<VkBufferCopy> image_copies;
   for (int cam = 0; cam < l.num_cameras(); ++cam) {
-    image_copies.push_back({l.atlas.level0_upload_offset_bytes(cam), uint64_t{current + l.atlas.level_offset(cam, 0)} * 2,
+    image_copies.push_back({l.atlas.level0_upload_offset_bytes(cam),
+                            uint64_t{current + l.atlas.level_offset(cam, 0)} * 2,
                             uint64_t(l.atlas.width(cam)) * uint64_t(l.atlas.height(cam)) * 2});
   }
   f.rec.copy_regions(r.upload, r.atlas, image_copies);
@@ -113,7 +115,8 @@ void FrameRecorder::record_temporal_tracking(const Frame& f) const {
   if (!f.indirect) {
     record_tracking(f.rec, 0, static_cast<uint32_t>(num_cams), f.state.temporal_groups, f.state.num_inputs);
   } else if (tuning_->batch_cameras) {
-    r.track->record_indirect(f.rec, r.track_set, 0, static_cast<uint32_t>(num_cams), r.upload, layout_->upload_indirect);
+    r.track->record_indirect(f.rec, r.track_set, 0, static_cast<uint32_t>(num_cams), r.upload,
+                             layout_->upload_indirect);
   } else {
     for (int cam = 0; cam < num_cams; ++cam) {
       r.track->record_indirect(f.rec, r.track_set, static_cast<uint32_t>(cam), 1, r.upload,
@@ -163,7 +166,8 @@ void FrameRecorder::record_nonoverlap_detection(const Frame& f) const {
   // No GPU pass reads the other cameras' slots: with results_to_host they go straight to readback.
   const gpu::DescriptorSet& set = tuning_->results_to_host ? r.detect_host_set : r.detect_set;
   if (tuning_->batch_cameras && l.batch_nonoverlap) {
-    r.detect->record(f.rec, set, batched_nonoverlap_job(l, *config_, f.state.parity), static_cast<uint32_t>(num_cams - 1));
+    r.detect->record(f.rec, set, batched_nonoverlap_job(l, *config_, f.state.parity),
+                     static_cast<uint32_t>(num_cams - 1));
   } else {
     for (int cam = 1; cam < num_cams; ++cam) r.detect->record(f.rec, set, detect_job(l, *config_, cam, f.state.parity));
   }
@@ -179,12 +183,15 @@ void FrameRecorder::record_result_copy(const Frame& f) const {
   // recording may see) and the matches.
   std::vector<VkBufferCopy> result_copies;
   if (l.total_cells > 0) {
-    result_copies.push_back({l.results_detections, l.results_detections, uint64_t{l.total_cells} * l.k * sizeof(DetectionSlot)});
+    result_copies.push_back(
+        {l.results_detections, l.results_detections, uint64_t{l.total_cells} * l.k * sizeof(DetectionSlot)});
   }
   for (int cam = 0; cam < num_cams; ++cam) {
-    const uint64_t offset = l.results_tracks + uint64_t{static_cast<uint32_t>(cam)} * l.points_capacity * sizeof(TrackOutput);
+    const uint64_t offset =
+        l.results_tracks + uint64_t{static_cast<uint32_t>(cam)} * l.points_capacity * sizeof(TrackOutput);
     const uint64_t bytes =
-        uint64_t{f.indirect ? l.points_capacity : f.state.num_inputs[static_cast<std::size_t>(cam)]} * sizeof(TrackOutput);
+        uint64_t{f.indirect ? l.points_capacity : f.state.num_inputs[static_cast<std::size_t>(cam)]} *
+        sizeof(TrackOutput);
     if (f.state.has_previous && bytes > 0) result_copies.push_back({offset, offset, bytes});
   }
   if (num_cams > 1 && cells0 > 0) {

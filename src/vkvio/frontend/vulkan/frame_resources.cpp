@@ -31,7 +31,8 @@ FrameResources::FrameResources(const gpu::Context& context, const FrameLayout& l
             "mask rects"),
       results(context, l.results_bytes, gpu::MemoryDomain::DeviceLocal, "frame results"),
       readback(context, l.results_bytes, gpu::MemoryDomain::Readback, "frame readback") {
-  if (!l.mask_rects.empty()) std::memcpy(masks.mapped().data(), l.mask_rects.data(), l.mask_rects.size() * sizeof(float));
+  if (!l.mask_rects.empty())
+    std::memcpy(masks.mapped().data(), l.mask_rects.data(), l.mask_rects.size() * sizeof(float));
   const uint32_t subgroup = std::max<uint32_t>(1, context.info().subgroup_size);
   const bool cpu_device = context.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   pyramid = std::make_unique<PyramidPass>(context, subgroup, 8);

@@ -46,7 +46,7 @@ struct FrameResources {
   std::unique_ptr<KltTrackPass> track;
   PyramidPass::Bindings pyramid_bindings;
   gpu::DescriptorSet detect_set, detect_host_set, track_set;  ///< detect_host_set: slots → readback
-  Recording one_time;  ///< frames recorded anew (and the split frames)
+  Recording one_time;                                         ///< frames recorded anew (and the split frames)
   /// Frames recorded once and reused: [8-bit input · 4 + has previous frame · 2 + parity].
   std::array<Recording, 8> prerecorded;
 };

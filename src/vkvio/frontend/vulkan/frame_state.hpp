@@ -21,8 +21,8 @@ namespace vkvio::frontend::vulkan {
 enum class RecordPart { Whole, UntilDetection, FromMatching };
 
 struct FrameState {
-  bool has_previous = false;  ///< a previous frame's pyramids and keypoints exist
-  int parity = 0;             ///< which half of the atlas holds the current frame's pyramids
+  bool has_previous = false;                 ///< a previous frame's pyramids and keypoints exist
+  int parity = 0;                            ///< which half of the atlas holds the current frame's pyramids
   InputFormat format = InputFormat::Gray16;  ///< of the upload buffer's images this frame
   std::vector<uint32_t> num_inputs;          ///< per camera, tracked points uploaded this frame
   /// Per camera, for each uploaded track input, the index of its keypoint in the frontend's keypoints.

@@ -12,18 +12,18 @@ namespace vkvio::frontend::vulkan {
 
 /// GPU stage times of the last frame (timestamps), milliseconds.
 struct GpuStageTimes {
-  double upload_ms = 0;     ///< image and occupancy copies
+  double upload_ms = 0;  ///< image and occupancy copies
   double pyramid_ms = 0;
   double tracking_ms = 0;
   double detection_ms = 0;  ///< cam0 plus non-overlap detection
   double matching_ms = 0;
-  double readback_ms = 0;   ///< result copy into host memory
-  double total_ms = 0;      ///< first to last timestamp
+  double readback_ms = 0;  ///< result copy into host memory
+  double total_ms = 0;     ///< first to last timestamp
   // Host side of the same frame (steady clock), to see where the wall time goes.
-  double host_inputs_ms = 0;   ///< image memcpy + track inputs + occupancy seeds
-  double host_record_ms = 0;   ///< command buffer recording
+  double host_inputs_ms = 0;       ///< image memcpy + track inputs + occupancy seeds
+  double host_record_ms = 0;       ///< command buffer recording
   double host_submit_wait_ms = 0;  ///< submit + fence wait (includes the GPU time)
-  double host_results_ms = 0;  ///< reading results, ids, epipolar check
+  double host_results_ms = 0;      ///< reading results, ids, epipolar check
   // The frame's command buffers (both of a split frame): the chain of dependent work it pays for.
   uint32_t dispatches = 0;
   uint32_t barriers = 0;

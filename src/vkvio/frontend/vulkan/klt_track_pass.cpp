@@ -10,21 +10,21 @@
 
 namespace vkvio::frontend::vulkan {
 
-static_assert(sizeof(TrackParams) == 96 && sizeof(TrackPush) == 8, "must match TrackParams in pass_params.h as seen by GLSL");
+static_assert(sizeof(TrackParams) == 96 && sizeof(TrackPush) == 8,
+              "must match TrackParams in pass_params.h as seen by GLSL");
 
 TrackReduction choose_track_reduction(const gpu::DeviceInfo& info, VulkanVariant requested) {
   switch (requested) {
-    case VulkanVariant::Shared:
-      return TrackReduction::SharedMemory;
+    case VulkanVariant::Shared: return TrackReduction::SharedMemory;
     case VulkanVariant::Subgroup:
       if (!info.has_subgroup_arithmetic()) {
-        throw Error(fmt::format("--vulkan-variant subgroup: GPU '{}' lacks subgroup arithmetic in compute shaders "
-                                "(use 'shared' or 'auto')",
-                                info.name));
+        throw Error(
+            fmt::format("--vulkan-variant subgroup: GPU '{}' lacks subgroup arithmetic in compute shaders "
+                        "(use 'shared' or 'auto')",
+                        info.name));
       }
       return TrackReduction::Subgroup;
-    case VulkanVariant::Auto:
-      break;
+    case VulkanVariant::Auto: break;
   }
   return info.has_subgroup_arithmetic() ? TrackReduction::Subgroup : TrackReduction::SharedMemory;
 }
@@ -53,9 +53,11 @@ KltTrackPass::KltTrackPass(const gpu::Context& context, const PatchPattern& patt
   VKVIO_ENSURE(pattern.num_points > 0 && pattern.num_points <= static_cast<int>(kMaxPatternPoints),
                "pattern {} has {} points", pattern.id, pattern.num_points);
   const auto points = static_cast<uint32_t>(pattern.num_points);
-  pipeline_ = gpu::ComputePipeline(
-      context, {reduction == TrackReduction::Subgroup ? shaders::track_patches_subgroup() : shaders::track_patches_shared(),
-                9, sizeof(TrackPush), {lanes_, points, (points + lanes_ - 1) / lanes_}});
+  pipeline_ = gpu::ComputePipeline(context, {reduction == TrackReduction::Subgroup ? shaders::track_patches_subgroup()
+                                                                                   : shaders::track_patches_shared(),
+                                             9,
+                                             sizeof(TrackPush),
+                                             {lanes_, points, (points + lanes_ - 1) / lanes_}});
 }
 
 gpu::DescriptorSet KltTrackPass::make_set(const gpu::Buffer& atlas, const gpu::Buffer& inputs,

@@ -117,7 +117,8 @@ void expect_agreement(const Agreement& a, const char* what, float max_error_px =
   ASSERT_GT(a.points, 50) << what;
   EXPECT_GT(a.accepted_both, a.points / 4) << what << ": too few accepted tracks to compare";
   // Same float32 operations in a different summation order: decisions flip only at thresholds.
-  EXPECT_GE(a.same_decision, static_cast<int>(0.995 * a.points)) << what << ": " << a.same_decision << " of " << a.points;
+  EXPECT_GE(a.same_decision, static_cast<int>(0.995 * a.points))
+      << what << ": " << a.same_decision << " of " << a.points;
   EXPECT_LT(a.max_error_px, max_error_px) << what;
 }
 
@@ -197,7 +198,9 @@ TEST_P(KltTrackPassTest, FiveLevelsAndOtherIterationCountsMatchTheCpuTracker) {
 
 INSTANTIATE_TEST_SUITE_P(Reductions, KltTrackPassTest,
                          ::testing::Values(TrackReduction::Subgroup, TrackReduction::SharedMemory),
-                         [](const auto& test_info) { return test_info.param == TrackReduction::Subgroup ? "subgroup" : "shared"; });
+                         [](const auto& test_info) {
+                           return test_info.param == TrackReduction::Subgroup ? "subgroup" : "shared";
+                         });
 
 }  // namespace
 }  // namespace vkvio::frontend::vulkan

@@ -22,8 +22,12 @@ class PyramidAtlas {
   [[nodiscard]] int num_cameras() const { return static_cast<int>(widths_.size()); }
   [[nodiscard]] int num_levels() const { return num_levels_; }
   [[nodiscard]] uint32_t level_offset(int camera, int level) const;
-  [[nodiscard]] int width(int camera, int level = 0) const { return widths_[static_cast<std::size_t>(camera)] >> level; }
-  [[nodiscard]] int height(int camera, int level = 0) const { return heights_[static_cast<std::size_t>(camera)] >> level; }
+  [[nodiscard]] int width(int camera, int level = 0) const {
+    return widths_[static_cast<std::size_t>(camera)] >> level;
+  }
+  [[nodiscard]] int height(int camera, int level = 0) const {
+    return heights_[static_cast<std::size_t>(camera)] >> level;
+  }
   [[nodiscard]] uint64_t total_elements() const { return total_elements_; }
   [[nodiscard]] uint64_t total_bytes() const { return total_elements_ * sizeof(uint16_t); }
   /// Bytes of level 0 of all cameras packed one after the other (the upload layout).

@@ -52,8 +52,9 @@ PyramidPass::Bindings PyramidPass::make_bindings(const gpu::Buffer& atlas, const
   b.layout = layout;
   b.num_bases = bases.size();
   b.table = gpu::make_device_buffer(*context_, std::as_bytes(std::span<const PyramidParams>(table)), "pyramid table");
-  b.set = gpu::DescriptorSet(*context_, pipeline_,
-                             {atlas, b.table, upload != nullptr ? *upload : atlas, occupancy != nullptr ? *occupancy : atlas});
+  b.set = gpu::DescriptorSet(
+      *context_, pipeline_,
+      {atlas, b.table, upload != nullptr ? *upload : atlas, occupancy != nullptr ? *occupancy : atlas});
   return b;
 }
 
@@ -77,13 +78,14 @@ void PyramidPass::record(gpu::CommandRecorder& recorder, const Bindings& binding
   VKVIO_ENSURE(!options.level0_8bit || options.level0_from_upload, "8-bit level 0 is read only from the upload buffer");
   const auto num_cameras = static_cast<uint32_t>(layout.num_cameras());
   const auto tiles = [&](int camera, int level) {
-    return std::pair<uint32_t, uint32_t>((static_cast<uint32_t>(layout.width(camera, level)) + tile_width_ - 1) / tile_width_,
-                                         (static_cast<uint32_t>(layout.height(camera, level)) + tile_height_ - 1) / tile_height_);
+    return std::pair<uint32_t, uint32_t>(
+        (static_cast<uint32_t>(layout.width(camera, level)) + tile_width_ - 1) / tile_width_,
+        (static_cast<uint32_t>(layout.height(camera, level)) + tile_height_ - 1) / tile_height_);
   };
   for (int level = 1; level < layout.num_levels(); ++level) {
-    const uint32_t first_entry =
-        static_cast<uint32_t>((options.base * static_cast<std::size_t>(layout.num_levels() - 1) + static_cast<std::size_t>(level - 1)) *
-                              num_cameras);
+    const uint32_t first_entry = static_cast<uint32_t>(
+        (options.base * static_cast<std::size_t>(layout.num_levels() - 1) + static_cast<std::size_t>(level - 1)) *
+        num_cameras);
     PyramidPush push{};
     if (level == 1) {
       push.level0_from_upload = options.level0_from_upload ? (options.level0_8bit ? 2u : 1u) : 0u;

@@ -40,12 +40,14 @@ void expect_bit_exact(const std::vector<Image16>& gpu, const Image16& level0, co
   Image16 expected = level0;
   for (std::size_t l = 0; l < gpu.size(); ++l) {
     if (l > 0) expected = reduce_by_formula(expected);
-    ASSERT_TRUE(reference.level(static_cast<int>(l)) == expected) << what << ": CPU pyramid differs from the formula at level " << l;
+    ASSERT_TRUE(reference.level(static_cast<int>(l)) == expected)
+        << what << ": CPU pyramid differs from the formula at level " << l;
     ASSERT_EQ(gpu[l].width(), expected.width()) << what << " level " << l;
     ASSERT_EQ(gpu[l].height(), expected.height()) << what << " level " << l;
     for (int y = 0; y < expected.height(); ++y) {
       for (int x = 0; x < expected.width(); ++x) {
-        ASSERT_EQ(gpu[l](x, y), expected(x, y)) << what << " level " << l << " first bad pixel (" << x << ", " << y << ")";
+        ASSERT_EQ(gpu[l](x, y), expected(x, y))
+            << what << " level " << l << " first bad pixel (" << x << ", " << y << ")";
       }
     }
   }
@@ -72,8 +74,9 @@ TEST_P(PyramidPassTest, RandomImagesOfOddSizesAreBitExactOnAllLevels) {
       how.level0_from_upload = from_upload;
       const auto pyramids = test::gpu_pyramids(*context, images, 4, GetParam().width, GetParam().height, how);
       for (std::size_t c = 0; c < images.size(); ++c) {
-        expect_bit_exact(pyramids[c], images[c], batch ? (from_upload ? "batched, level 0 from upload" : "batched")
-                                                       : (from_upload ? "per camera, level 0 from upload" : "per camera"));
+        expect_bit_exact(pyramids[c], images[c],
+                         batch ? (from_upload ? "batched, level 0 from upload" : "batched")
+                               : (from_upload ? "per camera, level 0 from upload" : "per camera"));
       }
     }
   }
@@ -121,7 +124,8 @@ TEST(PyramidPass, LevelOneDispatchCopiesTheOccupancySeeds) {
   EXPECT_EQ(context->validation_message_count(), 0);
 }
 
-void expect_real_stereo_pair_bit_exact(const gpu::Context& context, const std::vector<Image16>& images, const char* what) {
+void expect_real_stereo_pair_bit_exact(const gpu::Context& context, const std::vector<Image16>& images,
+                                       const char* what) {
   for (const bool from_upload : {false, true}) {
     test::PyramidBuild how;
     how.level0_from_upload = from_upload;

@@ -138,7 +138,7 @@ void UploadWriter::write_track_jobs(RecordPart part, FrameState& state) {
       p.input_mode = 1;
       p.input_offset = static_cast<uint32_t>(l.results_detections / sizeof(DetectionSlot));  // cam0's slots
       p.copy_slots = cam == 1 && tuning_->results_to_host ? 1u : 0u;  // the host reads them from there
-    } else {  // host-computed guesses in the upload buffer
+    } else {                                                          // host-computed guesses in the upload buffer
       p.num_points = static_cast<uint32_t>(state.match_sources[static_cast<std::size_t>(cam)].size());
       p.input_mode = 0;
       p.input_offset = l.input_index(cam);

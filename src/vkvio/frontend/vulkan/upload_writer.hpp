@@ -21,7 +21,8 @@ namespace vkvio::frontend::vulkan {
 
 class UploadWriter {
  public:
-  UploadWriter(const FrameLayout& layout, const FrontendConfig& config, const VulkanTuning& tuning, gpu::Buffer& upload);
+  UploadWriter(const FrameLayout& layout, const FrontendConfig& config, const VulkanTuning& tuning,
+               gpu::Buffer& upload);
 
   /// Copies every camera's image to where the GPU reads level 0 (in 64 KiB pieces over all cores).
   void write_images(const FrameSet& frames);

@@ -78,8 +78,9 @@ class FrameOnQueue {
 };
 
 bool all_sized(const std::vector<Eigen::Vector2i>& sizes, std::size_t num_cameras) {
-  return sizes.size() == num_cameras &&
-         std::all_of(sizes.begin(), sizes.end(), [](const Eigen::Vector2i& size) { return size.x() > 0 && size.y() > 0; });
+  return sizes.size() == num_cameras && std::all_of(sizes.begin(), sizes.end(), [](const Eigen::Vector2i& size) {
+           return size.x() > 0 && size.y() > 0;
+         });
 }
 
 // Every camera's level 0 in the upload buffer as an image of `Pixel`s; an 8-bit image starts where
@@ -216,8 +217,9 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
 void VulkanFrontend::allocate_for_in_place() {
   if (resources_) return;
   if (!all_sized(calibrated_sizes_, rig_.num_cameras())) {
-    throw make_error("vulkan frontend: input_images() needs the calibration's resolution of every camera "
-                     "(or one frame processed first)");
+    throw make_error(
+        "vulkan frontend: input_images() needs the calibration's resolution of every camera "
+        "(or one frame processed first)");
   }
   allocate(calibrated_sizes_);
 }
@@ -263,7 +265,8 @@ void VulkanFrontend::submit_whole_frame() {
         r.prerecorded[FrameResources::prerecorded_slot(state_.format, state_.has_previous, state_.parity)];
     if (!slot.recorder) {
       slot = FrameResources::make_recording(*context_, tuning_);
-      recorder_->record(RecordPart::Whole, state_, *slot.recorder, *slot.timestamps, gpu::CommandRecorder::Usage::Reusable);
+      recorder_->record(RecordPart::Whole, state_, *slot.recorder, *slot.timestamps,
+                        gpu::CommandRecorder::Usage::Reusable);
     }
     recording = &slot;
   } else {
@@ -306,7 +309,8 @@ void VulkanFrontend::run_frame(const FrameSet* frames, const KeypointsPerCamera*
   auto mark = Clock::now();
   if (frames != nullptr) writer_->write_images(*frames);  // else the caller wrote them in place
   writer_->write_track_inputs(state_, keypoints_, predicted_px);
-  writer_->write_occupancy_seeds([this](std::size_t cam) -> const std::vector<uint8_t>& { return nonoverlap_cells(cam); });
+  writer_->write_occupancy_seeds(
+      [this](std::size_t cam) -> const std::vector<uint8_t>& { return nonoverlap_cells(cam); });
   gpu_times_.host_inputs_ms = ms_since(mark);
   {
     const FrameOnQueue on_queue(keep_warm_.get());

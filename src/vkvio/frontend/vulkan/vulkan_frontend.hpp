@@ -5,13 +5,12 @@
 // submits ONE command buffer, recorded once per frame kind and reused (pyramids, level 1 reading
 // 8-bit level 0 straight from the upload buffer, 16-bit level 0 copied in by DMA → temporal
 // tracking of every camera → cam0 detection → matching of the new cam0 points into every other
-// camera → non-overlap detection in the other cameras; every result is written straight into host-cached readback memory, with no copy at the
-// end), one dispatch per stage for all cameras, separated by pipeline barriers,
-// and polls one fence. Ids are then given on the host in the CPU frontend's order, and the
-// epipolar check runs on the host (a few hundred 3-vector dot products: a GPU pass would cost more
-// in barriers than it saves). Exception: with reprojection matching guesses (REPROJ_FIXED_DEPTH /
-// REPROJ_AVG_DEPTH) the host computes the guesses with the camera models between two submits,
-// after cam0's detection (recorded anew each frame). VulkanTuning switches each speed-up off.
+// camera → non-overlap detection in the other cameras; every result is written straight into host-cached readback
+// memory, with no copy at the end), one dispatch per stage for all cameras, separated by pipeline barriers, and polls
+// one fence. Ids are then given on the host in the CPU frontend's order, and the epipolar check runs on the host (a few
+// hundred 3-vector dot products: a GPU pass would cost more in barriers than it saves). Exception: with reprojection
+// matching guesses (REPROJ_FIXED_DEPTH / REPROJ_AVG_DEPTH) the host computes the guesses with the camera models between
+// two submits, after cam0's detection (recorded anew each frame). VulkanTuning switches each speed-up off.
 #pragma once
 
 #include <cstddef>

@@ -140,9 +140,13 @@ TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
   config_.detection_num_points_cell = 2;
   config_.detection_grid_size_px = 40;
   config_.masks = {{{0, 400, 640, 80}}, {}, {{300, 0, 40, 480}}, {}};
-  const VulkanTuning off{
-      .spin_wait_ms = 0, .batch_cameras = false, .level0_from_upload = false, .prerecord = false, .results_to_host = false,
-      .prepare_at_construction = false, .detect_before_matching = false};
+  const VulkanTuning off{.spin_wait_ms = 0,
+                         .batch_cameras = false,
+                         .level0_from_upload = false,
+                         .prerecord = false,
+                         .results_to_host = false,
+                         .prepare_at_construction = false,
+                         .detect_before_matching = false};
   Comparison c;
   compare_runs(config_, test::pinhole_rig(4, 512, 480), test::synthetic_frames(4, 512, 480, 3), c, off);
   expect_parity(c, "4 cameras, masks, k=2, speed switches off");
@@ -158,8 +162,8 @@ TEST_P(VulkanFrontendTest, PrerecordedPerCameraFramesWithCopiedResultsMatchTheCp
   expect_parity(c, "synthetic stereo, pre-recorded per camera, copied results");
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, VulkanFrontendTest, ::testing::Values(VulkanVariant::Subgroup, VulkanVariant::Shared),
-                         [](const auto& test_info) {
+INSTANTIATE_TEST_SUITE_P(Variants, VulkanFrontendTest,
+                         ::testing::Values(VulkanVariant::Subgroup, VulkanVariant::Shared), [](const auto& test_info) {
                            return test_info.param == VulkanVariant::Subgroup ? "subgroup" : "shared";
                          });
 
@@ -207,10 +211,10 @@ TEST(VulkanFrontend, ImagesWrittenInPlaceGiveTheSameResultAsCopiedOnes) {
     bool level0_from_upload;
     bool level0_from_upload_16bit;
   };
-  for (const Mode mode : {Mode{"16-bit, copy path", InputFormat::Gray16, true, false},
-                          Mode{"16-bit, read by level 1", InputFormat::Gray16, true, true},
-                          Mode{"8-bit", InputFormat::Gray8, true, false},
-                          Mode{"8-bit, copy path", InputFormat::Gray8, false, false}}) {
+  for (const Mode mode :
+       {Mode{"16-bit, copy path", InputFormat::Gray16, true, false},
+        Mode{"16-bit, read by level 1", InputFormat::Gray16, true, true},
+        Mode{"8-bit", InputFormat::Gray8, true, false}, Mode{"8-bit, copy path", InputFormat::Gray8, false, false}}) {
     VulkanTuning tuning;
     tuning.level0_from_upload = mode.level0_from_upload;
     tuning.level0_from_upload_16bit = mode.level0_from_upload_16bit;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Test-only helpers of the Vulkan frontend's parity tests: test images (random textured, the real
-// EuRoC frames of data/ and the real KITTI frames of ../shared/data) and a GPU pyramid builder that reads every level back.
+// EuRoC frames of data/ and the real KITTI frames of ../shared/data) and a GPU pyramid builder that reads every level
+// back.
 #pragma once
 
 #include <algorithm>
@@ -77,8 +78,12 @@ inline Image16 crop(const Image16& image, int x0, int y0, int width, int height)
   }
   return out;
 }
-inline Image16 euroc_frame(int camera, int index) { return io::read_png_as_u16(png_files(euroc_camera_dir(camera)).at(static_cast<std::size_t>(index))); }
-inline Image16 kitti_frame(int camera, int index) { return io::read_png_as_u16(png_files(kitti_camera_dir(camera)).at(static_cast<std::size_t>(index))); }
+inline Image16 euroc_frame(int camera, int index) {
+  return io::read_png_as_u16(png_files(euroc_camera_dir(camera)).at(static_cast<std::size_t>(index)));
+}
+inline Image16 kitti_frame(int camera, int index) {
+  return io::read_png_as_u16(png_files(kitti_camera_dir(camera)).at(static_cast<std::size_t>(index)));
+}
 
 using vkvio::test::euroc_ds_calibration;
 using vkvio::test::kitti_calibration;

@@ -14,7 +14,7 @@ using uint = uint32_t;
 /// One pyramid reduction step of one camera: level l+1 (dst) from level l (src), both in the atlas.
 /// PyramidPass keeps a table of these (per atlas base, level and camera) in device memory.
 struct PyramidParams {
-  uint src_offset;     ///< element offset of the source level in the atlas
+  uint src_offset;  ///< element offset of the source level in the atlas
   uint src_width;
   uint src_height;
   uint dst_offset;
@@ -35,19 +35,19 @@ struct PyramidPush {
 
 /// Grid FAST detection on level 0 of one camera.
 struct DetectParams {
-  uint image_offset;    ///< element offset of level 0 in the atlas
+  uint image_offset;  ///< element offset of level 0 in the atlas
   uint width;
   uint height;
-  uint x_start;         ///< grid origin (Basalt: (w mod C) / 2)
+  uint x_start;  ///< grid origin (Basalt: (w mod C) / 2)
   uint y_start;
-  uint rows;            ///< cells per column; cell index = column * rows + row
+  uint rows;  ///< cells per column; cell index = column * rows + row
   uint num_cells;
-  uint min_threshold;   ///< the last FAST threshold of the sequence
+  uint min_threshold;  ///< the last FAST threshold of the sequence
   uint border_px;
   uint num_masks;
-  uint mask_offset;     ///< first mask rect of this camera in the mask buffer
+  uint mask_offset;       ///< first mask rect of this camera in the mask buffer
   uint occupancy_offset;  ///< first cell of this camera in the occupancy buffer
-  uint output_offset;   ///< first detection slot of this camera
+  uint output_offset;     ///< first detection slot of this camera
   float safe_radius_px;   ///< 0 = off
   // Several cameras of equal size in one dispatch: camera j = gl_WorkGroupID.y adds j times these
   // to the offsets above (all 0 for one camera).
@@ -62,14 +62,14 @@ struct DetectParams {
 /// [first_group, first_group + num_points) of it. A pyramid's levels follow its level 0 in the
 /// atlas, each starting at a multiple of 64 elements (PyramidAtlas).
 struct TrackParams {
-  uint ref_offset;      ///< element offset of level 0 of the reference pyramid in the atlas
-  uint tgt_offset;      ///< same for the target pyramid
-  uint width0;          ///< reference level-0 size (every level is (w0 >> l) × (h0 >> l))
+  uint ref_offset;  ///< element offset of level 0 of the reference pyramid in the atlas
+  uint tgt_offset;  ///< same for the target pyramid
+  uint width0;      ///< reference level-0 size (every level is (w0 >> l) × (h0 >> l))
   uint height0;
   uint tgt_width0;
   uint tgt_height0;
   uint num_points;
-  uint top_level;       ///< coarsest level used
+  uint top_level;  ///< coarsest level used
   uint max_iterations;
   uint input_mode;      ///< 0: TrackInput list; 1: detection slots (ref = guess = detected pixel)
   uint input_offset;    ///< first input element
@@ -84,8 +84,8 @@ struct TrackParams {
   uint tgt_mask_offset;  ///< results (and, in input mode 1, guesses) inside these rects are rejected
   uint tgt_num_masks;
   float max_recovered_dist2;
-  uint first_group;     ///< first workgroup of this job in its dispatch
-  uint copy_slots;      ///< input mode 1: also copy each slot read into the slot copy buffer (same index)
+  uint first_group;  ///< first workgroup of this job in its dispatch
+  uint copy_slots;   ///< input mode 1: also copy each slot read into the slot copy buffer (same index)
 };
 
 /// The push constants of one tracking dispatch: jobs [first_job, first_job + num_jobs) of the job buffer.
