@@ -9,6 +9,9 @@ foreach(src ${bench_sources})
   endif()
   vkvio_set_warnings(${name})
 endforeach()
+# frontend_vulkan_bench's frames and its measurement, each in files of their own.
+target_sources(frontend_vulkan_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/frontend_bench_frames.cpp
+                                             ${CMAKE_CURRENT_SOURCE_DIR}/frontend_bench_timing.cpp)
 
 # The backend on recorded frontend output (record once, replay without images).
 add_executable(backend_replay ${CMAKE_CURRENT_SOURCE_DIR}/backend_replay.cpp

@@ -8,28 +8,26 @@
 // (--pace-ms N: N ms idle between frames, as in a real run, where a GPU that lowers its clock when
 // idle runs each frame at whatever clock it dropped to); the first frame apart from the others
 // (everything is prepared at construction, so it should cost no more than the others), and the
-// dispatches and barriers each frame records.
+// dispatches and barriers each frame records. The frames: frontend_bench_frames; the measurement:
+// frontend_bench_timing.
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <numeric>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "frontend_bench_frames.hpp"
+#include "frontend_bench_timing.hpp"
 #include "vkvio/camera/calibration.hpp"
-#include "vkvio/core/error.hpp"
 #include "vkvio/core/frame_set.hpp"
 #include "vkvio/frontend/cpu/cpu_frontend.hpp"
-#include "vkvio/io/png_io.hpp"
 // The typed-in EuRoC rig and the pinhole rig, shared with the tests.
 #include "../tests/support/test_rigs.hpp"
 
@@ -39,258 +37,7 @@
 
 namespace fs = std::filesystem;
 using namespace vkvio;
-
-namespace {
-
-struct Stats {
-  double mean = 0, std = 0, p50 = 0, p99 = 0, min = 0, max = 0;
-};
-
-Stats stats_of(std::vector<double> v) {
-  Stats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-  double sq = 0;
-  for (double x : v) sq += (x - s.mean) * (x - s.mean);
-  s.std = std::sqrt(sq / static_cast<double>(v.size()));
-  auto at = [&](double q) {
-    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-  };
-  s.p50 = at(0.5);
-  s.p99 = at(0.99);
-  s.min = v.front();
-  s.max = v.back();
-  return s;
-}
-
-nlohmann::json to_json(const Stats& s) {
-  return {{"mean_ms", s.mean}, {"std_ms", s.std}, {"p50_ms", s.p50},
-          {"p99_ms", s.p99},   {"min_ms", s.min}, {"max_ms", s.max}};
-}
-
-struct Case {
-  std::string name;
-  int cameras = 2;
-  int width = 0;
-  int height = 0;
-  bool real_euroc = false;
-};
-
-std::vector<fs::path> sorted_pngs(const fs::path& dir) {
-  std::vector<fs::path> files;
-  if (fs::is_directory(dir)) {
-    for (const auto& e : fs::directory_iterator(dir)) {
-      if (e.path().extension() == ".png") files.push_back(e.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-/// A large mosaic of the real texture photos (each tile nearest-resized to 512 px high).
-Image16 texture_mosaic(const fs::path& shared_dir, int min_width, int min_height) {
-  std::vector<Image16> photos;
-  for (const fs::path& p : sorted_pngs(shared_dir / "data" / "textures")) photos.push_back(io::read_png_as_u16(p));
-  for (const fs::path& p : sorted_pngs(shared_dir / "data" / "euroc_v101_first95" / "mav0" / "cam0" / "data")) {
-    if (photos.size() >= 12) break;
-    photos.push_back(io::read_png_as_u16(p));
-  }
-  if (photos.empty())
-    throw Error(
-        fmt::format("{}: no texture PNGs found (pass --shared-dir)", (shared_dir / "data" / "textures").string()));
-  Image16 mosaic(min_width, min_height);
-  const int tile_h = 512;
-  int x0 = 0, y0 = 0, index = 0;
-  while (y0 < min_height) {
-    const Image16& photo = photos[static_cast<std::size_t>(index++) % photos.size()];
-    const int tile_w = std::max(64, photo.width() * tile_h / std::max(1, photo.height()));
-    for (int y = y0; y < std::min(min_height, y0 + tile_h); ++y) {
-      for (int x = x0; x < std::min(min_width, x0 + tile_w); ++x) {
-        const int sx = std::min(photo.width() - 1, (x - x0) * photo.height() / tile_h);
-        const int sy = std::min(photo.height() - 1, (y - y0) * photo.height() / tile_h);
-        mosaic(x, y) = photo(sx, sy);
-      }
-    }
-    x0 += tile_w;
-    if (x0 >= min_width) {
-      x0 = 0;
-      y0 += tile_h;
-    }
-  }
-  return mosaic;
-}
-
-std::vector<FrameSet> make_frames(const Case& c, const fs::path& shared_dir, int count) {
-  std::vector<FrameSet> frames;
-  if (c.real_euroc) {
-    const auto left = sorted_pngs(shared_dir / "data" / "euroc_v101_first95" / "mav0" / "cam0" / "data");
-    const auto right = sorted_pngs(shared_dir / "data" / "euroc_v101_first95" / "mav0" / "cam1" / "data");
-    const std::size_t n = std::min(left.size(), right.size());
-    if (n == 0) throw Error(fmt::format("{}: EuRoC frames not found (pass --shared-dir)", shared_dir.string()));
-    std::vector<Image16> l, r;
-    for (std::size_t i = 0; i < n; ++i) {
-      l.push_back(io::read_png_as_u16(left[i]));
-      r.push_back(io::read_png_as_u16(right[i]));
-    }
-    for (int f = 0; f < count; ++f) {
-      // Forth and back through the 95 real frames, so consecutive frames stay consecutive.
-      const std::size_t period = 2 * n - 2;
-      std::size_t i = static_cast<std::size_t>(f) % period;
-      if (i >= n) i = period - i;
-      FrameSet set;
-      set.t_ns = int64_t{f} * 50'000'000;
-      set.frame_index = static_cast<std::size_t>(f);
-      set.images = {l[i], r[i]};
-      frames.push_back(std::move(set));
-    }
-    return frames;
-  }
-  const int margin = 160;
-  const Image16 mosaic = texture_mosaic(shared_dir, c.width + 2 * margin + 8 * c.cameras, c.height + 2 * margin);
-  for (int f = 0; f < count; ++f) {
-    // A smooth back-and-forth motion of up to ±60 px (≈1.5 px per frame).
-    const double phase = 2.0 * M_PI * f / 160.0;
-    const int dx = static_cast<int>(std::lround(60 * std::sin(phase)));
-    const int dy = static_cast<int>(std::lround(30 * std::sin(0.5 * phase)));
-    FrameSet set;
-    set.t_ns = int64_t{f} * 50'000'000;
-    set.frame_index = static_cast<std::size_t>(f);
-    for (int cam = 0; cam < c.cameras; ++cam) {
-      Image16 image(c.width, c.height);
-      for (int y = 0; y < c.height; ++y) {
-        const uint16_t* src = &mosaic(margin + dx + 8 * cam, margin + dy + y);
-        std::copy(src, src + c.width, &image(0, y));
-      }
-      set.images.push_back(std::move(image));
-    }
-    frames.push_back(std::move(set));
-  }
-  return frames;
-}
-
-struct Timings {
-  double first_wall = 0, first_gpu_total = 0;  ///< frame 0 (never in the measured frames)
-  uint32_t dispatches = 0, barriers = 0;       ///< recorded per frame (the last frame's)
-  uint64_t keep_warm_dispatches = 0;
-  std::vector<double> wall, pyramid, tracking, detection, matching, gpu_total, upload, readback;
-  std::vector<double> host_inputs, host_record, host_submit_wait, host_results;
-  std::vector<double> in_place_write;  ///< in-place mode: the untimed image write into upload memory
-  double points_per_frame = 0;
-};
-
-// `in_place` (Vulkan only): each frame's images are first written into the frontend's upload memory
-// (input_images(), what a decoder writing there would do; that write is timed apart, in
-// `in_place_write`, and is NOT in the frame's wall time), then process_in_place() runs the frame.
-// `eight_bit` (with in_place): the images are written as 8-bit pixels (input_images8), as an 8-bit
-// decoder would; only for sequences whose 16-bit pixels all have a zero low byte.
-// `pace_ms` > 0: that long idle (sleeping) after each frame, as between the frames of a real run.
-Timings run(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int warmup, bool gpu, bool in_place = false,
-            bool eight_bit = false, double pace_ms = 0) {
-  Timings t;
-  double points = 0;
-  for (std::size_t f = 0; f < frames.size(); ++f) {
-    if (f > 0 && pace_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(pace_ms));
-    FrameObservations obs;
-#if VKVIO_WITH_VULKAN
-    if (in_place) {
-      auto& vk = static_cast<frontend::vulkan::VulkanFrontend&>(fe);
-      const auto write_start = std::chrono::steady_clock::now();
-      if (eight_bit) {
-        const std::vector<ImageView<uint8_t>> views = vk.input_images8();
-        for (std::size_t cam = 0; cam < views.size(); ++cam) {
-          const Image16& image = frames[f].images[cam];
-          std::transform(image.data(), image.data() + image.size(), views[cam].data,  // stride = width
-                         [](uint16_t v) { return static_cast<uint8_t>(v >> 8); });
-        }
-      } else {
-        const std::vector<ImageView<uint16_t>> views = vk.input_images();
-        for (std::size_t cam = 0; cam < views.size(); ++cam) {
-          const Image16& image = frames[f].images[cam];
-          std::copy(image.data(), image.data() + image.size(), views[cam].data);  // stride = width
-        }
-      }
-      const double write_ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - write_start).count();
-      if (static_cast<int>(f) >= warmup) t.in_place_write.push_back(write_ms);
-      obs =
-          vk.process_in_place(frames[f].t_ns, frames[f].frame_index, nullptr,
-                              eight_bit ? frontend::vulkan::InputFormat::Gray8 : frontend::vulkan::InputFormat::Gray16);
-    } else {
-      obs = fe.process(frames[f]);
-    }
-#else
-    (void)in_place;
-    (void)eight_bit;
-    obs = fe.process(frames[f]);
-#endif
-    if (f == 0) {
-      t.first_wall = fe.last_times().total_ms;
-#if VKVIO_WITH_VULKAN
-      if (gpu) t.first_gpu_total = static_cast<frontend::vulkan::VulkanFrontend&>(fe).last_gpu_times().total_ms;
-#endif
-    }
-    if (static_cast<int>(f) < warmup) continue;
-    const FrontendStageTimes& s = fe.last_times();
-    t.wall.push_back(s.total_ms);
-    t.pyramid.push_back(s.pyramid_ms);
-    t.tracking.push_back(s.tracking_ms);
-    t.detection.push_back(s.detection_ms);
-    t.matching.push_back(s.matching_ms);
-    for (const auto& cam : obs.cams) points += static_cast<double>(cam.size());
-#if VKVIO_WITH_VULKAN
-    if (gpu) {
-      const auto& g = static_cast<frontend::vulkan::VulkanFrontend&>(fe).last_gpu_times();
-      t.gpu_total.push_back(g.total_ms);
-      t.upload.push_back(g.upload_ms);
-      t.readback.push_back(g.readback_ms);
-      t.host_inputs.push_back(g.host_inputs_ms);
-      t.host_record.push_back(g.host_record_ms);
-      t.host_submit_wait.push_back(g.host_submit_wait_ms);
-      t.host_results.push_back(g.host_results_ms);
-      t.dispatches = g.dispatches;
-      t.barriers = g.barriers;
-      t.keep_warm_dispatches = static_cast<frontend::vulkan::VulkanFrontend&>(fe).keep_warm_dispatches();
-    }
-#else
-    (void)gpu;
-#endif
-  }
-  t.points_per_frame = t.wall.empty() ? 0 : points / static_cast<double>(t.wall.size());
-  return t;
-}
-
-nlohmann::json timings_json(const Timings& t) {
-  nlohmann::json j = {{"frames", t.wall.size()},
-                      {"points_per_frame", t.points_per_frame},
-                      {"host_wall", to_json(stats_of(t.wall))},
-                      {"pyramid", to_json(stats_of(t.pyramid))},
-                      {"tracking", to_json(stats_of(t.tracking))},
-                      {"detection", to_json(stats_of(t.detection))},
-                      {"matching", to_json(stats_of(t.matching))}};
-  if (!t.gpu_total.empty()) {
-    j["gpu_total"] = to_json(stats_of(t.gpu_total));
-    j["gpu_upload_copy"] = to_json(stats_of(t.upload));
-    j["gpu_readback_copy"] = to_json(stats_of(t.readback));
-    j["host_inputs"] = to_json(stats_of(t.host_inputs));
-    j["host_record"] = to_json(stats_of(t.host_record));
-    j["host_submit_wait"] = to_json(stats_of(t.host_submit_wait));
-    j["host_results"] = to_json(stats_of(t.host_results));
-  }
-  if (!t.in_place_write.empty()) j["in_place_image_write_not_in_wall"] = to_json(stats_of(t.in_place_write));
-  const double p50 = stats_of(t.wall).p50;
-  j["first_frame"] = {{"wall_ms", t.first_wall},
-                      {"gpu_total_ms", t.first_gpu_total},
-                      {"wall_over_p50", p50 > 0 ? t.first_wall / p50 : 0.0}};
-  if (!t.gpu_total.empty()) {
-    j["dispatches_per_frame"] = t.dispatches;
-    j["barriers_per_frame"] = t.barriers;
-    j["keep_warm_dispatches"] = t.keep_warm_dispatches;
-  }
-  return j;
-}
-
-}  // namespace
+using namespace vkvio::bench;
 
 int main(int argc, char** argv) {
   CLI::App app{"CPU vs Vulkan frontend benchmark"};
@@ -450,7 +197,7 @@ int main(int argc, char** argv) {
         const std::vector<FrameSet> part(
             sequence.begin(),
             sequence.begin() + std::min<std::size_t>(sequence.size(), static_cast<std::size_t>(cpu_frames)));
-        const Timings t = run(cpu, part, std::min(warmup, cpu_frames / 2), false);
+        const Timings t = time_frames(cpu, part, std::min(warmup, cpu_frames / 2), false);
         const Stats wall = stats_of(t.wall);
         cpu_mean = wall.mean;
         jc["cpu"] = timings_json(t);
@@ -469,11 +216,7 @@ int main(int argc, char** argv) {
       // memory, written there before the frame as a decoder would: that write is not timed).
       // 8-bit content (EuRoC and the texture mosaics come from 8-bit PNGs): also a third mode, written
       // in place as 8-bit pixels (half the bytes for the GPU to read).
-      const bool eight_bit_content = std::all_of(sequence.begin(), sequence.end(), [](const FrameSet& set) {
-        return std::all_of(set.images.begin(), set.images.end(), [](const Image16& image) {
-          return std::all_of(image.data(), image.data() + image.size(), [](uint16_t v) { return (v & 0xFFu) == 0; });
-        });
-      });
+      const bool eight_bit_content = all_eight_bit(sequence);
       for (const double pace_ms : paces_ms) {
         const bool paced = pace_ms > 0;
         const std::string pace_key = paced ? fmt::format("_paced{:g}ms", pace_ms) : "";
@@ -501,7 +244,7 @@ int main(int argc, char** argv) {
                        info.subgroup_size,
                        vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
           }
-          const Timings t = run(vk, part, row_warmup, true, in_place, eight_bit, pace_ms);
+          const Timings t = time_frames(vk, part, row_warmup, true, in_place, eight_bit, pace_ms);
           const Stats wall = stats_of(t.wall);
           const std::string key = (eight_bit  ? "vulkan_in_place_8bit"
                                    : in_place ? "vulkan_in_place"
