@@ -12,6 +12,7 @@
 # Usage: bench/device/collect_libs.sh [build-dir] [--no-validation-layer] [--no-data]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
+source "$root/bench/device/lib.sh"
 build="$root/build"
 with_layer=1
 with_data=1
@@ -45,16 +46,7 @@ copy_first_pngs() {
   for ((i = 0; i < count && i < ${#files[@]}; ++i)); do cp "${files[$i]}" "$to/"; done
 }
 
-copy_dependencies() {
-  ldd "$1" | awk '/=> \// {print $3}' | while read -r lib; do
-    name=$(basename "$lib")
-    case "$name" in
-      libc.so.*|libm.so.*|libpthread.so.*|libdl.so.*|librt.so.*|libresolv.so.*|ld-linux*) continue ;;
-    esac
-    [[ -e "$out/lib/$name" ]] || cp -L "$lib" "$out/lib/$name"
-  done
-}
-for b in "$out"/bin/*; do copy_dependencies "$b"; done
+for b in "$out"/bin/*; do copy_dependencies "$b" "$out/lib"; done
 # The test binaries find data/ through the source folder compiled in; the lent machine links it there.
 echo "$root" >"$out/source_dir.txt"
 
@@ -64,7 +56,7 @@ if [[ $with_layer == 1 ]]; then
   if [[ -f "$manifest" && -n "$layer_lib" ]]; then
     cp "$manifest" "$out/layers/"        # its library_path is a bare name: found via LD_LIBRARY_PATH
     cp -L "$layer_lib" "$out/lib/"
-    copy_dependencies "$layer_lib"
+    copy_dependencies "$layer_lib" "$out/lib"
   else
     echo "warning: validation layer not found; GPU tests will run with VKVIO_TEST_NO_VALIDATION=1" >&2
   fi

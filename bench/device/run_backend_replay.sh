@@ -27,17 +27,8 @@
 # may take; a step past its limit is stopped and the summary says so).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
+source "$root/bench/device/lib.sh"
 dev="$root/.device/backend"
-
-copy_dependencies() {
-  ldd "$1" | awk '/=> \// {print $3}' | while read -r lib; do
-    name=$(basename "$lib")
-    case "$name" in
-      libc.so.*|libm.so.*|libpthread.so.*|libdl.so.*|librt.so.*|libresolv.so.*|ld-linux*) continue ;;
-    esac
-    [[ -e "$dev/lib/$name" ]] || cp -L "$lib" "$dev/lib/$name"
-  done
-}
 
 if [[ "${1:-}" == "--collect" ]]; then
   set -e
@@ -53,7 +44,7 @@ if [[ "${1:-}" == "--collect" ]]; then
   cp "$root/build/bench/backend_replay" "$dev/bin/backend_replay"
   [[ -n "$base" ]] && cp "$base" "$dev/bin/backend_replay_base"
   if [[ -x "$vkvio_bin" ]]; then cp "$vkvio_bin" "$dev/bin/vkvio"; else echo "warning: no vkvio binary: --v101 cannot render" >&2; fi
-  for b in "$dev"/bin/*; do copy_dependencies "$b"; done
+  for b in "$dev"/bin/*; do copy_dependencies "$b" "$dev/lib"; done
   # REC and CALIB "-": no recording here; the lent machine records one (--v101, --record SEQ).
   [[ "$rec" != - ]] && cp "$rec" "$dev/recording.bin"
   [[ "$calib" != - ]] && cp "$calib" "$dev/calib.json"

@@ -17,17 +17,8 @@
 # VK_DRIVER_FILES (default: the NVIDIA ICD when present).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
+source "$root/bench/device/lib.sh"
 dev="$root/.device_fe"
-
-copy_dependencies() {
-  ldd "$1" | awk '/=> \// {print $3}' | while read -r lib; do
-    name=$(basename "$lib")
-    case "$name" in
-      libc.so.*|libm.so.*|libpthread.so.*|libdl.so.*|librt.so.*|libresolv.so.*|ld-linux*) continue ;;
-    esac
-    [[ -e "$dev/lib/$name" ]] || cp -L "$lib" "$dev/lib/$name"
-  done
-}
 
 if [[ "${1:-}" == "--collect" ]]; then
   set -e
@@ -37,7 +28,7 @@ if [[ "${1:-}" == "--collect" ]]; then
   rm -rf "$dev"
   mkdir -p "$dev/bin" "$dev/lib"
   cp "$bench" "$dev/bin/"
-  copy_dependencies "$dev/bin/frontend_vulkan_bench"
+  copy_dependencies "$dev/bin/frontend_vulkan_bench" "$dev/lib"
   # The benchmark's EuRoC case reads data/euroc_v101_first95 under its shared folder: the 12 real
   # V1_01 frames the repository ships (it plays them forth and back); the synthetic cases tile
   # data/textures (up to 6 real photos from ../shared when there; else the EuRoC frames alone).

@@ -19,6 +19,7 @@
 # logs, and summary.txt (timings of each step).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
+source "$root/bench/device/lib.sh"
 dev="$root/.device"
 rigs_dev="$dev/rigs"
 
@@ -46,14 +47,9 @@ if [[ "${1:-}" == "--collect" ]]; then
   for gt in MH01 V101 V201; do cp "$shared/data/euroc_gt_body/${gt}_body.csv" "$rigs_dev/shared/data/euroc_gt_body/"; done
   cp -r "$shared/data/textures" "$rigs_dev/textures"
   chmod -R u+w "$rigs_dev"
-  # Its libraries beyond the glibc core; libstdc++/libgcc_s come with .device/lib (vkvio needs them).
-  ldd "$ss_bin" | awk '/=> \// {print $3}' | while read -r lib; do
-    case "$(basename "$lib")" in
-      libc.so.*|libm.so.*|libpthread.so.*|libdl.so.*|librt.so.*|libresolv.so.*|ld-linux*) continue ;;
-      libstdc++.so.*|libgcc_s.so.*) [[ -e "$dev/lib/$(basename "$lib")" ]] && continue ;;
-    esac
-    cp -L "$lib" "$rigs_dev/lib/"
-  done
+  # Its libraries beyond the glibc core and those .device/lib has already (libstdc++, libgcc_s: vkvio
+  # needs them), which come first on LD_LIBRARY_PATH there.
+  copy_dependencies "$ss_bin" "$rigs_dev/lib" "$dev/lib"
   du -sh "$rigs_dev"
   [[ -x "$dev/bin/vkvio" ]] || echo "warning: $dev/bin/vkvio is missing: run bench/device/collect_libs.sh first (it empties .device/), then this" >&2
   exit 0
