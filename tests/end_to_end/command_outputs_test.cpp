@@ -19,6 +19,8 @@
 #include "child_process.hpp"
 #include "run_command.hpp"
 #include "synthetic_recording.hpp"
+#include "test_data.hpp"
+#include "test_text.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/io_test_fixtures.hpp"
 
@@ -27,20 +29,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using test::contains;
+using test::read_text;
 
 fs::path work_dir(const std::string& name) {
-  const fs::path dir = fs::path(VKVIO_TEST_WORK_DIR) / "command_outputs" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::make_fresh_dir(fs::path(VKVIO_TEST_WORK_DIR) / "command_outputs" / name);
 }
 
 std::string quoted(const fs::path& path) { return fmt::format("'{}'", path.string()); }

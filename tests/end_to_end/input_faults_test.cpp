@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "test_data.hpp"
+#include "test_text.hpp"
 
 namespace vkvio {
 namespace {
@@ -25,12 +26,8 @@ namespace fs = std::filesystem;
 
 constexpr int64_t kFirstFrameNs = 1403715274312143104;  // the first frame of data/euroc_v101_frames
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::contains;
+using test::read_text;
 
 fs::path source_dataset() { return test::real_euroc_dir(); }
 fs::path euroc_calibration() { return fs::path(VKVIO_SOURCE_DIR) / "data" / "calib" / "basalt_euroc_ds_calib.json"; }
@@ -95,8 +92,6 @@ RunResult run_vkvio(const fs::path& dataset, const std::string& args, const fs::
   r.output = read_text(log);
   return r;
 }
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST(InputFaults, AnImuEndingBeforeTheImagesWarnsAndRunsTheCoveredFramesThreaded) {
   const fs::path d = dataset_copy("imu_ends_early");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "test_data.hpp"
+#include "test_text.hpp"
 #include "vkvio/core/image.hpp"
 #include "vkvio/io/png_io.hpp"
 
@@ -30,12 +31,7 @@ namespace fs = std::filesystem;
 // machines' float rounding and thread timing without hiding a real regression.
 constexpr double kAteBoundM = 0.02;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::read_text;
 
 std::size_t count_data_lines(const fs::path& path) {
   std::ifstream in(path);

@@ -21,6 +21,8 @@
 
 #include "child_process.hpp"
 #include "synthetic_recording.hpp"
+#include "test_data.hpp"
+#include "test_text.hpp"
 #include "vkvio/io/trajectory_io.hpp"
 
 namespace vkvio {
@@ -28,18 +30,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::read_text;
 
 fs::path work_dir(const std::string& name) {
-  const fs::path dir = fs::path(VKVIO_TEST_WORK_DIR) / "signals" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::make_fresh_dir(fs::path(VKVIO_TEST_WORK_DIR) / "signals" / name);
 }
 
 /// `vkvio run` started in the background, its stdout and stderr in a file.

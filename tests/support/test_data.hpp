@@ -32,12 +32,17 @@ inline constexpr std::size_t kRealEurocFrames = 12;
 /// ../shared's real KITTI raw drive 0001 (108 stereo frames, calibration text files).
 inline std::filesystem::path shared_kitti_dir() { return shared_data_dir() / "kitti_raw_0001"; }
 
-/// A fresh, empty temporary folder for one test, removed by the caller's fixture or left in /tmp.
-inline std::filesystem::path make_temp_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("vkvio_test_" + name + "_" + std::to_string(::getpid()));
+/// `dir`, emptied (or made): a test's folder that every run starts afresh.
+inline std::filesystem::path make_fresh_dir(const std::filesystem::path& dir) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// A fresh, empty temporary folder for one test, removed by the caller's fixture or left in /tmp.
+inline std::filesystem::path make_temp_dir(const std::string& name) {
+  return make_fresh_dir(std::filesystem::temp_directory_path() /
+                        ("vkvio_test_" + name + "_" + std::to_string(::getpid())));
 }
 
 }  // namespace vkvio::test

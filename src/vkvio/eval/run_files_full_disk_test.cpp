@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "test_data.hpp"
+#include "test_text.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/eval/run_files.hpp"
 #include "vkvio/io/file_size_limit.hpp"
@@ -17,14 +18,7 @@
 namespace vkvio::eval {
 namespace {
 
-std::string error_of(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::error_of;
 
 TEST(RunFilesOnAFullDisk, AFrameListCutShortIsAnErrorNamingTheFile) {
   const std::filesystem::path dir = test::make_temp_dir("run_files_full_disk");

@@ -12,6 +12,7 @@
 #include <functional>
 #include <string>
 
+#include "test_text.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/png_io.hpp"
 
@@ -141,15 +142,9 @@ inline void write_kitti_drive_0001_layout(const fs::path& root) {
   }
 }
 
-/// The message of the vkvio::Error that `call` throws, or a text saying it did not throw.
-inline std::string error_text(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no vkvio::Error thrown)";
-}
+/// The message of the vkvio::Error that `call` throws, or "(no error)" (test_text.hpp's error_of,
+/// under the name the io tests use).
+inline std::string error_text(const std::function<void()>& call) { return vkvio::test::error_of(call); }
 
 /// Passes when `text` contains `needle`; the failure message shows both.
 inline ::testing::AssertionResult text_contains(const std::string& text, const std::string& needle) {

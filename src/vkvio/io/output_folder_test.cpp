@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "test_text.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/checked_file.hpp"
 #include "vkvio/io/file_size_limit.hpp"
@@ -24,12 +25,7 @@ namespace fs = std::filesystem;
 using test_fixtures::error_text;
 using test_fixtures::text_contains;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::read_text;
 
 class OutputFolderTest : public ::testing::Test {
  protected:

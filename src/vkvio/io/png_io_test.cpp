@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "test_data.hpp"
+#include "test_text.hpp"
 #include "vkvio/core/error.hpp"
 
 namespace vkvio::io {
@@ -21,14 +22,7 @@ Image8 gradient8(int width, int height) {
   return image;
 }
 
-std::string error_text(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::error_of;
 
 class PngIo : public ::testing::Test {
  protected:
@@ -89,19 +83,19 @@ TEST_F(PngIo, RgbKeepsTheFirstChannel) {
 }
 
 TEST_F(PngIo, RgbBufferOfWrongSizeIsRejected) {
-  const std::string text = error_text([&] { write_png_rgb(dir_ / "bad.png", 4, 4, std::vector<uint8_t>(10)); });
+  const std::string text = error_of([&] { write_png_rgb(dir_ / "bad.png", 4, 4, std::vector<uint8_t>(10)); });
   EXPECT_NE(text.find("bad.png"), std::string::npos) << text;
   EXPECT_NE(text.find("expected 3 x 4 x 4 = 48"), std::string::npos) << text;
 }
 
 TEST_F(PngIo, MissingFileIsNamed) {
-  const std::string text = error_text([&] { (void)read_png_as_u16(dir_ / "absent.png"); });
+  const std::string text = error_of([&] { (void)read_png_as_u16(dir_ / "absent.png"); });
   EXPECT_NE(text.find("absent.png: image file not found"), std::string::npos) << text;
 }
 
 TEST_F(PngIo, NonPngFileIsNamed) {
   std::ofstream(dir_ / "text.png") << "this is not a png file at all";
-  const std::string text = error_text([&] { (void)read_png_as_u16(dir_ / "text.png"); });
+  const std::string text = error_of([&] { (void)read_png_as_u16(dir_ / "text.png"); });
   EXPECT_NE(text.find("text.png: not a PNG file"), std::string::npos) << text;
 }
 
@@ -113,12 +107,12 @@ TEST_F(PngIo, TruncatedFileIsNamed) {
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
   std::ofstream(dir_ / "cut.png", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
-  const std::string text = error_text([&] { (void)read_png_as_u16(dir_ / "cut.png"); });
+  const std::string text = error_of([&] { (void)read_png_as_u16(dir_ / "cut.png"); });
   EXPECT_NE(text.find("cut.png: cannot decode PNG"), std::string::npos) << text;
 }
 
 TEST_F(PngIo, UnwritablePathIsNamed) {
-  const std::string text = error_text([&] { write_png(dir_ / "no_such_dir" / "x.png", gradient8(2, 2)); });
+  const std::string text = error_of([&] { write_png(dir_ / "no_such_dir" / "x.png", gradient8(2, 2)); });
   EXPECT_NE(text.find("x.png: cannot open for writing"), std::string::npos) << text;
 }
 

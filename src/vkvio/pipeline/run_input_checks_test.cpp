@@ -10,6 +10,7 @@
 
 #include "test_data.hpp"
 #include "test_rigs.hpp"
+#include "test_text.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/calibration_io.hpp"
 
@@ -46,14 +47,7 @@ class FakeDataset : public io::DatasetReader {
   std::vector<io::GroundTruthPose> gt_;
 };
 
-std::string error_of(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::error_of;
 
 RunInputOptions quiet(std::vector<std::string>* warnings, bool force = false) {
   RunInputOptions options = run_input_options("calib.json", "cfg.json", force);

@@ -13,6 +13,7 @@
 
 #include "synthetic_recording.hpp"
 #include "test_data.hpp"
+#include "test_text.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/eval/run_files.hpp"
 #include "vkvio/io/calibration_io.hpp"
@@ -24,21 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string error_of(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::error_of;
+using test::read_text;
 
 class RunOutput : public ::testing::Test {
  protected:

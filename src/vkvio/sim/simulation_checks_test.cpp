@@ -13,6 +13,7 @@
 
 #include "test_data.hpp"
 #include "test_rigs.hpp"
+#include "test_text.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/calibration_io.hpp"
 
@@ -21,16 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string error_of(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using test::contains;
+using test::error_of;
 
 TEST(SimulationChecks, BadNumbersNameTheOptionAndTheRange) {
   const auto message = [](const std::function<void(SimulationOptions&)>& edit) {

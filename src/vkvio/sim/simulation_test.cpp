@@ -12,6 +12,7 @@
 
 #include "test_data.hpp"
 #include "test_rigs.hpp"
+#include "test_text.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
@@ -25,12 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kData = fs::path(VKVIO_SOURCE_DIR) / "data";
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::read_text;
 
 class SimulationTest : public ::testing::Test {
  protected:
