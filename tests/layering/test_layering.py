@@ -42,6 +42,14 @@ def build(root):
     return result.returncode, result.stdout + result.stderr
 
 
+def planted_build_fails(root, path, text):
+    """Writes `text` into `path` and builds: the build must fail. Its output."""
+    path.write_text(text)
+    code, output = build(root)
+    assert code != 0, output
+    return output
+
+
 TABLE = "vkvio_add_module(low)\nvkvio_add_module(high DEPENDS low)\n"
 
 
@@ -79,9 +87,8 @@ def test_upward_include_in_a_source_fails_the_build_naming_file_and_line(project
     source = modules / "low" / "low.cpp"
     clean = source.read_text()
     # Planted after the build passed: the check must run again because the file changed.
-    source.write_text('#include "vkvio/low/low.hpp"\n\n#include "vkvio/high/high.hpp"\nint low_value() { return 1; }\n')
-    code, output = build(root)
-    assert code != 0
+    output = planted_build_fails(
+        root, source, '#include "vkvio/low/low.hpp"\n\n#include "vkvio/high/high.hpp"\nint low_value() { return 1; }\n')
     assert f'{source}:3: error: low/ includes "vkvio/high/high.hpp"' in output, output
     assert "module high/ is not below low/" in output
     source.write_text(clean)
@@ -92,18 +99,15 @@ def test_upward_include_in_a_source_fails_the_build_naming_file_and_line(project
 def test_upward_include_in_a_header_fails_the_build(project):
     root, modules = project
     header = modules / "low" / "low.hpp"
-    header.write_text('#pragma once\n#include <vector>\n#include "vkvio/high/high.hpp"\nint low_value();\n')
-    code, output = build(root)
-    assert code != 0
+    output = planted_build_fails(root, header, '#pragma once\n#include <vector>\n#include "vkvio/high/high.hpp"\nint low_value();\n')
     assert f'{header}:3: error: low/ includes "vkvio/high/high.hpp"' in output, output
 
 
 def test_a_module_may_not_include_the_public_facade(project):
     root, modules = project
     source = modules / "high" / "high.cpp"
-    source.write_text('#include "vkvio/high/high.hpp"\n#include "vkvio/vkvio.hpp"\nint high_value() { return 2; }\n')
-    code, output = build(root)
-    assert code != 0
+    output = planted_build_fails(root, source,
+                                 '#include "vkvio/high/high.hpp"\n#include "vkvio/vkvio.hpp"\nint high_value() { return 2; }\n')
     assert f'{source}:2: error: high/ includes "vkvio/vkvio.hpp", but the public API' in output, output
 
 
