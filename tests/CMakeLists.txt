@@ -35,3 +35,7 @@ add_test(NAME integration_doc COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cachepr
          --basetemp=${CMAKE_BINARY_DIR}/test_work/integration_doc)
 set_tests_properties(integration_doc PROPERTIES TIMEOUT 600
   ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};VKVIO_BUILD_DIR=${CMAKE_BINARY_DIR};VKVIO_PYTHON=${VKVIO_PYTHON};${VKVIO_TEST_ENVIRONMENT}")
+# No source file over 500 lines (tests/file_sizes).
+add_test(NAME file_sizes COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/file_sizes
+         --basetemp=${CMAKE_BINARY_DIR}/test_work/file_sizes)
+set_tests_properties(file_sizes PROPERTIES TIMEOUT 120 ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
