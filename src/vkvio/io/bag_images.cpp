@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/jpeg_errors.hpp"
 #include "vkvio/io/png_io.hpp"
 
 namespace vkvio::io {
@@ -31,18 +32,6 @@ uint16_t luma_u16(uint32_t r, uint32_t g, uint32_t b) {
   // OpenCV's RGB2GRAY weights in 14-bit fixed point, rounded.
   const uint32_t y = (r * 4899 + g * 9617 + b * 1868 + (1u << 13)) >> 14;
   return static_cast<uint16_t>(y << 8);
-}
-
-struct JpegErrors {
-  jpeg_error_mgr manager;
-  std::jmp_buf jump;
-  char message[JMSG_LENGTH_MAX] = {};
-};
-
-void on_jpeg_error(j_common_ptr info) {
-  auto* errors = reinterpret_cast<JpegErrors*>(info->err);
-  (*info->err->format_message)(info, errors->message);
-  std::longjmp(errors->jump, 1);
 }
 
 /// Decodes into `pixels` (grey, 8 bits); false on a libjpeg error. Only trivially destructible
@@ -74,8 +63,7 @@ bool decode_jpeg_grey(jpeg_decompress_struct* jpeg, JpegErrors* errors, std::spa
 Image16 decode_jpeg(std::span<const uint8_t> bytes, const std::string& where) {
   jpeg_decompress_struct jpeg{};
   JpegErrors errors;
-  jpeg.err = jpeg_std_error(&errors.manager);
-  errors.manager.error_exit = on_jpeg_error;
+  jpeg.err = errors.error_manager();
   jpeg_create_decompress(&jpeg);
   std::vector<uint8_t> pixels;
   int width = 0;

@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/jpeg_encode.hpp"
 
 namespace vkvio::io {
 namespace {
@@ -63,6 +66,32 @@ TEST(BagImages, CompressedThatIsNeitherPngNorJpegIsAnError) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(),
                  "bag: /cam0: compressed image format 'gif' is not handled (its data is neither PNG nor JPEG)");
+  }
+}
+
+TEST(BagImages, JpegRoundTripsAndDamagedJpegIsAnErrorNamingWhere) {
+  // A grey ramp as RGB, through our encoder and our decoder (both report libjpeg's errors).
+  const int width = 32, height = 16;
+  std::vector<uint8_t> rgb;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) rgb.insert(rgb.end(), 3, static_cast<uint8_t>(x * 8));
+  RosCompressedImageMessage m;
+  m.format = "jpeg";
+  const std::vector<uint8_t> jpeg = encode_jpeg_rgb(width, height, rgb, 95);
+  m.data = jpeg;
+  const Image16 decoded = decode_compressed_image(m, "bag: /cam0");
+  ASSERT_EQ(decoded.width(), width);
+  ASSERT_EQ(decoded.height(), height);
+  for (int x = 0; x < width; ++x) EXPECT_LE(std::abs((decoded(x, 8) >> 8) - x * 8), 4) << "x " << x;
+  // The JPEG signature, then a marker libjpeg does not know: its error, not an exit of the program.
+  const std::vector<uint8_t> damaged = {0xFF, 0xD8, 0xFF, 0x01, 0x00, 0x04, 0x00, 0x00, 0xFF, 0xD9};
+  m.data = damaged;
+  try {
+    (void)decode_compressed_image(m, "bag: /cam0");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("bag: /cam0: cannot decode JPEG: ", 0), 0u) << e.what();
+    EXPECT_GT(std::string(e.what()).size(), std::string("bag: /cam0: cannot decode JPEG: ").size()) << e.what();
   }
 }
 

@@ -9,21 +9,10 @@
 #include <jpeglib.h>
 
 #include "vkvio/core/error.hpp"
+#include "vkvio/io/jpeg_errors.hpp"
 
 namespace vkvio::io {
 namespace {
-
-struct JpegErrors {
-  jpeg_error_mgr manager;
-  std::jmp_buf jump;
-  char message[JMSG_LENGTH_MAX] = {};
-};
-
-void on_jpeg_error(j_common_ptr info) {
-  auto* errors = reinterpret_cast<JpegErrors*>(info->err);
-  (*info->err->format_message)(info, errors->message);
-  std::longjmp(errors->jump, 1);  // libjpeg's default would exit() the program
-}
 
 /// Only trivially destructible locals live here, so the longjmp skips no destructor.
 bool encode(jpeg_compress_struct* jpeg, JpegErrors* errors, int width, int height, const uint8_t* rgb, int quality,
@@ -55,8 +44,7 @@ std::vector<uint8_t> encode_jpeg_rgb(int width, int height, std::span<const uint
   }
   jpeg_compress_struct jpeg{};
   JpegErrors errors{};
-  jpeg.err = jpeg_std_error(&errors.manager);
-  errors.manager.error_exit = on_jpeg_error;
+  jpeg.err = errors.error_manager();
   jpeg_create_compress(&jpeg);
   unsigned char* out = nullptr;
   unsigned long out_bytes = 0;
