@@ -44,7 +44,8 @@ Configs load_configs(const std::optional<std::string>& path, const std::string& 
   return c;
 }
 
-py::array_t<double> matrix_to_numpy(const Eigen::Matrix4d& m) {
+template <typename Derived>
+py::array_t<double> matrix_to_numpy(const Eigen::MatrixBase<Derived>& m) {
   py::array_t<double> out({m.rows(), m.cols()});
   auto view = out.mutable_unchecked<2>();
   for (Eigen::Index r = 0; r < m.rows(); ++r)
@@ -58,12 +59,24 @@ py::array_t<double> to_numpy(const Eigen::Vector3d& v) {
   return out;
 }
 
+/// N x 3, one row per point (also 0 x 3).
+py::array_t<double> points_to_numpy(const std::vector<Eigen::Vector3d>& points) {
+  py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{3}});
+  auto view = out.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < view.shape(0); ++i)
+    for (py::ssize_t k = 0; k < 3; ++k) view(i, k) = points[static_cast<std::size_t>(i)][k];
+  return out;
+}
+
 class PyOdometry {
  public:
   PyOdometry(const camera::Calibration& calib, const std::optional<std::string>& config, const std::string& kind,
-             bool sync, const std::string& preset, py::object on_result)
+             bool sync, const std::string& preset, py::object on_result, bool covariance, bool landmarks)
       : on_result_(std::move(on_result)) {
-    const Configs c = load_configs(config, preset);
+    Configs c = load_configs(config, preset);
+    // As `vkvio run --covariance` and `--export`: each costs backend time, so off unless asked.
+    c.backend.compute_covariance = covariance;
+    c.backend.report_landmarks = landmarks;
     odometry::OdometryConfig oc = odometry::OdometryConfig::from(c.frontend, c.backend);
     oc.synchronous = sync;
     // As `vkvio run` (the same wiring: the backend's depth guess reaches the frontend).
@@ -222,7 +235,18 @@ void bind_odometry(py::module_& m) {
       .def_property_readonly("bias_gyro", [](const backend::PoseEstimate& p) { return to_numpy(p.bias_gyro); })
       .def_property_readonly("bias_accel", [](const backend::PoseEstimate& p) { return to_numpy(p.bias_accel); })
       .def_readonly("is_keyframe", &backend::PoseEstimate::is_keyframe)
-      .def_readonly("num_landmarks", &backend::PoseEstimate::num_landmarks);
+      .def_readonly("num_landmarks", &backend::PoseEstimate::num_landmarks)
+      .def_property_readonly(
+          "covariance",
+          [](const backend::PoseEstimate& p) -> py::object {
+            if (!p.covariance) return py::none();
+            return matrix_to_numpy(*p.covariance);
+          },
+          "15 x 15 marginal covariance of the newest state (position, rotation, velocity, gyro bias, accel bias) or "
+          "None (not asked for, or not determined yet)")
+      .def_property_readonly(
+          "landmarks_world", [](const backend::PoseEstimate& p) { return points_to_numpy(p.landmarks_world); },
+          "N x 3 landmarks of the window in the world frame, m (0 x 3 unless asked for)");
 
   py::class_<odometry::FrameResult>(m, "FrameResult", "What the pipeline did with one pushed frame")
       .def_readonly("frame_index", &odometry::FrameResult::frame_index)
@@ -239,12 +263,14 @@ void bind_odometry(py::module_& m) {
 
   py::class_<PyOdometry>(m, "Odometry", "The VIO pipeline: push IMU samples and frames, get poses")
       .def(py::init<const camera::Calibration&, const std::optional<std::string>&, const std::string&, bool,
-                    const std::string&, py::object>(),
+                    const std::string&, py::object, bool, bool>(),
            py::arg("calib"), py::arg("config") = py::none(), py::arg("frontend") = "cpu", py::arg("sync") = false,
-           py::arg("preset") = "default", py::arg("on_result") = py::none(),
+           py::arg("preset") = "default", py::arg("on_result") = py::none(), py::arg("covariance") = false,
+           py::arg("landmarks") = false,
            "config: Basalt config JSON path or None; frontend: 'cpu' or 'vulkan'; sync: frontend and backend on the "
            "caller's thread (the same output bit for bit on every run); on_result(FrameResult) is called on the "
-           "caller's thread from push_frames() and finish()")
+           "caller's thread from push_frames() and finish(); covariance, landmarks: poses carry the newest state's "
+           "covariance and the window's landmarks (each costs backend time)")
       .def("push_imu", &PyOdometry::push_imu, py::arg("t_ns"), py::arg("gyro"), py::arg("accel"),
            "One IMU sample: gyro [rad/s] and accel [m/s^2] in the IMU frame")
       .def("push_frames", &PyOdometry::push_frames, py::arg("t_ns"), py::arg("images"),

@@ -140,6 +140,33 @@ def test_threaded_pipeline_calls_back_for_every_frame(synthetic, calib):
     assert seen[-1].pose.T_world_imu.shape == (4, 4)
 
 
+def test_covariance_and_landmarks_come_when_asked_and_leave_the_poses_unchanged(synthetic, calib):
+    ds = vkvio.open_dataset(synthetic)
+    plain = vkvio.run(ds, vkvio.Odometry(calib, sync=True))
+    full = vkvio.run(ds, vkvio.Odometry(calib, sync=True, covariance=True, landmarks=True))
+    assert vkvio.trajectory_array(full).tolist() == vkvio.trajectory_array(plain).tolist()
+    posed = [r.pose for r in plain if r.pose is not None]
+    assert len(posed) > 20 and all(p.covariance is None and p.landmarks_world is None for p in posed)
+    # The first frame or two after initialisation have no covariance yet (rotation not determined).
+    with_covariance = [r.pose for r in full if r.pose is not None and r.pose.covariance is not None]
+    assert len(with_covariance) >= len(posed) - 3
+    for pose in with_covariance:
+        c = pose.covariance
+        assert c.shape == (15, 15) and c.dtype == np.float64 and np.isfinite(c).all()
+        assert np.array_equal(c, c.T)
+        eigenvalues = np.linalg.eigvalsh(c)
+        assert eigenvalues.min() > 0 and np.all(np.diag(c) > 0)
+        assert np.sqrt(np.diag(c)[:3]).max() < 0.1  # position std (m): millimetres on this short run
+    last = full[-1].pose
+    landmarks = last.landmarks_world
+    assert landmarks.shape[1] == 3 and landmarks.dtype == np.float64 and np.isfinite(landmarks).all()
+    assert 0.9 * last.num_landmarks <= len(landmarks) <= last.num_landmarks
+    # The synthetic texture is a plane 3.33 m in front of the cameras: the points lie on it (3.8 m
+    # from the IMU on average along the oblique rays), not at the origin or far away.
+    distance = np.linalg.norm(landmarks - last.position, axis=1)
+    assert 3.0 < np.median(distance) < 5.0
+
+
 def test_evaluate_aligns_and_measures():
     t = np.arange(20) * 50_000_000 + 1_000_000_000
     gt = np.zeros((20, 8))

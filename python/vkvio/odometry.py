@@ -49,6 +49,12 @@ class Odometry:
         True (default): an IMU sample or frame not after the previous one, or a frame before any
         IMU sample, raises :class:`OrderError`. False: the library's behaviour, such input is
         dropped with a warning on stderr.
+    covariance : bool
+        Each pose carries its 15 x 15 marginal covariance (:attr:`Pose.covariance`, as
+        ``vkvio run --covariance``); costs about one more linearisation per frame, so off by default.
+    landmarks : bool
+        Each pose carries the window's landmarks in the world frame (:attr:`Pose.landmarks_world`,
+        N x 3 metres); off by default.
 
     Raises
     ------
@@ -65,7 +71,8 @@ class Odometry:
 
     def __init__(self, calib: Union[Calibration, Any], config: Optional[PathLike] = None, frontend: str = "cpu",
                  sync: bool = False, preset: str = "default",
-                 on_result: Optional[Callable[[FrameResult], Any]] = None, strict: bool = True) -> None:
+                 on_result: Optional[Callable[[FrameResult], Any]] = None, strict: bool = True,
+                 covariance: bool = False, landmarks: bool = False) -> None:
         if on_result is not None and not callable(on_result):
             raise TypeError(f"on_result: expected a callable or None, got {type(on_result).__name__}")
         self._calib = calib if isinstance(calib, Calibration) else Calibration(unwrap(calib))
@@ -76,9 +83,11 @@ class Odometry:
         self._finished = False
         self._pushed_frames = 0
         self._sync = bool(sync)
-        forward = None if on_result is None else (lambda r: on_result(FrameResult._from_compiled(r)))
+        self._landmarks = bool(landmarks)
+        forward = None if on_result is None else (lambda r: on_result(FrameResult._from_compiled(r, self._landmarks)))
         with raised_as(ConfigError):
-            self._impl = _vkvio.Odometry(unwrap(calib), _config_path(config), frontend, self._sync, preset, forward)
+            self._impl = _vkvio.Odometry(unwrap(calib), _config_path(config), frontend, self._sync, preset, forward,
+                                         bool(covariance), self._landmarks)
 
     def push_imu(self, t_ns: int, gyro: Any, accel: Any) -> None:
         """Pushes one IMU sample.
@@ -151,7 +160,7 @@ class Odometry:
     def results(self) -> List[FrameResult]:
         """The results ready since the last call, in frame order (empty with ``on_result``)."""
         with raised_as(PipelineError):
-            return [FrameResult._from_compiled(r) for r in self._impl.results()]
+            return [FrameResult._from_compiled(r, self._landmarks) for r in self._impl.results()]
 
     @property
     def calibration(self) -> Calibration:

@@ -33,6 +33,14 @@ class Pose:
         Whether the backend kept this frame as a keyframe.
     num_landmarks : int
         Landmarks in the backend's window.
+    covariance : ndarray, shape (15, 15), or None
+        With ``Odometry(..., covariance=True)``: the marginal covariance of this state, symmetric
+        positive definite, in the order position (m, world), rotation (rad, world-frame increment),
+        velocity (m/s, world), gyro bias, accel bias; ``covariance[:6, :6]`` is the pose's.
+        None when not asked for, and for the first frames after initialisation (not determined yet).
+    landmarks_world : ndarray, shape (N, 3), or None
+        With ``Odometry(..., landmarks=True)``: the window's landmarks in the world frame, metres
+        (N <= num_landmarks: those at a positive inverse distance). None when not asked for.
     """
 
     t_ns: int
@@ -44,13 +52,17 @@ class Pose:
     bias_accel: npt.NDArray[np.float64]
     is_keyframe: bool
     num_landmarks: int
+    covariance: Optional[npt.NDArray[np.float64]] = None
+    landmarks_world: Optional[npt.NDArray[np.float64]] = None
 
     @classmethod
-    def _from_compiled(cls, p: Any) -> "Pose":
+    def _from_compiled(cls, p: Any, landmarks: bool = False) -> "Pose":
+        """`landmarks`: the odometry was asked for them (the compiled pose holds 0 x 3 otherwise)."""
         return cls(t_ns=int(p.t_ns), T_world_imu=p.T_world_imu, position=p.position,
                    quaternion_wxyz=np.array(p.quaternion_wxyz, dtype=np.float64), velocity=p.velocity,
                    bias_gyro=p.bias_gyro, bias_accel=p.bias_accel, is_keyframe=bool(p.is_keyframe),
-                   num_landmarks=int(p.num_landmarks))
+                   num_landmarks=int(p.num_landmarks), covariance=p.covariance,
+                   landmarks_world=p.landmarks_world if landmarks else None)
 
     def __repr__(self) -> str:
         x, y, z = self.position
@@ -94,9 +106,9 @@ class FrameResult:
     end_to_end_ms: float
 
     @classmethod
-    def _from_compiled(cls, r: Any) -> "FrameResult":
+    def _from_compiled(cls, r: Any, landmarks: bool = False) -> "FrameResult":
         return cls(frame_index=int(r.frame_index), t_ns=int(r.t_ns), status=str(r.status),
-                   pose=None if r.pose is None else Pose._from_compiled(r.pose),
+                   pose=None if r.pose is None else Pose._from_compiled(r.pose, landmarks),
                    tracked_points=tuple(int(n) for n in r.tracked_points), num_landmarks=int(r.num_landmarks),
                    is_keyframe=bool(r.is_keyframe), frontend_ms=float(r.frontend_ms), backend_ms=float(r.backend_ms),
                    end_to_end_ms=float(r.end_to_end_ms))
