@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 
 #include "io_test_fixtures.hpp"
 #include "test_data.hpp"
@@ -26,6 +28,8 @@ class CountingReader final : public DatasetReader {
   const std::vector<int64_t>& frame_timestamps_ns() const override { return t_ns_; }
   FrameSet load_frame(std::size_t index) const override {
     ++decoded;
+    // Slow even frames finish after the odd ones decoded beside them: out of order.
+    if (index % 2 == 0 && even_frame_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(even_frame_ms));
     if (index == failing_frame_) throw make_error("frame{}.png: cannot decode PNG", index);
     FrameSet frame;
     frame.t_ns = t_ns_.at(index);
@@ -37,6 +41,7 @@ class CountingReader final : public DatasetReader {
   const std::vector<GroundTruthPose>& ground_truth() const override { return gt_; }
 
   mutable std::atomic<std::size_t> decoded{0};
+  int even_frame_ms = 0;
 
  private:
   std::size_t failing_frame_;
@@ -97,6 +102,52 @@ TEST(FrameStream, DestroyingAnUnfinishedStreamDoesNotHang) {
     ASSERT_TRUE(stream.next().has_value());
   }
   EXPECT_LT(reader.decoded.load(), 10u);
+}
+
+TEST(FrameStream, SeveralThreadsFinishingOutOfOrderStillYieldInOrder) {
+  CountingReader reader(40);
+  reader.even_frame_ms = 3;
+  FrameStream stream(reader, {.capacity = 6, .decode_threads = 3});
+  EXPECT_EQ(stream.decode_threads(), 3u);
+  for (std::size_t i = 0; i < 40; ++i) {
+    const std::optional<FrameSet> frame = stream.next();
+    ASSERT_TRUE(frame.has_value()) << "frame " << i;
+    EXPECT_EQ(frame->frame_index, i);
+    EXPECT_EQ(frame->images[0](0, 0), i);
+  }
+  EXPECT_FALSE(stream.next().has_value());
+  EXPECT_EQ(reader.decoded.load(), 40u);
+}
+
+TEST(FrameStream, SeveralThreadsHoldAtMostCapacityFrames) {
+  const CountingReader reader(100);
+  FrameStream stream(reader, {.capacity = 4, .decode_threads = 4});
+  ASSERT_TRUE(stream.next().has_value());
+  for (int i = 0; i < 500 && reader.decoded < 5; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(reader.decoded.load(), 5u);  // 1 taken + 4 held, however many threads
+}
+
+TEST(FrameStream, SeveralThreadsRethrowAnErrorAfterEveryFrameBeforeItAndStop) {
+  // Frame 4 fails slowly (even frames are slow), so frames after it finish first: the stream still
+  // yields 0..3, then the error, then nothing, and decodes no more than `capacity` frames past it.
+  CountingReader reader(200, 4);
+  reader.even_frame_ms = 5;
+  FrameStream stream(reader, {.capacity = 5, .decode_threads = 3});
+  for (std::size_t i = 0; i < 4; ++i) ASSERT_EQ(stream.next()->frame_index, i);
+  EXPECT_CONTAINS(error_text([&] { (void)stream.next(); }), "frame4.png: cannot decode PNG");
+  EXPECT_FALSE(stream.next().has_value());
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  EXPECT_LE(reader.decoded.load(), 4u + 5u);
+}
+
+TEST(FrameStream, MoreThreadsThanFramesAreNotStarted) {
+  const CountingReader reader(2);
+  FrameStream stream(reader, {.capacity = 8, .decode_threads = 4});
+  EXPECT_EQ(stream.decode_threads(), 2u);
+  EXPECT_EQ(stream.next()->frame_index, 0u);
+  EXPECT_EQ(stream.next()->frame_index, 1u);
+  EXPECT_FALSE(stream.next().has_value());
 }
 
 TEST(FrameStream, PropagatesACorruptPngOfARealLayout) {
