@@ -35,6 +35,11 @@ class ScriptedFrontend final : public frontend::Frontend {
   struct Shared {
     std::mutex mutex;
     std::vector<bool> got_prediction;
+    /// Per frame: the id of camera 0's first predicted keypoint (the scripted estimator predicts
+    /// the ids of the frame it predicts from, i.e. that frame's index), -1 without a prediction.
+    std::vector<int64_t> predicted_from;
+    /// Called as each frame starts (under `mutex`), with its index.
+    std::function<void(std::size_t)> on_start;
     std::vector<std::size_t> featureless_frames;  ///< frames returned without keypoints
     std::vector<double> depth_guesses_m;          ///< each set_depth_guess_m(), in order
     std::size_t throw_at_frame = SIZE_MAX;
@@ -46,11 +51,14 @@ class ScriptedFrontend final : public frontend::Frontend {
 
   FrameObservations process(const FrameSet& frames, const KeypointsPerCamera* predicted_px) override {
     std::lock_guard lock(shared_->mutex);
+    if (shared_->on_start) shared_->on_start(frames.frame_index);
     if (shared_->sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(shared_->sleep_ms));
     if (frames.frame_index == shared_->throw_at_frame) throw Error("frontend: image 3 has the wrong size");
     if (frames.frame_index == shared_->stall_at_frame)
       std::this_thread::sleep_for(std::chrono::milliseconds(shared_->stall_ms));
     shared_->got_prediction.push_back(predicted_px != nullptr);
+    const bool any = predicted_px != nullptr && !predicted_px->empty() && !predicted_px->front().empty();
+    shared_->predicted_from.push_back(any ? static_cast<int64_t>(predicted_px->front().front().id) : -1);
     FrameObservations obs;
     obs.t_ns = frames.t_ns;
     obs.frame_index = frames.frame_index;
@@ -89,6 +97,8 @@ class ScriptedEstimator final : public backend::VioEstimator {
     int64_t stall_at_t_ns = -1;  ///< sleeps stall_ms on this frame (a stuck stage)
     int stall_ms = 0;
     std::vector<std::size_t> no_landmark_frames;  ///< poses with 0 landmarks (vision gave nothing)
+    /// Called as each frame reaches add_frame(), with its index (on the backend's thread).
+    std::function<void(std::size_t)> on_frame;
   };
   explicit ScriptedEstimator(std::shared_ptr<Shared> shared) : shared_(std::move(shared)) { ++shared_->instances; }
 
@@ -107,6 +117,7 @@ class ScriptedEstimator final : public backend::VioEstimator {
     if (observations.t_ns == shared_->stall_at_t_ns)
       std::this_thread::sleep_for(std::chrono::milliseconds(shared_->stall_ms));
     ++shared_->frames;
+    if (shared_->on_frame) shared_->on_frame(observations.frame_index);
     if (shared_->sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(shared_->sleep_ms));
     if (!initialised_) {  // like Basalt, the first frame only initialises
       initialised_ = true;

@@ -92,7 +92,10 @@ class BackendInbox {
   /// `accept_observations`). Nothing when the inbox is closed and holds nothing that may be returned.
   std::optional<Item> pop(bool accept_observations) {
     std::unique_lock lock(mutex_);
-    frame_in_hand_ = false;  // back for input: done with the frame popped last (or holding it for IMU)
+    // Back for input: done with the frame popped last, unless it still holds one for its IMU (it
+    // runs that frame as soon as the IMU comes, so a request is only answered at once while the
+    // consumer waits below).
+    frame_in_hand_ = !accept_observations;
     const auto has_input = [&] {
       return !imu_.empty() || request_.has_value() || (accept_observations && !observations_.empty());
     };

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstddef>
 
 #include "vkvio/core/frame_set.hpp"
 #include "vkvio/core/observations.hpp"
@@ -16,7 +17,8 @@ struct FrameWork {
   FrameObservations observations;
   FrameResult result;
   std::chrono::steady_clock::time_point pushed_at;
-  bool to_backend = false;  ///< false: dropped or skipped, only published
+  bool to_backend = false;   ///< false: dropped or skipped, only published
+  std::size_t sequence = 0;  ///< frames pushed before this one (threaded: the frames published before it)
 };
 
 }  // namespace vkvio::odometry

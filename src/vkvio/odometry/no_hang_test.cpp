@@ -40,12 +40,13 @@ void within_deadline(const std::string& what, Body body) {
   done.get();  // rethrows the body's failure
 }
 
-enum class Mode { Synchronous, Threaded, ThreadedUnlimited, Realtime };
+enum class Mode { Synchronous, Threaded, ThreadedWaiting, ThreadedUnlimited, Realtime };
 
 const char* mode_name(Mode mode) {
   switch (mode) {
     case Mode::Synchronous: return "Synchronous";
     case Mode::Threaded: return "Threaded";
+    case Mode::ThreadedWaiting: return "ThreadedWaiting";
     case Mode::ThreadedUnlimited: return "ThreadedUnlimited";
     case Mode::Realtime: return "Realtime";
   }
@@ -55,7 +56,9 @@ const char* mode_name(Mode mode) {
 /// The harness set up as `vkvio run` sets the pipeline up in that mode.
 Harness harness_for(Mode mode) {
   Harness h(mode == Mode::Synchronous);
-  h.config.max_frames_in_flight = mode == Mode::Threaded ? 2 : 0;  // configure_for_playback's choice
+  const bool limited = mode == Mode::Threaded || mode == Mode::ThreadedWaiting;
+  h.config.max_frames_in_flight = limited ? 2 : 0;               // configure_for_playback's choice
+  h.config.wait_for_prediction = mode == Mode::ThreadedWaiting;  // --prediction-wait
   h.config.backend.enforce_realtime = mode == Mode::Realtime;
   return h;
 }
@@ -212,7 +215,8 @@ TEST_P(NoHang, ACallerThatStopsEarlyWithoutFinishingDoesNotBlockTheDestructor) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModes, NoHang,
-                         ::testing::Values(Mode::Synchronous, Mode::Threaded, Mode::ThreadedUnlimited, Mode::Realtime),
+                         ::testing::Values(Mode::Synchronous, Mode::Threaded, Mode::ThreadedWaiting,
+                                           Mode::ThreadedUnlimited, Mode::Realtime),
                          [](const ::testing::TestParamInfo<Mode>& param_info) { return mode_name(param_info.param); });
 
 /// The message of the vkvio::Error that `call` throws ("" when none).

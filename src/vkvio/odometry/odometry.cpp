@@ -59,25 +59,23 @@ void Odometry::Impl::push_frame_set(FrameSet frames,
                                     std::optional<std::chrono::steady_clock::time_point> available_at) {
   VKVIO_ENSURE(!finished_, "push_frame_set after finish{}", "");
   start();
-  const bool limited = !config_.synchronous && config_.max_frames_in_flight > 0;
-  if (limited && !wait_for_room_in_flight()) {
-    finish();  // a thread failed: rethrows its error
-    return;
-  }
   FrameWork work;
-  work.pushed_at = available_at.value_or(std::chrono::steady_clock::now());
   work.result.frame_index = frames.frame_index;
   work.result.t_ns = frames.t_ns;
+  work.sequence = next_sequence_++;
   if (gate_.accept_frame(frames)) {
     work.frames = std::move(frames);
   } else {
     work.result.status = FrameStatus::DroppedOutOfOrder;
   }
   if (config_.synchronous) {
+    work.pushed_at = available_at.value_or(std::chrono::steady_clock::now());
     run_synchronously(std::move(work));
     return;
   }
   // The IMU for this frame is in (the caller's contract): the backend may stop waiting for more.
+  // Announced before the wait for room below, so that the backend, finishing the frame whose
+  // result makes the room, already knows this frame and posts its prediction before it starts.
   if (work.result.status == FrameStatus::Processed) {
     PushResult announced = PushResult::TimedOut;
     wait_watched("to announce a frame to the backend", [&](std::chrono::milliseconds slice) {
@@ -90,6 +88,11 @@ void Odometry::Impl::push_frame_set(FrameSet frames,
     }
   }
   mailbox_.frame_queued(work.result.t_ns);
+  if (config_.max_frames_in_flight > 0 && !wait_for_room_in_flight()) {
+    finish();  // a thread failed: rethrows its error
+    return;
+  }
+  work.pushed_at = available_at.value_or(std::chrono::steady_clock::now());
   bool pushed = false;
   wait_watched("for room in the frontend's queue", [&](std::chrono::milliseconds slice) {
     bool timed_out = false;
@@ -126,7 +129,9 @@ void Odometry::Impl::publish(FrameWork&& work) {
     std::lock_guard lock(results_mutex_);
     results_.push_back(std::move(work.result));
   }
-  if (!config_.synchronous && config_.max_frames_in_flight > 0) signals_.leave_flight();
+  if (config_.synchronous) return;
+  mailbox_.frame_published();
+  if (config_.max_frames_in_flight > 0) signals_.leave_flight();
 }
 
 std::vector<FrameResult> Odometry::Impl::take_results() {

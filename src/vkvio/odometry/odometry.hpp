@@ -34,6 +34,14 @@ struct OdometryConfig {
   int skip_frames = 1;
   /// The backend hands the frontend IMU-predicted keypoint positions (optical_flow_predict_with_imu).
   bool predict_keypoints = true;
+  /// Threaded: frame k+1's frontend waits for frame k's backend. What a frame's frontend takes from
+  /// the backend is only the IMU-predicted keypoint positions and the depth guess; everything else
+  /// (upload, pyramid, tracking, detection, matching) needs the frame and the frontend's own state.
+  /// Waiting gives it the synchronous mode's prediction and depth guess (from frame k's state), and
+  /// no frontend runs beside the backend. Not waiting (the default, as Basalt), frame k+1 gets the
+  /// prediction of the backend's newest state when it starts (usually frame k-1's, carried to
+  /// k+1 by the IMU), and its frontend runs while frame k's backend does.
+  bool wait_for_prediction = false;
   /// Frontend and backend run on the caller's thread inside push_frame_set(): deterministic.
   bool synchronous = false;
   std::size_t frame_queue_capacity = 10;        ///< frames waiting for the frontend

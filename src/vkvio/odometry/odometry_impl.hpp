@@ -6,6 +6,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstddef>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -84,6 +85,7 @@ class Odometry::Impl {
   std::unique_ptr<BackendInbox<FrameWork>> inbox_;
   std::thread frontend_thread_;
   std::thread backend_thread_;
+  std::size_t next_sequence_ = 0;  ///< caller's thread: frames pushed so far
   bool started_ = false;
   bool finished_ = false;
 

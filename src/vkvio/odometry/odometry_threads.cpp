@@ -24,6 +24,7 @@ void Odometry::Impl::fail_thread(std::exception_ptr error) {
   signals_.keep_error(std::move(error));
   if (frame_queue_) frame_queue_->close();
   if (inbox_) inbox_->close();
+  mailbox_.close();
   signals_.mark_failed();
 }
 
@@ -59,9 +60,18 @@ void Odometry::Impl::frontend_loop() {
     while (auto work = frame_queue_->pop()) {
       watchdog_.frontend_frame(work->result.frame_index);
       watchdog_.frontend_at(Watchdog::FrontendStage::Tracking);
-      const bool wanted = config_.predict_keypoints && work->result.status == FrameStatus::Processed;
+      const bool processed = work->result.status == FrameStatus::Processed;
+      const bool wait = config_.wait_for_prediction && processed;
+      // Waiting: the frames before this one are through the backend, whose state is then that of
+      // the synchronous mode when it tracks this frame (its prediction and depth guess).
+      if (wait) {
+        watchdog_.frontend_at(Watchdog::FrontendStage::WaitingForPrediction);
+        if (!mailbox_.wait_published(work->sequence)) break;
+        watchdog_.frontend_at(Watchdog::FrontendStage::Tracking);
+      }
       const std::optional<KeypointsPerCamera> prediction = mailbox_.take(
-          work->result.t_ns, wanted, [this](int64_t t_ns) { return inbox_->request_prediction_if_idle(t_ns); });
+          work->result.t_ns, config_.predict_keypoints && processed,
+          [this](int64_t t_ns) { return inbox_->request_prediction_if_idle(t_ns); }, wait);
       frontend_.run(*work, prediction ? &*prediction : nullptr, backend_.depth_guess_m());
       watchdog_.moved();
       watchdog_.frontend_at(Watchdog::FrontendStage::HandingOver);

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/odometry/prediction_mailbox.hpp"
 
-#include <chrono>
 #include <utility>
 
 namespace vkvio::odometry {
@@ -42,11 +41,33 @@ void PredictionMailbox::answer(int64_t t_ns, KeypointsPerCamera keypoints) {
       prediction_ = std::move(keypoints);
     }
   }
-  answered_.notify_all();
+  changed_.notify_all();
+}
+
+void PredictionMailbox::frame_published() {
+  {
+    std::lock_guard lock(mutex_);
+    ++published_;
+  }
+  changed_.notify_all();
+}
+
+bool PredictionMailbox::wait_published(std::size_t count) {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return closed_ || published_ >= count; });
+  return !closed_;
+}
+
+void PredictionMailbox::close() {
+  {
+    std::lock_guard lock(mutex_);
+    closed_ = true;
+  }
+  changed_.notify_all();
 }
 
 std::optional<KeypointsPerCamera> PredictionMailbox::take(int64_t t_ns, bool wanted,
-                                                          const std::function<bool(int64_t)>& ask) {
+                                                          const std::function<bool(int64_t)>& ask, bool patient) {
   std::unique_lock lock(mutex_);
   if (!queued_frame_times_ns_.empty()) queued_frame_times_ns_.pop_front();
   if (!wanted) return std::nullopt;
@@ -54,9 +75,14 @@ std::optional<KeypointsPerCamera> PredictionMailbox::take(int64_t t_ns, bool wan
     lock.unlock();
     if (!ask(t_ns)) return std::nullopt;
     lock.lock();
-    // The idle backend answers within a prediction's time (well under a millisecond); the limit
-    // only guards against a backend that took a frame just before the request.
-    answered_.wait_for(lock, std::chrono::milliseconds(50), [&] { return answered_t_ns_ >= t_ns; });
+    const auto answered = [&] { return closed_ || answered_t_ns_ >= t_ns; };
+    if (patient) {
+      changed_.wait(lock, answered);
+    } else {
+      // The idle backend answers within a prediction's time (well under a millisecond); the limit
+      // only guards against a backend that took a frame just before the request.
+      changed_.wait_for(lock, std::chrono::milliseconds(50), answered);
+    }
     if (target_t_ns_ != t_ns) return std::nullopt;
   }
   target_t_ns_ = -1;

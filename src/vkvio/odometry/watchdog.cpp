@@ -9,6 +9,10 @@ std::string Watchdog::stall_message(const char* what, const std::string& extra) 
   std::string frontend;
   switch (frontend_stage_.load()) {
     case FrontendStage::WaitingForFrame: frontend = "the frontend waits for a frame"; break;
+    case FrontendStage::WaitingForPrediction:
+      frontend = fmt::format("the frontend waits for the backend's state before frame #{} (wait_for_prediction)",
+                             frontend_frame_index_.load());
+      break;
     case FrontendStage::Tracking:
       frontend = fmt::format("the frontend is tracking frame #{}", frontend_frame_index_.load());
       break;

@@ -16,7 +16,7 @@ namespace vkvio::odometry {
 
 class Watchdog {
  public:
-  enum class FrontendStage { WaitingForFrame, Tracking, HandingOver };
+  enum class FrontendStage { WaitingForFrame, WaitingForPrediction, Tracking, HandingOver };
   enum class BackendStage { WaitingForInput, WaitingForImu, Estimating };
 
   /// 0 = never raise (the waits still wake now and then).
