@@ -18,9 +18,10 @@
 #                        (Basalt's own EuRoC config)
 #   --frontends LIST     vkvio frontends, comma-separated; default cpu
 #   --lite               also the lite preset (vkvio bench --lite)
-#   --modes LIST         vkvio playback modes, comma-separated: sync (E2E = FE + BE per frame) and/or
-#                        threaded (frontend and backend on their own threads); default sync. Basalt
-#                        runs once whatever the modes
+#   --modes LIST         vkvio playback modes, comma-separated: sync (E2E = FE + BE per frame),
+#                        threaded (frontend and backend on their own threads) and/or waited (threaded,
+#                        each frame's frontend waiting for the previous frame's backend:
+#                        --prediction-wait); default sync. Basalt runs once whatever the modes
 #   --threaded           the same as --modes threaded
 #   --runs LIST          exactly these vkvio runs instead of every mode x frontend, MODE:FRONTEND
 #                        comma-separated, e.g. sync:cpu,threaded:vulkan
@@ -130,7 +131,8 @@ else
 fi
 modes=$(IFS=','; echo "${mode_list[*]}")
 for mode in "${mode_list[@]}"; do
-  [[ "$mode" == sync || "$mode" == threaded ]] || die "--modes: '$mode' is neither sync nor threaded"
+  [[ "$mode" == sync || "$mode" == threaded || "$mode" == waited ]] ||
+    die "--modes: '$mode' is not sync, threaded or waited"
 done
 rm -rf "$out"/vkvio_*/ "$out"/eval_*.json "$out"/clock_*.csv
 for pair in "${pairs[@]}"; do
@@ -140,6 +142,7 @@ for pair in "${pairs[@]}"; do
     args=("$seq_dir" --calib "$calib" --config "$config" --frontends "$fe" --out "$out/vkvio_$tag")
     [[ $lite == 1 ]] && args+=(--lite)
     [[ $mode == threaded ]] && args+=(--threaded)
+    [[ $mode == waited ]] && args+=(--threaded --prediction-wait)
     echo "compare_basalt: vkvio bench $name --frontends $fe ($mode) ..." >&2
     start_clock "vkvio_$tag"
     "$vkvio" bench "${args[@]}" >"$out/vkvio_$tag.log" 2>&1 || { echo "compare_basalt: vkvio bench ($fe, $mode) failed: $(tail -2 "$out/vkvio_$tag.log")" >&2; failed=1; }
@@ -220,10 +223,14 @@ for mode, bench in benches:
                         "fe_ms": t.get("frontend", {}).get("mean"), "be_ms": t.get("backend", {}).get("mean"),
                         "e2e_ms": t.get("e2e", {}).get("mean"), "e2e_p99_ms": t.get("e2e", {}).get("p99"),
                         "fps": row.get("fps"), "frames": row.get("frames"),
+                        # whole-run FPS over the pipeline's bound 1000 / max(FE, BE): 1 = full overlap
+                        "overlap": (row["fps"] * max(t["frontend"]["mean"], t["backend"]["mean"]) / 1000.0
+                                    if row.get("fps") and t.get("frontend", {}).get("mean") is not None
+                                    and t.get("backend", {}).get("mean") is not None else None),
                         "ate_m": ev.get("ate_rmse_m"), "rte_m": ev.get("rte_rmse_m"), "clock": clock(f"vkvio_{tag}")})
 
 basalt = {"label": f"Basalt {threads}t", "fe_ms": None, "be_ms": None, "e2e_ms": None, "e2e_p99_ms": None, "fps": None,
-          "frames": None, "ate_m": None, "rte_m": None, "clock": clock("basalt_vio")}
+          "overlap": None, "frames": None, "ate_m": None, "rte_m": None, "clock": clock("basalt_vio")}
 number = r"([-+0-9.eE]+)"
 try:
     vio = open(os.path.join(out, "basalt", "vio.log")).read()
@@ -259,7 +266,9 @@ def ratio(key, col):
     return b / a if key.endswith("_ms") else a / b
 
 metrics = [("FE [ms]", "fe_ms", "{:.3f}"), ("BE [ms]", "be_ms", "{:.3f}"), ("E2E [ms]", "e2e_ms", "{:.3f}"),
-           ("FPS", "fps", "{:.1f}"), ("ATE [m]", "ate_m", "{:.4f}"), ("RTE [m]", "rte_m", "{:.4f}")]
+           ("E2E p99 [ms]", "e2e_p99_ms", "{:.3f}"), ("FPS", "fps", "{:.1f}"),
+           ("FPS x max(FE,BE)/1000", "overlap", "{:.2f}"), ("ATE [m]", "ate_m", "{:.4f}"),
+           ("RTE [m]", "rte_m", "{:.4f}")]
 fmt_cell = lambda f, v: f.format(v) if ok(v) else "-"
 head = ["", basalt["label"]]
 for c in columns:
@@ -281,7 +290,8 @@ for c in columns:
     line += [fmt_cell("{}", c["frames"]), ""]
 lines.append(line)
 widths = [max(len(l[i]) for l in lines) for i in range(len(head))]
-mode_words = {"sync": "synchronous (E2E = FE + BE per frame)", "threaded": "threaded (E2E: latency, 2 frames in flight)"}
+mode_words = {"sync": "synchronous (E2E = FE + BE per frame)", "threaded": "threaded (E2E: latency, 2 frames in flight)",
+              "waited": "waited (threaded, --prediction-wait)"}
 text = [f"compare_basalt {name}: config {os.path.basename(config)}, Basalt --num-threads {threads}, vkvio "
         + ", ".join(mode_words[m] for m in modes)]
 text += ["  ".join(cell.rjust(w) if i else cell.ljust(w) for i, (cell, w) in enumerate(zip(l, widths))) for l in lines]

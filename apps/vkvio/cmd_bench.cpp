@@ -42,6 +42,8 @@ struct BenchArgs {
   std::vector<std::string> frontends{"cpu", "vulkan"};
   std::size_t max_frames = 0;
   bool threaded = false;
+  bool wait_for_prediction = false;
+  std::size_t decode_threads = 0;
   std::string device;
   bool gpu_keep_warm = false;
   bool force = false;
@@ -68,6 +70,8 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   // per-frame processing time. Threaded, E2E is the latency from entering the pipeline with at
   // most 2 frames in it (pipeline/playback.hpp), a different quantity.
   options.synchronous = !args.threaded;
+  options.wait_for_prediction = args.wait_for_prediction;
+  options.decode_threads = args.decode_threads;
   if (args.max_frames > 0) options.max_frames = args.max_frames;
   pipeline::run_only_covered_frames(options, inputs);
   // A bench re-run replaces its own run directories.
@@ -90,7 +94,9 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   pipeline::RunDescription description;
   description.dataset_name = dataset_name;
   description.preset = c.lite ? "lite" : "default";
-  description.extra = {{"config", args.config}, {"threaded", args.threaded}};
+  description.extra = {{"config", args.config},
+                       {"threaded", args.threaded},
+                       {"prediction_wait", args.threaded && args.wait_for_prediction}};
   return pipeline::write_run_directory(run_folder, result, dataset, calib, description);
 }
 
@@ -202,6 +208,8 @@ std::vector<std::string> dask_batch_args(const BenchArgs& args) {
   if (!args.device.empty()) out.insert(out.end(), {"--device", args.device});
   if (args.lite) out.emplace_back("--lite");
   if (args.threaded) out.emplace_back("--threaded");
+  if (args.wait_for_prediction) out.emplace_back("--prediction-wait");
+  if (args.decode_threads > 0) out.insert(out.end(), {"--decode-threads", std::to_string(args.decode_threads)});
   if (args.force) out.emplace_back("--force");
   return out;
 }
@@ -234,6 +242,8 @@ void register_bench_command(CLI::App& app) {
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the "
                 "other frame); default: one after the other per frame");
+  cmd->add_flag("--prediction-wait", args->wait_for_prediction, pipeline::prediction_wait_help());
+  cmd->add_option("--decode-threads", args->decode_threads, pipeline::decode_threads_help())->capture_default_str();
   cmd->add_option("--out", args->out, "output folder: one run directory per run, bench.json, table.txt")->required();
   cmd->add_option("--dask", args->dask,
                   "run each (dataset, frontend, preset) as a Dask task: a scheduler address (tcp://host:8786), or "

@@ -48,6 +48,8 @@ struct RunArgs {
   std::string device;
   bool gpu_keep_warm = false;
   bool sync = false;
+  bool wait_for_prediction = false;
+  std::size_t decode_threads = 0;
   bool force = false;
   std::size_t max_frames = std::numeric_limits<std::size_t>::max();
   std::string out;
@@ -91,6 +93,8 @@ pipeline::RunOptions run_options(const RunArgs& args) {
   if (args.gpu_keep_warm) options.frontend_config.vulkan_keep_warm = true;
   if (args.threads > 0) options.frontend_config.num_threads = args.threads;
   options.synchronous = args.sync;
+  options.wait_for_prediction = args.wait_for_prediction;
+  options.decode_threads = args.decode_threads;
   options.playback = args.playback;
   options.max_frames = args.max_frames;
   if (!(args.watchdog_s >= 0.0) || args.watchdog_s > 1e6) {
@@ -200,6 +204,8 @@ void register_run_command(CLI::App& app) {
                 "Vulkan frontend: a tiny dispatch every 2 ms between frames keeps an idling GPU at its "
                 "working clock (costs power; clocks are never changed; docs/vulkan_frontend.md)");
   cmd->add_flag("--sync", args->sync, "frontend and backend on one thread: the same output bit for bit on every run");
+  cmd->add_flag("--prediction-wait", args->wait_for_prediction, pipeline::prediction_wait_help());
+  cmd->add_option("--decode-threads", args->decode_threads, pipeline::decode_threads_help())->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "stop after this many frames");
   cmd->add_flag("--force", args->force, pipeline::force_help());
   cmd->add_option("--realtime", args->playback.realtime_speed,

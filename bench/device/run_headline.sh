@@ -23,7 +23,8 @@
 # On the lent machine, .device carried:
 #   bench/device/run_headline.sh
 # Knobs: OUT, HEAD_T_END (render only the first S seconds of V1_01; default all), HEAD_THREADS (16),
-# HEAD_MODES (sync,threaded), T_COMPARE, T_TESTS, T_FE (seconds each step may take), FE_N, FE_CPU,
+# HEAD_MODES (sync,threaded; also waited = threaded with --prediction-wait), T_DECODE, T_COMPARE,
+# T_TESTS, T_FE (seconds each step may take), FE_N, FE_CPU,
 # RUN_E2E (0), HEAD_SKIP_FE (1: no frontend_vulkan_bench), VK_DRIVER_FILES (default: the NVIDIA ICD).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -63,6 +64,14 @@ t0=$SECONDS
 "$dev/bin/vkvio" simulate "$seq" --trajectory data/trajectories/V101_body.csv --imu data/trajectories/V101_imu.csv \
   --scene room --seed 1 --threads "$threads" --overwrite --quiet ${HEAD_T_END:+--t-end "$HEAD_T_END"} >"$O/render.log" 2>&1
 echo "render rc=$? in $((SECONDS - t0)) s: $(tail -1 "$O/render.log")" >>"$summary"
+
+# The reader alone (PNG decoding of the render, 1, 2 and 4 threads and the automatic count): the
+# ceiling of every run's FPS below.
+if [[ -x "$dev/bin/decode_bench" ]]; then
+  timeout "${T_DECODE:-60}" "$dev/bin/decode_bench" "$seq" --threads 1,2,4,0 --max-frames 600 --repeats 1 >"$O/decode.txt" 2>&1
+  echo "decode_bench rc=$?" >>"$summary"
+  cat "$O/decode.txt" >>"$summary"
+fi
 
 t1=$SECONDS
 timeout "${T_COMPARE:-420}" bench/compare_basalt.sh "$seq" --vkvio "$dev/bin/vkvio" --basalt "$work/basalt" \

@@ -20,6 +20,9 @@ void PlaybackOptions::validate() const {
 void configure_for_playback(odometry::OdometryConfig& config, const PlaybackOptions& playback) {
   playback.validate();
   config.max_frames_in_flight = playback.realtime() || config.synchronous ? 0 : playback.max_frames_in_flight;
+  // A frontend that waits for the previous frame's backend gains nothing from a second frame in
+  // the pipeline but the wait for it in its E2E.
+  if (config.wait_for_prediction && config.max_frames_in_flight > 1) config.max_frames_in_flight = 1;
 }
 
 PlaybackClock::PlaybackClock(double realtime_speed) : speed_(realtime_speed) {
@@ -46,10 +49,12 @@ std::chrono::steady_clock::time_point PlaybackClock::wait_until_due(int64_t t_ns
 }
 
 std::string playback_mode_name(const odometry::OdometryConfig& config, const PlaybackOptions& playback) {
-  const char* threads = config.synchronous ? "synchronous" : "threaded";
+  const char* threads = config.synchronous           ? "synchronous"
+                        : config.wait_for_prediction ? "threaded, the frontend waiting for the backend"
+                                                     : "threaded";
   if (playback.realtime()) return fmt::format("realtime x{:g}, {}", playback.realtime_speed, threads);
   if (config.synchronous || config.max_frames_in_flight == 0) return fmt::format("as fast as possible, {}", threads);
-  return fmt::format("as fast as possible, threaded, {} frame{} in flight", config.max_frames_in_flight,
+  return fmt::format("as fast as possible, {}, {} frame{} in flight", threads, config.max_frames_in_flight,
                      config.max_frames_in_flight == 1 ? "" : "s");
 }
 
@@ -79,9 +84,20 @@ nlohmann::json timing_definition(const odometry::OdometryConfig& config, const P
   return {{"mode", playback_mode_name(config, playback)},
           {"realtime_speed", playback.realtime_speed},
           {"max_frames_in_flight", config.max_frames_in_flight},
+          {"wait_for_prediction", !config.synchronous && config.wait_for_prediction},
           {"frontend", "host wall-clock of Frontend::process() per frame (every frame the frontend tracked)"},
           {"backend", "host wall-clock of VioEstimator::add_frame() per frame the backend processed"},
           {"e2e", e2e + " (frames the backend processed)"}};
+}
+
+const char* prediction_wait_help() {
+  return "threaded: each frame's frontend waits for the previous frame's backend, for the synchronous mode's IMU "
+         "prediction and depth guess (no frontend beside the backend); default: it takes the newest the backend has "
+         "(usually two frames old) and runs beside the backend";
+}
+
+const char* decode_threads_help() {
+  return "threads decoding frames ahead of the pipeline (0 = one per 4 cores, 1 to 4)";
 }
 
 std::string format_timing_summary(const std::string& dataset, std::size_t frames, std::size_t poses,

@@ -32,8 +32,9 @@ struct PlaybackOptions {
   void validate() const;
 };
 
-/// Sets the pipeline up for the playback: the in-flight limit as fast as possible (threaded); none
-/// in realtime, where a frame must not wait for room, as a live camera does not.
+/// Sets the pipeline up for the playback: the in-flight limit as fast as possible (threaded; 1 when
+/// the frontend waits for the backend, wait_for_prediction); none in realtime, where a frame must
+/// not wait for room, as a live camera does not. Set config.synchronous and wait_for_prediction first.
 void configure_for_playback(odometry::OdometryConfig& config, const PlaybackOptions& playback);
 
 /// Releases frames at their sensor timestamps (realtime) or at once.
@@ -60,6 +61,10 @@ class PlaybackClock {
 [[nodiscard]] nlohmann::json timing_definition(const odometry::OdometryConfig& config, const PlaybackOptions& playback);
 /// "realtime x1", "as fast as possible, threaded, 2 frames in flight", "as fast as possible, synchronous".
 [[nodiscard]] std::string playback_mode_name(const odometry::OdometryConfig& config, const PlaybackOptions& playback);
+
+/// The --prediction-wait and --decode-threads help of `vkvio run` and `vkvio bench`.
+[[nodiscard]] const char* prediction_wait_help();
+[[nodiscard]] const char* decode_threads_help();
 
 /// The console lines of a run: counts, FPS, FE/BE/E2E mean ± std and p99, then what E2E means here.
 [[nodiscard]] std::string format_timing_summary(const std::string& dataset, std::size_t frames, std::size_t poses,

@@ -62,6 +62,13 @@ TEST(Playback, TheInFlightLimitAppliesOnlyAsFastAsPossibleAndThreaded) {
   config.synchronous = true;
   configure_for_playback(config, {});
   EXPECT_EQ(config.max_frames_in_flight, 0u);
+  // Waiting for the previous frame's backend, a second frame in the pipeline would only wait.
+  config.synchronous = false;
+  config.wait_for_prediction = true;
+  configure_for_playback(config, {});
+  EXPECT_EQ(config.max_frames_in_flight, 1u);
+  EXPECT_EQ(playback_mode_name(config, {}),
+            "as fast as possible, threaded, the frontend waiting for the backend, 1 frame in flight");
 }
 
 TEST(Playback, TheTimingDefinitionSaysWhatE2EMeasures) {

@@ -160,9 +160,11 @@ eval::RunSummary summarize_run(const RunResult& result, const io::DatasetReader&
     }
   }
   nlohmann::json status_counts = nlohmann::json::object();
+  std::size_t predicted = 0;
   for (const odometry::FrameResult& r : result.frames) {
     const char* name = odometry::frame_status_name(r.status);
     status_counts[name] = status_counts.value(name, 0) + 1;
+    predicted += r.used_prediction ? 1 : 0;
   }
   nlohmann::json extra = {{"vkvio_version", std::string(version())},
                           {"dataset_path", dataset.info().root.string()},
@@ -172,6 +174,9 @@ eval::RunSummary summarize_run(const RunResult& result, const io::DatasetReader&
                           {"frames_pushed", result.frames.size()},
                           {"poses", poses.size()},
                           {"frame_status", status_counts},
+                          // Frames tracked from IMU-predicted positions: threaded, how often the
+                          // backend's state came in time (OdometryConfig::wait_for_prediction).
+                          {"frames_with_prediction", predicted},
                           {"imu_samples_rejected", result.imu_samples_rejected},
                           {"cameras", per_camera_counts(result.frames, calib.num_cameras())},
                           {"warnings", result.warnings},

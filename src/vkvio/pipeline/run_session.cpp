@@ -129,6 +129,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
 
   odometry::OdometryConfig od_config = odometry::OdometryConfig::from(options.frontend_config, options.backend_config);
   od_config.synchronous = options.synchronous;
+  od_config.wait_for_prediction = options.wait_for_prediction;
   od_config.imu_source = info.imu_path.string();
   pipeline::configure_for_playback(od_config, options.playback);
   od_config.on_warning = warn;
@@ -156,6 +157,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
         io::FrameStreamOptions stream_options;
         stream_options.first_frame = next_index;
         stream_options.max_frames = end_frame - next_index;
+        stream_options.decode_threads = options.decode_threads;
         stream.emplace(dataset, stream_options);
       }
       try {

@@ -34,6 +34,10 @@ struct RunOptions {
   frontend::FrontendConfig frontend_config;
   backend::BackendConfig backend_config;
   bool synchronous = false;  ///< frontend and backend on the caller's thread: bit-identical runs
+  /// Threaded: frame k+1's frontend waits for frame k's backend (OdometryConfig::wait_for_prediction).
+  bool wait_for_prediction = false;
+  /// Threads decoding frames ahead (io::FrameStreamOptions::decode_threads); 0 = automatic.
+  std::size_t decode_threads = 0;
   pipeline::PlaybackOptions playback;
   /// Frames before this index are not run (e.g. those before the IMU starts:
   /// pipeline::RunInputs::restrict decides both numbers).

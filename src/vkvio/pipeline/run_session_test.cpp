@@ -13,6 +13,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "synthetic_recording.hpp"
@@ -114,9 +115,11 @@ TEST_F(RunSession, ACorruptImageDropsItsFrameAndTheRunGoesOn) {
   ASSERT_FALSE(png.empty());
   fs::remove(png);
   std::ofstream(png, std::ios::binary) << "\x89PNG\r\n\x1a\n this is not an image";
-  for (const bool sync : {true, false}) {
+  // Several decode threads: frames after the corrupt one are decoded before its error comes out.
+  for (const auto& [sync, decode_threads] : {std::pair{true, 1}, std::pair{false, 1}, std::pair{false, 3}}) {
     RunOptions options;
     options.synchronous = sync;
+    options.decode_threads = static_cast<std::size_t>(decode_threads);
     const Outcome r = run(root, options);
     EXPECT_EQ(r.result.reader_drops.decode_error, 1u);
     EXPECT_EQ(r.result.dropped_frames().at("decode_error"), 1u);
@@ -125,6 +128,40 @@ TEST_F(RunSession, ACorruptImageDropsItsFrameAndTheRunGoesOn) {
     EXPECT_TRUE(warned(r, "frame #7")) << (r.warnings.empty() ? "" : r.warnings.front());
     EXPECT_GE(r.result.trajectory().size(), 37u);
   }
+}
+
+TEST_F(RunSession, ThreadedWaitingForEachPredictionGivesTheSynchronousTrajectoryBitForBit) {
+  // With wait_for_prediction each frame's frontend gets the previous frame's prediction and depth,
+  // as synchronously, and the estimator's output does not depend on when the IMU reached it; the
+  // decode threads only change when frames are decoded. Not waiting, frames are predicted from an
+  // older state (and when depends on the machine), so that run is only checked for its poses.
+  const fs::path root = write();
+  RunOptions sync_options;
+  sync_options.synchronous = true;
+  sync_options.decode_threads = 1;
+  const Outcome reference = run(root, sync_options);
+  RunOptions waiting;
+  waiting.wait_for_prediction = true;
+  waiting.decode_threads = 3;
+  const Outcome waited = run(root, waiting);
+  const auto expected = reference.result.trajectory();
+  const auto got = waited.result.trajectory();
+  ASSERT_GE(expected.size(), 39u);
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].t_ns, expected[i].t_ns) << i;
+    EXPECT_EQ(got[i].T_world_body.translation(), expected[i].T_world_body.translation()) << i;
+    EXPECT_EQ(got[i].T_world_body.unit_quaternion().coeffs(), expected[i].T_world_body.unit_quaternion().coeffs()) << i;
+  }
+  ASSERT_EQ(waited.result.frames.size(), reference.result.frames.size());
+  std::size_t predicted = 0;
+  for (std::size_t i = 0; i < waited.result.frames.size(); ++i) {
+    EXPECT_EQ(waited.result.frames[i].used_prediction, reference.result.frames[i].used_prediction) << i;
+    predicted += waited.result.frames[i].used_prediction ? 1 : 0;
+  }
+  EXPECT_GE(predicted, 10u);  // the path is exercised (18 here: the static scene starts without landmarks)
+  const Outcome latest = run(root, {});
+  EXPECT_EQ(latest.result.trajectory().size(), expected.size());
 }
 
 TEST_F(RunSession, AMissingImageIsCountedAsADroppedFrame) {
