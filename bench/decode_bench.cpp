@@ -9,12 +9,11 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
-#include <ctime>
-#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "bench_host.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/dataset_reader.hpp"
 #include "vkvio/io/frame_stream.hpp"
@@ -23,19 +22,8 @@ namespace {
 
 using namespace vkvio;
 
-/// CPU time of the whole process (all threads), ms.
-double process_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
-
-double load_average_1min() {
-  std::ifstream in("/proc/loadavg");
-  double load = -1;
-  in >> load;
-  return load;
-}
+using bench::load_average_1min;
+using bench::process_cpu_ms;
 
 struct Pass {
   double wall_s = 0;

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_host.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/frontend_factory.hpp"
 #include "vkvio/io/calibration_io.hpp"
@@ -49,28 +50,9 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
 
-/// CPU time of the whole process (all threads), ms: less sensitive than wall time to other load.
-double process_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
-
-double load_average_1min() {
-  std::ifstream in("/proc/loadavg");
-  double load = -1;
-  in >> load;
-  return load;
-}
-
-std::string cpu_name() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  }
-  return "unknown CPU";
-}
+using bench::cpu_name;
+using bench::load_average_1min;
+using bench::process_cpu_ms;
 
 }  // namespace
 
