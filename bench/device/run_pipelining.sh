@@ -12,7 +12,8 @@
 # else renders the first PIPE_T_END (60) seconds of V1_01 with 16 threads.
 # Here: bench/device/collect_libs.sh --no-validation-layer (carries vkvio and decode_bench).
 # There, .device carried:  bench/device/run_pipelining.sh      Knobs: OUT, PIPE_SEQ, PIPE_T_END,
-# PIPE_FRONTENDS (vulkan,cpu), PIPE_MODES (sync,threaded_d1,threaded,waited), T_RUN (seconds a run).
+# PIPE_FRONTENDS (vulkan,cpu), PIPE_MODES (sync,threaded_d1,threaded,waited), PIPE_MAX_FRAMES (all),
+# T_RUN (seconds a run).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -51,7 +52,7 @@ IFS=',' read -r -a modes <<<"${PIPE_MODES:-sync,threaded_d1,threaded,waited}"
 for fe in "${fes[@]}"; do
   for mode in "${modes[@]}"; do
     args=("$seq" --calib "$seq/calib.json" --config data/config/upstream/basalt_euroc_config.json --frontends "$fe"
-          --out "$O/runs/${mode}_$fe")
+          --out "$O/runs/${mode}_$fe" ${PIPE_MAX_FRAMES:+--max-frames "$PIPE_MAX_FRAMES"})
     case $mode in
       sync) ;;
       threaded_d1) args+=(--threaded --decode-threads 1) ;;
