@@ -4,97 +4,114 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <limits>
+
 #include "vkvio/core/error.hpp"
 
 namespace vkvio::backend {
-namespace {
 
-using SlotRef = ReductionPlan::SlotRef;
-
-template <typename Scalar>
-void plan_reduction(const std::vector<LandmarkBlock<Scalar>>& blocks, int rows, ReductionPlan& plan) {
-  plan.slot_of_offset.assign(static_cast<std::size_t>(rows), -1);
-  plan.slot_offsets.clear();
-  for (auto& w : plan.writers) w.clear();
-  plan.num_slots = 0;
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    const LandmarkBlock<Scalar>& block = blocks[i];
-    if (!block.contributes_to_reduced_system()) continue;
-    const std::vector<int>& offsets = block.pose_offsets();
-    for (std::size_t s = 0; s < offsets.size(); ++s) {
-      VKVIO_ENSURE(offsets[s] >= 0 && offsets[s] + 6 <= rows, "pose offset {} outside the {}-row system", offsets[s],
-                   rows);
-      int& slot = plan.slot_of_offset[static_cast<std::size_t>(offsets[s])];
-      if (slot < 0) {
-        slot = static_cast<int>(plan.num_slots++);
-        plan.slot_offsets.push_back(offsets[s]);
-        if (plan.writers.size() < plan.num_slots) plan.writers.emplace_back();
-      }
-      plan.writers[static_cast<std::size_t>(slot)].push_back({static_cast<int>(i), static_cast<int>(s)});
-    }
+void ReductionPlan::reset(const std::vector<int>& slot_offsets, int rows, std::size_t num_blocks) {
+  slot_offsets_.assign(slot_offsets.begin(), slot_offsets.end());
+  slot_of_offset_.assign(static_cast<std::size_t>(std::max(rows, 0)), -1);
+  for (std::size_t s = 0; s < slot_offsets_.size(); ++s) {
+    const int offset = slot_offsets_[s];
+    VKVIO_ENSURE(offset >= 0 && offset + 6 <= rows, "pose slot offset {} outside the {}-row system", offset, rows);
+    VKVIO_ENSURE(s == 0 || offset >= slot_offsets_[s - 1] + 6, "pose slot offsets {} and {} overlap or descend",
+                 slot_offsets_[s == 0 ? 0 : s - 1], offset);
+    slot_of_offset_[static_cast<std::size_t>(offset)] = static_cast<int>(s);
   }
-  plan.pairs.clear();
-  for (std::size_t a = 0; a < plan.num_slots; ++a) {
-    for (std::size_t c = 0; c < plan.num_slots; ++c) {
-      if (plan.slot_offsets[c] >= plan.slot_offsets[a])
-        plan.pairs.emplace_back(static_cast<int>(a), static_cast<int>(c));
-    }
+  num_blocks_ = num_blocks;
+  local_.assign(num_blocks * slot_offsets_.size(), std::int16_t{-1});
+  pairs_.clear();
+  for (std::size_t a = 0; a < slot_offsets_.size(); ++a) {
+    for (std::size_t c = a; c < slot_offsets_.size(); ++c)
+      pairs_.emplace_back(static_cast<int>(a), static_cast<int>(c));
   }
 }
 
-}  // namespace
+template <typename Scalar>
+void ReductionPlan::record(std::size_t i, const LandmarkBlock<Scalar>& block) {
+  std::int16_t* row = local_.data() + i * num_slots();
+  std::fill(row, row + num_slots(), std::int16_t{-1});
+  if (!block.contributes_to_reduced_system()) return;
+  const std::vector<int>& offsets = block.pose_offsets();
+  VKVIO_ENSURE(offsets.size() <= std::size_t{std::numeric_limits<std::int16_t>::max()}, "block has {} pose slots",
+               offsets.size());
+  for (std::size_t l = 0; l < offsets.size(); ++l) {
+    const int offset = offsets[l];
+    const int s = offset >= 0 && static_cast<std::size_t>(offset) < slot_of_offset_.size()
+                      ? slot_of_offset_[static_cast<std::size_t>(offset)]
+                      : -1;
+    VKVIO_ENSURE(s >= 0, "landmark block {}: pose offset {} is not a slot of the reduced system", i, offset);
+    row[s] = static_cast<std::int16_t>(l);
+  }
+}
 
 template <typename Scalar>
-void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks,
+void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks, const ReductionPlan& plan,
                                   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& H,
-                                  Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b, ReductionPlan& plan) {
-  plan_reduction(blocks, static_cast<int>(H.rows()), plan);
+                                  Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
+  VKVIO_ENSURE(plan.num_blocks() == blocks.size(), "reduction plan for {} blocks, given {}", plan.num_blocks(),
+               blocks.size());
+  const std::vector<std::pair<int, int>>& pairs = plan.pairs();
   // One task per 6×6 block of H's upper block triangle (a window of ~10 slots gives ~55): the
   // rows of one slot alone would leave most threads idle behind the newest frames' slots, which
   // every landmark touches. Each task adds its blocks in block order: bit-identical sums.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, plan.pairs.size(), 1),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t p = r.begin(); p != r.end(); ++p) {
-                        const auto [a, c] = plan.pairs[p];
-                        const int oa = plan.slot_offsets[static_cast<std::size_t>(a)];
-                        const int oc = plan.slot_offsets[static_cast<std::size_t>(c)];
-                        // Summed in registers and stored once: neighbouring tasks' 6×6 blocks
-                        // share cache lines of H (false sharing made 16 threads slower than 1).
-                        Eigen::Matrix<Scalar, 6, 6> H_acc = H.template block<6, 6>(oa, oc);
-                        Eigen::Matrix<Scalar, 6, 1> b_acc = b.template segment<6>(oa);
-                        for (const SlotRef& ref : plan.writers[static_cast<std::size_t>(a)]) {
-                          const LandmarkBlock<Scalar>& block = blocks[static_cast<std::size_t>(ref.block)];
-                          const int j = a == c ? ref.local_slot : block.slot_of_offset(oc);
-                          if (j < 0) continue;
-                          H_acc += block.reduced_hessian_block(ref.local_slot, j);
-                          if (a == c) b_acc += block.reduced_gradient(ref.local_slot);
-                        }
-                        H.template block<6, 6>(oa, oc) = H_acc;
-                        if (a == c) b.template segment<6>(oa) = b_acc;
-                      }
-                    });
-  // Lower block triangle = upper's mirror: every block's contribution is exactly symmetric, so the
-  // serial loop's lower entries are these same sums.
-  for (const auto& [a, c] : plan.pairs) {
-    if (a == c) continue;
-    const int oa = plan.slot_offsets[static_cast<std::size_t>(a)];
-    const int oc = plan.slot_offsets[static_cast<std::size_t>(c)];
-    H.template block<6, 6>(oc, oa) = H.template block<6, 6>(oa, oc).transpose();
-  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t p = r.begin(); p != r.end(); ++p) {
+      const auto a = static_cast<std::size_t>(pairs[p].first);
+      const auto c = static_cast<std::size_t>(pairs[p].second);
+      const int oa = plan.slot_offset(a);
+      const int oc = plan.slot_offset(c);
+      // Summed in registers and stored once: neighbouring tasks' 6×6 blocks share cache lines of
+      // H (false sharing made 16 threads slower than 1).
+      Eigen::Matrix<Scalar, 6, 6> H_acc = H.template block<6, 6>(oa, oc);
+      Eigen::Matrix<Scalar, 6, 1> b_acc = b.template segment<6>(oa);
+      for (std::size_t i = 0; i < blocks.size(); ++i) {
+        const int la = plan.local_slot(i, a);
+        if (la < 0) continue;
+        const int lc = a == c ? la : plan.local_slot(i, c);
+        if (lc < 0) continue;
+        H_acc += blocks[i].reduced_hessian_block(la, lc);
+        if (a == c) b_acc += blocks[i].reduced_gradient(la);
+      }
+      H.template block<6, 6>(oa, oc) = H_acc;
+      if (a == c) {
+        b.template segment<6>(oa) = b_acc;
+      } else {
+        // Lower block = the upper one's mirror: every block's contribution is exactly symmetric,
+        // so the serial loop's lower entries are these same sums.
+        H.template block<6, 6>(oc, oa) = H_acc.transpose();
+      }
+    }
+  });
 }
 
 template <typename Scalar>
 void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks,
                                   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& H,
                                   Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
+  std::vector<int> offsets;
+  for (const LandmarkBlock<Scalar>& block : blocks) {
+    if (block.contributes_to_reduced_system()) {
+      offsets.insert(offsets.end(), block.pose_offsets().begin(), block.pose_offsets().end());
+    }
+  }
+  std::sort(offsets.begin(), offsets.end());
+  offsets.erase(std::unique(offsets.begin(), offsets.end()), offsets.end());
   ReductionPlan plan;
-  add_blocks_to_reduced_system(blocks, H, b, plan);
+  plan.reset(offsets, static_cast<int>(H.rows()), blocks.size());
+  for (std::size_t i = 0; i < blocks.size(); ++i) plan.record(i, blocks[i]);
+  add_blocks_to_reduced_system(blocks, plan, H, b);
 }
 
-template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, Eigen::MatrixXf&, Eigen::VectorXf&,
-                                           ReductionPlan&);
-template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, Eigen::MatrixXd&,
-                                           Eigen::VectorXd&, ReductionPlan&);
+template void ReductionPlan::record(std::size_t, const LandmarkBlock<float>&);
+template void ReductionPlan::record(std::size_t, const LandmarkBlock<double>&);
+template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, const ReductionPlan&,
+                                           Eigen::MatrixXf&, Eigen::VectorXf&);
+template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, const ReductionPlan&,
+                                           Eigen::MatrixXd&, Eigen::VectorXd&);
 template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, Eigen::MatrixXf&,
                                            Eigen::VectorXf&);
 template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, Eigen::MatrixXd&,

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <numeric>
 #include <random>
+#include <string>
 
 namespace vkvio::backend {
 namespace {
@@ -72,6 +73,50 @@ TEST(ReducedSystem, ParallelSumIsBitIdenticalToTheSerialLoopForAnyThreadCount) {
                                         << (H - H_serial).cwiseAbs().maxCoeff();
     EXPECT_TRUE(same_bits(b, b_serial)) << threads << " threads";
   }
+}
+
+TEST(ReducedSystem, PlanOverEverySlotRecordedInAnyOrderGivesTheSameBits) {
+  // As the optimiser uses it: every pose slot of the window (also ones no block touches), the
+  // blocks recorded concurrently, in whatever order the linearisation's tasks finish.
+  const std::vector<LandmarkBlock<float>> blocks = random_blocks(11, 200);
+  Eigen::MatrixXf H_serial = Eigen::MatrixXf::Zero(kSystemSize, kSystemSize);
+  Eigen::VectorXf b_serial = Eigen::VectorXf::Zero(kSystemSize);
+  for (const auto& block : blocks) block.add_to_reduced_system(H_serial, b_serial);
+  std::vector<int> slots;
+  for (int s = 0; s <= 11; ++s) slots.push_back(6 * s);  // slot 11 (offset 66) is in no block
+  ReductionPlan plan;
+  plan.reset(slots, kSystemSize, blocks.size());
+  std::vector<std::size_t> order(blocks.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::shuffle(order.begin(), order.end(), std::mt19937(4));
+  for (const std::size_t i : order) plan.record(i, blocks[i]);
+  ASSERT_EQ(plan.pairs().size(), 12u * 13u / 2u);
+  Eigen::MatrixXf H = Eigen::MatrixXf::Zero(kSystemSize, kSystemSize);
+  Eigen::VectorXf b = Eigen::VectorXf::Zero(kSystemSize);
+  add_blocks_to_reduced_system(blocks, plan, H, b);
+  EXPECT_TRUE(same_bits(H, H_serial)) << "max difference " << (H - H_serial).cwiseAbs().maxCoeff();
+  EXPECT_TRUE(same_bits(b, b_serial));
+}
+
+TEST(ReducedSystem, BlockOutsideThePlansSlotsIsAnErrorNamingTheOffset) {
+  const std::vector<LandmarkBlock<float>> blocks = random_blocks(3, 20);
+  ReductionPlan plan;
+  plan.reset({0, 6}, kSystemSize, blocks.size());
+  std::size_t outside = blocks.size();
+  for (std::size_t i = 0; i < blocks.size() && outside == blocks.size(); ++i) {
+    for (const int offset : blocks[i].pose_offsets()) {
+      if (offset > 6 && blocks[i].contributes_to_reduced_system()) outside = i;
+    }
+  }
+  ASSERT_LT(outside, blocks.size());
+  try {
+    plan.record(outside, blocks[outside]);
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a slot of the reduced system"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(plan.reset({6, 0}, kSystemSize, 1), std::exception);                // descending
+  EXPECT_THROW(plan.reset({0, kSystemSize - 3}, kSystemSize, 1), std::exception);  // past the end
 }
 
 TEST(ReducedSystem, AddsOntoWhatIsAlreadyThere) {

@@ -166,7 +166,8 @@ double cost_one(const SlidingWindow<Scalar>& window, const PoseCache<Scalar>& po
 
 template <typename Scalar>
 double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOrder& order,
-                           const std::vector<KeypointId>& ids, std::vector<LandmarkBlock<Scalar>>& blocks_out) {
+                           const std::vector<KeypointId>& ids, std::vector<LandmarkBlock<Scalar>>& blocks_out,
+                           ReductionPlan* plan) {
   const PoseCache<Scalar> poses(window);
   blocks_out.resize(ids.size());
   std::vector<double> costs(ids.size(), 0.0);
@@ -174,6 +175,7 @@ double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOr
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = range.begin(); i != range.end(); ++i) {
                         costs[i] = linearize_one(window, poses, order, window.landmarks.at(ids[i]), blocks_out[i]);
+                        if (plan != nullptr) plan->record(i, blocks_out[i]);
                       }
                     });
   double total = 0;
@@ -226,9 +228,9 @@ double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std:
 }
 
 template double linearize_landmarks(const SlidingWindow<float>&, const VariableOrder&, const std::vector<KeypointId>&,
-                                    std::vector<LandmarkBlock<float>>&);
+                                    std::vector<LandmarkBlock<float>>&, ReductionPlan*);
 template double linearize_landmarks(const SlidingWindow<double>&, const VariableOrder&, const std::vector<KeypointId>&,
-                                    std::vector<LandmarkBlock<double>>&);
+                                    std::vector<LandmarkBlock<double>>&, ReductionPlan*);
 template double vision_cost(const SlidingWindow<float>&);
 template double vision_cost(const SlidingWindow<double>&);
 template double update_landmarks_and_cost(const SlidingWindow<float>&, const std::vector<Landmark<float>*>&,

@@ -7,16 +7,19 @@
 #include <vector>
 
 #include "vkvio/backend/landmark_block.hpp"
+#include "vkvio/backend/reduced_system.hpp"
 #include "vkvio/backend/sliding_window.hpp"
 
 namespace vkvio::backend {
 
 /// Builds and eliminates one block per landmark id (blocks_out[i] for ids[i]). Observations in
 /// frames outside `order` are skipped; a landmark whose host is outside gets an empty block.
-/// Returns the robust cost Σ ½(2 − w) w |r|²/σ² at the current estimate.
+/// Returns the robust cost Σ ½(2 − w) w |r|²/σ² at the current estimate. With a `plan` (reset
+/// for ids.size() blocks), every block is recorded in it as it is made.
 template <typename Scalar>
 double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOrder& order,
-                           const std::vector<KeypointId>& ids, std::vector<LandmarkBlock<Scalar>>& blocks_out);
+                           const std::vector<KeypointId>& ids, std::vector<LandmarkBlock<Scalar>>& blocks_out,
+                           ReductionPlan* plan = nullptr);
 
 /// Robust reprojection cost of every landmark at the current estimate.
 template <typename Scalar>

@@ -45,9 +45,10 @@ double imu_cost(const SlidingWindow<Scalar>& window) {
 }
 
 /// The IMU factors' and the prior's normal-equation terms and costs at the current estimate
-/// (each product evaluated exactly as when added into H directly).
+/// (each product evaluated exactly as when added into H directly). The prior's JᵀJ does not move
+/// with the estimate: it is formed only when `prior_hessian` is set (the first linearisation).
 template <typename Scalar>
-void linearize_dense_terms(const SlidingWindow<Scalar>& window, const VariableOrder& order,
+void linearize_dense_terms(const SlidingWindow<Scalar>& window, const VariableOrder& order, bool prior_hessian,
                            OptimizerWorkspace<Scalar>& ws) {
   ws.imu_offsets.clear();
   ws.imu_costs.clear();
@@ -68,7 +69,7 @@ void linearize_dense_terms(const SlidingWindow<Scalar>& window, const VariableOr
     ws.imu_costs.push_back(0.5 * double(imu.r.squaredNorm()));
   }
   const VecX<Scalar> r_prior = prior_residual(window);
-  ws.prior_H = window.prior.J.transpose() * window.prior.J;
+  if (prior_hessian) ws.prior_H.noalias() = window.prior.J.transpose() * window.prior.J;
   ws.prior_b = window.prior.J.transpose() * r_prior;
   ws.prior_cost = 0.5 * double(r_prior.squaredNorm());
 }
@@ -101,6 +102,10 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     ws.ids.push_back(id);
     ws.landmarks.push_back(&lm);
   }
+  // The reduction's pose slots: every frame's 6 pose columns (a state's first 6 of 15).
+  ws.slot_offsets.clear();
+  for (const auto& [t_ns, slot] : order.slots) ws.slot_offsets.push_back(slot.offset);
+  std::sort(ws.slot_offsets.begin(), ws.slot_offsets.end());
   std::vector<LandmarkBlock<Scalar>>& blocks = ws.blocks;
   MatX<Scalar>& H = ws.H;
   VecX<Scalar>& b = ws.b;
@@ -118,14 +123,16 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     // serial) as one task beside the landmarks' parallel pass; both only read the window.
     phase.reset();
     tbb::task_group dense_task;
-    dense_task.run([&] { linearize_dense_terms(window, order, ws); });
-    double f_before = linearize_landmarks(window, order, ws.ids, blocks);
+    const bool prior_hessian = first;
+    dense_task.run([&, prior_hessian] { linearize_dense_terms(window, order, prior_hessian, ws); });
+    ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
+    double f_before = linearize_landmarks(window, order, ws.ids, blocks, &ws.reduction);
     dense_task.wait();
     stats.linearize_ms += phase.elapsed_ms();
     phase.reset();
     H.setZero(n, n);
     b.setZero(n);
-    add_blocks_to_reduced_system(blocks, H, b, ws.reduction);
+    add_blocks_to_reduced_system(blocks, ws.reduction, H, b);
     stats.reduce_ms += phase.elapsed_ms();
     phase.reset();
     // Added in the serial order: landmark blocks, IMU factors oldest first, the prior.

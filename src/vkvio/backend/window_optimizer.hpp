@@ -59,6 +59,7 @@ struct OptimizerWorkspace {
   MatX prior_H;
   VecX prior_b;
   double prior_cost = 0;
+  std::vector<int> slot_offsets;  ///< the reduced system's pose slots
   ReductionPlan reduction;
   MatX H;
   MatX H_damped;
