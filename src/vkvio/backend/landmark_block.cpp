@@ -64,11 +64,24 @@ void LandmarkBlock<Scalar>::eliminate_landmark() {
     storage_(j, c) = beta;
     storage_.col(c).tail(m - 1).setZero();
   }
+  if (rows >= kLandmarkSize) top_ = storage_.topRows(kLandmarkSize);
   const Eigen::Index top = std::min<Eigen::Index>(kLandmarkSize, rows);
   const Eigen::Index pc = num_pose_cols();
   if (pc > 0 && top > 0) {
+    // H −= TᵀT, a rank-≤3 update: summed by hand in the order Eigen's GEMM sums each entry (from
+    // zero, row k ascending, then added times −1), so the same bits, without the GEMM's packing,
+    // which cost ~3× this arithmetic. Entry (j, i) is the same products as (i, j).
+    for (Eigen::Index j = 0; j < pc; ++j) {
+      const Scalar* tj = storage_.col(j).data();
+      for (Eigen::Index i = 0; i <= j; ++i) {
+        const Scalar* ti = storage_.col(i).data();
+        Scalar acc = 0;
+        for (Eigen::Index k = 0; k < top; ++k) acc += ti[k] * tj[k];
+        H_pose_(i, j) -= acc;
+        if (i != j) H_pose_(j, i) -= acc;
+      }
+    }
     const auto T = storage_.topLeftCorner(top, pc);
-    H_pose_.noalias() -= T.transpose() * T;
     b_pose_.noalias() -= T.transpose() * storage_.col(residual_col()).head(top);
   }
 }
@@ -125,14 +138,13 @@ typename LandmarkBlock<Scalar>::Vec3 LandmarkBlock<Scalar>::back_substitute(cons
   if (model_decrease_q1_out != nullptr) *model_decrease_q1_out = 0;
   // Fewer than three rows cannot constrain the landmark: leave it where it is.
   if (num_rows() < kLandmarkSize) return Vec3::Zero();
-  const Vec3 r_top = storage_.col(residual_col()).template head<3>();
+  const Vec3 r_top = top_.col(residual_col()).template head<3>();
   Vec3 rhs = r_top;
   for (std::size_t i = 0; i < pose_offsets_.size(); ++i) {
-    rhs +=
-        storage_.template block<3, 6>(0, kPoseSize * static_cast<int>(i)) * delta.template segment<6>(pose_offsets_[i]);
+    rhs += top_.template block<3, 6>(0, kPoseSize * static_cast<int>(i)) * delta.template segment<6>(pose_offsets_[i]);
   }
   // Solve R δl = −rhs; a zero pivot (direction the observations do not constrain) keeps δl = 0 there.
-  const Eigen::Matrix<Scalar, 3, 3> R = storage_.template block<3, 3>(0, landmark_col());
+  const Eigen::Matrix<Scalar, 3, 3> R = top_.template block<3, 3>(0, landmark_col());
   Vec3 dl = Vec3::Zero();
   const Scalar tiny = std::numeric_limits<Scalar>::min();
   for (int j = kLandmarkSize - 1; j >= 0; --j) {

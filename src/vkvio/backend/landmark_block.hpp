@@ -81,6 +81,10 @@ class LandmarkBlock {
   // touches two poses), so this costs a third of multiplying out the dense Q₂ᵀ rows.
   MatX H_pose_;
   VecX b_pose_;
+  // The top three rows again, [Q₁ᵀJ | R | Q₁ᵀr], contiguous: back-substitution reads only them,
+  // and in storage_ (column-major, one column per cache line) they were ~40 lines from another
+  // core's cache per landmark and LM step.
+  MatX top_;
 };
 
 }  // namespace vkvio::backend
