@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/sqrt_vio_estimator.hpp"
 
+#include <tbb/task_group.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -228,16 +230,23 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   last_times_.triangulate_ms = phase.elapsed_ms();
   phase.reset();
 
+  // Landmarks this frame does not see: a walk over every landmark's observations, which the
+  // optimisation does not change (it moves only the landmarks' u and ρ), so it runs beside it.
   MarginalizationInput marg_input;
-  for (const auto& [id, lm] : window_.landmarks.landmarks()) {
-    const auto it = lm.obs.lower_bound(FrameCamId{t_ns, 0});
-    if (it == lm.obs.end() || it->first.t_ns != t_ns) marg_input.lost_landmarks.insert(id);
-  }
+  tbb::task_group lost_task;
+  lost_task.run([&] {
+    for (const auto& [id, lm] : window_.landmarks.landmarks()) {
+      const auto it = lm.obs.lower_bound(FrameCamId{t_ns, 0});
+      if (it == lm.obs.end() || it->first.t_ns != t_ns) marg_input.lost_landmarks.insert(id);
+    }
+  });
 
   if (window_.frame_states.size() > kMinStatesToOptimize) opt_started_ = true;
   last_stats_ = OptimizeStats{};
+  if (!opt_started_) lost_task.wait();
   if (opt_started_) {
     last_stats_ = optimize_window(window_, config_, optimizer_workspace_);
+    lost_task.wait();
     marg_input.num_points_connected = num_points_connected_;
     marg_input.num_points_kf = num_points_kf_;
     const MarginalizationResult marg = marginalize_window(window_, config_, marg_input);
@@ -252,8 +261,11 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   }
   last_times_.optimize = last_stats_;
   phase.reset();
-  compute_average_depth(frames_.at(t_ns));
+  // Both only read the window: the average depth (for the frontend's next frame) beside the estimate.
+  tbb::task_group depth_task;
+  depth_task.run([&] { compute_average_depth(frames_.at(t_ns)); });
   PoseEstimate estimate = make_estimate(is_keyframe);
+  depth_task.wait();
   last_times_.finish_ms = phase.elapsed_ms();
   return estimate;
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/window_marginalizer.hpp"
 
+#include <tbb/task_group.h>
+
 #include <vector>
 
 #include "vkvio/backend/keyframe_policy.hpp"
@@ -135,9 +137,11 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
   }
   result.stack_ms = phase.elapsed_ms();
   phase.reset();
-  SqrtPrior<Scalar> prior = marginalize_sqrt<Scalar>(stacked, marg_cols, keep_cols);
-  result.qr_ms = phase.elapsed_ms();
-  phase.reset();
+  // The QR reads only the stack: it runs as a task beside the window's update (steps 5 and the
+  // landmarks' removal), which reads nothing it writes. With one thread the task runs at wait().
+  SqrtPrior<Scalar> prior;
+  tbb::task_group qr_task;
+  qr_task.run([&] { prior = marginalize_sqrt<Scalar>(stacked, marg_cols, keep_cols); });
 
   // 5. Update the window: new poses and anchor are linearised at their current values.
   for (const int64_t t_ns : states_marg_vel_bias) {
@@ -163,6 +167,17 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
   for (const int64_t kf : result.keyframes_removed) window.kf_ids.erase(kf);
   window.frame_states.at(anchor_t).set_linearized();
 
+  // Landmarks: hosted in removed keyframes, observations in removed frames, lost ones.
+  window.landmarks.remove_frames(result.frames_removed, result.keyframes_removed);
+  if (config.marg_lost_landmarks) {
+    for (const KeypointId id : input.lost_landmarks) window.landmarks.remove(id);
+  }
+  result.update_ms = phase.elapsed_ms();
+  phase.reset();
+  qr_task.wait();
+  result.qr_ms = phase.elapsed_ms();
+  phase.reset();
+
   // 6. Re-express the prior around the linearisation points: r ← r − J δ.
   window.prior = std::move(prior);
   VKVIO_ENSURE(window.prior.J.cols() == window.prior_dim(), "new prior has {} columns, window expects {}",
@@ -177,13 +192,7 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
     delta.template segment<15>(offset) = window.frame_states.begin()->second.delta;
     window.prior.r -= window.prior.J * delta;
   }
-
-  // Landmarks: hosted in removed keyframes, observations in removed frames, lost ones.
-  window.landmarks.remove_frames(result.frames_removed, result.keyframes_removed);
-  if (config.marg_lost_landmarks) {
-    for (const KeypointId id : input.lost_landmarks) window.landmarks.remove(id);
-  }
-  result.update_ms = phase.elapsed_ms();
+  result.update_ms += phase.elapsed_ms();
   result.marginalized = true;
   return result;
 }

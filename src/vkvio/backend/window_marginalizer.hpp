@@ -24,8 +24,8 @@ struct MarginalizationResult {
   // Wall time of the phases (ms).
   double linearize_ms = 0;  ///< landmark blocks of the marginalised landmarks
   double stack_ms = 0;      ///< the stacked [J | r] of blocks, IMU factors and prior
-  double qr_ms = 0;         ///< square-root marginalisation (Householder QR)
-  double update_ms = 0;     ///< window and landmark bookkeeping after it
+  double qr_ms = 0;         ///< square-root marginalisation (Householder QR), the part not hidden behind the update
+  double update_ms = 0;     ///< window and landmark bookkeeping, beside the QR
 };
 
 /// Does nothing unless |frame_poses| > max_kfs or |frame_states| ≥ max_states.
