@@ -49,6 +49,7 @@ using bench::print_serial_shares;
 using bench::print_slowest_frames;
 using bench::RunResult;
 using bench::Stat;
+using bench::write_frames_csv;
 
 struct Options {
   std::string record_dataset;
@@ -59,6 +60,7 @@ struct Options {
   std::string json;
   std::string trajectory;
   std::string states;
+  std::string frames;
   std::vector<int> threads{1};
   int repeats = 3;
   int warmup_frames = 20;
@@ -229,6 +231,8 @@ RunResult replay_once(const backend::BackendRecording& rec, const backend::Backe
       FrameKind kind;
       kind.keyframe = pose->is_keyframe;
       kind.iterations = pose->num_iterations;
+      kind.landmarks = pose->num_landmarks;
+      kind.observations = pose->num_observations;
       if (const backend::FramePhaseTimes* t = phase_times(*est)) {
         const auto phases = phases_of(*t);
         std::vector<double> values;
@@ -342,6 +346,7 @@ void replay(const Options& o) {
                            io::TrajectoryFormat::Tum);
     }
     if (!o.states.empty()) write_states(fmt::format("{}.threads{}.csv", o.states, threads), rep.states);
+    if (!o.frames.empty()) write_frames_csv(fmt::format("{}.threads{}.csv", o.frames, threads), rep, phase_names());
   }
   if (!phase_means.empty() && phase_means.front().first == 1 && phase_means.size() > 1) {
     json["serial_ms"] = print_serial_shares(phase_means, phase_means_total);
@@ -376,6 +381,8 @@ int main(int argc, char** argv) {
   app.add_option("--trajectory", o.trajectory, "--replay: write PREFIX.threadsN.txt (TUM) per thread count");
   app.add_option("--states", o.states,
                  "--replay: write PREFIX.threadsN.csv per thread count: every frame's pose, velocity and biases");
+  app.add_option("--frames", o.frames,
+                 "--replay: write PREFIX.threadsN.csv per thread count: every timed frame's times, kind and phases");
   CLI11_PARSE(app, argc, argv);
   try {
     if (!o.record_dataset.empty()) {

@@ -4,7 +4,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <numeric>
+
+#include "vkvio/core/error.hpp"
 
 namespace vkvio::bench {
 
@@ -45,7 +49,7 @@ std::vector<std::string> phase_names() {
 
 nlohmann::json print_slowest_frames(const RunResult& run, const std::vector<std::string>& names, double p99_ms) {
   std::vector<double> sum(names.size(), 0.0);
-  double total = 0, iterations = 0, landmarks = 0;
+  double total = 0, iterations = 0, landmarks = 0, window_landmarks = 0, window_obs = 0;
   int count = 0, keyframes = 0, marg_keyframes = 0;
   for (std::size_t f = 0; f < run.add_frame_ms.size() && f < run.phase_ms.size(); ++f) {
     if (run.add_frame_ms[f] < p99_ms) continue;
@@ -56,21 +60,25 @@ nlohmann::json print_slowest_frames(const RunResult& run, const std::vector<std:
     marg_keyframes += run.kinds[f].marginalized_keyframe ? 1 : 0;
     iterations += run.kinds[f].iterations;
     landmarks += run.kinds[f].marginalized_landmarks;
+    window_landmarks += run.kinds[f].landmarks;
+    window_obs += run.kinds[f].observations;
   }
   nlohmann::json j;
   if (count == 0) return j;
   const double c = count;
-  double all_iterations = 0, all_landmarks = 0;
+  double all_iterations = 0, all_landmarks = 0, all_window_obs = 0;
   for (const FrameKind& k : run.kinds) {
     all_iterations += k.iterations;
     all_landmarks += k.marginalized_landmarks;
+    all_window_obs += k.observations;
   }
   const double all = static_cast<double>(std::max<std::size_t>(1, run.kinds.size()));
   fmt::print(
       "  slowest {} frames (>= p99): mean {:.3f} ms, {} keyframes, {} marginalised a keyframe, "
-      "{:.2f} iterations (all: {:.2f}), {:.0f} landmarks marginalised (all: {:.0f})\n    phases:",
+      "{:.2f} iterations (all: {:.2f}), {:.0f} landmarks marginalised (all: {:.0f}), window {:.0f} landmarks "
+      "{:.0f} observations (all: {:.0f} observations)\n    phases:",
       count, total / c, keyframes, marg_keyframes, iterations / c, all_iterations / all, landmarks / c,
-      all_landmarks / all);
+      all_landmarks / all, window_landmarks / c, window_obs / c, all_window_obs / all);
   nlohmann::json pj;
   for (std::size_t i = 0; i < names.size(); ++i) {
     fmt::print(" {} {:.3f}", names[i], sum[i] / c);
@@ -83,8 +91,33 @@ nlohmann::json print_slowest_frames(const RunResult& run, const std::vector<std:
   j["marginalized_keyframes"] = marg_keyframes;
   j["iterations"] = iterations / c;
   j["marginalized_landmarks"] = landmarks / c;
+  j["window_observations"] = window_obs / c;
   j["phases_ms"] = pj;
   return j;
+}
+
+void write_frames_csv(const std::string& path, const RunResult& run, const std::vector<std::string>& names) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw make_error("--frames {}: cannot open for writing", path);
+    out << "frame,wall_ms,cpu_ms,keyframe,marginalized_keyframe,iterations,marginalized_landmarks,landmarks,"
+           "observations";
+    for (const std::string& n : names) out << ',' << n;
+    out << '\n';
+    for (std::size_t f = 0; f < run.add_frame_ms.size() && f < run.kinds.size(); ++f) {
+      const FrameKind& k = run.kinds[f];
+      out << fmt::format("{},{:.4f},{:.4f},{},{},{},{},{},{}", f, run.add_frame_ms[f], run.cpu_ms[f],
+                         k.keyframe ? 1 : 0, k.marginalized_keyframe ? 1 : 0, k.iterations, k.marginalized_landmarks,
+                         k.landmarks, k.observations);
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        out << fmt::format(",{:.4f}", f < run.phase_ms.size() && i < run.phase_ms[f].size() ? run.phase_ms[f][i] : 0.0);
+      }
+      out << '\n';
+    }
+    if (!out.flush()) throw make_error("--frames {}: write failed", path);
+  }
+  std::filesystem::rename(tmp, path);
 }
 
 /// Amdahl's serial part of each phase from the 1-thread and T-thread means: t(T) = s + p/T gives

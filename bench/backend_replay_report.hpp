@@ -26,6 +26,8 @@ struct FrameKind {
   bool marginalized_keyframe = false;
   int iterations = 0;
   int marginalized_landmarks = 0;
+  int landmarks = 0;     ///< in the window after the frame
+  int observations = 0;  ///< of those landmarks
 };
 
 struct RunResult {
@@ -50,6 +52,10 @@ std::vector<std::string> phase_names();
 
 /// Prints and returns what the frames at or above the p99 of add_frame spend their time on.
 nlohmann::json print_slowest_frames(const RunResult& run, const std::vector<std::string>& names, double p99_ms);
+
+/// Every frame after the warm-up as one CSV row: wall and CPU ms, its kind, window size, phases.
+/// Staged and renamed: never half-written.
+void write_frames_csv(const std::string& path, const RunResult& run, const std::vector<std::string>& names);
 
 /// Prints and returns each phase's serial part at every thread count after the first (which must
 /// be 1): `means` are (threads, per-phase means), `totals` the frame means.
