@@ -11,7 +11,7 @@
 
 namespace vkvio::backend {
 
-void ReductionPlan::reset(const std::vector<int>& slot_offsets, int rows, std::size_t num_blocks) {
+void ReductionPlan::reset_slots(const std::vector<int>& slot_offsets, int rows, std::size_t num_blocks) {
   slot_offsets_.assign(slot_offsets.begin(), slot_offsets.end());
   slot_of_offset_.assign(static_cast<std::size_t>(std::max(rows, 0)), -1);
   for (std::size_t s = 0; s < slot_offsets_.size(); ++s) {
@@ -46,6 +46,16 @@ void ReductionPlan::record(std::size_t i, const LandmarkBlock<Scalar>& block) {
     VKVIO_ENSURE(s >= 0, "landmark block {}: pose offset {} is not a slot of the reduced system", i, offset);
     row[s] = static_cast<std::int16_t>(l);
   }
+  // The block's share of every pair of its slots, in the upper block triangle (a ≤ c).
+  for (std::size_t a = 0; a < num_slots(); ++a) {
+    const int la = row[a];
+    if (la < 0) continue;
+    gradients<Scalar>()[a * num_blocks_ + i] = block.reduced_gradient(la);
+    for (std::size_t c = a; c < num_slots(); ++c) {
+      const int lc = row[c];
+      if (lc >= 0) hessians<Scalar>()[pair_index(a, c) * num_blocks_ + i] = block.reduced_hessian_block(la, lc);
+    }
+  }
 }
 
 template <typename Scalar>
@@ -69,12 +79,9 @@ void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& bloc
       Eigen::Matrix<Scalar, 6, 6> H_acc = H.template block<6, 6>(oa, oc);
       Eigen::Matrix<Scalar, 6, 1> b_acc = b.template segment<6>(oa);
       for (std::size_t i = 0; i < blocks.size(); ++i) {
-        const int la = plan.local_slot(i, a);
-        if (la < 0) continue;
-        const int lc = a == c ? la : plan.local_slot(i, c);
-        if (lc < 0) continue;
-        H_acc += blocks[i].reduced_hessian_block(la, lc);
-        if (a == c) b_acc += blocks[i].reduced_gradient(la);
+        if (!plan.touches(i, a) || !plan.touches(i, c)) continue;
+        H_acc += plan.hessian<Scalar>(p, i);
+        if (a == c) b_acc += plan.gradient<Scalar>(a, i);
       }
       H.template block<6, 6>(oa, oc) = H_acc;
       if (a == c) {
@@ -101,7 +108,7 @@ void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& bloc
   std::sort(offsets.begin(), offsets.end());
   offsets.erase(std::unique(offsets.begin(), offsets.end()), offsets.end());
   ReductionPlan plan;
-  plan.reset(offsets, static_cast<int>(H.rows()), blocks.size());
+  plan.reset<Scalar>(offsets, static_cast<int>(H.rows()), blocks.size());
   for (std::size_t i = 0; i < blocks.size(); ++i) plan.record(i, blocks[i]);
   add_blocks_to_reduced_system(blocks, plan, H, b);
 }

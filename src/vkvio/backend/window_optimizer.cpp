@@ -125,7 +125,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     tbb::task_group dense_task;
     const bool prior_hessian = first;
     dense_task.run([&, prior_hessian] { linearize_dense_terms(window, order, prior_hessian, ws); });
-    ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
+    ws.reduction.template reset<Scalar>(ws.slot_offsets, n, ws.ids.size());
     double f_before = linearize_landmarks(window, order, ws.ids, blocks, &ws.reduction);
     dense_task.wait();
     stats.linearize_ms += phase.elapsed_ms();
