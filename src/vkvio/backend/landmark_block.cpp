@@ -68,20 +68,8 @@ void LandmarkBlock<Scalar>::eliminate_landmark() {
   const Eigen::Index top = std::min<Eigen::Index>(kLandmarkSize, rows);
   const Eigen::Index pc = num_pose_cols();
   if (pc > 0 && top > 0) {
-    // H −= TᵀT, a rank-≤3 update: summed by hand in the order Eigen's GEMM sums each entry (from
-    // zero, row k ascending, then added times −1), so the same bits, without the GEMM's packing,
-    // which cost ~3× this arithmetic. Entry (j, i) is the same products as (i, j).
-    for (Eigen::Index j = 0; j < pc; ++j) {
-      const Scalar* tj = storage_.col(j).data();
-      for (Eigen::Index i = 0; i <= j; ++i) {
-        const Scalar* ti = storage_.col(i).data();
-        Scalar acc = 0;
-        for (Eigen::Index k = 0; k < top; ++k) acc += ti[k] * tj[k];
-        H_pose_(i, j) -= acc;
-        if (i != j) H_pose_(j, i) -= acc;
-      }
-    }
     const auto T = storage_.topLeftCorner(top, pc);
+    H_pose_.noalias() -= T.transpose() * T;
     b_pose_.noalias() -= T.transpose() * storage_.col(residual_col()).head(top);
   }
 }
