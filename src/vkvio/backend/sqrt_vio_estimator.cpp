@@ -261,11 +261,13 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   }
   last_times_.optimize = last_stats_;
   phase.reset();
-  // Both only read the window: the average depth (for the frontend's next frame) beside the estimate.
-  tbb::task_group depth_task;
-  depth_task.run([&] { compute_average_depth(frames_.at(t_ns)); });
+  // All only read the window: the average depth (for the frontend's next frame) and the new
+  // prior's JᵀJ (for the next frame's optimisation) beside the estimate.
+  tbb::task_group side_tasks;
+  side_tasks.run([&] { compute_average_depth(frames_.at(t_ns)); });
+  if (opt_started_) side_tasks.run([&] { prepare_prior_hessian(window_, optimizer_workspace_); });
   PoseEstimate estimate = make_estimate(is_keyframe);
-  depth_task.wait();
+  side_tasks.wait();
   last_times_.finish_ms = phase.elapsed_ms();
   return estimate;
 }

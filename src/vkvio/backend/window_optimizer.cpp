@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "vkvio/backend/reduced_system.hpp"
 #include "vkvio/backend/vision_linearizer.hpp"
@@ -46,9 +47,9 @@ double imu_cost(const SlidingWindow<Scalar>& window) {
 
 /// The IMU factors' and the prior's normal-equation terms and costs at the current estimate
 /// (each product evaluated exactly as when added into H directly). The prior's JᵀJ does not move
-/// with the estimate: it is formed only when `prior_hessian` is set (the first linearisation).
+/// with the estimate: see prepare_prior_hessian().
 template <typename Scalar>
-void linearize_dense_terms(const SlidingWindow<Scalar>& window, const VariableOrder& order, bool prior_hessian,
+void linearize_dense_terms(const SlidingWindow<Scalar>& window, const VariableOrder& order,
                            OptimizerWorkspace<Scalar>& ws) {
   ws.imu_offsets.clear();
   ws.imu_costs.clear();
@@ -69,12 +70,23 @@ void linearize_dense_terms(const SlidingWindow<Scalar>& window, const VariableOr
     ws.imu_costs.push_back(0.5 * double(imu.r.squaredNorm()));
   }
   const VecX<Scalar> r_prior = prior_residual(window);
-  if (prior_hessian) ws.prior_H.noalias() = window.prior.J.transpose() * window.prior.J;
+  prepare_prior_hessian(window, ws);
   ws.prior_b = window.prior.J.transpose() * r_prior;
   ws.prior_cost = 0.5 * double(r_prior.squaredNorm());
 }
 
 }  // namespace
+
+template <typename Scalar>
+void prepare_prior_hessian(const SlidingWindow<Scalar>& window, OptimizerWorkspace<Scalar>& ws) {
+  const MatX<Scalar>& J = window.prior.J;
+  if (ws.prior_J.rows() == J.rows() && ws.prior_J.cols() == J.cols() && J.size() > 0 &&
+      std::memcmp(ws.prior_J.data(), J.data(), sizeof(Scalar) * static_cast<std::size_t>(J.size())) == 0) {
+    return;
+  }
+  ws.prior_H.noalias() = J.transpose() * J;
+  ws.prior_J = J;
+}
 
 template <typename Scalar>
 VecX<Scalar> prior_residual(const SlidingWindow<Scalar>& window) {
@@ -123,8 +135,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     // serial) as one task beside the landmarks' parallel pass; both only read the window.
     phase.reset();
     tbb::task_group dense_task;
-    const bool prior_hessian = first;
-    dense_task.run([&, prior_hessian] { linearize_dense_terms(window, order, prior_hessian, ws); });
+    dense_task.run([&] { linearize_dense_terms(window, order, ws); });
     ws.reduction.template reset<Scalar>(ws.slot_offsets, n, ws.ids.size());
     double f_before = linearize_landmarks(window, order, ws.ids, blocks, &ws.reduction);
     dense_task.wait();
@@ -243,6 +254,8 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
 
 template double window_cost(const SlidingWindow<float>&);
 template double window_cost(const SlidingWindow<double>&);
+template void prepare_prior_hessian(const SlidingWindow<float>&, OptimizerWorkspace<float>&);
+template void prepare_prior_hessian(const SlidingWindow<double>&, OptimizerWorkspace<double>&);
 template VecX<float> prior_residual(const SlidingWindow<float>&);
 template VecX<double> prior_residual(const SlidingWindow<double>&);
 template OptimizeStats optimize_window(SlidingWindow<float>&, const BackendConfig&, OptimizerWorkspace<float>&);

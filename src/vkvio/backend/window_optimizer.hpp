@@ -56,7 +56,8 @@ struct OptimizerWorkspace {
   std::vector<Eigen::Matrix<Scalar, 30, 30>> imu_H;
   std::vector<Eigen::Matrix<Scalar, 30, 1>> imu_b;
   std::vector<double> imu_costs;
-  MatX prior_H;
+  MatX prior_H;  ///< prior_J's JᵀJ
+  MatX prior_J;  ///< the prior Jacobian prior_H was formed from (empty: none yet)
   VecX prior_b;
   double prior_cost = 0;
   std::vector<int> slot_offsets;  ///< the reduced system's pose slots
@@ -68,6 +69,13 @@ struct OptimizerWorkspace {
   VecX H_delta;
   Eigen::LDLT<MatX> ldlt;
 };
+
+/// Forms the window prior's JᵀJ into the workspace unless it holds it for this very Jacobian
+/// already (compared entry by entry): it changes only when a frame is marginalised, so the
+/// estimator forms it right after the marginalisation, beside other work, and optimize_window()
+/// finds it there (the same bits as forming it in place).
+template <typename Scalar>
+void prepare_prior_hessian(const SlidingWindow<Scalar>& window, OptimizerWorkspace<Scalar>& workspace);
 
 template <typename Scalar>
 OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig& config,
