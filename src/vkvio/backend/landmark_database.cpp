@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/landmark_database.hpp"
 
+#include <limits>
+
 namespace vkvio::backend {
 
 template <typename Scalar>
@@ -12,8 +14,11 @@ void LandmarkDatabase<Scalar>::remove_frames(const std::set<int64_t>& frames_rem
       it = landmarks_.erase(it);
       continue;
     }
-    for (auto obs_it = lm.obs.begin(); obs_it != lm.obs.end();) {
-      obs_it = frames_removed.count(obs_it->first.t_ns) != 0 ? lm.obs.erase(obs_it) : std::next(obs_it);
+    // Observations are ordered by frame: each removed frame's are one range, found by two
+    // look-ups instead of a set look-up per observation (a serial walk over the whole window).
+    for (const int64_t t_ns : frames_removed) {
+      lm.obs.erase(lm.obs.lower_bound(FrameCamId{t_ns, std::numeric_limits<int>::min()}),
+                   lm.obs.upper_bound(FrameCamId{t_ns, std::numeric_limits<int>::max()}));
     }
     it = lm.obs.size() < kMinNumObs ? landmarks_.erase(it) : std::next(it);
   }
