@@ -11,7 +11,7 @@
 
 namespace vkvio::backend {
 
-void ReductionPlan::reset_slots(const std::vector<int>& slot_offsets, int rows, std::size_t num_blocks) {
+void ReductionPlan::reset(const std::vector<int>& slot_offsets, int rows, std::size_t num_blocks) {
   slot_offsets_.assign(slot_offsets.begin(), slot_offsets.end());
   slot_of_offset_.assign(static_cast<std::size_t>(std::max(rows, 0)), -1);
   for (std::size_t s = 0; s < slot_offsets_.size(); ++s) {
@@ -46,24 +46,26 @@ void ReductionPlan::record(std::size_t i, const LandmarkBlock<Scalar>& block) {
     VKVIO_ENSURE(s >= 0, "landmark block {}: pose offset {} is not a slot of the reduced system", i, offset);
     row[s] = static_cast<std::int16_t>(l);
   }
-  // The block's share of every pair of its slots, in the upper block triangle (a ≤ c).
-  for (std::size_t a = 0; a < num_slots(); ++a) {
-    const int la = row[a];
-    if (la < 0) continue;
-    gradients<Scalar>()[a * num_blocks_ + i] = block.reduced_gradient(la);
-    for (std::size_t c = a; c < num_slots(); ++c) {
-      const int lc = row[c];
-      if (lc >= 0) hessians<Scalar>()[pair_index(a, c) * num_blocks_ + i] = block.reduced_hessian_block(la, lc);
+}
+
+void ReductionPlan::collect_writers() {
+  if (writers_.size() < num_slots()) writers_.resize(num_slots());
+  for (auto& w : writers_) w.clear();  // keeps the capacity
+  for (std::size_t i = 0; i < num_blocks_; ++i) {
+    const std::int16_t* row = local_.data() + i * num_slots();
+    for (std::size_t s = 0; s < num_slots(); ++s) {
+      if (row[s] >= 0) writers_[s].emplace_back(static_cast<int>(i), row[s]);
     }
   }
 }
 
 template <typename Scalar>
-void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks, const ReductionPlan& plan,
+void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks, ReductionPlan& plan,
                                   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& H,
                                   Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
   VKVIO_ENSURE(plan.num_blocks() == blocks.size(), "reduction plan for {} blocks, given {}", plan.num_blocks(),
                blocks.size());
+  plan.collect_writers();
   const std::vector<std::pair<int, int>>& pairs = plan.pairs();
   // One task per 6×6 block of H's upper block triangle (a window of ~10 slots gives ~55): the
   // rows of one slot alone would leave most threads idle behind the newest frames' slots, which
@@ -78,10 +80,12 @@ void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& bloc
       // H (false sharing made 16 threads slower than 1).
       Eigen::Matrix<Scalar, 6, 6> H_acc = H.template block<6, 6>(oa, oc);
       Eigen::Matrix<Scalar, 6, 1> b_acc = b.template segment<6>(oa);
-      for (std::size_t i = 0; i < blocks.size(); ++i) {
-        if (!plan.touches(i, a) || !plan.touches(i, c)) continue;
-        H_acc += plan.hessian<Scalar>(p, i);
-        if (a == c) b_acc += plan.gradient<Scalar>(a, i);
+      for (const auto& [i, la] : plan.writers(a)) {
+        const int lc = a == c ? la : plan.local_slot(static_cast<std::size_t>(i), c);
+        if (lc < 0) continue;
+        const LandmarkBlock<Scalar>& block = blocks[static_cast<std::size_t>(i)];
+        H_acc += block.reduced_hessian_block(la, lc);
+        if (a == c) b_acc += block.reduced_gradient(la);
       }
       H.template block<6, 6>(oa, oc) = H_acc;
       if (a == c) {
@@ -108,17 +112,17 @@ void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& bloc
   std::sort(offsets.begin(), offsets.end());
   offsets.erase(std::unique(offsets.begin(), offsets.end()), offsets.end());
   ReductionPlan plan;
-  plan.reset<Scalar>(offsets, static_cast<int>(H.rows()), blocks.size());
+  plan.reset(offsets, static_cast<int>(H.rows()), blocks.size());
   for (std::size_t i = 0; i < blocks.size(); ++i) plan.record(i, blocks[i]);
   add_blocks_to_reduced_system(blocks, plan, H, b);
 }
 
 template void ReductionPlan::record(std::size_t, const LandmarkBlock<float>&);
 template void ReductionPlan::record(std::size_t, const LandmarkBlock<double>&);
-template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, const ReductionPlan&,
-                                           Eigen::MatrixXf&, Eigen::VectorXf&);
-template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, const ReductionPlan&,
-                                           Eigen::MatrixXd&, Eigen::VectorXd&);
+template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, ReductionPlan&, Eigen::MatrixXf&,
+                                           Eigen::VectorXf&);
+template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, ReductionPlan&, Eigen::MatrixXd&,
+                                           Eigen::VectorXd&);
 template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, Eigen::MatrixXf&,
                                            Eigen::VectorXf&);
 template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<double>>&, Eigen::MatrixXd&,

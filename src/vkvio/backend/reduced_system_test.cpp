@@ -85,7 +85,7 @@ TEST(ReducedSystem, PlanOverEverySlotRecordedInAnyOrderGivesTheSameBits) {
   std::vector<int> slots;
   for (int s = 0; s <= 11; ++s) slots.push_back(6 * s);  // slot 11 (offset 66) is in no block
   ReductionPlan plan;
-  plan.reset<float>(slots, kSystemSize, blocks.size());
+  plan.reset(slots, kSystemSize, blocks.size());
   std::vector<std::size_t> order(blocks.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::shuffle(order.begin(), order.end(), std::mt19937(4));
@@ -101,7 +101,7 @@ TEST(ReducedSystem, PlanOverEverySlotRecordedInAnyOrderGivesTheSameBits) {
 TEST(ReducedSystem, BlockOutsideThePlansSlotsIsAnErrorNamingTheOffset) {
   const std::vector<LandmarkBlock<float>> blocks = random_blocks(3, 20);
   ReductionPlan plan;
-  plan.reset<float>({0, 6}, kSystemSize, blocks.size());
+  plan.reset({0, 6}, kSystemSize, blocks.size());
   std::size_t outside = blocks.size();
   for (std::size_t i = 0; i < blocks.size() && outside == blocks.size(); ++i) {
     for (const int offset : blocks[i].pose_offsets()) {
@@ -115,8 +115,8 @@ TEST(ReducedSystem, BlockOutsideThePlansSlotsIsAnErrorNamingTheOffset) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("is not a slot of the reduced system"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(plan.reset<float>({6, 0}, kSystemSize, 1), std::exception);                // descending
-  EXPECT_THROW(plan.reset<float>({0, kSystemSize - 3}, kSystemSize, 1), std::exception);  // past the end
+  EXPECT_THROW(plan.reset({6, 0}, kSystemSize, 1), std::exception);                // descending
+  EXPECT_THROW(plan.reset({0, kSystemSize - 3}, kSystemSize, 1), std::exception);  // past the end
 }
 
 TEST(ReducedSystem, AddsOntoWhatIsAlreadyThere) {

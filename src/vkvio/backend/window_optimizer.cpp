@@ -136,7 +136,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     phase.reset();
     tbb::task_group dense_task;
     dense_task.run([&] { linearize_dense_terms(window, order, ws); });
-    ws.reduction.template reset<Scalar>(ws.slot_offsets, n, ws.ids.size());
+    ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
     double f_before = linearize_landmarks(window, order, ws.ids, blocks, &ws.reduction);
     dense_task.wait();
     stats.linearize_ms += phase.elapsed_ms();
