@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "vkvio/backend/reduced_system.hpp"
 #include "vkvio/backend/vision_linearizer.hpp"
@@ -45,7 +46,8 @@ double imu_cost(const SlidingWindow<Scalar>& window) {
 }
 
 /// The IMU factors' and the prior's normal-equation terms and costs at the current estimate
-/// (each product evaluated exactly as when added into H directly).
+/// (each product evaluated exactly as when added into H directly). The prior's JᵀJ does not move
+/// with the estimate: see prepare_prior_hessian().
 template <typename Scalar>
 void linearize_dense_terms(const SlidingWindow<Scalar>& window, const VariableOrder& order,
                            OptimizerWorkspace<Scalar>& ws) {
@@ -68,12 +70,23 @@ void linearize_dense_terms(const SlidingWindow<Scalar>& window, const VariableOr
     ws.imu_costs.push_back(0.5 * double(imu.r.squaredNorm()));
   }
   const VecX<Scalar> r_prior = prior_residual(window);
-  ws.prior_H = window.prior.J.transpose() * window.prior.J;
+  prepare_prior_hessian(window, ws);
   ws.prior_b = window.prior.J.transpose() * r_prior;
   ws.prior_cost = 0.5 * double(r_prior.squaredNorm());
 }
 
 }  // namespace
+
+template <typename Scalar>
+void prepare_prior_hessian(const SlidingWindow<Scalar>& window, OptimizerWorkspace<Scalar>& ws) {
+  const MatX<Scalar>& J = window.prior.J;
+  if (ws.prior_J.rows() == J.rows() && ws.prior_J.cols() == J.cols() && J.size() > 0 &&
+      std::memcmp(ws.prior_J.data(), J.data(), sizeof(Scalar) * static_cast<std::size_t>(J.size())) == 0) {
+    return;
+  }
+  ws.prior_H.noalias() = J.transpose() * J;
+  ws.prior_J = J;
+}
 
 template <typename Scalar>
 VecX<Scalar> prior_residual(const SlidingWindow<Scalar>& window) {
@@ -101,6 +114,10 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     ws.ids.push_back(id);
     ws.landmarks.push_back(&lm);
   }
+  // The reduction's pose slots: every frame's 6 pose columns (a state's first 6 of 15).
+  ws.slot_offsets.clear();
+  for (const auto& [t_ns, slot] : order.slots) ws.slot_offsets.push_back(slot.offset);
+  std::sort(ws.slot_offsets.begin(), ws.slot_offsets.end());
   std::vector<LandmarkBlock<Scalar>>& blocks = ws.blocks;
   MatX<Scalar>& H = ws.H;
   VecX<Scalar>& b = ws.b;
@@ -119,13 +136,14 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     phase.reset();
     tbb::task_group dense_task;
     dense_task.run([&] { linearize_dense_terms(window, order, ws); });
-    double f_before = linearize_landmarks(window, order, ws.ids, blocks);
+    ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
+    double f_before = linearize_landmarks(window, order, ws.ids, blocks, &ws.reduction);
     dense_task.wait();
     stats.linearize_ms += phase.elapsed_ms();
     phase.reset();
     H.setZero(n, n);
     b.setZero(n);
-    add_blocks_to_reduced_system(blocks, H, b, ws.reduction);
+    add_blocks_to_reduced_system(blocks, ws.reduction, H, b);
     stats.reduce_ms += phase.elapsed_ms();
     phase.reset();
     // Added in the serial order: landmark blocks, IMU factors oldest first, the prior.
@@ -236,6 +254,8 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
 
 template double window_cost(const SlidingWindow<float>&);
 template double window_cost(const SlidingWindow<double>&);
+template void prepare_prior_hessian(const SlidingWindow<float>&, OptimizerWorkspace<float>&);
+template void prepare_prior_hessian(const SlidingWindow<double>&, OptimizerWorkspace<double>&);
 template VecX<float> prior_residual(const SlidingWindow<float>&);
 template VecX<double> prior_residual(const SlidingWindow<double>&);
 template OptimizeStats optimize_window(SlidingWindow<float>&, const BackendConfig&, OptimizerWorkspace<float>&);
