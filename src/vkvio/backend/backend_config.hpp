@@ -39,6 +39,14 @@ struct BackendConfig {
   int64_t imu_gap_ns = 50'000'000;
   double imu_gap_accel_std_m_s2 = 10.0;  ///< std of the unmeasured acceleration in a gap
   double imu_gap_gyro_std_rad_s = 3.0;   ///< std of the unmeasured rotation rate in a gap
+  /// A preintegration step over (t_a, t_b] takes the two samples around its midpoint, linearly
+  /// interpolated there, instead of Basalt's sample at t_b held over the whole step. A sample is
+  /// the rate at its time stamp: holding it over the step before it integrates the motion half a
+  /// sample period early (2.5 ms at 200 Hz), an error that grows with the jerk and that the
+  /// estimator can only absorb in its biases (docs/accuracy.md: on fast machine-hall motion ATE
+  /// −19 %, RTE −26 %, velocity error −30 %). Steps across an IMU gap hold the sample, as Basalt.
+  /// Config JSON (VkVIO's own key): config.vio_imu_midpoint; false is Basalt's integration.
+  bool imu_midpoint = true;
   /// Estimates carry the newest state's covariance (one more linearisation per frame: off by default).
   bool compute_covariance = false;
   /// Estimates carry the window's landmarks in the world frame (and the odometry camera 0's

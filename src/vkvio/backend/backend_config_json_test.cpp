@@ -91,6 +91,17 @@ TEST(BackendConfigJson, ReadsTheImuGapModel) {
   }
 }
 
+TEST(BackendConfigJson, ReadsTheImuIntegration) {
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(BackendConfig{}.imu_midpoint);  // VkVIO's default; Basalt holds the end sample
+  const BackendConfig c =
+      load_backend_config(write_config("mid.json", "\"config.vio_imu_midpoint\": false"), &warnings);
+  EXPECT_FALSE(c.imu_midpoint);
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_NE(error_of(write_config("mid_bad.json", "\"config.vio_imu_midpoint\": 1")).find("vio_imu_midpoint"),
+            std::string::npos);
+}
+
 TEST(BackendConfigJson, ErrorsNameTheFileAndTheKey) {
   const auto wrong_type = write_config("t.json", "\"config.vio_max_kfs\": \"seven\"");
   EXPECT_NE(error_of(wrong_type).find("t.json: value0.\"config.vio_max_kfs\" = \"seven\" must be an integer"),

@@ -69,22 +69,33 @@ std::optional<ImuPreintegration> SqrtVioEstimator<Scalar>::integrate_imu(int64_t
                                                                          const Eigen::Vector3d& bias_gyro,
                                                                          const Eigen::Vector3d& bias_accel) const {
   ImuPreintegration preint(t0_ns, bias_gyro, bias_accel);
-  // A step ending on sample s holds s over (previous sample, s]: measured only if the two real
-  // samples are close; inside a gap the variance is the unmeasured motion's (BackendConfig::imu_gap_ns).
+  // A step ending on sample s uses s and the sample before it (BackendConfig::imu_midpoint): measured
+  // only if the two real samples are close; inside a gap s is held and the variance is the
+  // unmeasured motion's (BackendConfig::imu_gap_ns).
   const Eigen::Vector3d gap_accel_var =
       Eigen::Vector3d::Constant(config_.imu_gap_accel_std_m_s2 * config_.imu_gap_accel_std_m_s2);
   const Eigen::Vector3d gap_gyro_var =
       Eigen::Vector3d::Constant(config_.imu_gap_gyro_std_rad_s * config_.imu_gap_gyro_std_rad_s);
-  int64_t previous_t_ns = consumed_imu_t_ns_;
+  const ImuSample* previous = consumed_imu_.t_ns != INT64_MIN ? &consumed_imu_ : nullptr;
+  // One step over (start, end_t_ns]; `s` is the first sample at or after end_t_ns.
   const auto step = [&](int64_t end_t_ns, const ImuSample& s) {
-    const bool gap = previous_t_ns != INT64_MIN && s.t_ns - previous_t_ns > config_.imu_gap_ns;
-    preint.integrate(end_t_ns, s.gyro_rad_s, s.accel_m_s2, gap ? gap_accel_var.cwiseMax(accel_var_d_) : accel_var_d_,
+    const bool gap = previous != nullptr && s.t_ns - previous->t_ns > config_.imu_gap_ns;
+    Eigen::Vector3d gyro = s.gyro_rad_s;
+    Eigen::Vector3d accel = s.accel_m_s2;
+    if (config_.imu_midpoint && previous != nullptr && !gap) {
+      const int64_t start_t_ns = t0_ns + preint.delta_t_ns();
+      const double mid_t_ns = 0.5 * (static_cast<double>(start_t_ns) + static_cast<double>(end_t_ns));
+      const double w = (mid_t_ns - static_cast<double>(previous->t_ns)) / static_cast<double>(s.t_ns - previous->t_ns);
+      gyro = previous->gyro_rad_s + w * (s.gyro_rad_s - previous->gyro_rad_s);
+      accel = previous->accel_m_s2 + w * (s.accel_m_s2 - previous->accel_m_s2);
+    }
+    preint.integrate(end_t_ns, gyro, accel, gap ? gap_accel_var.cwiseMax(accel_var_d_) : accel_var_d_,
                      gap ? gap_gyro_var.cwiseMax(gyro_var_d_) : gyro_var_d_);
   };
   const ImuSample* next = nullptr;
   for (const ImuSample& s : imu_) {
     if (s.t_ns <= t0_ns) {
-      previous_t_ns = s.t_ns;
+      previous = &s;
       continue;
     }
     if (s.t_ns > t1_ns) {
@@ -92,12 +103,13 @@ std::optional<ImuPreintegration> SqrtVioEstimator<Scalar>::integrate_imu(int64_t
       break;
     }
     step(s.t_ns, s);
-    previous_t_ns = s.t_ns;
+    previous = &s;
   }
   if (t0_ns + preint.delta_t_ns() < t1_ns) {
     // Basalt closes the interval with the next sample's values; without one, the newest holds.
     if (next == nullptr && !imu_.empty()) next = &imu_.back();
     if (next == nullptr) return std::nullopt;
+    if (next == previous) previous = nullptr;  // no later sample to interpolate towards: hold it
     step(t1_ns, *next);
   }
   return preint;
@@ -106,7 +118,7 @@ std::optional<ImuPreintegration> SqrtVioEstimator<Scalar>::integrate_imu(int64_t
 template <typename Scalar>
 void SqrtVioEstimator<Scalar>::drop_imu_up_to(int64_t t_ns) {
   while (!imu_.empty() && imu_.front().t_ns <= t_ns) {
-    consumed_imu_t_ns_ = imu_.front().t_ns;
+    consumed_imu_ = imu_.front();
     imu_.pop_front();
   }
 }

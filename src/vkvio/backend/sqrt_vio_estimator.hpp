@@ -61,7 +61,8 @@ class SqrtVioEstimator final : public VioEstimator {
 
   std::deque<ImuSample> imu_;  ///< statically calibrated samples newer than the newest state
   int64_t last_imu_t_ns_ = INT64_MIN;
-  int64_t consumed_imu_t_ns_ = INT64_MIN;  ///< newest sample dropped from imu_ (at or before the newest state)
+  /// Newest sample dropped from imu_ (at or before the newest state); t_ns INT64_MIN before any.
+  ImuSample consumed_imu_{.t_ns = INT64_MIN};
   void drop_imu_up_to(int64_t t_ns);
 
   SlidingWindow<Scalar> window_;

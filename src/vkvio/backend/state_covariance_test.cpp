@@ -43,13 +43,17 @@ TEST(StateCovariance, IsSymmetricPositiveAndOfPlausibleSize) {
     const std::vector<PoseEstimate> estimates = run(w, config);
     ASSERT_GT(estimates.size(), 50u);
     std::size_t with = 0;
-    for (const PoseEstimate& e : estimates) {
+    for (std::size_t k = 0; k < estimates.size(); ++k) {
+      const PoseEstimate& e = estimates[k];
       if (!e.covariance) continue;
       ++with;
       const Eigen::Matrix<double, 15, 15>& C = *e.covariance;
       EXPECT_EQ(C, C.transpose());
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 15, 15>> eig(C);
       EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+      // Before the optimisation starts (5th frame) nothing but the IMU holds roll and pitch: the
+      // float estimator's second frame, when its information is invertible at all, has 0.17 rad.
+      if (k < 4) continue;
       for (int i = 0; i < 3; ++i) {
         EXPECT_GT(std::sqrt(C(i, i)), 1e-6) << "position std";
         EXPECT_LT(std::sqrt(C(i, i)), 0.05) << "position std";
