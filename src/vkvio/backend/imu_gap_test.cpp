@@ -3,40 +3,10 @@
 // noise of BackendConfig::imu_gap_* instead of trusting the held sample as a measurement.
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
-#include <cmath>
-#include <memory>
-
 #include "vkvio/backend/simulated_world.hpp"
-#include "vkvio/backend/vio_estimator.hpp"
 
 namespace vkvio::backend {
 namespace {
-
-/// ATE (SE(3)-aligned RMSE, m) of a run that feeds the IMU up to and one sample past each frame.
-double run_ate(const SimulatedWorld& world, const BackendConfig& config) {
-  std::unique_ptr<VioEstimator> estimator = make_vio_estimator(config, world.calib);
-  std::vector<Eigen::Vector3d> est, gt;
-  std::size_t next_imu = 0;
-  for (std::size_t f = 0; f < world.frames.size(); ++f) {
-    const int64_t t_ns = world.frames[f].t_ns;
-    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= t_ns) estimator->add_imu(world.imu[next_imu++]);
-    if (next_imu < world.imu.size()) estimator->add_imu(world.imu[next_imu++]);
-    const auto e = estimator->add_frame(world.frames[f]);
-    if (!e) continue;
-    est.push_back(e->T_world_imu.translation());
-    gt.push_back(world.T_world_imu_true[f].translation());
-  }
-  const auto n = static_cast<Eigen::Index>(est.size());
-  Eigen::Matrix3Xd E(3, n), G(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    E.col(i) = est[static_cast<std::size_t>(i)];
-    G.col(i) = gt[static_cast<std::size_t>(i)];
-  }
-  const Eigen::Matrix4d T = Eigen::umeyama(E, G, false);
-  const Eigen::Matrix3Xd aligned = (T.topLeftCorner<3, 3>() * E).colwise() + T.topRightCorner<3, 1>();
-  return std::sqrt((aligned - G).colwise().squaredNorm().mean());
-}
 
 TEST(ImuGap, OneSecondWithoutImuIsBridgedByVisionNotByTheHeldSample) {
   SimulatedWorldConfig cfg;
@@ -58,8 +28,8 @@ TEST(ImuGap, OneSecondWithoutImuIsBridgedByVisionNotByTheHeldSample) {
   BackendConfig held = bridged;  // Basalt's behaviour: the sensor's noise across the gap too
   held.imu_gap_accel_std_m_s2 = 1e-9;
   held.imu_gap_gyro_std_rad_s = 1e-9;
-  const double ate_bridged = run_ate(world, bridged);
-  const double ate_held = run_ate(world, held);
+  const double ate_bridged = simulated_run_ate_m(world, bridged);
+  const double ate_held = simulated_run_ate_m(world, held);
   // Measured 0.0195 m bridged, 0.0435 m held (float estimator, this world without a gap: 0.0030 m;
   // the rendered EuRoC fixture with the same gap: 0.0082 m bridged vs 0.147 m held over 80 frames).
   // 3 cm is 1.5x the bridged run for other machines' rounding; the held run must stay clearly worse.

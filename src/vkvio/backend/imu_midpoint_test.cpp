@@ -3,7 +3,6 @@
 // instead of Basalt's sample at its end held over it (docs/accuracy.md).
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
 #include <cmath>
 
 #include "vkvio/backend/simulated_world.hpp"
@@ -55,31 +54,6 @@ TEST(ImuMidpoint, AnAccelerationRampIntegratesExactlyAtTheMidpoint) {
   EXPECT_LT(held - exact, 1.6e-3);
 }
 
-/// Position RMSE (m) of a run on the simulated world, SE(3)-aligned.
-double run_ate(const SimulatedWorld& world, const BackendConfig& config) {
-  SqrtVioEstimator<double> estimator(config, world.calib);
-  std::vector<Eigen::Vector3d> est, gt;
-  std::size_t next_imu = 0;
-  for (std::size_t f = 0; f < world.frames.size(); ++f) {
-    const int64_t t_ns = world.frames[f].t_ns;
-    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= t_ns) estimator.add_imu(world.imu[next_imu++]);
-    if (next_imu < world.imu.size()) estimator.add_imu(world.imu[next_imu++]);
-    const auto e = estimator.add_frame(world.frames[f]);
-    if (!e) continue;
-    est.push_back(e->T_world_imu.translation());
-    gt.push_back(world.T_world_imu_true[f].translation());
-  }
-  const auto n = static_cast<Eigen::Index>(est.size());
-  Eigen::Matrix3Xd E(3, n), G(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    E.col(i) = est[static_cast<std::size_t>(i)];
-    G.col(i) = gt[static_cast<std::size_t>(i)];
-  }
-  const Eigen::Matrix4d T = Eigen::umeyama(E, G, false);
-  const Eigen::Matrix3Xd aligned = (T.topLeftCorner<3, 3>() * E).colwise() + T.topRightCorner<3, 1>();
-  return std::sqrt((aligned - G).colwise().squaredNorm().mean());
-}
-
 TEST(ImuMidpoint, WithExactMeasurementsOnlyTheDiscretisationIsLeftAndTheMidpointCutsIt) {
   // Exact IMU and pixels: what the estimate still misses is the preintegration's own error.
   SimulatedWorldConfig cfg;
@@ -90,10 +64,11 @@ TEST(ImuMidpoint, WithExactMeasurementsOnlyTheDiscretisationIsLeftAndTheMidpoint
   SimulatedWorld world = make_simulated_world(cfg);
   BackendConfig midpoint;
   midpoint.imu_midpoint = true;
+  midpoint.use_double = true;
   BackendConfig held = midpoint;
   held.imu_midpoint = false;
-  const double ate_midpoint = run_ate(world, midpoint);
-  const double ate_held = run_ate(world, held);
+  const double ate_midpoint = simulated_run_ate_m(world, midpoint);
+  const double ate_held = simulated_run_ate_m(world, held);
   // Measured 2026-12-22 (double estimator): 0.32 mm midpoint, 2.02 mm held.
   EXPECT_LT(ate_midpoint, 0.001);
   EXPECT_LT(ate_midpoint, 0.33 * ate_held);

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/simulated_world.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <random>
+
+#include "vkvio/backend/vio_estimator.hpp"
 
 namespace vkvio::backend {
 namespace {
@@ -180,6 +184,30 @@ SimulatedWorld make_simulated_world(const SimulatedWorldConfig& config) {
     world.T_world_imu_true.push_back(T_w_i);
   }
   return world;
+}
+
+double simulated_run_ate_m(const SimulatedWorld& world, const BackendConfig& config) {
+  std::unique_ptr<VioEstimator> estimator = make_vio_estimator(config, world.calib);
+  std::vector<Eigen::Vector3d> est, gt;
+  std::size_t next_imu = 0;
+  for (std::size_t f = 0; f < world.frames.size(); ++f) {
+    const int64_t t_ns = world.frames[f].t_ns;
+    while (next_imu < world.imu.size() && world.imu[next_imu].t_ns <= t_ns) estimator->add_imu(world.imu[next_imu++]);
+    if (next_imu < world.imu.size()) estimator->add_imu(world.imu[next_imu++]);
+    const auto e = estimator->add_frame(world.frames[f]);
+    if (!e) continue;
+    est.push_back(e->T_world_imu.translation());
+    gt.push_back(world.T_world_imu_true[f].translation());
+  }
+  const auto n = static_cast<Eigen::Index>(est.size());
+  Eigen::Matrix3Xd E(3, n), G(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    E.col(i) = est[static_cast<std::size_t>(i)];
+    G.col(i) = gt[static_cast<std::size_t>(i)];
+  }
+  const Eigen::Matrix4d T = Eigen::umeyama(E, G, false);
+  const Eigen::Matrix3Xd aligned = (T.topLeftCorner<3, 3>() * E).colwise() + T.topRightCorner<3, 1>();
+  return std::sqrt((aligned - G).colwise().squaredNorm().mean());
 }
 
 }  // namespace vkvio::backend

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "vkvio/backend/backend_config.hpp"
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/core/imu_sample.hpp"
 #include "vkvio/core/observations.hpp"
@@ -42,5 +43,9 @@ struct SimulatedWorld {
 };
 
 SimulatedWorld make_simulated_world(const SimulatedWorldConfig& config);
+
+/// Position RMSE (m, SE(3)-aligned) of a fresh estimator run over the world, the IMU fed up to and
+/// one sample past each frame (as a live IMU is ahead of the camera).
+double simulated_run_ate_m(const SimulatedWorld& world, const BackendConfig& config);
 
 }  // namespace vkvio::backend
