@@ -30,7 +30,9 @@ namespace fs = std::filesystem;
 
 // Measured 2026-12-22 on the 2-core machine (commit 9cb03b6's estimator): yaw error max 0.177 deg,
 // position drift max 0.097 m, ATE 0.0185 m (Basalt on the same render: 0.141 deg, 0.069 m,
-// 0.0176 m); the bounds are those times ~1.5.
+// 0.0176 m); the bounds are those times ~1.5. With the midpoint IMU integration (the default
+// since): 0.209 deg, 0.105 m, ATE 0.0179 m (the start in motion dominates this window's yaw;
+// docs/accuracy.md), still inside the bounds, which stay.
 constexpr double kYawBoundDeg = 0.27;
 constexpr double kPosBoundM = 0.15;
 constexpr double kAteBoundM = 0.028;
