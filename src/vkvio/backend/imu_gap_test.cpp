@@ -30,7 +30,8 @@ TEST(ImuGap, OneSecondWithoutImuIsBridgedByVisionNotByTheHeldSample) {
   held.imu_gap_gyro_std_rad_s = 1e-9;
   const double ate_bridged = simulated_run_ate_m(world, bridged);
   const double ate_held = simulated_run_ate_m(world, held);
-  // Measured 0.0195 m bridged, 0.0435 m held (float estimator, this world without a gap: 0.0030 m;
+  // Measured 0.0195 m bridged, 0.0435 m held when written; 0.0158 and 0.0270 m on 2026-12-22 before
+  // the midpoint integration came (float estimator, this world without a gap: 0.0030 m;
   // the rendered EuRoC fixture with the same gap: 0.0082 m bridged vs 0.147 m held over 80 frames).
   // 3 cm is 1.5x the bridged run for other machines' rounding; the held run must stay clearly worse.
   EXPECT_LT(ate_bridged, 0.03);
