@@ -38,6 +38,15 @@ find_package(JPEG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# The live viewer's WebSocket/HTTP server (src/vkvio/viewer): websocketpp over standalone asio,
+# both header-only. Required, so that `vkvio run --view` exists in every build.
+find_path(VKVIO_WEBSOCKETPP_INCLUDE_DIR websocketpp/server.hpp)
+find_path(VKVIO_ASIO_INCLUDE_DIR asio.hpp)
+if(NOT VKVIO_WEBSOCKETPP_INCLUDE_DIR OR NOT VKVIO_ASIO_INCLUDE_DIR)
+  message(FATAL_ERROR "the live viewer needs websocketpp and standalone asio headers (websocketpp/server.hpp: "
+                      "${VKVIO_WEBSOCKETPP_INCLUDE_DIR}, asio.hpp: ${VKVIO_ASIO_INCLUDE_DIR}); "
+                      "bash scripts/setup installs them (apt-get install libwebsocketpp-dev libasio-dev)")
+endif()
 if(VKVIO_WITH_VULKAN)
   find_package(Vulkan REQUIRED)
   find_program(GLSLC glslc REQUIRED)

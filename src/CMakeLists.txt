@@ -21,8 +21,9 @@ vkvio_add_module(sim      DEPENDS io)
 # The embeddable core: no files, no evaluation (the run tooling is in pipeline/).
 vkvio_add_module(odometry DEPENDS frontend backend)
 vkvio_add_module(pipeline DEPENDS odometry io eval)
-# The MCAP export and the Foxglove WebSocket protocol of a run (above the pipeline).
-vkvio_add_module(viewer   DEPENDS odometry io)
+# The MCAP export, the live viewer and its Foxglove WebSocket server (above the pipeline: it hooks into
+# its callbacks and reads run directories back).
+vkvio_add_module(viewer   DEPENDS pipeline)
 
 # Third-party libraries: PUBLIC where a module's headers include them.
 target_include_directories(vkvio_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)

@@ -162,6 +162,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
         std::optional<FrameSet> frames = stream->next();
         if (!frames) return std::nullopt;
         next_index = frames->frame_index + 1;
+        if (callbacks.on_frame) callbacks.on_frame(*frames);
         return frames;
       } catch (const Error& e) {
         warn(fmt::format("frame #{}: {}: frame dropped", next_index, e.what()));

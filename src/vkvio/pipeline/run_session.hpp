@@ -66,6 +66,9 @@ struct RunCallbacks {
   WarningSink on_warning;
   /// Each result as it comes out, in frame order, on the caller's thread (progress displays).
   std::function<void(const odometry::FrameResult&)> on_result;
+  /// Each decoded frame just before it enters the pipeline, on the caller's thread (the live
+  /// viewer keeps camera 0's image to draw the frame's tracks on when its result comes).
+  std::function<void(const FrameSet&)> on_frame;
   /// Set (e.g. by a signal handler) to stop feeding: what is in the pipeline is finished and the
   /// run returns with `interrupted` set. Read between frames.
   const std::atomic<bool>* stop = nullptr;
