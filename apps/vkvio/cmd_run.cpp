@@ -22,6 +22,7 @@
 #include "bag_cli.hpp"
 #include "commands.hpp"
 #include "stop_signals.hpp"
+#include "view_cli.hpp"
 #include "vkvio/backend/backend_config_json.hpp"
 #include "vkvio/core/error.hpp"
 #include "vkvio/frontend/frontend_config.hpp"
@@ -32,6 +33,7 @@
 #include "vkvio/pipeline/run_output.hpp"
 #include "vkvio/pipeline/run_progress.hpp"
 #include "vkvio/pipeline/run_session.hpp"
+#include "vkvio/viewer/live_view.hpp"
 #include "vkvio/viewer/run_mcap_export.hpp"
 
 namespace vkvio::app {
@@ -59,7 +61,28 @@ struct RunArgs {
   BagCliOptions bag;
   std::vector<std::string> export_to;  ///< --export FORMAT FILE
   bool covariance = false;
+  bool view_requested = false;
+  std::vector<std::string> view;  ///< --view [PORT] (empty: the default port)
+  std::string view_host = "127.0.0.1";
+  double view_linger_s = 0.0;
 };
+
+/// --view [PORT]: started before the run, so that a port in use fails before any work.
+std::unique_ptr<viewer::LiveView> make_live_view(const RunArgs& args, const camera::Calibration& calib,
+                                                 const io::DatasetReader& dataset) {
+  if (!args.view_requested) return nullptr;
+  if (!(args.view_linger_s >= 0.0) || args.view_linger_s > 1e6) {
+    throw make_error("--view-linger {}: expected seconds >= 0", args.view_linger_s);
+  }
+  viewer::LiveViewOptions options;
+  options.transport.host = args.view_host;
+  options.transport.port = parse_port("--view", args.view.empty() ? "" : args.view.front());
+  options.transport.web_root = viewer::default_web_root();
+  auto view = std::make_unique<viewer::LiveView>(calib, dataset.ground_truth(), options);
+  view->start();
+  fmt::print(stderr, "viewer: {} (Foxglove Studio: ws://{}:{})\n", view->url(), args.view_host, view->port());
+  return view;
+}
 
 /// --export mcap FILE: opened before the run, so that a bad path fails before any work.
 std::unique_ptr<viewer::RunMcapExporter> make_exporter(const RunArgs& args, const camera::Calibration& calib) {
@@ -109,7 +132,8 @@ void run(const RunArgs& args) {
                                    pipeline::run_input_options(args.calib, args.config, args.force));
   pipeline::run_only_covered_frames(options, inputs);
   const std::unique_ptr<viewer::RunMcapExporter> exporter = make_exporter(args, calib);
-  options.backend_config.report_landmarks = exporter != nullptr;
+  const std::unique_ptr<viewer::LiveView> view = make_live_view(args, calib, *dataset);
+  options.backend_config.report_landmarks = exporter != nullptr || view != nullptr;
   options.backend_config.compute_covariance = args.covariance;
   const fs::path out = args.out;
   // Before any frame: a bad --out fails at once; the folder stays locked until the run is written.
@@ -132,6 +156,7 @@ void run(const RunArgs& args) {
   };
   const StopSignals signals;
   callbacks.stop = signals.flag();
+  if (view) view->attach(callbacks);
   const pipeline::RunResult result = pipeline::run_dataset(*dataset, calib, options, callbacks);
   progress.done();
 
@@ -164,6 +189,16 @@ void run(const RunArgs& args) {
   if (exporter) {
     viewer::export_run(*exporter, result.frames, *dataset);
     fmt::print("wrote {} ({} messages)\n", args.export_to[1], exporter->message_count());
+  }
+
+  if (view) {
+    if (args.view_linger_s > 0 && !signals.stop_requested()) {
+      fmt::print(stderr, "viewer: serving the final state for {} s at {} (Ctrl-C ends)\n", args.view_linger_s,
+                 view->url());
+      view->linger(std::chrono::duration<double>(args.view_linger_s), signals.flag());
+    }
+    view->stop();
+    if (view->dropped() > 0) fmt::print(stderr, "viewer: {} view messages dropped to keep pace\n", view->dropped());
   }
 
   if (result.interrupted) {
@@ -229,7 +264,19 @@ void register_run_command(CLI::App& app) {
   cmd->add_flag("--covariance", args->covariance,
                 "the backend computes the newest state's covariance every frame (Odometry messages, Python results; "
                 "costs about one more linearisation per frame)");
-  cmd->callback([args] { run(*args); });
+  auto* view =
+      cmd->add_option("--view", args->view,
+                      "serve a live view of the run on PORT (default 8765): a web page at http://127.0.0.1:PORT/ "
+                      "and the Foxglove WebSocket protocol (docs/viewer.md)")
+          ->expected(0, 1);
+  cmd->add_option("--view-host", args->view_host,
+                  "address the viewer listens on (default loopback only; 0.0.0.0 lets other machines connect)");
+  cmd->add_option("--view-linger", args->view_linger_s,
+                  "with --view: keep serving the final state this many seconds after the run (Ctrl-C ends it)");
+  cmd->callback([args, view] {
+    args->view_requested = view->count() > 0;
+    run(*args);
+  });
 }
 
 }  // namespace vkvio::app

@@ -23,5 +23,6 @@ void register_run_command(CLI::App& app);
 void register_calib_command(CLI::App& app);
 void register_convert_command(CLI::App& app);
 void register_simulate_command(CLI::App& app);
+void register_view_command(CLI::App& app);
 
 }  // namespace vkvio::app

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   vkvio::app::register_calib_command(app);
   vkvio::app::register_convert_command(app);
   vkvio::app::register_simulate_command(app);
+  vkvio::app::register_view_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
