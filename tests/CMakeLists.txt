@@ -35,3 +35,14 @@ add_test(NAME integration_doc COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cachepr
          --basetemp=${CMAKE_BINARY_DIR}/test_work/integration_doc)
 set_tests_properties(integration_doc PROPERTIES TIMEOUT 600
   ENVIRONMENT "VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR};VKVIO_BUILD_DIR=${CMAKE_BINARY_DIR};VKVIO_PYTHON=${VKVIO_PYTHON};${VKVIO_TEST_ENVIRONMENT}")
+# The live viewer (tests/viewer): a Foxglove client against `vkvio run --view` and the viewer's
+# faults; then the page in headless Chromium, a test of its own that ctest reports as skipped,
+# naming what is missing, without chromium or web/viewer/node_modules (bash scripts/setup
+# installs both).
+add_test(NAME viewer_tests COMMAND ${VKVIO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/viewer
+         --ignore=${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_browser.py --basetemp=${CMAKE_BINARY_DIR}/test_work/viewer_tests)
+add_test(NAME viewer_browser_test COMMAND ${VKVIO_PYTHON} -m pytest -q -rs -p no:cacheprovider
+         ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_browser.py --basetemp=${CMAKE_BINARY_DIR}/test_work/viewer_browser_test)
+set_tests_properties(viewer_tests viewer_browser_test PROPERTIES TIMEOUT 300
+  ENVIRONMENT "VKVIO_APP=$<TARGET_FILE:vkvio>;VKVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+set_tests_properties(viewer_browser_test PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
