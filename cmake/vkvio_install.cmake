@@ -36,5 +36,18 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vkvioConfig.cmake ${CMAKE_CURRENT_BINA
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/config ${PROJECT_SOURCE_DIR}/data/calib ${PROJECT_SOURCE_DIR}/data/scenes
                   ${PROJECT_SOURCE_DIR}/data/trajectories
         DESTINATION ${CMAKE_INSTALL_DATADIR}/vkvio/data COMPONENT runtime)
+# The live viewer's page, with the three.js that scripts/setup put beside it (docs/viewer.md).
+# Of three.js only what the page loads (its build/ and OrbitControls) and its licence.
+set(vkvio_web ${PROJECT_SOURCE_DIR}/web/viewer)
+file(GLOB vkvio_web_files ${vkvio_web}/*.html ${vkvio_web}/*.js ${vkvio_web}/*.css)
+install(FILES ${vkvio_web_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/vkvio/web/viewer COMPONENT runtime)
+if(EXISTS ${vkvio_web}/node_modules/three/build/three.module.js)
+  set(vkvio_three_to ${CMAKE_INSTALL_DATADIR}/vkvio/web/viewer/node_modules/three)
+  install(FILES ${vkvio_web}/node_modules/three/build/three.module.js ${vkvio_web}/node_modules/three/build/three.core.js
+          DESTINATION ${vkvio_three_to}/build COMPONENT runtime)
+  install(FILES ${vkvio_web}/node_modules/three/examples/jsm/controls/OrbitControls.js
+          DESTINATION ${vkvio_three_to}/examples/jsm/controls COMPONENT runtime)
+  install(FILES ${vkvio_web}/node_modules/three/LICENSE DESTINATION ${vkvio_three_to} COMPONENT runtime)
+endif()
 install(FILES ${PROJECT_SOURCE_DIR}/tools/plot_report.py ${PROJECT_SOURCE_DIR}/tools/eval_check.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/vkvio/tools COMPONENT runtime)

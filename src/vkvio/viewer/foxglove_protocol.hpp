@@ -2,8 +2,8 @@
 // The Foxglove WebSocket protocol (subprotocol "foxglove.websocket.v1", open specification at
 // github.com/foxglove/ws-protocol), the part a live VkVIO needs as a server: the serverInfo and
 // advertise texts, the binary Message Data frame, and the client's subscribe/unsubscribe, with
-// each connection's subscriptions. No transport here: the WebSocket server that carries these is
-// item 4 of issue 21, not built yet (docs/mcap_export.md says what exists).
+// each connection's subscriptions. No transport here: foxglove_server.hpp carries these over the
+// viewer's WebSocket transport (docs/viewer.md).
 #pragma once
 
 #include <cstdint>
