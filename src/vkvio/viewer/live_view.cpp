@@ -80,9 +80,11 @@ LiveView::LiveView(camera::Calibration calib, std::vector<io::GroundTruthPose> g
       options_(std::move(options)),
       server_(ros2_channels(live_view_topics()), options_.transport, "vkvio-run",
               [this](FoxgloveServer& server) { tick(server); }) {
-  // Every frame's image is copied (about 0.1 ms for 752x480), so that the last one can be shown
-  // to a page opened after the run; only drawing and encoding wait for a subscriber.
+  // Images are copied (about 0.1 ms for 752x480, at most every image_period) also while nobody
+  // watches, so that a page opened after the run shows the last one; only drawing and encoding
+  // wait for a subscriber.
   mailbox_.set_images_wanted(true);
+  mailbox_.set_min_image_period(options_.image_period);
 }
 
 LiveView::~LiveView() { stop(); }
@@ -136,16 +138,15 @@ void LiveView::tick(FoxgloveServer& server) {
         last_image_sent_ = now;
       } else {
         unsent_image_.emplace(r.t_ns, std::move(*taken.image));
-        unsent_image_tracks_ = tracks_;
       }
     }
   }
   if (!taken.results.empty()) last_result_at_ = now;
   const bool paused = now - last_result_at_ >= kPause;
   if (paused && unsent_image_) {
-    std::swap(tracks_, unsent_image_tracks_);  // drawn with the tracks of its own frame
+    // With the newest tracks: those of the image's own frame unless a result without an image
+    // (dropped by the mailbox's rate) came after it; a tiny difference for the last look.
     publish_image(server, unsent_image_->first, unsent_image_->second);
-    std::swap(tracks_, unsent_image_tracks_);
     unsent_image_.reset();
   }
   if (taken.landmarks_t_ns >= 0) {

@@ -28,8 +28,9 @@ inline constexpr uint16_t kDefaultViewPort = 8765;
 struct LiveViewOptions {
   TransportOptions transport;
   int jpeg_quality = 75;
-  /// The image is drawn and encoded at most this often (wall clock): it is the costly message.
-  std::chrono::milliseconds image_period{100};
+  /// Camera 0's image is copied, drawn and encoded at most this often (wall clock): it is the
+  /// costly message (about 4 ms of JPEG encoding for 752x480 on the viewer's thread).
+  std::chrono::milliseconds image_period{200};
   /// The whole path at most this often, and once whenever the results pause (the run's end).
   std::chrono::milliseconds path_period{1000};
   /// At most this many ground-truth poses are sent (a 200 Hz ground truth is thinned).
@@ -91,8 +92,7 @@ class LiveView {
   std::chrono::steady_clock::time_point last_image_sent_{};
   std::chrono::steady_clock::time_point last_result_at_{};
   std::optional<std::pair<int64_t, Image16>> unsent_image_;  ///< the newest image not sent, for the pause
-  TrackImage unsent_image_tracks_;
-  FoxgloveServer server_;  // last: its thread uses the members above
+  FoxgloveServer server_;                                    // last: its thread uses the members above
 };
 
 }  // namespace vkvio::viewer

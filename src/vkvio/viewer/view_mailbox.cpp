@@ -7,6 +7,9 @@ namespace vkvio::viewer {
 
 void ViewMailbox::push_image(int64_t t_ns, const Image16& cam0) {
   if (!images_wanted_.load(std::memory_order_relaxed) || cam0.empty()) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_image_copy_ < min_image_period_) return;
+  last_image_copy_ = now;
   Image16 copy = cam0;  // outside the lock: the viewer's thread never waits for a copy
   std::lock_guard lock(mutex_);
   if (images_ahead_.size() >= kImagesAhead) images_ahead_.pop_front();

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -28,6 +29,8 @@ class ViewMailbox {
 
   /// Viewer's thread: whether camera 0's images are wanted (someone subscribed to them).
   void set_images_wanted(bool wanted) { images_wanted_.store(wanted, std::memory_order_relaxed); }
+  /// An image is copied at most this often (wall clock); the frames between get none.
+  void set_min_image_period(std::chrono::nanoseconds period) { min_image_period_ = period; }
 
   /// Run's thread, before the frame enters the pipeline: keeps a copy of the image while wanted.
   void push_image(int64_t t_ns, const Image16& cam0);
@@ -54,6 +57,8 @@ class ViewMailbox {
 
   std::size_t max_pending_;
   std::atomic<bool> images_wanted_{false};
+  std::chrono::nanoseconds min_image_period_{0};
+  std::chrono::steady_clock::time_point last_image_copy_{};  ///< run's thread only
   mutable std::mutex mutex_;
   std::vector<odometry::FrameResult> pending_;
   std::deque<std::pair<int64_t, Image16>> images_ahead_;
