@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """What `vkvio run --view` costs the run (issue 21: at most 5 %). Runs one dataset as fast as
 possible, alternating: plain; with --view and no client; with --view and a Foxglove client
-subscribed to every channel (images included) reading in its own process. Prints per mode the
+subscribed to every channel (images included) reading on a thread of this script (so that its
+CPU time is not counted as vkvio's: only children's are). Prints per mode the
 median wall time of the run (summary.json wall_time_s), the vkvio process's CPU time (user +
 sys, which holds the viewer thread's work) and FE/BE means, and the ratios to plain.
 
@@ -10,14 +11,14 @@ sys, which holds the viewer thread's work) and FE/BE means, and the ratios to pl
 """
 import argparse
 import json
-import multiprocessing
+import queue
 import os
 import resource
 import statistics
 import subprocess
 import sys
 import tempfile
-import time
+import threading
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "viewer"))
 from viewer_client import FoxgloveClient, Viewer  # noqa: E402
@@ -47,14 +48,14 @@ def one_run(app, dataset, calib, mode, extra):
     else:
         viewer = Viewer(args + ["--view", "0"])
         if mode == "client":
-            counts = multiprocessing.Queue()
-            reader = multiprocessing.Process(target=consume, args=(viewer.port, counts))
+            counts = queue.Queue()
+            reader = threading.Thread(target=consume, args=(viewer.port, counts))
             reader.start()
         rc, _, err = viewer.wait(600)
         assert rc == 0, err
         if mode == "client":
             reader.join(30)
-            messages = counts.get(timeout=5) if not counts.empty() else 0
+            messages = counts.get(timeout=5)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     summary = json.load(open(os.path.join(out, "summary.json")))
     timing = summary["timing_ms"]
