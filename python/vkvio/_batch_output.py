@@ -34,6 +34,7 @@ def as_bench_summary(text: bytes, cell: Cell) -> bytes:
         extra.pop("calibration", None)
         extra["config"] = cell.config.path or ""
         extra["threaded"] = cell.threaded
+        extra["prediction_wait"] = False  # a cell never runs `vkvio run --prediction-wait`
     return (json.dumps(summary, indent=2) + "\n").encode()
 
 
