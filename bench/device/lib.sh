@@ -19,3 +19,11 @@ copy_dependencies() {
     cp -L "$lib" "$lib_dir/$name"
   done
 }
+
+# machine_header NAME: the first lines of a device script's summary: NAME, the time, host and
+# commit, the CPU and its core count, and the GPU with its clocks (none where nvidia-smi is absent).
+machine_header() {
+  echo "$1 $(date -u +%FT%TZ) on $(hostname), commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2-) x $(nproc)"
+  (nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv,noheader 2>/dev/null || true)
+}

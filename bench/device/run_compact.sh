@@ -11,6 +11,7 @@
 # run_backend_replay.sh --collect - - BASE). There: OUT=$OUT bench/device/run_compact.sh
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
+source "$root/bench/device/lib.sh"
 cd "$root"
 dev=$root/.device
 O=${OUT:-$root/out/compact}
@@ -21,11 +22,7 @@ work=/tmp/vkvio_headline
 seq=$work/v101
 mkdir -p "$work"
 summary=$O/summary.txt
-{
-  echo "run_compact $(date -u +%FT%TZ), commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
-  echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2-) x $(nproc)"
-  (nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv,noheader 2>/dev/null || true)
-} >"$summary"
+machine_header run_compact >"$summary"
 tar -xzf "$dev/basalt.tgz" -C "$work" || { echo "error: cannot unpack $dev/basalt.tgz" >&2; exit 2; }
 t0=$SECONDS
 timeout "${T_RENDER:-90}" "$dev/bin/vkvio" simulate "$seq" --trajectory data/trajectories/V101_body.csv \

@@ -28,6 +28,7 @@
 # RUN_E2E (0), HEAD_SKIP_FE (1: no frontend_vulkan_bench), VK_DRIVER_FILES (default: the NVIDIA ICD).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
+source "$root/bench/device/lib.sh"
 cd "$root"
 dev=$root/.device
 
@@ -52,11 +53,7 @@ threads=${HEAD_THREADS:-16}
 work=/tmp/vkvio_headline
 mkdir -p "$work"
 summary=$O/summary.txt
-{
-  echo "run_headline $(date -u +%FT%TZ) on $(hostname), commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
-  echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2-) x $(nproc)"
-  (nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv,noheader 2>/dev/null || true)
-} >"$summary"
+machine_header run_headline >"$summary"
 
 tar -xzf "$dev/basalt.tgz" -C "$work" || { echo "error: cannot unpack $dev/basalt.tgz" >&2; exit 2; }
 seq=$work/v101
