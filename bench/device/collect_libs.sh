@@ -6,6 +6,7 @@
 #   .device/lib      every shared library they load (from `ldd`) except the glibc core the machine
 #                    has anyway (libc, libm, libpthread, libdl, librt, libresolv, ld-linux): fmt, tbb,
 #                    png, z, the Vulkan loader, libstdc++, libgcc_s, and the validation layer's;
+#                    and glvnd's dispatch libraries, which NVIDIA's Vulkan driver loads;
 #   .device/layers   the Khronos validation layer manifest (its .so goes to .device/lib);
 #   .device/shared   a subset of ../shared/data small enough to carry (EuRoC frames 0-20, KITTI
 #                    frames 0-5, 6 texture photos): what the parity tests and the benchmark read.
@@ -47,6 +48,14 @@ copy_first_pngs() {
 }
 
 for b in "$out"/bin/*; do copy_dependencies "$b" "$out/lib"; done
+# NVIDIA's Vulkan driver (libGLX_nvidia.so.0) needs glvnd's dispatch libraries, which the lent
+# machine lacks: without them its vk_icdGetInstanceProcAddr returns no vkCreateInstance and the
+# loader says VK_ERROR_INCOMPATIBLE_DRIVER (seen 2026-12-22). Carried from here, found through
+# LD_LIBRARY_PATH like the rest.
+for glvnd in libGLdispatch.so.0 libGLX.so.0 libEGL.so.1 libOpenGL.so.0 libGL.so.1; do
+  path=$(ldconfig -p | awk -v n="$glvnd" '$1 == n && /x86-64/ {print $NF}' | sed -n 1p)
+  if [[ -n "$path" ]]; then cp -L "$path" "$out/lib/" && copy_dependencies "$path" "$out/lib"; else echo "warning: $glvnd not found here (apt-get install libglvnd0 libglx0 libegl1 libopengl0 libgl1)" >&2; fi
+done
 # The test binaries find data/ through the source folder compiled in; the lent machine links it there.
 echo "$root" >"$out/source_dir.txt"
 

@@ -74,7 +74,8 @@ if [[ $part == backend_fe || $part == all ]]; then
     LD_LIBRARY_PATH="$dev/lib" "$dev/bin/vkvio" simulate "$seq" --trajectory data/trajectories/V101_body.csv \
       --imu data/trajectories/V101_imu.csv --scene room --seed 1 --overwrite --quiet >/tmp/render_again.log 2>&1
   fi
-  OUT=$O/backend BACKEND_REPEATS=${BACKEND_REPEATS:-1} timeout "${T_BACKEND:-330}" bench/device/run_backend_replay.sh --record "$seq"
+  [[ -z ${SKIP_BACKEND:-} ]] &&  # SKIP_BACKEND=1: the frontend clock runs only (the replay was had)
+    OUT=$O/backend BACKEND_REPEATS=${BACKEND_REPEATS:-1} timeout "${T_BACKEND:-330}" bench/device/run_backend_replay.sh --record "$seq"
   # run_frontend_clock.sh reads .device_fe/: made here from what .device carries and data/.
   fe=$root/.device_fe
   mkdir -p "$fe/bin" "$fe/shared/data/textures"
