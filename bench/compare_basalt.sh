@@ -21,7 +21,9 @@
 #   --modes LIST         vkvio playback modes, comma-separated: sync (E2E = FE + BE per frame),
 #                        threaded (frontend and backend on their own threads) and/or waited (threaded,
 #                        each frame's frontend waiting for the previous frame's backend:
-#                        --prediction-wait); default sync. Basalt runs once whatever the modes
+#                        --prediction-wait), kwsync / kwthreaded (sync / threaded with
+#                        --gpu-keep-warm: the GPU kept at its clock between frames, Vulkan only);
+#                        default sync. Basalt runs once whatever the modes
 #   --threaded           the same as --modes threaded
 #   --runs LIST          exactly these vkvio runs instead of every mode x frontend, MODE:FRONTEND
 #                        comma-separated, e.g. sync:cpu,threaded:vulkan
@@ -73,6 +75,27 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 [[ -n "$seq_dir" ]] || usage
+# The runs (MODE:FRONTEND pairs), checked before anything else.
+IFS=',' read -r -a fe_list <<<"$frontends"
+IFS=',' read -r -a mode_list <<<"$modes"
+pairs=()
+if [[ -n "$runs_list" ]]; then
+  IFS=',' read -r -a pairs <<<"$runs_list"
+  mode_list=()
+  for pair in "${pairs[@]}"; do
+    [[ "$pair" == *:* ]] || die "--runs: '$pair' is not MODE:FRONTEND"
+    [[ " ${mode_list[*]} " == *" ${pair%%:*} "* ]] || mode_list+=("${pair%%:*}")
+  done
+else
+  for mode in "${mode_list[@]}"; do
+    for fe in "${fe_list[@]}"; do pairs+=("$mode:$fe"); done
+  done
+fi
+modes=$(IFS=','; echo "${mode_list[*]}")
+for mode in "${mode_list[@]}"; do
+  [[ "$mode" == sync || "$mode" == threaded || "$mode" == waited || "$mode" == kwsync || "$mode" == kwthreaded ]] ||
+    die "--modes: '$mode' is not sync, threaded, waited, kwsync or kwthreaded"
+done
 [[ -d "$seq_dir/mav0" ]] || die "$seq_dir: no mav0/ folder (not an EuRoC/ASL sequence)"
 seq_dir=$(cd "$seq_dir" && pwd)
 gt="$seq_dir/mav0/state_groundtruth_estimate0/data.csv"
@@ -114,26 +137,6 @@ trap stop_clock EXIT
 
 failed=0
 # 1. vkvio bench, one process per mode and frontend (so that each run has its own clock record).
-IFS=',' read -r -a fe_list <<<"$frontends"
-IFS=',' read -r -a mode_list <<<"$modes"
-pairs=()
-if [[ -n "$runs_list" ]]; then
-  IFS=',' read -r -a pairs <<<"$runs_list"
-  mode_list=()
-  for pair in "${pairs[@]}"; do
-    [[ "$pair" == *:* ]] || die "--runs: '$pair' is not MODE:FRONTEND"
-    [[ " ${mode_list[*]} " == *" ${pair%%:*} "* ]] || mode_list+=("${pair%%:*}")
-  done
-else
-  for mode in "${mode_list[@]}"; do
-    for fe in "${fe_list[@]}"; do pairs+=("$mode:$fe"); done
-  done
-fi
-modes=$(IFS=','; echo "${mode_list[*]}")
-for mode in "${mode_list[@]}"; do
-  [[ "$mode" == sync || "$mode" == threaded || "$mode" == waited ]] ||
-    die "--modes: '$mode' is not sync, threaded or waited"
-done
 rm -rf "$out"/vkvio_*/ "$out"/eval_*.json "$out"/clock_*.csv
 for pair in "${pairs[@]}"; do
   mode=${pair%%:*} fe=${pair#*:}
@@ -143,6 +146,8 @@ for pair in "${pairs[@]}"; do
     [[ $lite == 1 ]] && args+=(--lite)
     [[ $mode == threaded ]] && args+=(--threaded)
     [[ $mode == waited ]] && args+=(--threaded --prediction-wait)
+    [[ $mode == kw* ]] && args+=(--gpu-keep-warm)
+    [[ $mode == kwthreaded ]] && args+=(--threaded)
     echo "compare_basalt: vkvio bench $name --frontends $fe ($mode) ..." >&2
     start_clock "vkvio_$tag"
     "$vkvio" bench "${args[@]}" >"$out/vkvio_$tag.log" 2>&1 || { echo "compare_basalt: vkvio bench ($fe, $mode) failed: $(tail -2 "$out/vkvio_$tag.log")" >&2; failed=1; }
@@ -291,7 +296,8 @@ for c in columns:
 lines.append(line)
 widths = [max(len(l[i]) for l in lines) for i in range(len(head))]
 mode_words = {"sync": "synchronous (E2E = FE + BE per frame)", "threaded": "threaded (E2E: latency, 2 frames in flight)",
-              "waited": "waited (threaded, --prediction-wait)"}
+              "waited": "waited (threaded, --prediction-wait)",
+              "kwsync": "kwsync (synchronous, --gpu-keep-warm)", "kwthreaded": "kwthreaded (threaded, --gpu-keep-warm)"}
 text = [f"compare_basalt {name}: config {os.path.basename(config)}, Basalt --num-threads {threads}, vkvio "
         + ", ".join(mode_words[m] for m in modes)]
 text += ["  ".join(cell.rjust(w) if i else cell.ljust(w) for i, (cell, w) in enumerate(zip(l, widths))) for l in lines]

@@ -23,7 +23,8 @@
 # On the lent machine, .device carried:
 #   bench/device/run_headline.sh
 # Knobs: OUT, HEAD_T_END (render only the first S seconds of V1_01; default all), HEAD_THREADS (16),
-# HEAD_MODES (sync,threaded; also waited = threaded with --prediction-wait), T_DECODE, T_COMPARE,
+# HEAD_MODES (sync,threaded; also waited = threaded with --prediction-wait; kwsync, kwthreaded =
+# with --gpu-keep-warm), HEAD_RUNS (compare_basalt --runs list instead of cpu,vulkan x HEAD_MODES), T_DECODE, T_COMPARE,
 # T_TESTS, T_FE (seconds each step may take), FE_N, FE_CPU,
 # RUN_E2E (0), HEAD_SKIP_FE (1: no frontend_vulkan_bench), VK_DRIVER_FILES (default: the NVIDIA ICD).
 set -uo pipefail
@@ -71,9 +72,11 @@ if [[ -x "$dev/bin/decode_bench" ]]; then
 fi
 
 t1=$SECONDS
+# HEAD_RUNS (compare_basalt --runs, e.g. sync:vulkan,kwsync:vulkan) replaces frontends x modes.
+which_runs=(--frontends cpu,vulkan --modes "${HEAD_MODES:-sync,threaded}")
+[[ -n "${HEAD_RUNS:-}" ]] && which_runs=(--runs "$HEAD_RUNS")
 timeout "${T_COMPARE:-420}" bench/compare_basalt.sh "$seq" --vkvio "$dev/bin/vkvio" --basalt "$work/basalt" \
-  --frontends cpu,vulkan --lite --modes "${HEAD_MODES:-sync,threaded}" --threads "$threads" --out "$O/compare" \
-  >"$O/compare.txt" 2>"$O/compare.log"
+  "${which_runs[@]}" --lite --threads "$threads" --out "$O/compare" >"$O/compare.txt" 2>"$O/compare.log"
 echo "compare_basalt rc=$? in $((SECONDS - t1)) s" >>"$summary"
 
 # The Vulkan frontend's parity tests (CPU = Vulkan) on this GPU; their real frames are data/ of the

@@ -101,6 +101,12 @@ TEST(CompareBasalt, BadArgumentsFailWithAMessage) {
     EXPECT_EQ(status, 2) << output;
     EXPECT_NE(output.find("unknown option --frobnicate"), std::string::npos) << output;
   }
+  {
+    const auto [status, output] = run_capture(fmt::format("bash '{}' '{}' --modes sync,warm --out '{}'",
+                                                          script().string(), (out / "seq").string(), out.string()));
+    EXPECT_EQ(status, 2) << output;
+    EXPECT_NE(output.find("'warm' is not sync, threaded, waited, kwsync or kwthreaded"), std::string::npos) << output;
+  }
   fs::remove_all(out);
 }
 
