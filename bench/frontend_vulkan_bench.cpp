@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
 #if VKVIO_WITH_VULKAN
   frontend::vulkan::VulkanTuning tuning;
   bool no_spin_wait = false, no_batch = false, no_direct_level0 = false, no_prerecord = false,
-       no_results_to_host = false;
+       no_results_to_host = false, no_narrow_8bit = false;
   bool no_in_place = false, no_timestamps = false;
 #endif
   app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
@@ -108,6 +108,8 @@ int main(int argc, char** argv) {
   app.add_flag("--direct-level0-16bit", tuning.level0_from_upload_16bit,
                "16-bit level 0 read by the level-1 dispatch too (default: a DMA copy, faster for large 16-bit images)");
   app.add_flag("--no-prerecord", no_prerecord, "record every frame's command buffer anew");
+  app.add_flag("--no-narrow-8bit", no_narrow_8bit,
+               "copy mode: copy 8-bit content as 16-bit pixels (default: written as 8-bit pixels, as in-place8)");
   app.add_flag("--no-timestamps", no_timestamps, "no GPU timestamps (GPU stage columns then read 0)");
   app.add_flag("--no-in-place", no_in_place, "skip the second Vulkan run with images decoded in place (zero copy)");
   app.add_flag("--no-results-to-host", no_results_to_host,
@@ -120,6 +122,7 @@ int main(int argc, char** argv) {
   if (no_direct_level0) tuning.level0_from_upload = false;
   if (no_prerecord) tuning.prerecord = false;
   if (no_results_to_host) tuning.results_to_host = false;
+  if (no_narrow_8bit) tuning.narrow_8bit_input = false;
   if (no_timestamps) tuning.gpu_timestamps = false;
   if (no_prepare) tuning.prepare_at_construction = false;
   if (no_detect_before_matching) tuning.detect_before_matching = false;
@@ -156,6 +159,7 @@ int main(int argc, char** argv) {
                      {"level0_from_upload", tuning.level0_from_upload},
                      {"level0_from_upload_16bit", tuning.level0_from_upload_16bit},
                      {"prerecord", tuning.prerecord},
+                     {"narrow_8bit_input", tuning.narrow_8bit_input},
                      {"results_to_host", tuning.results_to_host},
                      {"gpu_timestamps", tuning.gpu_timestamps},
                      {"prepare_at_construction", tuning.prepare_at_construction},
@@ -169,7 +173,8 @@ int main(int argc, char** argv) {
         tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.level0_from_upload_16bit,
         tuning.prerecord, tuning.results_to_host, tuning.gpu_timestamps);
     fmt::print(
-        "rows: 'vk copy' = process(), images memcpy'd into upload memory inside the timed frame; 'vk in-place' =\n"
+        "rows: 'vk copy' = process(), images copied into upload memory inside the timed frame (8-bit content as\n"
+        "      8-bit pixels unless --no-narrow-8bit); 'vk in-place' =\n"
         "      images already in upload memory (written before the frame, as a decoder would; not timed);\n"
         "      'vk in-place8' = the same with 8-bit pixels (only for 8-bit content; GPU reads half the bytes)\n");
 #endif

@@ -2,6 +2,7 @@
 #include "vkvio/frontend/vulkan/upload_writer.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <vulkan/vulkan.h>
 
 #include <algorithm>
@@ -19,22 +20,68 @@ UploadWriter::UploadWriter(const FrameLayout& layout, const FrontendConfig& conf
                            gpu::Buffer& upload)
     : layout_(&layout), config_(&config), tuning_(&tuning), upload_(&upload) {}
 
-void UploadWriter::write_images(const FrameSet& frames) {
+namespace {
+
+// Pieces of a frame's images copied or narrowed in parallel: large enough that a frame of EuRoC
+// size takes a handful (each piece a worker to wake), small enough to spread a 2x2880x2160 frame.
+constexpr std::size_t kPiecePixels = 128 * 1024;
+
+// Restrict-qualified locals: a byte store may alias anything, so without them the compiler reloads
+// every pointer and count after each store and the loop does not vectorise (3x slower than memcpy).
+bool narrow_pixels(const uint16_t* __restrict source, uint8_t* __restrict narrow, std::size_t pixels) {
+  uint16_t low_bits = 0;
+  for (std::size_t k = 0; k < pixels; ++k) {
+    narrow[k] = static_cast<uint8_t>(source[k] >> 8);
+    low_bits = static_cast<uint16_t>(low_bits | source[k]);
+  }
+  return (low_bits & 0xFFu) == 0;
+}
+
+// The pieces run isolated: a thread waiting for them here must not pick up an unrelated task of
+// the same arena (a backend linearisation, an image decode) and make the frame wait for it.
+template <typename Body>
+void for_each_piece(std::size_t pieces, const Body& body) {
+  tbb::this_task_arena::isolate([&] { tbb::parallel_for(std::size_t{0}, pieces, body); });
+}
+
+}  // namespace
+
+InputFormat UploadWriter::write_images(const FrameSet& frames, bool try_8bit) {
+  cut_into_pieces(frames);
+  if (try_8bit && narrow_pieces()) return InputFormat::Gray8;
   // The one large host copy of the frame, split over cores (memcpy is bandwidth-bound).
-  constexpr std::size_t kChunk = 64 * 1024;
+  for_each_piece(pieces_.size(), [&](std::size_t i) {
+    const Piece& piece = pieces_[i];
+    std::memcpy(piece.destination + piece.first_pixel * sizeof(uint16_t), piece.source,
+                piece.pixels * sizeof(uint16_t));
+  });
+  return InputFormat::Gray16;
+}
+
+void UploadWriter::cut_into_pieces(const FrameSet& frames) {
   std::byte* upload = upload_->mapped().data();
   pieces_.clear();
   for (int cam = 0; cam < layout_->num_cameras(); ++cam) {
     const Image16& image = frames.images[static_cast<std::size_t>(cam)];
-    const auto* source = reinterpret_cast<const std::byte*>(image.data());
     std::byte* destination = upload + layout_->atlas.level0_upload_offset_bytes(cam);
-    const std::size_t bytes = image.size() * sizeof(uint16_t);
-    for (std::size_t begin = 0; begin < bytes; begin += kChunk) {
-      pieces_.push_back({source + begin, destination + begin, std::min(kChunk, bytes - begin)});
+    for (std::size_t begin = 0; begin < image.size(); begin += kPiecePixels) {
+      pieces_.push_back({image.data() + begin, destination, begin, std::min(kPiecePixels, image.size() - begin)});
     }
   }
-  tbb::parallel_for(std::size_t{0}, pieces_.size(),
-                    [&](std::size_t i) { std::memcpy(pieces_[i].destination, pieces_[i].source, pieces_[i].bytes); });
+  piece_is_8bit_.assign(pieces_.size(), 0);
+}
+
+bool UploadWriter::narrow_pieces() {
+  // Each pixel's high byte where the GPU reads 8-bit level-0 pixels (the camera's 16-bit room), and
+  // whether every low byte is 0: then the narrow image is the same image (the GPU takes v << 8).
+  // Half the bytes to write into upload memory and for the GPU to read; the pass reads the frame
+  // once, as the copy does.
+  for_each_piece(pieces_.size(), [&](std::size_t i) {
+    const Piece& piece = pieces_[i];
+    piece_is_8bit_[i] =
+        narrow_pixels(piece.source, reinterpret_cast<uint8_t*>(piece.destination) + piece.first_pixel, piece.pixels);
+  });
+  return std::all_of(piece_is_8bit_.begin(), piece_is_8bit_.end(), [](uint8_t is_8bit) { return is_8bit != 0; });
 }
 
 void UploadWriter::widen_8bit_images() {

@@ -24,8 +24,10 @@ class UploadWriter {
   UploadWriter(const FrameLayout& layout, const FrontendConfig& config, const VulkanTuning& tuning,
                gpu::Buffer& upload);
 
-  /// Copies every camera's image to where the GPU reads level 0 (in 64 KiB pieces over all cores).
-  void write_images(const FrameSet& frames);
+  /// Every camera's image to where the GPU reads level 0, in pieces over all cores: as 8-bit pixels
+  /// when `try_8bit` and every pixel's low byte is 0 (8-bit content, as from 8-bit PNGs), else as
+  /// they are. Returns the format the GPU is to read.
+  InputFormat write_images(const FrameSet& frames, bool try_8bit);
   /// Widens 8-bit images written in place (input_images8) to 16-bit pixels v << 8, in place.
   void widen_8bit_images();
   /// The previous keypoints with the backend's guesses (`predicted_px`, may be null); points whose
@@ -47,13 +49,19 @@ class UploadWriter {
   const FrontendConfig* config_;
   const VulkanTuning* tuning_;
   gpu::Buffer* upload_;
-  /// The frame's image memcpy, cut into pieces copied in parallel (kept to avoid reallocating).
+  void cut_into_pieces(const FrameSet& frames);
+  /// Writes every piece as 8-bit pixels; whether all of them were 8-bit content.
+  bool narrow_pieces();
+
+  /// The frame's images cut into pieces written in parallel (kept to avoid reallocating).
   struct Piece {
-    const std::byte* source;
-    std::byte* destination;
-    std::size_t bytes;
+    const uint16_t* source;   ///< the piece's first pixel in the frame's image
+    std::byte* destination;   ///< the camera's level 0 in upload memory
+    std::size_t first_pixel;  ///< of the piece in the camera's image
+    std::size_t pixels;
   };
   std::vector<Piece> pieces_;
+  std::vector<uint8_t> piece_is_8bit_;  ///< per piece, from narrow_pieces()
 };
 
 }  // namespace vkvio::frontend::vulkan

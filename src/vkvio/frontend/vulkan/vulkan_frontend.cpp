@@ -157,13 +157,14 @@ void VulkanFrontend::prepare() {
   const bool reused = tuning_.prerecord && config_.matching_guess == MatchingGuess::SamePixel;
   std::vector<InputFormat> formats = {InputFormat::Gray16};
   if (recorder_->level0_from_upload(InputFormat::Gray8)) formats.push_back(InputFormat::Gray8);
-  // The first frame (no previous one, parity 0) and the second (parity 1) run once, so that their
-  // pipelines and memory have been used; the others are recorded only.
+  // The first frame (no previous one, parity 0) and the second (parity 1) of each format run once,
+  // so that their pipelines and memory have been used (process() sends 8-bit content as Gray8);
+  // the others are recorded only.
   for (const InputFormat format : formats) {
     for (const bool has_previous : {false, true}) {
       for (const int parity : {0, 1}) {
         blank.format = format, blank.has_previous = has_previous, blank.parity = parity;
-        const bool run = format == InputFormat::Gray16 && has_previous == (parity == 1);
+        const bool run = has_previous == (parity == 1);
         if (!reused && !run) continue;
         writer_->write_track_jobs(RecordPart::Whole, blank);
         FrameResources::Recording* recording = &resources_->one_time;
@@ -207,7 +208,6 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
                  "camera {} frame {}x{}, resources {}x{}", cam, frames.images[cam].width(), frames.images[cam].height(),
                  layout_->image_sizes[cam].x(), layout_->image_sizes[cam].y());
   }
-  state_.format = InputFormat::Gray16;
   with_remedy(frames.frame_index, frames.t_ns, [&] { run_frame(&frames, predicted_px); });
   out.cams = keypoints_;
   times_.total_ms = ms_since(frame_start);
@@ -307,7 +307,12 @@ void VulkanFrontend::submit_split_frame() {
 
 void VulkanFrontend::run_frame(const FrameSet* frames, const KeypointsPerCamera* predicted_px) {
   auto mark = Clock::now();
-  if (frames != nullptr) writer_->write_images(*frames);  // else the caller wrote them in place
+  if (frames != nullptr) {  // else the caller wrote them in place, in state_.format
+    const bool try_8bit =
+        tuning_.narrow_8bit_input && !wide_input_seen_ && recorder_->level0_from_upload(InputFormat::Gray8);
+    state_.format = writer_->write_images(*frames, try_8bit);
+    wide_input_seen_ = wide_input_seen_ || (try_8bit && state_.format == InputFormat::Gray16);
+  }
   writer_->write_track_inputs(state_, keypoints_, predicted_px);
   writer_->write_occupancy_seeds(
       [this](std::size_t cam) -> const std::vector<uint8_t>& { return nonoverlap_cells(cam); });

@@ -49,7 +49,8 @@ class VulkanFrontend final : public Frontend {
                  const gpu::ContextOptions& device_options = {}, const VulkanTuning& tuning = {});
   ~VulkanFrontend() override;
 
-  /// Copies the frame's images into the frontend's upload memory, then runs the frame.
+  /// Copies the frame's images into the frontend's upload memory (as 8-bit pixels while they hold
+  /// 8-bit content: VulkanTuning::narrow_8bit_input), then runs the frame.
   FrameObservations process(const FrameSet& frames, const KeypointsPerCamera* predicted_px = nullptr) override;
 
   /// Zero-copy input: where the next frame's level-0 images are read from (the frontend's upload
@@ -72,6 +73,8 @@ class VulkanFrontend final : public Frontend {
   void set_depth_guess_m(double depth_m) override;
   [[nodiscard]] std::string device_name() const override { return device_info().name; }
   [[nodiscard]] const GpuStageTimes& last_gpu_times() const { return gpu_times_; }
+  /// The level-0 pixel format the GPU read in the last frame (process(): Gray8 for narrowed 8-bit content).
+  [[nodiscard]] InputFormat last_input_format() const { return state_.format; }
   [[nodiscard]] const gpu::DeviceInfo& device_info() const { return context_->info(); }
   [[nodiscard]] TrackReduction reduction() const { return reduction_; }
   [[nodiscard]] int validation_message_count() const { return context_->validation_message_count(); }
@@ -114,6 +117,8 @@ class VulkanFrontend final : public Frontend {
   KeypointIdAllocator ids_;
   DepthGuess depth_guess_;
   std::vector<Eigen::Vector2i> sequence_sizes_;  ///< of the first complete frame; empty before it
+  /// process() met a frame with 16-bit content: later frames are copied as they are, not narrowed first.
+  bool wide_input_seen_ = false;
   NonOverlapCells nonoverlap_;
   FrontendStageTimes times_;
   GpuStageTimes gpu_times_;

@@ -143,6 +143,7 @@ TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
   const VulkanTuning off{.spin_wait_ms = 0,
                          .batch_cameras = false,
                          .level0_from_upload = false,
+                         .narrow_8bit_input = false,
                          .prerecord = false,
                          .results_to_host = false,
                          .prepare_at_construction = false,
@@ -254,6 +255,44 @@ TEST(VulkanFrontend, ImagesWrittenInPlaceGiveTheSameResultAsCopiedOnes) {
     EXPECT_EQ(copying.validation_message_count(), 0);
     EXPECT_EQ(in_place.validation_message_count(), 0);
   }
+}
+
+// process() writes frames of 8-bit content as 8-bit pixels and gives exactly what the 16-bit copy
+// gives; at the first frame of 16-bit content it copies 16 bits, and keeps doing so.
+TEST(VulkanFrontend, EightBitContentIsCopiedNarrowWithTheSameResult) {
+  VKVIO_REQUIRE_VULKAN();
+  FrontendConfig config;
+  const auto calib = test::pinhole_rig(2, 320, 240);
+  auto frames = test::synthetic_frames(2, 320, 240, 5);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (f == 3) continue;  // frame 3 keeps its 16-bit content
+    for (Image16& image : frames[f].images) {
+      for (uint16_t& v : image.pixels()) v = static_cast<uint16_t>(v & 0xFF00u);
+    }
+  }
+  VulkanTuning wide;
+  wide.narrow_8bit_input = false;
+  VulkanFrontend copying(config, calib, gpu::test::test_context_options(), wide);
+  VulkanFrontend narrowing(config, calib, gpu::test::test_context_options());
+  const std::vector<InputFormat> formats = {InputFormat::Gray8, InputFormat::Gray8, InputFormat::Gray8,
+                                            InputFormat::Gray16, InputFormat::Gray16};
+  int points = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const FrameObservations expected = copying.process(frames[f]);
+    const FrameObservations actual = narrowing.process(frames[f]);
+    EXPECT_EQ(copying.last_input_format(), InputFormat::Gray16);
+    EXPECT_EQ(narrowing.last_input_format(), formats[f]) << "frame " << f;
+    for (std::size_t cam = 0; cam < 2; ++cam) {
+      ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << f;
+      for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
+        EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id) << "frame " << f;
+        EXPECT_EQ(actual.cams[cam][i].px, expected.cams[cam][i].px) << "frame " << f;
+      }
+      points += static_cast<int>(actual.cams[cam].size());
+    }
+  }
+  EXPECT_GT(points, 100);
+  EXPECT_EQ(narrowing.validation_message_count(), 0);
 }
 
 // The keep-warm submits its dispatch between frames (the frames here are 30 ms apart, its interval

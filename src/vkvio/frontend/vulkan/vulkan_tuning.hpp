@@ -32,6 +32,11 @@ struct VulkanTuning {
   /// (±0.02 ms) at EuRoC size. 8-bit pixels are still read there (half the bytes, widened on the
   /// GPU): the copy path would have to widen them on the host first.
   bool level0_from_upload_16bit = false;
+  /// process() writes images of 8-bit content (every low byte 0, as decoded from 8-bit PNGs) into
+  /// upload memory as 8-bit pixels, found in the same pass that copies them: half the bytes to write
+  /// and for the GPU to read, as in-place 8-bit input. At the first frame with 16-bit content it
+  /// copies that frame as it is and stops trying (with level0_from_upload only).
+  bool narrow_8bit_input = true;
   /// Record each frame kind's command buffer once (per atlas parity, first frame or not) and reuse
   /// it: the tracking dispatches read their workgroup counts from a host-written indirect buffer.
   /// (Frames with reprojection matching guesses are split in two submits and recorded anew.)
