@@ -263,10 +263,14 @@ int main(int argc, char** argv) {
                                   : in_place ? "in-place (image write into upload memory not timed)"
                                              : "copy (memcpy timed)";
           if (cpu_mean > 0) jc["speedup_wall_mean" + key.substr(6)] = cpu_mean / wall.mean;
+          // rest: the frame's host time outside those phases (contract checks, timestamp read-out).
+          const double host_phases_ms = stats_of(t.host_inputs).mean + stats_of(t.host_record).mean +
+                                        stats_of(t.host_submit_wait).mean + stats_of(t.host_results).mean;
           fmt::print(
-              "{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f} ms (means){}\n", "",
-              stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
-              stats_of(t.host_results).mean,
+              "{:<24} host: inputs {:.3f}  record {:.3f}  submit+wait {:.3f}  results {:.3f}  rest {:.3f} ms "
+              "(means){}\n",
+              "", stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
+              stats_of(t.host_results).mean, wall.mean - host_phases_ms,
               in_place ? fmt::format("; untimed in-place image write {:.3f}", stats_of(t.in_place_write).mean) : "");
           fmt::print(
               "{:<24} first frame {:.3f} ms (GPU {:.3f}; {:.2f}x the median) | construction {:.1f} ms | {} dispatches, "
