@@ -261,7 +261,6 @@ TEST(VulkanFrontend, ImagesWrittenInPlaceGiveTheSameResultAsCopiedOnes) {
 // gives; at the first frame of 16-bit content it copies 16 bits, and keeps doing so.
 TEST(VulkanFrontend, EightBitContentIsCopiedNarrowWithTheSameResult) {
   VKVIO_REQUIRE_VULKAN();
-  FrontendConfig config;
   const auto calib = test::pinhole_rig(2, 320, 240);
   auto frames = test::synthetic_frames(2, 320, 240, 5);
   for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -270,29 +269,35 @@ TEST(VulkanFrontend, EightBitContentIsCopiedNarrowWithTheSameResult) {
       for (uint16_t& v : image.pixels()) v = static_cast<uint16_t>(v & 0xFF00u);
     }
   }
-  VulkanTuning wide;
-  wide.narrow_8bit_input = false;
-  VulkanFrontend copying(config, calib, gpu::test::test_context_options(), wide);
-  VulkanFrontend narrowing(config, calib, gpu::test::test_context_options());
   const std::vector<InputFormat> formats = {InputFormat::Gray8, InputFormat::Gray8, InputFormat::Gray8,
                                             InputFormat::Gray16, InputFormat::Gray16};
-  int points = 0;
-  for (std::size_t f = 0; f < frames.size(); ++f) {
-    const FrameObservations expected = copying.process(frames[f]);
-    const FrameObservations actual = narrowing.process(frames[f]);
-    EXPECT_EQ(copying.last_input_format(), InputFormat::Gray16);
-    EXPECT_EQ(narrowing.last_input_format(), formats[f]) << "frame " << f;
-    for (std::size_t cam = 0; cam < 2; ++cam) {
-      ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << f;
-      for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
-        EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id) << "frame " << f;
-        EXPECT_EQ(actual.cams[cam][i].px, expected.cams[cam][i].px) << "frame " << f;
+  // One submit per frame (pre-recorded), and split in two for reprojection guesses (recorded anew).
+  for (const MatchingGuess guess : {MatchingGuess::SamePixel, MatchingGuess::ReprojectAverageDepth}) {
+    FrontendConfig config;
+    config.matching_guess = guess;
+    VulkanTuning wide;
+    wide.narrow_8bit_input = false;
+    VulkanFrontend copying(config, calib, gpu::test::test_context_options(), wide);
+    VulkanFrontend narrowing(config, calib, gpu::test::test_context_options());
+    const std::string name(matching_guess_name(guess));
+    int points = 0;
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const FrameObservations expected = copying.process(frames[f]);
+      const FrameObservations actual = narrowing.process(frames[f]);
+      EXPECT_EQ(copying.last_input_format(), InputFormat::Gray16);
+      EXPECT_EQ(narrowing.last_input_format(), formats[f]) << name << ", frame " << f;
+      for (std::size_t cam = 0; cam < 2; ++cam) {
+        ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << name << ", frame " << f;
+        for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
+          EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id) << name << ", frame " << f;
+          EXPECT_EQ(actual.cams[cam][i].px, expected.cams[cam][i].px) << name << ", frame " << f;
+        }
+        points += static_cast<int>(actual.cams[cam].size());
       }
-      points += static_cast<int>(actual.cams[cam].size());
     }
+    EXPECT_GT(points, 100) << name;
+    EXPECT_EQ(narrowing.validation_message_count(), 0);
   }
-  EXPECT_GT(points, 100);
-  EXPECT_EQ(narrowing.validation_message_count(), 0);
 }
 
 // The keep-warm submits its dispatch between frames (the frames here are 30 ms apart, its interval
