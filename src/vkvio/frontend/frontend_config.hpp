@@ -78,7 +78,8 @@ void check_frontend_config(const FrontendConfig& config, const camera::Calibrati
                            std::string_view source, InputFindings& out);
 
 /// The `lite` preset: fewer, stronger points for small devices (FAST min threshold 20, 82 px cells,
-/// 3 Gauss–Newton iterations per level).
+/// 3 Gauss–Newton iterations per level), the paper's VkVIO-lite. What it costs in ATE and RTE, and
+/// why no other cell size replaces it: BENCHMARKS.md, "The lite preset's trade-off curve".
 void apply_lite_preset(FrontendConfig& config);
 
 std::string_view matching_guess_name(MatchingGuess guess);  ///< Basalt's names, e.g. "SAME_PIXEL"
