@@ -25,6 +25,7 @@
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
+source "$root/bench/device/lib.sh"
 dev=$root/.device
 seqs=(${ACC_SEQS:-MH01 MH03 MH04 V101 V201 V202})
 
@@ -54,10 +55,11 @@ tar -xzf "$dev/basalt.tgz" -C "$work" || { echo "error: cannot unpack $dev/basal
 cores=$(nproc)
 per_render=$(((cores + ${#seqs[@]} - 1) / ${#seqs[@]}))
 summary=$O/summary.txt
-echo "run_accuracy $(date -u +%FT%TZ) on $(hostname), $cores cores, commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)" >"$summary"
+machine_header run_accuracy >"$summary"
 
 # A trajectory whose cameras pass closer to an object than the scene check allows is rendered
-# again with a smaller clearance (the check refuses before rendering; MH04 needs 0.2 m).
+# again with a smaller clearance (the check refuses before rendering; MH04 needs 0.2 m for pillar
+# c1; MH03 renders at 0.25 m since data/scenes/hall.json moved pillar b2 off its path).
 render() {
   local s=$1 scene=room
   [[ $s == MH* ]] && scene=hall
