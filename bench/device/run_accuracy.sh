@@ -14,11 +14,14 @@
 #                                                        # .device/basalt.tgz (~10 MB)
 # On the lent machine, .device carried:
 #   bench/device/run_accuracy.sh
-# The same .device serves run_headline.sh (45 MB with both collected). About 6-8 minutes on 16
-# cores (renders ~2.5 min, MH01's 3640 frames the longest; runs ~4-5 min); should it not fit in one
+# The same .device serves run_headline.sh (45 MB with both collected). On 16 cores (H200 host,
+# 2026-12-22) renders took 157 s (MH01's 3640 frames the longest) and two vkvio runs + Basalt per
+# sequence 124 s; the default four runs (both frontends x both threading modes, what issue 20's
+# "done when" asks for; estimated ~200 s, T_RUNS bounds them) make ~6-7 min; should it not fit in one
 # call, ACC_SEQS="MH01 MH03 MH04" and ACC_SEQS="V101 V201 V202" split it in two.
 # Knobs: OUT (default out/accuracy), ACC_SEQS (names, default all six), ACC_RUNS (compare_basalt
-# --runs, default sync:cpu,threaded:vulkan), ACC_T_END (render only the first S seconds of each),
+# --runs, default sync:cpu,threaded:cpu,sync:vulkan,threaded:vulkan; sync:cpu,threaded:vulkan for
+# the shorter table of 2026-12-22), ACC_T_END (render only the first S seconds of each),
 # ACC_THREADS (Basalt's threads, 16), T_RENDER, T_RUNS (seconds each phase may take; 240, 330),
 # VK_DRIVER_FILES (default: the NVIDIA ICD). Writes $OUT/table.txt, $OUT/accuracy.json and
 # $OUT/all.tar.gz (each sequence's compare folder and logs).
@@ -90,7 +93,7 @@ pids=()
 for s in "${seqs[@]}"; do
   [[ -f "$work/$s/mav0/cam0/data.csv" ]] || continue
   timeout "${T_RUNS:-330}" bench/compare_basalt.sh "$work/$s" --vkvio "$dev/bin/vkvio" --basalt "$work/basalt" \
-    --runs "${ACC_RUNS:-sync:cpu,threaded:vulkan}" --threads "${ACC_THREADS:-16}" --skip-basalt-fe --no-gpu-clock \
+    --runs "${ACC_RUNS:-sync:cpu,threaded:cpu,sync:vulkan,threaded:vulkan}" --threads "${ACC_THREADS:-16}" --skip-basalt-fe --no-gpu-clock \
     --out "$O/compare/$s" >"$O/compare_$s.txt" 2>"$O/compare_$s.log" &
   pids+=($!)
 done
