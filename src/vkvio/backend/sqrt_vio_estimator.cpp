@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/sqrt_vio_estimator.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
 #include <Eigen/Geometry>
@@ -176,37 +178,44 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
     throw make_error("backend: frame t_ns {} has {} cameras, the calibration has {}", t_ns, observations.cams.size(),
                      num_cams);
   }
+  // The new state's IMU prediction and the sorted copy of the frontend result run as tasks beside
+  // connecting the observations to the landmarks: the three touch disjoint members.
+  tbb::task_group prepare_tasks;
+  std::optional<ImuPreintegration> preint;
+  ImuState<double> predicted;
+  int64_t last_t_ns = INT64_MIN;
   if (!initialized_) {
     if (!initialize(t_ns)) return std::nullopt;
   } else {
-    const auto& [last_t_ns, last_state] = *window_.frame_states.rbegin();
+    last_t_ns = window_.frame_states.rbegin()->first;
     if (t_ns <= last_t_ns) {
       throw make_error("backend: frame t_ns {} is not after the previous frame ({})", t_ns, last_t_ns);
     }
-    const ImuState<double> last = to_double(last_state.current());
-    std::optional<ImuPreintegration> preint = integrate_imu(last_t_ns, t_ns, last.bias_gyro, last.bias_accel);
-    if (!preint) throw make_error("backend: no IMU samples after t_ns {} for frame t_ns {}", last_t_ns, t_ns);
-    StateVar<Scalar> state;
-    state.lin = from_double<Scalar>(preint->predict(last, window_.gravity_world));
-    state.lin.t_ns = t_ns;
-    window_.imu_factors.emplace(last_t_ns, ImuFactor{*preint, preint->sqrt_information()});
-    window_.frame_states[t_ns] = state;
-    drop_imu_up_to(t_ns);
+    // integrate_imu() finds nothing only in an empty buffer: refused here, before anything changes.
+    if (imu_.empty()) throw make_error("backend: no IMU samples after t_ns {} for frame t_ns {}", last_t_ns, t_ns);
+    prepare_tasks.run([&] {
+      const ImuState<double> last = to_double(window_.frame_states.rbegin()->second.current());
+      preint = integrate_imu(last_t_ns, t_ns, last.bias_gyro, last.bias_accel);
+      if (preint) predicted = preint->predict(last, window_.gravity_world);
+    });
   }
 
   // Keep the frontend result with ids sorted, for the triangulation look-ups.
   FrameObservations& frame = frames_[t_ns];
-  frame = observations;
-  for (auto& kps : frame.cams) {
-    std::sort(kps.begin(), kps.end(), [](const Keypoint& a, const Keypoint& b) { return a.id < b.id; });
-  }
+  prepare_tasks.run([&] {
+    frame = observations;
+    for (auto& kps : frame.cams) {
+      std::sort(kps.begin(), kps.end(), [](const Keypoint& a, const Keypoint& b) { return a.id < b.id; });
+    }
+  });
 
-  // Connect observations of known landmarks.
+  // Connect observations of known landmarks (in the frontend's order: each lands in its own map
+  // entry, so the order does not matter).
   num_points_connected_.clear();
   int connected0 = 0, unconnected0 = 0;
   int connected_all = 0, unconnected_all = 0;
   for (int cam = 0; cam < num_cams; ++cam) {
-    for (const Keypoint& kp : frame.cams[cam]) {
+    for (const Keypoint& kp : observations.cams[cam]) {
       if (Landmark<Scalar>* lm = window_.landmarks.find(kp.id)) {  // one look-up, not three
         lm->obs[FrameCamId{t_ns, cam}] = kp.px.template cast<Scalar>();
         ++num_points_connected_[lm->host.t_ns];
@@ -217,6 +226,16 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
         if (cam == 0) ++unconnected0;
       }
     }
+  }
+  prepare_tasks.wait();
+  if (last_t_ns != INT64_MIN) {
+    if (!preint) throw make_error("backend: no IMU samples after t_ns {} for frame t_ns {}", last_t_ns, t_ns);
+    StateVar<Scalar> state;
+    state.lin = from_double<Scalar>(predicted);
+    state.lin.t_ns = t_ns;
+    window_.imu_factors.emplace(last_t_ns, ImuFactor{*preint, preint->sqrt_information()});
+    window_.frame_states[t_ns] = state;
+    drop_imu_up_to(t_ns);
   }
   // Basalt decides on camera 0 alone. When camera 0 sees nothing (covered,
   // blinded, black frames) that rule takes no keyframe at all, so the other cameras' new points
@@ -261,7 +280,7 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
     lost_task.wait();
     marg_input.num_points_connected = num_points_connected_;
     marg_input.num_points_kf = num_points_kf_;
-    const MarginalizationResult marg = marginalize_window(window_, config_, marg_input);
+    const MarginalizationResult marg = marginalize_window(window_, config_, marg_input, &pending_prior_);
     for (const int64_t t : marg.frames_removed) frames_.erase(t);
     for (const int64_t t : marg.keyframes_removed) num_points_kf_.erase(t);
     last_times_.marginalize_linearize_ms = marg.linearize_ms;
@@ -273,14 +292,24 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   }
   last_times_.optimize = last_stats_;
   phase.reset();
-  // All only read the window: the average depth (for the frontend's next frame) and the new
-  // prior's JᵀJ (for the next frame's optimisation) beside the estimate.
+  // All only read the window, so they run beside each other and beside the marginalisation's QR:
+  // the average depth (for the frontend's next frame), the estimate, and, once the QR is done, the
+  // new prior (written only here) and its JᵀJ (for the next frame's optimisation).
+  double qr_wait_ms = 0;
+  // The covariance reads the prior.
+  if (config_.compute_covariance) pending_prior_.install(window_, &qr_wait_ms, &last_times_.marginalize_update_ms);
   tbb::task_group side_tasks;
   side_tasks.run([&] { compute_average_depth(frames_.at(t_ns)); });
-  if (opt_started_) side_tasks.run([&] { prepare_prior_hessian(window_, optimizer_workspace_); });
+  if (opt_started_) {
+    side_tasks.run([&] {
+      pending_prior_.install(window_, &qr_wait_ms, &last_times_.marginalize_update_ms);
+      prepare_prior_hessian(window_, optimizer_workspace_);
+    });
+  }
   PoseEstimate estimate = make_estimate(is_keyframe);
   side_tasks.wait();
-  last_times_.finish_ms = phase.elapsed_ms();
+  last_times_.marginalize_qr_ms = qr_wait_ms;
+  last_times_.finish_ms = std::max(0.0, phase.elapsed_ms() - qr_wait_ms);
   return estimate;
 }
 
@@ -340,21 +369,41 @@ void SqrtVioEstimator<Scalar>::triangulate_new_landmarks(const FrameObservations
 template <typename Scalar>
 void SqrtVioEstimator<Scalar>::compute_average_depth(const FrameObservations& frame) {
   // Harmonic mean of the observing cameras' distances over every observation of this frame (E.1).
-  ObservationGeometry<Scalar> g;
-  window_.pose_of(frame.t_ns, nullptr, &g.T_w_i_target);
+  // Each observation's term in parallel (a landmark look-up and a transform each, ~300-600 of them
+  // on the frame's critical path), summed afterwards in the serial loop's order: the same bits.
+  SE3<Scalar> T_w_i_target;
+  window_.pose_of(frame.t_ns, nullptr, &T_w_i_target);
+  std::vector<std::size_t> first(frame.cams.size() + 1, 0);
+  for (std::size_t cam = 0; cam < frame.cams.size(); ++cam) first[cam + 1] = first[cam] + frame.cams[cam].size();
+  std::vector<double> terms(first.back(), 0.0);
+  std::vector<char> has_term(first.back(), 0);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, frame.cams.size()), [&](const tbb::blocked_range<std::size_t>& cams) {
+        for (std::size_t cam = cams.begin(); cam != cams.end(); ++cam) {
+          const std::vector<Keypoint>& kps = frame.cams[cam];
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kps.size(), 32),
+                            [&](const tbb::blocked_range<std::size_t>& r) {
+                              ObservationGeometry<Scalar> g;
+                              g.T_w_i_target = T_w_i_target;
+                              g.T_i_c_target = window_.T_i_c[cam];
+                              for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                                const Landmark<Scalar>* lm = window_.landmarks.find(kps[i].id);
+                                if (lm == nullptr || !window_.pose_of(lm->host.t_ns, nullptr, &g.T_w_i_host)) continue;
+                                g.T_i_c_host = window_.T_i_c[lm->host.cam];
+                                const double norm = double(landmark_in_target(g, lm->u, lm->inverse_distance).norm());
+                                if (norm <= 0) continue;
+                                terms[first[cam] + i] = double(lm->inverse_distance) / norm;
+                                has_term[first[cam] + i] = 1;
+                              }
+                            });
+        }
+      });
   double sum_inverse = 0;
   int count = 0;
-  for (std::size_t cam = 0; cam < frame.cams.size(); ++cam) {
-    g.T_i_c_target = window_.T_i_c[cam];
-    for (const Keypoint& kp : frame.cams[cam]) {
-      const Landmark<Scalar>* lm = window_.landmarks.find(kp.id);
-      if (lm == nullptr || !window_.pose_of(lm->host.t_ns, nullptr, &g.T_w_i_host)) continue;
-      g.T_i_c_host = window_.T_i_c[lm->host.cam];
-      const double norm = double(landmark_in_target(g, lm->u, lm->inverse_distance).norm());
-      if (norm <= 0) continue;
-      sum_inverse += double(lm->inverse_distance) / norm;
-      ++count;
-    }
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    if (has_term[i] == 0) continue;
+    sum_inverse += terms[i];
+    ++count;
   }
   average_depth_m_ = count > 0 && sum_inverse > 0 ? count / sum_inverse : config_.default_depth_m;
 }

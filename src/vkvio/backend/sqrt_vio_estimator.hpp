@@ -11,6 +11,7 @@
 
 #include "vkvio/backend/sliding_window.hpp"
 #include "vkvio/backend/vio_estimator.hpp"
+#include "vkvio/backend/window_marginalizer.hpp"
 #include "vkvio/backend/window_optimizer.hpp"
 
 namespace vkvio::backend {
@@ -24,8 +25,8 @@ struct FramePhaseTimes {
   double marginalize_stack_ms = 0;
   double marginalize_qr_ms = 0;
   double marginalize_update_ms = 0;
-  double finish_ms = 0;                ///< average depth and the estimate
-  int marginalized_landmarks = 0;      ///< landmarks whose blocks went into the new prior
+  double finish_ms = 0;            ///< average depth and the estimate (beside the QR: its wait is marginalize_qr_ms)
+  int marginalized_landmarks = 0;  ///< landmarks whose blocks went into the new prior
   bool marginalized_keyframe = false;  ///< a keyframe pose left the window
 };
 
@@ -76,6 +77,7 @@ class SqrtVioEstimator final : public VioEstimator {
   OptimizeStats last_stats_;
   FramePhaseTimes last_times_;
   OptimizerWorkspace<Scalar> optimizer_workspace_;
+  PendingPrior<Scalar> pending_prior_;  ///< a marginalisation's QR, running beside the frame's last steps
 };
 
 }  // namespace vkvio::backend

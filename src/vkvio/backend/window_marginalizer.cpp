@@ -20,8 +20,52 @@ using MatX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
 }  // namespace
 
 template <typename Scalar>
+PendingPrior<Scalar>::~PendingPrior() noexcept {
+  // Pending here only after an exception left the frame unfinished; the task must end before its
+  // buffers do, and what it throws then has no one to go to.
+  if (!pending_) return;
+  try {
+    task_.wait();
+  } catch (...) {
+  }
+}
+
+template <typename Scalar>
+void PendingPrior<Scalar>::start(MatX stacked, std::vector<int> marg_cols, std::vector<int> keep_cols) {
+  VKVIO_ENSURE(!pending_, "a marginalisation's QR is still pending");
+  stacked_ = std::move(stacked);
+  marg_cols_ = std::move(marg_cols);
+  keep_cols_ = std::move(keep_cols);
+  pending_ = true;
+  task_.run([this] { prior_ = marginalize_sqrt<Scalar>(stacked_, marg_cols_, keep_cols_); });
+}
+
+template <typename Scalar>
+void PendingPrior<Scalar>::install(SlidingWindow<Scalar>& window, double* wait_ms, double* update_ms) {
+  if (!pending_) return;
+  Stopwatch phase;
+  pending_ = false;
+  task_.wait();
+  *wait_ms += phase.elapsed_ms();
+  phase.reset();
+  // 6. Re-express the prior around the linearisation points: r ← r − J δ.
+  window.prior = std::move(prior_);
+  VKVIO_ENSURE(window.prior.J.cols() == window.prior_dim(), "new prior has {} columns, window expects {}",
+               window.prior.J.cols(), window.prior_dim());
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> delta(window.prior_dim());
+  int offset = 0;
+  for (const auto& [t_ns, pose] : window.frame_poses) {
+    delta.template segment<6>(offset) = pose.delta;
+    offset += 6;
+  }
+  delta.template segment<15>(offset) = window.frame_states.begin()->second.delta;
+  window.prior.r -= window.prior.J * delta;
+  *update_ms += phase.elapsed_ms();
+}
+
+template <typename Scalar>
 MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const BackendConfig& config,
-                                         const MarginalizationInput& input) {
+                                         const MarginalizationInput& input, PendingPrior<Scalar>* pending) {
   MarginalizationResult result;
   const int num_states = static_cast<int>(window.frame_states.size());
   if (!(static_cast<int>(window.frame_poses.size()) > config.max_kfs || num_states >= config.max_states)) return result;
@@ -137,11 +181,12 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
   }
   result.stack_ms = phase.elapsed_ms();
   phase.reset();
-  // The QR reads only the stack: it runs as a task beside the window's update (steps 5 and the
-  // landmarks' removal), which reads nothing it writes. With one thread the task runs at wait().
-  SqrtPrior<Scalar> prior;
-  tbb::task_group qr_task;
-  qr_task.run([&] { prior = marginalize_sqrt<Scalar>(stacked, marg_cols, keep_cols); });
+  // The QR reads only the stack: it runs as a task beside the window's update (step 5 and the
+  // landmarks' removal), which reads nothing it writes, and with `pending` beyond this function
+  // too. With one thread the task runs at the first wait.
+  PendingPrior<Scalar> own_pending;
+  PendingPrior<Scalar>& qr = pending != nullptr ? *pending : own_pending;
+  qr.start(std::move(stacked), std::move(marg_cols), std::move(keep_cols));
 
   // 5. Update the window: new poses and anchor are linearised at their current values.
   for (const int64_t t_ns : states_marg_vel_bias) {
@@ -173,33 +218,16 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
     for (const KeypointId id : input.lost_landmarks) window.landmarks.remove(id);
   }
   result.update_ms = phase.elapsed_ms();
-  phase.reset();
-  qr_task.wait();
-  result.qr_ms = phase.elapsed_ms();
-  phase.reset();
-
-  // 6. Re-express the prior around the linearisation points: r ← r − J δ.
-  window.prior = std::move(prior);
-  VKVIO_ENSURE(window.prior.J.cols() == window.prior_dim(), "new prior has {} columns, window expects {}",
-               window.prior.J.cols(), window.prior_dim());
-  {
-    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> delta(window.prior_dim());
-    int offset = 0;
-    for (const auto& [t_ns, pose] : window.frame_poses) {
-      delta.template segment<6>(offset) = pose.delta;
-      offset += 6;
-    }
-    delta.template segment<15>(offset) = window.frame_states.begin()->second.delta;
-    window.prior.r -= window.prior.J * delta;
-  }
-  result.update_ms += phase.elapsed_ms();
+  if (pending == nullptr) own_pending.install(window, &result.qr_ms, &result.update_ms);
   result.marginalized = true;
   return result;
 }
 
+template class PendingPrior<float>;
+template class PendingPrior<double>;
 template MarginalizationResult marginalize_window(SlidingWindow<float>&, const BackendConfig&,
-                                                  const MarginalizationInput&);
+                                                  const MarginalizationInput&, PendingPrior<float>*);
 template MarginalizationResult marginalize_window(SlidingWindow<double>&, const BackendConfig&,
-                                                  const MarginalizationInput&);
+                                                  const MarginalizationInput&, PendingPrior<double>*);
 
 }  // namespace vkvio::backend

@@ -2,8 +2,11 @@
 // Square-root marginalisation of the oldest states and surplus keyframes.
 #pragma once
 
+#include <tbb/task_group.h>
+
 #include <map>
 #include <set>
+#include <vector>
 
 #include "vkvio/backend/backend_config.hpp"
 #include "vkvio/backend/sliding_window.hpp"
@@ -28,9 +31,41 @@ struct MarginalizationResult {
   double update_ms = 0;     ///< window and landmark bookkeeping, beside the QR
 };
 
-/// Does nothing unless |frame_poses| > max_kfs or |frame_states| ≥ max_states.
+/// A marginalisation's new prior while its QR still runs as a task. The window's bookkeeping is
+/// already done, but window.prior stays the old one (columns that no longer match the window)
+/// until install(): the caller overlaps the QR with work that does not read the prior (the
+/// estimate, the average depth). Waits for the QR when destroyed.
+template <typename Scalar>
+class PendingPrior {
+ public:
+  using MatX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  PendingPrior() = default;
+  PendingPrior(const PendingPrior&) = delete;
+  PendingPrior& operator=(const PendingPrior&) = delete;
+  ~PendingPrior() noexcept;
+
+  [[nodiscard]] bool pending() const { return pending_; }
+  /// Starts the QR of `stacked` (which it keeps) in a task. Must not be pending.
+  void start(MatX stacked, std::vector<int> marg_cols, std::vector<int> keep_cols);
+  /// Waits for the QR, then makes its result window.prior, re-expressed around the window's
+  /// linearisation points (r ← r − J δ). Adds the time spent waiting to *wait_ms and the rest to
+  /// *update_ms. Does nothing when not pending.
+  void install(SlidingWindow<Scalar>& window, double* wait_ms, double* update_ms);
+
+ private:
+  tbb::task_group task_;
+  MatX stacked_;
+  std::vector<int> marg_cols_;
+  std::vector<int> keep_cols_;
+  SqrtPrior<Scalar> prior_;
+  bool pending_ = false;
+};
+
+/// Does nothing unless |frame_poses| > max_kfs or |frame_states| ≥ max_states. With `pending`,
+/// returns with the QR still running in it (result.qr_ms 0): call pending->install() before
+/// anything reads window.prior. Without, installs the prior itself.
 template <typename Scalar>
 MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const BackendConfig& config,
-                                         const MarginalizationInput& input);
+                                         const MarginalizationInput& input, PendingPrior<Scalar>* pending = nullptr);
 
 }  // namespace vkvio::backend
