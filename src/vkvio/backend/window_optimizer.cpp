@@ -175,6 +175,13 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     // Damped solves on this linearisation until a step is accepted.
     while (it <= config.max_iterations && !terminated) {
       phase.reset();
+      // The estimate's copy (to restore a rejected step) only reads the window, which the solve
+      // does not touch: a task beside it (node-reusing copies: no allocation once warm).
+      tbb::task_group backup_task;
+      backup_task.run([&] {
+        ws.saved_poses = window.frame_poses;
+        ws.saved_states = window.frame_states;
+      });
       bool solved = false;
       for (int attempt = 0; attempt < 3 && !solved; ++attempt) {
         ws.H_damped = H;
@@ -190,15 +197,10 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
           nu *= 2;
         }
       }
-      if (!solved) throw Error("backend: the reduced system has no finite solution (numerical failure)");
       stats.solve_ms += phase.elapsed_ms();
       phase.reset();
-
-      ws.saved_poses = window.frame_poses;  // node-reusing copies: no allocation once warm
-      ws.saved_states = window.frame_states;
-      // Model decrease of the reduced (Gauss-Newton) model, undamped.
-      ws.H_delta.noalias() = H * delta;
-      double l_diff = -double(delta.dot(b) + Scalar(0.5) * delta.dot(ws.H_delta));
+      backup_task.wait();
+      if (!solved) throw Error("backend: the reduced system has no finite solution (numerical failure)");
       for (auto& [t_ns, pose] : window.frame_poses) {
         pose.apply_increment(delta.template segment<6>(order.slots.at(t_ns).offset));
       }
@@ -208,13 +210,26 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
       stats.backup_ms += phase.elapsed_ms();
       phase.reset();
       // Landmarks are independent: back-substitution and their cost at the new estimate in one
-      // pass; the decreases and costs are summed afterwards in landmark order.
+      // pass; the decreases and costs are summed afterwards in landmark order. Beside it, as a
+      // task, what reads only the poses and states: the reduced model's decrease (undamped
+      // Gauss-Newton) and the IMU and prior costs at the new estimate.
+      double l_diff = 0;
+      double f_imu = 0;
+      double f_prior = 0;
+      tbb::task_group dense_cost_task;
+      dense_cost_task.run([&] {
+        ws.H_delta.noalias() = H * delta;
+        l_diff = -double(delta.dot(b) + Scalar(0.5) * delta.dot(ws.H_delta));
+        f_imu = imu_cost(window);
+        f_prior = 0.5 * double(prior_residual(window).squaredNorm());
+      });
       const double f_vision = update_landmarks_and_cost(window, ws.landmarks, blocks, delta, ws.q1_decrease,
                                                         ws.saved_landmarks, ws.landmark_costs);
-      for (const Scalar q : ws.q1_decrease) l_diff += double(q);
       stats.update_ms += phase.elapsed_ms();
       phase.reset();
-      const double f_after = f_vision + imu_cost(window) + 0.5 * double(prior_residual(window).squaredNorm());
+      dense_cost_task.wait();
+      for (const Scalar q : ws.q1_decrease) l_diff += double(q);
+      const double f_after = f_vision + f_imu + f_prior;
       stats.cost_ms += phase.elapsed_ms();
       phase.reset();
       const double f_diff = f_before - f_after;
