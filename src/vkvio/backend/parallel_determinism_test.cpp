@@ -50,13 +50,16 @@ TEST(ParallelDeterminism, FloatTrajectoryIsTheSameBitsForOneTwoAndSixThreads) {
   for (const int threads : {2, 6}) expect_same_trajectory(serial, run_with_threads(world, config, threads), threads);
 }
 
-TEST(ParallelDeterminism, DoubleTrajectoryIsTheSameBitsForOneAndThreeThreads) {
+// From 4 threads on, an LM step's update pass also makes the next iteration's landmark blocks
+// (window_optimizer.cpp): 3 threads take the usual path, 4 (and 6 above) that one.
+TEST(ParallelDeterminism, DoubleTrajectoryIsTheSameBitsForOneThreeAndFourThreads) {
   SimulatedWorldConfig cfg;
   cfg.duration_s = 5.0;
   const SimulatedWorld world = make_simulated_world(cfg);
   BackendConfig config;
   config.use_double = true;
-  expect_same_trajectory(run_with_threads(world, config, 1), run_with_threads(world, config, 3), 3);
+  const std::vector<PoseEstimate> serial = run_with_threads(world, config, 1);
+  for (const int threads : {3, 4}) expect_same_trajectory(serial, run_with_threads(world, config, threads), threads);
 }
 
 }  // namespace

@@ -205,12 +205,16 @@ double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std:
                                  const std::vector<LandmarkBlock<Scalar>>& blocks,
                                  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& delta,
                                  std::vector<Scalar>& q1_decrease, std::vector<Eigen::Matrix<Scalar, 3, 1>>& saved,
-                                 std::vector<double>& costs) {
+                                 std::vector<double>& costs, const NextLinearization<Scalar>* next) {
   const PoseCache<Scalar> poses(window);
   const std::size_t n = landmarks.size();
   q1_decrease.resize(n);
   saved.resize(n);
   costs.resize(n);
+  if (next != nullptr) {
+    next->blocks->resize(n);
+    next->costs->resize(n);
+  }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kLandmarkGrain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = range.begin(); i != range.end(); ++i) {
@@ -220,6 +224,11 @@ double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std:
                         lm.u += dl.template head<2>();
                         lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
                         costs[i] = cost_one(window, poses, lm);
+                        if (next != nullptr) {
+                          // The poses carry the step already: `poses` is what the next pass would build.
+                          (*next->costs)[i] = linearize_one(window, poses, *next->order, lm, (*next->blocks)[i]);
+                          next->plan->record(i, (*next->blocks)[i]);
+                        }
                       }
                     });
   double total = 0;
@@ -235,9 +244,11 @@ template double vision_cost(const SlidingWindow<float>&);
 template double vision_cost(const SlidingWindow<double>&);
 template double update_landmarks_and_cost(const SlidingWindow<float>&, const std::vector<Landmark<float>*>&,
                                           const std::vector<LandmarkBlock<float>>&, const Eigen::VectorXf&,
-                                          std::vector<float>&, std::vector<Eigen::Vector3f>&, std::vector<double>&);
+                                          std::vector<float>&, std::vector<Eigen::Vector3f>&, std::vector<double>&,
+                                          const NextLinearization<float>*);
 template double update_landmarks_and_cost(const SlidingWindow<double>&, const std::vector<Landmark<double>*>&,
                                           const std::vector<LandmarkBlock<double>>&, const Eigen::VectorXd&,
-                                          std::vector<double>&, std::vector<Eigen::Vector3d>&, std::vector<double>&);
+                                          std::vector<double>&, std::vector<Eigen::Vector3d>&, std::vector<double>&,
+                                          const NextLinearization<double>*);
 
 }  // namespace vkvio::backend

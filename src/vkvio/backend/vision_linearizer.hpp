@@ -31,11 +31,24 @@ double vision_cost(const SlidingWindow<Scalar>& window);
 /// then evaluates its cost. The window's poses must already carry the step. `landmarks` must be
 /// every landmark of the window in database order: the result is then bit-identical to
 /// vision_cost() after the same update.
+///
+/// With `next`, the same pass also linearises every landmark again at its new value, as
+/// linearize_landmarks(window, *next->order, ids, *next->blocks, next->plan) would right after
+/// it (ids: the landmarks' ids), with landmark i's cost into (*next->costs)[i]: the next LM
+/// iteration's landmark blocks, made without a pass of their own, in case the step is accepted.
+template <typename Scalar>
+struct NextLinearization {
+  const VariableOrder* order = nullptr;
+  std::vector<LandmarkBlock<Scalar>>* blocks = nullptr;
+  std::vector<double>* costs = nullptr;
+  ReductionPlan* plan = nullptr;  ///< reset for the landmarks' count
+};
+
 template <typename Scalar>
 double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std::vector<Landmark<Scalar>*>& landmarks,
                                  const std::vector<LandmarkBlock<Scalar>>& blocks,
                                  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& delta,
                                  std::vector<Scalar>& q1_decrease, std::vector<Eigen::Matrix<Scalar, 3, 1>>& saved,
-                                 std::vector<double>& costs);
+                                 std::vector<double>& costs, const NextLinearization<Scalar>* next = nullptr);
 
 }  // namespace vkvio::backend

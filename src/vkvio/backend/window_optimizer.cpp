@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/window_optimizer.hpp"
 
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
@@ -14,6 +16,9 @@
 
 namespace vkvio::backend {
 namespace {
+
+/// Threads from which an update pass also makes the next iteration's landmark blocks.
+constexpr std::size_t kRelinearizeInUpdateMinThreads = 4;
 
 template <typename Scalar>
 using MatX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
@@ -129,16 +134,33 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
   int it = 0;
   bool terminated = false;
   bool first = true;
+  // With kRelinearizeInUpdateMinThreads threads or more, an LM step that may be followed by
+  // another linearises the landmarks again in its own update pass, into next_blocks (the IMU
+  // factors and prior beside it): one parallel pass less per iteration, whose start and tail were
+  // serial wall time at 16 threads. Used when the step is accepted, dropped when not (12 % of the
+  // steps on V1_01: +7 % CPU, which fewer threads would not earn back). The same bits either way.
+  const bool relinearize_in_update =
+      std::min<std::size_t>(static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
+                            tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)) >=
+      kRelinearizeInUpdateMinThreads;
+  bool have_next = false;  // next_blocks, next_costs and the dense terms are at the current estimate
 
   while (it <= config.max_iterations && !terminated) {
     // Linearise at the current estimate: the IMU factors and the prior (a few dense products,
     // serial) as one task beside the landmarks' parallel pass; both only read the window.
     phase.reset();
-    tbb::task_group dense_task;
-    dense_task.run([&] { linearize_dense_terms(window, order, ws); });
-    ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
-    double f_before = linearize_landmarks(window, order, ws.ids, blocks, &ws.reduction);
-    dense_task.wait();
+    double f_before = 0;
+    if (have_next) {
+      std::swap(blocks, ws.next_blocks);
+      for (const double c : ws.next_costs) f_before += c;  // linearize_landmarks()'s sum
+      have_next = false;
+    } else {
+      tbb::task_group dense_task;
+      dense_task.run([&] { linearize_dense_terms(window, order, ws); });
+      ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
+      f_before = linearize_landmarks(window, order, ws.ids, blocks, &ws.reduction);
+      dense_task.wait();
+    }
     stats.linearize_ms += phase.elapsed_ms();
     phase.reset();
     H.setZero(n, n);
@@ -213,6 +235,12 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
       // pass; the decreases and costs are summed afterwards in landmark order. Beside it, as a
       // task, what reads only the poses and states: the reduced model's decrease (undamped
       // Gauss-Newton) and the IMU and prior costs at the new estimate.
+      const double max_inc = delta.size() > 0 ? double(delta.cwiseAbs().maxCoeff()) : 0.0;
+      // An accepted step is followed by a linearisation unless it is the last iteration or too
+      // small (the termination test below); the cost test there ends a run too, rarely.
+      const bool next_pass = relinearize_in_update && it + 1 <= config.max_iterations && !(max_inc < 1e-4);
+      NextLinearization<Scalar> next{&order, &ws.next_blocks, &ws.next_costs, &ws.reduction};
+      if (next_pass) ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
       double l_diff = 0;
       double f_imu = 0;
       double f_prior = 0;
@@ -222,9 +250,11 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
         l_diff = -double(delta.dot(b) + Scalar(0.5) * delta.dot(ws.H_delta));
         f_imu = imu_cost(window);
         f_prior = 0.5 * double(prior_residual(window).squaredNorm());
+        if (next_pass) linearize_dense_terms(window, order, ws);
       });
-      const double f_vision = update_landmarks_and_cost(window, ws.landmarks, blocks, delta, ws.q1_decrease,
-                                                        ws.saved_landmarks, ws.landmark_costs);
+      const double f_vision =
+          update_landmarks_and_cost(window, ws.landmarks, blocks, delta, ws.q1_decrease, ws.saved_landmarks,
+                                    ws.landmark_costs, next_pass ? &next : nullptr);
       stats.update_ms += phase.elapsed_ms();
       phase.reset();
       dense_cost_task.wait();
@@ -242,8 +272,8 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
         lambda = std::max(config.lm_lambda_min, lambda);
         nu = 2.0;
         stats.final_cost = f_after;
-        const double max_inc = delta.size() > 0 ? double(delta.cwiseAbs().maxCoeff()) : 0.0;
         if ((f_diff > 0 && f_diff < 1e-6) || max_inc < 1e-4) terminated = true;
+        have_next = next_pass;
         break;  // relinearise
       }
       window.frame_poses = ws.saved_poses;

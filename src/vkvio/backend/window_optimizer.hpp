@@ -45,6 +45,8 @@ struct OptimizerWorkspace {
   std::vector<KeypointId> ids;
   std::vector<Landmark<Scalar>*> landmarks;  ///< landmarks[i] is ids[i]
   std::vector<LandmarkBlock<Scalar>> blocks;
+  std::vector<LandmarkBlock<Scalar>> next_blocks;  ///< made in an update pass: the next iteration's blocks
+  std::vector<double> next_costs;                  ///< their costs
   std::vector<Scalar> q1_decrease;
   std::vector<double> landmark_costs;
   std::vector<Eigen::Matrix<Scalar, 3, 1>> saved_landmarks;  ///< (u, ρ) before the step
