@@ -178,8 +178,8 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
     throw make_error("backend: frame t_ns {} has {} cameras, the calibration has {}", t_ns, observations.cams.size(),
                      num_cams);
   }
-  // The new state's IMU prediction and the sorted copy of the frontend result run as tasks beside
-  // connecting the observations to the landmarks: the three touch disjoint members.
+  // The new state's IMU prediction runs as a task beside connecting the observations to the
+  // landmarks: the two touch disjoint members.
   tbb::task_group prepare_tasks;
   std::optional<ImuPreintegration> preint;
   ImuState<double> predicted;
@@ -200,25 +200,28 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
     });
   }
 
-  // Keep the frontend result with ids sorted, for the triangulation look-ups.
+  // Keep the frontend result with ids sorted, for the triangulation look-ups and the walk below.
   FrameObservations& frame = frames_[t_ns];
-  prepare_tasks.run([&] {
-    frame = observations;
-    for (auto& kps : frame.cams) {
-      std::sort(kps.begin(), kps.end(), [](const Keypoint& a, const Keypoint& b) { return a.id < b.id; });
-    }
+  frame = observations;
+  tbb::parallel_for(std::size_t{0}, frame.cams.size(), [&](std::size_t cam) {
+    std::sort(frame.cams[cam].begin(), frame.cams[cam].end(),
+              [](const Keypoint& a, const Keypoint& b) { return a.id < b.id; });
   });
 
-  // Connect observations of known landmarks (in the frontend's order: each lands in its own map
-  // entry, so the order does not matter).
+  // Connect observations of known landmarks: the sorted ids against the landmark map's (ascending
+  // too), one walk per camera instead of a tree look-up per keypoint. This frame's observation is
+  // the newest of every landmark: inserted at the end of its map.
   num_points_connected_.clear();
   int connected0 = 0, unconnected0 = 0;
   int connected_all = 0, unconnected_all = 0;
+  auto& landmarks = window_.landmarks.landmarks();
   for (int cam = 0; cam < num_cams; ++cam) {
-    for (const Keypoint& kp : observations.cams[cam]) {
-      if (Landmark<Scalar>* lm = window_.landmarks.find(kp.id)) {  // one look-up, not three
-        lm->obs[FrameCamId{t_ns, cam}] = kp.px.template cast<Scalar>();
-        ++num_points_connected_[lm->host.t_ns];
+    auto lm = landmarks.begin();
+    for (const Keypoint& kp : frame.cams[cam]) {
+      while (lm != landmarks.end() && lm->first < kp.id) ++lm;
+      if (lm != landmarks.end() && lm->first == kp.id) {
+        lm->second.obs.insert_or_assign(lm->second.obs.end(), FrameCamId{t_ns, cam}, kp.px.template cast<Scalar>());
+        ++num_points_connected_[lm->second.host.t_ns];
         ++connected_all;
         if (cam == 0) ++connected0;
       } else {
