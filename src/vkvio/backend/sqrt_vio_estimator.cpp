@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/sqrt_vio_estimator.hpp"
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
@@ -9,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vkvio/backend/average_depth.hpp"
 #include "vkvio/backend/keyframe_policy.hpp"
 #include "vkvio/backend/reprojection.hpp"
 #include "vkvio/backend/state_covariance.hpp"
@@ -302,7 +302,8 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   // The covariance reads the prior.
   if (config_.compute_covariance) pending_prior_.install(window_, &qr_wait_ms, &last_times_.marginalize_update_ms);
   tbb::task_group side_tasks;
-  side_tasks.run([&] { compute_average_depth(frames_.at(t_ns)); });
+  side_tasks.run(
+      [&] { average_depth_m_ = harmonic_average_depth_m(window_, frames_.at(t_ns), config_.default_depth_m); });
   if (opt_started_) {
     side_tasks.run([&] {
       pending_prior_.install(window_, &qr_wait_ms, &last_times_.marginalize_update_ms);
@@ -367,48 +368,6 @@ void SqrtVioEstimator<Scalar>::triangulate_new_landmarks(const FrameObservations
     window_.landmarks.add(kp.id, std::move(lm));
     ++*created;
   }
-}
-
-template <typename Scalar>
-void SqrtVioEstimator<Scalar>::compute_average_depth(const FrameObservations& frame) {
-  // Harmonic mean of the observing cameras' distances over every observation of this frame (E.1).
-  // Each observation's term in parallel (a landmark look-up and a transform each, ~300-600 of them
-  // on the frame's critical path), summed afterwards in the serial loop's order: the same bits.
-  SE3<Scalar> T_w_i_target;
-  window_.pose_of(frame.t_ns, nullptr, &T_w_i_target);
-  std::vector<std::size_t> first(frame.cams.size() + 1, 0);
-  for (std::size_t cam = 0; cam < frame.cams.size(); ++cam) first[cam + 1] = first[cam] + frame.cams[cam].size();
-  std::vector<double> terms(first.back(), 0.0);
-  std::vector<char> has_term(first.back(), 0);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, frame.cams.size()), [&](const tbb::blocked_range<std::size_t>& cams) {
-        for (std::size_t cam = cams.begin(); cam != cams.end(); ++cam) {
-          const std::vector<Keypoint>& kps = frame.cams[cam];
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kps.size(), 32),
-                            [&](const tbb::blocked_range<std::size_t>& r) {
-                              ObservationGeometry<Scalar> g;
-                              g.T_w_i_target = T_w_i_target;
-                              g.T_i_c_target = window_.T_i_c[cam];
-                              for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                                const Landmark<Scalar>* lm = window_.landmarks.find(kps[i].id);
-                                if (lm == nullptr || !window_.pose_of(lm->host.t_ns, nullptr, &g.T_w_i_host)) continue;
-                                g.T_i_c_host = window_.T_i_c[lm->host.cam];
-                                const double norm = double(landmark_in_target(g, lm->u, lm->inverse_distance).norm());
-                                if (norm <= 0) continue;
-                                terms[first[cam] + i] = double(lm->inverse_distance) / norm;
-                                has_term[first[cam] + i] = 1;
-                              }
-                            });
-        }
-      });
-  double sum_inverse = 0;
-  int count = 0;
-  for (std::size_t i = 0; i < terms.size(); ++i) {
-    if (has_term[i] == 0) continue;
-    sum_inverse += terms[i];
-    ++count;
-  }
-  average_depth_m_ = count > 0 && sum_inverse > 0 ? count / sum_inverse : config_.default_depth_m;
 }
 
 template <typename Scalar>

@@ -52,7 +52,6 @@ class SqrtVioEstimator final : public VioEstimator {
                                                                const Eigen::Vector3d& bias_accel) const;
   bool initialize(int64_t t_ns);
   void triangulate_new_landmarks(const FrameObservations& frame, int cam, int* created);
-  void compute_average_depth(const FrameObservations& frame);
   [[nodiscard]] PoseEstimate make_estimate(bool is_keyframe) const;
 
   BackendConfig config_;
