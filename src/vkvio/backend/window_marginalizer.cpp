@@ -37,7 +37,13 @@ void PendingPrior<Scalar>::start(MatX stacked, std::vector<int> marg_cols, std::
   marg_cols_ = std::move(marg_cols);
   keep_cols_ = std::move(keep_cols);
   pending_ = true;
-  task_.run([this] { prior_ = marginalize_sqrt<Scalar>(stacked_, marg_cols_, keep_cols_); });
+  task_.run([this] {
+    prior_ = marginalize_sqrt<Scalar>(stacked_, marg_cols_, keep_cols_);
+    // Freed as soon as it has served, as when it was marginalize_window()'s local: kept, it moved
+    // the landmark blocks' reallocations elsewhere in the heap, and their linearisation took
+    // ~1.5 % more CPU on one thread.
+    stacked_ = MatX();
+  });
 }
 
 template <typename Scalar>
