@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "vkvio/backend/reprojection.hpp"
@@ -21,25 +22,26 @@ double harmonic_average_depth_m(const SlidingWindow<Scalar>& window, const Frame
   for (std::size_t cam = 0; cam < frame.cams.size(); ++cam) first[cam + 1] = first[cam] + frame.cams[cam].size();
   std::vector<double> terms(first.back(), 0.0);
   std::vector<char> has_term(first.back(), 0);
-  const auto terms_of_camera = [&](std::size_t cam) {
-    const std::vector<Keypoint>& kps = frame.cams[cam];
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kps.size(), 32),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        ObservationGeometry<Scalar> g;
-                        g.T_w_i_target = T_w_i_target;
-                        g.T_i_c_target = window.T_i_c[cam];
-                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          const Landmark<Scalar>* lm = window.landmarks.find(kps[i].id);
-                          if (lm == nullptr || !window.pose_of(lm->host.t_ns, nullptr, &g.T_w_i_host)) continue;
-                          g.T_i_c_host = window.T_i_c[lm->host.cam];
-                          const double norm = double(landmark_in_target(g, lm->u, lm->inverse_distance).norm());
-                          if (norm <= 0) continue;
-                          terms[first[cam] + i] = double(lm->inverse_distance) / norm;
-                          has_term[first[cam] + i] = 1;
-                        }
-                      });
-  };
-  tbb::parallel_for(std::size_t{0}, frame.cams.size(), terms_of_camera);
+  // One flat range over every camera's keypoints: the tasks balance across cameras of unequal
+  // counts, and no parallel_for runs inside another.
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, terms.size(), 32), [&](const tbb::blocked_range<std::size_t>& r) {
+        ObservationGeometry<Scalar> g;
+        g.T_w_i_target = T_w_i_target;
+        for (std::size_t k = r.begin(); k != r.end(); ++k) {
+          const auto cam =
+              static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), k) - first.begin()) - 1;
+          const Keypoint& kp = frame.cams[cam][k - first[cam]];
+          const Landmark<Scalar>* lm = window.landmarks.find(kp.id);
+          if (lm == nullptr || !window.pose_of(lm->host.t_ns, nullptr, &g.T_w_i_host)) continue;
+          g.T_i_c_target = window.T_i_c[cam];
+          g.T_i_c_host = window.T_i_c[lm->host.cam];
+          const double norm = double(landmark_in_target(g, lm->u, lm->inverse_distance).norm());
+          if (norm <= 0) continue;
+          terms[k] = double(lm->inverse_distance) / norm;
+          has_term[k] = 1;
+        }
+      });
   double sum_inverse = 0;
   int count = 0;
   for (std::size_t i = 0; i < terms.size(); ++i) {
