@@ -11,6 +11,7 @@
 
 #include "vkvio/backend/sliding_window.hpp"
 #include "vkvio/backend/vio_estimator.hpp"
+#include "vkvio/backend/window_marginalizer.hpp"
 #include "vkvio/backend/window_optimizer.hpp"
 
 namespace vkvio::backend {
@@ -24,8 +25,8 @@ struct FramePhaseTimes {
   double marginalize_stack_ms = 0;
   double marginalize_qr_ms = 0;
   double marginalize_update_ms = 0;
-  double finish_ms = 0;                ///< average depth and the estimate
-  int marginalized_landmarks = 0;      ///< landmarks whose blocks went into the new prior
+  double finish_ms = 0;            ///< average depth and the estimate (beside the QR: its wait is marginalize_qr_ms)
+  int marginalized_landmarks = 0;  ///< landmarks whose blocks went into the new prior
   bool marginalized_keyframe = false;  ///< a keyframe pose left the window
 };
 
@@ -51,7 +52,6 @@ class SqrtVioEstimator final : public VioEstimator {
                                                                const Eigen::Vector3d& bias_accel) const;
   bool initialize(int64_t t_ns);
   void triangulate_new_landmarks(const FrameObservations& frame, int cam, int* created);
-  void compute_average_depth(const FrameObservations& frame);
   [[nodiscard]] PoseEstimate make_estimate(bool is_keyframe) const;
 
   BackendConfig config_;
@@ -76,6 +76,7 @@ class SqrtVioEstimator final : public VioEstimator {
   OptimizeStats last_stats_;
   FramePhaseTimes last_times_;
   OptimizerWorkspace<Scalar> optimizer_workspace_;
+  PendingPrior<Scalar> pending_prior_;  ///< a marginalisation's QR, running beside the frame's last steps
 };
 
 }  // namespace vkvio::backend
