@@ -31,6 +31,8 @@
 #   --out DIR            default out/compare_basalt/<SEQ name>
 #   --no-gpu-clock       do not sample nvidia-smi even where it exists
 #   --skip-basalt-fe     leave out basalt_frontend_timing (its FE and E2E are then "-")
+# Environment: COMPARE_RUN_TIMEOUT_S bounds each vkvio bench run (seconds; default 0 = none), so that
+# one stalled run cannot take a device call's whole time; its column is then missing and the exit 1.
 # Writes to OUT: table.txt (what is printed), compare.json, vkvio_<mode>_<frontend>/ (vkvio bench output),
 # basalt/ (trajectory.txt, vio.log, fe.log), clock_<run>.csv (nvidia-smi samples), eval_*.json.
 # Exit status: 0 when every run worked, 1 when a run failed (the table still has the others), 2 on
@@ -150,7 +152,7 @@ for pair in "${pairs[@]}"; do
     [[ $mode == kwthreaded ]] && args+=(--threaded)
     echo "compare_basalt: vkvio bench $name --frontends $fe ($mode) ..." >&2
     start_clock "vkvio_$tag"
-    "$vkvio" bench "${args[@]}" >"$out/vkvio_$tag.log" 2>&1 || { echo "compare_basalt: vkvio bench ($fe, $mode) failed: $(tail -2 "$out/vkvio_$tag.log")" >&2; failed=1; }
+    timeout "${COMPARE_RUN_TIMEOUT_S:-0}" "$vkvio" bench "${args[@]}" >"$out/vkvio_$tag.log" 2>&1 || { echo "compare_basalt: vkvio bench ($fe, $mode) failed: $(tail -2 "$out/vkvio_$tag.log")" >&2; failed=1; }
     stop_clock
     for run in "$out/vkvio_$tag"/*/; do
       [[ -f "$run/trajectory.csv" ]] || continue

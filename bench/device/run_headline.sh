@@ -75,7 +75,7 @@ t1=$SECONDS
 # HEAD_RUNS (compare_basalt --runs, e.g. sync:vulkan,kwsync:vulkan) replaces frontends x modes.
 which_runs=(--frontends cpu,vulkan --modes "${HEAD_MODES:-sync,threaded}")
 [[ -n "${HEAD_RUNS:-}" ]] && which_runs=(--runs "$HEAD_RUNS")
-timeout "${T_COMPARE:-420}" bench/compare_basalt.sh "$seq" --vkvio "$dev/bin/vkvio" --basalt "$work/basalt" \
+COMPARE_RUN_TIMEOUT_S=${COMPARE_RUN_TIMEOUT_S:-100} timeout "${T_COMPARE:-420}" bench/compare_basalt.sh "$seq" --vkvio "$dev/bin/vkvio" --basalt "$work/basalt" \
   "${which_runs[@]}" --lite --threads "$threads" --out "$O/compare" >"$O/compare.txt" 2>"$O/compare.log"
 echo "compare_basalt rc=$? in $((SECONDS - t1)) s" >>"$summary"
 
