@@ -24,6 +24,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Text read from the file (an encoding name), fit for a one-line message: control bytes as \xNN.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const unsigned char c : text) {
+    if (c < 0x20 || c == 0x7f) {
+      out += fmt::format("\\x{:02x}", c);
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
 std::string list_topics(const std::vector<BagTopic>& topics) {
   if (topics.empty()) return "the bag has no topic";
   std::vector<std::string> names;
@@ -184,7 +197,7 @@ BagDatasetReader::BagDatasetReader(std::unique_ptr<BagSource> source, DatasetFor
   for (std::size_t i : image_topics) {
     if (!data[i].bad_encoding.empty()) {
       throw make_error("{}: topic {} has image encoding '{}', which is not handled (handled: {})", bag, topics[i].name,
-                       data[i].bad_encoding, handled_image_encodings());
+                       printable(data[i].bad_encoding), handled_image_encodings());
     }
   }
   for (std::size_t i : image_topics) {
