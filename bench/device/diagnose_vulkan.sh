@@ -14,7 +14,7 @@ for d in /usr/local/nvidia/share/vulkan/icd.d /usr/share/vulkan/icd.d /etc/vulka
   ls -la "$d" 2>/dev/null
   for f in "$d"/*.json; do [[ -f $f ]] && { echo "-- $f"; cat "$f"; cands+=("$f"); }; done
 done
-while IFS= read -r f; do cands+=("$f"); echo "found $f"; done < <(find / -xdev -name '*nvidia*icd*.json' 2>/dev/null | grep -v "^/proc" | head -5)
+while IFS= read -r f; do [[ " ${cands[*]} " == *" $f "* ]] || { cands+=("$f"); echo "found $f"; }; done < <(find / -xdev -name '*nvidia*icd*.json' 2>/dev/null | head -5)
 echo "== NVIDIA libraries"
 ldconfig -p | grep -i -E 'GLX_nvidia|nvidia-gpucomp|nvidia-glcore|libvulkan' | head
 find / -xdev -name 'libGLX_nvidia.so*' 2>/dev/null | head -5
