@@ -37,12 +37,17 @@ nlohmann::json to_json(const Stats& s) {
 }
 
 Timings time_frames(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int warmup, bool gpu, bool in_place,
-                    bool eight_bit, double pace_ms) {
+                    bool eight_bit, double pace_ms, bool as_pipeline) {
   Timings t;
   double points = 0;
+  FrameObservations obs;
   for (std::size_t f = 0; f < frames.size(); ++f) {
     if (f > 0 && pace_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(pace_ms));
-    FrameObservations obs;
+    const KeypointsPerCamera prediction = obs.cams;  // the previous frame's positions
+    if (as_pipeline) {
+      // A few cm of change per frame, as a moving rig's average landmark depth.
+      fe.set_depth_guess_m(2.0 + 0.01 * static_cast<double>(f % 16));
+    }
 #if VKVIO_WITH_VULKAN
     if (in_place) {
       auto& vk = static_cast<frontend::vulkan::VulkanFrontend&>(fe);
@@ -65,15 +70,15 @@ Timings time_frames(frontend::Frontend& fe, const std::vector<FrameSet>& frames,
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - write_start).count();
       if (static_cast<int>(f) >= warmup) t.in_place_write.push_back(write_ms);
       obs =
-          vk.process_in_place(frames[f].t_ns, frames[f].frame_index, nullptr,
+          vk.process_in_place(frames[f].t_ns, frames[f].frame_index, as_pipeline && f > 0 ? &prediction : nullptr,
                               eight_bit ? frontend::vulkan::InputFormat::Gray8 : frontend::vulkan::InputFormat::Gray16);
     } else {
-      obs = fe.process(frames[f]);
+      obs = fe.process(frames[f], as_pipeline && f > 0 ? &prediction : nullptr);
     }
 #else
     (void)in_place;
     (void)eight_bit;
-    obs = fe.process(frames[f]);
+    obs = fe.process(frames[f], as_pipeline && f > 0 ? &prediction : nullptr);
 #endif
     if (f == 0) {
       t.first_wall = fe.last_times().total_ms;
@@ -102,6 +107,7 @@ Timings time_frames(frontend::Frontend& fe, const std::vector<FrameSet>& frames,
       t.dispatches = g.dispatches;
       t.barriers = g.barriers;
       t.keep_warm_dispatches = static_cast<frontend::vulkan::VulkanFrontend&>(fe).keep_warm_dispatches();
+      for (const auto& [name, ms] : frontend::vulkan::host_steps(g, s.total_ms)) t.host_steps[name].push_back(ms);
     }
 #else
     (void)gpu;
@@ -127,6 +133,7 @@ nlohmann::json timings_json(const Timings& t) {
     j["host_record"] = to_json(stats_of(t.host_record));
     j["host_submit_wait"] = to_json(stats_of(t.host_submit_wait));
     j["host_results"] = to_json(stats_of(t.host_results));
+    for (const auto& [name, series] : t.host_steps) j["host_steps"][name] = to_json(stats_of(series));
   }
   if (!t.in_place_write.empty()) j["in_place_image_write_not_in_wall"] = to_json(stats_of(t.in_place_write));
   const double p50 = stats_of(t.wall).p50;

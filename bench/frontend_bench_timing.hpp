@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "vkvio/core/frame_set.hpp"
@@ -25,6 +27,9 @@ struct Timings {
   uint64_t keep_warm_dispatches = 0;
   std::vector<double> wall, pyramid, tracking, detection, matching, gpu_total, upload, readback;
   std::vector<double> host_inputs, host_record, host_submit_wait, host_results;
+  /// Vulkan: every host step of the frame (GpuStageTimes::host_*_ms, named without "host_"), and
+  /// "without_wait": the frame's wall time less its fence wait (the host's own work).
+  std::map<std::string, std::vector<double>> host_steps;
   std::vector<double> in_place_write;  ///< in-place mode: the untimed image write into upload memory
   double points_per_frame = 0;
 };
@@ -37,8 +42,11 @@ struct Timings {
 /// `eight_bit` (with in_place): the images are written as 8-bit pixels (input_images8), as an 8-bit
 /// decoder would; only for sequences whose 16-bit pixels all have a zero low byte.
 /// `pace_ms` > 0: that long idle (sleeping) after each frame, as between the frames of a real run.
+/// `as_pipeline`: process() (or process_in_place()) called as the odometry calls it: the backend's depth
+/// guess handed over before each frame (varying, as the backend's average depth does: the non-overlap
+/// cells are recomputed) and the previous frame's keypoints given as the predicted positions.
 Timings time_frames(frontend::Frontend& fe, const std::vector<FrameSet>& frames, int warmup, bool gpu,
-                    bool in_place = false, bool eight_bit = false, double pace_ms = 0);
+                    bool in_place = false, bool eight_bit = false, double pace_ms = 0, bool as_pipeline = false);
 
 /// The statistics of every series, the first frame and (Vulkan) the work recorded per frame.
 nlohmann::json timings_json(const Timings& t);

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   frontend::vulkan::VulkanTuning tuning;
   bool no_spin_wait = false, no_batch = false, no_direct_level0 = false, no_prerecord = false,
        no_results_to_host = false, no_narrow_8bit = false;
-  bool no_in_place = false, no_timestamps = false;
+  bool no_in_place = false, no_timestamps = false, as_pipeline = false;
 #endif
   app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
   app.add_option("--warmup", warmup, "warm-up frames, not measured");
@@ -111,6 +111,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-narrow-8bit", no_narrow_8bit,
                "copy mode: copy 8-bit content as 16-bit pixels (default: written as 8-bit pixels, as in-place8)");
   app.add_flag("--no-timestamps", no_timestamps, "no GPU timestamps (GPU stage columns then read 0)");
+  app.add_flag("--as-pipeline", as_pipeline,
+               "also a row 'vk pipeline': process() called as the odometry calls it (8-bit content narrowed, "
+               "predicted positions, a varying depth guess)");
   app.add_flag("--no-in-place", no_in_place, "skip the second Vulkan run with images decoded in place (zero copy)");
   app.add_flag("--no-results-to-host", no_results_to_host,
                "tracking writes device memory and the final copy carries tracks and matches too");
@@ -176,7 +179,8 @@ int main(int argc, char** argv) {
         "rows: 'vk copy' = process(), images copied into upload memory inside the timed frame (8-bit content as\n"
         "      8-bit pixels unless --no-narrow-8bit); 'vk in-place' =\n"
         "      images already in upload memory (written before the frame, as a decoder would; not timed);\n"
-        "      'vk in-place8' = the same with 8-bit pixels (only for 8-bit content; GPU reads half the bytes)\n");
+        "      'vk in-place8' = the same with 8-bit pixels (only for 8-bit content; GPU reads half the bytes);\n"
+        "      'vk pipeline' (--as-pipeline) = process() as the odometry calls it\n");
 #endif
     fmt::print("{:<24} {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8}\n", "case / frontend", "points",
                "wall mean", "wall std", "wall p99", "gpu total", "pyramid", "tracking", "detect", "speedup");
@@ -228,9 +232,10 @@ int main(int argc, char** argv) {
         const std::string pace_label = paced ? fmt::format(" @{:g}ms", pace_ms) : "";
         const std::vector<FrameSet> part(sequence.begin(), sequence.begin() + (paced ? paced_frames : frames));
         const int row_warmup = paced ? 10 : warmup;
-        for (const int mode : {0, 1, 2}) {
-          const bool in_place = mode >= 1, eight_bit = mode == 2;
+        for (const int mode : {0, 1, 2, 3}) {
+          const bool in_place = mode == 1 || mode == 2, eight_bit = mode == 2, pipeline = mode == 3;
           if (in_place && no_in_place) continue;
+          if (pipeline && !as_pipeline) continue;
           if (eight_bit && !eight_bit_content) continue;
           const auto construct_start = std::chrono::steady_clock::now();
           frontend::vulkan::VulkanFrontend vk(config, calib, options, tuning);
@@ -249,10 +254,11 @@ int main(int argc, char** argv) {
                        info.subgroup_size,
                        vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared");
           }
-          const Timings t = time_frames(vk, part, row_warmup, true, in_place, eight_bit, pace_ms);
+          const Timings t = time_frames(vk, part, row_warmup, true, in_place, eight_bit, pace_ms, pipeline);
           const Stats wall = stats_of(t.wall);
           const std::string key = (eight_bit  ? "vulkan_in_place_8bit"
                                    : in_place ? "vulkan_in_place"
+                                   : pipeline ? "vulkan_pipeline"
                                               : "vulkan") +
                                   pace_key;
           jc[key] = timings_json(t);
@@ -261,6 +267,7 @@ int main(int argc, char** argv) {
           jc[key]["variant"] = vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared";
           jc[key]["input_mode"] = eight_bit  ? "in-place 8-bit (image write into upload memory not timed)"
                                   : in_place ? "in-place (image write into upload memory not timed)"
+                                  : pipeline ? "copy, called as the odometry calls process()"
                                              : "copy (memcpy timed)";
           if (cpu_mean > 0) jc["speedup_wall_mean" + key.substr(6)] = cpu_mean / wall.mean;
           // rest: the frame's host time outside those phases (contract checks, timestamp read-out).
@@ -272,6 +279,15 @@ int main(int argc, char** argv) {
               "", stats_of(t.host_inputs).mean, stats_of(t.host_record).mean, stats_of(t.host_submit_wait).mean,
               stats_of(t.host_results).mean, wall.mean - host_phases_ms,
               in_place ? fmt::format("; untimed in-place image write {:.3f}", stats_of(t.in_place_write).mean) : "");
+          const auto step = [&](const char* name) { return stats_of(t.host_steps.at(name)).mean; };
+          fmt::print(
+              "{:<24} host steps: checks {:.3f} images {:.3f} track inputs {:.3f} seeds {:.3f} record {:.3f} submit "
+              "{:.3f} wait {:.3f} (GPU {:.3f}) read {:.3f} filter {:.3f} timestamps {:.3f} output {:.3f} | without "
+              "wait {:.3f} "
+              "ms\n",
+              "", step("checks"), step("images"), step("track_inputs"), step("seeds"), step("record"), step("submit"),
+              step("wait"), step("gpu"), step("read"), step("filter"), step("timestamps"), step("output"),
+              step("without_wait"));
           fmt::print(
               "{:<24} first frame {:.3f} ms (GPU {:.3f}; {:.2f}x the median) | construction {:.1f} ms | {} dispatches, "
               "{} barriers per frame{}\n",
@@ -282,6 +298,7 @@ int main(int argc, char** argv) {
                      c.name +
                          (eight_bit  ? " vk in-place8"
                           : in_place ? " vk in-place"
+                          : pipeline ? " vk pipeline"
                                      : " vk copy") +
                          pace_label,
                      t.points_per_frame, wall.mean, wall.std, wall.p99, stats_of(t.gpu_total).mean,

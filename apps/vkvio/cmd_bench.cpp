@@ -47,7 +47,8 @@ struct BenchArgs {
   std::string device;
   bool gpu_keep_warm = false;
   bool force = false;
-  std::string dask;  ///< a Dask scheduler address, "local" or "local:N": the runs as Dask tasks
+  bool frontend_steps = false;  ///< print the frontend's host steps after each run
+  std::string dask;             ///< a Dask scheduler address, "local" or "local:N": the runs as Dask tasks
   BagCliOptions bag;
 };
 
@@ -90,6 +91,12 @@ eval::RunSummary run_case(const BenchArgs& args, const io::DatasetReader& datase
   callbacks.stop = signals.flag();  // a signal ends this run with the frames so far, marked
   const pipeline::RunResult result = pipeline::run_dataset(dataset, calib, options, callbacks);
   progress.done();
+  if (args.frontend_steps && !result.frontend_host_steps_ms.empty()) {
+    std::string steps;
+    for (const auto& [name, ms] : result.frontend_host_steps_ms) steps += fmt::format(" {} {:.4f}", name, ms);
+    fmt::print("  {} {}{}: frontend host steps, mean ms per frame:{}\n", dataset_name, c.frontend,
+               c.lite ? " lite" : "", steps);
+  }
 
   pipeline::RunDescription description;
   description.dataset_name = dataset_name;
@@ -239,6 +246,9 @@ void register_bench_command(CLI::App& app) {
                 "Vulkan frontend: a tiny dispatch every 2 ms between frames keeps an idling GPU at its "
                 "working clock (costs power; clocks are never changed; docs/vulkan_frontend.md)");
   cmd->add_flag("--force", args->force, pipeline::force_help());
+  cmd->add_flag("--frontend-steps", args->frontend_steps,
+                "print each run's frontend host steps (Vulkan: checks, images, ..., wait, ...), mean ms per frame: "
+                "what its FE is made of");
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the "
                 "other frame); default: one after the other per frame");

@@ -3,6 +3,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "vkvio/camera/calibration.hpp"
 #include "vkvio/core/frame_set.hpp"
@@ -35,6 +37,10 @@ class Frontend {
   [[nodiscard]] virtual std::string name() const = 0;
   /// What it runs on: the CPU's model name, the GPU's name.
   [[nodiscard]] virtual std::string device_name() const = 0;
+  /// What the host time of a frame (FrontendStageTimes::total_ms) is made of: per step, its mean ms
+  /// over the complete frames so far, for benchmarks of the whole pipeline; empty where the frontend
+  /// does not split it. Not while process() runs on another thread.
+  [[nodiscard]] virtual std::vector<std::pair<std::string, double>> host_step_means_ms() const { return {}; }
 };
 
 }  // namespace vkvio::frontend

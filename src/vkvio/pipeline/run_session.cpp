@@ -186,6 +186,7 @@ RunResult run_dataset(const io::DatasetReader& dataset, const camera::Calibratio
   };
   result.interrupted = !feed(dataset, next_frame, odo, collect, &clock, callbacks.stop);
   collect();
+  result.frontend_host_steps_ms = odo.frontend().host_step_means_ms();  // feed() joined the threads
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   result.frames_released_late = clock.late_frames();
   result.imu_samples_rejected = odo.num_rejected_imu_samples();

@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vkvio/backend/backend_config.hpp"
@@ -89,7 +90,9 @@ struct RunResult {
   std::size_t frames_expected = 0;            ///< frames the run would push without stop or errors
   double wall_time_s = 0.0;                   ///< first frame in to last result out
   std::string frontend_name;
-  std::string device;                        ///< CPU model or GPU name
+  std::string device;  ///< CPU model or GPU name
+  /// The frontend's host steps, mean ms per frame (frontend::Frontend::host_step_means_ms; Vulkan).
+  std::vector<std::pair<std::string, double>> frontend_host_steps_ms;
   odometry::OdometryConfig odometry_config;  ///< as the pipeline ran (timing definitions)
   pipeline::PlaybackOptions playback;
   bool synchronous = false;

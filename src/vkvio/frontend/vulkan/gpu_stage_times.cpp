@@ -14,6 +14,38 @@ void read_gpu_stage_times(gpu::TimestampQueries& ts, GpuStageTimes& times) {
   times.total_ms = ts.elapsed_ms(kStart, kEnd);
 }
 
+HostSteps host_steps(const GpuStageTimes& t, double frame_ms) {
+  return {{{"checks", t.host_checks_ms},
+           {"images", t.host_images_ms},
+           {"track_inputs", t.host_track_inputs_ms},
+           {"seeds", t.host_seeds_ms},
+           {"record", t.host_record_ms},
+           {"submit", t.host_submit_ms},
+           {"wait", t.host_wait_ms},
+           {"read", t.host_read_ms},
+           {"filter", t.host_filter_ms},
+           {"timestamps", t.host_timestamps_ms},
+           {"output", t.host_output_ms},
+           {"without_wait", frame_ms - t.host_wait_ms},
+           {"gpu", t.total_ms}}};
+}
+
+void HostStepTotals::add(const GpuStageTimes& times, double frame_ms) {
+  const HostSteps steps = host_steps(times, frame_ms);
+  for (std::size_t i = 0; i < steps.size(); ++i) sums_ms_[i] += steps[i].second;
+  ++frames_;
+}
+
+std::vector<std::pair<std::string, double>> HostStepTotals::means_ms() const {
+  std::vector<std::pair<std::string, double>> means;
+  if (frames_ == 0) return means;
+  const HostSteps names = host_steps({}, 0);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    means.emplace_back(names[i].first, sums_ms_[i] / static_cast<double>(frames_));
+  }
+  return means;
+}
+
 void add_to_stage_times(const GpuStageTimes& gpu_times, FrontendStageTimes& times) {
   times.pyramid_ms = gpu_times.upload_ms + gpu_times.pyramid_ms;
   times.tracking_ms = gpu_times.tracking_ms;

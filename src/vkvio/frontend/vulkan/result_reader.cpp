@@ -63,7 +63,6 @@ void ResultReader::read(const FrameState& state, KeypointsPerCamera& keypoints, 
       ids.assign(std::move(fresh), keypoints[cam]);
     }
   }
-  check_other_cameras(keypoints);
 }
 
 void ResultReader::read_matches(const std::byte* base, const FrameState& state, std::size_t first_new,
@@ -107,7 +106,7 @@ void ResultReader::drop_matched_cells(std::vector<NewKeypoint>& fresh, std::size
   std::erase_if(fresh, [&](const NewKeypoint& p) { return occupied[static_cast<std::size_t>(p.cell)] != 0; });
 }
 
-void ResultReader::check_other_cameras(KeypointsPerCamera& keypoints) const {
+void ResultReader::filter(KeypointsPerCamera& keypoints) const {
   // Epipolar check against cam0, then duplicate tracks, on the host: the CPU frontend's
   // rule, in the one place both frontends share (frontend_contract.hpp).
   filter_against_cam0(keypoints, *rig_, *config_,

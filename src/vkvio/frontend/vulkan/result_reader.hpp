@@ -23,13 +23,15 @@ class ResultReader {
   ResultReader(const FrameLayout& layout, const FrontendConfig& config, const RigGeometry& rig, gpu::Buffer& readback);
 
   /// `keypoints`: the previous frame's (those state.track_sources index), replaced by this frame's.
+  /// Then call filter().
   void read(const FrameState& state, KeypointsPerCamera& keypoints, KeypointIdAllocator& ids) const;
+  /// The last step of a frame's results: the epipolar check and the duplicate-track rule of cameras >= 1.
+  void filter(KeypointsPerCamera& keypoints) const;
 
  private:
   [[nodiscard]] std::vector<NewKeypoint> fresh_detections(const std::byte* base, std::size_t cam) const;
   void read_matches(const std::byte* base, const FrameState& state, std::size_t first_new,
                     KeypointsPerCamera& keypoints) const;
-  void check_other_cameras(KeypointsPerCamera& keypoints) const;
   /// Drops from `fresh` (camera `cam`'s non-overlap detections) those in a cell that one of
   /// `points` (the camera's matches of this frame) occupies.
   void drop_matched_cells(std::vector<NewKeypoint>& fresh, std::size_t cam, std::span<const Keypoint> points) const;

@@ -192,6 +192,7 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
   FrameObservations out = std::move(frame.observations);
   times_ = {};
   gpu_times_ = {};
+  gpu_times_.host_checks_ms = ms_since(frame_start);
   if (!frame.complete) {
     times_.total_ms = ms_since(frame_start);
     return out;
@@ -209,8 +210,11 @@ FrameObservations VulkanFrontend::process(const FrameSet& frames, const Keypoint
                  layout_->image_sizes[cam].x(), layout_->image_sizes[cam].y());
   }
   with_remedy(frames.frame_index, frames.t_ns, [&] { run_frame(&frames, predicted_px); });
+  const auto output_start = Clock::now();
   out.cams = keypoints_;
+  gpu_times_.host_output_ms = ms_since(output_start);
   times_.total_ms = ms_since(frame_start);
+  host_totals_.add(gpu_times_, times_.total_ms);
   return out;
 }
 
@@ -246,12 +250,17 @@ FrameObservations VulkanFrontend::process_in_place(int64_t t_ns, std::size_t fra
   gpu_times_ = {};
   state_.format = format;
   if (format == InputFormat::Gray8 && !recorder_->level0_from_upload(format)) {
+    const auto widen_start = Clock::now();
     writer_->widen_8bit_images();  // the copy path moves 16-bit pixels
     state_.format = InputFormat::Gray16;
+    gpu_times_.host_images_ms = ms_since(widen_start);
   }
   with_remedy(frame_index, t_ns, [&] { run_frame(nullptr, predicted_px); });
+  const auto output_start = Clock::now();
   out.cams = keypoints_;
+  gpu_times_.host_output_ms = ms_since(output_start);
   times_.total_ms = ms_since(frame_start);
+  host_totals_.add(gpu_times_, times_.total_ms);
   return out;
 }
 
@@ -279,8 +288,12 @@ void VulkanFrontend::submit_whole_frame() {
   gpu_times_.dispatches = recording->recorder->recorded_dispatches();
   gpu_times_.barriers = recording->recorder->recorded_barriers();
   mark = Clock::now();
-  recording->recorder->submit_and_wait();  // the one submit of the frame
-  gpu_times_.host_submit_wait_ms = ms_since(mark);
+  recording->recorder->submit();  // the one submit of the frame
+  gpu_times_.host_submit_ms = ms_since(mark);
+  mark = Clock::now();
+  recording->recorder->wait();
+  gpu_times_.host_wait_ms = ms_since(mark);
+  gpu_times_.host_submit_wait_ms = gpu_times_.host_submit_ms + gpu_times_.host_wait_ms;
 }
 
 void VulkanFrontend::submit_split_frame() {
@@ -293,7 +306,7 @@ void VulkanFrontend::submit_split_frame() {
                     gpu::CommandRecorder::Usage::OneTime);
   gpu_times_.dispatches = recording.recorder->recorded_dispatches();
   gpu_times_.barriers = recording.recorder->recorded_barriers();
-  recording.recorder->submit_and_wait();
+  submit_and_time(*recording.recorder);
   const double depth_m = depth_guess_.matching_depth_m(config_);
   writer_->write_match_inputs(resources_->readback, rig_, depth_m, state_);
   writer_->write_track_jobs(RecordPart::FromMatching, state_);
@@ -301,8 +314,19 @@ void VulkanFrontend::submit_split_frame() {
                     gpu::CommandRecorder::Usage::OneTime);
   gpu_times_.dispatches += recording.recorder->recorded_dispatches();
   gpu_times_.barriers += recording.recorder->recorded_barriers();
-  recording.recorder->submit_and_wait();
-  gpu_times_.host_submit_wait_ms = ms_since(start);
+  submit_and_time(*recording.recorder);
+  gpu_times_.host_submit_wait_ms = gpu_times_.host_submit_ms + gpu_times_.host_wait_ms;
+  // The rest of the two submits' time: recording, and the match inputs between them.
+  gpu_times_.host_record_ms = ms_since(start) - gpu_times_.host_submit_wait_ms;
+}
+
+void VulkanFrontend::submit_and_time(gpu::CommandRecorder& recorder) {
+  auto mark = Clock::now();
+  recorder.submit();
+  gpu_times_.host_submit_ms += ms_since(mark);
+  mark = Clock::now();
+  recorder.wait();
+  gpu_times_.host_wait_ms += ms_since(mark);
 }
 
 void VulkanFrontend::run_frame(const FrameSet* frames, const KeypointsPerCamera* predicted_px) {
@@ -312,11 +336,16 @@ void VulkanFrontend::run_frame(const FrameSet* frames, const KeypointsPerCamera*
         tuning_.narrow_8bit_input && !wide_input_seen_ && recorder_->level0_from_upload(InputFormat::Gray8);
     state_.format = writer_->write_images(*frames, try_8bit);
     wide_input_seen_ = wide_input_seen_ || (try_8bit && state_.format == InputFormat::Gray16);
+    gpu_times_.host_images_ms = ms_since(mark);
   }
+  mark = Clock::now();
   writer_->write_track_inputs(state_, keypoints_, predicted_px);
+  gpu_times_.host_track_inputs_ms = ms_since(mark);
+  mark = Clock::now();
   writer_->write_occupancy_seeds(
       [this](std::size_t cam) -> const std::vector<uint8_t>& { return nonoverlap_cells(cam); });
-  gpu_times_.host_inputs_ms = ms_since(mark);
+  gpu_times_.host_seeds_ms = ms_since(mark);
+  gpu_times_.host_inputs_ms = gpu_times_.host_images_ms + gpu_times_.host_track_inputs_ms + gpu_times_.host_seeds_ms;
   {
     const FrameOnQueue on_queue(keep_warm_.get());
     if (config_.matching_guess == MatchingGuess::SamePixel) {
@@ -327,10 +356,16 @@ void VulkanFrontend::run_frame(const FrameSet* frames, const KeypointsPerCamera*
   }
   mark = Clock::now();
   reader_->read(state_, keypoints_, ids_);
-  gpu_times_.host_results_ms = ms_since(mark);
+  gpu_times_.host_read_ms = ms_since(mark);
+  mark = Clock::now();
+  reader_->filter(keypoints_);
+  gpu_times_.host_filter_ms = ms_since(mark);
+  gpu_times_.host_results_ms = gpu_times_.host_read_ms + gpu_times_.host_filter_ms;
 
+  mark = Clock::now();
   read_gpu_stage_times(*state_.timestamps, gpu_times_);
   add_to_stage_times(gpu_times_, times_);
+  gpu_times_.host_timestamps_ms = ms_since(mark);
   state_.advance();
 }
 

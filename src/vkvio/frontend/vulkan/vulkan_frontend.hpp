@@ -31,6 +31,10 @@
 #include "vkvio/frontend/vulkan/vulkan_tuning.hpp"
 #include "vkvio/gpu/context.hpp"
 
+namespace vkvio::gpu {
+class CommandRecorder;
+}
+
 namespace vkvio::frontend::vulkan {
 
 struct FrameLayout;
@@ -73,6 +77,9 @@ class VulkanFrontend final : public Frontend {
   void set_depth_guess_m(double depth_m) override;
   [[nodiscard]] std::string device_name() const override { return device_info().name; }
   [[nodiscard]] const GpuStageTimes& last_gpu_times() const { return gpu_times_; }
+  [[nodiscard]] std::vector<std::pair<std::string, double>> host_step_means_ms() const override {
+    return host_totals_.means_ms();
+  }
   /// The level-0 pixel format the GPU read in the last frame (process(): Gray8 for narrowed 8-bit content).
   [[nodiscard]] InputFormat last_input_format() const { return state_.format; }
   [[nodiscard]] const gpu::DeviceInfo& device_info() const { return context_->info(); }
@@ -97,6 +104,8 @@ class VulkanFrontend final : public Frontend {
   void submit_whole_frame();
   /// Reprojection guesses need the camera models: two submits, the host computing them in between.
   void submit_split_frame();
+  /// Submits and waits, adding both host times to gpu_times_.
+  void submit_and_time(gpu::CommandRecorder& recorder);
   [[nodiscard]] const std::vector<uint8_t>& nonoverlap_cells(std::size_t cam);
 
   FrontendConfig config_;
@@ -122,6 +131,7 @@ class VulkanFrontend final : public Frontend {
   NonOverlapCells nonoverlap_;
   FrontendStageTimes times_;
   GpuStageTimes gpu_times_;
+  HostStepTotals host_totals_;  ///< of every complete frame
 };
 
 }  // namespace vkvio::frontend::vulkan
