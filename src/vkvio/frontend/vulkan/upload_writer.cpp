@@ -118,12 +118,19 @@ void UploadWriter::write_track_inputs(FrameState& state, KeypointsPerCamera& key
       throw make_error("vulkan frontend: camera {} has {} tracked points, more than the {} allocated", cam,
                        points.size(), l.points_capacity);
     }
+    // Both lists ascend in id: one walk through the predictions finds each point's (what
+    // find_by_id's binary search per point gives, in linear time).
+    static const std::vector<Keypoint> kNoPredictions;
+    const std::vector<Keypoint>& predicted =
+        predicted_px != nullptr && cam < predicted_px->size() ? (*predicted_px)[cam] : kNoPredictions;
+    std::size_t next_prediction = 0;
     for (std::size_t i = 0; i < points.size(); ++i) {
       const Keypoint& kp = points[i];
+      while (next_prediction < predicted.size() && predicted[next_prediction].id < kp.id) ++next_prediction;
       if (is_masked(*config_, cam, kp.px)) continue;
       Eigen::Vector2f guess = kp.px;
-      if (predicted_px != nullptr && cam < predicted_px->size()) {
-        if (const Keypoint* p = find_by_id((*predicted_px)[cam], kp.id)) guess = p->px;
+      if (next_prediction < predicted.size() && predicted[next_prediction].id == kp.id) {
+        guess = predicted[next_prediction].px;
       }
       inputs[sources.size()] = {kp.px.x(), kp.px.y(), guess.x(), guess.y()};
       sources.push_back(static_cast<uint32_t>(i));

@@ -193,6 +193,53 @@ TEST(VulkanFrontend, IncompleteFrameIsSkippedAndTrackingResumesAsOnTheCpu) {
   EXPECT_EQ(gpu_frontend.validation_message_count(), 0);
 }
 
+// The backend's predicted positions start each listed id's tracking, as on the CPU: ids of every
+// third point moved far off (so that their tracks change), others nudged, some not listed, and an
+// id the frontend does not have.
+TEST(VulkanFrontend, PredictedPositionsStartTrackingAsOnTheCpu) {
+  VKVIO_REQUIRE_VULKAN();
+  const FrontendConfig config;
+  const auto calib = test::pinhole_rig(2, 320, 240);
+  const auto frames = test::synthetic_frames(2, 320, 240, 5);
+  VulkanFrontend gpu_frontend(config, calib, gpu::test::test_context_options());
+  VulkanFrontend unpredicted(config, calib, gpu::test::test_context_options());
+  cpu::CpuFrontend cpu_frontend(config, calib);
+  FrameObservations previous;
+  int compared = 0, changed_by_prediction = 0;
+  for (const FrameSet& frame : frames) {
+    KeypointsPerCamera prediction(previous.cams.size());
+    for (std::size_t cam = 0; cam < previous.cams.size(); ++cam) {
+      for (const Keypoint& kp : previous.cams[cam]) {
+        if (kp.id % 3 == 1) continue;  // not listed: starts at its previous position
+        const Eigen::Vector2f offset = kp.id % 3 == 0 ? Eigen::Vector2f(25.0f, -20.0f) : Eigen::Vector2f(0.4f, -0.3f);
+        prediction[cam].push_back({kp.id, kp.px + offset, kp.score});
+      }
+      prediction[cam].push_back({KeypointId{1} << 40, Eigen::Vector2f(10, 10), 1.0f});  // no such point
+    }
+    const KeypointsPerCamera* guess = previous.cams.empty() ? nullptr : &prediction;
+    const FrameObservations actual = gpu_frontend.process(frame, guess);
+    const FrameObservations expected = cpu_frontend.process(frame, guess);
+    const FrameObservations without = unpredicted.process(frame);
+    for (std::size_t cam = 0; cam < 2; ++cam) {
+      ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << frame.frame_index;
+      for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
+        EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id);
+        EXPECT_LT((actual.cams[cam][i].px - expected.cams[cam][i].px).norm(), 0.01f);
+        ++compared;
+      }
+      bool same = actual.cams[cam].size() == without.cams[cam].size();
+      for (std::size_t i = 0; same && i < actual.cams[cam].size(); ++i) {
+        same = actual.cams[cam][i].id == without.cams[cam][i].id && actual.cams[cam][i].px == without.cams[cam][i].px;
+      }
+      changed_by_prediction += same ? 0 : 1;
+    }
+    previous = actual;
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(changed_by_prediction, 0) << "the far-off predictions must lose or move tracks";
+  EXPECT_EQ(gpu_frontend.validation_message_count(), 0);
+}
+
 // Images written in place (input_images / input_images8 + process_in_place) give exactly what
 // process() gives: 16-bit copied or read by the level-1 dispatch, 8-bit read by the GPU, and 8-bit
 // widened on the host (copy path).
