@@ -34,7 +34,8 @@
 # Environment: COMPARE_RUN_TIMEOUT_S bounds each vkvio bench run (seconds; default 0 = none), so that
 # one stalled run cannot take a device call's whole time; its column is then missing and the exit 1.
 # Writes to OUT: table.txt (what is printed), compare.json, vkvio_<mode>_<frontend>/ (vkvio bench output),
-# basalt/ (trajectory.txt, vio.log, fe.log), clock_<run>.csv (nvidia-smi samples), eval_*.json.
+# frontend_steps.txt (what each Vulkan run's FE is made of, printed after the table), basalt/
+# (trajectory.txt, vio.log, fe.log), clock_<run>.csv (nvidia-smi samples), eval_*.json.
 # Exit status: 0 when every run worked, 1 when a run failed (the table still has the others), 2 on
 # bad arguments or missing inputs.
 set -uo pipefail
@@ -144,7 +145,8 @@ for pair in "${pairs[@]}"; do
   mode=${pair%%:*} fe=${pair#*:}
   {
     tag="${mode}_$fe"
-    args=("$seq_dir" --calib "$calib" --config "$config" --frontends "$fe" --out "$out/vkvio_$tag")
+    # --frontend-steps: the log gets what the run's FE is made of (Vulkan host steps; printed below).
+    args=("$seq_dir" --calib "$calib" --config "$config" --frontends "$fe" --out "$out/vkvio_$tag" --frontend-steps)
     [[ $lite == 1 ]] && args+=(--lite)
     [[ $mode == threaded ]] && args+=(--threaded)
     [[ $mode == waited ]] && args+=(--threaded --prediction-wait)
@@ -321,4 +323,10 @@ json.dump({"sequence": name, "config": config, "basalt_threads": int(threads), "
 os.replace(tmp, os.path.join(out, "compare.json"))
 sys.exit(0 if columns and ok(basalt["ate_m"]) and all(ok(c["ate_m"]) for c in columns) else 1)
 PY
+# What each Vulkan run's FE is made of (vkvio bench --frontend-steps; none for the CPU frontend).
+for log in "$out"/vkvio_*.log; do
+  [[ -f "$log" ]] || continue
+  tag=$(basename "$log" .log)
+  grep -h "frontend host steps" "$log" | sed "s/^ */${tag#vkvio_}: /"
+done | tee "$out/frontend_steps.txt"
 exit $failed
