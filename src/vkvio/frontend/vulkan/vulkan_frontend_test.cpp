@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -63,6 +64,21 @@ void expect_parity(const Comparison& c, const char* what) {
   // ≥ 99.5 % of the keypoints with the same id (a flipped track decision changes later cells).
   EXPECT_LE(c.ids_only_one, static_cast<int>(0.005 * (c.ids_both + c.ids_only_one))) << what;
   EXPECT_LT(c.max_error_px, 0.01f) << what;
+}
+
+// Same ids in the same order, positions within float tolerance, every camera; the points compared.
+int expect_same_keypoints(const FrameObservations& actual, const FrameObservations& expected, std::size_t frame) {
+  int compared = 0;
+  EXPECT_EQ(actual.cams.size(), expected.cams.size()) << "frame " << frame;
+  for (std::size_t cam = 0; cam < std::min(actual.cams.size(), expected.cams.size()); ++cam) {
+    EXPECT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << frame << ", camera " << cam;
+    for (std::size_t i = 0; i < std::min(actual.cams[cam].size(), expected.cams[cam].size()); ++i) {
+      EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id) << "frame " << frame;
+      EXPECT_LT((actual.cams[cam][i].px - expected.cams[cam][i].px).norm(), 0.01f) << "frame " << frame;
+      ++compared;
+    }
+  }
+  return compared;
 }
 
 class VulkanFrontendTest : public ::testing::TestWithParam<VulkanVariant> {
@@ -179,13 +195,7 @@ TEST(VulkanFrontend, IncompleteFrameIsSkippedAndTrackingResumesAsOnTheCpu) {
   for (const FrameSet& frame : frames) {
     const FrameObservations actual = gpu_frontend.process(frame);
     const FrameObservations expected = cpu_frontend.process(frame);
-    for (std::size_t cam = 0; cam < 2; ++cam) {
-      ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << frame.frame_index;
-      for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
-        EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id);
-        EXPECT_LT((actual.cams[cam][i].px - expected.cams[cam][i].px).norm(), 0.01f);
-      }
-    }
+    expect_same_keypoints(actual, expected, frame.frame_index);
     if (frame.frame_index == 1) {
       EXPECT_TRUE(actual.cams[0].empty() && actual.cams[1].empty());
     }
@@ -220,13 +230,8 @@ TEST(VulkanFrontend, PredictedPositionsStartTrackingAsOnTheCpu) {
     const FrameObservations actual = gpu_frontend.process(frame, guess);
     const FrameObservations expected = cpu_frontend.process(frame, guess);
     const FrameObservations without = unpredicted.process(frame);
+    compared += expect_same_keypoints(actual, expected, frame.frame_index);
     for (std::size_t cam = 0; cam < 2; ++cam) {
-      ASSERT_EQ(actual.cams[cam].size(), expected.cams[cam].size()) << "frame " << frame.frame_index;
-      for (std::size_t i = 0; i < actual.cams[cam].size(); ++i) {
-        EXPECT_EQ(actual.cams[cam][i].id, expected.cams[cam][i].id);
-        EXPECT_LT((actual.cams[cam][i].px - expected.cams[cam][i].px).norm(), 0.01f);
-        ++compared;
-      }
       bool same = actual.cams[cam].size() == without.cams[cam].size();
       for (std::size_t i = 0; same && i < actual.cams[cam].size(); ++i) {
         same = actual.cams[cam][i].id == without.cams[cam][i].id && actual.cams[cam][i].px == without.cams[cam][i].px;
