@@ -267,7 +267,7 @@ int main(int argc, char** argv) {
           jc[key]["variant"] = vk.reduction() == frontend::vulkan::TrackReduction::Subgroup ? "subgroup" : "shared";
           jc[key]["input_mode"] = eight_bit  ? "in-place 8-bit (image write into upload memory not timed)"
                                   : in_place ? "in-place (image write into upload memory not timed)"
-                                  : pipeline ? "copy, called as the odometry calls process()"
+                                  : pipeline ? "pipeline call (process() as the odometry calls it)"
                                              : "copy (memcpy timed)";
           if (cpu_mean > 0) jc["speedup_wall_mean" + key.substr(6)] = cpu_mean / wall.mean;
           // rest: the frame's host time outside those phases (contract checks, timestamp read-out).

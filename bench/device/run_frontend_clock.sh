@@ -13,7 +13,8 @@
 # Knobs: OUT (default out/frontend_clock), FE_FRAMES (back-to-back frames, 400; FE_BIG_FRAMES for
 # 2x2880x2160, 150), FE_WARMUP (back-to-back frames not measured, 30), FE_PACED5_FRAMES
 # (150), FE_PACED50_FRAMES (60), FE_CASES (space-separated bench case names), FE_PACES ("0 5 50"),
-# FE_KEEP_WARM ("off on heavy"), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place),
+# FE_KEEP_WARM ("off on heavy"), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place, or
+# --as-pipeline: a row with process() called as the odometry calls it),
 # VK_DRIVER_FILES (default: the NVIDIA ICD when present).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -105,7 +106,8 @@ for kw in $keep_warm; do
 done
 
 # One table: per case, pace, keep-warm and input mode, the wall and GPU times, the first frame,
-# the dispatches and barriers per frame, and the clock/utilisation/power sampled during that run.
+# the dispatches and barriers per frame, the clock/utilisation/power sampled during that run, and
+# two host steps: the image write (images) and the wall time less the fence wait (host_own).
 python3 - "$runs" >>"$summary" <<'PY'
 import csv, glob, json, os, statistics, sys
 runs = sys.argv[1]
@@ -121,7 +123,7 @@ def smi_stats(path):
         return "-", "-", "-"
     return f"{statistics.median(clocks):.0f}", f"{statistics.mean(utils):.0f}", f"{statistics.mean(powers):.0f}"
 head = ("case", "pace", "kw", "mode", "wall_mean", "wall_p50", "wall_p99", "gpu_mean", "pyr", "track", "det", "match",
-        "first_wall", "first/p50", "disp", "barr", "warm_disp", "sm_MHz_p50", "util%", "power_W")
+        "first_wall", "first/p50", "disp", "barr", "warm_disp", "sm_MHz_p50", "util%", "power_W", "images", "host_own")
 def line(values):
     widths = {0: "<22", 1: ">5", 2: ">4", 3: ">14"}
     return " ".join(f"{v:{widths.get(i, '>10')}}" for i, v in enumerate(values))
@@ -141,6 +143,7 @@ for path in sorted(glob.glob(os.path.join(runs, "*.json"))):
             mode = t.get("input_mode", key).split(" (")[0]
             w = t["host_wall"]; g = t.get("gpu_total", {})
             first = t.get("first_frame", {})
+            steps = t.get("host_steps", {})
             kw = "off"
             if data.get("keep_warm"):
                 kw = "heavy" if data.get("tuning", {}).get("keep_warm_iterations", 0) > 2048 else "on"
@@ -150,7 +153,10 @@ for path in sorted(glob.glob(os.path.join(runs, "*.json"))):
                    f"{t['detection']['mean_ms']:.3f}", f"{t['matching']['mean_ms']:.3f}",
                    f"{first.get('wall_ms', 0):.3f}", f"{first.get('wall_over_p50', 0):.2f}",
                    str(t.get("dispatches_per_frame", "-")), str(t.get("barriers_per_frame", "-")),
-                   str(t.get("keep_warm_dispatches", "-")), clock, util, power]
+                   str(t.get("keep_warm_dispatches", "-")), clock, util, power,
+                   # host steps: the image write, and the frame's wall time less its fence wait
+                   f"{steps.get('images', {}).get('mean_ms', 0):.3f}",
+                   f"{steps.get('without_wait', {}).get('mean_ms', 0):.3f}"]
             rows.append(row)
 # Per case: back to back, then paced by gap; keep-warm off before on.
 order = {"off": 0, "on": 1, "heavy": 2}
