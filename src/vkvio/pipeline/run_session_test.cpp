@@ -21,6 +21,9 @@
 #include "vkvio/core/error.hpp"
 #include "vkvio/io/calibration_io.hpp"
 #include "vkvio/io/dataset_reader.hpp"
+#if VKVIO_WITH_VULKAN
+#include "vkvio/gpu/gpu_test_support.hpp"
+#endif
 
 namespace vkvio::pipeline {
 namespace {
@@ -94,8 +97,31 @@ TEST_F(RunSession, RunsTheWholeRecordingWithPoses) {
   EXPECT_EQ(r.result.frames_expected, 40u);
   EXPECT_GE(r.result.trajectory().size(), 39u);
   EXPECT_EQ(r.result.frontend_name, "cpu");
+  EXPECT_TRUE(r.result.frontend_host_steps_ms.empty()) << "the CPU frontend does not split its time";
   for (const auto& [reason, n] : r.result.dropped_frames()) EXPECT_EQ(n, 0u) << reason;
 }
+
+#if VKVIO_WITH_VULKAN
+// What the run's FE is made of comes with the result (vkvio bench --frontend-steps prints it).
+TEST_F(RunSession, TheVulkanFrontendsHostStepsComeWithTheRun) {
+  VKVIO_REQUIRE_VULKAN();
+  RunOptions options;
+  options.frontend = "vulkan";
+  options.max_frames = 6;
+  const Outcome r = run(write(), options);
+  EXPECT_EQ(r.result.frontend_name, "vulkan");
+  ASSERT_EQ(r.result.frames.size(), 6u);
+  double fe_ms = 0;
+  for (const odometry::FrameResult& f : r.result.frames) fe_ms += f.frontend_times.total_ms / 6.0;
+  double wait_ms = -1, own_ms = -1;
+  for (const auto& [name, ms] : r.result.frontend_host_steps_ms) {
+    if (name == "wait") wait_ms = ms;
+    if (name == "without_wait") own_ms = ms;
+  }
+  ASSERT_GT(wait_ms, 0.0) << "every frame waits for its fence";
+  EXPECT_NEAR(wait_ms + own_ms, fe_ms, 1e-6) << "the steps are of the frames the run timed";
+}
+#endif
 
 TEST_F(RunSession, AStopFlagEndsTheRunWithTheFramesSoFar) {
   test::SyntheticRecordingSpec spec;
