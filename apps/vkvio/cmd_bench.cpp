@@ -248,7 +248,7 @@ void register_bench_command(CLI::App& app) {
   cmd->add_flag("--force", args->force, pipeline::force_help());
   cmd->add_flag("--frontend-steps", args->frontend_steps,
                 "print each run's frontend host steps (Vulkan: checks, images, ..., wait, ...), mean ms per frame: "
-                "what its FE is made of");
+                "what its FE is made of (not with --dask)");
   cmd->add_flag("--threaded", args->threaded,
                 "frontend and backend on their own threads, 2 frames in flight (E2E then includes the wait for the "
                 "other frame); default: one after the other per frame");
@@ -260,6 +260,10 @@ void register_bench_command(CLI::App& app) {
                   "local / local:N for N local workers (python/vkvio/batch.py; docs/scale.md)");
   args->bag.add_to(cmd);
   cmd->callback([args] {
+    if (!args->dask.empty() && args->frontend_steps) {
+      fmt::print(stderr,
+                 "warning: --frontend-steps: not with --dask (each run is a Dask task); no steps are printed\n");
+    }
     if (!args->dask.empty()) exec_bench_on_dask(dask_batch_args(*args));
     run_bench(*args);
   });
