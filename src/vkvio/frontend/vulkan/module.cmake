@@ -3,6 +3,7 @@ set(vkvio_vulkan_shader_dir ${CMAKE_CURRENT_LIST_DIR}/shaders)
 vkvio_add_shaders(TARGET ${vkvio_module_target}
   SOURCES
     ${vkvio_vulkan_shader_dir}/downsample_pyramid.comp
+    ${vkvio_vulkan_shader_dir}/fused_pyramid.comp
     ${vkvio_vulkan_shader_dir}/detect_fast.comp
     ${vkvio_vulkan_shader_dir}/keep_warm.comp
   VARIANTS

@@ -10,13 +10,16 @@
 
 namespace vkvio::frontend::vulkan {
 
-static_assert(sizeof(PyramidParams) == 32 && sizeof(PyramidPush) == 16,
+static_assert(sizeof(PyramidParams) == 32 && sizeof(PyramidPush) == 20,
               "must match PyramidParams / PyramidPush in pass_params.h as seen by GLSL");
 
-PyramidPass::PyramidPass(const gpu::Context& context, uint32_t tile_width, uint32_t tile_height)
+PyramidPass::PyramidPass(const gpu::Context& context, uint32_t tile_width, uint32_t tile_height, bool fused,
+                         std::optional<FusedPyramidShape> fused_tile)
     : context_(&context),
       tile_width_(tile_width),
       tile_height_(tile_height),
+      fused_(fused),
+      fused_tile_(fused_tile),
       pipeline_(context, {shaders::downsample_pyramid(), 4, sizeof(PyramidPush), {tile_width, tile_height}}) {
   const uint64_t shared_bytes = uint64_t{4} * (2 * tile_height + 3) * (tile_width + 2 * tile_width + 3);
   if (tile_width * tile_height > context.info().max_workgroup_invocations ||
@@ -55,7 +58,38 @@ PyramidPass::Bindings PyramidPass::make_bindings(const gpu::Buffer& atlas, const
   b.set = gpu::DescriptorSet(
       *context_, pipeline_,
       {atlas, b.table, upload != nullptr ? *upload : atlas, occupancy != nullptr ? *occupancy : atlas});
+  std::optional<FusedPyramidShape> shape = fused_ ? fused_shape(context_->info(), layout) : std::nullopt;
+  if (shape && fused_tile_) {
+    shape->tile_width = fused_tile_->tile_width;
+    shape->tile_height = fused_tile_->tile_height;
+    shape->invocations = fused_tile_->invocations;
+    shape->shared_bytes =
+        FusedPyramidShape::shared_bytes_for(shape->tile_width, shape->tile_height, layout.num_levels() - 1);
+    VKVIO_ENSURE(shape->shared_bytes <= context_->info().shared_memory_bytes &&
+                     shape->invocations <= context_->info().max_workgroup_invocations,
+                 "fused pyramid tile {}x{} of {} invocations does not fit the device", shape->tile_width,
+                 shape->tile_height, shape->invocations);
+  }
+  if (shape) {
+    // The same bindings and push constants as pipeline_: the set made for it serves this one too.
+    b.fused_shape = *shape;
+    b.fused = std::make_unique<gpu::ComputePipeline>(
+        *context_, gpu::ComputePipelineDesc{shaders::fused_pyramid(),
+                                            4,
+                                            sizeof(PyramidPush),
+                                            {shape->tile_width, shape->tile_height,
+                                             static_cast<uint32_t>(layout.num_levels() - 1), shape->invocations}});
+  }
   return b;
+}
+
+std::optional<FusedPyramidShape> PyramidPass::fused_shape(const gpu::DeviceInfo& device, const PyramidAtlas& layout) {
+  const int top = layout.num_levels() - 1;
+  if (top < 1) return std::nullopt;
+  for (int camera = 0; camera < layout.num_cameras(); ++camera) {
+    if (layout.width(camera, top) < 1 || layout.height(camera, top) < 1) return std::nullopt;
+  }
+  return FusedPyramidShape::choose(device, top);
 }
 
 bool PyramidPass::can_read_level0_from_upload(const PyramidAtlas& layout) {
@@ -71,11 +105,56 @@ void PyramidPass::record(gpu::CommandRecorder& recorder, const Bindings& binding
 }
 
 void PyramidPass::record(gpu::CommandRecorder& recorder, const Bindings& bindings, const RecordOptions& options) const {
-  const PyramidAtlas& layout = bindings.layout;
   VKVIO_ENSURE(options.base < bindings.num_bases, "pyramid base {} of {}", options.base, bindings.num_bases);
-  VKVIO_ENSURE(!options.level0_from_upload || can_read_level0_from_upload(layout),
+  VKVIO_ENSURE(!options.level0_from_upload || can_read_level0_from_upload(bindings.layout),
                "level 0 from the upload buffer needs a level 1 of every camera");
   VKVIO_ENSURE(!options.level0_8bit || options.level0_from_upload, "8-bit level 0 is read only from the upload buffer");
+  if (bindings.fused) {
+    record_fused(recorder, bindings, options);
+  } else {
+    record_levels(recorder, bindings, options);
+  }
+}
+
+void PyramidPass::record_fused(gpu::CommandRecorder& recorder, const Bindings& bindings,
+                               const RecordOptions& options) const {
+  const PyramidAtlas& layout = bindings.layout;
+  const int top = layout.num_levels() - 1;
+  const auto num_cameras = static_cast<uint32_t>(layout.num_cameras());
+  const FusedPyramidShape& shape = bindings.fused_shape;
+  const auto tiles = [&](int camera) {
+    return std::pair<uint32_t, uint32_t>(
+        (static_cast<uint32_t>(layout.width(camera, top)) + shape.tile_width - 1) / shape.tile_width,
+        (static_cast<uint32_t>(layout.height(camera, top)) + shape.tile_height - 1) / shape.tile_height);
+  };
+  PyramidPush push{};
+  push.first_entry = static_cast<uint32_t>(options.base * static_cast<std::size_t>(top) * num_cameras);
+  push.level0_from_upload = options.level0_from_upload ? (options.level0_8bit ? 2u : 1u) : 0u;
+  push.seed_words = options.seed_words;
+  push.seed_first_word = options.seed_first_word;
+  push.level_stride = num_cameras;
+  if (options.batch_cameras) {
+    uint32_t groups_x = 0, groups_y = 0;
+    for (int camera = 0; camera < layout.num_cameras(); ++camera) {
+      groups_x = std::max(groups_x, tiles(camera).first);
+      groups_y = std::max(groups_y, tiles(camera).second);
+    }
+    recorder.dispatch(*bindings.fused, bindings.set, push, groups_x, groups_y, num_cameras);
+  } else {
+    const uint32_t first_entry = push.first_entry;
+    for (uint32_t camera = 0; camera < num_cameras; ++camera) {
+      push.first_entry = first_entry + camera;
+      const auto [groups_x, groups_y] = tiles(static_cast<int>(camera));
+      recorder.dispatch(*bindings.fused, bindings.set, push, groups_x, groups_y);
+      push.seed_words = 0;  // copied once, by the first camera's dispatch
+    }
+  }
+  recorder.compute_barrier();
+}
+
+void PyramidPass::record_levels(gpu::CommandRecorder& recorder, const Bindings& bindings,
+                                const RecordOptions& options) const {
+  const PyramidAtlas& layout = bindings.layout;
   const auto num_cameras = static_cast<uint32_t>(layout.num_cameras());
   const auto tiles = [&](int camera, int level) {
     return std::pair<uint32_t, uint32_t>(

@@ -86,6 +86,90 @@ TEST_P(PyramidPassTest, RandomImagesOfOddSizesAreBitExactOnAllLevels) {
 INSTANTIATE_TEST_SUITE_P(TileShapes, PyramidPassTest,
                          ::testing::Values(TileShape{8, 8}, TileShape{4, 16}, TileShape{32, 8}, TileShape{16, 1}));
 
+// The fused pass (every level in one dispatch) with several tiles and workgroup sizes, on the same
+// odd sizes (levels of 1 and 2 pixels, where reflect-101 folds more than once), batched and per
+// camera, level 0 in the atlas or read from the upload buffer (16- and 8-bit).
+struct FusedCase {
+  uint32_t tile_width;
+  uint32_t tile_height;
+  uint32_t invocations;
+};
+
+class FusedPyramidTest : public ::testing::TestWithParam<FusedCase> {};
+
+TEST_P(FusedPyramidTest, RandomImagesOfOddSizesAreBitExactOnAllLevels) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  std::vector<Image16> images = {test::random_textured_image(751, 479, 11), test::random_textured_image(64, 40, 12),
+                                 test::random_textured_image(37, 23, 13), test::random_textured_image(9, 9, 14)};
+  for (const bool eight_bit : {false, true}) {
+    if (eight_bit) {
+      for (Image16& image : images) {
+        for (uint16_t& v : image.pixels()) v = static_cast<uint16_t>(v & 0xFF00u);
+      }
+    }
+    for (const bool batch : {true, false}) {
+      for (const bool from_upload : {false, true}) {
+        if (eight_bit && !from_upload) continue;
+        test::PyramidBuild how;
+        how.batch_cameras = batch;
+        how.level0_from_upload = from_upload;
+        how.level0_8bit = eight_bit;
+        how.fused = true;
+        how.fused_tile = FusedPyramidShape{GetParam().tile_width, GetParam().tile_height, GetParam().invocations, 0};
+        bool fused_used = false;
+        how.fused_used = &fused_used;
+        const auto pyramids = test::gpu_pyramids(*context, images, 4, 8, 8, how);
+        ASSERT_TRUE(fused_used);
+        const std::string what = fmt::format("fused {}x{}/{}{}{}{}", GetParam().tile_width, GetParam().tile_height,
+                                             GetParam().invocations, batch ? ", batched" : ", per camera",
+                                             from_upload ? ", level 0 from upload" : "", eight_bit ? " (8-bit)" : "");
+        for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], what.c_str());
+      }
+    }
+  }
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tiles, FusedPyramidTest,
+                         ::testing::Values(FusedCase{1, 1, 32}, FusedCase{4, 2, 37}, FusedCase{8, 4, 128},
+                                           FusedCase{2, 4, 64}));
+
+// Any number of levels: fused where the device's shared memory holds a tile's ranges (the tile it
+// picks), else (or where a camera's coarsest level is empty) the per-level dispatches, bit-exact
+// either way; the occupancy seeds arrive too.
+TEST(FusedPyramid, EveryLevelCountIsBitExactFusedOrFallingBack) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  const std::vector<Image16> images = {test::random_textured_image(381, 243, 21),
+                                       test::random_textured_image(40, 35, 22)};
+  for (int levels = 1; levels <= PyramidAtlas::kMaxLevels; ++levels) {
+    std::vector<std::pair<int, int>> sizes;
+    for (const auto& image : images) sizes.emplace_back(image.width(), image.height());
+    const auto expected_shape = PyramidPass::fused_shape(context->info(), PyramidAtlas(sizes, levels));
+    EXPECT_EQ(expected_shape.has_value(), levels >= 2 && (35 >> (levels - 1)) >= 1 &&
+                                              FusedPyramidShape::choose(context->info(), levels - 1).has_value())
+        << levels << " levels";
+    test::PyramidBuild how;
+    how.fused = true;
+    how.level0_from_upload = levels >= 2;
+    for (uint32_t i = 0; i < 300; ++i) how.seeds.push_back(i * 2246822519u);
+    std::vector<uint32_t> arrived;
+    how.seeds_out = &arrived;
+    bool fused_used = false;
+    how.fused_used = &fused_used;
+    const auto pyramids = test::gpu_pyramids(*context, images, levels, 8, 8, how);
+    EXPECT_EQ(fused_used, expected_shape.has_value()) << levels << " levels";
+    if (how.level0_from_upload) {
+      EXPECT_EQ(arrived, how.seeds) << levels << " levels";
+    }
+    for (std::size_t c = 0; c < images.size(); ++c) {
+      expect_bit_exact(pyramids[c], images[c], fmt::format("{} levels", levels).c_str());
+    }
+  }
+  EXPECT_EQ(context->validation_message_count(), 0);
+}
+
 // 8-bit level 0 in the upload buffer (as an 8-bit decoder writes it) is the 16-bit image v << 8.
 TEST(PyramidPass, EightBitLevelZeroFromTheUploadBufferIsBitExact) {
   VKVIO_REQUIRE_VULKAN();
@@ -126,11 +210,17 @@ TEST(PyramidPass, LevelOneDispatchCopiesTheOccupancySeeds) {
 
 void expect_real_stereo_pair_bit_exact(const gpu::Context& context, const std::vector<Image16>& images,
                                        const char* what) {
-  for (const bool from_upload : {false, true}) {
-    test::PyramidBuild how;
-    how.level0_from_upload = from_upload;
-    const auto pyramids = test::gpu_pyramids(context, images, 4, context.info().subgroup_size, 8, how);
-    for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], what);
+  for (const bool fused : {false, true}) {
+    for (const bool from_upload : {false, true}) {
+      test::PyramidBuild how;
+      how.level0_from_upload = from_upload;
+      how.fused = fused;  // with the device's own tile
+      bool fused_used = false;
+      how.fused_used = &fused_used;
+      const auto pyramids = test::gpu_pyramids(context, images, 4, context.info().subgroup_size, 8, how);
+      ASSERT_EQ(fused_used, fused) << what;
+      for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], what);
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 
 namespace vkvio::shaders {
 gpu::SpirvBlob downsample_pyramid();
+gpu::SpirvBlob fused_pyramid();
 gpu::SpirvBlob detect_fast();
 gpu::SpirvBlob detect_fast_debug();           // tests only (FastDetectDiagnostics)
 gpu::SpirvBlob detect_fast_debug_builtins();  // tests only: the score with GLSL min/max

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -132,6 +133,9 @@ struct PyramidBuild {
   /// is returned in `seeds_out`.
   std::vector<uint32_t> seeds;
   std::vector<uint32_t>* seeds_out = nullptr;
+  bool fused = false;                           ///< the one-dispatch pass where it can (else levels)
+  std::optional<FusedPyramidShape> fused_tile;  ///< ... with this tile instead of the device's
+  bool* fused_used = nullptr;                   ///< out: whether the fused dispatch ran
 };
 
 /// Builds pyramids of several images on the GPU (one atlas, one submit) and reads every level back.
@@ -148,8 +152,9 @@ inline std::vector<std::vector<Image16>> gpu_pyramids(const gpu::Context& contex
   gpu::Buffer upload(context, seeds_offset + seeds_bytes, gpu::MemoryDomain::Upload, "upload");
   gpu::Buffer occupancy(context, seeds_bytes, gpu::MemoryDomain::DeviceLocal, "occupancy");
   gpu::Buffer readback(context, layout.total_bytes() + seeds_bytes, gpu::MemoryDomain::Readback, "readback");
-  PyramidPass pass(context, tile_width, tile_height);
+  PyramidPass pass(context, tile_width, tile_height, how.fused, how.fused_tile);
   const PyramidPass::Bindings bindings = pass.make_bindings(atlas, layout, {0}, &upload, &occupancy);
+  if (how.fused_used != nullptr) *how.fused_used = bindings.fused != nullptr;
   gpu::CommandRecorder recorder(context);
   recorder.begin();
   recorder.fill(atlas, 0xABCDABCDu);

@@ -14,7 +14,7 @@
 // (widened here as v << 8).
 #version 450
 #extension GL_EXT_shader_16bit_storage : require
-#include "pass_params.h"
+#include "pyramid_common.h"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 0) const uint kTileWidth = 8;   // S: one subgroup per tile row
@@ -27,47 +27,10 @@ const uint kLoadsPerInvocation = (kSourceCount + kTileWidth * kTileHeight - 1) /
 const uint kQuadsPerRow16 = (kSourceCols + 7) / 8 + 1;
 const uint kQuadsPerRow8 = (kSourceCols + 15) / 16 + 1;
 
-layout(push_constant) uniform Push { PyramidPush push; };
-layout(std430, set = 0, binding = 0) buffer Atlas { uint16_t atlas[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Table { PyramidParams table[]; };
-// The upload buffer as 32-bit words (level-0 pixels are packed two per word, little-endian).
-layout(std430, set = 0, binding = 2) readonly buffer Upload { uint upload_words[]; };
-// The same buffer as 16-byte quads: level 0 is read a quad per invocation (see load_level0_rows).
-layout(std430, set = 0, binding = 2) readonly buffer UploadQuads { uvec4 upload_quads[]; };
-layout(std430, set = 0, binding = 3) writeonly buffer Occupancy { uint occupancy[]; };
-
 shared uint source_tile[kSourceCount];
 // Level 0 as read from the upload buffer: the tile's rows and columns clipped to the image.
 shared uint staged[kSourceCount];
 shared uint horizontal[kSourceRows * kTileWidth];
-
-// Reflect-101 for any index (tiny levels can need more than one reflection).
-int reflect101(int i, int n) {
-  if (n <= 1) return 0;
-  while (i < 0 || i >= n) i = i < 0 ? -i : 2 * (n - 1) - i;
-  return i;
-}
-
-// The upload buffer holds 16-bit pixels, or 8-bit ones widened here as Basalt widens 8-bit images
-// (v << 8), which halves what crosses the bus for 8-bit cameras. Pixel indices below count pixels
-// of the upload's format from the buffer's start.
-bool eight_bit_upload() { return push.level0_from_upload == 2u; }
-
-// Pixel `index` out of the 32-bit word holding it (little-endian packing).
-uint unpack_pixel(uint word, uint index) {
-  return eight_bit_upload() ? ((word >> ((index & 3u) * 8u)) & 0xFFu) << 8 : (index & 1u) != 0u ? word >> 16 : word & 0xFFFFu;
-}
-
-// Pixel index of `element` of the camera whose level 0 starts at 16-bit element `camera_offset`
-// (an 8-bit image starts at the same byte).
-uint upload_index(uint camera_offset, uint element) {
-  return (eight_bit_upload() ? 2u * camera_offset : camera_offset) + element;
-}
-
-uint upload_pixel(uint camera_offset, uint element) {
-  const uint index = upload_index(camera_offset, element);
-  return unpack_pixel(upload_words[index >> (eight_bit_upload() ? 2u : 1u)], index);
-}
 
 // Whether reflect101 maps every index of [first, first + count) into [lo, hi): with at most one
 // reflection on either side it is monotonic there, so the two ends decide.
@@ -112,13 +75,7 @@ void load_level0_rows(PyramidParams params, int x0, int x1, int y0, int y1, ivec
 void main() {
   const uint local_index = gl_LocalInvocationIndex;
   const uint invocations = kTileWidth * kTileHeight;
-  if (push.seed_words != 0u) {  // spread over every workgroup of the dispatch, before any early exit
-    const uint group = (gl_WorkGroupID.z * gl_NumWorkGroups.y + gl_WorkGroupID.y) * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    const uint total = gl_NumWorkGroups.x * gl_NumWorkGroups.y * gl_NumWorkGroups.z * invocations;
-    for (uint i = group * invocations + local_index; i < push.seed_words; i += total) {
-      occupancy[i] = upload_words[push.seed_first_word + i];
-    }
-  }
+  copy_seeds(invocations);
 
   const PyramidParams params = table[push.first_entry + gl_WorkGroupID.z];
   const uint tiles_x = (params.dst_width + kTileWidth - 1) / kTileWidth;

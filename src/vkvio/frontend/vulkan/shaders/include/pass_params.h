@@ -25,12 +25,14 @@ struct PyramidParams {
   uint unused;
 };
 
-/// The push constants of one pyramid dispatch (all cameras of one level: camera = gl_WorkGroupID.z).
+/// The push constants of one pyramid dispatch (all cameras of one level, or every level of them with
+/// fused_pyramid.comp: camera = gl_WorkGroupID.z).
 struct PyramidPush {
   uint first_entry;         ///< table entry of camera 0 (or of the one camera dispatched)
   uint level0_from_upload;  ///< 1 / 2: read level 0 (16 / 8-bit pixels) from the upload buffer, write it into the atlas
   uint seed_words;          ///< words copied from the upload buffer into the occupancy buffer (0 = none)
   uint seed_first_word;     ///< first of them, in upload words
+  uint level_stride;        ///< fused_pyramid.comp: table entries between a camera's levels (the cameras)
 };
 
 /// Grid FAST detection on level 0 of one camera.

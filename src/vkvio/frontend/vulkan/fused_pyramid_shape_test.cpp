@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vkvio/frontend/vulkan/fused_pyramid_shape.hpp"
+
+#include <gtest/gtest.h>
+
+namespace vkvio::frontend::vulkan {
+namespace {
+
+gpu::DeviceInfo device(uint32_t shared_bytes, VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU) {
+  gpu::DeviceInfo info;
+  info.type = type;
+  info.shared_memory_bytes = shared_bytes;
+  info.max_workgroup_invocations = 1024;
+  info.max_workgroup_size[0] = 1024;
+  return info;
+}
+
+// Known answers: a tile of 8 x 8 level-3 pixels needs 8·8 + 21 = 85 level-0 pixels a side and the
+// horizontal sums of 4·8 + 9 = 41 level-1 columns over 85 rows, 4 bytes each.
+TEST(FusedPyramidShape, SharedMemoryAndReadFactorOfKnownTiles) {
+  EXPECT_EQ(FusedPyramidShape::shared_bytes_for(8, 8, 3), 4u * (85 * 85 + 85 * 41));
+  EXPECT_EQ(FusedPyramidShape::shared_bytes_for(8, 4, 3), 4u * (85 * 53 + 53 * 41));
+  EXPECT_EQ(FusedPyramidShape::shared_bytes_for(16, 1, 1), 4u * (35 * 5 + 5 * 16));
+  EXPECT_DOUBLE_EQ(FusedPyramidShape::level0_read_factor(8, 8, 3), 85.0 * 85.0 / (64.0 * 64.0));
+}
+
+// 48 KiB (NVIDIA) holds 8 x 8 at 3 levels; 32 KiB (lavapipe) 8 x 4, wider before taller.
+TEST(FusedPyramidShape, PicksTheTileWithTheFewestHaloReadsThatFits) {
+  const auto gpu = FusedPyramidShape::choose(device(49152), 3);
+  ASSERT_TRUE(gpu.has_value());
+  EXPECT_EQ(gpu->tile_width, 8u);
+  EXPECT_EQ(gpu->tile_height, 8u);
+  EXPECT_EQ(gpu->invocations, 256u);
+  EXPECT_EQ(gpu->shared_bytes, FusedPyramidShape::shared_bytes_for(8, 8, 3));
+  const auto cpu = FusedPyramidShape::choose(device(32768, VK_PHYSICAL_DEVICE_TYPE_CPU), 3);
+  ASSERT_TRUE(cpu.has_value());
+  EXPECT_EQ(cpu->tile_width, 8u);
+  EXPECT_EQ(cpu->tile_height, 4u);
+  EXPECT_EQ(cpu->invocations, 128u);
+  // Whatever is picked fits and no fitting candidate reads less.
+  for (int reductions = 1; reductions <= 7; ++reductions) {
+    for (const uint32_t bytes : {16384u, 32768u, 49152u, 65536u, 232448u}) {
+      const auto shape = FusedPyramidShape::choose(device(bytes), reductions);
+      if (!shape) {
+        EXPECT_GT(FusedPyramidShape::shared_bytes_for(1, 1, reductions), bytes) << reductions << " levels";
+        continue;
+      }
+      EXPECT_LE(shape->shared_bytes, bytes);
+      for (const uint32_t w : {1u, 2u, 4u, 8u, 16u, 32u}) {
+        for (const uint32_t h : {1u, 2u, 4u, 8u, 16u, 32u}) {
+          if (FusedPyramidShape::shared_bytes_for(w, h, reductions) > bytes) continue;
+          EXPECT_GE(FusedPyramidShape::level0_read_factor(w, h, reductions),
+                    FusedPyramidShape::level0_read_factor(shape->tile_width, shape->tile_height, reductions));
+        }
+      }
+    }
+  }
+}
+
+TEST(FusedPyramidShape, NoShapeForManyLevelsOrNone) {
+  EXPECT_FALSE(FusedPyramidShape::choose(device(49152), 7).has_value());  // 1 x 1 needs 509 x 509 level-0 pixels
+  EXPECT_FALSE(FusedPyramidShape::choose(device(49152), 0).has_value());
+  EXPECT_FALSE(FusedPyramidShape::choose(device(49152), 8).has_value());
+  gpu::DeviceInfo tiny = device(49152);
+  tiny.max_workgroup_invocations = 64;
+  EXPECT_EQ(FusedPyramidShape::choose(tiny, 3)->invocations, 64u);
+}
+
+}  // namespace
+}  // namespace vkvio::frontend::vulkan
