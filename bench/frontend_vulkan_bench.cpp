@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   bool no_spin_wait = false, no_batch = false, no_direct_level0 = false, no_prerecord = false,
        no_results_to_host = false, no_narrow_8bit = false;
   bool no_in_place = false, no_timestamps = false;
+  std::string pyramid_mode = tuning.fused_pyramid ? "fused" : "levels";
 #endif
   app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
   app.add_option("--warmup", warmup, "warm-up frames, not measured");
@@ -107,6 +108,10 @@ int main(int argc, char** argv) {
                "copy level 0 from the upload buffer into the atlas (+ barrier) instead of reading it in level 1");
   app.add_flag("--direct-level0-16bit", tuning.level0_from_upload_16bit,
                "16-bit level 0 read by the level-1 dispatch too (default: a DMA copy, faster for large 16-bit images)");
+  app.add_option("--pyramid", pyramid_mode,
+                 "fused: one dispatch builds every pyramid level (falls back to levels where it cannot); "
+                 "levels: one dispatch and barrier per level")
+      ->check(CLI::IsMember({"fused", "levels"}));
   app.add_flag("--no-prerecord", no_prerecord, "record every frame's command buffer anew");
   app.add_flag("--no-narrow-8bit", no_narrow_8bit,
                "copy mode: copy 8-bit content as 16-bit pixels (default: written as 8-bit pixels, as in-place8)");
@@ -126,6 +131,7 @@ int main(int argc, char** argv) {
   if (no_timestamps) tuning.gpu_timestamps = false;
   if (no_prepare) tuning.prepare_at_construction = false;
   if (no_detect_before_matching) tuning.detect_before_matching = false;
+  tuning.fused_pyramid = pyramid_mode == "fused";
 #else
   (void)keep_warm;
   (void)no_prepare;
@@ -164,14 +170,15 @@ int main(int argc, char** argv) {
                      {"gpu_timestamps", tuning.gpu_timestamps},
                      {"prepare_at_construction", tuning.prepare_at_construction},
                      {"detect_before_matching", tuning.detect_before_matching},
+                     {"fused_pyramid", tuning.fused_pyramid},
                      {"keep_warm_interval_ms", tuning.keep_warm.interval_ms},
                      {"keep_warm_iterations", tuning.keep_warm.iterations},
                      {"keep_warm_workgroups", tuning.keep_warm.workgroups}};
     fmt::print(
         "vulkan tuning: spin wait {} ms | batch cameras {} | level 0 from upload {} (16-bit too: {}) | prerecord {} | "
-        "results to host {} | timestamps {}\n",
+        "results to host {} | timestamps {} | pyramid {}\n",
         tuning.spin_wait_ms, tuning.batch_cameras, tuning.level0_from_upload, tuning.level0_from_upload_16bit,
-        tuning.prerecord, tuning.results_to_host, tuning.gpu_timestamps);
+        tuning.prerecord, tuning.results_to_host, tuning.gpu_timestamps, pyramid_mode);
     fmt::print(
         "rows: 'vk copy' = process(), images copied into upload memory inside the timed frame (8-bit content as\n"
         "      8-bit pixels unless --no-narrow-8bit); 'vk in-place' =\n"

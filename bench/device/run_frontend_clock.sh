@@ -13,7 +13,8 @@
 # Knobs: OUT (default out/frontend_clock), FE_FRAMES (back-to-back frames, 400; FE_BIG_FRAMES for
 # 2x2880x2160, 150), FE_WARMUP (back-to-back frames not measured, 30), FE_PACED5_FRAMES
 # (150), FE_PACED50_FRAMES (60), FE_CASES (space-separated bench case names), FE_PACES ("0 5 50"),
-# FE_KEEP_WARM ("off on heavy"), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place),
+# FE_KEEP_WARM ("off on heavy"), FE_PYRAMIDS ("levels"; "levels fused" A/Bs the one-dispatch pyramid
+# in the same call), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place),
 # VK_DRIVER_FILES (default: the NVIDIA ICD when present).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -70,36 +71,40 @@ summary="$OUT/summary.txt"
 cases=${FE_CASES:-"euroc_2x752x480 synthetic_2x1504x960 synthetic_2x1440x1080 synthetic_2x2880x2160"}
 paces=${FE_PACES:-"0 5 50"}
 keep_warm=${FE_KEEP_WARM:-"off on heavy"}
+pyramids=${FE_PYRAMIDS:-"levels"}
 for kw in $keep_warm; do
   for pace in $paces; do
     for c in $cases; do
-      name="${c}_pace${pace}_kw${kw}"
-      n_b2b=${FE_FRAMES:-400}
-      # 2x2880x2160 holds 25 MB per frame in memory: fewer frames.
-      [[ "$c" == synthetic_2x2880x2160 ]] && n_b2b=${FE_BIG_FRAMES:-150}
-      case "$pace" in
-        0) frames="--frames $n_b2b --warmup ${FE_WARMUP:-30}" ;;
-        5) frames="--paced-frames ${FE_PACED5_FRAMES:-150}" ;;
-        *) frames="--paced-frames ${FE_PACED50_FRAMES:-60}" ;;
-      esac
-      args=(--skip-cpu --only "$c" --pace-ms "$pace" --json "$runs/$name.json")
-      # on: the default keep-warm (64 x 64 invocations x 2048 steps every 2 ms idle, a few µs);
-      # heavy: 16x longer dispatches, in case the default is too light to hold the clock.
-      [[ "$kw" == on ]] && args+=(--gpu-keep-warm)
-      [[ "$kw" == heavy ]] && args+=(--gpu-keep-warm --keep-warm-iterations 32768)
-      sampler=""
-      if [[ -n "$smi" ]]; then
-        "$smi" --query-gpu=timestamp,clocks.sm,utilization.gpu,power.draw --format=csv,noheader,nounits -lms 100 \
-          >"$runs/$name.smi.csv" 2>/dev/null &
-        sampler=$!
-        sleep 0.3  # the first samples show the clock before the run
-      fi
-      # shellcheck disable=SC2086  # $frames and FE_MODES_ARGS are word lists
-      VKVIO_SHARED_DIR="$dev/shared" timeout 240 "$dev/bin/frontend_vulkan_bench" "${args[@]}" $frames ${FE_MODES_ARGS:-} \
-        >"$runs/$name.txt" 2>&1
-      rc=$?
-      [[ -n "$sampler" ]] && { kill "$sampler" 2>/dev/null; wait "$sampler" 2>/dev/null; }
-      echo "$name rc=$rc"
+      # levels and fused back to back, so that both see the same clock
+      for pyr in $pyramids; do
+        name="${c}_pace${pace}_kw${kw}_pyr${pyr}"
+        n_b2b=${FE_FRAMES:-400}
+        # 2x2880x2160 holds 25 MB per frame in memory: fewer frames.
+        [[ "$c" == synthetic_2x2880x2160 ]] && n_b2b=${FE_BIG_FRAMES:-150}
+        case "$pace" in
+          0) frames="--frames $n_b2b --warmup ${FE_WARMUP:-30}" ;;
+          5) frames="--paced-frames ${FE_PACED5_FRAMES:-150}" ;;
+          *) frames="--paced-frames ${FE_PACED50_FRAMES:-60}" ;;
+        esac
+        args=(--skip-cpu --only "$c" --pace-ms "$pace" --pyramid "$pyr" --json "$runs/$name.json")
+        # on: the default keep-warm (64 x 64 invocations x 2048 steps every 2 ms idle, a few µs);
+        # heavy: 16x longer dispatches, in case the default is too light to hold the clock.
+        [[ "$kw" == on ]] && args+=(--gpu-keep-warm)
+        [[ "$kw" == heavy ]] && args+=(--gpu-keep-warm --keep-warm-iterations 32768)
+        sampler=""
+        if [[ -n "$smi" ]]; then
+          "$smi" --query-gpu=timestamp,clocks.sm,utilization.gpu,power.draw --format=csv,noheader,nounits -lms 100 \
+            >"$runs/$name.smi.csv" 2>/dev/null &
+          sampler=$!
+          sleep 0.3  # the first samples show the clock before the run
+        fi
+        # shellcheck disable=SC2086  # $frames and FE_MODES_ARGS are word lists
+        VKVIO_SHARED_DIR="$dev/shared" timeout 240 "$dev/bin/frontend_vulkan_bench" "${args[@]}" $frames ${FE_MODES_ARGS:-} \
+          >"$runs/$name.txt" 2>&1
+        rc=$?
+        [[ -n "$sampler" ]] && { kill "$sampler" 2>/dev/null; wait "$sampler" 2>/dev/null; }
+        echo "$name rc=$rc"
+      done
     done
   done
 done
@@ -120,10 +125,10 @@ def smi_stats(path):
     if not clocks:
         return "-", "-", "-"
     return f"{statistics.median(clocks):.0f}", f"{statistics.mean(utils):.0f}", f"{statistics.mean(powers):.0f}"
-head = ("case", "pace", "kw", "mode", "wall_mean", "wall_p50", "wall_p99", "gpu_mean", "pyr", "track", "det", "match",
+head = ("case", "pace", "kw", "pyr", "mode", "wall_mean", "wall_p50", "wall_p99", "gpu_mean", "pyr", "track", "det", "match",
         "first_wall", "first/p50", "disp", "barr", "warm_disp", "sm_MHz_p50", "util%", "power_W")
 def line(values):
-    widths = {0: "<22", 1: ">5", 2: ">4", 3: ">14"}
+    widths = {0: "<22", 1: ">5", 2: ">4", 3: ">6", 4: ">14"}
     return " ".join(f"{v:{widths.get(i, '>10')}}" for i, v in enumerate(values))
 print(line(head))
 rows = []
@@ -144,7 +149,8 @@ for path in sorted(glob.glob(os.path.join(runs, "*.json"))):
             kw = "off"
             if data.get("keep_warm"):
                 kw = "heavy" if data.get("tuning", {}).get("keep_warm_iterations", 0) > 2048 else "on"
-            row = [case, f"{t.get('pace_ms', 0):g}", kw, mode,
+            pyr = "fused" if data.get("tuning", {}).get("fused_pyramid") else "levels"
+            row = [case, f"{t.get('pace_ms', 0):g}", kw, pyr, mode,
                    f"{w['mean_ms']:.3f}", f"{w['p50_ms']:.3f}", f"{w['p99_ms']:.3f}", f"{g.get('mean_ms', 0):.3f}",
                    f"{t['pyramid']['mean_ms']:.3f}", f"{t['tracking']['mean_ms']:.3f}",
                    f"{t['detection']['mean_ms']:.3f}", f"{t['matching']['mean_ms']:.3f}",
@@ -152,9 +158,9 @@ for path in sorted(glob.glob(os.path.join(runs, "*.json"))):
                    str(t.get("dispatches_per_frame", "-")), str(t.get("barriers_per_frame", "-")),
                    str(t.get("keep_warm_dispatches", "-")), clock, util, power]
             rows.append(row)
-# Per case: back to back, then paced by gap; keep-warm off before on.
+# Per case: back to back, then paced by gap; keep-warm off before on; levels next to fused.
 order = {"off": 0, "on": 1, "heavy": 2}
-for row in sorted(rows, key=lambda r: (r[0], float(r[1]), order[r[2]], r[3])):
+for row in sorted(rows, key=lambda r: (r[0], float(r[1]), order[r[2]], r[4], r[3])):
     print(line(row))
 PY
 echo "summary python rc=$?"

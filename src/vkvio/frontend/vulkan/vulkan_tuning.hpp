@@ -60,6 +60,13 @@ struct VulkanTuning {
   /// what the CPU frontend's detection after the matching skips. (Frames split for reprojection
   /// guesses keep the order.)
   bool detect_before_matching = true;
+  /// ONE pyramid dispatch for every level (fused_pyramid.comp: each workgroup builds its tile of every
+  /// level, halos included, in shared memory) instead of a dispatch and a barrier per level; the
+  /// levels where the layout or the device's shared memory does not allow it. Halos cost extra
+  /// reads of level 0 (×1.8 with the 8 × 8 tiles of a 48 KiB GPU at 3 levels, from host memory
+  /// when level 0 is read from the upload buffer) against two dependent dispatches fewer: off
+  /// until a GPU run shows which wins (frontend_vulkan_bench --pyramid fused|levels).
+  bool fused_pyramid = false;
   KeepWarmOptions keep_warm = {};
 };
 
