@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   bool no_spin_wait = false, no_batch = false, no_direct_level0 = false, no_prerecord = false,
        no_results_to_host = false, no_narrow_8bit = false;
   bool no_in_place = false, no_timestamps = false;
-  std::string pyramid_mode = tuning.fused_pyramid ? "fused" : "levels";
+  std::string pyramid_mode = "levels";  // VulkanTuning's default
 #endif
   app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
   app.add_option("--warmup", warmup, "warm-up frames, not measured");
@@ -109,9 +109,9 @@ int main(int argc, char** argv) {
   app.add_flag("--direct-level0-16bit", tuning.level0_from_upload_16bit,
                "16-bit level 0 read by the level-1 dispatch too (default: a DMA copy, faster for large 16-bit images)");
   app.add_option("--pyramid", pyramid_mode,
-                 "fused: one dispatch builds every pyramid level (falls back to levels where it cannot); "
-                 "levels: one dispatch and barrier per level")
-      ->check(CLI::IsMember({"fused", "levels"}));
+                 "levels: one dispatch and barrier per level; fused: one dispatch builds every level; level1-fused: "
+                 "the level-1 dispatch, then one for levels 2.. (the fused ones fall back to levels where they cannot)")
+      ->check(CLI::IsMember({"levels", "fused", "level1-fused"}));
   app.add_flag("--no-prerecord", no_prerecord, "record every frame's command buffer anew");
   app.add_flag("--no-narrow-8bit", no_narrow_8bit,
                "copy mode: copy 8-bit content as 16-bit pixels (default: written as 8-bit pixels, as in-place8)");
@@ -131,7 +131,9 @@ int main(int argc, char** argv) {
   if (no_timestamps) tuning.gpu_timestamps = false;
   if (no_prepare) tuning.prepare_at_construction = false;
   if (no_detect_before_matching) tuning.detect_before_matching = false;
-  tuning.fused_pyramid = pyramid_mode == "fused";
+  tuning.pyramid = pyramid_mode == "fused"          ? frontend::vulkan::PyramidMode::Fused
+                   : pyramid_mode == "level1-fused" ? frontend::vulkan::PyramidMode::Level1ThenFused
+                                                    : frontend::vulkan::PyramidMode::Levels;
 #else
   (void)keep_warm;
   (void)no_prepare;
@@ -170,7 +172,7 @@ int main(int argc, char** argv) {
                      {"gpu_timestamps", tuning.gpu_timestamps},
                      {"prepare_at_construction", tuning.prepare_at_construction},
                      {"detect_before_matching", tuning.detect_before_matching},
-                     {"fused_pyramid", tuning.fused_pyramid},
+                     {"pyramid", pyramid_mode},
                      {"keep_warm_interval_ms", tuning.keep_warm.interval_ms},
                      {"keep_warm_iterations", tuning.keep_warm.iterations},
                      {"keep_warm_workgroups", tuning.keep_warm.workgroups}};

@@ -13,8 +13,8 @@
 # Knobs: OUT (default out/frontend_clock), FE_FRAMES (back-to-back frames, 400; FE_BIG_FRAMES for
 # 2x2880x2160, 150), FE_WARMUP (back-to-back frames not measured, 30), FE_PACED5_FRAMES
 # (150), FE_PACED50_FRAMES (60), FE_CASES (space-separated bench case names), FE_PACES ("0 5 50"),
-# FE_KEEP_WARM ("off on heavy"), FE_PYRAMIDS ("levels"; "levels fused" A/Bs the one-dispatch pyramid
-# in the same call), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place),
+# FE_KEEP_WARM ("off on heavy"), FE_PYRAMIDS ("levels"; "levels fused level1-fused" A/Bs the
+# one-dispatch pyramid and the level-1-then-fused one in the same call), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place),
 # VK_DRIVER_FILES (default: the NVIDIA ICD when present).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -75,7 +75,7 @@ pyramids=${FE_PYRAMIDS:-"levels"}
 for kw in $keep_warm; do
   for pace in $paces; do
     for c in $cases; do
-      # levels and fused back to back, so that both see the same clock
+      # the pyramid variants back to back, so that all see the same clock
       for pyr in $pyramids; do
         name="${c}_pace${pace}_kw${kw}_pyr${pyr}"
         n_b2b=${FE_FRAMES:-400}
@@ -128,7 +128,7 @@ def smi_stats(path):
 head = ("case", "pace", "kw", "pyr", "mode", "wall_mean", "wall_p50", "wall_p99", "gpu_mean", "pyr", "track", "det", "match",
         "first_wall", "first/p50", "disp", "barr", "warm_disp", "sm_MHz_p50", "util%", "power_W")
 def line(values):
-    widths = {0: "<22", 1: ">5", 2: ">4", 3: ">6", 4: ">14"}
+    widths = {0: "<22", 1: ">5", 2: ">4", 3: ">12", 4: ">14"}
     return " ".join(f"{v:{widths.get(i, '>10')}}" for i, v in enumerate(values))
 print(line(head))
 rows = []
@@ -149,7 +149,7 @@ for path in sorted(glob.glob(os.path.join(runs, "*.json"))):
             kw = "off"
             if data.get("keep_warm"):
                 kw = "heavy" if data.get("tuning", {}).get("keep_warm_iterations", 0) > 2048 else "on"
-            pyr = "fused" if data.get("tuning", {}).get("fused_pyramid") else "levels"
+            pyr = data.get("tuning", {}).get("pyramid", "levels")
             row = [case, f"{t.get('pace_ms', 0):g}", kw, pyr, mode,
                    f"{w['mean_ms']:.3f}", f"{w['p50_ms']:.3f}", f"{w['p99_ms']:.3f}", f"{g.get('mean_ms', 0):.3f}",
                    f"{t['pyramid']['mean_ms']:.3f}", f"{t['tracking']['mean_ms']:.3f}",

@@ -35,7 +35,7 @@ FrameResources::FrameResources(const gpu::Context& context, const FrameLayout& l
     std::memcpy(masks.mapped().data(), l.mask_rects.data(), l.mask_rects.size() * sizeof(float));
   const uint32_t subgroup = std::max<uint32_t>(1, context.info().subgroup_size);
   const bool cpu_device = context.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  pyramid = std::make_unique<PyramidPass>(context, subgroup, 8, tuning.fused_pyramid);
+  pyramid = std::make_unique<PyramidPass>(context, subgroup, 8, tuning.pyramid);
   detect = std::make_unique<FastDetectPass>(context, config.detection_grid_size_px, config.detection_num_points_cell,
                                             cpu_device ? 64u : 256u);
   track = std::make_unique<KltTrackPass>(context, *find_patch_pattern(config.patch_pattern), reduction);

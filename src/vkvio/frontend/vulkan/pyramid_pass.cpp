@@ -13,12 +13,12 @@ namespace vkvio::frontend::vulkan {
 static_assert(sizeof(PyramidParams) == 32 && sizeof(PyramidPush) == 20,
               "must match PyramidParams / PyramidPush in pass_params.h as seen by GLSL");
 
-PyramidPass::PyramidPass(const gpu::Context& context, uint32_t tile_width, uint32_t tile_height, bool fused,
+PyramidPass::PyramidPass(const gpu::Context& context, uint32_t tile_width, uint32_t tile_height, PyramidMode mode,
                          std::optional<FusedPyramidShape> fused_tile)
     : context_(&context),
       tile_width_(tile_width),
       tile_height_(tile_height),
-      fused_(fused),
+      mode_(mode),
       fused_tile_(fused_tile),
       pipeline_(context, {shaders::downsample_pyramid(), 4, sizeof(PyramidPush), {tile_width, tile_height}}) {
   const uint64_t shared_bytes = uint64_t{4} * (2 * tile_height + 3) * (tile_width + 2 * tile_width + 3);
@@ -58,13 +58,15 @@ PyramidPass::Bindings PyramidPass::make_bindings(const gpu::Buffer& atlas, const
   b.set = gpu::DescriptorSet(
       *context_, pipeline_,
       {atlas, b.table, upload != nullptr ? *upload : atlas, occupancy != nullptr ? *occupancy : atlas});
-  std::optional<FusedPyramidShape> shape = fused_ ? fused_shape(context_->info(), layout) : std::nullopt;
+  const int first_level = mode_ == PyramidMode::Level1ThenFused ? 1 : 0;
+  std::optional<FusedPyramidShape> shape =
+      mode_ != PyramidMode::Levels ? fused_shape(context_->info(), layout, first_level) : std::nullopt;
   if (shape && fused_tile_) {
     shape->tile_width = fused_tile_->tile_width;
     shape->tile_height = fused_tile_->tile_height;
     shape->invocations = fused_tile_->invocations;
-    shape->shared_bytes =
-        FusedPyramidShape::shared_bytes_for(shape->tile_width, shape->tile_height, layout.num_levels() - 1);
+    shape->shared_bytes = FusedPyramidShape::shared_bytes_for(shape->tile_width, shape->tile_height,
+                                                              layout.num_levels() - 1 - first_level);
     VKVIO_ENSURE(shape->shared_bytes <= context_->info().shared_memory_bytes &&
                      shape->invocations <= context_->info().max_workgroup_invocations,
                  "fused pyramid tile {}x{} of {} invocations does not fit the device", shape->tile_width,
@@ -73,23 +75,26 @@ PyramidPass::Bindings PyramidPass::make_bindings(const gpu::Buffer& atlas, const
   if (shape) {
     // The same bindings and push constants as pipeline_: the set made for it serves this one too.
     b.fused_shape = *shape;
+    b.fused_first_level = first_level;
     b.fused = std::make_unique<gpu::ComputePipeline>(
-        *context_, gpu::ComputePipelineDesc{shaders::fused_pyramid(),
-                                            4,
-                                            sizeof(PyramidPush),
-                                            {shape->tile_width, shape->tile_height,
-                                             static_cast<uint32_t>(layout.num_levels() - 1), shape->invocations}});
+        *context_,
+        gpu::ComputePipelineDesc{shaders::fused_pyramid(),
+                                 4,
+                                 sizeof(PyramidPush),
+                                 {shape->tile_width, shape->tile_height,
+                                  static_cast<uint32_t>(layout.num_levels() - 1 - first_level), shape->invocations}});
   }
   return b;
 }
 
-std::optional<FusedPyramidShape> PyramidPass::fused_shape(const gpu::DeviceInfo& device, const PyramidAtlas& layout) {
+std::optional<FusedPyramidShape> PyramidPass::fused_shape(const gpu::DeviceInfo& device, const PyramidAtlas& layout,
+                                                          int first_level) {
   const int top = layout.num_levels() - 1;
-  if (top < 1) return std::nullopt;
+  if (top - first_level < 1) return std::nullopt;
   for (int camera = 0; camera < layout.num_cameras(); ++camera) {
     if (layout.width(camera, top) < 1 || layout.height(camera, top) < 1) return std::nullopt;
   }
-  return FusedPyramidShape::choose(device, top);
+  return FusedPyramidShape::choose(device, top - first_level);
 }
 
 bool PyramidPass::can_read_level0_from_upload(const PyramidAtlas& layout) {
@@ -109,11 +114,12 @@ void PyramidPass::record(gpu::CommandRecorder& recorder, const Bindings& binding
   VKVIO_ENSURE(!options.level0_from_upload || can_read_level0_from_upload(bindings.layout),
                "level 0 from the upload buffer needs a level 1 of every camera");
   VKVIO_ENSURE(!options.level0_8bit || options.level0_from_upload, "8-bit level 0 is read only from the upload buffer");
-  if (bindings.fused) {
-    record_fused(recorder, bindings, options);
-  } else {
-    record_levels(recorder, bindings, options);
+  if (!bindings.fused) {
+    record_levels(recorder, bindings, options, bindings.layout.num_levels() - 1);
+    return;
   }
+  if (bindings.fused_first_level > 0) record_levels(recorder, bindings, options, bindings.fused_first_level);
+  record_fused(recorder, bindings, options);
 }
 
 void PyramidPass::record_fused(gpu::CommandRecorder& recorder, const Bindings& bindings,
@@ -128,10 +134,13 @@ void PyramidPass::record_fused(gpu::CommandRecorder& recorder, const Bindings& b
         (static_cast<uint32_t>(layout.height(camera, top)) + shape.tile_height - 1) / shape.tile_height);
   };
   PyramidPush push{};
-  push.first_entry = static_cast<uint32_t>(options.base * static_cast<std::size_t>(top) * num_cameras);
-  push.level0_from_upload = options.level0_from_upload ? (options.level0_8bit ? 2u : 1u) : 0u;
-  push.seed_words = options.seed_words;
-  push.seed_first_word = options.seed_first_word;
+  const auto first_level = static_cast<std::size_t>(bindings.fused_first_level);
+  push.first_entry = static_cast<uint32_t>((options.base * static_cast<std::size_t>(top) + first_level) * num_cameras);
+  if (first_level == 0) {  // else the level-1 dispatch has read level 0 and copied the seeds
+    push.level0_from_upload = options.level0_from_upload ? (options.level0_8bit ? 2u : 1u) : 0u;
+    push.seed_words = options.seed_words;
+    push.seed_first_word = options.seed_first_word;
+  }
   push.level_stride = num_cameras;
   if (options.batch_cameras) {
     uint32_t groups_x = 0, groups_y = 0;
@@ -152,8 +161,8 @@ void PyramidPass::record_fused(gpu::CommandRecorder& recorder, const Bindings& b
   recorder.compute_barrier();
 }
 
-void PyramidPass::record_levels(gpu::CommandRecorder& recorder, const Bindings& bindings,
-                                const RecordOptions& options) const {
+void PyramidPass::record_levels(gpu::CommandRecorder& recorder, const Bindings& bindings, const RecordOptions& options,
+                                int last_level) const {
   const PyramidAtlas& layout = bindings.layout;
   const auto num_cameras = static_cast<uint32_t>(layout.num_cameras());
   const auto tiles = [&](int camera, int level) {
@@ -161,7 +170,7 @@ void PyramidPass::record_levels(gpu::CommandRecorder& recorder, const Bindings& 
         (static_cast<uint32_t>(layout.width(camera, level)) + tile_width_ - 1) / tile_width_,
         (static_cast<uint32_t>(layout.height(camera, level)) + tile_height_ - 1) / tile_height_);
   };
-  for (int level = 1; level < layout.num_levels(); ++level) {
+  for (int level = 1; level <= last_level; ++level) {
     const uint32_t first_entry = static_cast<uint32_t>(
         (options.base * static_cast<std::size_t>(layout.num_levels() - 1) + static_cast<std::size_t>(level - 1)) *
         num_cameras);

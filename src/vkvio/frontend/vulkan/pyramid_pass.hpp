@@ -6,6 +6,7 @@
 
 #include "vkvio/frontend/vulkan/fused_pyramid_shape.hpp"
 #include "vkvio/frontend/vulkan/pyramid_atlas.hpp"
+#include "vkvio/frontend/vulkan/vulkan_tuning.hpp"
 #include "vkvio/gpu/buffer.hpp"
 #include "vkvio/gpu/command_recorder.hpp"
 #include "vkvio/gpu/compute_pipeline.hpp"
@@ -19,13 +20,14 @@ namespace vkvio::frontend::vulkan {
 /// from the upload buffer, which then also writes it into the atlas.
 /// Fused: ONE dispatch (or, unbatched, one per camera) builds every level (fused_pyramid.comp), where
 /// the layout and the device allow it (Bindings::fused); else the per-level dispatches.
+/// Level1ThenFused: the level-1 dispatch, then one fused dispatch for levels 2.. from level 1.
 class PyramidPass {
  public:
   /// `tile_width` × `tile_height`: the per-level dispatches' tiles (of the level they write).
   /// `fused_tile`: the fused dispatch's shape instead of the one fused_shape picks (tests: other
   /// tiles than the device's); it must fit the device.
-  PyramidPass(const gpu::Context& context, uint32_t tile_width, uint32_t tile_height, bool fused = false,
-              std::optional<FusedPyramidShape> fused_tile = std::nullopt);
+  PyramidPass(const gpu::Context& context, uint32_t tile_width, uint32_t tile_height,
+              PyramidMode mode = PyramidMode::Levels, std::optional<FusedPyramidShape> fused_tile = std::nullopt);
 
   /// What record() reads for one atlas layout: the per (base, level, camera) table, in device memory
   /// (written once here), and the descriptor set. Make them at start-up.
@@ -38,6 +40,7 @@ class PyramidPass {
     /// pass is not fused or cannot be for this layout (see fused_shape), which then records levels.
     std::unique_ptr<gpu::ComputePipeline> fused;
     FusedPyramidShape fused_shape;
+    int fused_first_level = 0;  ///< the level the fused dispatch reads (1: after the level-1 dispatch)
   };
   /// `bases`: element offsets in `atlas` where a copy of `layout` starts (e.g. two frames' pyramids).
   /// `upload` holds level 0 of every camera packed as PyramidAtlas::level0_upload_offset_bytes says
@@ -66,21 +69,23 @@ class PyramidPass {
   /// pixel (a camera with none would never get its level 0 written).
   [[nodiscard]] static bool can_read_level0_from_upload(const PyramidAtlas& layout);
 
-  /// The fused dispatch's shape for `layout` on `device`: none when the layout has no reduced level,
-  /// a camera's coarsest level has no pixel (no workgroup would own its finer pixels) or the tile's
-  /// shared memory does not fit even at 1 × 1 (many levels).
+  /// The shape of a fused dispatch from level `first_level` up for `layout` on `device`: none when
+  /// the layout has no level above it, a camera's coarsest level has no pixel (no workgroup would
+  /// own its finer pixels) or the tile's shared memory does not fit even at 1 × 1 (many levels).
   [[nodiscard]] static std::optional<FusedPyramidShape> fused_shape(const gpu::DeviceInfo& device,
-                                                                    const PyramidAtlas& layout);
+                                                                    const PyramidAtlas& layout, int first_level = 0);
 
  private:
   const gpu::Context* context_;
   uint32_t tile_width_;
   uint32_t tile_height_;
-  bool fused_;
+  PyramidMode mode_;
   std::optional<FusedPyramidShape> fused_tile_;
   gpu::ComputePipeline pipeline_;
 
-  void record_levels(gpu::CommandRecorder& recorder, const Bindings& bindings, const RecordOptions& options) const;
+  /// Levels 1..last_level.
+  void record_levels(gpu::CommandRecorder& recorder, const Bindings& bindings, const RecordOptions& options,
+                     int last_level) const;
   void record_fused(gpu::CommandRecorder& recorder, const Bindings& bindings, const RecordOptions& options) const;
 };
 

@@ -86,9 +86,10 @@ TEST_P(PyramidPassTest, RandomImagesOfOddSizesAreBitExactOnAllLevels) {
 INSTANTIATE_TEST_SUITE_P(TileShapes, PyramidPassTest,
                          ::testing::Values(TileShape{8, 8}, TileShape{4, 16}, TileShape{32, 8}, TileShape{16, 1}));
 
-// The fused pass (every level in one dispatch) with several tiles and workgroup sizes, on the same
-// odd sizes (levels of 1 and 2 pixels, where reflect-101 folds more than once), batched and per
-// camera, level 0 in the atlas or read from the upload buffer (16- and 8-bit).
+// The fused pass (every level in one dispatch, or levels 2.. in one after the level-1 dispatch) with
+// several tiles and workgroup sizes, on the same odd sizes (levels of 1 and 2 pixels, where
+// reflect-101 folds more than once), batched and per camera, level 0 in the atlas or read from the
+// upload buffer (16- and 8-bit).
 struct FusedCase {
   uint32_t tile_width;
   uint32_t tile_height;
@@ -108,23 +109,27 @@ TEST_P(FusedPyramidTest, RandomImagesOfOddSizesAreBitExactOnAllLevels) {
         for (uint16_t& v : image.pixels()) v = static_cast<uint16_t>(v & 0xFF00u);
       }
     }
-    for (const bool batch : {true, false}) {
-      for (const bool from_upload : {false, true}) {
-        if (eight_bit && !from_upload) continue;
-        test::PyramidBuild how;
-        how.batch_cameras = batch;
-        how.level0_from_upload = from_upload;
-        how.level0_8bit = eight_bit;
-        how.fused = true;
-        how.fused_tile = FusedPyramidShape{GetParam().tile_width, GetParam().tile_height, GetParam().invocations, 0};
-        bool fused_used = false;
-        how.fused_used = &fused_used;
-        const auto pyramids = test::gpu_pyramids(*context, images, 4, 8, 8, how);
-        ASSERT_TRUE(fused_used);
-        const std::string what = fmt::format("fused {}x{}/{}{}{}{}", GetParam().tile_width, GetParam().tile_height,
-                                             GetParam().invocations, batch ? ", batched" : ", per camera",
-                                             from_upload ? ", level 0 from upload" : "", eight_bit ? " (8-bit)" : "");
-        for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], what.c_str());
+    for (const PyramidMode mode : {PyramidMode::Fused, PyramidMode::Level1ThenFused}) {
+      for (const bool batch : {true, false}) {
+        for (const bool from_upload : {false, true}) {
+          // The level-1 dispatch's 8-bit reading is PyramidPass.EightBitLevelZero...'s.
+          if (eight_bit && (!from_upload || mode == PyramidMode::Level1ThenFused)) continue;
+          test::PyramidBuild how;
+          how.batch_cameras = batch;
+          how.level0_from_upload = from_upload;
+          how.level0_8bit = eight_bit;
+          how.mode = mode;
+          how.fused_tile = FusedPyramidShape{GetParam().tile_width, GetParam().tile_height, GetParam().invocations, 0};
+          bool fused_used = false;
+          how.fused_used = &fused_used;
+          const auto pyramids = test::gpu_pyramids(*context, images, 4, 8, 8, how);
+          ASSERT_TRUE(fused_used);
+          const std::string what = fmt::format(
+              "{} {}x{}/{}{}{}{}", mode == PyramidMode::Fused ? "fused" : "level 1 then fused", GetParam().tile_width,
+              GetParam().tile_height, GetParam().invocations, batch ? ", batched" : ", per camera",
+              from_upload ? ", level 0 from upload" : "", eight_bit ? " (8-bit)" : "");
+          for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], what.c_str());
+        }
       }
     }
   }
@@ -144,27 +149,31 @@ TEST(FusedPyramid, EveryLevelCountIsBitExactFusedOrFallingBack) {
   const std::vector<Image16> images = {test::random_textured_image(381, 243, 21),
                                        test::random_textured_image(40, 35, 22)};
   for (int levels = 1; levels <= PyramidAtlas::kMaxLevels; ++levels) {
-    std::vector<std::pair<int, int>> sizes;
-    for (const auto& image : images) sizes.emplace_back(image.width(), image.height());
-    const auto expected_shape = PyramidPass::fused_shape(context->info(), PyramidAtlas(sizes, levels));
-    EXPECT_EQ(expected_shape.has_value(), levels >= 2 && (35 >> (levels - 1)) >= 1 &&
-                                              FusedPyramidShape::choose(context->info(), levels - 1).has_value())
-        << levels << " levels";
-    test::PyramidBuild how;
-    how.fused = true;
-    how.level0_from_upload = levels >= 2;
-    for (uint32_t i = 0; i < 300; ++i) how.seeds.push_back(i * 2246822519u);
-    std::vector<uint32_t> arrived;
-    how.seeds_out = &arrived;
-    bool fused_used = false;
-    how.fused_used = &fused_used;
-    const auto pyramids = test::gpu_pyramids(*context, images, levels, 8, 8, how);
-    EXPECT_EQ(fused_used, expected_shape.has_value()) << levels << " levels";
-    if (how.level0_from_upload) {
-      EXPECT_EQ(arrived, how.seeds) << levels << " levels";
-    }
-    for (std::size_t c = 0; c < images.size(); ++c) {
-      expect_bit_exact(pyramids[c], images[c], fmt::format("{} levels", levels).c_str());
+    for (const PyramidMode mode : {PyramidMode::Fused, PyramidMode::Level1ThenFused}) {
+      const int first = mode == PyramidMode::Fused ? 0 : 1;
+      std::vector<std::pair<int, int>> sizes;
+      for (const auto& image : images) sizes.emplace_back(image.width(), image.height());
+      const auto expected_shape = PyramidPass::fused_shape(context->info(), PyramidAtlas(sizes, levels), first);
+      EXPECT_EQ(expected_shape.has_value(),
+                levels - first >= 2 && (35 >> (levels - 1)) >= 1 &&
+                    FusedPyramidShape::choose(context->info(), levels - 1 - first).has_value())
+          << levels << " levels";
+      test::PyramidBuild how;
+      how.mode = mode;
+      how.level0_from_upload = levels >= 2;
+      for (uint32_t i = 0; i < 300; ++i) how.seeds.push_back(i * 2246822519u);
+      std::vector<uint32_t> arrived;
+      how.seeds_out = &arrived;
+      bool fused_used = false;
+      how.fused_used = &fused_used;
+      const auto pyramids = test::gpu_pyramids(*context, images, levels, 8, 8, how);
+      EXPECT_EQ(fused_used, expected_shape.has_value()) << levels << " levels";
+      if (how.level0_from_upload) {
+        EXPECT_EQ(arrived, how.seeds) << levels << " levels";
+      }
+      for (std::size_t c = 0; c < images.size(); ++c) {
+        expect_bit_exact(pyramids[c], images[c], fmt::format("{} levels, first fused {}", levels, first).c_str());
+      }
     }
   }
   EXPECT_EQ(context->validation_message_count(), 0);
@@ -210,15 +219,15 @@ TEST(PyramidPass, LevelOneDispatchCopiesTheOccupancySeeds) {
 
 void expect_real_stereo_pair_bit_exact(const gpu::Context& context, const std::vector<Image16>& images,
                                        const char* what) {
-  for (const bool fused : {false, true}) {
+  for (const PyramidMode mode : {PyramidMode::Levels, PyramidMode::Fused, PyramidMode::Level1ThenFused}) {
     for (const bool from_upload : {false, true}) {
       test::PyramidBuild how;
       how.level0_from_upload = from_upload;
-      how.fused = fused;  // with the device's own tile
+      how.mode = mode;  // with the device's own tile
       bool fused_used = false;
       how.fused_used = &fused_used;
       const auto pyramids = test::gpu_pyramids(context, images, 4, context.info().subgroup_size, 8, how);
-      ASSERT_EQ(fused_used, fused) << what;
+      ASSERT_EQ(fused_used, mode != PyramidMode::Levels) << what;
       for (std::size_t c = 0; c < images.size(); ++c) expect_bit_exact(pyramids[c], images[c], what);
     }
   }

@@ -153,14 +153,19 @@ TEST_P(VulkanFrontendTest, EverySpeedSwitchOffStillMatchesTheCpuFrontend) {
   expect_parity(c, "4 cameras, masks, k=2, speed switches off");
 }
 
-// Every pyramid level in one dispatch (8-bit level 0 read from the upload buffer), per camera too.
+// Every pyramid level in one dispatch (8-bit level 0 read from the upload buffer), per camera too,
+// and levels 2.. in one after the level-1 dispatch.
 TEST_P(VulkanFrontendTest, RealEurocStereoFramesWithTheFusedPyramidMatchTheCpuFrontend) {
   for (const bool batch : {true, false}) {
     Comparison c;
     compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 3, 6, 9, 11}), c,
-                 VulkanTuning{.batch_cameras = batch, .fused_pyramid = true});
+                 VulkanTuning{.batch_cameras = batch, .pyramid = PyramidMode::Fused});
     expect_parity(c, batch ? "EuRoC, fused pyramid" : "EuRoC, fused pyramid per camera");
   }
+  Comparison c;
+  compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 3, 6, 9, 11}), c,
+               VulkanTuning{.pyramid = PyramidMode::Level1ThenFused});
+  expect_parity(c, "EuRoC, level 1 then fused");
 }
 
 // Pre-recorded frames that copy their results and dispatch per camera (each count indirect), write
@@ -221,19 +226,20 @@ TEST(VulkanFrontend, ImagesWrittenInPlaceGiveTheSameResultAsCopiedOnes) {
     InputFormat format;
     bool level0_from_upload;
     bool level0_from_upload_16bit;
-    bool fused_pyramid = false;  // against the per-level pyramid of `copying`: the same, bit for bit
+    PyramidMode pyramid = PyramidMode::Levels;  // fused against the levels of `copying`: the same, bit for bit
   };
   for (const Mode mode :
        {Mode{"16-bit, copy path", InputFormat::Gray16, true, false},
         Mode{"16-bit, read by level 1", InputFormat::Gray16, true, true},
         Mode{"8-bit", InputFormat::Gray8, true, false}, Mode{"8-bit, copy path", InputFormat::Gray8, false, false},
-        Mode{"16-bit, copy path, fused pyramid", InputFormat::Gray16, true, false, true},
-        Mode{"16-bit, read by the fused pyramid", InputFormat::Gray16, true, true, true},
-        Mode{"8-bit, fused pyramid", InputFormat::Gray8, true, false, true}}) {
+        Mode{"16-bit, copy path, fused pyramid", InputFormat::Gray16, true, false, PyramidMode::Fused},
+        Mode{"16-bit, read by the fused pyramid", InputFormat::Gray16, true, true, PyramidMode::Fused},
+        Mode{"8-bit, fused pyramid", InputFormat::Gray8, true, false, PyramidMode::Fused},
+        Mode{"8-bit, level 1 then fused", InputFormat::Gray8, true, false, PyramidMode::Level1ThenFused}}) {
     VulkanTuning tuning;
     tuning.level0_from_upload = mode.level0_from_upload;
     tuning.level0_from_upload_16bit = mode.level0_from_upload_16bit;
-    tuning.fused_pyramid = mode.fused_pyramid;
+    tuning.pyramid = mode.pyramid;
     VulkanFrontend copying(config, calib, gpu::test::test_context_options());
     VulkanFrontend in_place(config, calib, gpu::test::test_context_options(), tuning);
     int points = 0;

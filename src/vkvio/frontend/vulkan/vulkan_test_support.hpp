@@ -133,7 +133,7 @@ struct PyramidBuild {
   /// is returned in `seeds_out`.
   std::vector<uint32_t> seeds;
   std::vector<uint32_t>* seeds_out = nullptr;
-  bool fused = false;                           ///< the one-dispatch pass where it can (else levels)
+  PyramidMode mode = PyramidMode::Levels;       ///< a fused mode falls back to levels where it cannot
   std::optional<FusedPyramidShape> fused_tile;  ///< ... with this tile instead of the device's
   bool* fused_used = nullptr;                   ///< out: whether the fused dispatch ran
 };
@@ -152,7 +152,7 @@ inline std::vector<std::vector<Image16>> gpu_pyramids(const gpu::Context& contex
   gpu::Buffer upload(context, seeds_offset + seeds_bytes, gpu::MemoryDomain::Upload, "upload");
   gpu::Buffer occupancy(context, seeds_bytes, gpu::MemoryDomain::DeviceLocal, "occupancy");
   gpu::Buffer readback(context, layout.total_bytes() + seeds_bytes, gpu::MemoryDomain::Readback, "readback");
-  PyramidPass pass(context, tile_width, tile_height, how.fused, how.fused_tile);
+  PyramidPass pass(context, tile_width, tile_height, how.mode, how.fused_tile);
   const PyramidPass::Bindings bindings = pass.make_bindings(atlas, layout, {0}, &upload, &occupancy);
   if (how.fused_used != nullptr) *how.fused_used = bindings.fused != nullptr;
   gpu::CommandRecorder recorder(context);

@@ -13,6 +13,14 @@ struct KeepWarmOptions {
   uint32_t iterations = 2048;  ///< dependent integer multiply-adds per invocation (a few µs at working clock)
 };
 
+/// How the pyramid's levels are dispatched (VulkanTuning::pyramid, PyramidPass). The fused ways fall
+/// back to the levels where the layout or the device's shared memory does not allow them.
+enum class PyramidMode {
+  Levels,           ///< one dispatch and one barrier per level
+  Fused,            ///< ONE dispatch for every level (fused_pyramid.comp; level 0 read with halos)
+  Level1ThenFused,  ///< the level-1 dispatch (small halos of level 0), then one for all of levels 2..
+};
+
 /// Speed switches of the Vulkan frontend, none of which changes a result: all on by default; the
 /// benchmark turns each off (--no-…) so that one run measures what each contributes.
 struct VulkanTuning {
@@ -60,13 +68,13 @@ struct VulkanTuning {
   /// what the CPU frontend's detection after the matching skips. (Frames split for reprojection
   /// guesses keep the order.)
   bool detect_before_matching = true;
-  /// ONE pyramid dispatch for every level (fused_pyramid.comp: each workgroup builds its tile of every
-  /// level, halos included, in shared memory) instead of a dispatch and a barrier per level; the
-  /// levels where the layout or the device's shared memory does not allow it. Halos cost extra
-  /// reads of level 0 (×1.8 with the 8 × 8 tiles of a 48 KiB GPU at 3 levels, from host memory
-  /// when level 0 is read from the upload buffer) against two dependent dispatches fewer: off
-  /// until a GPU run shows which wins (frontend_vulkan_bench --pyramid fused|levels).
-  bool fused_pyramid = false;
+  /// Fused: ONE pyramid dispatch for every level (each workgroup builds its tile of every level,
+  /// halos included, in shared memory) instead of a dispatch and a barrier per level. Its halos cost
+  /// extra reads of level 0 (×1.8 with the 8 × 8 tiles of a 48 KiB GPU at 3 levels, against ×1.24
+  /// for the level-1 dispatch; from host memory when level 0 is read from the upload buffer) for
+  /// two dependent dispatches fewer; Level1ThenFused keeps the level-1 dispatch's reads and saves
+  /// one. Levels until a GPU run shows which wins (frontend_vulkan_bench --pyramid).
+  PyramidMode pyramid = PyramidMode::Levels;
   KeepWarmOptions keep_warm = {};
 };
 

@@ -14,7 +14,7 @@
 // (widened here as v << 8).
 #version 450
 #extension GL_EXT_shader_16bit_storage : require
-#include "pyramid_common.h"
+#include "pyramid_common.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 0) const uint kTileWidth = 8;   // S: one subgroup per tile row

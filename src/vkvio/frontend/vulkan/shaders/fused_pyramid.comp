@@ -23,7 +23,7 @@
 // the dispatch copies the occupancy seeds too.
 #version 450
 #extension GL_EXT_shader_16bit_storage : require
-#include "pyramid_common.h"
+#include "pyramid_common.glsl"
 
 layout(local_size_x_id = 3) in;
 layout(constant_id = 0) const uint kTileWidth = 8;   // level-L pixels a workgroup owns

@@ -2,7 +2,7 @@
 // What both pyramid shaders (downsample_pyramid.comp: one level a dispatch; fused_pyramid.comp: every
 // level in one) share: the bindings of PyramidPass's descriptor set, the push constants, the
 // reflect-101 border rule and the reading of level 0 from the host-written upload buffer. Include it
-// after `#extension GL_EXT_shader_16bit_storage : require`.
+// after `#extension GL_EXT_shader_16bit_storage : require` (GLSL, hence not .h: no clang-format).
 #ifndef VKVIO_PYRAMID_COMMON_H
 #define VKVIO_PYRAMID_COMMON_H
 
