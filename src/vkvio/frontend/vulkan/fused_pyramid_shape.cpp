@@ -16,9 +16,13 @@ uint64_t range_px(uint32_t n, int levels_finer) {
 }  // namespace
 
 uint64_t FusedPyramidShape::shared_bytes_for(uint32_t tile_width, uint32_t tile_height, int reductions) {
-  const uint64_t level0_words = range_px(tile_width, reductions) * range_px(tile_height, reductions);
-  const uint64_t horizontal_words = range_px(tile_height, reductions) * range_px(tile_width, reductions - 1);
-  return 4 * (level0_words + horizontal_words);
+  const uint64_t cols0 = range_px(tile_width, reductions), rows0 = range_px(tile_height, reductions);
+  const uint64_t cols1 = range_px(tile_width, reductions - 1), rows1 = range_px(tile_height, reductions - 1);
+  const uint64_t cols2 = reductions >= 2 ? range_px(tile_width, reductions - 2) : 0;
+  const uint64_t packed_level0 = rows0 * ((cols0 + 1) / 2 + 1);  // two pixels a word, +1 for odd starts
+  const uint64_t level1_sums = rows0 * cols1;                    // written over it
+  const uint64_t later = cols1 * rows1 + rows1 * cols2;          // a level and the next one's sums
+  return 4 * std::max({packed_level0, level1_sums, later});
 }
 
 double FusedPyramidShape::level0_read_factor(uint32_t tile_width, uint32_t tile_height, int reductions) {

@@ -19,7 +19,8 @@ struct FusedPyramidShape {
   uint64_t shared_bytes = 0;
 
   /// Shared memory of a workgroup for `reductions` levels (what fused_pyramid.comp declares): the
-  /// largest level-0 range plus the horizontal sums of level 1's columns over its rows.
+  /// largest of the packed level-0 range (2 pixels a word), level 1's horizontal sums over its rows
+  /// (written over it) and a level-1 range with level 2's sums.
   [[nodiscard]] static uint64_t shared_bytes_for(uint32_t tile_width, uint32_t tile_height, int reductions);
   /// Level-0 pixels the workgroup reads per level-0 pixel it owns (interior tiles): the halo's cost.
   [[nodiscard]] static double level0_read_factor(uint32_t tile_width, uint32_t tile_height, int reductions);

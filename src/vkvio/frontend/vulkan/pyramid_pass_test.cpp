@@ -138,7 +138,7 @@ TEST_P(FusedPyramidTest, RandomImagesOfOddSizesAreBitExactOnAllLevels) {
 
 INSTANTIATE_TEST_SUITE_P(Tiles, FusedPyramidTest,
                          ::testing::Values(FusedCase{1, 1, 32}, FusedCase{4, 2, 37}, FusedCase{8, 4, 128},
-                                           FusedCase{2, 4, 64}));
+                                           FusedCase{2, 4, 64}, FusedCase{16, 8, 100}));
 
 // Any number of levels: fused where the device's shared memory holds a tile's ranges (the tile it
 // picks), else (or where a camera's coarsest level is empty) the per-level dispatches, bit-exact

@@ -70,7 +70,7 @@ struct VulkanTuning {
   bool detect_before_matching = true;
   /// Fused: ONE pyramid dispatch for every level (each workgroup builds its tile of every level,
   /// halos included, in shared memory) instead of a dispatch and a barrier per level. Its halos cost
-  /// extra reads of level 0 (×1.8 with the 8 × 8 tiles of a 48 KiB GPU at 3 levels, against ×1.24
+  /// extra reads of level 0 (×1.36 with the 16 × 16 tiles of a 48 KiB GPU at 3 levels, against ×1.24
   /// for the level-1 dispatch; from host memory when level 0 is read from the upload buffer) for
   /// two dependent dispatches fewer; Level1ThenFused keeps the level-1 dispatch's reads and saves
   /// one. Levels until a GPU run shows which wins (frontend_vulkan_bench --pyramid).

@@ -15,12 +15,17 @@
 // workgroups compute the overlaps (halos) of those ranges twice: redundant work instead of
 // dependent dispatches.
 //
-// Shared memory holds the range of one level (`scratch` from 0, row stride = the range's width)
-// and the horizontal sums of the next level's columns over it (from kHorizontalOffset); the
-// vertical pass writes the next level over the previous one, which the horizontal pass no longer
-// needs. Level 0 comes from the atlas or from the host-written upload buffer (8- or 16-bit pixels,
-// as downsample_pyramid.comp reads it, the owned level-0 pixels then written into the atlas), and
-// the dispatch copies the occupancy seeds too.
+// Shared memory: level 0's range packed two pixels a word (pairs of even index in the buffer it
+// comes from, so that no pair straddles two invocations' reads). Level 1's horizontal sums, then
+// level 1, are computed into registers and written over it once every invocation has read what
+// it needs (barriers between). From level 1 on, `scratch` holds the range of one level (from 0,
+// row stride = the range's width) and the horizontal sums of the next level's columns over it
+// (from kHorizontalOffset); the vertical pass writes the next level over the previous one, which
+// the horizontal pass no longer needs. Packing level 0, the largest range, is what lets 16 × 16
+// tiles (level 0 read ×1.36 with its halos, against ×1.76 for 8 × 8) fit 48 KiB at 3 levels.
+// Level 0 comes from the atlas or from the host-written upload buffer (8- or 16-bit pixels, as
+// downsample_pyramid.comp reads it, the owned level-0 pixels then written into the atlas), and the
+// dispatch copies the occupancy seeds too.
 #version 450
 #extension GL_EXT_shader_16bit_storage : require
 #include "pyramid_common.glsl"
@@ -34,9 +39,18 @@ layout(constant_id = 3) const uint kInvocations = 256;  // of the workgroup, whi
 const uint kLevel0Cols = (kTileWidth << kLevels) + 3u * ((1u << kLevels) - 1u);
 const uint kLevel0Rows = (kTileHeight << kLevels) + 3u * ((1u << kLevels) - 1u);
 const uint kLevel1Cols = (kTileWidth << (kLevels - 1u)) + 3u * ((1u << (kLevels - 1u)) - 1u);
-const uint kHorizontalOffset = kLevel0Cols * kLevel0Rows;
-// FusedPyramidTile::shared_bytes computes the same (4 bytes a word).
-const uint kScratchWords = kHorizontalOffset + kLevel0Rows * kLevel1Cols;
+const uint kLevel1Rows = (kTileHeight << (kLevels - 1u)) + 3u * ((1u << (kLevels - 1u)) - 1u);
+const uint kLevel2Cols = kLevels >= 2u ? (kLevel1Cols - 3u) / 2u : 0u;
+const uint kPackedStride = (kLevel0Cols + 1u) / 2u + 1u;  // words of a packed level-0 row (+1: odd starts)
+const uint kPackedWords = kLevel0Rows * kPackedStride;
+const uint kLevel1HorizontalWords = kLevel0Rows * kLevel1Cols;
+const uint kHorizontalOffset = kLevel1Cols * kLevel1Rows;  // levels ≥ 1: after the largest level-1 range
+const uint kLaterWords = kHorizontalOffset + kLevel1Rows * kLevel2Cols;
+// FusedPyramidShape::shared_bytes_for computes the same (4 bytes a word).
+const uint kScratchWords0 = kPackedWords > kLevel1HorizontalWords ? kPackedWords : kLevel1HorizontalWords;
+const uint kScratchWords = kScratchWords0 > kLaterWords ? kScratchWords0 : kLaterWords;
+const uint kLevel1SumsPerInvocation = (kLevel1HorizontalWords + kInvocations - 1u) / kInvocations;
+const uint kLevel1PixelsPerInvocation = (kLevel1Cols * kLevel1Rows + kInvocations - 1u) / kInvocations;
 const int kMaxLevels = 8;  // PyramidAtlas::kMaxLevels
 
 shared uint scratch[kScratchWords];
@@ -46,45 +60,131 @@ ivec2 range_lo[kMaxLevels];
 ivec2 range_hi[kMaxLevels];
 ivec2 level_size[kMaxLevels];
 
-// Level 0's range [x0, x1) × [y0, y1) from the upload buffer into scratch, one aligned 16-byte quad
-// per invocation (8 16-bit or 16 8-bit pixels: fewer requests across PCIe), writing the level-0
-// pixels this workgroup owns (`own`: x0, x1, y0, y1) into the atlas.
-void load_level0_from_upload(PyramidParams params, ivec2 lo, ivec2 hi, ivec4 own) {
+// Where level-0 pixel `e` (an index into the buffer it comes from) of range row `row` lies in the
+// packed range whose row starts at buffer index `row_base` (of its column range_lo[0].x).
+uint packed_word(uint row, uint row_base, uint e) { return row * kPackedStride + (e >> 1) - (row_base >> 1); }
+uint packed_pixel(uint row, uint row_base, uint e) {
+  return (scratch[packed_word(row, row_base, e)] >> ((e & 1u) * 16u)) & 0xFFFFu;
+}
+// Buffer index of level-0 pixel (range_lo[0].x, y).
+uint level0_row_base(PyramidParams params, bool from_upload, int y) {
+  const uint element = uint(y) * params.src_width + uint(range_lo[0].x);
+  return from_upload ? upload_index(params.upload_offset, element) : params.src_offset + element;
+}
+
+// Level 0's range from the upload buffer into scratch (packed), one aligned 16-byte quad per
+// invocation (8 16-bit or 16 8-bit pixels: fewer requests across PCIe), writing the level-0 pixels
+// this workgroup owns (`own`: x0, x1, y0, y1) into the atlas.
+void load_level0_from_upload(PyramidParams params, ivec4 own) {
+  const ivec2 lo = range_lo[0], hi = range_hi[0];
   const uint pixels_per_quad = eight_bit_upload() ? 16u : 8u;
   const uint cols = uint(hi.x - lo.x);
   const uint quads_per_row = (cols + pixels_per_quad - 1u) / pixels_per_quad + 1u;
   const uint tasks = uint(hi.y - lo.y) * quads_per_row;
   for (uint t = gl_LocalInvocationIndex; t < tasks; t += kInvocations) {
-    const uint row = uint(lo.y) + t / quads_per_row;
-    const uint base = upload_index(params.upload_offset, row * params.src_width);  // pixel index of (0, row)
-    const uint first_quad = (base + uint(lo.x)) / pixels_per_quad;
-    const uint last_quad = (base + uint(hi.x) - 1u) / pixels_per_quad;
+    const uint row = t / quads_per_row;
+    const int y = lo.y + int(row);
+    const uint row_base = level0_row_base(params, true, y);  // index of (lo.x, y)
+    const uint first_quad = row_base / pixels_per_quad;
+    const uint last_quad = (row_base + cols - 1u) / pixels_per_quad;
     const uint quad = first_quad + t % quads_per_row;
     if (quad > last_quad) continue;
     const uvec4 words = upload_quads[quad];
-    for (uint k = 0; k < pixels_per_quad; ++k) {
-      const uint index = quad * pixels_per_quad + k;
-      const int x = int(index - base);
-      if (x < lo.x || x >= hi.x) continue;
-      const uint value = unpack_pixel(words[k / (pixels_per_quad / 4u)], index);
-      scratch[(row - uint(lo.y)) * cols + uint(x - lo.x)] = value;
-      if (x >= own.x && x < own.y && int(row) >= own.z && int(row) < own.w) {
-        atlas[params.src_offset + row * params.src_width + uint(x)] = uint16_t(value);
+    for (uint k = 0; k < pixels_per_quad; k += 2u) {
+      uint pair = 0u;
+      bool any = false;
+      for (uint half_index = 0; half_index < 2u; ++half_index) {
+        const uint e = quad * pixels_per_quad + k + half_index;
+        const int x = lo.x + int(e) - int(row_base);
+        if (x < lo.x || x >= hi.x) continue;
+        const uint value = unpack_pixel(words[(k + half_index) / (pixels_per_quad / 4u)], e);
+        pair |= value << (16u * half_index);
+        any = true;
+        if (x >= own.x && x < own.y && y >= own.z && y < own.w) {
+          atlas[params.src_offset + uint(y) * params.src_width + uint(x)] = uint16_t(value);
+        }
       }
+      if (any) scratch[packed_word(row, row_base, quad * pixels_per_quad + k)] = pair;
     }
   }
 }
 
-void load_level0_from_atlas(PyramidParams params, ivec2 lo, ivec2 hi) {
-  const uint cols = uint(hi.x - lo.x);
-  const uint count = cols * uint(hi.y - lo.y);
-  for (uint i = gl_LocalInvocationIndex; i < count; i += kInvocations) {
-    const uint x = uint(lo.x) + i % cols, y = uint(lo.y) + i / cols;
-    scratch[i] = uint(atlas[params.src_offset + y * params.src_width + x]);
+// Level 0's range from the atlas into scratch (packed), a pair of pixels per task.
+void load_level0_from_atlas(PyramidParams params) {
+  const ivec2 lo = range_lo[0], hi = range_hi[0];
+  const uint tasks = uint(hi.y - lo.y) * kPackedStride;
+  for (uint t = gl_LocalInvocationIndex; t < tasks; t += kInvocations) {
+    const uint row = t / kPackedStride;
+    const uint row_base = level0_row_base(params, false, lo.y + int(row));
+    const uint e = (row_base & ~1u) + 2u * (t % kPackedStride);  // the pair's first pixel
+    uint pair = 0u;
+    bool any = false;
+    for (uint half_index = 0; half_index < 2u; ++half_index) {
+      const int x = lo.x + int(e + half_index) - int(row_base);
+      if (x < lo.x || x >= hi.x) continue;
+      pair |= uint(atlas[e + half_index]) << (16u * half_index);
+      any = true;
+    }
+    if (any) scratch[packed_word(row, row_base, e)] = pair;
   }
 }
 
-// Level l from level l-1 (in scratch over its range), over level l's range, into scratch; the
+// Level 1 from the packed level 0: horizontal sums and then level 1 itself into registers, each
+// written over scratch when every invocation has read what it needs. Owned pixels into the atlas.
+void reduce_level1(PyramidParams params, bool from_upload, ivec4 own) {
+  const ivec2 src_lo = range_lo[0], src_n = level_size[0];
+  const ivec2 dst_lo = range_lo[1];
+  const uint src_rows = uint(range_hi[0].y - src_lo.y);
+  const uint dst_cols = uint(range_hi[1].x - dst_lo.x), dst_rows = uint(range_hi[1].y - dst_lo.y);
+  uint sums[kLevel1SumsPerInvocation];
+  for (uint k = 0; k < kLevel1SumsPerInvocation; ++k) {
+    const uint i = gl_LocalInvocationIndex + k * kInvocations;
+    sums[k] = 0u;
+    if (i >= src_rows * dst_cols) continue;
+    const uint row = i / dst_cols;
+    const uint row_base = level0_row_base(params, from_upload, src_lo.y + int(row));
+    const uint first = row_base - uint(src_lo.x);  // buffer index of column 0 of this row
+    const int x = 2 * (dst_lo.x + int(i % dst_cols));
+    sums[k] = packed_pixel(row, row_base, first + uint(reflect101(x - 2, src_n.x))) +
+              4u * packed_pixel(row, row_base, first + uint(reflect101(x - 1, src_n.x))) +
+              6u * packed_pixel(row, row_base, first + uint(reflect101(x, src_n.x))) +
+              4u * packed_pixel(row, row_base, first + uint(reflect101(x + 1, src_n.x))) +
+              packed_pixel(row, row_base, first + uint(reflect101(x + 2, src_n.x)));
+  }
+  barrier();  // level 0 is read no more
+  for (uint k = 0; k < kLevel1SumsPerInvocation; ++k) {
+    const uint i = gl_LocalInvocationIndex + k * kInvocations;
+    if (i < src_rows * dst_cols) scratch[i] = sums[k];
+  }
+  barrier();
+  uint values[kLevel1PixelsPerInvocation];
+  for (uint k = 0; k < kLevel1PixelsPerInvocation; ++k) {
+    const uint i = gl_LocalInvocationIndex + k * kInvocations;
+    values[k] = 0u;
+    if (i >= dst_rows * dst_cols) continue;
+    const uint column = i % dst_cols;
+    const int y = 2 * (dst_lo.y + int(i / dst_cols));
+    const uint sum = scratch[column + uint(reflect101(y - 2, src_n.y) - src_lo.y) * dst_cols] +
+                     4u * scratch[column + uint(reflect101(y - 1, src_n.y) - src_lo.y) * dst_cols] +
+                     6u * scratch[column + uint(reflect101(y, src_n.y) - src_lo.y) * dst_cols] +
+                     4u * scratch[column + uint(reflect101(y + 1, src_n.y) - src_lo.y) * dst_cols] +
+                     scratch[column + uint(reflect101(y + 2, src_n.y) - src_lo.y) * dst_cols];
+    values[k] = (sum + 128u) >> 8;
+  }
+  barrier();  // the horizontal sums are read no more
+  for (uint k = 0; k < kLevel1PixelsPerInvocation; ++k) {
+    const uint i = gl_LocalInvocationIndex + k * kInvocations;
+    if (i >= dst_rows * dst_cols) continue;
+    scratch[i] = values[k];
+    const int px = dst_lo.x + int(i % dst_cols), py = dst_lo.y + int(i / dst_cols);
+    if (px >= own.x && px < own.y && py >= own.z && py < own.w) {
+      atlas[params.dst_offset + uint(py) * params.dst_width + uint(px)] = uint16_t(values[k]);
+    }
+  }
+  barrier();  // level 1 complete in scratch
+}
+
+// Level l ≥ 2 from level l-1 (in scratch over its range), over level l's range, into scratch; the
 // pixels it owns (`own`) also into the atlas.
 void reduce_level(PyramidParams params, uint l, ivec4 own) {
   const ivec2 src_lo = range_lo[l - 1], src_n = level_size[l - 1];
@@ -171,9 +271,9 @@ void main() {
     const ivec2 own_hi = ivec2(last.x ? level_size[0].x : (origin.x + tile.x) << levels,
                                last.y ? level_size[0].y : (origin.y + tile.y) << levels);
     if (from_upload) {
-      load_level0_from_upload(level1, range_lo[0], range_hi[0], ivec4(own_lo.x, own_hi.x, own_lo.y, own_hi.y));
+      load_level0_from_upload(level1, ivec4(own_lo.x, own_hi.x, own_lo.y, own_hi.y));
     } else {
-      load_level0_from_atlas(level1, range_lo[0], range_hi[0]);
+      load_level0_from_atlas(level1);
     }
   }
   barrier();
@@ -182,6 +282,11 @@ void main() {
     const ivec2 own_lo = origin << shift;
     const ivec2 own_hi = ivec2(last.x ? level_size[l].x : (origin.x + tile.x) << shift,
                                last.y ? level_size[l].y : (origin.y + tile.y) << shift);
-    reduce_level(table[first + uint(l - 1) * push.level_stride], uint(l), ivec4(own_lo.x, own_hi.x, own_lo.y, own_hi.y));
+    const ivec4 own = ivec4(own_lo.x, own_hi.x, own_lo.y, own_hi.y);
+    if (l == 1) {
+      reduce_level1(level1, from_upload, own);
+    } else {
+      reduce_level(table[first + uint(l - 1) * push.level_stride], uint(l), own);
+    }
   }
 }
