@@ -51,7 +51,15 @@ const uint kScratchWords0 = kPackedWords > kLevel1HorizontalWords ? kPackedWords
 const uint kScratchWords = kScratchWords0 > kLaterWords ? kScratchWords0 : kLaterWords;
 const uint kLevel1SumsPerInvocation = (kLevel1HorizontalWords + kInvocations - 1u) / kInvocations;
 const uint kLevel1PixelsPerInvocation = (kLevel1Cols * kLevel1Rows + kInvocations - 1u) / kInvocations;
+// Level 0's loads, all issued before any is used (a load-use loop would wait for each in turn, the
+// more so across PCIe): at most this many 16-byte quads (16-bit pixels, the worst case) or 32-bit
+// atlas pairs per invocation.
+const uint kQuadsPerInvocation = (kLevel0Rows * ((kLevel0Cols + 7u) / 8u + 1u) + kInvocations - 1u) / kInvocations;
+const uint kPairsPerInvocation = (kPackedWords + kInvocations - 1u) / kInvocations;
 const int kMaxLevels = 8;  // PyramidAtlas::kMaxLevels
+
+// The atlas as 32-bit words: a pair of pixels of even element index in one load.
+layout(std430, set = 0, binding = 0) readonly buffer AtlasWords { uint atlas_words[]; };
 
 shared uint scratch[kScratchWords];
 
@@ -81,51 +89,60 @@ void load_level0_from_upload(PyramidParams params, ivec4 own) {
   const uint cols = uint(hi.x - lo.x);
   const uint quads_per_row = (cols + pixels_per_quad - 1u) / pixels_per_quad + 1u;
   const uint tasks = uint(hi.y - lo.y) * quads_per_row;
-  for (uint t = gl_LocalInvocationIndex; t < tasks; t += kInvocations) {
+  uvec4 loaded[kQuadsPerInvocation];
+  for (uint k = 0; k < kQuadsPerInvocation; ++k) {
+    const uint t = gl_LocalInvocationIndex + k * kInvocations;
+    const uint row_base = level0_row_base(params, true, lo.y + int(t / quads_per_row));  // index of (lo.x, y)
+    const uint quad = row_base / pixels_per_quad + t % quads_per_row;
+    loaded[k] = t < tasks && quad <= (row_base + cols - 1u) / pixels_per_quad ? upload_quads[quad] : uvec4(0u);
+  }
+  for (uint k = 0; k < kQuadsPerInvocation; ++k) {
+    const uint t = gl_LocalInvocationIndex + k * kInvocations;
     const uint row = t / quads_per_row;
     const int y = lo.y + int(row);
-    const uint row_base = level0_row_base(params, true, y);  // index of (lo.x, y)
-    const uint first_quad = row_base / pixels_per_quad;
-    const uint last_quad = (row_base + cols - 1u) / pixels_per_quad;
-    const uint quad = first_quad + t % quads_per_row;
-    if (quad > last_quad) continue;
-    const uvec4 words = upload_quads[quad];
-    for (uint k = 0; k < pixels_per_quad; k += 2u) {
+    const uint row_base = level0_row_base(params, true, y);
+    const uint quad = row_base / pixels_per_quad + t % quads_per_row;
+    if (t >= tasks || quad > (row_base + cols - 1u) / pixels_per_quad) continue;
+    for (uint j = 0; j < pixels_per_quad; j += 2u) {
       uint pair = 0u;
       bool any = false;
       for (uint half_index = 0; half_index < 2u; ++half_index) {
-        const uint e = quad * pixels_per_quad + k + half_index;
+        const uint e = quad * pixels_per_quad + j + half_index;
         const int x = lo.x + int(e) - int(row_base);
         if (x < lo.x || x >= hi.x) continue;
-        const uint value = unpack_pixel(words[(k + half_index) / (pixels_per_quad / 4u)], e);
+        const uint value = unpack_pixel(loaded[k][(j + half_index) / (pixels_per_quad / 4u)], e);
         pair |= value << (16u * half_index);
         any = true;
         if (x >= own.x && x < own.y && y >= own.z && y < own.w) {
           atlas[params.src_offset + uint(y) * params.src_width + uint(x)] = uint16_t(value);
         }
       }
-      if (any) scratch[packed_word(row, row_base, quad * pixels_per_quad + k)] = pair;
+      if (any) scratch[packed_word(row, row_base, quad * pixels_per_quad + j)] = pair;
     }
   }
 }
 
-// Level 0's range from the atlas into scratch (packed), a pair of pixels per task.
+// Level 0's range from the atlas into scratch (packed): one 32-bit load per pair (even element
+// index, so the word is the pair; a half outside the range is never read).
 void load_level0_from_atlas(PyramidParams params) {
   const ivec2 lo = range_lo[0], hi = range_hi[0];
-  const uint tasks = uint(hi.y - lo.y) * kPackedStride;
-  for (uint t = gl_LocalInvocationIndex; t < tasks; t += kInvocations) {
-    const uint row = t / kPackedStride;
+  const uint words_per_row = (uint(hi.x - lo.x) + 1u) / 2u + 1u;
+  const uint tasks = uint(hi.y - lo.y) * words_per_row;
+  uint loaded[kPairsPerInvocation];
+  for (uint k = 0; k < kPairsPerInvocation; ++k) {
+    const uint t = gl_LocalInvocationIndex + k * kInvocations;
+    const uint row_base = level0_row_base(params, false, lo.y + int(t / words_per_row));
+    const uint word = (row_base >> 1) + t % words_per_row;
+    loaded[k] = t < tasks && 2u * word <= row_base + uint(hi.x - lo.x) - 1u ? atlas_words[word] : 0u;
+  }
+  for (uint k = 0; k < kPairsPerInvocation; ++k) {
+    const uint t = gl_LocalInvocationIndex + k * kInvocations;
+    const uint row = t / words_per_row;
     const uint row_base = level0_row_base(params, false, lo.y + int(row));
-    const uint e = (row_base & ~1u) + 2u * (t % kPackedStride);  // the pair's first pixel
-    uint pair = 0u;
-    bool any = false;
-    for (uint half_index = 0; half_index < 2u; ++half_index) {
-      const int x = lo.x + int(e + half_index) - int(row_base);
-      if (x < lo.x || x >= hi.x) continue;
-      pair |= uint(atlas[e + half_index]) << (16u * half_index);
-      any = true;
+    const uint word = (row_base >> 1) + t % words_per_row;
+    if (t < tasks && 2u * word <= row_base + uint(hi.x - lo.x) - 1u) {
+      scratch[packed_word(row, row_base, 2u * word)] = loaded[k];
     }
-    if (any) scratch[packed_word(row, row_base, e)] = pair;
   }
 }
 
