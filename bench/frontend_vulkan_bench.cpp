@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,7 @@ int main(int argc, char** argv) {
        no_results_to_host = false, no_narrow_8bit = false;
   bool no_in_place = false, no_timestamps = false;
   std::string pyramid_mode = "levels";  // VulkanTuning's default
+  std::string fused_tile;               // "WxH", empty: the device's
 #endif
   app.add_option("--frames", frames, "measured + warm-up frames per case (Vulkan)");
   app.add_option("--warmup", warmup, "warm-up frames, not measured");
@@ -112,6 +114,8 @@ int main(int argc, char** argv) {
                  "levels: one dispatch and barrier per level; fused: one dispatch builds every level; level1-fused: "
                  "the level-1 dispatch, then one for levels 2.. (the fused ones fall back to levels where they cannot)")
       ->check(CLI::IsMember({"levels", "fused", "level1-fused"}));
+  app.add_option("--fused-tile", fused_tile,
+                 "WxH: the fused dispatch's tile of its coarsest level (default: the fewest halo reads that fit)");
   app.add_flag("--no-prerecord", no_prerecord, "record every frame's command buffer anew");
   app.add_flag("--no-narrow-8bit", no_narrow_8bit,
                "copy mode: copy 8-bit content as 16-bit pixels (default: written as 8-bit pixels, as in-place8)");
@@ -131,6 +135,17 @@ int main(int argc, char** argv) {
   if (no_timestamps) tuning.gpu_timestamps = false;
   if (no_prepare) tuning.prepare_at_construction = false;
   if (no_detect_before_matching) tuning.detect_before_matching = false;
+  if (!fused_tile.empty()) {
+    unsigned w = 0, h = 0;
+    char x = 0;
+    std::istringstream in(fused_tile);
+    if (!(in >> w >> x >> h) || x != 'x' || w == 0 || h == 0 || w > 64 || h > 64 || !in.eof()) {
+      fmt::print(stderr, "error: --fused-tile '{}': expected WxH with 1 <= W, H <= 64, e.g. 8x8\n", fused_tile);
+      return 2;
+    }
+    tuning.fused_tile_width = w;
+    tuning.fused_tile_height = h;
+  }
   tuning.pyramid = pyramid_mode == "fused"          ? frontend::vulkan::PyramidMode::Fused
                    : pyramid_mode == "level1-fused" ? frontend::vulkan::PyramidMode::Level1ThenFused
                                                     : frontend::vulkan::PyramidMode::Levels;
@@ -173,6 +188,7 @@ int main(int argc, char** argv) {
                      {"prepare_at_construction", tuning.prepare_at_construction},
                      {"detect_before_matching", tuning.detect_before_matching},
                      {"pyramid", pyramid_mode},
+                     {"fused_tile", fused_tile},
                      {"keep_warm_interval_ms", tuning.keep_warm.interval_ms},
                      {"keep_warm_iterations", tuning.keep_warm.iterations},
                      {"keep_warm_workgroups", tuning.keep_warm.workgroups}};

@@ -14,7 +14,8 @@
 # 2x2880x2160, 150), FE_WARMUP (back-to-back frames not measured, 30), FE_PACED5_FRAMES
 # (150), FE_PACED50_FRAMES (60), FE_CASES (space-separated bench case names), FE_PACES ("0 5 50"),
 # FE_KEEP_WARM ("off on heavy"), FE_PYRAMIDS ("levels"; "levels fused level1-fused" A/Bs the
-# one-dispatch pyramid and the level-1-then-fused one in the same call), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place),
+# one-dispatch pyramid and the level-1-then-fused one in the same call; MODE@WxH also sets the
+# fused tile, e.g. fused@8x8), FE_MODES_ARGS (extra bench arguments, e.g. --no-in-place),
 # VK_DRIVER_FILES (default: the NVIDIA ICD when present).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -77,7 +78,7 @@ for kw in $keep_warm; do
     for c in $cases; do
       # the pyramid variants back to back, so that all see the same clock
       for pyr in $pyramids; do
-        name="${c}_pace${pace}_kw${kw}_pyr${pyr}"
+        name="${c}_pace${pace}_kw${kw}_pyr${pyr/@/_}"
         n_b2b=${FE_FRAMES:-400}
         # 2x2880x2160 holds 25 MB per frame in memory: fewer frames.
         [[ "$c" == synthetic_2x2880x2160 ]] && n_b2b=${FE_BIG_FRAMES:-150}
@@ -86,7 +87,8 @@ for kw in $keep_warm; do
           5) frames="--paced-frames ${FE_PACED5_FRAMES:-150}" ;;
           *) frames="--paced-frames ${FE_PACED50_FRAMES:-60}" ;;
         esac
-        args=(--skip-cpu --only "$c" --pace-ms "$pace" --pyramid "$pyr" --json "$runs/$name.json")
+        args=(--skip-cpu --only "$c" --pace-ms "$pace" --pyramid "${pyr%%@*}" --json "$runs/$name.json")
+        [[ "$pyr" == *@* ]] && args+=(--fused-tile "${pyr#*@}")
         # on: the default keep-warm (64 x 64 invocations x 2048 steps every 2 ms idle, a few µs);
         # heavy: 16x longer dispatches, in case the default is too light to hold the clock.
         [[ "$kw" == on ]] && args+=(--gpu-keep-warm)
@@ -128,7 +130,7 @@ def smi_stats(path):
 head = ("case", "pace", "kw", "pyr", "mode", "wall_mean", "wall_p50", "wall_p99", "gpu_mean", "pyr", "track", "det", "match",
         "first_wall", "first/p50", "disp", "barr", "warm_disp", "sm_MHz_p50", "util%", "power_W")
 def line(values):
-    widths = {0: "<22", 1: ">5", 2: ">4", 3: ">12", 4: ">14"}
+    widths = {0: "<22", 1: ">5", 2: ">4", 3: ">18", 4: ">14"}
     return " ".join(f"{v:{widths.get(i, '>10')}}" for i, v in enumerate(values))
 print(line(head))
 rows = []
@@ -149,7 +151,8 @@ for path in sorted(glob.glob(os.path.join(runs, "*.json"))):
             kw = "off"
             if data.get("keep_warm"):
                 kw = "heavy" if data.get("tuning", {}).get("keep_warm_iterations", 0) > 2048 else "on"
-            pyr = data.get("tuning", {}).get("pyramid", "levels")
+            tuning = data.get("tuning", {})
+            pyr = tuning.get("pyramid", "levels") + ("@" + tuning["fused_tile"] if tuning.get("fused_tile") else "")
             row = [case, f"{t.get('pace_ms', 0):g}", kw, pyr, mode,
                    f"{w['mean_ms']:.3f}", f"{w['p50_ms']:.3f}", f"{w['p99_ms']:.3f}", f"{g.get('mean_ms', 0):.3f}",
                    f"{t['pyramid']['mean_ms']:.3f}", f"{t['tracking']['mean_ms']:.3f}",

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <optional>
 
 #include "vkvio/frontend/patch_pattern.hpp"
 #include "vkvio/frontend/vulkan/gpu_stage_times.hpp"
@@ -35,7 +36,11 @@ FrameResources::FrameResources(const gpu::Context& context, const FrameLayout& l
     std::memcpy(masks.mapped().data(), l.mask_rects.data(), l.mask_rects.size() * sizeof(float));
   const uint32_t subgroup = std::max<uint32_t>(1, context.info().subgroup_size);
   const bool cpu_device = context.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  pyramid = std::make_unique<PyramidPass>(context, subgroup, 8, tuning.pyramid);
+  std::optional<FusedPyramidShape> fused_tile;
+  if (tuning.fused_tile_width != 0 && tuning.fused_tile_height != 0) {
+    fused_tile = FusedPyramidShape{tuning.fused_tile_width, tuning.fused_tile_height, 0, 0};
+  }
+  pyramid = std::make_unique<PyramidPass>(context, subgroup, 8, tuning.pyramid, fused_tile);
   detect = std::make_unique<FastDetectPass>(context, config.detection_grid_size_px, config.detection_num_points_cell,
                                             cpu_device ? 64u : 256u);
   track = std::make_unique<KltTrackPass>(context, *find_patch_pattern(config.patch_pattern), reduction);

@@ -64,13 +64,17 @@ PyramidPass::Bindings PyramidPass::make_bindings(const gpu::Buffer& atlas, const
   if (shape && fused_tile_) {
     shape->tile_width = fused_tile_->tile_width;
     shape->tile_height = fused_tile_->tile_height;
-    shape->invocations = fused_tile_->invocations;
+    if (fused_tile_->invocations != 0) shape->invocations = fused_tile_->invocations;
     shape->shared_bytes = FusedPyramidShape::shared_bytes_for(shape->tile_width, shape->tile_height,
                                                               layout.num_levels() - 1 - first_level);
-    VKVIO_ENSURE(shape->shared_bytes <= context_->info().shared_memory_bytes &&
-                     shape->invocations <= context_->info().max_workgroup_invocations,
-                 "fused pyramid tile {}x{} of {} invocations does not fit the device", shape->tile_width,
-                 shape->tile_height, shape->invocations);
+    const gpu::DeviceInfo& info = context_->info();
+    if (shape->shared_bytes > info.shared_memory_bytes || shape->invocations > info.max_workgroup_invocations) {
+      throw Error(
+          fmt::format("fused pyramid tile {}x{} ({} levels) needs {} B of shared memory and {} invocations; "
+                      "GPU '{}' has {} B and {}",
+                      shape->tile_width, shape->tile_height, layout.num_levels() - 1 - first_level, shape->shared_bytes,
+                      shape->invocations, info.name, info.shared_memory_bytes, info.max_workgroup_invocations));
+    }
   }
   if (shape) {
     // The same bindings and push constants as pipeline_: the set made for it serves this one too.

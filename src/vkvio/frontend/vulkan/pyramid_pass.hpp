@@ -25,7 +25,7 @@ class PyramidPass {
  public:
   /// `tile_width` × `tile_height`: the per-level dispatches' tiles (of the level they write).
   /// `fused_tile`: the fused dispatch's shape instead of the one fused_shape picks (tests: other
-  /// tiles than the device's); it must fit the device.
+  /// tiles than the device's; invocations 0: the device's); it must fit the device.
   PyramidPass(const gpu::Context& context, uint32_t tile_width, uint32_t tile_height,
               PyramidMode mode = PyramidMode::Levels, std::optional<FusedPyramidShape> fused_tile = std::nullopt);
 

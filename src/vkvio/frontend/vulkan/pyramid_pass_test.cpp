@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "vkvio/core/error.hpp"
 #include "vkvio/frontend/cpu/image_pyramid.hpp"
 #include "vkvio/frontend/vulkan/vulkan_test_support.hpp"
 
@@ -177,6 +180,20 @@ TEST(FusedPyramid, EveryLevelCountIsBitExactFusedOrFallingBack) {
     }
   }
   EXPECT_EQ(context->validation_message_count(), 0);
+}
+
+TEST(FusedPyramid, TileTooLargeForTheDeviceIsAClearError) {
+  VKVIO_REQUIRE_VULKAN();
+  auto context = gpu::test::make_test_context();
+  test::PyramidBuild how;
+  how.mode = PyramidMode::Fused;
+  how.fused_tile = FusedPyramidShape{64, 64, 0, 0};  // 571 KB of shared memory at 3 levels
+  try {
+    (void)test::gpu_pyramids(*context, {test::random_textured_image(64, 48, 3)}, 4, 8, 8, how);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fused pyramid tile 64x64 (3 levels) needs"), std::string::npos) << e.what();
+  }
 }
 
 // 8-bit level 0 in the upload buffer (as an 8-bit decoder writes it) is the 16-bit image v << 8.

@@ -164,8 +164,8 @@ TEST_P(VulkanFrontendTest, RealEurocStereoFramesWithTheFusedPyramidMatchTheCpuFr
   }
   Comparison c;
   compare_runs(config_, test::euroc_ds_calibration(), test::real_stereo_frames(false, {0, 3, 6, 9, 11}), c,
-               VulkanTuning{.pyramid = PyramidMode::Level1ThenFused});
-  expect_parity(c, "EuRoC, level 1 then fused");
+               VulkanTuning{.pyramid = PyramidMode::Level1ThenFused, .fused_tile_width = 4, .fused_tile_height = 8});
+  expect_parity(c, "EuRoC, level 1 then fused, 4x8 tiles");
 }
 
 // Pre-recorded frames that copy their results and dispatch per camera (each count indirect), write

@@ -75,6 +75,11 @@ struct VulkanTuning {
   /// two dependent dispatches fewer; Level1ThenFused keeps the level-1 dispatch's reads and saves
   /// one. Levels until a GPU run shows which wins (frontend_vulkan_bench --pyramid).
   PyramidMode pyramid = PyramidMode::Levels;
+  /// The fused dispatch's tile (pixels of its coarsest level); 0 × 0: the one FusedPyramidShape
+  /// picks (fewest halo reads). Larger tiles read fewer halos but give fewer workgroups (EuRoC at
+  /// 16 × 16: 48), so the benchmark can try others (--fused-tile); it must fit shared memory.
+  uint32_t fused_tile_width = 0;
+  uint32_t fused_tile_height = 0;
   KeepWarmOptions keep_warm = {};
 };
 
