@@ -38,9 +38,11 @@ std::optional<FusedPyramidShape> FusedPyramidShape::choose(const gpu::DeviceInfo
   const uint32_t wanted = device.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 128u : 256u;
   const uint32_t invocations = std::min({wanted, device.max_workgroup_invocations, device.max_workgroup_size[0]});
   if (invocations == 0) return std::nullopt;
+  // At most 16 x 16: larger tiles (where a GPU offers more than 48 KiB) would leave EuRoC's
+  // 94 x 60 coarsest level a dozen workgroups, too few to spread over the GPU.
   std::optional<FusedPyramidShape> best;
-  for (const uint32_t w : {1u, 2u, 4u, 8u, 16u, 32u}) {
-    for (const uint32_t h : {1u, 2u, 4u, 8u, 16u, 32u}) {
+  for (const uint32_t w : {1u, 2u, 4u, 8u, 16u}) {
+    for (const uint32_t h : {1u, 2u, 4u, 8u, 16u}) {
       const uint64_t bytes = shared_bytes_for(w, h, reductions);
       if (bytes > device.shared_memory_bytes) continue;
       const double factor = level0_read_factor(w, h, reductions);

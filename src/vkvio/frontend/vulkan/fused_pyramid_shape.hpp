@@ -25,7 +25,7 @@ struct FusedPyramidShape {
   /// Level-0 pixels the workgroup reads per level-0 pixel it owns (interior tiles): the halo's cost.
   [[nodiscard]] static double level0_read_factor(uint32_t tile_width, uint32_t tile_height, int reductions);
 
-  /// The tile with the smallest level0_read_factor (then the largest) whose shared memory fits
+  /// The tile of at most 16 × 16 with the smallest level0_read_factor (wider first) whose shared memory fits
   /// `device`; none when even 1 × 1 does not (many levels) or `reductions` is outside 1..7.
   [[nodiscard]] static std::optional<FusedPyramidShape> choose(const gpu::DeviceInfo& device, int reductions);
 };

@@ -49,8 +49,8 @@ TEST(FusedPyramidShape, PicksTheTileWithTheFewestHaloReadsThatFits) {
         continue;
       }
       EXPECT_LE(shape->shared_bytes, bytes);
-      for (const uint32_t w : {1u, 2u, 4u, 8u, 16u, 32u}) {
-        for (const uint32_t h : {1u, 2u, 4u, 8u, 16u, 32u}) {
+      for (const uint32_t w : {1u, 2u, 4u, 8u, 16u}) {
+        for (const uint32_t h : {1u, 2u, 4u, 8u, 16u}) {
           if (FusedPyramidShape::shared_bytes_for(w, h, reductions) > bytes) continue;
           EXPECT_GE(FusedPyramidShape::level0_read_factor(w, h, reductions),
                     FusedPyramidShape::level0_read_factor(shape->tile_width, shape->tile_height, reductions));
@@ -63,6 +63,10 @@ TEST(FusedPyramidShape, PicksTheTileWithTheFewestHaloReadsThatFits) {
 TEST(FusedPyramidShape, NoShapeForManyLevelsOrNone) {
   EXPECT_FALSE(FusedPyramidShape::choose(device(49152), 7).has_value());  // 1 x 1 needs 509 x 509 level-0 pixels
   EXPECT_FALSE(FusedPyramidShape::choose(device(16384), 6).has_value());
+  const auto big = FusedPyramidShape::choose(device(232448), 3);  // no tile above 16 x 16
+  ASSERT_TRUE(big.has_value());
+  EXPECT_EQ(big->tile_width, 16u);
+  EXPECT_EQ(big->tile_height, 16u);
   EXPECT_FALSE(FusedPyramidShape::choose(device(49152), 0).has_value());
   EXPECT_FALSE(FusedPyramidShape::choose(device(49152), 8).has_value());
   gpu::DeviceInfo tiny = device(49152);
