@@ -6,7 +6,8 @@
 # Writes everything under $OUT (default out/gpu_checks): devices.txt, the gtest logs and JSON of
 # the gpu/ and frontend/vulkan/ test binaries run against the GPU, and the benchmark (table +
 # JSON, both tracking variants), then the A/B runs of the Vulkan frontend's speed switches on the
-# EuRoC and 2x1440x1080 cases (each switch off alone, the 16-bit direct level-0 read on, and all off), in bench_ab_*.{txt,json} and
+# EuRoC and 2x1440x1080 cases (each switch off alone, the 16-bit direct level-0 read on, the fused
+# pyramid modes, and all off), in bench_ab_*.{txt,json} and
 # the summary. Exit status: 0 when every test binary passed. Knobs: OUT, VK_DRIVER_FILES (default:
 # the NVIDIA ICD), VKVIO_SHARED_DIR, VKVIO_BENCH_FRAMES (1000), VKVIO_BENCH_WARMUP (100),
 # VKVIO_BENCH_CPU_FRAMES (200), VKVIO_AB_FRAMES (400), VKVIO_SKIP_AB (1 = no A/B runs),
@@ -71,10 +72,14 @@ cat "$OUT/bench_auto.txt" "$OUT/bench_shared.txt" >> "$summary"
 if [[ "${VKVIO_SKIP_AB:-0}" != 1 ]]; then
   ab_frames="${VKVIO_AB_FRAMES:-400}"
   echo "== A/B of the speed switches (euroc_2x752x480, synthetic_2x1440x1080; $ab_frames frames) ==" >> "$summary"
-  for variant in all_on no-spin-wait no-batch no-direct-level0 direct-level0-16bit no-prerecord no-results-to-host no-timestamps all_off; do
+  for variant in all_on no-spin-wait no-batch no-direct-level0 direct-level0-16bit no-prerecord no-results-to-host no-timestamps \
+    pyramid-fused pyramid-fused8x8 pyramid-level1-fused all_off; do
     case "$variant" in
       all_on) flags=() ;;
       all_off) flags=(--no-spin-wait --no-batch --no-direct-level0 --no-prerecord --no-results-to-host) ;;
+      pyramid-fused) flags=(--pyramid fused) ;;
+      pyramid-fused8x8) flags=(--pyramid fused --fused-tile 8x8) ;;
+      pyramid-level1-fused) flags=(--pyramid level1-fused) ;;
       *) flags=("--$variant") ;;
     esac
     "$dev/bin/frontend_vulkan_bench" --frames "$ab_frames" --warmup "$warmup" --skip-cpu \
