@@ -80,6 +80,9 @@ uint level0_row_base(PyramidParams params, bool from_upload, int y) {
   return from_upload ? upload_index(params.upload_offset, element) : params.src_offset + element;
 }
 
+// Word i of a quad by selects, not a dynamic index (which can move the array to local memory).
+uint quad_word(uvec4 v, uint i) { return i == 0u ? v.x : i == 1u ? v.y : i == 2u ? v.z : v.w; }
+
 // Level 0's range from the upload buffer into scratch (packed), one aligned 16-byte quad per
 // invocation (8 16-bit or 16 8-bit pixels: fewer requests across PCIe), writing the level-0 pixels
 // this workgroup owns (`own`: x0, x1, y0, y1) into the atlas.
@@ -110,7 +113,7 @@ void load_level0_from_upload(PyramidParams params, ivec4 own) {
         const uint e = quad * pixels_per_quad + j + half_index;
         const int x = lo.x + int(e) - int(row_base);
         if (x < lo.x || x >= hi.x) continue;
-        const uint value = unpack_pixel(loaded[k][(j + half_index) / (pixels_per_quad / 4u)], e);
+        const uint value = unpack_pixel(quad_word(loaded[k], (j + half_index) / (pixels_per_quad / 4u)), e);
         pair |= value << (16u * half_index);
         any = true;
         if (x >= own.x && x < own.y && y >= own.z && y < own.w) {
