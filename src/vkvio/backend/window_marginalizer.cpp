@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vkvio/backend/window_marginalizer.hpp"
 
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <vector>
@@ -38,7 +39,11 @@ void PendingPrior<Scalar>::start(MatX stacked, std::vector<int> marg_cols, std::
   keep_cols_ = std::move(keep_cols);
   pending_ = true;
   task_.run([this] {
-    prior_ = marginalize_sqrt<Scalar>(stacked_, marg_cols_, keep_cols_);
+    // Isolated: while the QR waits for its own reflection chunks (parallel_for), the thread running
+    // it must not pick up other work of the frame, such as the side task that calls install() and
+    // waits for this very task: beneath that wait the QR could never finish (a deadlock seen on a
+    // 16-core host; tested by PendingPriorTest.InstallFromATaskBesideTheQrFinishes).
+    tbb::this_task_arena::isolate([this] { prior_ = marginalize_sqrt<Scalar>(stacked_, marg_cols_, keep_cols_); });
     // Freed as soon as it has served, as when it was marginalize_window()'s local: kept, it moved
     // the landmark blocks' reallocations elsewhere in the heap, and their linearisation took
     // ~1.5 % more CPU on one thread.
