@@ -47,6 +47,11 @@ struct BackendConfig {
   /// −19 %, RTE −26 %, velocity error −30 %). Steps across an IMU gap hold the sample, as Basalt.
   /// Config JSON (VkVIO's own key): config.vio_imu_midpoint; false is Basalt's integration.
   bool imu_midpoint = true;
+  /// A track whose landmark was marginalised is triangulated again without its observations that
+  /// the prior already holds (backend/prior_observations.hpp); Basalt uses them again, counting
+  /// those pixels twice. Config JSON (VkVIO's own key): config.vio_exclude_prior_observations;
+  /// false is Basalt's behaviour.
+  bool exclude_prior_observations = true;
   /// Estimates carry the newest state's covariance (one more linearisation per frame: off by default).
   bool compute_covariance = false;
   /// Estimates carry the window's landmarks in the world frame (and the odometry camera 0's

@@ -76,6 +76,8 @@ BackendConfig load_backend_config(const std::filesystem::path& path, std::vector
       config.imu_gap_gyro_std_rad_s = field.as_number();
     } else if (name == "vio_imu_midpoint") {
       config.imu_midpoint = field.as_bool();
+    } else if (name == "vio_exclude_prior_observations") {
+      config.exclude_prior_observations = field.as_bool();
     } else if (name == "vio_kf_marg_criteria") {
       const std::string criteria = field.as_string();
       if (criteria != "KF_MARG_DEFAULT") {

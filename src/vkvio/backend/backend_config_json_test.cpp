@@ -102,6 +102,18 @@ TEST(BackendConfigJson, ReadsTheImuIntegration) {
             std::string::npos);
 }
 
+TEST(BackendConfigJson, ReadsWhetherTriangulationExcludesThePriorsObservations) {
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(BackendConfig{}.exclude_prior_observations);  // VkVIO's default; Basalt uses them again
+  const BackendConfig c =
+      load_backend_config(write_config("excl.json", "\"config.vio_exclude_prior_observations\": false"), &warnings);
+  EXPECT_FALSE(c.exclude_prior_observations);
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_NE(error_of(write_config("excl_bad.json", "\"config.vio_exclude_prior_observations\": 0"))
+                .find("vio_exclude_prior_observations"),
+            std::string::npos);
+}
+
 TEST(BackendConfigJson, ErrorsNameTheFileAndTheKey) {
   const auto wrong_type = write_config("t.json", "\"config.vio_max_kfs\": \"seven\"");
   EXPECT_NE(error_of(wrong_type).find("t.json: value0.\"config.vio_max_kfs\" = \"seven\" must be an integer"),

@@ -285,6 +285,10 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
     marg_input.num_points_kf = num_points_kf_;
     const MarginalizationResult marg = marginalize_window(window_, config_, marg_input, &pending_prior_);
     for (const int64_t t : marg.frames_removed) frames_.erase(t);
+    if (marg.marginalized) {
+      prior_observations_.record(marg.landmarks_removed, t_ns);
+      prior_observations_.forget_before(frames_.begin()->first);
+    }
     for (const int64_t t : marg.keyframes_removed) num_points_kf_.erase(t);
     last_times_.marginalize_linearize_ms = marg.linearize_ms;
     last_times_.marginalize_stack_ms = marg.stack_ms;
@@ -335,7 +339,10 @@ void SqrtVioEstimator<Scalar>::triangulate_new_landmarks(const FrameObservations
 
     // Every observation of this id in the window, ordered by (t_ns, camera).
     gathered.clear();
+    const int64_t in_prior_ns =
+        config_.exclude_prior_observations ? prior_observations_.newest_in_prior_ns(kp.id) : INT64_MIN;
     for (const auto& [t_obs, obs_frame] : frames_) {
+      if (t_obs <= in_prior_ns) continue;
       for (int c = 0; c < num_cams; ++c) {
         if (const Keypoint* k = find_keypoint(obs_frame.cams[c], kp.id)) {
           gathered.emplace_back(FrameCamId{t_obs, c}, k->px.template cast<Scalar>());

@@ -9,6 +9,7 @@
 #include <set>
 #include <vector>
 
+#include "vkvio/backend/prior_observations.hpp"
 #include "vkvio/backend/sliding_window.hpp"
 #include "vkvio/backend/vio_estimator.hpp"
 #include "vkvio/backend/window_marginalizer.hpp"
@@ -44,6 +45,7 @@ class SqrtVioEstimator final : public VioEstimator {
   [[nodiscard]] const SlidingWindow<Scalar>& window() const { return window_; }
   [[nodiscard]] const OptimizeStats& last_optimize_stats() const { return last_stats_; }
   [[nodiscard]] const FramePhaseTimes& last_phase_times() const { return last_times_; }
+  [[nodiscard]] const PriorObservations& prior_observations() const { return prior_observations_; }
 
  private:
   /// Preintegration over (t0, t1] from the buffered samples, or nothing when no sample is there.
@@ -69,6 +71,7 @@ class SqrtVioEstimator final : public VioEstimator {
   std::map<int64_t, FrameObservations> frames_;  ///< frontend results of the window's frames
   std::map<int64_t, int> num_points_kf_;
   std::map<int64_t, int> num_points_connected_;
+  PriorObservations prior_observations_;  ///< kept always; used with config.exclude_prior_observations
   int frames_after_kf_ = 0;
   bool initialized_ = false;
   bool opt_started_ = false;

@@ -125,6 +125,7 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
     if (host_removed || lost) lm_ids.push_back(id);
   }
   result.num_landmarks = static_cast<int>(lm_ids.size());
+  result.landmarks_removed = lm_ids;
   Stopwatch phase;
   std::vector<LandmarkBlock<Scalar>> blocks;
   linearize_landmarks(window, order, lm_ids, blocks);

@@ -24,6 +24,8 @@ struct MarginalizationResult {
   std::set<int64_t> frames_removed;     ///< frames no longer in the window at all
   std::set<int64_t> keyframes_removed;  ///< keyframes whose pose was marginalised
   int num_landmarks = 0;                ///< landmarks marginalised (blocks in the stacked system)
+  /// Their ids: every observation of theirs is in the prior now.
+  std::vector<KeypointId> landmarks_removed;
   // Wall time of the phases (ms).
   double linearize_ms = 0;  ///< landmark blocks of the marginalised landmarks
   double stack_ms = 0;      ///< the stacked [J | r] of blocks, IMU factors and prior
