@@ -21,7 +21,8 @@ namespace vkvio::backend {
 /// observations are in the prior; triangulation takes only newer ones.
 class PriorObservations {
  public:
-  /// `ids` were marginalised while the newest frame was `t_ns`: all their observations, none newer.
+  /// `ids` were marginalised while the newest frame was `t_ns`: their observations up to it are in the
+  /// prior (or, the newest states' few, dropped), none newer.
   void record(const std::vector<KeypointId>& ids, int64_t t_ns);
   /// Observations of `id` at or before this time are in the prior; INT64_MIN when none are.
   [[nodiscard]] int64_t newest_in_prior_ns(KeypointId id) const;
