@@ -2,10 +2,14 @@
 #include "vkvio/backend/reduced_system.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <limits>
+#include <thread>
 
 #include "vkvio/core/error.hpp"
 
@@ -100,6 +104,120 @@ void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& bloc
 }
 
 template <typename Scalar>
+void StreamingReduction<Scalar>::begin(std::size_t num_blocks, const std::vector<LandmarkBlock<Scalar>>* blocks,
+                                       ReductionPlan* plan, MatX* H, VecX* b) {
+  if (plan != nullptr) {
+    VKVIO_ENSURE(plan->num_blocks() == num_blocks && blocks != nullptr && H != nullptr && b != nullptr,
+                 "streaming reduction of {} blocks given a plan for {} (or no blocks or system)", num_blocks,
+                 plan->num_blocks());
+  }
+  blocks_ = blocks;
+  plan_ = plan;
+  H_ = H;
+  b_ = b;
+  num_blocks_ = num_blocks;
+  num_chunks_ = (num_blocks + kChunkSize - 1) / kChunkSize;
+  if (chunk_capacity_ < num_chunks_) {
+    chunk_capacity_ = std::max(num_chunks_, 2 * chunk_capacity_);
+    chunk_ready_ = std::make_unique<std::atomic<std::uint8_t>[]>(chunk_capacity_);
+  }
+  // Relaxed: the region that uses them starts after this (spawning its tasks orders it).
+  for (std::size_t c = 0; c < num_chunks_; ++c) chunk_ready_[c].store(0, std::memory_order_relaxed);
+  next_chunk_.store(0, std::memory_order_relaxed);
+  next_pair_.store(0, std::memory_order_relaxed);
+  aborted_.store(false, std::memory_order_relaxed);
+}
+
+template <typename Scalar>
+bool StreamingReduction<Scalar>::claim_chunk(std::size_t* first, std::size_t* last) {
+  const std::size_t chunk = next_chunk_.fetch_add(1, std::memory_order_relaxed);
+  if (chunk >= num_chunks_) return false;
+  *first = chunk * kChunkSize;
+  *last = std::min(*first + kChunkSize, num_blocks_);
+  return true;
+}
+
+template <typename Scalar>
+void StreamingReduction<Scalar>::chunk_done(std::size_t first) {
+  chunk_ready_[first / kChunkSize].store(1, std::memory_order_release);
+}
+
+template <typename Scalar>
+void StreamingReduction<Scalar>::abort() {
+  aborted_.store(true, std::memory_order_release);
+}
+
+template <typename Scalar>
+bool StreamingReduction<Scalar>::wait_for_chunk(std::size_t chunk) const {
+  // Only claimed chunks are waited for (every chunk is claimed before a pair task starts), so the
+  // wait ends once the running thread that claimed it gets there: a chunk's few µs. Yielding after
+  // a short spin keeps a loaded machine's preempted maker from being starved by its waiter.
+  constexpr int kSpinsBeforeYield = 64;
+  for (int spins = 0; chunk_ready_[chunk].load(std::memory_order_acquire) == 0; ++spins) {
+    if (aborted_.load(std::memory_order_acquire)) return false;
+    if (spins >= kSpinsBeforeYield) std::this_thread::yield();
+  }
+  return true;
+}
+
+template <typename Scalar>
+bool StreamingReduction<Scalar>::reduce_pair(std::size_t pair) {
+  const ReductionPlan& plan = *plan_;
+  const auto a = static_cast<std::size_t>(plan.pairs()[pair].first);
+  const auto c = static_cast<std::size_t>(plan.pairs()[pair].second);
+  const int oa = plan.slot_offset(a);
+  const int oc = plan.slot_offset(c);
+  // As add_blocks_to_reduced_system()'s pair tasks: summed in registers in block order, stored once.
+  Eigen::Matrix<Scalar, 6, 6> H_acc = H_->template block<6, 6>(oa, oc);
+  Eigen::Matrix<Scalar, 6, 1> b_acc = b_->template segment<6>(oa);
+  for (std::size_t chunk = 0; chunk < num_chunks_; ++chunk) {
+    if (!wait_for_chunk(chunk)) return false;
+    const std::size_t last = std::min((chunk + 1) * kChunkSize, num_blocks_);
+    for (std::size_t i = chunk * kChunkSize; i < last; ++i) {
+      const int la = plan.local_slot(i, a);
+      if (la < 0) continue;
+      const int lc = a == c ? la : plan.local_slot(i, c);
+      if (lc < 0) continue;
+      const LandmarkBlock<Scalar>& block = (*blocks_)[i];
+      H_acc += block.reduced_hessian_block(la, lc);
+      if (a == c) b_acc += block.reduced_gradient(la);
+    }
+  }
+  H_->template block<6, 6>(oa, oc) = H_acc;
+  if (a == c) {
+    b_->template segment<6>(oa) = b_acc;
+  } else {
+    H_->template block<6, 6>(oc, oa) = H_acc.transpose();
+  }
+  return true;
+}
+
+template <typename Scalar>
+void StreamingReduction<Scalar>::reduce() {
+  if (plan_ == nullptr) return;
+  const std::size_t num_pairs = plan_->pairs().size();
+  // Newest slots first (the pairs list ascends): every landmark touches them, so theirs are the
+  // longest tasks, and the older keyframes' short ones fill the tail.
+  for (;;) {
+    const std::size_t k = next_pair_.fetch_add(1, std::memory_order_relaxed);
+    if (k >= num_pairs || !reduce_pair(num_pairs - 1 - k)) return;
+  }
+}
+
+void run_on_arena_threads(const std::function<void()>& body) {
+  const auto threads = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency())),
+                            tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+  if (threads <= 1) {
+    body();
+    return;
+  }
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, threads, 1), [&](const tbb::blocked_range<int>&) { body(); },
+      tbb::simple_partitioner());
+}
+
+template <typename Scalar>
 void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& blocks,
                                   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& H,
                                   Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
@@ -117,6 +235,8 @@ void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<Scalar>>& bloc
   add_blocks_to_reduced_system(blocks, plan, H, b);
 }
 
+template class StreamingReduction<float>;
+template class StreamingReduction<double>;
 template void ReductionPlan::record(std::size_t, const LandmarkBlock<float>&);
 template void ReductionPlan::record(std::size_t, const LandmarkBlock<double>&);
 template void add_blocks_to_reduced_system(const std::vector<LandmarkBlock<float>>&, ReductionPlan&, Eigen::MatrixXf&,

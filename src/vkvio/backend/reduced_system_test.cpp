@@ -9,6 +9,7 @@
 #include <cstring>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 namespace vkvio::backend {
@@ -129,6 +130,85 @@ TEST(ReducedSystem, AddsOntoWhatIsAlreadyThere) {
   add_blocks_to_reduced_system(blocks, H0, b0);
   EXPECT_TRUE(same_bits(H0, H_serial));
   EXPECT_TRUE(same_bits(b0, b_serial));
+}
+
+/// The blocks made inside the pass (copied in from `made`, chunk by chunk, as the landmark passes
+/// make them) and summed into H and b by the same region's pair tasks.
+void streaming_sum(const std::vector<LandmarkBlock<float>>& made, int threads, Eigen::MatrixXf& H, Eigen::VectorXf& b) {
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  tbb::task_arena arena(threads);
+  std::vector<int> slots;
+  for (int s = 0; s <= 11; ++s) slots.push_back(6 * s);
+  ReductionPlan plan;
+  plan.reset(slots, kSystemSize, made.size());
+  std::vector<LandmarkBlock<float>> blocks(made.size());
+  StreamingReduction<float> pass;
+  pass.begin(made.size(), &blocks, &plan, &H, &b);
+  arena.execute([&] {
+    run_on_arena_threads([&] {
+      std::size_t first = 0;
+      std::size_t last = 0;
+      while (pass.claim_chunk(&first, &last)) {
+        for (std::size_t i = first; i != last; ++i) {
+          blocks[i] = made[i];
+          plan.record(i, blocks[i]);
+        }
+        pass.chunk_done(first);
+      }
+      pass.reduce();
+    });
+  });
+}
+
+TEST(ReducedSystem, StreamingSumInsideTheMakingPassIsBitIdenticalToTheSerialLoop) {
+  const std::vector<LandmarkBlock<float>> made = random_blocks(17, 301);  // a last chunk of one block
+  Eigen::MatrixXf H_serial = Eigen::MatrixXf::Zero(kSystemSize, kSystemSize);
+  Eigen::VectorXf b_serial = Eigen::VectorXf::Zero(kSystemSize);
+  for (const auto& block : made) block.add_to_reduced_system(H_serial, b_serial);
+  ASSERT_GT(H_serial.cwiseAbs().sum(), 0.f);
+  for (const int threads : {1, 2, 5}) {
+    Eigen::MatrixXf H = Eigen::MatrixXf::Zero(kSystemSize, kSystemSize);
+    Eigen::VectorXf b = Eigen::VectorXf::Zero(kSystemSize);
+    streaming_sum(made, threads, H, b);
+    EXPECT_TRUE(same_bits(H, H_serial)) << threads << " threads: max difference "
+                                        << (H - H_serial).cwiseAbs().maxCoeff();
+    EXPECT_TRUE(same_bits(b, b_serial)) << threads << " threads";
+  }
+}
+
+TEST(ReducedSystem, StreamingSumStopsWhenAChunkFailsAndTheErrorReachesTheCaller) {
+  // A maker's error must not leave the pair tasks waiting for its chunk (a hang).
+  const std::vector<LandmarkBlock<float>> made = random_blocks(19, 120);
+  for (const int threads : {1, 3}) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
+    std::vector<int> slots;
+    for (int s = 0; s <= 11; ++s) slots.push_back(6 * s);
+    ReductionPlan plan;
+    plan.reset(slots, kSystemSize, made.size());
+    Eigen::MatrixXf H = Eigen::MatrixXf::Zero(kSystemSize, kSystemSize);
+    Eigen::VectorXf b = Eigen::VectorXf::Zero(kSystemSize);
+    StreamingReduction<float> pass;
+    pass.begin(made.size(), &made, &plan, &H, &b);
+    const auto run = [&] {
+      arena.execute([&] {
+        run_on_arena_threads([&] {
+          std::size_t first = 0;
+          std::size_t last = 0;
+          while (pass.claim_chunk(&first, &last)) {
+            if (first == 40) {
+              pass.abort();
+              throw std::runtime_error("chunk 10 failed");
+            }
+            for (std::size_t i = first; i != last; ++i) plan.record(i, made[i]);
+            pass.chunk_done(first);
+          }
+          pass.reduce();
+        });
+      });
+    };
+    EXPECT_THROW(run(), std::runtime_error) << threads << " threads";
+  }
 }
 
 }  // namespace

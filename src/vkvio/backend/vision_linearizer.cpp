@@ -162,22 +162,44 @@ double cost_one(const SlidingWindow<Scalar>& window, const PoseCache<Scalar>& po
   return cost;
 }
 
+/// Runs per_landmark(i) for every i < n in the pass's chunks on the arena's threads, then the
+/// pass's reduction on the threads that find no chunk left (the one region of an LM iteration).
+template <typename Scalar, typename PerLandmark>
+void run_landmark_pass(StreamingReduction<Scalar>& pass, const PerLandmark& per_landmark) {
+  run_on_arena_threads([&] {
+    std::size_t first = 0;
+    std::size_t last = 0;
+    while (pass.claim_chunk(&first, &last)) {
+      try {
+        for (std::size_t i = first; i != last; ++i) per_landmark(i);
+      } catch (...) {
+        pass.abort();  // the pair tasks would wait for this chunk forever
+        throw;
+      }
+      pass.chunk_done(first);
+    }
+    pass.reduce();
+  });
+}
+
 }  // namespace
 
 template <typename Scalar>
 double linearize_landmarks(const SlidingWindow<Scalar>& window, const VariableOrder& order,
                            const std::vector<KeypointId>& ids, std::vector<LandmarkBlock<Scalar>>& blocks_out,
-                           ReductionPlan* plan) {
+                           ReductionPlan* plan, StreamingReduction<Scalar>* pass) {
   const PoseCache<Scalar> poses(window);
   blocks_out.resize(ids.size());
   std::vector<double> costs(ids.size(), 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), kLandmarkGrain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        costs[i] = linearize_one(window, poses, order, window.landmarks.at(ids[i]), blocks_out[i]);
-                        if (plan != nullptr) plan->record(i, blocks_out[i]);
-                      }
-                    });
+  StreamingReduction<Scalar> own_pass;
+  if (pass == nullptr) {
+    own_pass.begin(ids.size(), nullptr, nullptr, nullptr, nullptr);
+    pass = &own_pass;
+  }
+  run_landmark_pass(*pass, [&](std::size_t i) {
+    costs[i] = linearize_one(window, poses, order, window.landmarks.at(ids[i]), blocks_out[i]);
+    if (plan != nullptr) plan->record(i, blocks_out[i]);
+  });
   double total = 0;
   for (const double c : costs) total += c;
   return total;
@@ -205,7 +227,8 @@ double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std:
                                  const std::vector<LandmarkBlock<Scalar>>& blocks,
                                  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& delta,
                                  std::vector<Scalar>& q1_decrease, std::vector<Eigen::Matrix<Scalar, 3, 1>>& saved,
-                                 std::vector<double>& costs, const NextLinearization<Scalar>* next) {
+                                 std::vector<double>& costs, StreamingReduction<Scalar>& pass,
+                                 const NextLinearization<Scalar>* next) {
   const PoseCache<Scalar> poses(window);
   const std::size_t n = landmarks.size();
   q1_decrease.resize(n);
@@ -215,40 +238,37 @@ double update_landmarks_and_cost(const SlidingWindow<Scalar>& window, const std:
     next->blocks->resize(n);
     next->costs->resize(n);
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kLandmarkGrain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        Landmark<Scalar>& lm = *landmarks[i];
-                        saved[i] = Eigen::Matrix<Scalar, 3, 1>(lm.u.x(), lm.u.y(), lm.inverse_distance);
-                        const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease[i]);
-                        lm.u += dl.template head<2>();
-                        lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
-                        costs[i] = cost_one(window, poses, lm);
-                        if (next != nullptr) {
-                          // The poses carry the step already: `poses` is what the next pass would build.
-                          (*next->costs)[i] = linearize_one(window, poses, *next->order, lm, (*next->blocks)[i]);
-                          next->plan->record(i, (*next->blocks)[i]);
-                        }
-                      }
-                    });
+  run_landmark_pass(pass, [&](std::size_t i) {
+    Landmark<Scalar>& lm = *landmarks[i];
+    saved[i] = Eigen::Matrix<Scalar, 3, 1>(lm.u.x(), lm.u.y(), lm.inverse_distance);
+    const Eigen::Matrix<Scalar, 3, 1> dl = blocks[i].back_substitute(delta, &q1_decrease[i]);
+    lm.u += dl.template head<2>();
+    lm.inverse_distance = std::max(Scalar(0), lm.inverse_distance + dl(2));
+    costs[i] = cost_one(window, poses, lm);
+    if (next != nullptr) {
+      // The poses carry the step already: `poses` is what the next pass would build.
+      (*next->costs)[i] = linearize_one(window, poses, *next->order, lm, (*next->blocks)[i]);
+      next->plan->record(i, (*next->blocks)[i]);
+    }
+  });
   double total = 0;
   for (const double c : costs) total += c;
   return total;
 }
 
 template double linearize_landmarks(const SlidingWindow<float>&, const VariableOrder&, const std::vector<KeypointId>&,
-                                    std::vector<LandmarkBlock<float>>&, ReductionPlan*);
+                                    std::vector<LandmarkBlock<float>>&, ReductionPlan*, StreamingReduction<float>*);
 template double linearize_landmarks(const SlidingWindow<double>&, const VariableOrder&, const std::vector<KeypointId>&,
-                                    std::vector<LandmarkBlock<double>>&, ReductionPlan*);
+                                    std::vector<LandmarkBlock<double>>&, ReductionPlan*, StreamingReduction<double>*);
 template double vision_cost(const SlidingWindow<float>&);
 template double vision_cost(const SlidingWindow<double>&);
 template double update_landmarks_and_cost(const SlidingWindow<float>&, const std::vector<Landmark<float>*>&,
                                           const std::vector<LandmarkBlock<float>>&, const Eigen::VectorXf&,
                                           std::vector<float>&, std::vector<Eigen::Vector3f>&, std::vector<double>&,
-                                          const NextLinearization<float>*);
+                                          StreamingReduction<float>&, const NextLinearization<float>*);
 template double update_landmarks_and_cost(const SlidingWindow<double>&, const std::vector<Landmark<double>*>&,
                                           const std::vector<LandmarkBlock<double>>&, const Eigen::VectorXd&,
                                           std::vector<double>&, std::vector<Eigen::Vector3d>&, std::vector<double>&,
-                                          const NextLinearization<double>*);
+                                          StreamingReduction<double>&, const NextLinearization<double>*);
 
 }  // namespace vkvio::backend

@@ -151,22 +151,26 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
     phase.reset();
     double f_before = 0;
     if (have_next) {
+      // The update pass made the blocks and summed them into H_next and b_next.
       std::swap(blocks, ws.next_blocks);
+      H.swap(ws.H_next);
+      b.swap(ws.b_next);
       for (const double c : ws.next_costs) f_before += c;  // linearize_landmarks()'s sum
       have_next = false;
     } else {
+      H.setZero(n, n);
+      b.setZero(n);
+      stats.reduce_ms += phase.elapsed_ms();
+      phase.reset();
       tbb::task_group dense_task;
       dense_task.run([&] { linearize_dense_terms(window, order, ws); });
       ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
-      f_before = linearize_landmarks(window, order, ws.ids, blocks, &ws.reduction);
+      blocks.resize(ws.ids.size());
+      ws.pass.begin(ws.ids.size(), &blocks, &ws.reduction, &H, &b);
+      f_before = linearize_landmarks(window, order, ws.ids, blocks, &ws.reduction, &ws.pass);
       dense_task.wait();
     }
     stats.linearize_ms += phase.elapsed_ms();
-    phase.reset();
-    H.setZero(n, n);
-    b.setZero(n);
-    add_blocks_to_reduced_system(blocks, ws.reduction, H, b);
-    stats.reduce_ms += phase.elapsed_ms();
     phase.reset();
     // Added in the serial order: landmark blocks, IMU factors oldest first, the prior.
     for (std::size_t i = 0; i < ws.imu_offsets.size(); ++i) {
@@ -240,7 +244,16 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
       // small (the termination test below); the cost test there ends a run too, rarely.
       const bool next_pass = relinearize_in_update && it + 1 <= config.max_iterations && !(max_inc < 1e-4);
       NextLinearization<Scalar> next{&order, &ws.next_blocks, &ws.next_costs, &ws.reduction};
-      if (next_pass) ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
+      if (next_pass) {
+        // Into H_next: H stays this linearisation's for a rejected step's next solve.
+        ws.reduction.reset(ws.slot_offsets, n, ws.ids.size());
+        ws.H_next.setZero(n, n);
+        ws.b_next.setZero(n);
+        ws.next_blocks.resize(ws.ids.size());
+        ws.pass.begin(ws.ids.size(), &ws.next_blocks, &ws.reduction, &ws.H_next, &ws.b_next);
+      } else {
+        ws.pass.begin(ws.ids.size(), nullptr, nullptr, nullptr, nullptr);
+      }
       double l_diff = 0;
       double f_imu = 0;
       double f_prior = 0;
@@ -254,7 +267,7 @@ OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig
       });
       const double f_vision =
           update_landmarks_and_cost(window, ws.landmarks, blocks, delta, ws.q1_decrease, ws.saved_landmarks,
-                                    ws.landmark_costs, next_pass ? &next : nullptr);
+                                    ws.landmark_costs, ws.pass, next_pass ? &next : nullptr);
       stats.update_ms += phase.elapsed_ms();
       phase.reset();
       dense_cost_task.wait();

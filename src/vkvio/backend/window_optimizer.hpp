@@ -19,11 +19,13 @@ struct OptimizeStats {
   double initial_cost = 0;
   double final_cost = 0;
   // Wall time of the phases, summed over the iterations (ms): where a frame's time goes.
-  double linearize_ms = 0;     ///< landmark blocks: Jacobians, QR of the landmark columns (parallel)
-  double reduce_ms = 0;        ///< landmark blocks summed into the reduced system (parallel)
+  double linearize_ms = 0;     ///< landmark blocks: Jacobians, QR, their sum into H (parallel)
+  double reduce_ms = 0;        ///< zeroing the reduced system (the landmark blocks are summed into it
+                               ///< inside the linearisation's or the update's parallel pass)
   double reduce_dense_ms = 0;  ///< IMU factors and prior added to it (serial)
   double solve_ms = 0;         ///< damping and LDLT of the reduced system (serial)
-  double update_ms = 0;        ///< back-substitution and increments (parallel over landmarks)
+  double update_ms = 0;        ///< back-substitution and increments (parallel over landmarks; from 4
+                               ///< threads also the next iteration's blocks and their sum into H)
   double backup_ms = 0;        ///< saving and restoring the estimate around a step
   double cost_ms = 0;          ///< cost at the new estimate
 };
@@ -64,9 +66,12 @@ struct OptimizerWorkspace {
   double prior_cost = 0;
   std::vector<int> slot_offsets;  ///< the reduced system's pose slots
   ReductionPlan reduction;
+  StreamingReduction<Scalar> pass;  ///< every landmark pass's chunks, and the sum into H beside them
   MatX H;
-  MatX H_damped;
   VecX b;
+  MatX H_next;  ///< the landmark part of the next iteration's H, summed in an update pass
+  VecX b_next;
+  MatX H_damped;
   VecX delta;
   VecX H_delta;
   Eigen::LDLT<MatX> ldlt;
