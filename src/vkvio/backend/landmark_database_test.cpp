@@ -2,6 +2,8 @@
 #include "vkvio/backend/landmark_database.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 namespace vkvio::backend {
 namespace {
@@ -34,6 +36,44 @@ TEST(LandmarkDatabase, RemovingFramesDropsTheirObservationsHostedLandmarksAndToo
   EXPECT_EQ(db.at(4).obs.size(), 3u);
   EXPECT_EQ(db.size(), 2u);
   EXPECT_EQ(db.num_observations(), 6u);
+}
+
+TEST(LandmarkDatabase, RemovingFramesFromAWindowOfLandmarksGivesTheSameAtAnyThreadCount) {
+  // Many landmarks, so that the erasure runs as several parallel tasks: the survivors and their
+  // observations follow from each landmark's own frames alone.
+  const auto make = [] {
+    LandmarkDatabase<float> db;
+    for (int id = 0; id < 600; ++id) {
+      const int64_t host = 10 * (id % 7);
+      Landmark<float> lm = landmark_seen_in(host, {{host, 0}});
+      for (int k = 1; k <= id % 5; ++k) lm.obs[{host + 10 * k, k % 2}] = Eigen::Vector2f(float(k), float(id));
+      db.add(static_cast<KeypointId>(id), lm);
+    }
+    return db;
+  };
+  std::size_t expected_size = 0;
+  std::size_t expected_obs = 0;
+  for (int id = 0; id < 600; ++id) {
+    const int64_t host = 10 * (id % 7);
+    if (host == 20) continue;               // hosted in a removed keyframe
+    std::size_t kept = host == 30 ? 0 : 1;  // the host's own observation goes with frame 30
+    for (int k = 1; k <= id % 5; ++k) kept += host + 10 * k == 20 || host + 10 * k == 30 ? 0 : 1;
+    if (kept < LandmarkDatabase<float>::kMinNumObs) continue;
+    ++expected_size;
+    expected_obs += kept;
+  }
+  for (const int threads : {1, 3}) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
+    LandmarkDatabase<float> db = make();
+    arena.execute([&] { db.remove_frames({20, 30}, {20}); });
+    EXPECT_EQ(db.size(), expected_size) << threads << " threads";
+    EXPECT_EQ(db.num_observations(), expected_obs) << threads << " threads";
+    for (const auto& [id, lm] : db.landmarks()) {
+      EXPECT_EQ(lm.obs.count({20, 0}) + lm.obs.count({20, 1}) + lm.obs.count({30, 0}) + lm.obs.count({30, 1}), 0u);
+      EXPECT_NE(lm.host.t_ns, 20);
+    }
+  }
 }
 
 }  // namespace
