@@ -278,6 +278,13 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   if (window_.frame_states.size() > kMinStatesToOptimize) opt_started_ = true;
   last_stats_ = OptimizeStats{};
   if (!opt_started_) lost_task.wait();
+  // The previous frame's marginalisation QR ran on past that frame's end (beside the caller's
+  // work between frames and this frame's preparation, none of which reads the prior): its prior
+  // is installed here, before anything reads it, re-expressed with the same deltas as at that
+  // frame's end (the preparation adds a state and landmarks, and changes no delta).
+  double prior_wait_ms = 0;
+  double prior_update_ms = 0;
+  pending_prior_.install(window_, &prior_wait_ms, &prior_update_ms);
   if (opt_started_) {
     last_stats_ = optimize_window(window_, config_, optimizer_workspace_);
     lost_task.wait();
@@ -295,24 +302,23 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   }
   last_times_.optimize = last_stats_;
   phase.reset();
-  // All only read the window, so they run beside each other and beside the marginalisation's QR:
-  // the average depth (for the frontend's next frame), the estimate, and, once the QR is done, the
-  // new prior (written only here) and its JᵀJ (for the next frame's optimisation).
+  // The average depth (for the frontend's next frame) and the estimate only read the window: they
+  // run beside each other, and beside the marginalisation's QR, which the next frame waits for
+  // (its prior's JᵀJ is then formed beside that frame's first landmark pass). The covariance
+  // reads the prior: with it, the prior is installed here.
   double qr_wait_ms = 0;
-  // The covariance reads the prior.
-  if (config_.compute_covariance) pending_prior_.install(window_, &qr_wait_ms, &last_times_.marginalize_update_ms);
+  if (config_.compute_covariance) {
+    pending_prior_.install(window_, &qr_wait_ms, &prior_update_ms);
+    prepare_prior_hessian(window_, optimizer_workspace_);
+  }
   tbb::task_group side_tasks;
   side_tasks.run(
       [&] { average_depth_m_ = harmonic_average_depth_m(window_, frames_.at(t_ns), config_.default_depth_m); });
-  if (opt_started_) {
-    side_tasks.run([&] {
-      pending_prior_.install(window_, &qr_wait_ms, &last_times_.marginalize_update_ms);
-      prepare_prior_hessian(window_, optimizer_workspace_);
-    });
-  }
   PoseEstimate estimate = make_estimate(is_keyframe);
   side_tasks.wait();
-  last_times_.marginalize_qr_ms = qr_wait_ms;
+  // Waits for a QR, this frame's or the previous one's, and the prior's re-expression.
+  last_times_.marginalize_qr_ms = prior_wait_ms + qr_wait_ms;
+  last_times_.marginalize_update_ms += prior_update_ms;
   last_times_.finish_ms = std::max(0.0, phase.elapsed_ms() - qr_wait_ms);
   return estimate;
 }

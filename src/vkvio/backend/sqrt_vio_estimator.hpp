@@ -23,10 +23,11 @@ struct FramePhaseTimes {
   OptimizeStats optimize;     ///< LM, with its own phases
   double marginalize_linearize_ms = 0;
   double marginalize_stack_ms = 0;
-  double marginalize_qr_ms = 0;
+  double marginalize_qr_ms = 0;  ///< waiting for a marginalisation QR: the previous frame's, before this one's
+                                 ///< optimisation (this frame's own at its end with compute_covariance)
   double marginalize_update_ms = 0;
-  double finish_ms = 0;            ///< average depth and the estimate (beside the QR: its wait is marginalize_qr_ms)
-  int marginalized_landmarks = 0;  ///< landmarks whose blocks went into the new prior
+  double finish_ms = 0;                ///< average depth and the estimate
+  int marginalized_landmarks = 0;      ///< landmarks whose blocks went into the new prior
   bool marginalized_keyframe = false;  ///< a keyframe pose left the window
 };
 
@@ -40,7 +41,9 @@ class SqrtVioEstimator final : public VioEstimator {
   [[nodiscard]] KeypointsPerCamera predict_keypoints(const FrameObservations& last, int64_t t_next_ns) const override;
   [[nodiscard]] double average_depth_m() const override { return average_depth_m_; }
 
-  /// Read-only view for tests and benchmarks.
+  /// Read-only view for tests and benchmarks. Its prior is a frame behind after a marginalisation
+  /// (without compute_covariance): the QR runs on past add_frame(), and the next add_frame()
+  /// installs the new prior before it optimises.
   [[nodiscard]] const SlidingWindow<Scalar>& window() const { return window_; }
   [[nodiscard]] const OptimizeStats& last_optimize_stats() const { return last_stats_; }
   [[nodiscard]] const FramePhaseTimes& last_phase_times() const { return last_times_; }
@@ -76,7 +79,7 @@ class SqrtVioEstimator final : public VioEstimator {
   OptimizeStats last_stats_;
   FramePhaseTimes last_times_;
   OptimizerWorkspace<Scalar> optimizer_workspace_;
-  PendingPrior<Scalar> pending_prior_;  ///< a marginalisation's QR, running beside the frame's last steps
+  PendingPrior<Scalar> pending_prior_;  ///< a marginalisation's QR, running until the next add_frame()
 };
 
 }  // namespace vkvio::backend
