@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <numeric>
 #include <random>
@@ -133,8 +134,10 @@ TEST(ReducedSystem, AddsOntoWhatIsAlreadyThere) {
 }
 
 /// The blocks made inside the pass (copied in from `made`, chunk by chunk, as the landmark passes
-/// make them) and summed into H and b by the same region's pair tasks.
-void streaming_sum(const std::vector<LandmarkBlock<float>>& made, int threads, Eigen::MatrixXf& H, Eigen::VectorXf& b) {
+/// make them) and summed into H and b by the same region's pair tasks. The chunk that starts at
+/// block `failing_chunk_first` fails, as a maker's error would.
+void streaming_sum(const std::vector<LandmarkBlock<float>>& made, int threads, Eigen::MatrixXf& H, Eigen::VectorXf& b,
+                   std::size_t failing_chunk_first = SIZE_MAX) {
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   tbb::task_arena arena(threads);
   std::vector<int> slots;
@@ -149,6 +152,10 @@ void streaming_sum(const std::vector<LandmarkBlock<float>>& made, int threads, E
       std::size_t first = 0;
       std::size_t last = 0;
       while (pass.claim_chunk(&first, &last)) {
+        if (first == failing_chunk_first) {
+          pass.abort();
+          throw std::runtime_error("chunk failed");
+        }
         for (std::size_t i = first; i != last; ++i) {
           blocks[i] = made[i];
           plan.record(i, blocks[i]);
@@ -180,34 +187,9 @@ TEST(ReducedSystem, StreamingSumStopsWhenAChunkFailsAndTheErrorReachesTheCaller)
   // A maker's error must not leave the pair tasks waiting for its chunk (a hang).
   const std::vector<LandmarkBlock<float>> made = random_blocks(19, 120);
   for (const int threads : {1, 3}) {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    tbb::task_arena arena(threads);
-    std::vector<int> slots;
-    for (int s = 0; s <= 11; ++s) slots.push_back(6 * s);
-    ReductionPlan plan;
-    plan.reset(slots, kSystemSize, made.size());
     Eigen::MatrixXf H = Eigen::MatrixXf::Zero(kSystemSize, kSystemSize);
     Eigen::VectorXf b = Eigen::VectorXf::Zero(kSystemSize);
-    StreamingReduction<float> pass;
-    pass.begin(made.size(), &made, &plan, &H, &b);
-    const auto run = [&] {
-      arena.execute([&] {
-        run_on_arena_threads([&] {
-          std::size_t first = 0;
-          std::size_t last = 0;
-          while (pass.claim_chunk(&first, &last)) {
-            if (first == 40) {
-              pass.abort();
-              throw std::runtime_error("chunk 10 failed");
-            }
-            for (std::size_t i = first; i != last; ++i) plan.record(i, made[i]);
-            pass.chunk_done(first);
-          }
-          pass.reduce();
-        });
-      });
-    };
-    EXPECT_THROW(run(), std::runtime_error) << threads << " threads";
+    EXPECT_THROW(streaming_sum(made, threads, H, b, 40), std::runtime_error) << threads << " threads";
   }
 }
 
