@@ -284,7 +284,7 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   // frame's end (the preparation adds a state and landmarks, and changes no delta).
   double prior_wait_ms = 0;
   double prior_update_ms = 0;
-  pending_prior_.install(window_, &prior_wait_ms, &prior_update_ms);
+  install_pending_prior(&prior_wait_ms, &prior_update_ms);
   if (opt_started_) {
     last_stats_ = optimize_window(window_, config_, optimizer_workspace_);
     lost_task.wait();
@@ -307,10 +307,7 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   // (its prior's JᵀJ is then formed beside that frame's first landmark pass). The covariance
   // reads the prior: with it, the prior is installed here.
   double qr_wait_ms = 0;
-  if (config_.compute_covariance) {
-    pending_prior_.install(window_, &qr_wait_ms, &prior_update_ms);
-    prepare_prior_hessian(window_, optimizer_workspace_);
-  }
+  if (config_.compute_covariance) install_pending_prior(&qr_wait_ms, &prior_update_ms);
   tbb::task_group side_tasks;
   side_tasks.run(
       [&] { average_depth_m_ = harmonic_average_depth_m(window_, frames_.at(t_ns), config_.default_depth_m); });
@@ -321,6 +318,14 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   last_times_.marginalize_update_ms += prior_update_ms;
   last_times_.finish_ms = std::max(0.0, phase.elapsed_ms() - qr_wait_ms);
   return estimate;
+}
+
+template <typename Scalar>
+void SqrtVioEstimator<Scalar>::install_pending_prior(double* wait_ms, double* update_ms) {
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> hessian;
+  if (pending_prior_.install(window_, wait_ms, update_ms, &hessian)) {
+    adopt_prior_hessian(window_, optimizer_workspace_, std::move(hessian));
+  }
 }
 
 template <typename Scalar>

@@ -56,6 +56,8 @@ class SqrtVioEstimator final : public VioEstimator {
   bool initialize(int64_t t_ns);
   void triangulate_new_landmarks(const FrameObservations& frame, int cam, int* created);
   [[nodiscard]] PoseEstimate make_estimate(bool is_keyframe) const;
+  /// The pending marginalisation's prior into the window, and its JᵀJ into the optimiser's workspace.
+  void install_pending_prior(double* wait_ms, double* update_ms);
 
   BackendConfig config_;
   camera::Calibration calib_;

@@ -31,14 +31,18 @@ PendingPrior<Scalar>::~PendingPrior() noexcept {
 }
 
 template <typename Scalar>
-void PendingPrior<Scalar>::start(MatX stacked, std::vector<int> marg_cols, std::vector<int> keep_cols) {
+void PendingPrior<Scalar>::start(MatX stacked, std::vector<int> marg_cols, std::vector<int> keep_cols,
+                                 bool with_hessian) {
   VKVIO_ENSURE(!pending_, "a marginalisation's QR is still pending");
   stacked_ = std::move(stacked);
   marg_cols_ = std::move(marg_cols);
   keep_cols_ = std::move(keep_cols);
   pending_ = true;
-  task_.run([this] {
+  hessian_ = MatX();
+  task_.run([this, with_hessian] {
     prior_ = marginalize_sqrt<Scalar>(stacked_, marg_cols_, keep_cols_);
+    // The same product as prepare_prior_hessian(): J does not change at install() (only r does).
+    if (with_hessian) hessian_.noalias() = prior_.J.transpose() * prior_.J;
     // Freed as soon as it has served, as when it was marginalize_window()'s local: kept, it moved
     // the landmark blocks' reallocations elsewhere in the heap, and their linearisation took
     // ~1.5 % more CPU on one thread.
@@ -47,8 +51,8 @@ void PendingPrior<Scalar>::start(MatX stacked, std::vector<int> marg_cols, std::
 }
 
 template <typename Scalar>
-void PendingPrior<Scalar>::install(SlidingWindow<Scalar>& window, double* wait_ms, double* update_ms) {
-  if (!pending_) return;
+bool PendingPrior<Scalar>::install(SlidingWindow<Scalar>& window, double* wait_ms, double* update_ms, MatX* hessian) {
+  if (!pending_) return false;
   Stopwatch phase;
   pending_ = false;
   task_.wait();
@@ -66,7 +70,9 @@ void PendingPrior<Scalar>::install(SlidingWindow<Scalar>& window, double* wait_m
   }
   delta.template segment<15>(offset) = window.frame_states.begin()->second.delta;
   window.prior.r -= window.prior.J * delta;
+  if (hessian != nullptr) *hessian = std::move(hessian_);
   *update_ms += phase.elapsed_ms();
+  return true;
 }
 
 template <typename Scalar>
@@ -192,7 +198,7 @@ MarginalizationResult marginalize_window(SlidingWindow<Scalar>& window, const Ba
   // too. With one thread the task runs at the first wait.
   PendingPrior<Scalar> own_pending;
   PendingPrior<Scalar>& qr = pending != nullptr ? *pending : own_pending;
-  qr.start(std::move(stacked), std::move(marg_cols), std::move(keep_cols));
+  qr.start(std::move(stacked), std::move(marg_cols), std::move(keep_cols), pending != nullptr);
 
   // 5. Update the window: new poses and anchor are linearised at their current values.
   for (const int64_t t_ns : states_marg_vel_bias) {

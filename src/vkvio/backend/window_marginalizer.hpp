@@ -34,7 +34,9 @@ struct MarginalizationResult {
 /// A marginalisation's new prior while its QR still runs as a task. The window's bookkeeping is
 /// already done, but window.prior stays the old one (columns that no longer match the window)
 /// until install(): the caller overlaps the QR with work that does not read the prior (the
-/// estimate, the average depth). Waits for the QR when destroyed.
+/// estimate, the average depth, the next frame's preparation). The task also forms the new
+/// prior's JᵀJ (the optimiser's, see adopt_prior_hessian()), off the next optimisation's first
+/// landmark pass. Waits for the QR when destroyed.
 template <typename Scalar>
 class PendingPrior {
  public:
@@ -45,12 +47,14 @@ class PendingPrior {
   ~PendingPrior() noexcept;
 
   [[nodiscard]] bool pending() const { return pending_; }
-  /// Starts the QR of `stacked` (which it keeps) in a task. Must not be pending.
-  void start(MatX stacked, std::vector<int> marg_cols, std::vector<int> keep_cols);
+  /// Starts the QR of `stacked` (which it keeps) in a task, and with `with_hessian` the JᵀJ of
+  /// its result after it. Must not be pending.
+  void start(MatX stacked, std::vector<int> marg_cols, std::vector<int> keep_cols, bool with_hessian = false);
   /// Waits for the QR, then makes its result window.prior, re-expressed around the window's
   /// linearisation points (r ← r − J δ). Adds the time spent waiting to *wait_ms and the rest to
-  /// *update_ms. Does nothing when not pending.
-  void install(SlidingWindow<Scalar>& window, double* wait_ms, double* update_ms);
+  /// *update_ms. With `hessian` (and with_hessian at start()), moves the prior's JᵀJ there. Does
+  /// nothing and returns false when not pending.
+  bool install(SlidingWindow<Scalar>& window, double* wait_ms, double* update_ms, MatX* hessian = nullptr);
 
  private:
   tbb::task_group task_;
@@ -58,6 +62,7 @@ class PendingPrior {
   std::vector<int> marg_cols_;
   std::vector<int> keep_cols_;
   SqrtPrior<Scalar> prior_;
+  MatX hessian_;  ///< prior_.J's JᵀJ, with with_hessian
   bool pending_ = false;
 };
 

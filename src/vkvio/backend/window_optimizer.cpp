@@ -94,6 +94,15 @@ void prepare_prior_hessian(const SlidingWindow<Scalar>& window, OptimizerWorkspa
 }
 
 template <typename Scalar>
+void adopt_prior_hessian(const SlidingWindow<Scalar>& window, OptimizerWorkspace<Scalar>& ws, MatX<Scalar>&& hessian) {
+  const MatX<Scalar>& J = window.prior.J;
+  VKVIO_ENSURE(hessian.rows() == J.cols() && hessian.cols() == J.cols(), "prior JᵀJ is {}×{}, the prior has {} columns",
+               hessian.rows(), hessian.cols(), J.cols());
+  ws.prior_H = std::move(hessian);
+  ws.prior_J = J;
+}
+
+template <typename Scalar>
 VecX<Scalar> prior_residual(const SlidingWindow<Scalar>& window) {
   return window.prior.J * prior_delta(window) + window.prior.r;
 }
@@ -314,6 +323,8 @@ template double window_cost(const SlidingWindow<float>&);
 template double window_cost(const SlidingWindow<double>&);
 template void prepare_prior_hessian(const SlidingWindow<float>&, OptimizerWorkspace<float>&);
 template void prepare_prior_hessian(const SlidingWindow<double>&, OptimizerWorkspace<double>&);
+template void adopt_prior_hessian(const SlidingWindow<float>&, OptimizerWorkspace<float>&, MatX<float>&&);
+template void adopt_prior_hessian(const SlidingWindow<double>&, OptimizerWorkspace<double>&, MatX<double>&&);
 template VecX<float> prior_residual(const SlidingWindow<float>&);
 template VecX<double> prior_residual(const SlidingWindow<double>&);
 template OptimizeStats optimize_window(SlidingWindow<float>&, const BackendConfig&, OptimizerWorkspace<float>&);

@@ -84,6 +84,12 @@ struct OptimizerWorkspace {
 template <typename Scalar>
 void prepare_prior_hessian(const SlidingWindow<Scalar>& window, OptimizerWorkspace<Scalar>& workspace);
 
+/// Makes `hessian`, the JᵀJ of window.prior.J formed elsewhere by the same product (PendingPrior's
+/// task), the workspace's, so that prepare_prior_hessian() finds it there.
+template <typename Scalar>
+void adopt_prior_hessian(const SlidingWindow<Scalar>& window, OptimizerWorkspace<Scalar>& workspace,
+                         Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>&& hessian);
+
 template <typename Scalar>
 OptimizeStats optimize_window(SlidingWindow<Scalar>& window, const BackendConfig& config,
                               OptimizerWorkspace<Scalar>& workspace);
