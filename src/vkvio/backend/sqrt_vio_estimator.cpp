@@ -2,6 +2,7 @@
 #include "vkvio/backend/sqrt_vio_estimator.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <Eigen/Geometry>
@@ -308,11 +309,16 @@ std::optional<PoseEstimate> SqrtVioEstimator<Scalar>::add_frame(const FrameObser
   // reads the prior: with it, the prior is installed here.
   double qr_wait_ms = 0;
   if (config_.compute_covariance) install_pending_prior(&qr_wait_ms, &prior_update_ms);
-  tbb::task_group side_tasks;
-  side_tasks.run(
-      [&] { average_depth_m_ = harmonic_average_depth_m(window_, frames_.at(t_ns), config_.default_depth_m); });
-  PoseEstimate estimate = make_estimate(is_keyframe);
-  side_tasks.wait();
+  // Isolated: waiting here, this thread would otherwise take the QR's task from its own queue and
+  // run it before returning, and the QR would no longer overlap what follows the frame.
+  PoseEstimate estimate;
+  tbb::this_task_arena::isolate([&] {
+    tbb::task_group side_tasks;
+    side_tasks.run(
+        [&] { average_depth_m_ = harmonic_average_depth_m(window_, frames_.at(t_ns), config_.default_depth_m); });
+    estimate = make_estimate(is_keyframe);
+    side_tasks.wait();
+  });
   // Waits for a QR, this frame's or the previous one's, and the prior's re-expression.
   last_times_.marginalize_qr_ms = prior_wait_ms + qr_wait_ms;
   last_times_.marginalize_update_ms += prior_update_ms;
