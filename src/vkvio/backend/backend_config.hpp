@@ -49,9 +49,10 @@ struct BackendConfig {
   bool imu_midpoint = true;
   /// A track whose landmark was marginalised is triangulated again without its observations that
   /// the prior already holds (backend/prior_observations.hpp); Basalt uses them again, counting
-  /// those pixels twice. Config JSON (VkVIO's own key): config.vio_exclude_prior_observations;
-  /// false is Basalt's behaviour.
-  bool exclude_prior_observations = true;
+  /// those pixels twice. Config JSON (VkVIO's own key): config.vio_exclude_prior_observations.
+  /// Off by default (Basalt's behaviour): it removes V201's drift step, but on the whole V1_01
+  /// render it raised ATE from 0.0256 to 0.0343 m (docs/accuracy.md), so it is not yet a net gain.
+  bool exclude_prior_observations = false;
   /// Estimates carry the newest state's covariance (one more linearisation per frame: off by default).
   bool compute_covariance = false;
   /// Estimates carry the window's landmarks in the world frame (and the odometry camera 0's

@@ -104,10 +104,10 @@ TEST(BackendConfigJson, ReadsTheImuIntegration) {
 
 TEST(BackendConfigJson, ReadsWhetherTriangulationExcludesThePriorsObservations) {
   std::vector<std::string> warnings;
-  EXPECT_TRUE(BackendConfig{}.exclude_prior_observations);  // VkVIO's default; Basalt uses them again
+  EXPECT_FALSE(BackendConfig{}.exclude_prior_observations);  // the default: Basalt's way (docs/accuracy.md)
   const BackendConfig c =
-      load_backend_config(write_config("excl.json", "\"config.vio_exclude_prior_observations\": false"), &warnings);
-  EXPECT_FALSE(c.exclude_prior_observations);
+      load_backend_config(write_config("excl.json", "\"config.vio_exclude_prior_observations\": true"), &warnings);
+  EXPECT_TRUE(c.exclude_prior_observations);
   EXPECT_TRUE(warnings.empty());
   EXPECT_NE(error_of(write_config("excl_bad.json", "\"config.vio_exclude_prior_observations\": 0"))
                 .find("vio_exclude_prior_observations"),
